@@ -1,0 +1,97 @@
+"""The `gbmp` console script: argument parsing and dispatch only.
+
+Each subcommand lives in the module that owns it and has the signature `cmd_x(args) -> int`.
+Bad input raises `InputError`; it becomes one line on stderr and exit code 2 here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+from importlib import import_module
+
+from sumo_scenarios.errors import InputError
+
+
+def _lazy(target: str) -> Callable[[argparse.Namespace], int]:
+    """Import the command's module only when it runs, so `gbmp --help` stays fast."""
+    module, func = target.split(":")
+
+    def run(args: argparse.Namespace) -> int:
+        return int(getattr(import_module(module), func)(args) or 0)
+
+    return run
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="gbmp", description="Graph-based motion planning in SUMO co-simulation")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    run = sub.add_parser("run", help="run one scenario in closed loop")
+    run.add_argument("scenario", help="scenario folder, its scenario.toml, or a scenario name")
+    run.add_argument("--variant", default="proposed")
+    run.add_argument("--seed", type=int, default=None, help="default: the manifest's seed")
+    run.add_argument("--gui", action="store_true", help="run sumo-gui instead of libsumo")
+    run.add_argument("--out", default=None, help="output folder (default results/run-<timestamp>)")
+    run.add_argument("--planning-period", type=float, default=0.1, help="seconds between planning cycles")
+    run.set_defaults(func=_lazy("runner.batch:cmd_run"))
+
+    batch = sub.add_parser("batch", help="run a suite of scenarios x seeds x variants")
+    batch.add_argument("suite", nargs="?", default=None, help="suite file (default: the default suite)")
+    batch.add_argument("--variants", default=None, help="comma-separated variant names")
+    batch.add_argument("--workers", type=int, default=None, help="default: the CPU count")
+    batch.add_argument("--backend", choices=("local", "ray"), default="local")
+    batch.add_argument("--out", default=None)
+    batch.add_argument("--resume", action="store_true", help="skip runs already in OUT/runs.csv")
+    batch.add_argument("--timeout", type=float, default=None, help="wall-clock limit per run, seconds")
+    batch.add_argument("--limit", type=int, default=None, help="only the first N runs of the suite")
+    batch.set_defaults(func=_lazy("runner.batch:cmd_batch"))
+
+    report = sub.add_parser("report", help="tables and plots of a batch run folder")
+    report.add_argument("run_dir")
+    report.set_defaults(func=_lazy("runner.report:cmd_report"))
+
+    bench = sub.add_parser("bench", help="planner-only benchmark on recorded planning problems")
+    bench.add_argument("--variants", default=None, help="comma-separated (default: all planner variants)")
+    bench.add_argument("--problems", default=None, help="problem file (default: the committed set)")
+    bench.add_argument("--limit", type=int, default=None)
+    bench.add_argument("--csv", default=None, help="also write per-problem figures to this CSV")
+    bench.set_defaults(func=_lazy("runner.bench:cmd_bench"))
+
+    sc = sub.add_parser("scenarios", help="list, validate, author and import scenarios")
+    scs = sc.add_subparsers(dest="scenarios_command", required=True)
+    ls = scs.add_parser("list", help="list the scenarios of a suite")
+    ls.add_argument("suite", nargs="?", default=None)
+    ls.set_defaults(func=_lazy("sumo_scenarios.commands:cmd_list"))
+    val = scs.add_parser("validate", help="validate scenario manifests or suites")
+    val.add_argument("paths", nargs="+")
+    val.set_defaults(func=_lazy("sumo_scenarios.commands:cmd_validate"))
+    new = scs.add_parser("new", help="write a manifest template for a network")
+    new.add_argument("dir")
+    new.add_argument("--net", required=True)
+    new.add_argument("--from", dest="from_edge", default=None)
+    new.add_argument("--to", dest="to_edge", default=None)
+    new.add_argument("--category", default="lane_change")
+    new.set_defaults(func=_lazy("sumo_scenarios.authoring:cmd_new"))
+    osm = scs.add_parser("import-osm", help="convert an OSM file into a SUMO network for car scenarios")
+    osm.add_argument("file")
+    osm.add_argument("-o", "--out", required=True)
+    osm.set_defaults(func=_lazy("sumo_scenarios.osm:cmd_import_osm"))
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except InputError as e:
+        print(f"error: {e.describe()}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
