@@ -1,0 +1,85 @@
+"""Independent collision check: oriented boxes and the separating axis theorem.
+
+SUMO's own collision report lags (a side-swipe is reported ~0.5 s after the boxes overlap), so
+the runner checks the ego's box against every other vehicle's box itself each step.
+Frame and heading follow planner/types.py: x east, y north, heading in radians (0 = +x, CCW).
+A vehicle's reference point is its FRONT BUMPER centre; `box_from_front` converts.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True, slots=True)
+class Box:
+    """An oriented rectangle: centre (m), heading (rad), length along heading, width across."""
+
+    cx: float
+    cy: float
+    heading_rad: float
+    length_m: float
+    width_m: float
+
+    @property
+    def circumradius_m(self) -> float:
+        return 0.5 * math.hypot(self.length_m, self.width_m)
+
+    def corners(self) -> list[tuple[float, float]]:
+        """The four corners, counter-clockwise, starting front-left."""
+        c, s = math.cos(self.heading_rad), math.sin(self.heading_rad)
+        hl, hw = 0.5 * self.length_m, 0.5 * self.width_m
+        out = []
+        for u, w in ((hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw)):
+            out.append((self.cx + u * c - w * s, self.cy + u * s + w * c))
+        return out
+
+
+def box_from_front(x: float, y: float, heading_rad: float, length_m: float, width_m: float) -> Box:
+    """The box of a vehicle whose front-bumper centre is (x, y)."""
+    half = 0.5 * length_m
+    return Box(x - half * math.cos(heading_rad), y - half * math.sin(heading_rad), heading_rad, length_m, width_m)
+
+
+def boxes_overlap(a: Box, b: Box) -> bool:
+    """True if the two rectangles share interior area (touching edges count as overlap).
+
+    Separating axis theorem: two convex polygons are disjoint iff their projections are disjoint
+    on some edge normal; for rectangles the candidate axes are the two box axes of each box.
+    """
+    dx, dy = b.cx - a.cx, b.cy - a.cy
+    ca, sa = math.cos(a.heading_rad), math.sin(a.heading_rad)
+    cb, sb = math.cos(b.heading_rad), math.sin(b.heading_rad)
+    ahl, ahw = 0.5 * a.length_m, 0.5 * a.width_m
+    bhl, bhw = 0.5 * b.length_m, 0.5 * b.width_m
+    # |cos| and |sin| of the relative angle give each box's projected half-extent on the other's axes
+    cab = abs(ca * cb + sa * sb)  # |cos(b - a)|
+    sab = abs(sa * cb - ca * sb)  # |sin(b - a)|
+    eps = 1e-9
+    # axes of a
+    if abs(dx * ca + dy * sa) > ahl + bhl * cab + bhw * sab + eps:
+        return False
+    if abs(-dx * sa + dy * ca) > ahw + bhl * sab + bhw * cab + eps:
+        return False
+    # axes of b
+    if abs(dx * cb + dy * sb) > bhl + ahl * cab + ahw * sab + eps:
+        return False
+    if abs(-dx * sb + dy * cb) > bhw + ahl * sab + ahw * cab + eps:
+        return False
+    return True
+
+
+def colliding_ids(ego: Box, others: Iterable[tuple[str, Box]]) -> list[str]:
+    """Ids of the boxes that overlap `ego`, in input order (circle pre-check, then SAT)."""
+    r_ego = ego.circumradius_m
+    hits = []
+    for vid, box in others:
+        reach = r_ego + box.circumradius_m
+        dx, dy = box.cx - ego.cx, box.cy - ego.cy
+        if dx * dx + dy * dy > reach * reach:
+            continue
+        if boxes_overlap(ego, box):
+            hits.append(vid)
+    return hits
