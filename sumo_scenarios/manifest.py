@@ -1,0 +1,424 @@
+"""Scenario manifests (`scenario.toml`, format 1): load, validate, and the frozen spec types.
+
+A scenario is a folder with a `scenario.toml` beside its SUMO files (docs: DESIGN.md,
+"Scenario manifest"). Format 1, every key:
+
+```toml
+format = 1                    # required, must be 1
+name = "a10_onramp_east"      # required; letters, digits, _ . - (used in file names)
+category = "on_ramp"          # required: lane_change | on_ramp | roundabout | intersection
+location = "A10KW on-ramp"    # optional free text shown by `gbmp scenarios list` (default "")
+network = "osm.net.xml"       # required: SUMO .net.xml or .net.xml.gz, relative to this file
+routes = "traffic.rou.xml"    # optional: SUMO routes/flows for background traffic
+duration_s = 40.0             # required, > 0
+seed = 1                      # required, integer 0 .. 2**31-1
+
+[ego]                         # required; all keys required
+route = ["edgeA", "edgeB"]    # SUMO normal edge ids in driving order, connected for passenger cars
+depart_lane = 0               # lane index on route[0] (0 = rightmost); must allow passenger cars
+depart_pos_m = 10.0           # 0 <= pos <= length of route[0]
+depart_speed_mps = 15.0       # >= 0
+desired_speed_mps = 25.0      # > 0
+
+[traffic]                     # optional: generated background traffic
+vehicles_per_hour = 1200      # required in [traffic], >= 0
+random_accel_mps2 = 1.0       # optional, >= 0, default 1.0
+```
+
+Paths are relative to the manifest's folder (`..` is allowed). An integer is accepted wherever a
+float is expected; a boolean is never a number. Any other key is an error.
+
+The paper's background rule (every other vehicle draws a uniform acceleration in [-x, x] each
+step) applies to every run, including traffic from `routes` only: `Scenario.random_accel_mps2` is
+`[traffic].random_accel_mps2` when the table is present and 1.0 otherwise.
+
+`validate_manifest` collects every problem; `load_manifest` raises the first as `InputError`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import gzip
+import math
+import re
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib  # type: ignore[no-redef]
+
+from sumo_scenarios.errors import InputError
+from sumo_scenarios.network import PASSENGER, indexed_route_problems, load_network
+
+FORMAT = 1
+MANIFEST_NAME = "scenario.toml"
+CATEGORIES = ("lane_change", "on_ramp", "roundabout", "intersection")
+DEFAULT_RANDOM_ACCEL_MPS2 = 1.0
+NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$")
+
+_TOP_KEYS = ("format", "name", "category", "location", "network", "routes", "duration_s", "seed",
+             "ego", "traffic")
+_EGO_KEYS = ("route", "depart_lane", "depart_pos_m", "depart_speed_mps", "desired_speed_mps")
+_TRAFFIC_KEYS = ("vehicles_per_hour", "random_accel_mps2")
+_MAX_SEED = 2**31 - 1
+_MAX_ROUTE_FILE_PROBLEMS = 5
+
+
+@dataclass(frozen=True)
+class EgoSpec:
+    route: tuple[str, ...]
+    depart_lane: int
+    depart_pos_m: float
+    depart_speed_mps: float
+    desired_speed_mps: float
+
+
+@dataclass(frozen=True)
+class TrafficSpec:
+    vehicles_per_hour: float
+    random_accel_mps2: float = DEFAULT_RANDOM_ACCEL_MPS2
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated manifest. Paths are absolute.
+
+    traffic_scale: demand factor already applied to `traffic.vehicles_per_hour`; the runner
+    applies it to the `routes` file's demand (SUMO `--scale`). 1.0 as loaded; set by
+    `sumo_scenarios.suite.scenario_with`.
+    """
+
+    name: str
+    category: str
+    network: Path
+    routes: Path | None
+    duration_s: float
+    seed: int
+    ego: EgoSpec
+    traffic: TrafficSpec | None
+    manifest_path: Path
+    folder: Path
+    location: str = ""
+    random_accel_mps2: float = DEFAULT_RANDOM_ACCEL_MPS2
+    traffic_scale: float = 1.0
+
+    def with_seed(self, seed: int) -> Scenario:
+        return dataclasses.replace(self, seed=seed)
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One validation finding: `file: key: message` (key is "" for whole-file problems)."""
+
+    file: str
+    key: str
+    message: str
+
+    def describe(self) -> str:
+        return f"{self.file}: {self.key}: {self.message}" if self.key else f"{self.file}: {self.message}"
+
+    def to_error(self) -> InputError:
+        return InputError(self.file, self.key or None, self.message)
+
+
+def manifest_file(path: str | Path) -> Path:
+    """The manifest file for a scenario folder or a manifest path (not checked for existence)."""
+    p = Path(path)
+    return p / MANIFEST_NAME if p.is_dir() else p
+
+
+def read_toml(file: Path) -> tuple[dict[str, Any] | None, Problem | None]:
+    """Parse a TOML file; a syntax error becomes a Problem keyed `line N`."""
+    try:
+        data = file.read_bytes()
+    except FileNotFoundError:
+        return None, Problem(str(file), "", "file not found")
+    except OSError as e:
+        return None, Problem(str(file), "", f"cannot read file: {e.strerror or e}")
+    try:
+        return tomllib.loads(data.decode("utf-8")), None
+    except UnicodeDecodeError:
+        return None, Problem(str(file), "", "not UTF-8 text; expected a TOML file")
+    except tomllib.TOMLDecodeError as e:
+        msg = str(e)
+        m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
+        key = f"line {m.group(1)}" if m else ""
+        return None, Problem(str(file), key, f"TOML syntax error: {msg}")
+
+
+class _Reader:
+    """Typed access to one TOML table that records a Problem instead of raising."""
+
+    def __init__(self, file: str, problems: list[Problem]) -> None:
+        self.file = file
+        self.problems = problems
+
+    def add(self, key: str, message: str) -> None:
+        self.problems.append(Problem(self.file, key, message))
+
+    def unknown_keys(self, table: dict[str, Any], allowed: tuple[str, ...], prefix: str) -> None:
+        for k in table:
+            if k not in allowed:
+                self.add(prefix + k, f"unknown key; expected one of: {', '.join(allowed)}")
+
+    def get(self, table: dict[str, Any], key: str, prefix: str, required: bool, what: str) -> Any:
+        if key in table:
+            return table[key]
+        if required:
+            self.add(prefix + key, f"missing required key; expected {what}")
+        return None
+
+    def string(self, table: dict[str, Any], key: str, prefix: str, required: bool = True) -> str | None:
+        v = self.get(table, key, prefix, required, "a string")
+        if v is None:
+            return None
+        if not isinstance(v, str):
+            self.add(prefix + key, f"expected a string, got {_kind(v)} {v!r}")
+            return None
+        return v
+
+    def number(self, table: dict[str, Any], key: str, prefix: str, required: bool = True) -> float | None:
+        v = self.get(table, key, prefix, required, "a number")
+        if v is None:
+            return None
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            self.add(prefix + key, f"expected a number, got {_kind(v)} {v!r}")
+            return None
+        if not math.isfinite(v):
+            self.add(prefix + key, f"expected a finite number, got {v!r}")
+            return None
+        return float(v)
+
+    def integer(self, table: dict[str, Any], key: str, prefix: str, required: bool = True) -> int | None:
+        v = self.get(table, key, prefix, required, "an integer")
+        if v is None:
+            return None
+        if isinstance(v, bool) or not isinstance(v, int):
+            self.add(prefix + key, f"expected an integer, got {_kind(v)} {v!r}")
+            return None
+        return v
+
+    def table(self, data: dict[str, Any], key: str, required: bool) -> dict[str, Any] | None:
+        v = self.get(data, key, "", required, f"a table [{key}]")
+        if v is None:
+            return None
+        if not isinstance(v, dict):
+            self.add(key, f"expected a table [{key}], got {_kind(v)}")
+            return None
+        return v
+
+
+def _kind(v: object) -> str:
+    return {bool: "a boolean", int: "an integer", float: "a float", str: "a string", list: "an array",
+            dict: "a table"}.get(type(v), type(v).__name__)
+
+
+def _check(path: str | Path) -> tuple[Scenario | None, list[Problem]]:
+    """Validate a manifest; return the Scenario (None if any problem) and all problems."""
+    file = manifest_file(path)
+    problems: list[Problem] = []
+    if Path(path).is_dir() and not file.is_file():
+        return None, [Problem(str(path), "", f"no {MANIFEST_NAME} in this folder")]
+    data, err = read_toml(file)
+    if data is None:
+        return None, [err] if err else []
+    r = _Reader(str(file), problems)
+    folder = file.resolve().parent
+    r.unknown_keys(data, _TOP_KEYS, "")
+
+    fmt = r.integer(data, "format", "")
+    if fmt is not None and fmt != FORMAT:
+        r.add("format", f"unsupported format {fmt}; expected format = {FORMAT}")
+
+    name = r.string(data, "name", "")
+    if name is not None and not NAME_RE.match(name):
+        r.add("name", f"expected letters, digits, '_', '.', '-' (starting with a letter or digit), got {name!r}")
+    category = r.string(data, "category", "")
+    if category is not None and category not in CATEGORIES:
+        r.add("category", f"unknown category {category!r}; expected one of: {', '.join(CATEGORIES)}")
+    location = r.string(data, "location", "", required=False) or ""
+
+    duration_s = r.number(data, "duration_s", "")
+    if duration_s is not None and duration_s <= 0:
+        r.add("duration_s", f"expected a positive number of seconds, got {duration_s:g}")
+    seed = r.integer(data, "seed", "")
+    if seed is not None and not 0 <= seed <= _MAX_SEED:
+        r.add("seed", f"expected an integer in 0..{_MAX_SEED}, got {seed}")
+
+    net_value = r.string(data, "network", "")
+    network_path = _existing_file(r, folder, "network", net_value)
+    routes_value = r.string(data, "routes", "", required=False)
+    routes_path = _existing_file(r, folder, "routes", routes_value)
+
+    ego = _read_ego(r, r.table(data, "ego", required=True))
+    traffic = _read_traffic(r, r.table(data, "traffic", required=False))
+
+    net = None
+    if network_path is not None:
+        try:
+            net = load_network(network_path)
+        except InputError as e:
+            r.add("network", f"{net_value}: {e.expected}")
+    if net is not None and ego is not None:
+        _check_ego_on_net(r, net, net_value or "", ego)
+    if routes_path is not None:
+        _check_routes_file(r, routes_path, routes_value or "", net, net_value or "")
+
+    if problems:
+        return None, problems
+    if not name or not category or duration_s is None or seed is None or network_path is None or ego is None:
+        return None, [Problem(str(file), "", "manifest incomplete")]  # unreachable without a problem
+    scenario = Scenario(
+        name=name, category=category, network=network_path, routes=routes_path,
+        duration_s=duration_s, seed=seed, ego=ego, traffic=traffic,
+        manifest_path=file.resolve(), folder=folder, location=location,
+        random_accel_mps2=traffic.random_accel_mps2 if traffic else DEFAULT_RANDOM_ACCEL_MPS2,
+    )
+    return scenario, problems
+
+
+def _existing_file(r: _Reader, folder: Path, key: str, value: str | None) -> Path | None:
+    if value is None:
+        return None
+    if not value.strip():
+        r.add(key, "expected a file path relative to the manifest, got an empty string")
+        return None
+    p = (folder / value).resolve()
+    if not p.exists():
+        r.add(key, f"file not found: {value} (looked for {p})")
+        return None
+    if not p.is_file():
+        r.add(key, f"expected a file, found a folder: {value} ({p})")
+        return None
+    return p
+
+
+def _read_ego(r: _Reader, t: dict[str, Any] | None) -> EgoSpec | None:
+    if t is None:
+        return None
+    n_before = len(r.problems)
+    r.unknown_keys(t, _EGO_KEYS, "ego.")
+    route_v = r.get(t, "route", "ego.", True, "an array of SUMO edge ids")
+    route: tuple[str, ...] | None = None
+    if route_v is not None:
+        if not isinstance(route_v, list):
+            r.add("ego.route", f"expected an array of SUMO edge ids, got {_kind(route_v)}")
+        elif not route_v:
+            r.add("ego.route", "expected at least one SUMO edge id, got an empty array")
+        else:
+            bad = False
+            for i, e in enumerate(route_v):
+                if not isinstance(e, str) or not e:
+                    r.add(f"ego.route[{i}]", f"expected a SUMO edge id (non-empty string), got {e!r}")
+                    bad = True
+            route = None if bad else tuple(route_v)
+    lane = r.integer(t, "depart_lane", "ego.")
+    if lane is not None and lane < 0:
+        r.add("ego.depart_lane", f"expected a lane index >= 0, got {lane}")
+    pos = r.number(t, "depart_pos_m", "ego.")
+    if pos is not None and pos < 0:
+        r.add("ego.depart_pos_m", f"expected a position >= 0 m from the start of the edge, got {pos:g}")
+    v0 = r.number(t, "depart_speed_mps", "ego.")
+    if v0 is not None and v0 < 0:
+        r.add("ego.depart_speed_mps", f"expected a speed >= 0 m/s, got {v0:g}")
+    vd = r.number(t, "desired_speed_mps", "ego.")
+    if vd is not None and vd <= 0:
+        r.add("ego.desired_speed_mps", f"expected a speed > 0 m/s, got {vd:g}")
+    if len(r.problems) > n_before or route is None or lane is None or pos is None or v0 is None or vd is None:
+        return None
+    return EgoSpec(route, lane, pos, v0, vd)
+
+
+def _read_traffic(r: _Reader, t: dict[str, Any] | None) -> TrafficSpec | None:
+    if t is None:
+        return None
+    n_before = len(r.problems)
+    r.unknown_keys(t, _TRAFFIC_KEYS, "traffic.")
+    vph = r.number(t, "vehicles_per_hour", "traffic.")
+    if vph is not None and vph < 0:
+        r.add("traffic.vehicles_per_hour", f"expected a rate >= 0 vehicles/h, got {vph:g}")
+    acc = r.number(t, "random_accel_mps2", "traffic.", required=False)
+    if acc is not None and acc < 0:
+        r.add("traffic.random_accel_mps2", f"expected an acceleration bound >= 0 m/s^2, got {acc:g}")
+    if len(r.problems) > n_before or vph is None:
+        return None
+    return TrafficSpec(vph, DEFAULT_RANDOM_ACCEL_MPS2 if acc is None else acc)
+
+
+def _check_ego_on_net(r: _Reader, net: Any, net_name: str, ego: EgoSpec) -> None:
+    for i, msg in indexed_route_problems(net, ego.route, PASSENGER):
+        msg = msg.replace("is not in the network", f"is not in network {net_name}")
+        r.add(f"ego.route[{i}]", msg)
+    first = ego.route[0]
+    if not net.hasEdge(first) or net.getEdge(first).getFunction() == "internal":
+        return
+    edge = net.getEdge(first)
+    lanes = edge.getLanes()
+    if ego.depart_lane >= len(lanes):
+        r.add("ego.depart_lane", f"lane {ego.depart_lane} out of range: edge '{first}' has {len(lanes)} "
+              f"lane(s), expected 0..{len(lanes) - 1}")
+    elif not lanes[ego.depart_lane].allows(PASSENGER):
+        ok = [i for i, ln in enumerate(lanes) if ln.allows(PASSENGER)]
+        r.add("ego.depart_lane", f"lane {ego.depart_lane} of edge '{first}' does not allow passenger cars; "
+              f"expected one of {ok}")
+    length = edge.getLength()
+    if ego.depart_pos_m > length:
+        r.add("ego.depart_pos_m", f"{ego.depart_pos_m:g} m is beyond the end of edge '{first}' "
+              f"(length {length:.2f} m); expected 0..{length:.2f}")
+
+
+def _check_routes_file(r: _Reader, path: Path, value: str, net: Any, net_name: str) -> None:
+    """The routes file must be XML rooted at <routes> (or <additional>); edges must exist."""
+    try:
+        with path.open("rb") as fh:
+            magic = fh.read(2)
+        opener = gzip.open if magic == b"\x1f\x8b" else open
+        with opener(path, "rb") as fh:
+            root = ET.parse(fh).getroot()
+    except ET.ParseError as e:
+        line, col = e.position
+        r.add("routes", f"{value}: not well-formed XML at line {line}, column {col}; expected a SUMO routes file")
+        return
+    except (OSError, EOFError) as e:
+        r.add("routes", f"{value}: cannot read: {e}")
+        return
+    if root.tag not in ("routes", "additional"):
+        r.add("routes", f"{value}: root element <{root.tag}>; expected a SUMO routes file (<routes>)")
+        return
+    if net is None:
+        return
+    found = 0
+    for el in root.iter():
+        refs: list[str] = []
+        if el.tag == "route":
+            refs += el.get("edges", "").split()
+        if el.tag in ("trip", "flow", "vehicle", "personTrip"):
+            refs += [el.get(k, "") for k in ("from", "to")] + el.get("via", "").split()
+        for eid in refs:
+            if eid and not net.hasEdge(eid):
+                found += 1
+                if found <= _MAX_ROUTE_FILE_PROBLEMS:
+                    ident = f" id={el.get('id')!r}" if el.get("id") else ""
+                    r.add("routes", f"{value}: <{el.tag}{ident}> references edge '{eid}' which is not "
+                          f"in network {net_name}")
+    if found > _MAX_ROUTE_FILE_PROBLEMS:
+        r.add("routes", f"{value}: {found - _MAX_ROUTE_FILE_PROBLEMS} more references to unknown edges")
+
+
+def validate_manifest(path: str | Path) -> list[Problem]:
+    """Every problem of the manifest at `path` (a scenario folder or its scenario.toml)."""
+    return _check(path)[1]
+
+
+def load_manifest(path: str | Path) -> Scenario:
+    """Load and fully validate a manifest (network included); raise InputError on the first problem."""
+    scenario, problems = _check(path)
+    if problems:
+        raise problems[0].to_error()
+    if scenario is None:  # unreachable: no problems means a scenario was built
+        raise InputError(str(path), None, "manifest could not be read")
+    return scenario
