@@ -201,8 +201,8 @@ def run_row(
     .sim_time_s, .progress_m, .route_length_m, .desired_speed_mps, .wall_s).
     """
     m = compute_run_metrics(outcome.steps, float(outcome.desired_speed_mps))
-    progress = getattr(outcome, "progress_m", None)
-    if progress is not None and math.isfinite(float(progress)):
+    progress = getattr(outcome, "progress_m", None)  # only where the trace has no s
+    if not math.isfinite(m["progress_m"]) and progress is not None:
         m["progress_m"] = float(progress)
     row = empty_row(scenario, category, seed, variant, str(outcome.status), str(outcome.reason or ""),
                     float(outcome.wall_s), scenario_name, traffic_scale)
