@@ -39,7 +39,10 @@ def load_network(path: str | Path, with_internal: bool = True) -> sumolib.net.Ne
     try:
         net = _read_net(str(p), st.st_mtime_ns, st.st_size, with_internal)
     except Exception as e:  # sumolib raises SAX, gzip, EOF, Key and Value errors alike
-        reason = str(e).strip() or type(e).__name__
+        if isinstance(e, KeyError):  # sumolib indexes XML attributes directly
+            reason = f"an element lacks the required attribute {e}"
+        else:
+            reason = str(e).strip() or type(e).__name__
         raise InputError(p, None, f"not a readable SUMO network (.net.xml or .net.xml.gz): {reason}") from None
     if not any(e.getFunction() != "internal" for e in net.getEdges()):
         raise InputError(p, None, "SUMO network has no edges (is this a .net.xml file?)")

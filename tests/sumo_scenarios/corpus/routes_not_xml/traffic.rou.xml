@@ -1,0 +1,3 @@
+<routes>
+  <flow id='f0' from='e0'
+</routes>

@@ -1,0 +1,145 @@
+"""The validation corpus: every bad manifest names its file, its key and what was expected."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from sumo_scenarios.errors import InputError
+from sumo_scenarios.manifest import (
+    CATEGORIES,
+    Problem,
+    Scenario,
+    load_manifest,
+    validate_manifest,
+)
+from tests.sumo_scenarios.conftest import CORPUS, NETS
+
+# case folder -> (key, fragment of the message)
+BAD = {
+    "unknown_key": ("colour", "unknown key"),
+    "unknown_ego_key": ("ego.lane", "unknown key"),
+    "unknown_traffic_key": ("traffic.density", "unknown key"),
+    "wrong_type_string_for_number": ("duration_s", "expected a number, got a string"),
+    "wrong_type_bool_for_int": ("ego.depart_lane", "expected an integer, got a boolean"),
+    "wrong_type_float_for_int": ("seed", "expected an integer, got a float"),
+    "wrong_type_route_not_array": ("ego.route", "expected an array of SUMO edge ids"),
+    "missing_required_key": ("seed", "missing required key"),
+    "missing_ego_table": ("ego", "missing required key"),
+    "missing_network_file": ("network", "file not found: nope.net.xml"),
+    "missing_routes_file": ("routes", "file not found: nope.rou.xml"),
+    "unknown_edge": ("ego.route[2]", "edge 'foo' is not in network ../../nets/tiny.net.xml"),
+    "internal_edge_in_route": ("ego.route[1]", "internal junction edge"),
+    "disconnected_route": ("ego.route[1]", "no passenger connection from 'e0' to 'e2'"),
+    "route_not_for_passenger": ("ego.route[2]", "edge 'bike' has no lane that allows vClass passenger"),
+    "empty_route": ("ego.route", "at least one SUMO edge id"),
+    "depart_lane_out_of_range": ("ego.depart_lane", "lane 2 out of range: edge 'e0' has 2 lane(s)"),
+    "depart_lane_not_for_passenger": ("ego.depart_lane", "does not allow passenger cars"),
+    "depart_pos_beyond_edge": ("ego.depart_pos_m", "beyond the end of edge 'e0' (length 98.50 m)"),
+    "depart_pos_negative": ("ego.depart_pos_m", "expected a position >= 0 m"),
+    "nonpositive_duration": ("duration_s", "expected a positive number of seconds, got 0"),
+    "negative_depart_speed": ("ego.depart_speed_mps", "expected a speed >= 0 m/s, got -2.5"),
+    "nonpositive_desired_speed": ("ego.desired_speed_mps", "expected a speed > 0 m/s"),
+    "negative_vehicles_per_hour": ("traffic.vehicles_per_hour", "expected a rate >= 0"),
+    "negative_random_accel": ("traffic.random_accel_mps2", "expected an acceleration bound >= 0"),
+    "bad_category": ("category", "unknown category 'highway'; expected one of: lane_change"),
+    "bad_format_version": ("format", "unsupported format 2; expected format = 1"),
+    "bad_name": ("name", "got 'tiny straight'"),
+    "bad_seed_range": ("seed", "expected an integer in 0.."),
+    "bad_toml_syntax": ("line 6", "TOML syntax error"),
+    "corrupt_network": ("network", "corrupt.net.xml: not a readable SUMO network"),
+    "corrupt_network_attribute": ("network", "lacks the required attribute 'speed'"),
+    "corrupt_network_gz": ("network", "broken.net.xml.gz: not a readable SUMO network"),
+    "not_a_network": ("network", "has no edges"),
+    "routes_not_xml": ("routes", "not well-formed XML at line 3"),
+    "routes_unknown_edge": ("routes", "<flow id='f1'> references edge 'zz'"),
+}
+GOOD = ("good_basic", "good_gz", "good_routes_no_traffic")
+
+
+def test_corpus_is_complete() -> None:
+    on_disk = {p.name for p in CORPUS.iterdir() if (p / "scenario.toml").is_file()}
+    assert on_disk == set(BAD) | set(GOOD) | {"many_problems"}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_manifest_reports_key_and_reason(case: str) -> None:
+    key, fragment = BAD[case]
+    problems = validate_manifest(CORPUS / case)
+    assert len(problems) == 1, [p.describe() for p in problems]
+    (p,) = problems
+    assert p.key == key
+    assert fragment in p.message
+    assert p.file.endswith(f"{case}/scenario.toml")
+    assert p.describe() == f"{p.file}: {key}: {p.message}"
+
+    with pytest.raises(InputError) as err:
+        load_manifest(CORPUS / case / "scenario.toml")
+    assert err.value.key == key
+    assert fragment in err.value.expected
+    assert err.value.describe().startswith(p.file + ": " + key + ": ")
+
+
+def test_all_problems_are_collected_but_load_raises_the_first() -> None:
+    problems = validate_manifest(CORPUS / "many_problems")
+    assert [p.key for p in problems] == ["category", "duration_s", "ego.depart_speed_mps"]
+    with pytest.raises(InputError) as err:
+        load_manifest(CORPUS / "many_problems")
+    assert err.value.key == "category"
+
+
+def test_good_manifest_values_and_paths() -> None:
+    s = load_manifest(CORPUS / "good_basic")
+    assert isinstance(s, Scenario)
+    assert (s.name, s.category, s.seed) == ("tiny_straight", "lane_change", 1)
+    assert s.category in CATEGORIES
+    # '..' path resolved against the manifest folder
+    assert s.network == (NETS / "tiny.net.xml").resolve()
+    assert s.folder == (CORPUS / "good_basic").resolve()
+    assert s.manifest_path == s.folder / "scenario.toml"
+    assert s.routes is None
+    # integers are accepted for floats and become floats
+    assert s.duration_s == 20.0 and isinstance(s.duration_s, float)
+    assert isinstance(s.ego.depart_speed_mps, float)
+    assert s.ego.route == ("e0", "e1", "e2") and s.ego.depart_lane == 1
+    assert s.traffic is not None and s.traffic.vehicles_per_hour == 600.0
+    assert s.traffic.random_accel_mps2 == 1.0 == s.random_accel_mps2
+    assert s.location.startswith("tiny test net")
+    assert load_manifest(CORPUS / "good_basic" / "scenario.toml") == s
+
+
+def test_gz_network_is_accepted() -> None:
+    s = load_manifest(CORPUS / "good_gz")
+    assert s.network.name == "tiny.net.xml.gz"
+    assert validate_manifest(CORPUS / "good_gz") == []
+
+
+def test_routes_without_traffic_table_keep_paper_background_rule() -> None:
+    s = load_manifest(CORPUS / "good_routes_no_traffic")
+    assert s.traffic is None
+    assert s.random_accel_mps2 == 1.0
+    assert s.routes == (CORPUS / "good_routes_no_traffic" / "traffic.rou.xml").resolve()
+
+
+def test_random_accel_from_traffic_table(write_scenario) -> None:
+    d = write_scenario("calm", traffic=False)
+    text = (d / "scenario.toml").read_text() + "\n[traffic]\nvehicles_per_hour = 0\nrandom_accel_mps2 = 0.25\n"
+    (d / "scenario.toml").write_text(text)
+    s = load_manifest(d)
+    assert s.traffic is not None and s.traffic.vehicles_per_hour == 0.0
+    assert s.random_accel_mps2 == 0.25
+
+
+def test_folder_without_manifest_and_missing_path(tmp_path: Path) -> None:
+    (tmp_path / "empty").mkdir()
+    (p,) = validate_manifest(tmp_path / "empty")
+    assert "no scenario.toml" in p.message
+    (p,) = validate_manifest(tmp_path / "nope" / "scenario.toml")
+    assert p.message == "file not found"
+    with pytest.raises(InputError, match="file not found"):
+        load_manifest(tmp_path / "nope.toml")
+
+
+def test_problem_without_key_describes_file_and_message() -> None:
+    assert Problem("a.toml", "", "file not found").describe() == "a.toml: file not found"
