@@ -1,0 +1,343 @@
+"""Frenet frame (s, d) along a polyline reference path (d > 0 to the left).
+
+Mapping (continuous across vertices, also for d != 0): on segment i from P_i to P_{i+1}
+(length L_i, arc length s_i at P_i, tau = (s - s_i) / L_i in [0, 1])
+
+    (x, y) = P_i + tau (P_{i+1} - P_i) + d * N(tau),   N(tau) = normalize((1 - tau) N_i + tau N_{i+1})
+
+where N_i is the normalised sum L_i n_{i-1} + L_{i-1} n_i of the left normals n of the segments
+meeting at vertex i, each weighted by the other segment's length (the segment normal at both
+ends). Beyond the ends the first / last segment is extended linearly.
+On a circle through the vertices these lines are exactly radial. `to_frenet` inverts this map
+exactly: on a candidate segment, tau solves cross(Q - P(tau), N(tau)) = 0, a quadratic in tau;
+among candidate segments the solution with the smallest |d| wins.
+
+Heading theta(s) [rad] is piecewise linear in s through knots carrying the (unwrapped) segment
+headings: at the segment midpoint for short segments, at min(L/2, heading_blend_m) from either
+end for long ones (so long straight segments keep their exact heading and a joint's heading
+change is spread over at most 2 heading_blend_m). For vertices on a circle this is the exact
+heading. Curvature [1/m] is the window average of d theta / ds:
+
+    kappa(s) = (theta(s + w) - theta(s - w)) / (2 w),   w = curvature_halfwidth_m
+
+(clipped to the knot range at the ends), which is exact for circles and linear curvature and
+robust at sharp polyline joints.
+"""
+
+from __future__ import annotations
+
+import math
+from bisect import bisect_right
+
+import numpy as np
+
+from planner.types import Polyline
+
+__all__ = ["FrenetFrame"]
+
+
+def _cross(ax: float, ay: float, bx: float, by: float) -> float:
+    return ax * by - ay * bx
+
+
+class FrenetFrame:
+    """Precomputed Frenet frame of a polyline. Scalar methods use math/bisect; `_many` numpy."""
+
+    def __init__(
+        self,
+        path: Polyline | None = None,
+        x: np.ndarray | None = None,
+        y: np.ndarray | None = None,
+        heading_blend_m: float = 2.5,
+        curvature_halfwidth_m: float = 1.5,
+        search_radius_m: float = 15.0,
+    ) -> None:
+        if path is not None:
+            x, y = path.x, path.y
+        if x is None or y is None:
+            raise ValueError("FrenetFrame needs a Polyline or x and y arrays")
+        xa, ya = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        keep = np.ones(len(xa), dtype=bool)
+        keep[1:] = np.hypot(np.diff(xa), np.diff(ya)) > 1e-6  # drop repeated vertices
+        xa, ya = xa[keep], ya[keep]
+        if len(xa) < 2:
+            raise ValueError("FrenetFrame needs at least 2 distinct vertices")
+        dx, dy = np.diff(xa), np.diff(ya)
+        seg_len = np.hypot(dx, dy)
+        ux, uy = dx / seg_len, dy / seg_len
+        s_v = np.concatenate(([0.0], np.cumsum(seg_len)))
+        # Vertex normals: bisector of adjacent left normals (-uy, ux).
+        nxs, nys = -uy, ux
+        # Weighted by the other segment's length: radial for vertices on a circle, also with
+        # irregular spacing (the plain bisector is off by (L_i - L_{i-1}) / (4 R)).
+        w_in, w_out = seg_len[1:], seg_len[:-1]
+        nx = np.concatenate(([nxs[0]], w_in * nxs[:-1] + w_out * nxs[1:], [nxs[-1]]))
+        ny = np.concatenate(([nys[0]], w_in * nys[:-1] + w_out * nys[1:], [nys[-1]]))
+        nn = np.hypot(nx, ny)
+        bad = nn < 1e-9  # a full reversal: fall back to the incoming segment normal
+        nx[bad] = np.concatenate(([nxs[0]], nxs))[bad]
+        ny[bad] = np.concatenate(([nys[0]], nys))[bad]
+        nn = np.hypot(nx, ny)
+        nx, ny = nx / nn, ny / nn
+        # Heading knots.
+        h = np.unwrap(np.arctan2(dy, dx))
+        off = np.minimum(seg_len / 2.0, heading_blend_m)
+        k_s = np.stack((s_v[:-1] + off, s_v[1:] - off), axis=1).ravel()
+        k_h = np.repeat(h, 2)
+        uniq = np.concatenate(([True], np.diff(k_s) > 1e-9))
+        self._ks, self._kh = k_s[uniq], k_h[uniq]
+
+        self.x, self.y = xa, ya
+        self.s_vertices = s_v
+        self._seg_len, self._ux, self._uy, self._nx, self._ny = seg_len, ux, uy, nx, ny
+        self._w = float(curvature_halfwidth_m)
+        self._search_radius = float(search_radius_m)
+        self._n_seg = len(seg_len)
+        self._tree: tuple | None = None
+        # Python lists for the scalar paths (faster element access than numpy scalars).
+        self._l_s = s_v.tolist()
+        self._l_x, self._l_y = xa.tolist(), ya.tolist()
+        self._l_len = seg_len.tolist()
+        self._l_ux, self._l_uy = ux.tolist(), uy.tolist()
+        self._l_nx, self._l_ny = nx.tolist(), ny.tolist()
+        self._l_ks, self._l_kh = self._ks.tolist(), self._kh.tolist()
+
+    @property
+    def length(self) -> float:
+        """Arc length of the polyline [m]."""
+        return self._l_s[-1]
+
+    # ---- Cartesian from Frenet -------------------------------------------------------------
+    def _seg_of(self, s: float) -> int:
+        i = bisect_right(self._l_s, s) - 1
+        return 0 if i < 0 else (self._n_seg - 1 if i >= self._n_seg else i)
+
+    def to_cartesian(self, s: float, d: float) -> tuple[float, float]:
+        """(x, y) [m] of path coordinates (s [m], d [m])."""
+        i = self._seg_of(s)
+        L = self._l_len[i]
+        tau = (s - self._l_s[i]) / L
+        px = self._l_x[i] + tau * L * self._l_ux[i]
+        py = self._l_y[i] + tau * L * self._l_uy[i]
+        if tau <= 0.0 and i == 0 or tau >= 1.0 and i == self._n_seg - 1:
+            j = 0 if i == 0 and tau <= 0.0 else self._n_seg
+            return px + d * self._l_nx[j], py + d * self._l_ny[j]
+        nx = (1.0 - tau) * self._l_nx[i] + tau * self._l_nx[i + 1]
+        ny = (1.0 - tau) * self._l_ny[i] + tau * self._l_ny[i + 1]
+        k = d / math.sqrt(nx * nx + ny * ny)
+        return px + k * nx, py + k * ny
+
+    def to_cartesian_many(self, s: np.ndarray, d: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+        """Vectorised `to_cartesian`; s and d broadcast."""
+        s = np.asarray(s, dtype=float)
+        d = np.broadcast_to(np.asarray(d, dtype=float), s.shape)
+        i = np.clip(np.searchsorted(self.s_vertices, s, side="right") - 1, 0, self._n_seg - 1)
+        tau = (s - self.s_vertices[i]) / self._seg_len[i]
+        px = self.x[i] + (s - self.s_vertices[i]) * self._ux[i]
+        py = self.y[i] + (s - self.s_vertices[i]) * self._uy[i]
+        tc = np.clip(tau, 0.0, 1.0)  # beyond the ends the end normal is kept
+        nx = (1.0 - tc) * self._nx[i] + tc * self._nx[i + 1]
+        ny = (1.0 - tc) * self._ny[i] + tc * self._ny[i + 1]
+        k = d / np.hypot(nx, ny)
+        return px + k * nx, py + k * ny
+
+    # ---- Frenet from Cartesian -------------------------------------------------------------
+    def _solve_on_segment(self, i: int, qx: float, qy: float) -> tuple[float, float, float] | None:
+        """(tau, s, d) of the exact inverse on segment i, or None if tau is outside [0, 1]."""
+        L = self._l_len[i]
+        ex, ey = L * self._l_ux[i], L * self._l_uy[i]
+        rx, ry = qx - self._l_x[i], qy - self._l_y[i]
+        n0x, n0y = self._l_nx[i], self._l_ny[i]
+        dnx, dny = self._l_nx[i + 1] - n0x, self._l_ny[i + 1] - n0y
+        c0 = _cross(rx, ry, n0x, n0y)
+        c1 = _cross(rx, ry, dnx, dny) - _cross(ex, ey, n0x, n0y)
+        c2 = -_cross(ex, ey, dnx, dny)
+        if abs(c2) < 1e-12 * L:
+            if abs(c1) < 1e-15:
+                return None
+            roots: tuple[float, ...] = (-c0 / c1,)
+        else:
+            disc = c1 * c1 - 4.0 * c2 * c0
+            if disc < 0.0:
+                return None
+            sq = math.sqrt(disc)
+            qq = -0.5 * (c1 + math.copysign(sq, c1))
+            roots = (qq / c2, c0 / qq) if qq != 0.0 else (-c1 / (2.0 * c2),)
+        best = None
+        lo, hi = -1e-9, 1.0 + 1e-9
+        for tau in roots:
+            if lo <= tau <= hi:
+                nx, ny = n0x + tau * dnx, n0y + tau * dny
+                d = ((rx - tau * ex) * nx + (ry - tau * ey) * ny) / math.sqrt(nx * nx + ny * ny)
+                if best is None or abs(d) < abs(best[2]):
+                    best = (tau, self._l_s[i] + tau * L, d)
+        return best
+
+    def _extrapolate(self, end: int, qx: float, qy: float) -> tuple[float, float]:
+        i = 0 if end == 0 else self._n_seg - 1
+        v = 0 if end == 0 else self._n_seg
+        rx, ry = qx - self._l_x[v], qy - self._l_y[v]
+        s0 = self._l_s[v]
+        return s0 + rx * self._l_ux[i] + ry * self._l_uy[i], rx * self._l_nx[v] + ry * self._l_ny[v]
+
+    def _nearest_segment(self, qx: float, qy: float, lo: int, hi: int) -> int:
+        best_i, best_d2 = lo, math.inf
+        for i in range(lo, hi + 1):
+            rx, ry = qx - self._l_x[i], qy - self._l_y[i]
+            L = self._l_len[i]
+            t = rx * self._l_ux[i] + ry * self._l_uy[i]
+            t = 0.0 if t < 0.0 else (L if t > L else t)
+            ex, ey = rx - t * self._l_ux[i], ry - t * self._l_uy[i]
+            d2 = ex * ex + ey * ey
+            if d2 < best_d2:
+                best_i, best_d2 = i, d2
+        return best_i
+
+    def to_frenet(self, x: float, y: float, s_hint: float | None = None) -> tuple[float, float]:
+        """(s [m], d [m]) of the point (x, y); exact inverse of `to_cartesian`.
+
+        With s_hint only segments within search_radius_m of s_hint are searched (fast; the hint
+        must be that close to the true s). Beyond either end s is extrapolated linearly.
+        """
+        if s_hint is None:
+            i0 = self._nearest_global(x, y)
+        else:
+            lo = max(0, self._seg_of(s_hint - self._search_radius) - 1)
+            hi = min(self._n_seg - 1, self._seg_of(s_hint + self._search_radius) + 1)
+            i0 = self._nearest_segment(x, y, lo, hi)
+        best = None
+        for i in (i0 - 1, i0, i0 + 1, i0 - 2, i0 + 2):
+            if 0 <= i < self._n_seg:
+                r = self._solve_on_segment(i, x, y)
+                if r is not None and (best is None or abs(r[2]) < abs(best[2]) - 1e-9):
+                    best = r
+        # Before the start / after the end: the linear extension of the end segment.
+        if i0 <= 1:
+            se, de = self._extrapolate(0, x, y)
+            if se < 0.0 and (best is None or abs(de) <= abs(best[2]) + 1e-9):
+                return se, de
+        if i0 >= self._n_seg - 2:
+            se, de = self._extrapolate(1, x, y)
+            if se > self.length and (best is None or abs(de) <= abs(best[2]) + 1e-9):
+                return se, de
+        if best is None:  # degenerate geometry: plain projection on the nearest segment
+            rx, ry = x - self._l_x[i0], y - self._l_y[i0]
+            t = rx * self._l_ux[i0] + ry * self._l_uy[i0]
+            return self._l_s[i0] + t, -rx * self._l_uy[i0] + ry * self._l_ux[i0]
+        return best[1], best[2]
+
+    def _nearest_global(self, x: float, y: float) -> int:
+        rx, ry = x - self.x[:-1], y - self.y[:-1]
+        t = np.clip(rx * self._ux + ry * self._uy, 0.0, self._seg_len)
+        d2 = (rx - t * self._ux) ** 2 + (ry - t * self._uy) ** 2
+        return int(np.argmin(d2))
+
+    def _nearest_segments_tree(self, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """Segment of the nearest point of the path resampled every <= 0.5 m (KD-tree, built
+        lazily on first use): the nearest segment or a neighbour of it."""
+        if self._tree is None:
+            from scipy.spatial import cKDTree
+
+            step = 0.5
+            s = np.concatenate([np.arange(0.0, self.length, step), [self.length]])
+            px, py = self.to_cartesian_many(s, 0.0)
+            seg = np.clip(np.searchsorted(self.s_vertices, s, side="right") - 1, 0, self._n_seg - 1)
+            self._tree = (cKDTree(np.column_stack((px, py))), seg)
+        tree, seg_of_sample = self._tree
+        _, k = tree.query(np.column_stack((xs, ys)))
+        return seg_of_sample[k]
+
+    def to_frenet_many(self, xs: np.ndarray, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """`to_frenet` for arrays of points (global nearest segment, then the exact inverse on it
+        and its two neighbours either side, vectorised)."""
+        xs, ys = np.asarray(xs, dtype=float).ravel(), np.asarray(ys, dtype=float).ravel()
+        n, m = len(xs), self._n_seg
+        if n * m > 4000:
+            seg = self._nearest_segments_tree(xs, ys)
+        else:
+            rx, ry = xs[:, None] - self.x[None, :-1], ys[:, None] - self.y[None, :-1]
+            t = np.clip(rx * self._ux + ry * self._uy, 0.0, self._seg_len)
+            seg = np.argmin((rx - t * self._ux) ** 2 + (ry - t * self._uy) ** 2, axis=1)
+        best_s = np.full(n, np.nan)
+        best_d = np.full(n, np.inf)
+        for k in (0, -1, 1, -2, 2):
+            i = seg + k
+            ok = (i >= 0) & (i < m)
+            i = np.clip(i, 0, m - 1)
+            L = self._seg_len[i]
+            ex, ey = L * self._ux[i], L * self._uy[i]
+            rx, ry = xs - self.x[i], ys - self.y[i]
+            n0x, n0y = self._nx[i], self._ny[i]
+            dnx, dny = self._nx[i + 1] - n0x, self._ny[i + 1] - n0y
+            c0 = rx * n0y - ry * n0x
+            c1 = (rx * dny - ry * dnx) - (ex * n0y - ey * n0x)
+            c2 = -(ex * dny - ey * dnx)
+            lin = np.abs(c2) < 1e-12 * L
+            disc = np.where(lin, 0.0, c1 * c1 - 4.0 * c2 * c0)
+            ok &= disc >= 0.0
+            sq = np.sqrt(np.maximum(disc, 0.0))
+            qq = -0.5 * (c1 + np.copysign(sq, c1))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                r_lin = -c0 / c1
+                r1 = np.where(lin, r_lin, qq / c2)
+                r2 = np.where(lin, np.nan, c0 / qq)
+            for tau in (r1, r2):
+                v = ok & (tau >= -1e-9) & (tau <= 1.0 + 1e-9)
+                tau = np.where(v, tau, 0.0)
+                nx, ny = n0x + tau * dnx, n0y + tau * dny
+                d = ((rx - tau * ex) * nx + (ry - tau * ey) * ny) / np.hypot(nx, ny)
+                better = v & (np.abs(d) < np.abs(best_d) - 1e-9)
+                best_s = np.where(better, self.s_vertices[i] + tau * L, best_s)
+                best_d = np.where(better, d, best_d)
+        # Linear extension before the start and after the end.
+        for end in (0, 1):
+            v_i = 0 if end == 0 else m
+            u_i = 0 if end == 0 else m - 1
+            rx, ry = xs - self.x[v_i], ys - self.y[v_i]
+            se = self.s_vertices[v_i] + rx * self._ux[u_i] + ry * self._uy[u_i]
+            de = rx * self._nx[v_i] + ry * self._ny[v_i]
+            near = seg <= 1 if end == 0 else seg >= m - 2
+            beyond = se < 0.0 if end == 0 else se > self.length
+            use = near & beyond & (np.abs(de) <= np.abs(best_d) + 1e-9)
+            best_s = np.where(use, se, best_s)
+            best_d = np.where(use, de, best_d)
+        bad = ~np.isfinite(best_d)
+        if bad.any():  # degenerate geometry: the scalar fallback
+            for k in np.flatnonzero(bad):
+                best_s[k], best_d[k] = self.to_frenet(float(xs[k]), float(ys[k]))
+        return best_s, best_d
+
+    # ---- heading and curvature -------------------------------------------------------------
+    def _theta(self, s: float) -> float:
+        ks, kh = self._l_ks, self._l_kh
+        if s <= ks[0]:
+            return kh[0]
+        if s >= ks[-1]:
+            return kh[-1]
+        i = bisect_right(ks, s) - 1
+        return kh[i] + (kh[i + 1] - kh[i]) * (s - ks[i]) / (ks[i + 1] - ks[i])
+
+    def heading(self, s: float) -> float:
+        """Path heading at s [rad] (unwrapped along the path, not wrapped to (-pi, pi])."""
+        return self._theta(s)
+
+    def heading_many(self, s: np.ndarray) -> np.ndarray:
+        return np.interp(np.asarray(s, dtype=float), self._ks, self._kh)
+
+    def curvature(self, s: float) -> float:
+        """Smoothed path curvature at s [1/m] (module docstring)."""
+        lo = max(s - self._w, self._l_ks[0])
+        hi = min(s + self._w, self._l_ks[-1])
+        if hi - lo < 1e-9:
+            return 0.0
+        return (self._theta(hi) - self._theta(lo)) / (hi - lo)
+
+    def curvature_many(self, s: np.ndarray) -> np.ndarray:
+        s = np.asarray(s, dtype=float)
+        lo = np.maximum(s - self._w, self._ks[0])
+        hi = np.minimum(s + self._w, self._ks[-1])
+        span = hi - lo
+        out = np.zeros_like(s)
+        ok = span > 1e-9
+        out[ok] = (np.interp(hi[ok], self._ks, self._kh) - np.interp(lo[ok], self._ks, self._kh)) / span[ok]
+        return out

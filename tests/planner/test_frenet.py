@@ -1,0 +1,124 @@
+"""Frenet frame against analytic curves: line, circle, clothoid, sharp joint."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.special import fresnel
+
+from planner.frenet import FrenetFrame
+from planner.types import Polyline
+
+
+def _circle(R: float, arc_len: float, ds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    s = np.concatenate(([0.0], np.cumsum(ds)))
+    s = s[s <= arc_len]
+    phi = s / R  # centre at (0, R): start at origin heading +x, turning left
+    return R * np.sin(phi), R - R * np.cos(phi)
+
+
+def _spacings(kind: str, n: int, rng: np.random.Generator) -> np.ndarray:
+    return np.ones(n) if kind == "regular" else rng.uniform(0.3, 2.5, n)
+
+
+def test_straight_line_exact():
+    f = FrenetFrame(Polyline(np.array([0.0, 10.0, 25.0, 100.0]), np.array([5.0, 5.0, 5.0, 5.0])))
+    assert f.length == pytest.approx(100.0)
+    assert f.to_frenet(40.0, 7.0) == pytest.approx((40.0, 2.0))
+    assert f.to_frenet(40.0, 2.0, s_hint=38.0) == pytest.approx((40.0, -3.0))
+    assert f.to_cartesian(12.5, -1.0) == pytest.approx((12.5, 4.0))
+    # Linear extrapolation beyond both ends.
+    assert f.to_frenet(-5.0, 6.0) == pytest.approx((-5.0, 1.0))
+    assert f.to_frenet(110.0, 4.0) == pytest.approx((110.0, -1.0))
+    assert f.to_cartesian(-5.0, 1.0) == pytest.approx((-5.0, 6.0))
+    assert f.to_cartesian(110.0, -1.0) == pytest.approx((110.0, 4.0))
+    assert f.heading(50.0) == pytest.approx(0.0) and f.curvature(50.0) == pytest.approx(0.0)
+
+
+@pytest.mark.parametrize("spacing", ["regular", "irregular"])
+@pytest.mark.parametrize("R", [20.0, 80.0])
+def test_circle_curvature_heading_and_round_trip(spacing, R):
+    rng = np.random.default_rng(11)
+    x, y = _circle(R, 0.9 * math.pi * R, _spacings(spacing, 400, rng))
+    f = FrenetFrame(x=x, y=y)
+    s = np.linspace(5.0, f.length - 5.0, 200)
+    kap = f.curvature_many(s)
+    assert np.all(np.abs(kap - 1.0 / R) < 0.01 / R)
+    assert all(abs(f.curvature(float(si)) - 1.0 / R) < 0.01 / R for si in s[::10])
+    assert np.allclose(f.heading_many(s), s / R, atol=2e-3)
+    # Round trip (x, y) -> (s, d) -> (x, y) for points within +-5 m of the path.
+    phi = rng.uniform(0.05, 0.85 * math.pi, 300)
+    r = R - rng.uniform(-5.0, 5.0, 300)  # d > 0 is towards the centre (left)
+    qx, qy = r * np.sin(phi), R - r * np.cos(phi)
+    ss, dd = f.to_frenet_many(qx, qy)
+    bx, by = f.to_cartesian_many(ss, dd)
+    assert np.hypot(bx - qx, by - qy).max() < 0.01
+    # s is the arc length (chord polyline is slightly shorter than the arc) and d the offset.
+    assert np.abs(ss - phi * R).max() < 0.05
+    assert np.abs(dd - (R - r)).max() < 0.05
+    # Scalar versions agree with the array versions.
+    for k in range(0, 300, 37):
+        sk, dk = f.to_frenet(float(qx[k]), float(qy[k]), s_hint=float(ss[k]) + 3.0)
+        assert (sk, dk) == pytest.approx((ss[k], dd[k]), abs=1e-9)
+        assert f.to_cartesian(sk, dk) == pytest.approx((bx[k], by[k]), abs=1e-9)
+
+
+@pytest.mark.parametrize("spacing", ["regular", "irregular"])
+def test_clothoid_curvature_follows_linear_change(spacing):
+    A = 60.0  # clothoid parameter: kappa(s) = s / A^2
+    rng = np.random.default_rng(5)
+    s_v = np.concatenate(([0.0], np.cumsum(_spacings(spacing, 200, rng))))
+    s_v = s_v[s_v <= 120.0]
+    fs, fc = fresnel(s_v / (A * math.sqrt(math.pi)))
+    x, y = A * math.sqrt(math.pi) * fc, A * math.sqrt(math.pi) * fs
+    f = FrenetFrame(x=x, y=y)
+    s = np.linspace(10.0, 110.0, 101)
+    kap = f.curvature_many(s)
+    assert np.abs(kap - s / A**2).max() < 0.01 * (120.0 / A**2)
+    assert np.allclose(f.heading_many(s), s**2 / (2 * A**2), atol=5e-3)
+    # Round trip off the path.
+    qs, qd = rng.uniform(5, 115, 200), rng.uniform(-5, 5, 200)
+    qx, qy = f.to_cartesian_many(qs, qd)
+    ss, dd = f.to_frenet_many(qx, qy)
+    assert np.abs(ss - qs).max() < 1e-6 and np.abs(dd - qd).max() < 1e-6
+
+
+def test_sharp_joint_is_continuous():
+    # Two long straight segments meeting at 60 degrees.
+    ang = math.radians(60.0)
+    x = np.array([0.0, 50.0, 50.0 + 50.0 * math.cos(ang)])
+    y = np.array([0.0, 0.0, 50.0 * math.sin(ang)])
+    f = FrenetFrame(x=x, y=y)
+    for d in (-3.5, -1.0, 0.0, 2.0, 4.0):
+        s_in = np.linspace(40.0, 60.0, 2001)
+        px, py = f.to_cartesian_many(s_in, d)
+        assert np.hypot(np.diff(px), np.diff(py)).max() < 0.05  # no gaps in Cartesian
+        # Points moving smoothly along the offset curve: s moves smoothly, no jumps.
+        ss, dd = f.to_frenet_many(px, py)
+        assert np.abs(np.diff(ss)).max() < 0.011 + 0.01
+        assert np.abs(ss - s_in).max() < 1e-6 and np.abs(dd - d).max() < 1e-6
+        # A straight walk across the joint region.
+    wx = np.linspace(45.0, 52.0, 701)
+    ss, _ = f.to_frenet_many(wx, np.full_like(wx, 1.5))
+    assert np.abs(np.diff(ss)).max() < 0.05
+    # Heading blends over +-heading_blend_m; curvature finite and integrates to the angle.
+    sg = np.linspace(0.0, f.length, 20001)
+    kap = f.curvature_many(sg)
+    assert np.trapezoid(kap, sg) == pytest.approx(ang, rel=1e-3)
+    assert kap.max() < ang / 2.0  # spread over >= 2 m
+    assert f.heading(20.0) == pytest.approx(0.0) and f.heading(80.0) == pytest.approx(ang)
+
+
+def test_scalar_and_array_inverse_agree_without_hint():
+    rng = np.random.default_rng(2)
+    x, y = _circle(30.0, 0.8 * math.pi * 30.0, _spacings("irregular", 200, rng))
+    f = FrenetFrame(x=x, y=y)
+    qs, qd = rng.uniform(-10, f.length + 10, 100), rng.uniform(-5, 5, 100)
+    qx, qy = f.to_cartesian_many(qs, qd)
+    ss, dd = f.to_frenet_many(qx, qy)
+    assert np.abs(ss - qs).max() < 1e-6 and np.abs(dd - qd).max() < 1e-6
+    for k in range(0, 100, 9):
+        assert f.to_frenet(float(qx[k]), float(qy[k])) == pytest.approx((ss[k], dd[k]), abs=1e-9)
+        assert f.to_cartesian(float(qs[k]), float(qd[k])) == pytest.approx((qx[k], qy[k]), abs=1e-9)
