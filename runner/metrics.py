@@ -214,3 +214,73 @@ def run_row(
         desired_speed_mps=float(outcome.desired_speed_mps),
     )
     return {k: row[k] for k in RUNS_COLUMNS}
+
+
+SUMMARY_COLUMNS: tuple[str, ...] = (
+    "variant", "category", "n_runs", "n_ok", "n_collision", "n_timeout", "n_error", "goal_rate",
+    "plans", "runtime_mean_ms", "runtime_max_ms", "nodes_expanded_mean", "nodes_expanded_max",
+    "jerk_sq_mean", "accel_sq_mean", "collisions", "collisions_geometric", "fallbacks", "min_ttc_s",
+    "mean_speed_ratio", "sim_time_s", "wall_s",
+)
+
+
+def _weighted(values: pd.Series, weights: pd.Series) -> float:
+    v = pd.to_numeric(values, errors="coerce").to_numpy(dtype=float)
+    w = pd.to_numeric(weights, errors="coerce").to_numpy(dtype=float)
+    ok = np.isfinite(v) & np.isfinite(w) & (w > 0)
+    return float(np.sum(v[ok] * w[ok]) / np.sum(w[ok])) if ok.any() else NAN
+
+
+def _summary_row(g: pd.DataFrame, variant: str, category: str) -> dict[str, Any]:
+    num = {c: pd.to_numeric(g[c], errors="coerce") for c in g.columns if c not in ("scenario", "category",
+                                                                                      "variant", "status", "reason")}
+    status = g["status"].astype(str)
+    goal = g["goal_reached"].astype(str).str.lower().isin(("true", "1", "1.0"))
+    return {
+        "variant": variant,
+        "category": category,
+        "n_runs": len(g),
+        "n_ok": int((status == "ok").sum()),
+        "n_collision": int((status == "collision").sum()),
+        "n_timeout": int((status == "timeout").sum()),
+        "n_error": int((status == "error").sum()),
+        "goal_rate": float(goal.mean()) if len(g) else NAN,
+        "plans": int(num["plans"].fillna(0).sum()),
+        "runtime_mean_ms": _weighted(num["runtime_mean_ms"], num["plans"]),
+        "runtime_max_ms": float(num["runtime_max_ms"].max()) if num["runtime_max_ms"].notna().any() else NAN,
+        "nodes_expanded_mean": _weighted(num["nodes_expanded_mean"], num["plans"]),
+        "nodes_expanded_max": float(num["nodes_expanded_max"].max()) if num["nodes_expanded_max"].notna().any() else NAN,
+        "jerk_sq_mean": _weighted(num["jerk_sq_mean"], num["sim_time_s"]),
+        "accel_sq_mean": _weighted(num["accel_sq_mean"], num["sim_time_s"]),
+        "collisions": int(num["collisions"].fillna(0).sum()),
+        "collisions_geometric": int(num["collisions_geometric"].fillna(0).sum()),
+        "fallbacks": int(num["fallbacks"].fillna(0).sum()),
+        "min_ttc_s": float(num["min_ttc_s"].min()) if num["min_ttc_s"].notna().any() else NAN,
+        "mean_speed_ratio": _weighted(num["mean_speed_ratio"], num["sim_time_s"]),
+        "sim_time_s": float(num["sim_time_s"].fillna(0).sum()),
+        "wall_s": float(num["wall_s"].fillna(0).sum()),
+    }
+
+
+def summarize_runs(runs: pd.DataFrame) -> pd.DataFrame:
+    """summary.csv from runs.csv: one row per variant (category "all"), then per (variant, category).
+
+    Aggregation (runs without a trace, i.e. timeout/error rows, contribute NaN and drop out of the
+    means but count in n_runs and as "goal not reached"):
+    - runtime_mean_ms, nodes_expanded_mean: mean over all planning cycles = per-run means weighted
+      by `plans`; runtime_max_ms, nodes_expanded_max: max over runs.
+    - jerk_sq_mean, accel_sq_mean, mean_speed_ratio: per-run means weighted by sim_time_s, i.e.
+      (up to one sample per run) the mean over all driven samples of all runs.
+    - collisions, collisions_geometric, fallbacks, plans, sim_time_s, wall_s: sums;
+      min_ttc_s: min; goal_rate: share of runs with goal_reached.
+    """
+    rows: list[dict[str, Any]] = []
+    if len(runs):
+        runs = runs.copy()
+        runs["category"] = runs["category"].astype(str)
+        runs["variant"] = runs["variant"].astype(str)
+        for variant, g in runs.groupby("variant", sort=True):
+            rows.append(_summary_row(g, str(variant), "all"))
+        for (variant, category), g in runs.groupby(["variant", "category"], sort=True):
+            rows.append(_summary_row(g, str(variant), str(category)))
+    return pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))

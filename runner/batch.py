@@ -1,0 +1,387 @@
+"""`gbmp run` and `gbmp batch`: one run as a pure function, many runs in isolated workers.
+
+A run is `execute(job) -> row`: it loads the manifest, runs the closed loop (runner.loop), writes
+the step trace into `<out>/steps/<scenario>__<seed>__<variant>.csv` and returns the runs.csv row.
+The local backend gives every run a fresh worker process (multiprocessing "forkserver", so each
+process holds exactly one libsumo simulation) with a wall-clock limit; a worker that dies, hangs
+or raises becomes an `error` / `timeout` row and the batch goes on. Rows are appended to runs.csv
+as runs finish (runner.runs_csv); `--resume` skips keys already in the file.
+
+Test hook: if the environment variable GBMP_TEST_KILL_RUN equals a run's key
+(`<scenario>__<seed>__<variant>`), that run's worker SIGKILLs itself right after it starts.
+It exists only so the tests can exercise the crash path with a real worker.
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing as mp
+import os
+import signal
+import sys
+import time
+import traceback
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from datetime import datetime
+from multiprocessing.connection import Connection, wait
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from runner.metrics import empty_row, run_row, summarize_runs
+from runner.runs_csv import RunsCsv, key_str, read_rows, run_key
+from sumo_scenarios.errors import InputError
+
+DEFAULT_TIMEOUT_S = 600.0
+KILL_HOOK_ENV = "GBMP_TEST_KILL_RUN"
+SUMO_VARIANT = "sumo"
+
+
+@dataclass(frozen=True)
+class RunJob:
+    """Everything a worker needs for one run (picklable, no live objects)."""
+
+    scenario_path: str  # scenario folder or scenario.toml
+    scenario: str  # runs.csv `scenario` (the suite's run name; unique per scenario x traffic level)
+    scenario_name: str  # the manifest's name
+    category: str
+    seed: int
+    variant: str
+    traffic_scale: float
+    out_dir: str
+    planning_period_s: float = 0.1
+    gui: bool = False
+
+    @property
+    def key(self) -> str:
+        return key_str(run_key(self.scenario, self.seed, self.variant))
+
+
+# ---------------------------------------------------------------- variants
+
+
+def valid_variants() -> tuple[str, ...]:
+    """`sumo` plus the planner variants (planner.variants.VARIANTS, if that module is importable)."""
+    names = [SUMO_VARIANT]
+    try:
+        from planner.variants import VARIANTS
+    except ImportError:
+        return tuple(names)
+    names += [str(v) for v in VARIANTS if str(v) != SUMO_VARIANT]
+    return tuple(names)
+
+
+def check_variants(names: Iterable[str], where: str = "--variants") -> tuple[str, ...]:
+    names = tuple(n.strip() for n in names if n.strip())
+    valid = valid_variants()
+    bad = [n for n in names if n not in valid]
+    if bad or not names:
+        raise InputError(None, where, f"variant names from {', '.join(valid)} (got {', '.join(bad) or 'none'})")
+    return names
+
+
+# ---------------------------------------------------------------- one run
+
+
+def steps_path(out_dir: Path, scenario: str, seed: int, variant: str) -> Path:
+    return Path(out_dir) / "steps" / f"{key_str(run_key(scenario, seed, variant))}.csv"
+
+
+def execute(job: RunJob) -> dict[str, Any]:
+    """Run one (scenario, seed, variant) in this process; returns its runs.csv row.
+
+    Raises InputError for a bad manifest; any other failure propagates to the caller.
+    """
+    from runner.loop import run_scenario, write_steps
+    from sumo_scenarios.manifest import load_manifest
+
+    scenario = load_manifest(job.scenario_path)
+    if scenario.seed != job.seed or scenario.traffic_scale != job.traffic_scale:
+        from sumo_scenarios.suite import scenario_with
+
+        scenario = scenario_with(scenario, job.seed, job.traffic_scale)
+    out_dir = Path(job.out_dir)
+    outcome = run_scenario(
+        scenario, job.variant, job.seed, out_dir, planning_period_s=job.planning_period_s,
+        traffic_scale=job.traffic_scale, run_name=job.scenario, gui=job.gui,
+    )
+    path = steps_path(out_dir, job.scenario, job.seed, job.variant)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_steps(outcome, path)
+    return run_row(outcome, job.scenario, job.category, job.seed, job.variant,
+                   scenario_name=job.scenario_name, traffic_scale=job.traffic_scale)
+
+
+def failure_row(job: RunJob, status: str, reason: str, wall_s: float) -> dict[str, Any]:
+    return empty_row(job.scenario, job.category, job.seed, job.variant, status, reason, wall_s,
+                     job.scenario_name, job.traffic_scale)
+
+
+def _one_line(text: str, limit: int = 300) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _write_traceback(job: RunJob, text: str) -> Path:
+    p = Path(job.out_dir) / "errors" / f"{job.key}.txt"
+    p.parent.mkdir(parents=True, exist_ok=True)
+    p.write_text(text)
+    return p
+
+
+def _worker_main(job: RunJob, conn: Connection) -> None:
+    """Worker process entry: run, send the row, exit. The parent handles Ctrl-C."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if os.environ.get(KILL_HOOK_ENV) == job.key:
+        os.kill(os.getpid(), signal.SIGKILL)
+    t0 = time.perf_counter()
+    try:
+        row = execute(job)
+    except BaseException as e:  # noqa: B036 - every failure must become a row
+        tb = traceback.format_exc()
+        _write_traceback(job, tb)
+        reason = e.describe() if isinstance(e, InputError) else f"{type(e).__name__}: {e}"
+        row = failure_row(job, "error", _one_line(reason), time.perf_counter() - t0)
+    conn.send(row)
+    conn.close()
+
+
+# ---------------------------------------------------------------- local backend
+
+
+def _exit_reason(exitcode: int | None) -> str:
+    if exitcode is None:
+        return "worker vanished"
+    if exitcode < 0:
+        try:
+            name = signal.Signals(-exitcode).name
+        except ValueError:
+            name = f"signal {-exitcode}"
+        return f"worker killed by {name} (crash) before it reported a result"
+    return f"worker exited with code {exitcode} before it reported a result"
+
+
+@dataclass
+class _Running:
+    job: RunJob
+    proc: Any
+    conn: Connection
+    started: float
+
+
+def _context() -> Any:
+    method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
+    ctx = mp.get_context(method)
+    if method == "forkserver":
+        # modules the forkserver imports once; each run forks from it (faster than spawn)
+        ctx.set_forkserver_preload(["numpy", "pandas", "runner.metrics", "sumo_scenarios.manifest"])
+    return ctx
+
+
+def run_local(
+    jobs: Sequence[RunJob], workers: int, timeout_s: float, on_row: Callable[[dict[str, Any]], None],
+) -> None:
+    """Run `jobs`, `workers` at a time, each in a fresh process; `on_row` gets every row in finish order.
+
+    On KeyboardInterrupt all workers are killed and the interrupt propagates; runs in flight
+    produce no row.
+    """
+    ctx = _context()
+    pending = list(jobs)[::-1]
+    running: list[_Running] = []
+    workers = max(1, int(workers))
+
+    def finish(r: _Running, row: dict[str, Any]) -> None:
+        r.conn.close()
+        running.remove(r)
+        on_row(row)
+
+    try:
+        while pending or running:
+            while pending and len(running) < workers:
+                job = pending.pop()
+                parent, child = ctx.Pipe(duplex=False)
+                proc = ctx.Process(target=_worker_main, args=(job, child), name=f"gbmp-{job.key}", daemon=True)
+                proc.start()
+                child.close()
+                running.append(_Running(job, proc, parent, time.monotonic()))
+            now = time.monotonic()
+            wait_s = min([0.5] + [max(0.0, r.started + timeout_s - now) for r in running])
+            wait([r.conn for r in running] + [r.proc.sentinel for r in running], timeout=wait_s)
+            now = time.monotonic()
+            for r in list(running):
+                row = None
+                if r.conn.poll():
+                    try:
+                        row = r.conn.recv()
+                    except (EOFError, OSError):
+                        row = None
+                if row is not None:
+                    r.proc.join(timeout=5)
+                    if r.proc.is_alive():
+                        r.proc.kill()
+                        r.proc.join()
+                    finish(r, row)
+                elif not r.proc.is_alive():
+                    r.proc.join()
+                    finish(r, failure_row(r.job, "error", _exit_reason(r.proc.exitcode), now - r.started))
+                elif now - r.started > timeout_s:
+                    r.proc.kill()
+                    r.proc.join()
+                    finish(r, failure_row(r.job, "timeout", f"wall-clock limit {timeout_s:g} s exceeded; worker killed",
+                                          now - r.started))
+    except BaseException:
+        for r in running:
+            if r.proc.is_alive():
+                r.proc.kill()
+        for r in running:
+            r.proc.join()
+            r.conn.close()
+        raise
+
+
+def run_ray(jobs: Sequence[RunJob], workers: int, timeout_s: float, on_row: Callable[[dict[str, Any]], None]) -> None:
+    raise InputError(None, "--backend", "local (the ray backend is not implemented yet)")
+
+
+# ---------------------------------------------------------------- batch
+
+
+def _jobs_from_suite(suite: Any, variants: Sequence[str], out_dir: Path, planning_period_s: float) -> list[RunJob]:
+    from sumo_scenarios.suite import expand
+
+    jobs = []
+    for spec, variant in expand(suite, list(variants)):
+        jobs.append(RunJob(
+            scenario_path=str(spec.scenario_path), scenario=str(spec.run_name), scenario_name=str(spec.scenario_name),
+            category=str(spec.category), seed=int(spec.seed), variant=str(variant),
+            traffic_scale=float(spec.traffic_scale), out_dir=str(out_dir), planning_period_s=planning_period_s,
+        ))
+    return jobs
+
+
+def write_summary(out_dir: Path) -> Path:
+    rows = read_rows(Path(out_dir) / "runs.csv")
+    summary = summarize_runs(pd.DataFrame(rows))
+    path = Path(out_dir) / "summary.csv"
+    summary.to_csv(path, index=False)
+    return path
+
+
+def _default_out(suite_name: str, resume: bool) -> Path:
+    base = Path("results")
+    if resume:
+        found = sorted(p for p in base.glob(f"{suite_name}-*") if (p / "runs.csv").exists())
+        if not found:
+            raise InputError(base, "--resume", f"--out DIR, or an existing results/{suite_name}-*/runs.csv to resume")
+        return found[-1]
+    return base / f"{suite_name}-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
+
+
+def cmd_batch(args: argparse.Namespace) -> int:
+    from sumo_scenarios.suite import default_suite_path, load_suite
+
+    suite_path = Path(args.suite) if args.suite else default_suite_path()
+    suite = load_suite(suite_path)
+    variants = check_variants(args.variants.split(",")) if args.variants else check_variants(
+        suite.variants, where=f"{suite_path}: variants")
+    if args.workers is not None and args.workers < 1:
+        raise InputError(None, "--workers", "a positive integer")
+    if args.timeout is not None and args.timeout <= 0:
+        raise InputError(None, "--timeout", "a positive number of seconds")
+    out_dir = Path(args.out) if args.out else _default_out(suite.name, args.resume)
+    planning_period_s = float(getattr(args, "planning_period", None) or 0.1)
+    jobs = _jobs_from_suite(suite, variants, out_dir, planning_period_s)
+    if args.limit is not None:
+        jobs = jobs[: max(0, args.limit)]
+    runs_path = out_dir / "runs.csv"
+    if runs_path.exists() and not args.resume and read_rows(runs_path):
+        raise InputError(runs_path, None, "a new output folder (this one has runs; pass --resume to continue it)")
+    out_dir.mkdir(parents=True, exist_ok=True)
+
+    backend = run_ray if args.backend == "ray" else run_local
+    workers = args.workers or os.cpu_count() or 1
+    timeout_s = float(args.timeout or DEFAULT_TIMEOUT_S)
+    counts: dict[str, int] = {}
+    with RunsCsv(runs_path) as out:
+        todo = [j for j in jobs if run_key(j.scenario, j.seed, j.variant) not in out.keys]
+        seen: set[str] = set()
+        todo = [j for j in todo if not (j.key in seen or seen.add(j.key))]  # type: ignore[func-returns-value]
+        print(f"{suite.name}: {len(jobs)} runs, {len(jobs) - len(todo)} already done, {len(todo)} to go, "
+              f"{workers} workers -> {out_dir}", file=sys.stderr)
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(todo), unit="run", file=sys.stderr, dynamic_ncols=True, mininterval=1.0)
+
+        def on_row(row: dict[str, Any]) -> None:
+            out.append(row)
+            counts[row["status"]] = counts.get(row["status"], 0) + 1
+            bar.set_postfix_str(" ".join(f"{k}={v}" for k, v in sorted(counts.items())), refresh=False)
+            bar.update(1)
+
+        try:
+            backend(todo, workers, timeout_s, on_row)
+        finally:
+            bar.close()
+            write_summary(out_dir)
+    print(f"done: {sum(counts.values())} runs ({', '.join(f'{k} {v}' for k, v in sorted(counts.items())) or 'none'}); "
+          f"{runs_path}, {out_dir / 'summary.csv'}", file=sys.stderr)
+    return 0
+
+
+# ---------------------------------------------------------------- single run
+
+
+def _resolve_scenario(name_or_path: str) -> Path:
+    p = Path(name_or_path)
+    if p.exists():
+        return p
+    from sumo_scenarios.suite import find_scenario
+
+    return Path(find_scenario(name_or_path))
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from sumo_scenarios.manifest import load_manifest
+
+    variant = check_variants([args.variant], where="--variant")[0]
+    path = _resolve_scenario(args.scenario)
+    scenario = load_manifest(path)
+    seed = scenario.seed if args.seed is None else int(args.seed)
+    out_dir = Path(args.out) if args.out else Path("results") / f"run-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
+    out_dir.mkdir(parents=True, exist_ok=True)
+    job = RunJob(
+        scenario_path=str(path), scenario=scenario.name, scenario_name=scenario.name, category=scenario.category,
+        seed=seed, variant=variant, traffic_scale=float(scenario.traffic_scale), out_dir=str(out_dir),
+        planning_period_s=float(args.planning_period), gui=bool(args.gui),
+    )
+    t0 = time.perf_counter()
+    try:
+        row = execute(job)
+    except InputError:
+        raise
+    except Exception as e:
+        traceback.print_exc()
+        _write_traceback(job, traceback.format_exc())
+        row = failure_row(job, "error", _one_line(f"{type(e).__name__}: {e}"), time.perf_counter() - t0)
+    runs_path = out_dir / "runs.csv"
+    if runs_path.exists():
+        runs_path.unlink()  # `gbmp run` owns its folder's runs.csv: exactly this run's row
+    with RunsCsv(runs_path) as out:
+        out.append(row)
+    print(_summary_line(row, out_dir))
+    return 1 if row["status"] == "error" else 0
+
+
+def _summary_line(row: dict[str, Any], out_dir: Path) -> str:
+    def f(k: str, fmt: str = ".3g") -> str:
+        v = row.get(k)
+        return "-" if v is None or (isinstance(v, float) and v != v) else format(v, fmt)
+
+    return (f"{row['scenario']} seed {row['seed']} {row['variant']}: {row['status']} ({row['reason']}); "
+            f"t={f('sim_time_s', '.1f')} s, progress {f('progress_m', '.0f')} m, goal {row['goal_reached']}, "
+            f"collisions {row['collisions']}/{row['collisions_geometric']} (sumo/box), plans {row['plans']}, "
+            f"runtime mean/max {f('runtime_mean_ms')}/{f('runtime_max_ms')} ms, jerk^2 {f('jerk_sq_mean')}, "
+            f"a^2 {f('accel_sq_mean')}, wall {f('wall_s', '.1f')} s -> {out_dir}")

@@ -1,0 +1,130 @@
+"""runs.csv: append-only, crash-safe, resumable.
+
+Each row is written with one `write` call, then flushed and fsync'ed, so the file only ever
+holds complete rows plus, after a hard kill mid-write, at most one partial last line; `open`
+cuts such a line off before appending. The header is written once, when the file is new.
+Floats are written with Python's shortest round-trip repr; NaN as an empty field.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+from collections.abc import Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from runner.metrics import RUNS_COLUMNS
+from sumo_scenarios.errors import InputError
+
+RunKey = tuple[str, int, str]  # (scenario, seed, variant)
+
+
+def run_key(scenario: str, seed: int, variant: str) -> RunKey:
+    return (str(scenario), int(seed), str(variant))
+
+
+def key_str(key: RunKey) -> str:
+    """`<scenario>__<seed>__<variant>`: the steps file stem and the test-hook id of a run."""
+    return f"{key[0]}__{key[1]}__{key[2]}"
+
+
+def _cell(v: Any) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "True" if v else "False"
+    if isinstance(v, float):
+        return "" if math.isnan(v) else repr(v)
+    if hasattr(v, "item") and not isinstance(v, str):  # numpy scalar
+        return _cell(v.item())
+    return str(v)
+
+
+def format_row(row: Mapping[str, Any], columns: Sequence[str] = RUNS_COLUMNS) -> str:
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow([_cell(row.get(c)) for c in columns])
+    return buf.getvalue()
+
+
+def _repair_tail(path: Path) -> None:
+    """Drop a partial last line (no trailing newline) left by a hard kill."""
+    size = path.stat().st_size
+    if size == 0:
+        return
+    with open(path, "rb+") as f:
+        f.seek(-1, os.SEEK_END)
+        if f.read(1) == b"\n":
+            return
+        f.seek(0)
+        data = f.read()
+        cut = data.rfind(b"\n") + 1
+        f.truncate(cut)
+
+
+def read_rows(path: Path) -> list[dict[str, str]]:
+    """The complete rows of an existing runs.csv (strings, as written)."""
+    if not path.exists() or path.stat().st_size == 0:
+        return []
+    with open(path, newline="") as f:
+        text = f.read()
+    if not text.endswith("\n"):
+        text = text[: text.rfind("\n") + 1]
+    reader = csv.reader(io.StringIO(text))
+    header = next(reader, None)
+    if header is None:
+        return []
+    if tuple(header[: len(RUNS_COLUMNS)]) != RUNS_COLUMNS:
+        raise InputError(path, "header", f"runs.csv columns {list(RUNS_COLUMNS)}")
+    return [dict(zip(header, r)) for r in reader if len(r) == len(header)]
+
+
+def read_keys(path: Path) -> set[RunKey]:
+    return {run_key(r["scenario"], int(r["seed"]), r["variant"]) for r in read_rows(path)}
+
+
+class RunsCsv:
+    """Appends rows to runs.csv; refuses a second row for a key already in the file."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        if self.path.exists():
+            self.keys = read_keys(self.path)  # validates the header
+            _repair_tail(self.path)
+        else:
+            self.keys = set()
+        self._f = open(self.path, "a", newline="")
+        if self._f.tell() == 0:
+            self._write(",".join(RUNS_COLUMNS) + "\n")
+
+    def _write(self, line: str) -> None:
+        self._f.write(line)
+        self._f.flush()
+        os.fsync(self._f.fileno())
+
+    def append(self, row: Mapping[str, Any]) -> bool:
+        """Write one row; False (nothing written) if its key is already in the file."""
+        key = run_key(row["scenario"], row["seed"], row["variant"])
+        if key in self.keys:
+            return False
+        self._write(format_row(row))
+        self.keys.add(key)
+        return True
+
+    def close(self) -> None:
+        self._f.close()
+
+    def __enter__(self) -> RunsCsv:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def write_rows(path: Path, rows: Iterable[Mapping[str, Any]]) -> None:
+    with RunsCsv(path) as out:
+        for r in rows:
+            out.append(r)
