@@ -1,0 +1,418 @@
+"""The one adapter that talks to SUMO (libsumo, or TraCI + sumo-gui with `gui=True`).
+
+`SumoSim` owns the process, the start options, the ego and the background rule, and sorts
+SUMO's exceptions into `SumoRecoverableError` (a bad command: unknown vehicle, impossible move)
+and `SumoFatalError` (the simulation is gone). Every getter returns a small frozen dataclass.
+Nothing else in the project imports libsumo (see SUMO_NOTES.md for the measured recipe).
+
+Conventions at this boundary (planner/types.py): headings are ENU radians (SUMO's navigational
+degrees are converted here), positions are the FRONT BUMPER centre.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import libsumo
+import numpy as np
+import sumo as _sumo_pkg
+import traci.constants as tc
+
+EGO_ID = "ego"
+EGO_TYPE_ID = "gbmp_ego"
+EGO_ROUTE_ID = "gbmp_ego_route"
+EGO_LENGTH_M = 5.0
+EGO_WIDTH_M = 1.8
+
+_SUBSCRIBED_VARS = (
+    tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_ACCELERATION, tc.VAR_LANE_ID,
+    tc.VAR_LANE_INDEX, tc.VAR_LANEPOSITION, tc.VAR_LANEPOSITION_LAT, tc.VAR_ROAD_ID, tc.VAR_ROUTE_INDEX,
+)
+
+
+class SumoError(Exception):
+    """Base of the adapter's errors."""
+
+
+class SumoRecoverableError(SumoError):
+    """SUMO rejected one command (TraCIException); the simulation itself is still usable."""
+
+
+class SumoFatalError(SumoError):
+    """The simulation cannot continue (FatalTraCIError, start failure, closed connection)."""
+
+
+def nav_deg_from_enu_rad(heading_rad: float) -> float:
+    """ENU heading (0 = east, CCW, rad) -> SUMO navigational angle (0 = north, CW, degrees)."""
+    return (90.0 - math.degrees(heading_rad)) % 360.0
+
+
+def enu_rad_from_nav_deg(angle_deg: float) -> float:
+    """SUMO navigational degrees -> ENU radians in (-pi, pi]."""
+    h = math.radians(90.0 - angle_deg)
+    return math.atan2(math.sin(h), math.cos(h))
+
+
+@dataclass(frozen=True)
+class SumoConfig:
+    """How to start SUMO. The collision options are fixed (see SUMO_NOTES.md "Start options")."""
+
+    net_file: Path
+    route_files: tuple[Path, ...] = ()
+    seed: int = 1
+    step_length_s: float = 0.1
+    error_log: Path | None = None
+    demand_scale: float = 1.0  # SUMO --scale on the route files
+    gui: bool = False
+    extra_args: tuple[str, ...] = ()
+
+    def command(self) -> list[str]:
+        binary = Path(_sumo_pkg.SUMO_HOME) / "bin" / ("sumo-gui" if self.gui else "sumo")
+        cmd = [
+            str(binary), "--net-file", str(self.net_file),
+            "--step-length", f"{self.step_length_s:g}", "--seed", str(int(self.seed)),
+            "--collision.action", "warn", "--collision.check-junctions", "true",
+            "--collision.mingap-factor", "0", "--time-to-teleport", "-1",
+            "--no-step-log", "true", "--no-warnings", "true",
+        ]
+        if self.route_files:
+            cmd += ["--route-files", ",".join(str(p) for p in self.route_files)]
+        if self.demand_scale != 1.0:
+            cmd += ["--scale", f"{self.demand_scale:g}"]
+        if self.error_log is not None:
+            cmd += ["--error-log", str(self.error_log)]
+        if self.gui:
+            cmd += ["--start", "true", "--quit-on-end", "true"]
+        return cmd + list(self.extra_args)
+
+
+@dataclass(frozen=True, slots=True)
+class VehicleState:
+    """One vehicle after the last step (front bumper, ENU heading)."""
+
+    id: str
+    x_m: float
+    y_m: float
+    heading_rad: float
+    v_mps: float
+    a_mps2: float
+    length_m: float
+    width_m: float
+    lane_id: str
+    lane_index: int
+    lane_pos_m: float  # SUMO lane position (lane-length units) of the front bumper
+    lateral_offset_m: float  # from the lane centre, left positive
+    road_id: str
+    route_index: int
+
+
+@dataclass(frozen=True)
+class CollisionEvent:
+    time_s: float
+    collider: str
+    victim: str
+    kind: str  # SUMO: "collision" | "junction" | ...; runner's box check: "geometric"
+    lane_id: str
+    pos_m: float
+    source: str = "sumo"  # sumo | geometric
+
+
+@dataclass(frozen=True)
+class LeaderInfo:
+    id: str
+    gap_m: float  # bumper to bumper (SUMO's distance plus the follower's minGap)
+
+
+@dataclass(frozen=True)
+class TlsAhead:
+    tls_id: str
+    link_index: int
+    distance_m: float
+    state: str
+
+
+class SumoSim:
+    """One SUMO simulation (context manager). Only one may be open per process (libsumo)."""
+
+    _open_instances = 0
+
+    def __init__(self, config: SumoConfig) -> None:
+        self.config = config
+        self._api: ModuleType | Any = None
+        self._static: dict[str, tuple[float, float]] = {}  # id -> (length, width)
+        self._routes: dict[str, tuple[str, ...]] = {}
+        self._sub: dict[str, dict[int, Any]] = {}
+        self._tls_cache: dict[str, str] = {}
+        self._arrived: set[str] = set()
+        self._ego_min_gap_m = 0.0
+        self._ego_route: tuple[str, ...] = ()
+
+    # ---- process -------------------------------------------------------------------------------
+    def start(self) -> SumoSim:
+        if SumoSim._open_instances:
+            raise SumoFatalError("another SumoSim is open in this process (libsumo allows one)")
+        if self.config.gui:
+            import traci  # TraCI over a socket: slow, only for watching a run
+
+            self._api = traci
+        else:
+            self._api = libsumo
+        try:
+            self._api.start(self.config.command())
+        except Exception as e:  # libsumo raises its own types or a plain RuntimeError on bad options
+            raise SumoFatalError(f"SUMO did not start: {e}") from e
+        SumoSim._open_instances += 1
+        self._refresh_subscriptions()
+        return self
+
+    def close(self) -> None:
+        if self._api is None:
+            return
+        with contextlib.suppress(Exception):
+            self._api.close()
+        self._api = None
+        SumoSim._open_instances -= 1
+
+    def __enter__(self) -> SumoSim:
+        return self.start()
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    @contextlib.contextmanager
+    def _sorted_errors(self, what: str) -> Iterator[None]:
+        if self._api is None:
+            raise SumoFatalError(f"{what}: simulation is not running")
+        try:
+            yield
+        except self._api.FatalTraCIError as e:
+            raise SumoFatalError(f"{what}: {e}") from e
+        except self._api.TraCIException as e:
+            raise SumoRecoverableError(f"{what}: {e}") from e
+
+    # ---- time ------------------------------------------------------------------------------------
+    @property
+    def step_length_s(self) -> float:
+        return self.config.step_length_s
+
+    def time_s(self) -> float:
+        with self._sorted_errors("time"):
+            return float(self._api.simulation.getTime())
+
+    def step(self) -> None:
+        """Advance one step, then refresh the subscribed state of every vehicle."""
+        with self._sorted_errors("simulationStep"):
+            self._api.simulationStep()
+            self._tls_cache.clear()
+            self._arrived = set(self._api.simulation.getArrivedIDList())
+            self._refresh_subscriptions()
+
+    def _refresh_subscriptions(self) -> None:
+        v = self._api.vehicle
+        for vid in self._api.simulation.getDepartedIDList():
+            v.subscribe(vid, _SUBSCRIBED_VARS)
+            self._static[vid] = (float(v.getLength(vid)), float(v.getWidth(vid)))
+        for vid in self._arrived:
+            self._static.pop(vid, None)
+            self._routes.pop(vid, None)
+        self._sub = v.getAllSubscriptionResults()
+
+    def arrived_ids(self) -> frozenset[str]:
+        """Vehicles SUMO removed in the last step (arrival at the route end)."""
+        return frozenset(self._arrived)
+
+    # ---- reading ---------------------------------------------------------------------------------
+    def vehicle_ids(self) -> list[str]:
+        """Ids in the network after the last step, sorted (the order random draws use)."""
+        return sorted(self._sub)
+
+    def has_vehicle(self, vid: str) -> bool:
+        return vid in self._sub
+
+    def vehicle(self, vid: str) -> VehicleState:
+        r = self._sub.get(vid)
+        if r is None:
+            raise SumoRecoverableError(f"vehicle {vid!r} is not in the simulation")
+        length, width = self._static[vid]
+        x, y = r[tc.VAR_POSITION]
+        return VehicleState(
+            vid, float(x), float(y), enu_rad_from_nav_deg(r[tc.VAR_ANGLE]), float(r[tc.VAR_SPEED]),
+            float(r[tc.VAR_ACCELERATION]), length, width, r[tc.VAR_LANE_ID], int(r[tc.VAR_LANE_INDEX]),
+            float(r[tc.VAR_LANEPOSITION]), float(r[tc.VAR_LANEPOSITION_LAT]), r[tc.VAR_ROAD_ID],
+            int(r[tc.VAR_ROUTE_INDEX]),
+        )
+
+    def vehicles(self) -> list[VehicleState]:
+        return [self.vehicle(vid) for vid in sorted(self._sub)]
+
+    def positions(self) -> tuple[list[str], np.ndarray]:
+        """All vehicle ids (sorted) and their front-bumper positions as an (n, 2) array."""
+        ids = sorted(self._sub)
+        xy = np.array([self._sub[i][tc.VAR_POSITION] for i in ids], dtype=float).reshape(-1, 2)
+        return ids, xy
+
+    def route(self, vid: str) -> tuple[str, ...]:
+        """A vehicle's route edges (cached for background vehicles: they are not rerouted)."""
+        if vid != EGO_ID and vid in self._routes:
+            return self._routes[vid]
+        with self._sorted_errors(f"getRoute({vid})"):
+            r = tuple(self._api.vehicle.getRoute(vid))
+        if vid != EGO_ID:
+            self._routes[vid] = r
+        return r
+
+    def leader(self, vid: str, distance_m: float = 150.0) -> LeaderInfo | None:
+        with self._sorted_errors(f"getLeader({vid})"):
+            res = self._api.vehicle.getLeader(vid, distance_m)
+            if not res or not res[0]:
+                return None
+            gap = float(res[1]) + float(self._api.vehicle.getMinGap(vid))
+        if gap > distance_m:  # getLeader can look beyond `dist`
+            return None
+        return LeaderInfo(res[0], gap)
+
+    def next_tls(self, vid: str) -> list[TlsAhead]:
+        with self._sorted_errors(f"getNextTLS({vid})"):
+            return [TlsAhead(t[0], int(t[1]), float(t[2]), str(t[3])) for t in self._api.vehicle.getNextTLS(vid)]
+
+    def tls_state(self, tls_id: str) -> str:
+        """The red-yellow-green string of a traffic light (one char per link index), per step."""
+        s = self._tls_cache.get(tls_id)
+        if s is None:
+            with self._sorted_errors(f"getRedYellowGreenState({tls_id})"):
+                s = self._api.trafficlight.getRedYellowGreenState(tls_id)
+            self._tls_cache[tls_id] = s
+        return s
+
+    def collisions(self) -> list[CollisionEvent]:
+        """Collisions SUMO detected in the last step."""
+        with self._sorted_errors("getCollisions"):
+            t = float(self._api.simulation.getTime())
+            return [
+                CollisionEvent(t, c.collider, c.victim, c.type, c.lane, float(c.pos))
+                for c in self._api.simulation.getCollisions()
+            ]
+
+    # ---- the ego ---------------------------------------------------------------------------------
+    def add_ego(
+        self,
+        route: Sequence[str],
+        depart_lane: int,
+        depart_pos_m: float,
+        depart_speed_mps: float,
+        *,
+        controlled: bool,
+        desired_speed_mps: float,
+        max_wait_s: float = 5.0,
+    ) -> VehicleState:
+        """Insert the ego ("ego", 5 m x 1.8 m) and step until SUMO has placed it.
+
+        controlled=True: the runner moves it (speedMode 0, laneChangeMode 0, moveToXY each step).
+        controlled=False (variant `sumo`): SUMO's Krauss/LC2013 drive it; maxSpeed is the desired
+        speed and the speed factor lets it reach that speed on every lane of its route.
+        """
+        api = self._api
+        self._ego_route = tuple(route)
+        with self._sorted_errors("add ego"):
+            api.vehicletype.copy("DEFAULT_VEHTYPE", EGO_TYPE_ID)
+            api.vehicletype.setLength(EGO_TYPE_ID, EGO_LENGTH_M)
+            api.vehicletype.setWidth(EGO_TYPE_ID, EGO_WIDTH_M)
+            api.vehicletype.setColor(EGO_TYPE_ID, (255, 0, 0, 255))
+            if not controlled:
+                api.vehicletype.setImperfection(EGO_TYPE_ID, 0.0)
+                api.vehicletype.setMaxSpeed(EGO_TYPE_ID, desired_speed_mps)
+                limits = [api.lane.getMaxSpeed(f"{e}_0") for e in route]
+                api.vehicletype.setSpeedFactor(EGO_TYPE_ID, max(1.0, desired_speed_mps / max(1e-3, min(limits))))
+            api.route.add(EGO_ROUTE_ID, list(route))
+            api.vehicle.add(
+                EGO_ID, EGO_ROUTE_ID, typeID=EGO_TYPE_ID, depart="now", departLane=str(int(depart_lane)),
+                departPos=f"{depart_pos_m:.3f}", departSpeed=f"{max(0.0, depart_speed_mps):.3f}",
+            )
+            if controlled:
+                api.vehicle.setSpeedMode(EGO_ID, 0)
+                api.vehicle.setLaneChangeMode(EGO_ID, 0)
+        waited = 0.0
+        while not self.has_vehicle(EGO_ID):
+            if waited >= max_wait_s:
+                raise SumoRecoverableError(
+                    f"SUMO could not insert the ego on {route[0]} lane {depart_lane} at {depart_pos_m} m "
+                    f"within {max_wait_s} s (blocked or invalid depart values)"
+                )
+            self.step()
+            waited += self.step_length_s
+        with self._sorted_errors("ego minGap"):
+            self._ego_min_gap_m = float(api.vehicle.getMinGap(EGO_ID))
+        return self.vehicle(EGO_ID)
+
+    def move_ego(self, x_m: float, y_m: float, heading_rad: float, v_mps: float) -> None:
+        """Command the ego's front bumper pose and speed for the NEXT step (moveToXY keepRoute=2)."""
+        with self._sorted_errors("moveToXY(ego)"):
+            self._api.vehicle.moveToXY(EGO_ID, "", -1, x_m, y_m, nav_deg_from_enu_rad(heading_rad), 2)
+            self._api.vehicle.setSpeed(EGO_ID, max(0.0, v_mps))
+
+    def keep_ego_route(self) -> None:
+        """Keep the ego's SUMO route equal to the planned edges (foes yield only along it).
+
+        moveToXY with keepRoute=2 may map the ego to an edge and replace its route; when the ego
+        is on a planned edge whose remaining SUMO route differs from the plan, it is reset.
+        """
+        st = self._sub.get(EGO_ID)
+        if st is None or not self._ego_route:
+            return
+        road = st[tc.VAR_ROAD_ID]
+        if road.startswith(":") or road not in self._ego_route:
+            return
+        want = self._ego_route[self._ego_route.index(road):]
+        with self._sorted_errors("setRoute(ego)"):
+            have = tuple(self._api.vehicle.getRoute(EGO_ID))[int(st[tc.VAR_ROUTE_INDEX]):]
+            if have != want:
+                self._api.vehicle.setRoute(EGO_ID, list(want))
+
+    def remove_vehicle(self, vid: str) -> None:
+        with self._sorted_errors(f"remove({vid})"):
+            self._api.vehicle.remove(vid)
+
+    def add_vehicle(self, vid: str, route: Sequence[str], depart_lane: int, depart_pos_m: float,
+                    depart_speed_mps: float, type_id: str = "DEFAULT_VEHTYPE") -> None:
+        """Insert another vehicle now (tests and scripted obstacles)."""
+        with self._sorted_errors(f"add({vid})"):
+            rid = f"gbmp_route_{vid}"
+            self._api.route.add(rid, list(route))
+            self._api.vehicle.add(vid, rid, typeID=type_id, depart="now", departLane=str(depart_lane),
+                                  departPos=f"{depart_pos_m:.3f}", departSpeed=f"{depart_speed_mps:.3f}")
+
+    def set_speed(self, vid: str, v_mps: float) -> None:
+        """Fix a vehicle's speed (-1 gives control back to its car-following model)."""
+        with self._sorted_errors(f"setSpeed({vid})"):
+            self._api.vehicle.setSpeed(vid, v_mps)
+
+    def set_speed_mode(self, vid: str, mode: int) -> None:
+        with self._sorted_errors(f"setSpeedMode({vid})"):
+            self._api.vehicle.setSpeedMode(vid, mode)
+
+    # ---- background rule -------------------------------------------------------------------------
+    def apply_random_acceleration(self, rng: np.random.Generator, amplitude_mps2: float,
+                                  exclude: frozenset[str] = frozenset({EGO_ID})) -> int:
+        """The paper's background rule: every other vehicle draws a ~ U[-x, x] for the next step.
+
+        Applied as setAcceleration(id, a, step) with SUMO's default speedMode 31, so SUMO's safety
+        limits override commands that would crash. Ids are drawn in sorted order, so the same
+        generator state gives the same commands. Returns the number of vehicles commanded.
+        """
+        if amplitude_mps2 <= 0.0:
+            return 0
+        ids = [vid for vid in sorted(self._sub) if vid not in exclude]
+        if not ids:
+            return 0
+        acc = rng.uniform(-amplitude_mps2, amplitude_mps2, size=len(ids))
+        dt = self.step_length_s
+        with self._sorted_errors("setAcceleration"):
+            for vid, a in zip(ids, acc):
+                self._api.vehicle.setAcceleration(vid, float(a), dt)
+        return len(ids)

@@ -1,0 +1,6 @@
+#!/bin/sh
+# Rebuild the tiny test networks from their plain XML (SUMO 1.28 netconvert).
+cd "$(dirname "$0")"
+NETCONVERT="$(python -c 'import sumo; print(sumo.SUMO_HOME)')/bin/netconvert"
+"$NETCONVERT" --node-files cross.nod.xml --edge-files cross.edg.xml --no-turnarounds true \
+    --output-file cross.net.xml --no-warnings true
