@@ -177,7 +177,7 @@ class _Reader:
         if v is None:
             return None
         if not isinstance(v, str):
-            self.add(prefix + key, f"expected a string, got {_kind(v)} {v!r}")
+            self.add(prefix + key, f"expected a string, got {type_name(v)} {v!r}")
             return None
         return v
 
@@ -186,7 +186,7 @@ class _Reader:
         if v is None:
             return None
         if isinstance(v, bool) or not isinstance(v, int | float):
-            self.add(prefix + key, f"expected a number, got {_kind(v)} {v!r}")
+            self.add(prefix + key, f"expected a number, got {type_name(v)} {v!r}")
             return None
         if not math.isfinite(v):
             self.add(prefix + key, f"expected a finite number, got {v!r}")
@@ -198,7 +198,7 @@ class _Reader:
         if v is None:
             return None
         if isinstance(v, bool) or not isinstance(v, int):
-            self.add(prefix + key, f"expected an integer, got {_kind(v)} {v!r}")
+            self.add(prefix + key, f"expected an integer, got {type_name(v)} {v!r}")
             return None
         return v
 
@@ -207,17 +207,17 @@ class _Reader:
         if v is None:
             return None
         if not isinstance(v, dict):
-            self.add(key, f"expected a table [{key}], got {_kind(v)}")
+            self.add(key, f"expected a table [{key}], got {type_name(v)}")
             return None
         return v
 
 
-def _kind(v: object) -> str:
+def type_name(v: object) -> str:
     return {bool: "a boolean", int: "an integer", float: "a float", str: "a string", list: "an array",
             dict: "a table"}.get(type(v), type(v).__name__)
 
 
-def _check(path: str | Path) -> tuple[Scenario | None, list[Problem]]:
+def check_manifest(path: str | Path) -> tuple[Scenario | None, list[Problem]]:
     """Validate a manifest; return the Scenario (None if any problem) and all problems."""
     file = manifest_file(path)
     problems: list[Problem] = []
@@ -306,7 +306,7 @@ def _read_ego(r: _Reader, t: dict[str, Any] | None) -> EgoSpec | None:
     route: tuple[str, ...] | None = None
     if route_v is not None:
         if not isinstance(route_v, list):
-            r.add("ego.route", f"expected an array of SUMO edge ids, got {_kind(route_v)}")
+            r.add("ego.route", f"expected an array of SUMO edge ids, got {type_name(route_v)}")
         elif not route_v:
             r.add("ego.route", "expected at least one SUMO edge id, got an empty array")
         else:
@@ -411,12 +411,12 @@ def _check_routes_file(r: _Reader, path: Path, value: str, net: Any, net_name: s
 
 def validate_manifest(path: str | Path) -> list[Problem]:
     """Every problem of the manifest at `path` (a scenario folder or its scenario.toml)."""
-    return _check(path)[1]
+    return check_manifest(path)[1]
 
 
 def load_manifest(path: str | Path) -> Scenario:
     """Load and fully validate a manifest (network included); raise InputError on the first problem."""
-    scenario, problems = _check(path)
+    scenario, problems = check_manifest(path)
     if problems:
         raise problems[0].to_error()
     if scenario is None:  # unreachable: no problems means a scenario was built
