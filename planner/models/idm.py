@@ -63,7 +63,9 @@ def idm_acceleration(
         acc = free
     else:
         vl = 0.0 if v_leader is None else v_leader
-        s_star = p.s0_m + max(0.0, v * p.time_headway_s + v * (v - vl) / (2.0 * math.sqrt(p.a_max_mps2 * p.b_comf_mps2)))
+        s_star = p.s0_m + max(
+            0.0, v * p.time_headway_s + v * (v - vl) / (2.0 * math.sqrt(p.a_max_mps2 * p.b_comf_mps2))
+        )
         ratio = s_star / gap_m
         acc = free - p.a_max_mps2 * ratio * ratio
     return acc if acc > p.a_floor_mps2 else p.a_floor_mps2

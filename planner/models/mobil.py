@@ -45,6 +45,7 @@ class MobilDecision:
 
 
 _DEFAULT = MOBILParams()
+_DEFAULT_IDM = IDMParams()
 
 
 def mobil_decision(
@@ -80,7 +81,7 @@ def mobil_lane_change(
     leader_target: tuple[float, float] | None,
     follower_now: tuple[float, float] | None,
     follower_target: tuple[float, float] | None,
-    idm: IDMParams = IDMParams(),
+    idm: IDMParams = _DEFAULT_IDM,
     p: MOBILParams = _DEFAULT,
     ego_length_m: float = 5.0,
     follower_v_desired_mps: float | None = None,

@@ -36,7 +36,9 @@ __all__ = [
 ]
 
 
-def const_jerk_step(s: float, v: float, a: float, a_target: float, dt: float) -> tuple[float, float, float, float]:
+def const_jerk_step(
+    s: float, v: float, a: float, a_target: float, dt: float
+) -> tuple[float, float, float, float]:
     """One constant-jerk step: returns (s1 [m], v1 [m/s], a1 [m/s^2], jerk [m/s^3]).
 
     jerk = (a_target - a) / dt, integrated exactly (see module docstring). No clamping at v = 0.
@@ -186,7 +188,7 @@ class VelocityProfile:
         return max((abs(p[4]) for p in self.phases), default=0.0)
 
     def __repr__(self) -> str:
-        return f"VelocityProfile(duration_s={self.duration_s:.4f}, v_target={self.v_target}, phases={self.phases})"
+        return f"VelocityProfile(duration_s={self.duration_s:.4f}, v_target={self.v_target}, {self.phases})"
 
 
 def reachable_within(profile: VelocityProfile, dt: float) -> bool:
@@ -194,7 +196,9 @@ def reachable_within(profile: VelocityProfile, dt: float) -> bool:
     return profile.duration_s <= dt + 1e-9
 
 
-def _build(v0: float, a0: float, segs: list[tuple[float, float]], v_target: float, **flags: bool) -> VelocityProfile:
+def _build(
+    v0: float, a0: float, segs: list[tuple[float, float]], v_target: float, **flags: bool
+) -> VelocityProfile:
     """Integrate (duration, jerk) segments from (0, v0, a0) into phases."""
     phases = []
     t = s = 0.0
@@ -224,7 +228,9 @@ def _up_segments(dv: float, a0: float, a_lim: float, j: float) -> list[tuple[flo
     return [(t1, j1), (t2, 0.0), (a_lim / j, -j)]
 
 
-def velocity_profile(v0: float, a0: float, v_target: float, lim: VelocityLimits = VelocityLimits()) -> VelocityProfile:
+def velocity_profile(
+    v0: float, a0: float, v_target: float, lim: VelocityLimits = VelocityLimits()
+) -> VelocityProfile:
     """Time-optimal jerk-limited transition from (v0 [m/s], a0 [m/s^2]) to (v_target, 0).
 
     Let v_stop = v0 + a0 |a0| / (2 j_max), the velocity reached by ramping a0 to 0 at once.

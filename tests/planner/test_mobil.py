@@ -38,7 +38,9 @@ def test_politeness_suppresses_changes_that_cost_the_new_follower():
 
 def test_leaving_helps_old_follower_and_bias_is_directional():
     # The ego's current follower is tailgating: leaving raises its acceleration.
-    base = dict(v_ego=25.0, v_desired=25.0, leader_now=None, leader_target=None, follower_target=None, idm=IDM)
+    base = dict(
+        v_ego=25.0, v_desired=25.0, leader_now=None, leader_target=None, follower_target=None, idm=IDM
+    )
     lone = mobil_lane_change(follower_now=None, p=MOBILParams(politeness=0.5), **base)
     helped = mobil_lane_change(follower_now=(8.0, 27.0), p=MOBILParams(politeness=0.5), **base)
     assert helped.incentive_mps2 > lone.incentive_mps2 + 0.5
