@@ -99,7 +99,8 @@ def format_suite(suite: Suite) -> list[str]:
              f"x {nvar} variants = {len(suite.runs) * nvar} runs",
              f"variants: {', '.join(suite.variants)}",
              "",
-             f"{'scenario':<28} {'category':<13} {'location':<40} {'seeds':<14} {'scales':<10} {'route_m':>8}"]
+             f"{'scenario':<28} {'category':<13} {'location':<40} {'seeds':<14} {'scales':<10} "
+             f"{'route_m':>8}"]
     per_cat: dict[str, list[int]] = {}
     for path, runs in groups.items():
         s = load_manifest(path)

@@ -236,7 +236,8 @@ def check_manifest(path: str | Path) -> tuple[Scenario | None, list[Problem]]:
 
     name = r.string(data, "name", "")
     if name is not None and not NAME_RE.match(name):
-        r.add("name", f"expected letters, digits, '_', '.', '-' (starting with a letter or digit), got {name!r}")
+        r.add("name", "expected letters, digits, '_', '.', '-' (starting with a letter or digit), "
+              f"got {name!r}")
     category = r.string(data, "category", "")
     if category is not None and category not in CATEGORIES:
         r.add("category", f"unknown category {category!r}; expected one of: {', '.join(CATEGORIES)}")
@@ -381,7 +382,8 @@ def _check_routes_file(r: _Reader, path: Path, value: str, net: Any, net_name: s
             root = ET.parse(fh).getroot()
     except ET.ParseError as e:
         line, col = e.position
-        r.add("routes", f"{value}: not well-formed XML at line {line}, column {col}; expected a SUMO routes file")
+        r.add("routes", f"{value}: not well-formed XML at line {line}, column {col}; "
+              "expected a SUMO routes file")
         return
     except (OSError, EOFError) as e:
         r.add("routes", f"{value}: cannot read: {e}")

@@ -43,7 +43,8 @@ def load_network(path: str | Path, with_internal: bool = True) -> sumolib.net.Ne
             reason = f"an element lacks the required attribute {e}"
         else:
             reason = str(e).strip() or type(e).__name__
-        raise InputError(p, None, f"not a readable SUMO network (.net.xml or .net.xml.gz): {reason}") from None
+        expected = f"not a readable SUMO network (.net.xml or .net.xml.gz): {reason}"
+        raise InputError(p, None, expected) from None
     if not any(e.getFunction() != "internal" for e in net.getEdges()):
         raise InputError(p, None, "SUMO network has no edges (is this a .net.xml file?)")
     return net
@@ -126,7 +127,7 @@ def route_length_m(net: sumolib.net.Net, edges: Sequence[str], vclass: str = PAS
         i, msg = problems[0]
         raise InputError(None, f"route[{i}]", msg)
     total = sum(net.getEdge(e).getLength() for e in edges)
-    total += sum(_connection_length_m(net, a, b, vclass) for a, b in zip(edges, edges[1:]))
+    total += sum(_connection_length_m(net, a, b, vclass) for a, b in zip(edges, edges[1:], strict=False))
     return float(total)
 
 

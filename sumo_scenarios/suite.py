@@ -237,7 +237,8 @@ def check_suite(path: str | Path) -> SuiteReport:
             continue
         other = name_folder.setdefault(scenario.name, scenario.folder)
         if other != scenario.folder:
-            add(f"{pre}.path", f"scenario name {scenario.name!r} is also used by {other}; names must be unique")
+            add(f"{pre}.path", f"scenario name {scenario.name!r} is also used by {other}; "
+                "names must be unique")
             continue
         if scenario.traffic is None and scenario.routes is None and any(s != 1.0 for s in scales):
             add(f"{pre}.traffic_scales", "scales other than 1.0 need background traffic, but the manifest "

@@ -67,7 +67,8 @@ def test_list_groups_runs_per_scenario_with_route_length(capsys: pytest.CaptureF
                                                          tmp_path: Path) -> None:
     suite = tmp_path / "s.toml"
     suite.write_text(f'format = 1\nvariants = ["proposed", "sumo"]\n[[scenarios]]\n'
-                     f'path = "{(CORPUS / "good_basic").as_posix()}"\nseeds = [1, 2, 3]\ntraffic_scales = [1, 2]\n'
+                     f'path = "{(CORPUS / "good_basic").as_posix()}"\n'
+                     'seeds = [1, 2, 3]\ntraffic_scales = [1, 2]\n'
                      f'[[scenarios]]\npath = "{(CORPUS / "good_routes_no_traffic").as_posix()}"\n')
     assert cmd_list(argparse.Namespace(suite=str(suite))) == 0
     out = capsys.readouterr().out.splitlines()

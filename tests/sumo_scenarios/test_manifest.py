@@ -124,7 +124,8 @@ def test_routes_without_traffic_table_keep_paper_background_rule() -> None:
 
 def test_random_accel_from_traffic_table(write_scenario) -> None:
     d = write_scenario("calm", traffic=False)
-    text = (d / "scenario.toml").read_text() + "\n[traffic]\nvehicles_per_hour = 0\nrandom_accel_mps2 = 0.25\n"
+    extra = "\n[traffic]\nvehicles_per_hour = 0\nrandom_accel_mps2 = 0.25\n"
+    text = (d / "scenario.toml").read_text() + extra
     (d / "scenario.toml").write_text(text)
     s = load_manifest(d)
     assert s.traffic is not None and s.traffic.vehicles_per_hour == 0.0
