@@ -221,7 +221,10 @@ class SumoSim:
         for vid in self._arrived:
             self._static.pop(vid, None)
             self._routes.pop(vid, None)
-        self._sub = v.getAllSubscriptionResults()
+        # libsumo keeps results of vehicles of an earlier simulation in this process: filter
+        present = v.getIDList()
+        res = v.getAllSubscriptionResults()
+        self._sub = {vid: res[vid] for vid in present if vid in res and vid in self._static}
 
     def arrived_ids(self) -> frozenset[str]:
         """Vehicles SUMO removed in the last step (arrival at the route end)."""

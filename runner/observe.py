@@ -1,0 +1,601 @@
+"""SUMO state -> `planner.types.Observation`, once per planning cycle.
+
+Geometry comes from the sumolib network (internal lanes included) and is cached per lane and
+per (lane, next route edge) step, so an observation is a few array concatenations and
+projections. SUMO state comes from `runner.sumo.SumoSim` (this module does not import libsumo).
+
+What the observation contains (planner/types.py holds the conventions):
+- reference path: centre line of the ego's lane and its continuation along the ego's route,
+  through the junction-internal lanes of each connection (internal lanes can chain), starting
+  `path_behind_m` behind the ego's front bumper and reaching `v * path_horizon_s +
+  path_margin_m` ahead, or to the route end (then `goal_s_m` is set). On each next edge the path
+  takes the connection from the current path lane to the next route edge with the smallest
+  lateral jump; if the path lane has no such connection (the ego must change lanes first), the
+  path jumps to the nearest lane of the same edge that has one (the band with offset 0 then
+  ends there with `continues_route=False`).
+- lane bands: one per (lane offset, stretch of s); offsets count passenger lanes from the path
+  lane (+ left), d_center from the lane widths. A band is extended across a junction when its
+  lane connects to the lane with the same offset on the next edge.
+- agents: vehicles within `agent_radius_m` of the ego's front bumper, each with the centre line
+  of its own route ahead (max(agent_path_min_m, v * path_horizon_s + agent_path_margin_m)).
+- right of way, the rule implemented (`ego_must_yield`): let J be the ego's next junction with
+  conflicts and L_e the ego's link at J. An agent gets ego_must_yield = True when
+    (a) the agent is already inside J on a link that is a foe of L_e (request `foes` bit), or
+    (b) the ego's link has no priority (dynamic TLS state or static link state not 'G'/'M':
+        'g' minor green, 'm' minor road / roundabout entry / yielding turn, 's' stop, '=' all-way
+        stop, 'w' zipper, ...) and the agent's path reaches J on a link that prohibits L_e in
+        J's request matrix (SUMO's `response` bit: covers minor roads, roundabout entries and
+        left turns yielding to oncoming traffic), unless the agent's own light is red.
+- stop lines: every traffic-light link (state char of this step) and stop-sign link ('s') ahead
+  on the path, at the end of the incoming lane; junctions: each junction with conflicts on the
+  path ahead (and the one the ego is in), s of its internal lanes, ego_has_priority, kind.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from planner.types import (
+    Agent,
+    EgoState,
+    JunctionInfo,
+    LaneBand,
+    Observation,
+    Polyline,
+    StopLine,
+    Trajectory,
+)
+from runner.sumo import EGO_ID, SumoSim, VehicleState
+from sumo_scenarios.network import load_network
+
+PASSENGER = "passenger"
+_PRIORITY_STATES = ("G", "M", "O")
+
+
+class OffRouteError(Exception):
+    """The ego is on a lane that is not part of its route (it cannot be observed along it)."""
+
+
+@dataclass(frozen=True)
+class ObserverParams:
+    path_behind_m: float = 20.0
+    path_horizon_s: float = 10.0
+    path_margin_m: float = 50.0
+    agent_radius_m: float = 150.0
+    agent_path_min_m: float = 30.0
+    agent_path_margin_m: float = 30.0
+    band_merge_tol_m: float = 0.5  # |d_center| change that still counts as the same band
+
+
+@dataclass(frozen=True)
+class _Step:
+    """How a path continues from one lane onto the next route edge."""
+
+    conn: Any  # sumolib Connection
+    from_lane: str  # == the path lane unless the path had to jump to a neighbour lane
+    internal: tuple[str, ...]
+    to_lane: str
+
+
+@dataclass
+class _Chain:
+    lanes: list[str]
+    starts: list[float]  # s of each lane's first vertex in the concatenated polyline
+    x: np.ndarray
+    y: np.ndarray
+    cum: np.ndarray
+    conns: list[tuple[Any, int]]  # (connection, index into `lanes` of the lane it leaves)
+    ends_at_route_end: bool
+
+
+def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    return np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
+
+
+def project(x: np.ndarray, y: np.ndarray, cum: np.ndarray, px: float, py: float) -> tuple[float, float, float]:
+    """(s, d, distance) of point p on the polyline; d positive to the left."""
+    x0, y0 = x[:-1], y[:-1]
+    dx, dy = np.diff(x), np.diff(y)
+    seg2 = dx * dx + dy * dy
+    seg2 = np.where(seg2 < 1e-12, 1e-12, seg2)
+    u = np.clip(((px - x0) * dx + (py - y0) * dy) / seg2, 0.0, 1.0)
+    qx, qy = x0 + u * dx, y0 + u * dy
+    dist2 = (px - qx) ** 2 + (py - qy) ** 2
+    i = int(np.argmin(dist2))
+    seg = math.sqrt(seg2[i])
+    s = float(cum[i] + u[i] * seg)
+    cross = dx[i] * (py - y0[i]) - dy[i] * (px - x0[i])
+    return s, float(math.copysign(math.sqrt(dist2[i]), cross) if cross != 0 else 0.0), float(math.sqrt(dist2[i]))
+
+
+def cut(x: np.ndarray, y: np.ndarray, cum: np.ndarray, s0: float, s1: float) -> tuple[np.ndarray, np.ndarray]:
+    """The part of a polyline between s0 and s1 (clamped), with interpolated end points."""
+    s0, s1 = max(0.0, s0), min(float(cum[-1]), s1)
+    inner = (cum > s0) & (cum < s1)
+    xs = np.concatenate(([np.interp(s0, cum, x)], x[inner], [np.interp(s1, cum, x)]))
+    ys = np.concatenate(([np.interp(s0, cum, y)], y[inner], [np.interp(s1, cum, y)]))
+    return xs, ys
+
+
+class LaneGraph:
+    """Cached lane geometry and connectivity of one network (sumolib, internal lanes included)."""
+
+    def __init__(self, net: Any) -> None:
+        self.net = net
+        self._shape: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._steps: dict[tuple[str, str], _Step | None] = {}
+        self._link_index: dict[int, int] = {}
+        self._internal_conn: dict[str, Any] = {}
+        self._internal_chain: dict[int, tuple[str, ...]] = {}
+        self._allowed_lanes: dict[str, list[Any]] = {}
+        self.roundabout_nodes: set[str] = set()
+        for r in net.getRoundabouts():
+            self.roundabout_nodes.update(r.getNodes())
+        for node in net.getNodes():
+            self._index_node(node)
+
+    def _index_node(self, node: Any) -> None:
+        """Link indices as in the junction's <request> rows (sumolib's getLinkIndex, precomputed)."""
+        idx = 0
+        incoming = {e.getID(): e for e in node.getIncoming()}
+        for lane_id in node._incLanes:
+            eid, _, li = lane_id.rpartition("_")
+            edge = incoming.get(eid)
+            if edge is None:
+                continue
+            for c in edge.getLane(int(li)).getOutgoing():
+                ff, tf = c.getFromLane().getEdge().getFunction(), c.getToLane().getEdge().getFunction()
+                if tf == "walkingarea" or (ff == "walkingarea" and tf != "crossing"):
+                    continue
+                self._link_index[id(c)] = idx
+                idx += 1
+                for lane in self.via_chain(c):
+                    self._internal_conn.setdefault(lane, c)
+
+    # ---- geometry --------------------------------------------------------------------------------
+    def shape(self, lane_id: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        g = self._shape.get(lane_id)
+        if g is None:
+            pts = np.asarray(self.net.getLane(lane_id).getShape(), dtype=float)
+            x, y = pts[:, 0].copy(), pts[:, 1].copy()
+            g = (x, y, _cum(x, y))
+            self._shape[lane_id] = g
+        return g
+
+    def lane(self, lane_id: str) -> Any:
+        return self.net.getLane(lane_id)
+
+    def via_chain(self, conn: Any) -> tuple[str, ...]:
+        """The internal lanes a connection drives through, in order (they can chain)."""
+        key = id(conn)
+        chain = self._internal_chain.get(key)
+        if chain is None:
+            out: list[str] = []
+            via = conn.getViaLaneID()
+            target = conn.getToLane()
+            while via and via not in out:
+                out.append(via)
+                nxt = ""
+                for c in self.net.getLane(via).getOutgoing():
+                    if c.getToLane() is target:
+                        nxt = c.getViaLaneID() or ""
+                        break
+                via = nxt
+            chain = tuple(out)
+            self._internal_chain[key] = chain
+        return chain
+
+    def connection_of_internal(self, lane_id: str) -> Any | None:
+        """The normal-lane connection whose internal chain contains this internal lane."""
+        return self._internal_conn.get(lane_id)
+
+    def link_index(self, conn: Any) -> int:
+        return self._link_index.get(id(conn), -1)
+
+    def passenger_lanes(self, edge_id: str) -> list[Any]:
+        lanes = self._allowed_lanes.get(edge_id)
+        if lanes is None:
+            lanes = [ln for ln in self.net.getEdge(edge_id).getLanes() if ln.allows(PASSENGER)]
+            self._allowed_lanes[edge_id] = lanes
+        return lanes
+
+    # ---- connectivity ----------------------------------------------------------------------------
+    def step(self, lane_id: str, next_edge: str) -> _Step | None:
+        """Best way from `lane_id` onto `next_edge` (cached); None if the edge is not reachable."""
+        key = (lane_id, next_edge)
+        if key in self._steps:
+            return self._steps[key]
+        lane = self.net.getLane(lane_id)
+        res = self._best_from(lane, next_edge)
+        if res is None:  # the path lane does not continue the route: nearest lane that does
+            edge_lanes = self.passenger_lanes(lane.getEdge().getID())
+            me = lane.getIndex()
+            for other in sorted(edge_lanes, key=lambda ln: (abs(ln.getIndex() - me), ln.getIndex())):
+                if other is not lane:
+                    res = self._best_from(other, next_edge)
+                    if res is not None:
+                        break
+        self._steps[key] = res
+        return res
+
+    def _best_from(self, lane: Any, next_edge: str) -> _Step | None:
+        best = None
+        end = np.asarray(lane.getShape()[-1])
+        for c in lane.getOutgoing():
+            to = c.getToLane()
+            if to.getEdge().getID() != next_edge or not to.allows(PASSENGER):
+                continue
+            jump = float(np.hypot(*(np.asarray(to.getShape()[0]) - end)))
+            if best is None or jump < best[0] - 1e-6:
+                best = (jump, c)
+        if best is None:
+            return None
+        c = best[1]
+        return _Step(c, c.getFromLane().getID(), self.via_chain(c), c.getToLane().getID())
+
+    def internal_successor(self, lane_id: str) -> str | None:
+        outs = self.net.getLane(lane_id).getOutgoing()
+        if not outs:
+            return None
+        c = outs[0]
+        return c.getViaLaneID() or c.getToLane().getID()
+
+    def predecessor(self, lane_id: str, prev_edge: str) -> _Step | None:
+        """A connection from `prev_edge` into `lane_id` (the one leaving the laterally nearest lane)."""
+        key = ("<" + lane_id, prev_edge)
+        if key in self._steps:
+            return self._steps[key]
+        target = self.net.getLane(lane_id)
+        best = None
+        for ln in self.passenger_lanes(prev_edge):
+            for c in ln.getOutgoing():
+                if c.getToLane() is target:
+                    jump = float(np.hypot(*(np.asarray(ln.getShape()[-1]) - np.asarray(target.getShape()[0]))))
+                    if best is None or jump < best[0]:
+                        best = (jump, c)
+        res = None if best is None else _Step(best[1], best[1].getFromLane().getID(),
+                                               self.via_chain(best[1]), lane_id)
+        self._steps[key] = res
+        return res
+
+    def connects_to_edge(self, lane: Any, edge_id: str) -> bool:
+        return any(c.getToLane().getEdge().getID() == edge_id for c in lane.getOutgoing())
+
+    # ---- chains ----------------------------------------------------------------------------------
+    def chain(self, lane_id: str, route: tuple[str, ...], k: int, need_m: float,
+              behind_m: float = 0.0, lane_s_m: float = 0.0) -> _Chain:
+        """Lanes from `lane_id` (on route edge k, or inside the junction after it) along the route.
+
+        Reaches at least `need_m` beyond the start of `lane_id` (or the route end). With
+        behind_m > lane_s_m, lanes before `lane_id` are prepended (the previous route edge).
+        """
+        lanes: list[str] = []
+        conns: list[tuple[Any, int]] = []
+        if behind_m > lane_s_m:
+            lanes, conns = self._backward(lane_id, route, k)
+        lanes.append(lane_id)
+        length = self.shape(lane_id)[2][-1]
+        cur = lane_id
+        while cur.startswith(":"):
+            nxt = self.internal_successor(cur)
+            if nxt is None:
+                break
+            lanes.append(nxt)
+            length += self.shape(nxt)[2][-1]
+            cur = nxt
+            if not cur.startswith(":"):
+                k = k + 1
+        ends = False
+        while length < need_m:
+            if k + 1 >= len(route):
+                ends = True
+                break
+            st = self.step(cur, route[k + 1])
+            if st is None:
+                break
+            conns.append((st.conn, len(lanes) - 1))
+            for ln in (*st.internal, st.to_lane):
+                lanes.append(ln)
+                length += self.shape(ln)[2][-1]
+            cur, k = st.to_lane, k + 1
+        xs, ys, starts = [], [], []
+        s_acc = 0.0
+        for ln in lanes:
+            x, y, cum = self.shape(ln)
+            if xs and math.hypot(x[0] - xs[-1][-1], y[0] - ys[-1][-1]) < 1e-6:
+                x, y = x[1:], y[1:]
+                starts.append(s_acc)
+            else:
+                if xs:
+                    s_acc += math.hypot(x[0] - xs[-1][-1], y[0] - ys[-1][-1])
+                starts.append(s_acc)
+            xs.append(x)
+            ys.append(y)
+            s_acc = starts[-1] + float(cum[-1])
+        X, Y = np.concatenate(xs), np.concatenate(ys)
+        return _Chain(lanes, starts, X, Y, _cum(X, Y), conns, ends)
+
+    def _backward(self, lane_id: str, route: tuple[str, ...], k: int) -> tuple[list[str], list[tuple[Any, int]]]:
+        if lane_id.startswith(":"):
+            c = self.connection_of_internal(lane_id)
+            if c is None:
+                return [], []
+            chain = self.via_chain(c)
+            before = list(chain[: chain.index(lane_id)]) if lane_id in chain else []
+            return [c.getFromLane().getID(), *before], [(c, 0)]
+        if k <= 0:
+            return [], []
+        st = self.predecessor(lane_id, route[k - 1])
+        if st is None:
+            return [], []
+        return [st.from_lane, *st.internal], [(st.conn, 0)]
+
+
+@functools.lru_cache(maxsize=4)
+def lane_graph(net_file: str) -> LaneGraph:
+    """The cached LaneGraph of a network file (one per process and file)."""
+    return LaneGraph(load_network(net_file, with_internal=True))
+
+
+class Observer:
+    """Builds the ego's Observation from a running SumoSim, along the ego's planned route."""
+
+    def __init__(self, net_file: str | Path, ego_route: tuple[str, ...], desired_speed_mps: float,
+                 params: ObserverParams = ObserverParams()) -> None:
+        self.graph = lane_graph(str(Path(net_file).resolve()))
+        self.route = tuple(ego_route)
+        self.desired_speed_mps = float(desired_speed_mps)
+        self.params = params
+        self._k = 0  # ego's route index (monotonic)
+        g = self.graph
+        self._edge_len = [float(g.net.getEdge(e).getLength()) for e in self.route]
+        offs = [0.0]
+        for i in range(len(self.route) - 1):
+            st = g.step(g.passenger_lanes(self.route[i])[0].getID(), self.route[i + 1])
+            junction = sum(g.shape(ln)[2][-1] for ln in st.internal) if st is not None else 0.0
+            offs.append(offs[-1] + self._edge_len[i] + float(junction))
+        self._offsets = offs
+        self.route_length_m = offs[-1] + self._edge_len[-1]
+
+    # ---- route bookkeeping -----------------------------------------------------------------------
+    def route_index(self, lane_id: str) -> int:
+        """Index in the ego route of the lane's edge (for internal lanes: the edge before)."""
+        if lane_id.startswith(":"):
+            c = self.graph.connection_of_internal(lane_id)
+            if c is None:
+                raise OffRouteError(f"ego on internal lane {lane_id} of no known connection")
+            edge = c.getFrom().getID()
+        else:
+            edge = lane_id.rpartition("_")[0]
+        for k in range(self._k, len(self.route)):
+            if self.route[k] == edge:
+                return k
+        if edge in self.route:
+            return self.route.index(edge)
+        raise OffRouteError(f"ego on lane {lane_id}, whose edge is not on its route")
+
+    def progress_m(self, lane_id: str, lane_pos_m: float) -> float:
+        """Distance along the route (SUMO lane-length units) of a lane position."""
+        k = self.route_index(lane_id)
+        if lane_id.startswith(":"):
+            return self._offsets[k] + self._edge_len[k] + lane_pos_m
+        return self._offsets[k] + lane_pos_m
+
+    # ---- the observation -------------------------------------------------------------------------
+    def observe(self, sim: SumoSim, *, ego_accel_mps2: float | None = None,
+                previous: Trajectory | None = None) -> Observation:
+        p = self.params
+        g = self.graph
+        ev = sim.vehicle(EGO_ID)
+        k = self.route_index(ev.lane_id)
+        self._k = k
+        lx, ly, lcum = g.shape(ev.lane_id)
+        s_lane, _, _ = project(lx, ly, lcum, ev.x_m, ev.y_m)
+        ahead = max(ev.v_mps, 0.0) * p.path_horizon_s + p.path_margin_m
+        ch = g.chain(ev.lane_id, self.route, k, need_m=s_lane + ahead, behind_m=p.path_behind_m, lane_s_m=s_lane)
+        i_ego = ch.lanes.index(ev.lane_id)
+        s_ego = ch.starts[i_ego] + s_lane
+        X, Y, C = ch.x, ch.y, ch.cum
+        if s_ego < p.path_behind_m:  # not enough lane behind: extend the first segment backwards
+            ext = p.path_behind_m - s_ego
+            ux, uy = X[1] - X[0], Y[1] - Y[0]
+            n = math.hypot(ux, uy) or 1.0
+            X = np.concatenate(([X[0] - ext * ux / n], X))
+            Y = np.concatenate(([Y[0] - ext * uy / n], Y))
+            C = _cum(X, Y)
+            shift = ext
+        else:
+            shift = 0.0
+        s_ego += shift
+        origin = s_ego - p.path_behind_m  # concatenated s of path s = 0
+        path_end = min(float(C[-1]), s_ego + ahead)
+        px, py = cut(X, Y, C, origin, path_end)
+        length = path_end - origin
+        starts = [s + shift - origin for s in ch.starts]
+        goal = None
+        if ch.ends_at_route_end and float(C[-1]) <= s_ego + ahead + 1e-6:
+            goal = float(C[-1]) - origin
+        lanes = self._bands(ch, starts, length)
+        stop_lines, junctions, ego_junction = self._right_of_way(sim, ch, starts, s_ego - origin, ev.lane_id)
+        agents = self._agents(sim, ev, ego_junction)
+        a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
+        ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, ev.v_mps, a, ev.length_m, ev.width_m)
+        return Observation(
+            time_s=sim.time_s(), ego=ego, reference_path=Polyline(px, py), lanes=lanes, agents=agents,
+            desired_speed_mps=self.desired_speed_mps,
+            speed_limit_mps=float(g.lane(ev.lane_id).getSpeed()), goal_s_m=goal,
+            stop_lines=stop_lines, junctions=junctions, previous=previous,
+        )
+
+    def _bands(self, ch: _Chain, starts: list[float], length: float) -> tuple[LaneBand, ...]:
+        g = self.graph
+        tol = self.params.band_merge_tol_m
+        done: list[LaneBand] = []
+        open_: dict[int, tuple[LaneBand, Any]] = {}  # offset -> (band so far, its current lane)
+        shift = 0
+        prev_path_lane: Any = None
+        normal = [(i, ln) for i, ln in enumerate(ch.lanes) if not ln.startswith(":")]
+        for n, (i, lid) in enumerate(normal):
+            lane = g.lane(lid)
+            edge_id = lane.getEdge().getID()
+            if prev_path_lane is not None:  # a jump: the path did not follow the previous lane
+                jumped = [c for c, _ in ch.conns if c.getToLane() is lane and c.getFromLane() is not prev_path_lane]
+                if jumped:
+                    prev_lanes = g.passenger_lanes(prev_path_lane.getEdge().getID())
+                    rank = {ln.getID(): r for r, ln in enumerate(prev_lanes)}
+                    shift += rank.get(jumped[0].getFromLane().getID(), 0) - rank.get(prev_path_lane.getID(), 0)
+            a = 0.0 if not (open_ or done) else max(0.0, starts[i])
+            b = length if n == len(normal) - 1 else min(length, starts[i] + float(g.shape(lid)[2][-1]))
+            if b <= a:
+                prev_path_lane = lane
+                continue
+            try:
+                k = self.route.index(edge_id)
+                next_edge = self.route[k + 1] if k + 1 < len(self.route) else None
+            except ValueError:
+                next_edge = None
+            lanes = g.passenger_lanes(edge_id)
+            me = next((r for r, ln in enumerate(lanes) if ln is lane), 0)
+            widths = [float(ln.getWidth()) for ln in lanes]
+            seen: set[int] = set()
+            for r, ln in enumerate(lanes):
+                off = r - me + shift
+                if r >= me:
+                    d = sum(widths[me:r + 1]) - 0.5 * (widths[me] + widths[r])
+                else:
+                    d = -(sum(widths[r:me + 1]) - 0.5 * (widths[me] + widths[r]))
+                cont = True if next_edge is None else g.connects_to_edge(ln, next_edge)
+                seen.add(off)
+                prev = open_.get(off)
+                if prev is not None:
+                    band, prev_ln = prev
+                    linked = any(c.getToLane() is ln for c in prev_ln.getOutgoing()) or prev_ln is ln
+                    if linked and abs(band.d_center_m - d) <= tol:
+                        open_[off] = (LaneBand(off, band.s_start_m, b, band.d_center_m, band.width_m, cont,
+                                               band.lane_id), ln)
+                        continue
+                    done.append(band)
+                open_[off] = (LaneBand(off, a, b, d, widths[r], cont, ln.getID()), ln)
+            for off in [o for o in open_ if o not in seen]:
+                done.append(open_.pop(off)[0])
+            prev_path_lane = lane
+        done.extend(band for band, _ in open_.values())
+        return tuple(sorted(done, key=lambda bd: (bd.offset, bd.s_start_m)))
+
+    def _link_state(self, sim: SumoSim, conn: Any) -> str:
+        tls = conn.getTLSID()
+        if tls:
+            idx = conn.getTLLinkIndex()
+            state = sim.tls_state(tls)
+            if 0 <= idx < len(state):
+                return state[idx]
+        return conn.getState() or "M"
+
+    def _right_of_way(self, sim: SumoSim, ch: _Chain, starts: list[float], s_ego: float,
+                      ego_lane: str) -> tuple[tuple[StopLine, ...], tuple[JunctionInfo, ...], tuple | None]:
+        g = self.graph
+        stops: list[StopLine] = []
+        juncs: list[JunctionInfo] = []
+        ego_junction = None
+        for conn, i_from in ch.conns:
+            node = conn.getJunction()
+            li = g.link_index(conn)
+            s_entry = starts[i_from] + float(g.shape(ch.lanes[i_from])[2][-1])
+            n_int = len(g.via_chain(conn))
+            i_to = min(i_from + 1 + n_int, len(starts) - 1)
+            s_exit = starts[i_to] if i_to > i_from else s_entry
+            if s_exit < s_ego and not (ego_lane.startswith(":") and ego_lane in g.via_chain(conn)):
+                continue  # behind the ego
+            state = self._link_state(sim, conn)
+            if s_entry >= s_ego:
+                if conn.getTLSID():
+                    stops.append(StopLine(s_entry, state, "traffic_light"))
+                elif state == "s":
+                    stops.append(StopLine(s_entry, state, "stop_sign"))
+            foes = node._foes.get(li, "") if li >= 0 else ""
+            if "1" not in foes:
+                continue
+            prio = state in _PRIORITY_STATES
+            if node.getID() in g.roundabout_nodes:
+                kind = "roundabout"
+            elif conn.getTLSID():
+                kind = "traffic_light"
+            else:
+                kind = node.getType()
+            juncs.append(JunctionInfo(s_entry, s_exit, prio, kind))
+            if ego_junction is None:
+                ego_junction = (node, conn, li, prio)
+        return tuple(stops), tuple(juncs), ego_junction
+
+    def _agents(self, sim: SumoSim, ev: VehicleState, ego_junction: tuple | None) -> tuple[Agent, ...]:
+        p = self.params
+        g = self.graph
+        ids, xy = sim.positions()
+        if not ids:
+            return ()
+        d2 = (xy[:, 0] - ev.x_m) ** 2 + (xy[:, 1] - ev.y_m) ** 2
+        out: list[Agent] = []
+        for j in np.nonzero(d2 <= p.agent_radius_m ** 2)[0]:
+            vid = ids[int(j)]
+            if vid == EGO_ID:
+                continue
+            av = sim.vehicle(vid)
+            if not av.lane_id:
+                continue
+            route = sim.route(vid)
+            k = av.route_index
+            if not av.lane_id.startswith(":") and not (0 <= k < len(route) and route[k] == av.road_id):
+                k = route.index(av.road_id) if av.road_id in route else 0
+            need = max(p.agent_path_min_m, av.v_mps * p.path_horizon_s + p.agent_path_margin_m)
+            x, y, cum = g.shape(av.lane_id)
+            s_lane, _, _ = project(x, y, cum, av.x_m, av.y_m)
+            ch = g.chain(av.lane_id, route, k, need_m=s_lane + need)
+            s0 = s_lane
+            s1 = min(float(ch.cum[-1]), s0 + need)
+            if s1 - s0 < 0.5:  # at the end of its route: a short stub along its heading
+                hx, hy = math.cos(av.heading_rad), math.sin(av.heading_rad)
+                path = Polyline(np.array([av.x_m, av.x_m + need * hx]), np.array([av.y_m, av.y_m + need * hy]))
+            else:
+                path = Polyline(*cut(ch.x, ch.y, ch.cum, s0, s1))
+            must_yield = self._must_yield(sim, av, ch, ego_junction)
+            out.append(Agent(vid, av.x_m, av.y_m, av.heading_rad, av.v_mps, av.a_mps2, av.length_m, av.width_m,
+                             path, must_yield, av.lane_id))
+        return tuple(out)
+
+    def _must_yield(self, sim: SumoSim, av: VehicleState, ch: _Chain, ego_junction: tuple | None) -> bool:
+        if ego_junction is None:
+            return False
+        node, e_conn, e_idx, ego_prio = ego_junction
+        g = self.graph
+        inside = False
+        a_conn = None
+        if av.lane_id.startswith(":"):
+            c = g.connection_of_internal(av.lane_id)
+            if c is not None and c.getJunction() is node:
+                a_conn, inside = c, True
+        if a_conn is None:
+            for c, _ in ch.conns:
+                if c.getJunction() is node:
+                    a_conn = c
+                    break
+        if a_conn is None or a_conn is e_conn:
+            return False
+        a_idx = g.link_index(a_conn)
+        if a_idx < 0 or e_idx < 0:
+            return False
+        if inside:
+            foes = node._foes.get(e_idx, "")
+            if len(foes) > a_idx and foes[-(a_idx + 1)] == "1":
+                return True
+        if ego_prio:
+            return False
+        if a_conn.getTLSID() and self._link_state(sim, a_conn) in ("r", "u"):
+            return False
+        resp = node._prohibits.get(e_idx, "")
+        return len(resp) > a_idx and resp[-(a_idx + 1)] == "1"
