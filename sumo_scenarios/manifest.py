@@ -37,7 +37,6 @@ step) applies to every run, including traffic from `routes` only: `Scenario.rand
 
 from __future__ import annotations
 
-import dataclasses
 import gzip
 import math
 import re
@@ -105,9 +104,6 @@ class Scenario:
     location: str = ""
     random_accel_mps2: float = DEFAULT_RANDOM_ACCEL_MPS2
     traffic_scale: float = 1.0
-
-    def with_seed(self, seed: int) -> Scenario:
-        return dataclasses.replace(self, seed=seed)
 
 
 @dataclass(frozen=True)
@@ -366,9 +362,12 @@ def _check_ego_on_net(r: _Reader, net: Any, net_name: str, ego: EgoSpec) -> None
         ok = [i for i, ln in enumerate(lanes) if ln.allows(PASSENGER)]
         r.add("ego.depart_lane", f"lane {ego.depart_lane} of edge '{first}' does not allow passenger cars; "
               f"expected one of {ok}")
-    length = edge.getLength()
+    # lanes of one edge can differ in length (curves); SUMO checks the depart lane's
+    lane_ok = ego.depart_lane < len(lanes)
+    length = lanes[ego.depart_lane].getLength() if lane_ok else edge.getLength()
     if ego.depart_pos_m > length:
-        r.add("ego.depart_pos_m", f"{ego.depart_pos_m:g} m is beyond the end of edge '{first}' "
+        what = f"lane {ego.depart_lane} of edge '{first}'" if lane_ok else f"edge '{first}'"
+        r.add("ego.depart_pos_m", f"{ego.depart_pos_m:g} m is beyond the end of {what} "
               f"(length {length:.2f} m); expected 0..{length:.2f}")
 
 
@@ -391,6 +390,12 @@ def _check_routes_file(r: _Reader, path: Path, value: str, net: Any, net_name: s
     if root.tag not in ("routes", "additional"):
         r.add("routes", f"{value}: root element <{root.tag}>; expected a SUMO routes file (<routes>)")
         return
+    route_ids = {el.get("id") for el in root.iter() if el.tag in ("route", "routeDistribution")}
+    for el in root.iter():
+        ref = el.get("route") if el.tag in ("vehicle", "flow") else None
+        if ref and ref not in route_ids:
+            r.add("routes", f"{value}: <{el.tag} id={el.get('id')!r}> uses route {ref!r}, which this file "
+                  "does not define; expected a <route> or <routeDistribution> id")
     if net is None:
         return
     found = 0

@@ -36,7 +36,7 @@ BAD = {
     "empty_route": ("ego.route", "at least one SUMO edge id"),
     "depart_lane_out_of_range": ("ego.depart_lane", "lane 2 out of range: edge 'e0' has 2 lane(s)"),
     "depart_lane_not_for_passenger": ("ego.depart_lane", "does not allow passenger cars"),
-    "depart_pos_beyond_edge": ("ego.depart_pos_m", "beyond the end of edge 'e0' (length 98.50 m)"),
+    "depart_pos_beyond_edge": ("ego.depart_pos_m", "beyond the end of lane 1 of edge 'e0' (length 98.50 m)"),
     "depart_pos_negative": ("ego.depart_pos_m", "expected a position >= 0 m"),
     "nonpositive_duration": ("duration_s", "expected a positive number of seconds, got 0"),
     "negative_depart_speed": ("ego.depart_speed_mps", "expected a speed >= 0 m/s, got -2.5"),
@@ -54,6 +54,7 @@ BAD = {
     "not_a_network": ("network", "has no edges"),
     "routes_not_xml": ("routes", "not well-formed XML at line 3"),
     "routes_unknown_edge": ("routes", "<flow id='f1'> references edge 'zz'"),
+    "routes_unknown_route_id": ("routes", "<flow id='f0'> uses route 'r9', which this file does not define"),
 }
 GOOD = ("good_basic", "good_gz", "good_routes_no_traffic")
 
@@ -144,3 +145,32 @@ def test_folder_without_manifest_and_missing_path(tmp_path: Path) -> None:
 
 def test_problem_without_key_describes_file_and_message() -> None:
     assert Problem("a.toml", "", "file not found").describe() == "a.toml: file not found"
+
+
+def test_real_osm_network_route(tmp_path: Path, sumo_home: Path) -> None:
+    """A motorway route on SUMO's OSM-derived A10KW network validates; reversed, it does not."""
+    from sumo_scenarios.network import load_network, shortest_route
+
+    net_file = sumo_home / "tools" / "game" / "A10KW" / "osm.net.xml"
+    net = load_network(net_file)
+    start = next(e for e in sorted(net.getEdges(), key=lambda e: e.getID())
+                 if e.getFunction() != "internal" and len(e.getLanes()) >= 2 and e.allows("passenger")
+                 and e.getAllowedOutgoing("passenger"))
+    route = [start.getID()]
+    while len(route) < 4:
+        outs = sorted(e.getID() for e in net.getEdge(route[-1]).getAllowedOutgoing("passenger"))
+        if not outs:
+            break
+        route.append(outs[0])
+    assert len(route) >= 3
+    assert shortest_route(net, route[0], route[-1]) is not None
+    text = (f'format = 1\nname = "a10"\ncategory = "lane_change"\nnetwork = "{net_file.as_posix()}"\n'
+            f'duration_s = 30\nseed = 3\n[ego]\nroute = {route!r}\ndepart_lane = 1\n'
+            'depart_pos_m = 0\ndepart_speed_mps = 20\ndesired_speed_mps = 30\n').replace("'", '"')
+    (tmp_path / "scenario.toml").write_text(text)
+    assert validate_manifest(tmp_path) == []
+    assert load_manifest(tmp_path).ego.route == tuple(route)
+    (tmp_path / "scenario.toml").write_text(text.replace(repr(route).replace("'", '"'),
+                                                         repr(route[::-1]).replace("'", '"')))
+    keys = [p.key for p in validate_manifest(tmp_path)]
+    assert "ego.route[1]" in keys
