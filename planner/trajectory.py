@@ -1,0 +1,165 @@
+"""Trajectory planning: quintic polynomials between behavior states (paper, Sec. II; Speidel 2019).
+
+Between consecutive behavior states k, k+1 (duration T = t_{k+1} - t_k) one quintic in s(t)
+and one in d(t), each matching position, first and second time derivative at both ends:
+
+    p(tau) = c0 + c1 tau + ... + c5 tau^5,  c0 = p0, c1 = p0', c2 = p0''/2,
+    c3 = (20 dp - (8 p1' + 12 p0') T - (3 p0'' - p1'') T^2) / (2 T^3)
+    c4 = (-30 dp + (14 p1' + 16 p0') T + (3 p0'' - 2 p1'') T^2) / (2 T^4)
+    c5 = (12 dp - 6 (p1' + p0') T - (p0'' - p1'') T^2) / (2 T^5),  dp = p1 - p0
+
+Boundary derivatives from a behavior state (theta = heading relative to the path [rad],
+kappa = the vehicle's own path curvature [1/m], as `simulate_lateral` returns them; a
+lane-keeping state should carry kappa = frame.curvature(s)), with kappa_r = kappa_ref(s):
+    s' = v cos(theta) / (1 - kappa_r d),   s'' = a cos(theta) / (1 - kappa_r d)
+    d' = v sin(theta),                     d'' = a sin(theta) + v cos(theta) (v kappa - kappa_r s')
+(s'' neglects the theta-rate term: exact on straight lanes and in lane keeping).
+Samples: x, y = frame.to_cartesian(s, d); with u = s' (1 - kappa_r d) (tangential speed),
+    v = sqrt(u^2 + d'^2),  heading = heading_ref(s) + atan2(d', u),
+    a = (u u' + d' d'') / v,  kappa = (kappa_r s' + d/dt atan2(d', u)) / v  (kappa_r below 0.3 m/s).
+Standstill: if the s-quintic dips below s' = 0 near a stop, s' is clamped to 0 and s is held
+at its running maximum (the vehicle never drives backwards; v >= 0 always; the clamped samples
+are then not exactly the quintic).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from planner.frenet import FrenetFrame
+from planner.types import BehaviorState, Trajectory
+
+__all__ = ["plan_trajectory", "quintic_coefficients"]
+
+
+def quintic_coefficients(
+    p0: np.ndarray,
+    v0: np.ndarray,
+    a0: np.ndarray,
+    p1: np.ndarray,
+    v1: np.ndarray,
+    a1: np.ndarray,
+    T: np.ndarray,
+) -> np.ndarray:
+    """Coefficients c0..c5 (shape (n, 6)) of the quintics matching (p, p', p'') at 0 and T."""
+    dp = p1 - p0
+    T2 = T * T
+    c3 = (20.0 * dp - (8.0 * v1 + 12.0 * v0) * T - (3.0 * a0 - a1) * T2) / (2.0 * T2 * T)
+    c4 = (-30.0 * dp + (14.0 * v1 + 16.0 * v0) * T + (3.0 * a0 - 2.0 * a1) * T2) / (2.0 * T2 * T2)
+    c5 = (12.0 * dp - 6.0 * (v1 + v0) * T - (a0 - a1) * T2) / (2.0 * T2 * T2 * T)
+    return np.stack((p0, v0, 0.5 * a0, c3, c4, c5), axis=1)
+
+
+def _eval(c: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """p, p', p'', p''' of per-sample coefficient rows c (n, 6) at tau (n,)."""
+    c0, c1, c2, c3, c4, c5 = c.T
+    p = c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))))
+    dp = c1 + tau * (2.0 * c2 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))
+    ddp = 2.0 * c2 + tau * (6.0 * c3 + tau * (12.0 * c4 + tau * 20.0 * c5))
+    dddp = 6.0 * c3 + tau * (24.0 * c4 + tau * 60.0 * c5)
+    return p, dp, ddp, dddp
+
+
+def _boundary(frame: FrenetFrame, b: Sequence[BehaviorState]) -> tuple[np.ndarray, ...]:
+    """(t, s, s', s'', d, d', d'') at the behavior states (module docstring)."""
+    n = len(b)
+    t, s, d, th, kap, v, a = (np.empty(n) for _ in range(7))
+    for i, x in enumerate(b):
+        t[i], s[i], d[i], th[i], kap[i], v[i], a[i] = (
+            x.t_s,
+            x.s_m,
+            x.d_m,
+            x.theta_rad,
+            x.kappa_1pm,
+            x.v_mps,
+            x.a_mps2,
+        )
+    kr = frame.curvature_many(s)
+    scale = 1.0 / (1.0 - kr * d)
+    c, sn = np.cos(th), np.sin(th)
+    sd = v * c * scale
+    sdd = a * c * scale
+    dd = v * sn
+    ddd = a * sn + v * c * (v * kap - kr * sd)
+    return t, s, sd, sdd, d, dd, ddd
+
+
+def plan_trajectory(
+    frame: FrenetFrame,
+    behavior: Sequence[BehaviorState],
+    step_s: float = 0.1,
+    lane_width_m: float = 3.2,
+    lane_d_center_m: Mapping[int, float] | None = None,
+) -> Trajectory:
+    """Sampled trajectory through the behavior states, every step_s [s] from the first state's
+    time to the last one's (the last state is always a sample).
+
+    lane_offset per sample: with lane_d_center_m (lane offset -> d of its centre [m]) the lane
+    among the behavior states' lanes whose centre is nearest to d; otherwise
+    round(d / lane_width_m) clipped to the range of the behavior states' lanes.
+    """
+    if len(behavior) == 0:
+        raise ValueError("plan_trajectory needs at least one behavior state")
+    t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k = _boundary(frame, behavior)
+    off_k = np.array([b.lane_offset for b in behavior], dtype=int)
+    if len(behavior) == 1:
+        t = t_k.copy()
+        seg = np.zeros(1, dtype=int)
+        tau = np.zeros(1)
+        cs = np.array([[s_k[0], sd_k[0], 0.5 * sdd_k[0], 0.0, 0.0, 0.0]])
+        cd = np.array([[d_k[0], dd_k[0], 0.5 * ddd_k[0], 0.0, 0.0, 0.0]])
+    else:
+        if np.any(np.diff(t_k) <= 0.0):
+            raise ValueError(f"behavior state times must increase strictly, got {t_k.tolist()}")
+        T = np.diff(t_k)
+        cs = quintic_coefficients(s_k[:-1], sd_k[:-1], sdd_k[:-1], s_k[1:], sd_k[1:], sdd_k[1:], T)
+        cd = quintic_coefficients(d_k[:-1], dd_k[:-1], ddd_k[:-1], d_k[1:], dd_k[1:], ddd_k[1:], T)
+        n = int(math.floor((t_k[-1] - t_k[0]) / step_s + 1e-9))
+        t = t_k[0] + step_s * np.arange(n + 1)
+        if t_k[-1] - t[-1] > 1e-9:
+            t = np.append(t, t_k[-1])
+        seg = np.clip(np.searchsorted(t_k, t, side="right") - 1, 0, len(T) - 1)
+        tau = t - t_k[seg]
+    s, sd, sdd, _ = _eval(cs[seg], tau)
+    d, dd, ddd, _ = _eval(cd[seg], tau)
+    back = sd < 0.0
+    if back.any():  # standstill: never drive backwards
+        sd = np.where(back, 0.0, sd)
+        sdd = np.where(back, 0.0, sdd)
+    s = np.maximum.accumulate(s)
+    kr = frame.curvature_many(s)
+    f = 1.0 - kr * d
+    u = sd * f
+    du = sdd * f - sd * kr * dd
+    v = np.hypot(u, dd)
+    moving = v > 1e-6
+    vs = np.where(moving, v, 1.0)
+    a = np.where(moving, (u * du + dd * ddd) / vs, sdd)
+    th_rel = np.arctan2(dd, u)
+    th_rel = np.where(moving, th_rel, 0.0)
+    dth_rel = np.where(moving, (u * ddd - dd * du) / (vs * vs), 0.0)
+    kappa = np.where(v > 0.3, (kr * sd + dth_rel) / vs, kr)
+    heading = frame.heading_many(s) + th_rel
+    heading = (heading + math.pi) % (2.0 * math.pi) - math.pi
+    x, y = frame.to_cartesian_many(s, d)
+    offs = np.unique(off_k)
+    if lane_d_center_m is not None:
+        centres = np.array([lane_d_center_m.get(int(o), o * lane_width_m) for o in offs])
+        lane = offs[np.argmin(np.abs(d[:, None] - centres[None, :]), axis=1)]
+    else:
+        lane = np.clip(np.rint(d / lane_width_m).astype(int), offs[0], offs[-1])
+    return Trajectory(
+        t_s=t,
+        x_m=x,
+        y_m=y,
+        heading_rad=heading,
+        v_mps=v,
+        a_mps2=a,
+        kappa_1pm=kappa,
+        s_m=s,
+        d_m=d,
+        lane_offset=lane.astype(int),
+    )

@@ -1,0 +1,118 @@
+"""Quintic trajectory through behavior states: exactness, continuity, lane change, standstill."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from planner.frenet import FrenetFrame
+from planner.models.pure_pursuit import LateralLimits, PurePursuitParams, simulate_lateral
+from planner.models.transitions import const_jerk_step, velocity_profile
+from planner.trajectory import plan_trajectory
+from planner.types import BehaviorState
+
+
+def _straight() -> FrenetFrame:
+    x = np.arange(-10.0, 800.0, 2.0)
+    return FrenetFrame(x=x, y=np.full_like(x, 3.0))
+
+
+def _bs(t, s, v, a, d=0.0, th=0.0, k=0.0, lane=0):
+    return BehaviorState(t, s, d, th, k, v, a, lane, "test")
+
+
+def test_straight_constant_speed_is_exact():
+    f = _straight()
+    b = [_bs(float(t), 10.0 + 15.0 * t, 15.0, 0.0) for t in range(6)]
+    tr = plan_trajectory(f, b, step_s=0.1)
+    assert len(tr) == 51 and tr.t_s[-1] == pytest.approx(5.0)
+    assert np.allclose(tr.x_m, -10.0 + 10.0 + 15.0 * tr.t_s, atol=1e-9)  # path starts at x = -10
+    assert np.allclose(tr.y_m, 3.0, atol=1e-9)
+    assert np.allclose(tr.v_mps, 15.0) and np.allclose(tr.a_mps2, 0.0, atol=1e-9)
+    assert np.allclose(tr.heading_rad, 0.0) and np.allclose(tr.kappa_1pm, 0.0)
+    assert np.all(tr.lane_offset == 0)
+
+
+def test_joints_are_continuous_on_a_curve():
+    R = 120.0
+    phi = np.arange(0.0, 1.5 * math.pi, 1.5 / R)
+    f = FrenetFrame(x=R * np.sin(phi), y=R - R * np.cos(phi))
+    # Behavior states from constant-jerk steps with changing targets.
+    s, v, a = 5.0, 10.0, 0.0
+    b = [_bs(0.0, s, v, a, k=1 / R)]
+    for i, a_t in enumerate([1.0, 2.0, 0.0, -1.0, -2.0, 0.0, 1.0]):
+        s, v, a, _ = const_jerk_step(s, v, a, a_t, 1.0)
+        b.append(_bs(i + 1.0, s, v, a, k=1 / R))
+    tr = plan_trajectory(f, b, step_s=0.01)
+    t = tr.t_s
+    # The trajectory passes through the states with their v and a.
+    for x in b:
+        i = int(round(x.t_s / 0.01))
+        assert tr.s_m[i] == pytest.approx(x.s_m, abs=1e-9)
+        assert tr.v_mps[i] == pytest.approx(x.v_mps, abs=1e-6)
+        assert tr.a_mps2[i] == pytest.approx(x.a_mps2, abs=1e-6)
+    # Numerical velocity of x, y matches v; no jumps in v or a at joints (t integer).
+    vx, vy = np.gradient(tr.x_m, t), np.gradient(tr.y_m, t)
+    assert np.abs(np.hypot(vx, vy)[1:-1] - tr.v_mps[1:-1]).max() < 0.01
+    assert np.abs(np.diff(tr.v_mps)).max() < 0.03  # |a| <= 2 -> 0.02 per 0.01 s
+    assert np.abs(np.diff(tr.a_mps2)).max() < 0.05  # jerk bounded, no steps
+    assert np.allclose(tr.d_m, 0.0, atol=1e-6)
+    assert np.allclose(tr.kappa_1pm, 1.0 / R, rtol=0.02)
+
+
+def test_lane_change_lateral_acceleration_within_bounds():
+    f = _straight()
+    lim, p = LateralLimits(), PurePursuitParams()
+    s, d, th, k, v, a = 10.0, 0.0, 0.0, 0.0, 15.0, 0.0
+    b = [_bs(0.0, s, v, a, lane=0)]
+    rolled_t, rolled_d = [0.0], [0.0]
+    for step in range(7):
+        r = simulate_lateral(f, s, d, th, k, v, a, 0.0, 3.5, 1.0, p, lim)
+        assert r is not None
+        s, d, th, k, v, a = r.s, r.d, r.theta_rel, r.kappa, r.v, r.a
+        b.append(_bs(step + 1.0, s, v, a, d=d, th=th, k=k, lane=1))
+        rolled_t += [step + x for x in r.t_samples]
+        rolled_d += r.d_samples
+    tr = plan_trajectory(f, b, step_s=0.1, lane_width_m=3.5)
+    a_lat = tr.v_mps**2 * tr.kappa_1pm
+    assert np.abs(a_lat).max() <= lim.a_abs_max_mps2
+    assert np.abs(a_lat).max() > 0.5  # it did change lanes
+    assert np.interp(tr.t_s, rolled_t, rolled_d) == pytest.approx(tr.d_m, abs=0.1)
+    # Heading agrees with the direction of motion.
+    hx = np.arctan2(np.gradient(tr.y_m), np.gradient(tr.x_m))
+    assert np.abs(hx[1:-1] - tr.heading_rad[1:-1]).max() < 0.01
+    # Lane offset switches exactly once, near the lane boundary.
+    sw = np.flatnonzero(np.diff(tr.lane_offset))
+    assert len(sw) == 1 and abs(tr.d_m[sw[0] + 1] - 1.75) < 0.3
+    tr2 = plan_trajectory(f, b, lane_d_center_m={0: 0.0, 1: 3.5})
+    assert np.array_equal(tr2.lane_offset, tr.lane_offset)
+
+
+def test_stop_never_reverses():
+    f = _straight()
+    prof = velocity_profile(6.0, -1.0, 0.0)
+    b = []
+    for t in range(9):
+        ds, v, a = prof.sample(float(t))
+        b.append(_bs(float(t), 20.0 + ds, v, a))
+    tr = plan_trajectory(f, b, step_s=0.05)
+    assert tr.v_mps.min() >= 0.0
+    assert np.all(np.diff(tr.s_m) >= -1e-12)
+    assert tr.v_mps[-1] == pytest.approx(0.0, abs=1e-9)
+    assert tr.s_m[-1] == pytest.approx(20.0 + prof.sample(100.0)[0], abs=1e-6)
+    # A coarse node spacing whose quintic would overshoot backwards is clamped.
+    b2 = [_bs(0.0, 0.0, 2.0, -2.0), _bs(3.0, 1.0, 0.0, 0.0)]
+    tr2 = plan_trajectory(f, b2, step_s=0.05)
+    assert tr2.v_mps.min() >= 0.0 and np.all(np.diff(tr2.s_m) >= 0.0)
+
+
+def test_invalid_inputs():
+    f = _straight()
+    with pytest.raises(ValueError):
+        plan_trajectory(f, [])
+    with pytest.raises(ValueError):
+        plan_trajectory(f, [_bs(0.0, 0.0, 1.0, 0.0), _bs(0.0, 1.0, 1.0, 0.0)])
+    one = plan_trajectory(f, [_bs(0.0, 5.0, 3.0, 0.0)])
+    assert len(one) == 1 and one.x_m[0] == pytest.approx(-5.0)
