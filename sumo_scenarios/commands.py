@@ -44,6 +44,10 @@ def _targets(paths: Iterable[str]) -> tuple[list[Path], list[Path], list[Problem
     return manifests, suites, problems
 
 
+def _same_key(p: Problem) -> tuple[Path, str, str]:
+    return Path(p.file).resolve(), p.key, p.message
+
+
 def cmd_validate(args: argparse.Namespace) -> int:
     manifests, suites, problems = _targets(args.paths)
     checked: set[Path] = set()
@@ -67,8 +71,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
         for p in report.problems:
             if p.file != str(f):
                 invalid.add(Path(p.file).resolve())
-            if p not in problems:  # a manifest named directly and by a suite is reported once
-                problems.append(p)
+            if _same_key(p) not in {_same_key(q) for q in problems}:
+                problems.append(p)  # a manifest named directly and by a suite is reported once
     for p in problems:
         print(p.describe())
     n = len(checked)

@@ -61,6 +61,12 @@ def test_suite_file_validates_its_manifests(capsys: pytest.CaptureFixture[str], 
     assert out[1].endswith("bad_category/scenario.toml: category: unknown category 'highway'; "
                            "expected one of: lane_change, on_ramp, roundabout, intersection")
     assert out[-1] == "2 problem(s): 1 of 2 manifest(s) invalid, 1 of 1 suite(s) invalid"
+    # named directly (relative path) and through the suite (absolute): reported once
+    rel = (CORPUS / "bad_category").relative_to(Path.cwd()) if CORPUS.is_relative_to(Path.cwd()) else CORPUS
+    rc, out = validate(capsys, rel, suite)
+    assert rc == 2
+    assert sum("unknown category 'highway'" in line and "invalid scenario" not in line for line in out) == 1
+    assert out[-1] == "2 problem(s): 1 of 2 manifest(s) invalid, 1 of 1 suite(s) invalid"
 
 
 def test_list_groups_runs_per_scenario_with_route_length(capsys: pytest.CaptureFixture[str],
