@@ -103,16 +103,15 @@ def format_suite(suite: Suite) -> list[str]:
              f"x {nvar} variants = {len(suite.runs) * nvar} runs",
              f"variants: {', '.join(suite.variants)}",
              "",
-             f"{'scenario':<28} {'category':<13} {'location':<40} {'seeds':<14} {'scales':<10} "
-             f"{'route_m':>8}"]
+             f"{'scenario':<28} {'category':<13} {'seeds':<14} {'scales':<10} {'route_m':>8}  location"]
     per_cat: dict[str, list[int]] = {}
     for path, runs in groups.items():
         s = load_manifest(path)
         length = route_length_m(load_network(s.network), s.ego.route)
         seeds = sorted({r.seed for r in runs})
         scales = sorted({r.traffic_scale for r in runs})
-        lines.append(f"{_clip(s.name, 28):<28} {s.category:<13} {_clip(s.location or '-', 40):<40} "
-                     f"{_clip(_fmt_list(seeds), 14):<14} {_clip(_fmt_list(scales), 10):<10} {length:>8.1f}")
+        lines.append(f"{_clip(s.name, 28):<28} {s.category:<13} {_clip(_fmt_list(seeds), 14):<14} "
+                     f"{_clip(_fmt_list(scales), 10):<10} {length:>8.1f}  {_clip(s.location or '-', 80)}")
         c = per_cat.setdefault(s.category, [0, 0])
         c[0] += 1
         c[1] += len(runs)

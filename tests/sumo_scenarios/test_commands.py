@@ -81,8 +81,9 @@ def test_list_groups_runs_per_scenario_with_route_length(capsys: pytest.CaptureF
     assert out[0].endswith("2 scenarios, 7 runs x 2 variants = 14 runs")
     row = next(line for line in out if line.startswith("tiny_straight "))
     assert row.split()[1] == "lane_change"
-    assert "tiny test net" in row and " 1,2,3 " in row and " 1,2 " in row
-    assert 295.0 < float(row.split()[-1]) < 310.0  # 287.6 m of edges plus two junctions
+    assert row.split()[2:4] == ["1,2,3", "1,2"]
+    assert 295.0 < float(row.split()[4]) < 310.0  # 287.6 m of edges plus two junctions
+    assert row.endswith("  tiny test net, straight 3-edge road")
     assert out[-2].split() == ["lane_change", "2", "7", "14"]
     assert out[-1].split() == ["total", "2", "7", "14"]
 
