@@ -1,0 +1,170 @@
+"""Fallback when the search finds no plan: in-lane braking to standstill (never an exception).
+
+The ego keeps its current lateral offset d (lane keeping along the reference path) and brakes:
+- comfortable: the jerk-limited velocity profile to v = 0 (transitions.velocity_profile with
+  d_max = comfort_decel, j_max = comfort_jerk; it ends with a = 0 at standstill), used when
+  there is no obstacle (stop_distance_m None) or when it stops within
+  stop_distance_m - standstill_gap_m;
+- otherwise maximal: the acceleration goes from a0 to -max_decel with jerk -jerk_mps3, then
+  stays at -max_decel until v = 0 (no ramp-out: shortest stop). Stopping distance from
+  (v0, a0 = 0) with b = max_decel, J = jerk:
+      s = v0 t_j - J t_j^3 / 6 + v_j^2 / (2 b),  t_j = b / J,  v_j = v0 - b^2 / (2 J)
+  (if v0 > b^2 / (2 J); else the stop lies within the ramp).
+After the stop the ego stays at rest (v = a = 0). The speed is never below 0.
+PlanResult: fallback=True, cost = inf (no optimal plan exists), nodes 0, behavior states every
+1 s with action "fallback_comfort" or "fallback_max".
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from planner.frenet import FrenetFrame
+from planner.models.transitions import VelocityLimits, const_jerk_sample, stops_within, velocity_profile
+from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory
+
+__all__ = ["FallbackParams", "braking_phases", "fallback_trajectory", "stopping_distance_m"]
+
+
+@dataclass(frozen=True)
+class FallbackParams:
+    """comfort_decel_mps2 [m/s^2] and comfort_jerk_mps3 [m/s^3]: comfortable braking;
+    max_decel_mps2 [m/s^2]: emergency braking (about the tyre limit on dry asphalt);
+    jerk_mps3 [m/s^3]: jerk to build up emergency braking (10: full braking within ~0.8 s,
+    typical of brake-assist systems); horizon_s [s] and step_s [s]: the sampled trajectory;
+    standstill_gap_m [m]: comfortable braking must stop this far before the obstacle."""
+
+    comfort_decel_mps2: float = 3.0
+    max_decel_mps2: float = 8.0
+    jerk_mps3: float = 10.0
+    horizon_s: float = 10.0
+    step_s: float = 0.1
+    comfort_jerk_mps3: float = 3.0
+    standstill_gap_m: float = 1.0
+
+
+def braking_phases(
+    v0: float, a0: float, decel: float, jerk: float
+) -> list[tuple[float, float, float, float, float]]:
+    """Phases (t_start [s], s [m], v [m/s], a [m/s^2], jerk [m/s^3]) of emergency braking:
+    ramp a0 -> -decel at |jerk|, hold -decel, stop at v = 0 (last phase: rest, all zero rates)."""
+    phases = []
+    t = s = 0.0
+    v, a = max(v0, 0.0), a0
+    if v <= 0.0:
+        return [(0.0, 0.0, 0.0, 0.0, 0.0)]
+    j = -jerk if a > -decel else jerk
+    t_ramp = abs(a + decel) / jerk
+    for dur, jj in ((t_ramp, j), (math.inf, 0.0)):
+        if dur <= 0.0:
+            continue
+        t_stop = stops_within(v, a, jj, dur if dur < math.inf else 1e9)
+        phases.append((t, s, v, a, jj))
+        if t_stop is not None:
+            s, _, _ = const_jerk_sample(s, v, a, jj, t_stop)
+            t += t_stop
+            break
+        s, v, a = const_jerk_sample(s, v, a, jj, dur)
+        t += dur
+        a = -decel
+    phases.append((t, s, 0.0, 0.0, 0.0))
+    return phases
+
+
+def stopping_distance_m(v0: float, a0: float, decel: float, jerk: float) -> float:
+    """Distance [m] to standstill with `braking_phases`."""
+    return braking_phases(v0, a0, decel, jerk)[-1][1]
+
+
+def _sample_phases(phases: list[tuple[float, float, float, float, float]], t: np.ndarray):
+    t0 = np.array([p[0] for p in phases])
+    i = np.clip(np.searchsorted(t0, t, side="right") - 1, 0, len(phases) - 1)
+    P = np.array(phases)[i]
+    tau = t - P[:, 0]
+    s = P[:, 1] + P[:, 2] * tau + 0.5 * P[:, 3] * tau**2 + P[:, 4] * tau**3 / 6.0
+    v = P[:, 2] + P[:, 3] * tau + 0.5 * P[:, 4] * tau**2
+    a = P[:, 3] + P[:, 4] * tau
+    return s, np.maximum(v, 0.0), a
+
+
+def _lane_offset(obs: Observation, s: float, d: float) -> int:
+    bands = [b for b in obs.lanes if b.s_start_m - 1e-6 <= s <= b.s_end_m + 1e-6] or list(obs.lanes)
+    if not bands:
+        return 0
+    return min(bands, key=lambda b: abs(b.d_center_m - d)).offset
+
+
+def fallback_trajectory(
+    obs: Observation,
+    frame: FrenetFrame,
+    reason: str,
+    stop_distance_m: float | None = None,
+    p: FallbackParams = FallbackParams(),
+) -> PlanResult:
+    """In-lane braking plan (module docstring). stop_distance_m: from the ego front to the
+    obstacle / stop point [m]; None = no obstacle (comfortable braking)."""
+    t_start = time.perf_counter()
+    ego = obs.ego
+    s0, d0 = frame.to_frenet(ego.x_m, ego.y_m)
+    v0 = max(ego.v_mps, 0.0)
+    a0 = ego.a_mps2 if v0 > 0.0 else 0.0
+    n = int(round(p.horizon_s / p.step_s))
+    t = p.step_s * np.arange(n + 1)
+    comfort = velocity_profile(
+        v0, a0, 0.0, VelocityLimits(max(a0, 0.0) + 1.0, p.comfort_decel_mps2, p.comfort_jerk_mps3)
+    )
+    comfort_dist = comfort.sample(comfort.duration_s)[0]
+    if stop_distance_m is None or comfort_dist <= stop_distance_m - p.standstill_gap_m:
+        mode = "fallback_comfort"
+        ph = list(comfort.phases) + [(comfort.duration_s, comfort_dist, 0.0, 0.0, 0.0)]
+        dist = comfort_dist
+    else:
+        mode = "fallback_max"
+        ph = braking_phases(v0, a0, p.max_decel_mps2, p.jerk_mps3)
+        dist = ph[-1][1]
+    ds, v, a = _sample_phases(ph, t)
+    ds = np.maximum.accumulate(ds)
+    s = s0 + ds
+    x, y = frame.to_cartesian_many(s, d0)
+    kr = frame.curvature_many(s)
+    kappa = kr / (1.0 - kr * d0)
+    heading = (frame.heading_many(s) + math.pi) % (2.0 * math.pi) - math.pi
+    lane = _lane_offset(obs, s0, d0)
+    traj = Trajectory(
+        t_s=t,
+        x_m=x,
+        y_m=y,
+        heading_rad=heading,
+        v_mps=v,
+        a_mps2=a,
+        kappa_1pm=kappa,
+        s_m=s,
+        d_m=np.full(n + 1, d0),
+        lane_offset=np.full(n + 1, lane, dtype=int),
+    )
+    k_per_s = int(round(1.0 / p.step_s))
+    behavior = tuple(
+        BehaviorState(
+            float(t[i]), float(s[i]), d0, 0.0, float(kappa[i]), float(v[i]), float(a[i]), lane, mode
+        )
+        for i in range(0, n + 1, k_per_s)
+    )
+    return PlanResult(
+        trajectory=traj,
+        behavior=behavior,
+        cost=math.inf,
+        cost_terms=CostTerms(),
+        nodes_expanded=0,
+        nodes_generated=0,
+        runtime_ms=(time.perf_counter() - t_start) * 1e3,
+        fallback=True,
+        reason=reason,
+        extras={
+            "fallback_stop_distance_m": float(dist),
+            "fallback_max_braking": float(mode == "fallback_max"),
+        },
+    )

@@ -1,0 +1,97 @@
+"""Fallback braking: stops in time when possible, never reverses, stays in its lane."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from planner.fallback import FallbackParams, fallback_trajectory, stopping_distance_m
+from planner.frenet import FrenetFrame
+from planner.types import EgoState, LaneBand, Observation, Polyline
+
+P = FallbackParams()
+
+
+def _obs(path: Polyline, x: float, y: float, heading: float, v: float, a: float = 0.0) -> Observation:
+    lanes = (LaneBand(0, 0.0, 1e4, 0.0, 3.2), LaneBand(1, 0.0, 1e4, 3.2, 3.2))
+    return Observation(
+        time_s=0.0,
+        ego=EgoState(x, y, heading, v, a),
+        reference_path=path,
+        lanes=lanes,
+        agents=(),
+        desired_speed_mps=30.0,
+        speed_limit_mps=30.0,
+    )
+
+
+def _straight_path() -> Polyline:
+    x = np.arange(0.0, 1000.0, 5.0)
+    return Polyline(x, np.zeros_like(x))
+
+
+def test_comfortable_braking_without_obstacle():
+    path = _straight_path()
+    r = fallback_trajectory(_obs(path, 20.0, 0.0, 0.0, 12.0), FrenetFrame(path), "no plan")
+    tr = r.trajectory
+    assert r.fallback and r.reason == "no plan" and math.isinf(r.cost) and r.nodes_expanded == 0
+    assert tr.v_mps.min() >= 0.0 and tr.a_mps2.min() >= -P.comfort_decel_mps2 - 1e-9
+    stopped = tr.t_s >= 6.0  # 12 m/s at <= 3 m/s^2 with jerk ramps stops within 6 s
+    assert np.all(tr.v_mps[stopped] == 0.0) and np.all(tr.a_mps2[stopped] == 0.0)
+    assert np.all(np.diff(tr.s_m) >= 0.0)
+    assert r.behavior[0].t_s == 0.0 and r.behavior[1].t_s == pytest.approx(1.0)
+    assert all(b.action == "fallback_comfort" for b in r.behavior)
+    assert tr.t_s[-1] == pytest.approx(P.horizon_s)
+
+
+@pytest.mark.parametrize("v0,a0", [(8.0, 0.0), (20.0, 0.0), (30.0, 1.5), (15.0, -2.0)])
+def test_stops_within_distance_when_physically_possible(v0, a0):
+    path = _straight_path()
+    # Analytic lower bound on the stop distance for a0 = 0: jerk ramp then full braking.
+    b, J = P.max_decel_mps2, P.jerk_mps3
+    tj = b / J
+    vj = v0 - b * b / (2 * J)
+    analytic = v0 * tj - J * tj**3 / 6 + vj**2 / (2 * b)
+    if a0 == 0.0:
+        assert stopping_distance_m(v0, 0.0, b, J) == pytest.approx(analytic)
+    need = stopping_distance_m(v0, a0, b, J)
+    obs = _obs(path, 50.0, 0.0, 0.0, v0, a0)
+    r = fallback_trajectory(obs, FrenetFrame(path), "blocked", stop_distance_m=need + 0.5)
+    tr = r.trajectory
+    assert r.extras["fallback_max_braking"] == 1.0
+    assert tr.s_m[-1] - tr.s_m[0] <= need + 0.5
+    assert tr.v_mps.min() >= 0.0 and tr.v_mps[-1] == 0.0
+    assert tr.a_mps2.min() >= -b - 1e-9
+    assert np.abs(np.diff(tr.a_mps2)).max() <= J * P.step_s + b + 1e-9  # ramp, then the stop itself
+    # With plenty of room the same situation brakes comfortably.
+    far = fallback_trajectory(obs, FrenetFrame(path), "blocked", stop_distance_m=1e3)
+    assert far.extras["fallback_max_braking"] == 0.0
+    assert far.trajectory.a_mps2.min() >= -P.comfort_decel_mps2 - 1e-9
+
+
+def test_trajectory_lies_on_lane_centre_plus_offset_on_a_curve():
+    R = 60.0
+    phi = np.arange(0.0, 1.5 * math.pi, 1.0 / R)
+    path = Polyline(R * np.sin(phi), R - R * np.cos(phi))
+    f = FrenetFrame(path)
+    d0 = 1.2
+    ex, ey = f.to_cartesian(30.0, d0)
+    obs = _obs(path, ex, ey, f.heading(30.0), 14.0, 0.5)
+    tr = fallback_trajectory(obs, f, "x").trajectory
+    assert np.allclose(tr.d_m, d0)
+    r_c = np.hypot(tr.x_m - 0.0, tr.y_m - R)
+    assert np.abs(r_c - (R - d0)).max() < 0.01
+    ss, dd = f.to_frenet_many(tr.x_m, tr.y_m)
+    assert np.abs(dd - d0).max() < 1e-6 and np.abs(ss - tr.s_m).max() < 1e-6
+    assert np.all(tr.lane_offset == 0)
+    assert np.allclose(tr.kappa_1pm, 1.0 / (R - d0), rtol=0.02)
+
+
+def test_standing_ego_stays():
+    path = _straight_path()
+    r = fallback_trajectory(
+        _obs(path, 20.0, 0.0, 0.0, 0.0, -1.0), FrenetFrame(path), "x", stop_distance_m=0.5
+    )
+    assert np.all(r.trajectory.v_mps == 0.0) and np.allclose(r.trajectory.x_m, 20.0)
