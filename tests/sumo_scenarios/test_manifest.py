@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
 from pathlib import Path
 
 import pytest
+import tomllib
 
 from sumo_scenarios.errors import InputError
 from sumo_scenarios.manifest import (
@@ -174,3 +177,28 @@ def test_real_osm_network_route(tmp_path: Path, sumo_home: Path) -> None:
                                                          repr(route[::-1]).replace("'", '"')))
     keys = [p.key for p in validate_manifest(tmp_path)]
     assert "ego.route[1]" in keys
+
+
+# cases where SUMO itself decides whether the ego can be inserted and driven
+SUMO_AGREES = ("good_basic", "good_gz", "good_routes_no_traffic", "unknown_edge", "disconnected_route",
+               "route_not_for_passenger", "depart_lane_out_of_range", "depart_lane_not_for_passenger")
+
+
+@pytest.mark.sumo
+@pytest.mark.parametrize("case", SUMO_AGREES)
+def test_sumo_accepts_exactly_what_validation_accepts(case: str, tmp_path: Path, sumo_home: Path) -> None:
+    folder = CORPUS / case
+    data = tomllib.loads((folder / "scenario.toml").read_text())
+    ego = data["ego"]
+    rou = tmp_path / "ego.rou.xml"
+    rou.write_text(
+        f'<routes><route id="ego_r" edges="{" ".join(ego["route"])}"/>'
+        f'<vehicle id="ego" route="ego_r" depart="0" departLane="{ego["depart_lane"]}" '
+        f'departPos="{ego["depart_pos_m"]}" departSpeed="{ego["depart_speed_mps"]}"/></routes>')
+    routes = [str(rou)] + ([str(folder / data["routes"])] if "routes" in data else [])
+    cmd = [str(sumo_home / "bin" / "sumo"), "-n", str(folder / data["network"]), "-r", ",".join(routes),
+           "--end", "5", "--no-step-log", "--no-warnings"]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=60,
+                         env=dict(os.environ, SUMO_HOME=str(sumo_home)))
+    valid = validate_manifest(folder) == []
+    assert (res.returncode == 0) == valid, res.stdout + res.stderr
