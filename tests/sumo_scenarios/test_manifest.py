@@ -202,3 +202,29 @@ def test_sumo_accepts_exactly_what_validation_accepts(case: str, tmp_path: Path,
                          env=dict(os.environ, SUMO_HOME=str(sumo_home)))
     valid = validate_manifest(folder) == []
     assert (res.returncode == 0) == valid, res.stdout + res.stderr
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "key", "fragment"),
+    [
+        ("depart_pos_m = 5.0", "depart_pos_m = 5", None, None),  # int for float: fine
+        ("depart_pos_m = 5.0", "depart_pos_m = true", "ego.depart_pos_m", "got a boolean"),
+        ("duration_s = 20.0", "duration_s = inf", "duration_s", "finite"),
+        ("duration_s = 20.0", "duration_s = nan", "duration_s", "finite"),
+        ("format = 1", "format = 1.0", "format", "expected an integer, got a float"),
+        ("format = 1", "format = true", "format", "got a boolean"),
+        ('name = "t"', "name = 3", "name", "expected a string, got an integer"),
+        ('route = ["e0", "e1", "e2"]', 'route = ["e0", 1]', "ego.route[1]", "non-empty string"),
+        ("[ego]", "ego = 3\n[other]", "ego", "expected a table [ego], got an integer"),
+    ],
+)
+def test_type_rules(write_scenario, old: str, new: str, key: str | None, fragment: str | None) -> None:
+    d = write_scenario("t")
+    text = (d / "scenario.toml").read_text()
+    assert old in text
+    (d / "scenario.toml").write_text(text.replace(old, new, 1))
+    problems = validate_manifest(d)
+    if key is None:
+        assert problems == []
+    else:
+        assert (key, True) in [(p.key, fragment in p.message) for p in problems], problems
