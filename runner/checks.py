@@ -10,7 +10,7 @@ grid at the trace's median step, then `scipy.signal.savgol_filter(window, polyor
 odd window covering `ComfortBounds.filter_window_s` (0.7 s = 7 samples at 0.1 s). Jerk is the
 filter's first derivative of `a` (so a single-step acceleration jump of A m/s^2 reads as about
 2.1 A m/s^3 at 0.1 s, not 10 A). Lateral acceleration is the recorded `a_lat`, else v * yaw
-rate (`runner.metrics.lateral_acceleration`); yaw rate is the recorded `yaw_rate`, else the
+rate (as `runner.metrics.lateral_acceleration`, signed); yaw rate is the recorded `yaw_rate`, else the
 derivative of the unwrapped heading. Traces shorter than the window are checked unfiltered.
 TTC is not filtered: every finite, non-negative `ttc_s` sample counts.
 
@@ -29,8 +29,6 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 from scipy.signal import savgol_filter
-
-from runner.metrics import lateral_acceleration
 
 NAN = float("nan")
 
@@ -143,6 +141,16 @@ def yaw_rate_signal(steps: pd.DataFrame) -> np.ndarray:
     return np.where(np.isfinite(yaw), yaw, fd)
 
 
+def lateral_acceleration_signal(steps: pd.DataFrame) -> np.ndarray:
+    """Signed a_lat: the recorded `a_lat` where finite, else v * yaw rate (`yaw_rate_signal`).
+
+    Same rule as runner.metrics.lateral_acceleration, but signed (the filter should not see |.|)
+    and without a zero yaw rate at the first sample.
+    """
+    a_lat = _col(steps, "a_lat")
+    return np.where(np.isfinite(a_lat), a_lat, _col(steps, "v") * yaw_rate_signal(steps))
+
+
 def _result(name: str, bound: str, x: np.ndarray, lo: float, hi: float) -> CheckResult:
     x = x[np.isfinite(x)]
     if x.size == 0:
@@ -157,7 +165,7 @@ def check_trace(steps: pd.DataFrame, bounds: ComfortBounds = ComfortBounds()) ->
     t = _col(steps, "t")
     a = filtered(t, _col(steps, "a"), bounds)
     jerk = filtered(t, _col(steps, "a"), bounds, deriv=1)
-    a_lat = filtered(t, lateral_acceleration(steps), bounds)
+    a_lat = filtered(t, lateral_acceleration_signal(steps), bounds)
     yaw = filtered(t, yaw_rate_signal(steps), bounds)
     ttc = _col(steps, "ttc_s")
     ttc = ttc[np.isfinite(ttc) & (ttc >= 0)]

@@ -127,6 +127,8 @@ def plot_figure3(
         ax.tick_params(labelsize=8)
     ax_v.plot(t, v, color="tab:blue", lw=1.4)
     ax_v.set_ylabel("v [m/s]")
+    if np.isfinite(v).any():
+        ax_v.set_ylim(0.0, max(1.0, float(np.nanmax(v))) * 1.1)
     ax_a.plot(t, a, color="tab:blue", lw=1.4)
     ax_a.set_ylabel("a [m/s²]")
     ax_a.set_xlabel("t [s]")
@@ -197,11 +199,13 @@ def plot_comfort_boxplots(runs: pd.DataFrame, out: Path | None = None) -> Figure
                     data.append(d)
                     pos.append(i + (j - (len(variants) - 1) / 2) * width)
             if data:
-                bp = ax.boxplot(data, positions=pos, widths=width * 0.9, patch_artist=True, showfliers=True,
-                                manage_ticks=False)
+                bp = ax.boxplot(data, positions=pos, widths=width * 0.9, patch_artist=True, showfliers=False,
+                                manage_ticks=False, medianprops={"color": "black"})
                 for patch in bp["boxes"]:
                     patch.set_facecolor(colors[j % len(colors)])
                     patch.set_alpha(0.7)
+                for p_, d in zip(pos, data):  # every run as a dot: small groups stay visible
+                    ax.scatter(np.full(d.size, p_), d, s=8, color="black", alpha=0.6, zorder=3)
                 ax.plot([], [], color=colors[j % len(colors)], lw=6, alpha=0.7, label=var)
         ax.set_xticks(range(len(cats)))
         ax.set_xticklabels(cats)

@@ -503,7 +503,7 @@ def render_markdown(rep: Report) -> str:
     parts.append(f"\nA claimed reduction of X % holds if ours is at least X - {CLAIM_TOLERANCE_PP:g} pp; "
                  f"equal comfort: within {EQUAL_COMFORT_TOLERANCE_PCT:g} %. Sources: runner/paper.py.\n")
     # per category
-    cat = summ[summ["category"] != "all"]
+    cat = summ[summ["category"] != "all"].sort_values(["category", "variant"], kind="stable")
     cols = ["collisions", "collisions_geometric", "goal_rate", "fallbacks", "min_ttc_s", "pass_accel_lon",
             "pass_accel_lat", "pass_jerk_lon", "pass_yaw_rate", "pass_ttc", "pass_comfort",
             "progress_ratio_vs_sumo"]
