@@ -56,6 +56,7 @@ LANE_W = 3.2  # [m]
 HORIZON = 10.0  # [s]
 URBAN_LIMITS = (13.89, 16.67)  # [m/s] 50, 60 km/h
 HIGHWAY_LIMITS = (22.22, 27.78, 33.33)  # [m/s] 80, 100, 120 km/h
+V_MAX = 30.0  # [m/s] no speed above this anywhere
 B_MATCH = 3.0  # [m/s^2] braking the ego may need to match a leader's speed
 Rng = np.random.Generator
 
@@ -197,7 +198,7 @@ class _Scene:
         if any(_overlap(box, b) for b in self.boxes):
             return False
         self.boxes.append(box)
-        v = max(0.0, v)
+        v = float(np.clip(v, 0.0, V_MAX))
         a = 0.0 if v == 0.0 else a
         self.agents.append(Agent(
             id=f"veh{len(self.agents)}", x_m=x, y_m=y, heading_rad=heading, v_mps=round(v, 3),
@@ -271,7 +272,7 @@ def _observation(rng: Rng, ego: _Ego, lanes: tuple[LaneBand, ...], agents: Seque
     x, y, h = ego.course.point(ego.s_m)
     return Observation(
         time_s=round(float(rng.uniform(0.0, 120.0)), 1),
-        ego=EgoState(x_m=round(x, 3), y_m=round(y, 3), heading_rad=h, v_mps=round(ego.v_mps, 3),
+        ego=EgoState(x_m=round(x, 3), y_m=round(y, 3), heading_rad=h, v_mps=round(min(ego.v_mps, V_MAX), 3),
                      a_mps2=round(ego.a_mps2, 3)),
         reference_path=ref,
         lanes=lanes,
@@ -581,7 +582,8 @@ def _red_light(rng: Rng) -> tuple[str, Observation]:
         fronts.append(s)
         s -= length
     if stopped:
-        gap_to_stop = float(rng.uniform(0.5, 5.0)) if n_queue == 0 else float(rng.uniform(1.5, 4.0))
+        # SUMO stops about 1 m before the line and minGap 2.5 m behind a stopped leader
+        gap_to_stop = float(rng.uniform(1.5, 5.0)) if n_queue == 0 else float(rng.uniform(2.5, 4.0))
     else:
         gap_to_stop = max(v_e**2 / (2 * 2.0) + 3.0, float(rng.uniform(10.0, 120.0)))
     d_stop = -s + gap_to_stop  # ego front bumper to stop line
