@@ -1,0 +1,131 @@
+"""The cost terms of J = w_f j_f + w_c j_c + w_v j_v + w_a j_a + w_jerk j_jerk + w_lc j_lc.
+
+Costs belong to edges (graph step k -> k+1 of length dt). Terms sampled along the edge are the
+mean over its fine samples m = 1..n (t_k + m h, h = collision_check_step_s; the start sample
+belongs to the previous edge), and the edge cost is
+
+    J_edge = dt * (w_f mean(j_f) + w_v mean(j_v) + w_a mean(j_a) + w_jerk mean(j_jerk))
+             + dt * w_c j_c(t_{k+1}) + w_lc j_lc
+
+(courtesy is evaluated at the edge's end node; the lane-change term once per started change).
+Every term is >= 0, so the cost-to-go is >= 0 and h_0 = 0 is admissible.
+"""
+
+from __future__ import annotations
+
+import math
+
+from planner.models.idm import IDMParams, idm_acceleration
+from planner.params import CostWeights
+from planner.types import CostTerms
+
+__all__ = [
+    "acceleration_cost",
+    "courtesy_cost",
+    "edge_terms",
+    "following_cost",
+    "follower_deceleration",
+    "jerk_cost",
+    "lane_change_cost",
+    "sum_terms",
+    "velocity_cost",
+]
+
+
+def following_cost(gap_m: float, v_mps: float, s0_m: float, headway_s: float) -> float:
+    """j_f = max(0, 1 - g / (s0 + tau v))^2  [-], in [0, 1] for g >= 0.
+
+    g: bumper gap to the leader's worst-case (slowest) prediction [m]; the desired space-time
+    distance s0 + tau v grows with the ego's speed v. Zero at or beyond the desired gap, 1 at
+    contact. Decreasing in g, increasing in v (used by the heuristic's lower bound).
+    """
+    des = s0_m + headway_s * (v_mps if v_mps > 0.0 else 0.0)
+    x = 1.0 - gap_m / des
+    return x * x if x > 0.0 else 0.0
+
+
+def follower_deceleration(
+    v_f_mps: float,
+    gap_f_m: float,
+    v_ego_mps: float,
+    v_des_f_mps: float,
+    ahead: tuple[float, float] | None,
+    idm: IDMParams,
+) -> tuple[float, float]:
+    """(a_ref, a_ego) [m/s^2] of the vehicle behind the ego (Speidel 2019).
+
+    a_ego = IDM(v_f, gap_f, v_ego): its response with the ego as leader; a_ref = its response
+    without the ego: to `ahead` = (gap [m], speed [m/s]) of the next vehicle beyond the ego, or
+    free road. The courtesy cost is the deceleration the ego adds, see `courtesy_cost`.
+    """
+    a_ego = idm_acceleration(v_f_mps, v_des_f_mps, gap_f_m, v_ego_mps, idm)
+    if ahead is None:
+        a_ref = idm_acceleration(v_f_mps, v_des_f_mps, math.inf, None, idm)
+    else:
+        a_ref = idm_acceleration(v_f_mps, v_des_f_mps, ahead[0], ahead[1], idm)
+    return a_ref, a_ego
+
+
+def courtesy_cost(a_ref_mps2: float, a_ego_mps2: float) -> float:
+    """j_c = max(0, a_ref - a_ego)^2  [(m/s^2)^2]: the square of the deceleration the ego imposes
+    on its follower (its IDM response to the ego, relative to its response without the ego)."""
+    x = a_ref_mps2 - a_ego_mps2
+    return x * x if x > 0.0 else 0.0
+
+
+def velocity_cost(v_mps: float, v_d_mps: float) -> float:
+    """j_v = (v - v_d)^2  [(m/s)^2]; v_d is the desired speed at the ego's s (curvature-limited)."""
+    x = v_mps - v_d_mps
+    return x * x
+
+
+def acceleration_cost(a_mps2: float) -> float:
+    """j_a = a^2  [(m/s^2)^2]."""
+    return a_mps2 * a_mps2
+
+
+def jerk_cost(jerk_mps3: float) -> float:
+    """j_jerk = jerk^2  [(m/s^3)^2]. For a constant-jerk edge exact; otherwise the mean of the
+    squared finite-difference jerk over the fine samples, which is >= ((a_{k+1} - a_k) / dt)^2
+    (Jensen), the bound the heuristic uses."""
+    return jerk_mps3 * jerk_mps3
+
+
+def lane_change_cost(started: bool) -> float:
+    """j_lc = 1 for an edge that starts a lane change, else 0  [-]."""
+    return 1.0 if started else 0.0
+
+
+def edge_terms(
+    w: CostWeights,
+    dt_s: float,
+    mean_f: float,
+    j_c: float,
+    mean_v: float,
+    mean_a: float,
+    mean_jerk: float,
+    started_lc: bool,
+) -> tuple[float, float, float, float, float, float]:
+    """The weighted terms (following, courtesy, velocity, acceleration, jerk, lane change) of one
+    edge (module docstring); their sum is J_edge."""
+    return (
+        dt_s * w.w_f * mean_f,
+        dt_s * w.w_c * j_c,
+        dt_s * w.w_v * mean_v,
+        dt_s * w.w_a * mean_a,
+        dt_s * w.w_jerk * mean_jerk,
+        w.w_lc * lane_change_cost(started_lc),
+    )
+
+
+def sum_terms(edges: list[tuple[float, float, float, float, float, float]]) -> CostTerms:
+    """CostTerms of a path from its edges' weighted terms."""
+    f = c = v = a = j = lc = 0.0
+    for e in edges:
+        f += e[0]
+        c += e[1]
+        v += e[2]
+        a += e[3]
+        j += e[4]
+        lc += e[5]
+    return CostTerms(following=f, courtesy=c, velocity=v, acceleration=a, jerk=j, lane_change=lc)

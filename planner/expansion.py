@@ -1,0 +1,401 @@
+"""Node expansion: the actions of the paper, the action selection of each variant, forward
+simulation with kinematic and collision checks at the fine step.
+
+Actions (planner/params.py has the numbers):
+- acceleration targets a_i, constant jerk (a_i - a_k)/dt, only where |a_i - a_k| <= 1.9 m/s^2;
+  a step that would drive v below 0 stops there and stands (const_jerk_step_clamped);
+- IDM target a_idm (leader in the node's band closer than max(follow_range, follow_time v)),
+  clipped to [max(idm_min, a_k - 1.9), a_k + 1.9];
+- velocity targets v_d (desired speed at s) and v_0 = 0, jerk-limited profile, only where
+  reached within dt (and without exceeding the jerk limit);
+- lane changes to the band left / right (Pure Pursuit, simulate_lateral) combined with the
+  acceleration targets (1.9 rule); a started change continues (with any acceleration target)
+  until |d - d_target| < lane_change_done_m.
+
+Selection (`ActionSelection`): proposed = IDM while following with the 0.5 m/s^2 exclusion of
+nearby a_i, velocity targets, lane changes only where MOBIL says change (safe and incentive);
+passive (Lenz 2016) = every applicable action, no exclusion, no MOBIL; baseline (Hubmann 2016 /
+Speidel 2019) = acceleration targets and lane changes only.
+
+A child is generated only if every fine sample (t_k + m h, m = 1..n) passes: band exists,
+lateral acceleration v^2 |kappa| <= lat_accel_max (lane keeping; Pure Pursuit checks its own
+limits), and no prediction entry overlaps the ego box [s - L - gap_rear, s + gap_front] in the
+bands it occupies (both bands during a lane change). Rear traffic (Entry.rear) is only a
+collision while lane keeping if it reaches past the ego's front (module prediction).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from planner.costs import (
+    courtesy_cost,
+    edge_terms,
+    follower_deceleration,
+    following_cost,
+)
+from planner.models.idm import idm_acceleration
+from planner.models.mobil import mobil_lane_change
+from planner.models.pure_pursuit import simulate_lateral
+from planner.models.transitions import const_jerk_sample, stops_within, velocity_profile
+from planner.prediction import VEHICLE, Entry, Scene
+
+__all__ = ["ActionSelection", "BASELINE", "PASSIVE", "PROPOSED", "Node", "expand", "make_root", "neighbors"]
+
+_INF = math.inf
+
+
+@dataclass(frozen=True)
+class ActionSelection:
+    """Which actions a variant expands where (module docstring)."""
+
+    name: str
+    use_idm: bool
+    idm_exclusion: bool
+    velocity_targets: bool
+    mobil_gating: bool
+    lane_changes: bool = True
+
+
+PROPOSED = ActionSelection("proposed", use_idm=True, idm_exclusion=True, velocity_targets=True, mobil_gating=True)
+PASSIVE = ActionSelection("passive", use_idm=True, idm_exclusion=False, velocity_targets=True, mobil_gating=False)
+BASELINE = ActionSelection("baseline", use_idm=False, idm_exclusion=False, velocity_targets=False, mobil_gating=False)
+
+
+class Node:
+    """x_k = [s, d, theta, kappa, v, a] at step k, plus lane bookkeeping and search data.
+
+    theta: heading relative to the path [rad]; lane: band the manoeuvre started in; target: band
+    aimed at; lc: a lateral manoeuvre (Pure Pursuit) is running; terms: weighted edge terms.
+    """
+
+    __slots__ = ("k", "s", "d", "theta", "kappa", "v", "a", "lane", "target", "lc", "parent", "action", "g", "terms")
+
+    def __init__(self, k, s, d, theta, kappa, v, a, lane, target, lc, parent, action, g, terms):
+        self.k = k
+        self.s = s
+        self.d = d
+        self.theta = theta
+        self.kappa = kappa
+        self.v = v
+        self.a = a
+        self.lane = lane
+        self.target = target
+        self.lc = lc
+        self.parent = parent
+        self.action = action
+        self.g = g
+        self.terms = terms
+
+    def key(self) -> tuple:
+        """Identity of the state for duplicate detection (identical states only)."""
+        if self.lc:
+            return (self.k, self.lane, self.target, round(self.s, 6), round(self.v, 6), round(self.a, 6),
+                    round(self.d, 5), round(self.theta, 6), round(self.kappa, 6))
+        return (self.k, self.lane, round(self.s, 6), round(self.v, 6), round(self.a, 6))
+
+    def __repr__(self) -> str:
+        return (f"Node(k={self.k} s={self.s:.2f} d={self.d:.2f} v={self.v:.2f} a={self.a:.2f} lane={self.lane}"
+                f"{'->' + str(self.target) if self.lc else ''} {self.action} g={self.g:.3f})")
+
+
+_ZERO = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def make_root(sc: Scene) -> Node:
+    """Root node from the scene's ego state; off-centre by more than lane_center_snap_m means a
+    running lateral manoeuvre towards the centre of the band the ego is in."""
+    seg = sc.band_at(sc.lane0, sc.s0_m)
+    dc = seg[2] if seg is not None else 0.0
+    lc = abs(sc.d0_m - dc) >= sc.params.lane_center_snap_m or abs(sc.theta0_rad) > 0.05
+    return Node(0, sc.s0_m, sc.d0_m, sc.theta0_rad, sc.kappa0_1pm, sc.v0_mps, sc.a0_mps2, sc.lane0, sc.lane0, lc,
+                None, "root", 0.0, _ZERO)
+
+
+def _leader(lst: list[Entry], s: float) -> Entry | None:
+    for e in lst:
+        if e.rear_m >= s:
+            return e
+    return None
+
+
+def neighbors(lst: list[Entry], s: float, length: float):
+    """(leader (gap, v_lo), follower (gap, v_hi), overlap) of an ego box [s - length, s] in one
+    band's entry list; gaps bumper to bumper [m]. overlap: some entry intersects the box."""
+    lead = None
+    fol = None
+    fol_front = -_INF
+    over = False
+    rear = s - length
+    for e in lst:
+        if e.rear_m >= s:
+            lead = (e.rear_m - s, e.v_lo_mps)
+            break
+        if e.front_m <= rear:
+            if e.kind == VEHICLE and e.front_m > fol_front:
+                fol_front = e.front_m
+                fol = (rear - e.front_m, e.v_hi_mps)
+        else:
+            over = True
+    return lead, fol, over
+
+
+def _check(lst: list[Entry], s: float, rear_lim: float, front_lim: float, skip_rear: bool) -> float:
+    """Gap to the leader (inf if none) or -1.0 on a collision (module docstring)."""
+    for e in lst:
+        if e.rear_m >= s:
+            return -1.0 if e.rear_m < front_lim else e.rear_m - s
+        if e.front_m > rear_lim:
+            if skip_rear and e.rear and e.front_m <= s:
+                continue
+            return -1.0
+    return _INF
+
+
+def _courtesy(sc: Scene, band: int, j: int, s: float, v: float, lead_gap: float, lead_v: float) -> float:
+    """Courtesy cost j_c at fine index j for the follower of the ego in `band` (costs)."""
+    p = sc.params
+    L = sc.ego_length_m
+    rear = s - L
+    fol = None
+    best = -_INF
+    for e in sc.occ[band][j]:
+        if e.rear_m >= rear:
+            break
+        if e.kind == VEHICLE and e.front_m <= rear and e.front_m > best:
+            if e.rear and band == sc.lane0:
+                continue  # its own follower from the start: the ego did not pull in front of it
+            best = e.front_m
+            fol = e
+    if fol is None or rear - fol.front_m > 80.0:
+        return 0.0
+    gap_f = rear - fol.front_m
+    ahead = None if lead_gap == _INF else (gap_f + L + lead_gap, lead_v)
+    vdes = fol.v_hi_mps if fol.v_hi_mps > 1.0 else 1.0
+    a_ref, a_ego = follower_deceleration(fol.v_hi_mps, gap_f, v, vdes, ahead, p.idm)
+    return courtesy_cost(a_ref, a_ego)
+
+
+def _keep_child(node: Node, sc: Scene, ss, vs, as_, jerk_sq: float, label: str) -> Node | None:
+    """Check and cost a lane-keeping edge given its fine samples (m = 1..n)."""
+    p = sc.params
+    w = p.weights
+    band = node.lane
+    lists = sc.occ[band]
+    L = sc.ego_length_m
+    g_front, g_rear = p.gap_front_m, p.gap_rear_m
+    s0f, tau = p.follow_gap_s0_m, p.follow_headway_s
+    lat_max = p.lat_accel_max_mps2
+    j = node.k * sc.n_sub
+    sum_f = sum_v = sum_a = 0.0
+    gap = _INF
+    lead_v = 0.0
+    for m in range(len(ss)):
+        s, v, a = ss[m], vs[m], as_[m]
+        j += 1
+        if v * v * abs(sc.kappa_at(s)) > lat_max:
+            return None
+        lst = lists[j]
+        gap = _check(lst, s, s - L - g_rear, s + g_front, True) if lst else _INF
+        if gap < 0.0:
+            return None
+        if gap != _INF:
+            sum_f += following_cost(gap, v, s0f, tau)
+        x = v - sc.vd_at(s)
+        sum_v += x * x
+        sum_a += a * a
+    n = len(ss)
+    s, v, a = ss[-1], vs[-1], as_[-1]
+    seg = sc.band_at(band, s)
+    if seg is None:
+        return None
+    if gap != _INF:
+        e = _leader(lists[j], s)
+        lead_v = e.v_lo_mps if e is not None else 0.0
+    jc = _courtesy(sc, band, j, s, v, gap, lead_v)
+    terms = edge_terms(w, p.dt_s, sum_f / n, jc, sum_v / n, sum_a / n, jerk_sq, False)
+    g = node.g + terms[0] + terms[1] + terms[2] + terms[3] + terms[4] + terms[5]
+    return Node(node.k + 1, s, seg[2], 0.0, sc.kappa_at(s), v, a, band, band, False, node, label, g, terms)
+
+
+def _accel_child(node: Node, sc: Scene, a_t: float, label: str) -> Node | None:
+    """Constant-jerk edge to a_t, standing still from the first v = 0 on."""
+    dt = sc.params.dt_s
+    h = sc.fine_dt_s
+    n = sc.n_sub
+    s, v, a = node.s, node.v, node.a
+    jerk = (a_t - a) / dt
+    t_stop = stops_within(v, a, jerk, dt)
+    if t_stop is not None:
+        s_stop, _, _ = const_jerk_sample(s, v, a, jerk, t_stop)
+    ss, vs, as_ = [], [], []
+    for m in range(1, n + 1):
+        t = m * h if m < n else dt
+        if t_stop is not None and t >= t_stop:
+            ss.append(s_stop)
+            vs.append(0.0)
+            as_.append(0.0)
+        else:
+            t2 = t * t
+            ss.append(s + v * t + 0.5 * a * t2 + jerk * t2 * t / 6.0)
+            vs.append(v + a * t + 0.5 * jerk * t2)
+            as_.append(a + jerk * t)
+    return _keep_child(node, sc, ss, vs, as_, jerk * jerk, label)
+
+
+def _profile_child(node: Node, sc: Scene, v_t: float, label: str) -> Node | None:
+    p = sc.params
+    prof = velocity_profile(node.v, node.a, v_t, p.velocity)
+    if prof.duration_s > p.dt_s + 1e-9 or prof.jerk_limit_exceeded:
+        return None
+    h = sc.fine_dt_s
+    n = sc.n_sub
+    ss, vs, as_ = [], [], []
+    jsq = 0.0
+    a_prev = node.a
+    for m in range(1, n + 1):
+        t = m * h if m < n else p.dt_s
+        so, v, a = prof.sample(t)
+        if v < -1e-9:
+            return None
+        ss.append(node.s + so)
+        vs.append(v if v > 0.0 else 0.0)
+        as_.append(a)
+        x = (a - a_prev) / h
+        jsq += x * x
+        a_prev = a
+    return _keep_child(node, sc, ss, vs, as_, jsq / n, label)
+
+
+def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, label: str) -> Node | None:
+    """A Pure-Pursuit step towards band `target`, checked in the origin and target bands."""
+    p = sc.params
+    seg_t = sc.band_at(target, node.s)
+    if seg_t is None:
+        return None
+    ro = simulate_lateral(sc.frame, node.s, node.d, node.theta, node.kappa, node.v, node.a, a_t, seg_t[2],
+                          p.dt_s, p.pure_pursuit, p.lateral)
+    if ro is None:
+        return None
+    w = p.weights
+    L = sc.ego_length_m
+    g_front, g_rear = p.gap_front_m, p.gap_rear_m
+    s0f, tau = p.follow_gap_s0_m, p.follow_headway_s
+    lists_o, lists_t = sc.occ[node.lane], sc.occ[target]
+    same = node.lane == target
+    ratio = max(1, int(round(sc.fine_dt_s / p.pure_pursuit.step_s)))
+    idx = list(range(ratio - 1, len(ro.t_samples), ratio))
+    if idx[-1] != len(ro.t_samples) - 1:
+        idx.append(len(ro.t_samples) - 1)
+    idx = idx[: sc.n_sub]
+    j = node.k * sc.n_sub
+    sum_f = sum_v = sum_a = 0.0
+    gap = _INF
+    for i in idx:
+        s, v, a = ro.s_samples[i], ro.v_samples[i], ro.a_samples[i]
+        j += 1
+        if sc.band_at(target, s) is None:
+            return None
+        lo, hi = s - L - g_rear, s + g_front
+        g1 = _check(lists_o[j], s, lo, hi, True) if lists_o[j] else _INF
+        if g1 < 0.0:
+            return None
+        g2 = g1 if same else (_check(lists_t[j], s, lo, hi, False) if lists_t[j] else _INF)
+        if g2 < 0.0:
+            return None
+        gap = g1 if g1 < g2 else g2
+        if gap != _INF:
+            sum_f += following_cost(gap, v, s0f, tau)
+        x = v - sc.vd_at(s)
+        sum_v += x * x
+        sum_a += a * a
+    n = len(idx)
+    jerk = (a_t - node.a) / p.dt_s
+    done = abs(ro.d - seg_t[2]) < p.lane_change_done_m
+    s, v, a = ro.s, ro.v, ro.a
+    band_now = target if abs(ro.d - seg_t[2]) < abs(ro.d - (sc.band_at(node.lane, s) or seg_t)[2]) else node.lane
+    lead_v = 0.0
+    if gap != _INF:
+        e = _leader(sc.occ[band_now][j], s)
+        lead_v = e.v_lo_mps if e is not None else 0.0
+    jc = _courtesy(sc, band_now, j, s, v, gap, lead_v)
+    terms = edge_terms(w, p.dt_s, sum_f / n, jc, sum_v / n, sum_a / n, jerk * jerk, started)
+    g = node.g + terms[0] + terms[1] + terms[2] + terms[3] + terms[4] + terms[5]
+    if done:
+        seg = sc.band_at(target, s)
+        return Node(node.k + 1, s, seg[2], 0.0, sc.kappa_at(s), v, a, target, target, False, node, label, g, terms)
+    return Node(node.k + 1, s, ro.d, ro.theta_rel, ro.kappa, v, a, node.lane, target, True, node, label, g, terms)
+
+
+def _fmt(a: float) -> str:
+    return f"a={a:+g}"
+
+
+def _mobil_ok(node: Node, sc: Scene, target: int, direction: int) -> bool:
+    p = sc.params
+    j = node.k * sc.n_sub
+    L = sc.ego_length_m
+    lead_now, fol_now, _ = neighbors(sc.occ[node.lane][j], node.s, L)
+    lead_t, fol_t, over = neighbors(sc.occ[target][j], node.s, L)
+    if over:
+        return False
+    dec = mobil_lane_change(node.v, sc.vd_at(node.s), lead_now, lead_t, fol_now, fol_t, p.idm, p.mobil,
+                            ego_length_m=L, direction=direction)
+    return dec.change and dec.safe
+
+
+def expand(node: Node, sc: Scene, sel: ActionSelection) -> list[Node]:
+    """Children of `node` under the variant's action selection (module docstring)."""
+    p = sc.params
+    out: list[Node] = []
+    da = p.max_accel_change_mps2 + 1e-9
+    a_k = node.a
+    targets = [a_i for a_i in p.accel_targets_mps2 if abs(a_i - a_k) <= da]
+    if node.lc:  # a running lane change continues with any acceleration target
+        for a_i in targets:
+            c = _lc_child(node, sc, a_i, node.target, False, f"lc {_fmt(a_i)}")
+            if c is not None:
+                out.append(c)
+        return out
+    j = node.k * sc.n_sub
+    lst = sc.occ[node.lane][j]
+    vd = sc.vd_at(node.s)
+    a_idm = None
+    if sel.use_idm and lst:
+        e = _leader(lst, node.s)
+        if e is not None:
+            gap = e.rear_m - node.s
+            if gap < max(p.follow_range_m, p.follow_time_s * node.v):
+                a_idm = idm_acceleration(node.v, vd, gap, e.v_lo_mps, p.idm)
+                lo = max(p.idm_min_accel_mps2, a_k - p.max_accel_change_mps2)
+                hi = a_k + p.max_accel_change_mps2
+                a_idm = lo if a_idm < lo else (hi if a_idm > hi else a_idm)
+    for a_i in targets:
+        if sel.idm_exclusion and a_idm is not None and abs(a_i - a_idm) <= p.idm_exclusion_mps2:
+            continue
+        c = _accel_child(node, sc, a_i, _fmt(a_i))
+        if c is not None:
+            out.append(c)
+    if a_idm is not None:
+        c = _accel_child(node, sc, a_idm, "idm")
+        if c is not None:
+            out.append(c)
+    if sel.velocity_targets:
+        for v_t, label in ((vd, "v_d"), (0.0, "v_0")):
+            c = _profile_child(node, sc, v_t, label)
+            if c is not None:
+                out.append(c)
+    if sel.lane_changes:
+        for direction in (1, -1):
+            tgt = node.lane + direction
+            if tgt not in sc.bands or sc.band_at(tgt, node.s) is None:
+                continue
+            if sel.mobil_gating and not _mobil_ok(node, sc, tgt, direction):
+                continue
+            name = "lc_left" if direction > 0 else "lc_right"
+            for a_i in targets:
+                c = _lc_child(node, sc, a_i, tgt, True, f"{name} {_fmt(a_i)}")
+                if c is not None:
+                    out.append(c)
+    return out

@@ -1,0 +1,102 @@
+"""Parameters of the behavior planner: frozen dataclasses, units in the field names.
+
+`PlannerParams` composes the parameters of the models (IDM, MOBIL, Pure Pursuit, the
+jerk-limited velocity profile, the fallback) with the planner's own: graph step and horizon,
+action set, safety margins, cost weights (`CostWeights`) and the search deadline.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from planner.fallback import FallbackParams
+from planner.models.idm import IDMParams
+from planner.models.mobil import MOBILParams
+from planner.models.pure_pursuit import LateralLimits, PurePursuitParams
+from planner.models.transitions import VelocityLimits
+
+__all__ = ["CostWeights", "PlannerParams"]
+
+
+@dataclass(frozen=True)
+class CostWeights:
+    """Weights of J = w_f j_f + w_c j_c + w_v j_v + w_a j_a + w_jerk j_jerk + w_lc j_lc.
+
+    The terms (planner/costs.py) are per-edge means over the edge's fine samples, in the units
+    noted there: j_f [-] in [0, 1], j_c [(m/s^2)^2], j_v [(m/s)^2], j_a [(m/s^2)^2],
+    j_jerk [(m/s^3)^2], j_lc [-] (1 per started lane change). Each edge lasts dt, so the
+    weights are "per second of driving".
+    """
+
+    w_f: float = 4.0
+    w_c: float = 2.0
+    w_v: float = 0.3
+    w_a: float = 0.5
+    w_jerk: float = 0.5
+    w_lc: float = 3.0
+
+
+@dataclass(frozen=True)
+class PlannerParams:
+    """All parameters of one planner instance (defaults: the paper's values where it has them)."""
+
+    # Graph.
+    dt_s: float = 1.0  # graph step [s]
+    horizon_s: float = 10.0  # planning horizon t_hor [s]
+    collision_check_step_s: float = 0.2  # fine step of forward simulation and checks [s] (<= 0.2)
+    deadline_ms: float = 100.0  # search wall-clock budget [ms]; then the fallback is returned
+    # Longitudinal actions.
+    accel_targets_mps2: tuple[float, ...] = (-2.0, -1.0, 0.0, 1.0, 2.0)
+    max_accel_change_mps2: float = 1.9  # |a_{k+1} - a_k| bound for acceleration targets [m/s^2]
+    idm_exclusion_mps2: float = 0.5  # while following, expand a_i only if |a_i - a_idm| > this
+    idm_min_accel_mps2: float = -3.0  # the IDM target is clipped to >= this [m/s^2]
+    follow_range_m: float = 60.0  # a leader closer than max(this, follow_time_s v) => car-following
+    follow_time_s: float = 5.0  # [s]
+    # Lateral / kinematics.
+    lat_accel_comfort_mps2: float = 2.0  # curvature speed limit v_d <= sqrt(this / |kappa|)
+    lat_accel_max_mps2: float = 4.0  # hard limit v^2 |kappa| <= this on lane-keeping edges
+    lane_change_done_m: float = 0.25  # |d - d_target| below this ends a lane change [m]
+    lane_center_snap_m: float = 0.3  # root |d - d_center| below this counts as lane keeping [m]
+    # Safety margins (collision checks against every prediction).
+    gap_front_m: float = 2.0  # min. bumper gap to a vehicle / virtual obstacle ahead [m]
+    gap_rear_m: float = 1.0  # min. gap behind the ego's rear to a vehicle it pulls in front of [m]
+    lat_margin_m: float = 0.3  # lateral margin added to the half widths [m]
+    stop_line_margin_m: float = 1.0  # the ego's front stays this far before a must-stop line [m]
+    # Predictions.
+    accel_uncertainty_mps2: float = 1.0  # agents: predictions at a = 0 and a = +-this [m/s^2]
+    yield_buffer_s: float = 1.0  # conflict zone blocked this long before / after the agent [s]
+    aligned_heading_rad: float = 0.6  # |heading difference| below this: driving along a band
+    relevance_radius_m: float = 250.0  # agents farther from the ego than this are ignored [m]
+    # Following cost: desired gap s0 + tau v.
+    follow_gap_s0_m: float = 4.0  # [m]
+    follow_headway_s: float = 1.8  # [s]
+    # Models.
+    idm: IDMParams = field(default_factory=IDMParams)
+    mobil: MOBILParams = field(default_factory=MOBILParams)
+    pure_pursuit: PurePursuitParams = field(default_factory=PurePursuitParams)
+    lateral: LateralLimits = field(default_factory=LateralLimits)
+    velocity: VelocityLimits = field(default_factory=VelocityLimits)
+    fallback: FallbackParams = field(default_factory=FallbackParams)
+    weights: CostWeights = field(default_factory=CostWeights)
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.collision_check_step_s <= 0.2 + 1e-12:
+            raise ValueError(f"collision_check_step_s must be in (0, 0.2] s, got {self.collision_check_step_s}")
+        if self.dt_s <= 0 or self.horizon_s < self.dt_s:
+            raise ValueError(f"need 0 < dt_s <= horizon_s, got dt_s={self.dt_s}, horizon_s={self.horizon_s}")
+        n = self.dt_s / self.collision_check_step_s
+        if abs(n - round(n)) > 1e-9:
+            raise ValueError(f"dt_s ({self.dt_s}) must be a multiple of collision_check_step_s")
+        k = self.horizon_s / self.dt_s
+        if abs(k - round(k)) > 1e-9:
+            raise ValueError(f"horizon_s ({self.horizon_s}) must be a multiple of dt_s ({self.dt_s})")
+
+    @property
+    def n_steps(self) -> int:
+        """Graph steps T = horizon / dt."""
+        return int(round(self.horizon_s / self.dt_s))
+
+    @property
+    def n_sub(self) -> int:
+        """Fine samples per graph step."""
+        return int(round(self.dt_s / self.collision_check_step_s))

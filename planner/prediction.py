@@ -1,0 +1,377 @@
+"""Predictions of the other vehicles, mapped into the ego's path coordinates once per cycle.
+
+Every agent drives along its own path (`Agent.path`) with one of a set of accelerations:
+a = 0 (constant velocity) and a = +-accel_uncertainty (the bounds of the simulation's uniform
+random acceleration), clamped at v >= 0:
+
+    u_p(t) = u_0 + v t + a_p t^2 / 2       (until v + a_p t = 0, then standing)   [m along its path]
+
+Each predicted box (length, width, heading) is mapped to the ego's Frenet frame: centre (s, d),
+relative heading phi, projected half extents
+
+    sh = L/2 |cos phi| + W/2 |sin phi|,   dh = L/2 |sin phi| + W/2 |cos phi|.
+
+The agent occupies lane band b at fine time index j when |d - d_b| < dh + W_ego/2 + lat_margin.
+One `Entry` per (band, j, agent) holds the union over its predictions: the smallest rear
+(worst case for the ego behind it: rear_m, v_lo_mps) and the largest front (worst case for the
+ego ahead of it: front_m, v_hi_mps).
+
+Right of way (`Agent.ego_must_yield`):
+- agent yields (False): samples that cross the ego's lanes non-aligned, and that the agent was
+  not already in at t = 0, are dropped (the agent waits before the conflict); aligned samples
+  (it drives in one of the ego's lanes) are always kept as obstacles.
+- ego yields (True): in addition to the physical boxes the conflict zone [s_in, s_out] (the
+  part of the ego path its boxes cover where it enters the ego's lanes) is blocked in every
+  band from yield_buffer_s before its earliest predicted entry until yield_buffer_s after its
+  latest predicted exit (or the horizon). Not applied if the ego's front is already past s_in.
+Rear traffic: an agent behind the ego in its lane at t = 0 (aligned, front behind the ego's
+rear) is flagged `rear`; while the ego keeps its lane it is that vehicle's duty to keep its
+distance, so lane-keeping checks only reject it overlapping the ego's front (see expansion).
+
+Virtual static obstacles (kind STATIC, in their band for all j): must-stop lines (all bands,
+rear at s_stop - stop_line_margin + gap_front so the ego's front stays stop_line_margin before
+the line), and the end of every band that ends before the path does. The route goal is not an
+obstacle. All results are plain Python lists so per-node lookups cost no numpy calls.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from planner.frenet import FrenetFrame
+from planner.params import PlannerParams
+from planner.types import Agent, LaneBand, Observation
+
+__all__ = ["VEHICLE", "STATIC", "CONFLICT", "Entry", "Scene", "build_scene", "predict_along_path"]
+
+VEHICLE, STATIC, CONFLICT = 0, 1, 2
+_INF = math.inf
+
+
+class Entry:
+    """Occupied s-interval of one obstacle in one band at one fine time (see module docstring)."""
+
+    __slots__ = ("rear_m", "front_m", "v_lo_mps", "v_hi_mps", "rear", "kind", "agent")
+
+    def __init__(self, rear_m, front_m, v_lo_mps, v_hi_mps, rear, kind, agent):
+        self.rear_m = rear_m
+        self.front_m = front_m
+        self.v_lo_mps = v_lo_mps
+        self.v_hi_mps = v_hi_mps
+        self.rear = rear
+        self.kind = kind
+        self.agent = agent
+
+    def __repr__(self) -> str:
+        return f"Entry({self.agent} kind={self.kind} [{self.rear_m:.2f}, {self.front_m:.2f}] v={self.v_lo_mps:.2f}..{self.v_hi_mps:.2f})"
+
+
+@dataclass(eq=False)
+class Scene:
+    """Everything the search needs for one plan() call, precomputed.
+
+    occ[offset][j]: Entries in band `offset` at fine time j * fine_dt_s, sorted by rear_m.
+    bands[offset]: (s_start, s_end, d_center, width) segments of that band.
+    vd_list[i]: desired speed at s = vd_s0 + i * vd_ds (min of desired, speed limit and the
+    curvature limit sqrt(lat_accel_comfort / |kappa|)); kappa_list on the same grid;
+    vd_suffix_max / vd_suffix_min: max / min of vd_list from index i to the end.
+    """
+
+    frame: FrenetFrame
+    params: PlannerParams
+    s0_m: float
+    d0_m: float
+    theta0_rad: float  # ego heading relative to the path at s0
+    kappa0_1pm: float
+    v0_mps: float
+    a0_mps2: float
+    lane0: int
+    ego_length_m: float
+    ego_width_m: float
+    n_steps: int
+    n_sub: int
+    fine_dt_s: float
+    bands: dict[int, list[tuple[float, float, float, float]]]
+    occ: dict[int, list[list[Entry]]]
+    vd_s0: float
+    vd_ds: float
+    vd_list: list[float]
+    kappa_list: list[float]
+    vd_suffix_max: list[float]
+    vd_suffix_min: list[float]
+    goal_s_m: float
+    single_lane: bool
+    desired_speed_mps: float
+    speed_limit_mps: float
+    agent_ids: list[str]
+
+    def band_at(self, offset: int, s: float) -> tuple[float, float, float, float] | None:
+        for seg in self.bands.get(offset, ()):
+            if seg[0] <= s <= seg[1]:
+                return seg
+        return None
+
+    def vd_at(self, s: float) -> float:
+        i = int((s - self.vd_s0) / self.vd_ds)
+        n = len(self.vd_list)
+        return self.vd_list[0 if i < 0 else (n - 1 if i >= n else i)]
+
+    def kappa_at(self, s: float) -> float:
+        i = int((s - self.vd_s0) / self.vd_ds)
+        n = len(self.kappa_list)
+        return self.kappa_list[0 if i < 0 else (n - 1 if i >= n else i)]
+
+    def vd_range_from(self, s: float) -> tuple[float, float]:
+        """(min, max) desired speed over [s, end of grid]."""
+        i = int((s - self.vd_s0) / self.vd_ds)
+        n = len(self.vd_list)
+        i = 0 if i < 0 else (n - 1 if i >= n else i)
+        return self.vd_suffix_min[i], self.vd_suffix_max[i]
+
+
+def predict_along_path(u0: float, v0: float, accels: tuple[float, ...], t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Arc length u [m] and speed v [m/s] along the agent's path, shape (len(accels), len(t)),
+    for constant accelerations clamped at standstill (module docstring)."""
+    a = np.asarray(accels, dtype=float)[:, None]
+    tt = t[None, :]
+    v = v0 + a * tt
+    t_stop = np.where(a < 0, v0 / np.maximum(-a, 1e-12), np.inf)
+    te = np.minimum(tt, t_stop)
+    u = u0 + v0 * te + 0.5 * a * te * te
+    return u, np.maximum(v, 0.0)
+
+
+def _project(frame: FrenetFrame, xs: np.ndarray, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Vectorised orthogonal projection onto the nearest segment of the ego path: (s, d).
+
+    Cheaper than FrenetFrame.to_frenet_many (python loop per point); differs from the exact
+    inverse only by d * (heading change at a vertex), which is negligible for obstacle mapping.
+    """
+    px, py = frame.x, frame.y
+    dx, dy = np.diff(px), np.diff(py)
+    seg = np.hypot(dx, dy)
+    ux, uy = dx / seg, dy / seg
+    rx = xs[:, None] - px[None, :-1]
+    ry = ys[:, None] - py[None, :-1]
+    t = rx * ux + ry * uy
+    tc = np.clip(t, 0.0, seg)
+    d2 = (rx - tc * ux) ** 2 + (ry - tc * uy) ** 2
+    i = np.argmin(d2, axis=1)
+    r = np.arange(len(xs))
+    ti = t[r, i]
+    # beyond the ends: linear extension of the end segments
+    ti = np.where((i > 0) & (ti < 0.0), np.maximum(ti, 0.0), ti)
+    ti = np.where((i < len(seg) - 1) & (ti > seg[i]), np.minimum(ti, seg[i]), ti)
+    s = frame.s_vertices[i] + ti
+    d = -rx[r, i] * uy[i] + ry[r, i] * ux[i]
+    return s, d
+
+
+def _wrap(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def _agent_path_arrays(agent: Agent) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    x, y = np.asarray(agent.path.x, float), np.asarray(agent.path.y, float)
+    seg = np.hypot(np.diff(x), np.diff(y))
+    keep = np.concatenate(([True], seg > 1e-6))
+    x, y = x[keep], y[keep]
+    seg = np.hypot(np.diff(x), np.diff(y))
+    u = np.concatenate(([0.0], np.cumsum(seg)))
+    h = np.unwrap(np.arctan2(np.diff(y), np.diff(x)))
+    return x, y, u, h
+
+
+def _band_table(lanes: tuple[LaneBand, ...]) -> dict[int, list[tuple[float, float, float, float]]]:
+    bands: dict[int, list[tuple[float, float, float, float]]] = {}
+    for b in lanes:
+        bands.setdefault(b.offset, []).append((b.s_start_m, b.s_end_m, b.d_center_m, b.width_m))
+    for v in bands.values():
+        v.sort()
+    return bands
+
+
+def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene:
+    """Precompute the predictions, occupancies and desired-speed grid for one planning cycle."""
+    ego = obs.ego
+    T, n_sub = p.n_steps, p.n_sub
+    h = p.collision_check_step_s
+    n_fine = T * n_sub + 1
+    t = np.arange(n_fine) * h
+    s0, d0 = frame.to_frenet(ego.x_m, ego.y_m)
+    theta0 = math.remainder(ego.heading_rad - frame.heading(s0), 2.0 * math.pi)
+    bands = _band_table(obs.lanes) if obs.lanes else {0: [(-_INF, _INF, 0.0, 3.5)]}
+    lane0 = min(
+        bands,
+        key=lambda o: min((abs(d0 - seg[2]) if seg[0] - 1 <= s0 <= seg[1] + 1 else _INF) for seg in bands[o]),
+    )
+    occ: dict[int, list[list[Entry]]] = {o: [[] for _ in range(n_fine)] for o in bands}
+    half_ego = 0.5 * ego.width_m + p.lat_margin_m
+    ego_rear0 = s0 - ego.length_m
+
+    # --- virtual static obstacles -----------------------------------------------------------
+    def add_static(offsets, rear_m: float, name: str) -> None:
+        e = Entry(rear_m, rear_m + 1.0, 0.0, 0.0, False, STATIC, name)
+        for o in offsets:
+            for lst in occ[o]:
+                lst.append(e)
+
+    for sl in obs.stop_lines:
+        if not sl.must_stop or sl.s_m < s0 - 0.5:
+            continue
+        room = sl.s_m - p.stop_line_margin_m - s0
+        if sl.state == "y" and (room <= 0 or ego.v_mps**2 / (2.0 * room) > 3.0):
+            continue  # amber too late to stop comfortably: go on
+        add_static(bands.keys(), sl.s_m - p.stop_line_margin_m + p.gap_front_m, f"stop@{sl.s_m:.1f}")
+    for o, segs in bands.items():
+        for k, seg in enumerate(segs):
+            nxt = segs[k + 1][0] if k + 1 < len(segs) else _INF
+            if seg[1] < frame.length - 1.0 and nxt > seg[1] + 1.0 and seg[1] > s0 - 1.0:
+                add_static([o], seg[1], f"lane_end{o}@{seg[1]:.1f}")
+
+    # --- agents -----------------------------------------------------------------------------
+    accels = (0.0, p.accel_uncertainty_mps2, -p.accel_uncertainty_mps2)
+    ids = []
+    for agent in obs.agents:
+        if math.hypot(agent.x_m - ego.x_m, agent.y_m - ego.y_m) > p.relevance_radius_m:
+            continue
+        ids.append(agent.id)
+        _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, ego.length_m)
+
+    for lists in occ.values():
+        for lst in lists:
+            if len(lst) > 1:
+                lst.sort(key=lambda e: e.rear_m)
+
+    # --- desired speed grid -----------------------------------------------------------------
+    ds = 1.0
+    vd_s0 = s0 - 5.0
+    s_grid = np.arange(vd_s0, max(frame.length, s0 + 1.0) + 400.0, ds)
+    kap = frame.curvature_many(np.minimum(s_grid, frame.length))
+    kap = np.where(s_grid > frame.length, 0.0, kap)
+    v_free = min(obs.desired_speed_mps, obs.speed_limit_mps)
+    vd = np.minimum(v_free, np.sqrt(p.lat_accel_comfort_mps2 / np.maximum(np.abs(kap), 1e-9)))
+    # speed grid depends on s only through curvature: the min over a window ahead so the ego
+    # may still reach the limit comfortably is left to the cost; here the pointwise value.
+    suf_max = np.maximum.accumulate(vd[::-1])[::-1]
+    suf_min = np.minimum.accumulate(vd[::-1])[::-1]
+    goal = obs.goal_s_m if obs.goal_s_m is not None else _INF
+    single = len(bands) == 1
+    return Scene(
+        frame=frame, params=p, s0_m=s0, d0_m=d0, theta0_rad=theta0, kappa0_1pm=frame.curvature(s0),
+        v0_mps=max(0.0, ego.v_mps), a0_mps2=ego.a_mps2, lane0=lane0, ego_length_m=ego.length_m,
+        ego_width_m=ego.width_m, n_steps=T, n_sub=n_sub, fine_dt_s=h, bands=bands, occ=occ,
+        vd_s0=vd_s0, vd_ds=ds, vd_list=vd.tolist(), kappa_list=kap.tolist(),
+        vd_suffix_max=suf_max.tolist(), vd_suffix_min=suf_min.tolist(), goal_s_m=goal,
+        single_lane=single, desired_speed_mps=obs.desired_speed_mps, speed_limit_mps=obs.speed_limit_mps,
+        agent_ids=ids,
+    )
+
+
+def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, ego_len) -> None:
+    x, y, u, hseg = _agent_path_arrays(agent)
+    # the agent's front on its path
+    rx, ry = agent.x_m - x[:-1], agent.y_m - y[:-1]
+    segl = np.diff(u)
+    ux, uy = np.diff(x) / segl, np.diff(y) / segl
+    tt = np.clip(rx * ux + ry * uy, 0.0, segl)
+    i0 = int(np.argmin((rx - tt * ux) ** 2 + (ry - tt * uy) ** 2))
+    u0 = float(u[i0] + tt[i0])
+    uu, vv = predict_along_path(u0, max(agent.v_mps, 0.0), accels, t)
+    uc = uu - 0.5 * agent.length_m  # box centre
+    # arc-length grid along the agent path, mapped once into ego coordinates
+    lo, hi = float(uc.min()) - 2.0, float(uc.max()) + 2.0
+    ug = np.arange(lo, hi + 2.5, 2.5)
+    xg = np.interp(ug, u, x, left=np.nan, right=np.nan)
+    yg = np.interp(ug, u, y, left=np.nan, right=np.nan)
+    # extend linearly beyond the ends of the agent path
+    hg = np.interp(ug, 0.5 * (u[:-1] + u[1:]), hseg)
+    for end, idx in ((0, ug < 0.0), (-1, ug > u[-1])):
+        if idx.any():
+            base_u = u[end]
+            he = hseg[end]
+            xg[idx] = x[end] + (ug[idx] - base_u) * math.cos(he)
+            yg[idx] = y[end] + (ug[idx] - base_u) * math.sin(he)
+    sg, dg = _project(frame, xg, yg)
+    phig = _wrap(hg - frame.heading_many(sg))
+    s = np.interp(uc, ug, sg)
+    d = np.interp(uc, ug, dg)
+    phi = np.interp(uc, ug, np.unwrap(phig))
+    phi = _wrap(phi)
+    c, sn = np.abs(np.cos(phi)), np.abs(np.sin(phi))
+    L2, W2 = 0.5 * agent.length_m, 0.5 * agent.width_m
+    sh = L2 * c + W2 * sn
+    dh = L2 * sn + W2 * c
+    rear, front = s - sh, s + sh
+    v_along = vv * np.cos(phi)
+    aligned = np.abs(phi) < p.aligned_heading_rad
+    # overlap with each band's ego corridor
+    ov_band = {}
+    any_ov = np.zeros_like(s, dtype=bool)
+    for o, segs in bands.items():
+        m = np.zeros_like(s, dtype=bool)
+        for (a_, b_, dc, _w) in segs:
+            m |= (np.abs(d - dc) < dh + half_ego) & (front >= a_) & (rear <= b_)
+        ov_band[o] = m
+        any_ov |= m
+    in_at_start = bool(any_ov[:, 0].any())
+    keep = np.ones_like(s, dtype=bool)
+    if not agent.ego_must_yield and not in_at_start:
+        keep = aligned  # it yields: crossing samples dropped (it waits before the conflict)
+    is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
+    n_fine = s.shape[1]
+    for o, m in ov_band.items():
+        m = m & keep
+        if not m.any():
+            continue
+        rr = np.where(m, rear, np.inf)
+        ff = np.where(m, front, -np.inf)
+        ir = np.argmin(rr, axis=0)
+        jf = np.argmax(ff, axis=0)
+        cols = np.arange(n_fine)
+        rmin = rr[ir, cols]
+        fmax = ff[jf, cols]
+        vlo = v_along[ir, cols]
+        vhi = v_along[jf, cols]
+        lists = occ[o]
+        for j in np.nonzero(m.any(axis=0))[0].tolist():
+            lists[j].append(Entry(float(rmin[j]), float(fmax[j]), float(vlo[j]), float(vhi[j]), is_rear, VEHICLE, agent.id))
+    if agent.ego_must_yield and not in_at_start and any_ov.any():
+        _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine)
+
+
+def _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine) -> None:
+    """Block [s_in, s_out] in all bands while the (right-of-way) agent may be in it."""
+    P = any_ov.shape[0]
+    j_in = [int(np.argmax(any_ov[k])) if any_ov[k].any() else None for k in range(P)]
+    entered = [k for k in range(P) if j_in[k] is not None]
+    if not entered:
+        return
+    k_fast = min(entered, key=lambda k: j_in[k])
+    jf = j_in[k_fast]
+    if bool(aligned[k_fast, jf]):  # merging into the ego's lane: the first car length after entry
+        z_lo = min(float(rear[k, j_in[k]]) for k in entered)
+        z_hi = max(float(front[k, j_in[k]]) for k in entered) + agent.length_m
+    else:  # crossing: what its boxes cover while crossing non-aligned
+        m = any_ov & ~aligned
+        z_lo, z_hi = float(rear[m].min()), float(front[m].max())
+    if s0 > z_lo - 0.5:
+        return  # the ego is already at / in the zone: only the physical boxes count
+    j_exit = 0
+    for k in entered:
+        inside = any_ov[k] & (rear[k] <= z_hi) & (front[k] >= z_lo)
+        idx = np.nonzero(inside)[0]
+        if len(idx) == 0:
+            continue
+        last = int(idx.max())
+        j_exit = max(j_exit, n_fine - 1 if last >= n_fine - 1 else last)
+    nb = int(round(p.yield_buffer_s / p.collision_check_step_s))
+    j0 = max(0, jf - nb)
+    j1 = min(n_fine - 1, j_exit + nb)
+    e = Entry(z_lo, z_hi, 0.0, 0.0, False, CONFLICT, agent.id)
+    for lists in occ.values():
+        for j in range(j0, j1 + 1):
+            lists[j].append(e)

@@ -1,0 +1,110 @@
+"""A* over the behavior graph (heapq, deterministic tie-breaks (f, g, counter)) and an exhaustive
+reference search for tests.
+
+Goal: any node at the horizon (k = T) or with s >= the route goal. Duplicate detection merges
+only identical states (Node.key) and keeps the lowest g; a node popped with a g worse than the
+best known for its key is skipped. With an admissible heuristic the first goal popped is optimal.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+from planner.expansion import ActionSelection, Node, expand, make_root
+from planner.heuristics import HeuristicBounds, make_bounds
+from planner.prediction import Scene
+
+__all__ = ["SearchResult", "astar", "exhaustive_cost_to_go", "is_goal", "path_of"]
+
+Heuristic = Callable[[Node, Scene, HeuristicBounds], float]
+
+
+@dataclass
+class SearchResult:
+    """goal: the optimal goal node (None if none was found); path: root..goal;
+    timed_out: the deadline stopped the search."""
+
+    goal: Node | None
+    path: list[Node]
+    nodes_expanded: int
+    nodes_generated: int
+    timed_out: bool
+
+
+def is_goal(node: Node, sc: Scene) -> bool:
+    return node.k >= sc.n_steps or node.s >= sc.goal_s_m
+
+
+def path_of(node: Node | None) -> list[Node]:
+    out = []
+    while node is not None:
+        out.append(node)
+        node = node.parent
+    return out[::-1]
+
+
+def astar(
+    sc: Scene,
+    sel: ActionSelection,
+    heuristic: Heuristic,
+    deadline_s: float = math.inf,
+    root: Node | None = None,
+) -> SearchResult:
+    """A* from the root; deadline_s is an absolute time.perf_counter() value."""
+    hb = make_bounds(sc.params)
+    root = root if root is not None else make_root(sc)
+    counter = 0
+    open_: list = [(heuristic(root, sc, hb), 0.0, counter, root)]
+    best: dict[tuple, float] = {root.key(): 0.0}
+    expanded = generated = 0
+    push, pop = heapq.heappush, heapq.heappop
+    while open_:
+        f, g, _, node = pop(open_)
+        if g > best.get(node.key(), math.inf):
+            continue  # superseded by a cheaper copy of the same state
+        if is_goal(node, sc):
+            return SearchResult(node, path_of(node), expanded, generated, False)
+        if (expanded & 15) == 0 and time.perf_counter() > deadline_s:
+            return SearchResult(None, [], expanded, generated, True)
+        expanded += 1
+        for c in expand(node, sc, sel):
+            generated += 1
+            key = c.key()
+            if c.g >= best.get(key, math.inf):
+                continue
+            best[key] = c.g
+            counter += 1
+            push(open_, (c.g + heuristic(c, sc, hb), c.g, counter, c))
+    return SearchResult(None, [], expanded, generated, False)
+
+
+def exhaustive_cost_to_go(sc: Scene, sel: ActionSelection, root: Node | None = None) -> dict[int, float]:
+    """Optimal cost-to-go of every state reachable from the root, by full enumeration
+    (depth-first with memoisation on Node.key: the cost-to-go depends on the state only, so
+    this equals enumerating every path). Returns {Node.key(): cost-to-go}; inf for dead ends.
+    The root's optimal cost is result[root.key()]. Intended for small horizons only.
+    """
+    root = root if root is not None else make_root(sc)
+    memo: dict[tuple, float] = {}
+
+    def ctg(node: Node) -> float:
+        key = node.key()
+        if key in memo:
+            return memo[key]
+        if is_goal(node, sc):
+            memo[key] = 0.0
+            return 0.0
+        best = math.inf
+        for c in expand(node, sc, sel):
+            v = (c.g - node.g) + ctg(c)
+            if v < best:
+                best = v
+        memo[key] = best
+        return best
+
+    ctg(root)
+    return memo

@@ -1,0 +1,142 @@
+"""The planner variants of the paper's evaluation, behind one factory.
+
+    proposed     proposed action selection + h_all
+    proposed-h0  proposed action selection + h_0
+    passive      passive selection (Lenz 2016: every applicable action) + h_0
+    baseline     Hubmann 2016 / Speidel 2019 branching (accelerations, lane changes) + h_0
+
+`GraphPlanner.plan(obs)` never raises: it builds the Frenet frame and the scene (predictions),
+runs A* until the deadline, converts the optimal node chain to BehaviorStates, interpolates
+them with quintics (planner/trajectory.py) and fills the figures of PlanResult. No plan, the
+deadline or any exception gives the fallback (planner/fallback.py) with the reason.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import traceback
+
+import numpy as np
+
+from planner.costs import sum_terms
+from planner.expansion import BASELINE, PASSIVE, PROPOSED, ActionSelection, Node
+from planner.fallback import fallback_trajectory
+from planner.frenet import FrenetFrame
+from planner.heuristics import h_all, h_zero
+from planner.params import PlannerParams
+from planner.prediction import Scene, build_scene
+from planner.search import Heuristic, SearchResult, astar
+from planner.trajectory import plan_trajectory
+from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory
+
+__all__ = ["VARIANTS", "GraphPlanner", "make_planner", "behavior_of"]
+
+VARIANTS = ("proposed", "proposed-h0", "passive", "baseline")
+
+_SPEC: dict[str, tuple[ActionSelection, Heuristic]] = {
+    "proposed": (PROPOSED, h_all),
+    "proposed-h0": (PROPOSED, h_zero),
+    "passive": (PASSIVE, h_zero),
+    "baseline": (BASELINE, h_zero),
+}
+
+
+def behavior_of(path: list[Node], sc: Scene) -> tuple[BehaviorState, ...]:
+    """BehaviorStates of a node chain (theta relative to the path, kappa the ego's curvature,
+    lane_offset the band whose centre is nearest to d)."""
+    dt = sc.params.dt_s
+    out = []
+    for n in path:
+        kappa = n.kappa if n.lc or n.k == 0 else sc.frame.curvature(n.s)
+        out.append(BehaviorState(
+            t_s=n.k * dt, s_m=n.s, d_m=n.d, theta_rad=n.theta, kappa_1pm=kappa, v_mps=n.v, a_mps2=n.a,
+            lane_offset=_lane_of(sc, n.s, n.d), action=n.action,
+        ))
+    return tuple(out)
+
+
+def _lane_of(sc: Scene, s: float, d: float) -> int:
+    best, best_d = sc.lane0, math.inf
+    for o, segs in sc.bands.items():
+        for seg in segs:
+            if seg[0] - 1.0 <= s <= seg[1] + 1.0 and abs(d - seg[2]) < best_d:
+                best, best_d = o, abs(d - seg[2])
+    return best
+
+
+def _stop_distance(sc: Scene | None) -> float | None:
+    """Distance from the ego front to the nearest obstacle ahead in its band now, for the fallback."""
+    if sc is None:
+        return None
+    for e in sc.occ[sc.lane0][0]:
+        if e.rear_m >= sc.s0_m:
+            return e.rear_m - sc.s0_m
+    return None
+
+
+class GraphPlanner:
+    """A graph-search behavior planner with one variant's action selection and heuristic."""
+
+    def __init__(self, name: str, selection: ActionSelection, heuristic: Heuristic, params: PlannerParams):
+        self.name = name
+        self.selection = selection
+        self.heuristic = heuristic
+        self.params = params
+        self.last_search: SearchResult | None = None
+        self.last_scene: Scene | None = None
+
+    def plan(self, obs: Observation) -> PlanResult:
+        t0 = time.perf_counter()
+        frame = sc = None
+        try:
+            frame = FrenetFrame(obs.reference_path)
+            sc = build_scene(obs, frame, self.params)
+            self.last_scene = sc
+            res = astar(sc, self.selection, self.heuristic, t0 + self.params.deadline_ms * 1e-3)
+            self.last_search = res
+            if res.goal is None:
+                reason = "deadline" if res.timed_out else "no_solution"
+                return self._fallback(obs, frame, sc, reason, t0, res)
+            behavior = behavior_of(res.path, sc)
+            centres = {o: segs[0][2] for o, segs in sc.bands.items()}
+            traj = plan_trajectory(frame, behavior, step_s=0.1, lane_d_center_m=centres)
+            terms = sum_terms([n.terms for n in res.path[1:]])
+            return PlanResult(
+                trajectory=traj, behavior=behavior, cost=res.goal.g, cost_terms=terms,
+                nodes_expanded=res.nodes_expanded, nodes_generated=res.nodes_generated,
+                runtime_ms=(time.perf_counter() - t0) * 1e3, fallback=False, reason="",
+            )
+        except Exception as exc:  # never raise into the runner
+            reason = f"error: {type(exc).__name__}: {exc}"
+            self.last_error = traceback.format_exc()
+            try:
+                if frame is None:
+                    frame = FrenetFrame(obs.reference_path)
+                return self._fallback(obs, frame, sc, reason, t0, None)
+            except Exception as exc2:  # the fallback itself failed: stand where the ego is
+                return _standstill(obs, f"{reason}; fallback failed: {type(exc2).__name__}: {exc2}", t0)
+
+    def _fallback(self, obs, frame, sc, reason, t0, res) -> PlanResult:
+        r = fallback_trajectory(obs, frame, reason, _stop_distance(sc), self.params.fallback)
+        return PlanResult(
+            trajectory=r.trajectory, behavior=r.behavior, cost=r.cost, cost_terms=r.cost_terms,
+            nodes_expanded=res.nodes_expanded if res else 0, nodes_generated=res.nodes_generated if res else 0,
+            runtime_ms=(time.perf_counter() - t0) * 1e3, fallback=True, reason=reason, extras=dict(r.extras),
+        )
+
+
+def _standstill(obs: Observation, reason: str, t0: float) -> PlanResult:
+    e = obs.ego
+    z = np.zeros(1)
+    traj = Trajectory(t_s=z, x_m=np.array([e.x_m]), y_m=np.array([e.y_m]), heading_rad=np.array([e.heading_rad]),
+                      v_mps=z, a_mps2=z, kappa_1pm=z, s_m=z, d_m=z, lane_offset=np.zeros(1, dtype=int))
+    return PlanResult(traj, (), math.inf, CostTerms(), 0, 0, (time.perf_counter() - t0) * 1e3, True, reason)
+
+
+def make_planner(name: str, params: PlannerParams | None = None) -> GraphPlanner:
+    """A planner of variant `name` (one of VARIANTS); ValueError names the valid ones."""
+    if name not in _SPEC:
+        raise ValueError(f"unknown planner variant {name!r}; valid: {', '.join(VARIANTS)}")
+    sel, heur = _SPEC[name]
+    return GraphPlanner(name, sel, heur, params if params is not None else PlannerParams())
