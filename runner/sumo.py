@@ -33,6 +33,7 @@ EGO_WIDTH_M = 1.8
 _SUBSCRIBED_VARS = (
     tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_ACCELERATION, tc.VAR_LANE_ID,
     tc.VAR_LANE_INDEX, tc.VAR_LANEPOSITION, tc.VAR_LANEPOSITION_LAT, tc.VAR_ROAD_ID, tc.VAR_ROUTE_INDEX,
+    tc.VAR_ALLOWED_SPEED,
 )
 
 
@@ -146,6 +147,7 @@ class SumoSim:
         self.config = config
         self._api: ModuleType | Any = None
         self._static: dict[str, tuple[float, float]] = {}  # id -> (length, width)
+        self._max_accel: dict[str, float] = {}
         self._routes: dict[str, tuple[str, ...]] = {}
         self._sub: dict[str, dict[int, Any]] = {}
         self._tls_cache: dict[str, str] = {}
@@ -218,8 +220,10 @@ class SumoSim:
         for vid in self._api.simulation.getDepartedIDList():
             v.subscribe(vid, _SUBSCRIBED_VARS)
             self._static[vid] = (float(v.getLength(vid)), float(v.getWidth(vid)))
+            self._max_accel[vid] = float(v.getAccel(vid))
         for vid in self._arrived:
             self._static.pop(vid, None)
+            self._max_accel.pop(vid, None)
             self._routes.pop(vid, None)
         # libsumo keeps results of vehicles of an earlier simulation in this process: filter
         present = v.getIDList()
@@ -401,14 +405,19 @@ class SumoSim:
 
     # ---- background rule -------------------------------------------------------------------------
     def apply_random_acceleration(self, rng: np.random.Generator, amplitude_mps2: float,
+                                  tracking_gain_1ps: float = 0.5,
                                   exclude: frozenset[str] = frozenset({EGO_ID})) -> int:
-        """The paper's background rule: every other vehicle draws a ~ U[-x, x] for the next step.
+        """The paper's background rule: every other vehicle draws e ~ U[-x, x] for the next step.
 
-        Applied as setAcceleration(id, a, step) with SUMO's default speedMode 31, so SUMO's safety
-        limits override commands that would crash. Ids are drawn in sorted order, so the same
-        generator state gives the same commands. Returns the number of vehicles commanded.
+        Commanded as setAcceleration(id, a, step) with SUMO's default speedMode 31, so SUMO's
+        safety limits (car following, right of way, lights) override commands that would crash.
+        a = min(accel_max, gain * (v_allowed - v)) + e: the speed-tracking term stands in for the
+        car-following model that setAcceleration switches off; with gain 0 (the literal rule)
+        a vehicle that once stopped (queue, yield line) random-walks near 0 m/s for the rest of
+        the run. Ids are drawn in sorted order, so the same generator state gives the same
+        commands. Returns the number of vehicles commanded.
         """
-        if amplitude_mps2 <= 0.0:
+        if amplitude_mps2 <= 0.0 and tracking_gain_1ps <= 0.0:
             return 0
         ids = [vid for vid in sorted(self._sub) if vid not in exclude]
         if not ids:
@@ -416,6 +425,11 @@ class SumoSim:
         acc = rng.uniform(-amplitude_mps2, amplitude_mps2, size=len(ids))
         dt = self.step_length_s
         with self._sorted_errors("setAcceleration"):
-            for vid, a in zip(ids, acc):
-                self._api.vehicle.setAcceleration(vid, float(a), dt)
+            for vid, e in zip(ids, acc):
+                a = float(e)
+                if tracking_gain_1ps > 0.0:
+                    r = self._sub[vid]
+                    track = tracking_gain_1ps * (float(r[tc.VAR_ALLOWED_SPEED]) - float(r[tc.VAR_SPEED]))
+                    a += min(self._max_accel.get(vid, 2.6), track)
+                self._api.vehicle.setAcceleration(vid, a, dt)
         return len(ids)

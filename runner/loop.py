@@ -1,0 +1,312 @@
+"""The closed loop: SUMO steps the world, the planner drives the ego, the trace is recorded.
+
+One run = one scenario, one variant, one seed:
+- SUMO runs at 0.1 s; every `planning_period_s` the runner builds an Observation
+  (runner.observe), calls `planner.plan(obs)` (wall clock measured here) and then executes that
+  trajectory, sampled by time and linearly interpolated, until the next cycle: each step the ego
+  is moved to the trajectory's pose at the end of the step (moveToXY keepRoute=2 + setSpeed).
+  A lane change needs no special handling: once the executed trajectory puts the ego on the
+  neighbour lane, SUMO maps it there and the next observation is built from that lane.
+- variant `sumo`: SUMO's own models drive the ego; the same trace is recorded.
+- background vehicles get the paper's random acceleration each step (runner.sumo).
+- the run ends at the goal (within `GOAL_TOLERANCE_M` of the route end, or SUMO removed the
+  ego on arrival), at `duration_s` (status ok, goal not reached), or at the first collision of the
+  ego: SUMO's getCollisions OR the oriented-box check (runner.collisions) against every vehicle.
+  A planner/observer/SUMO failure ends the run with status `error` and the reason.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from planner.types import Trajectory
+from runner.collisions import box_from_front, boxes_overlap
+from runner.metrics import STEP_COLUMNS
+from runner.observe import Observer, OffRouteError
+from runner.sumo import EGO_ID, CollisionEvent, SumoConfig, SumoError, SumoSim, VehicleState
+from runner.traffic import write_traffic_routes
+
+SUMO_VARIANT = "sumo"
+GOAL_TOLERANCE_M = 3.0
+STEP_LENGTH_S = 0.1
+LEADER_RANGE_M = 150.0
+# Background rule: a = min(a_max, gain * (v_allowed - v)) + U[-x, x] (runner.sumo explains the
+# tracking term; 0 gives the literal rule, under which stopped vehicles never get going again).
+BACKGROUND_TRACKING_GAIN_1PS = 0.5
+
+
+@dataclass(frozen=True, eq=False)
+class RunOutcome:
+    scenario: str
+    variant: str
+    seed: int
+    steps: pd.DataFrame  # columns runner.metrics.STEP_COLUMNS, one row per simulation step
+    status: str  # ok | collision | error  (timeouts are the batch's wall-clock limit)
+    reason: str
+    goal_reached: bool
+    sim_time_s: float
+    progress_m: float
+    route_length_m: float
+    desired_speed_mps: float
+    wall_s: float
+    collision_events: list[CollisionEvent] = field(default_factory=list)
+    background_collisions: int = 0  # SUMO collisions not involving the ego (should stay 0)
+
+
+def planner_variants() -> tuple[str, ...]:
+    """The planner variants planner.variants offers (empty if it is not installed)."""
+    try:
+        from planner import variants as pv
+    except ImportError:
+        return ()
+    return tuple(pv.VARIANTS)
+
+
+def load_planner(variant: str) -> Any:
+    """The planner of a variant; ValueError naming the valid ones if it cannot be had."""
+    try:
+        from planner import variants as pv
+    except ImportError as e:
+        raise ValueError(
+            f"variant {variant!r} is not available: planner.variants not installed ({e}); valid: {SUMO_VARIANT}"
+        ) from e
+    valid = tuple(pv.VARIANTS)
+    if variant not in valid:
+        raise ValueError(f"unknown variant {variant!r}; valid: {', '.join((*valid, SUMO_VARIANT))}")
+    return pv.make_planner(variant)
+
+
+def sample_trajectory(traj: Trajectory, t_s: float) -> tuple[float, float, float, float, float]:
+    """(x, y, heading, v, a) at time t (relative to the plan), linear interpolation.
+
+    Past the last sample the ego continues at the last speed along the last heading (a = 0).
+    """
+    t = np.asarray(traj.t_s, dtype=float)
+    if len(t) == 0:
+        raise ValueError("empty trajectory")
+    h = np.unwrap(np.asarray(traj.heading_rad, dtype=float))
+    if t_s <= t[-1] or len(t) == 1:
+        tt = min(max(t_s, t[0]), t[-1])
+        return (float(np.interp(tt, t, traj.x_m)), float(np.interp(tt, t, traj.y_m)), float(np.interp(tt, t, h)),
+                float(np.interp(tt, t, traj.v_mps)), float(np.interp(tt, t, traj.a_mps2)))
+    dt = t_s - t[-1]
+    v = max(0.0, float(traj.v_mps[-1]))
+    return (float(traj.x_m[-1] + v * dt * math.cos(h[-1])), float(traj.y_m[-1] + v * dt * math.sin(h[-1])),
+            float(h[-1]), v, 0.0)
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def geometric_hits(sim: SumoSim, ego: VehicleState) -> list[str]:
+    """Vehicles whose oriented box overlaps the ego's (front bumper -> box centre), all of them."""
+    ids, xy = sim.positions()
+    if not ids:
+        return []
+    reach = ego.length_m + 20.0  # longer than any passenger car / truck half-diagonal sum
+    near = np.nonzero((xy[:, 0] - ego.x_m) ** 2 + (xy[:, 1] - ego.y_m) ** 2 <= reach * reach)[0]
+    eb = box_from_front(ego.x_m, ego.y_m, ego.heading_rad, ego.length_m, ego.width_m)
+    hits = []
+    for j in near:
+        vid = ids[int(j)]
+        if vid == EGO_ID:
+            continue
+        o = sim.vehicle(vid)
+        if boxes_overlap(eb, box_from_front(o.x_m, o.y_m, o.heading_rad, o.length_m, o.width_m)):
+            hits.append(vid)
+    return hits
+
+
+def ttc_to_leader(sim: SumoSim, ego: VehicleState) -> float:
+    lead = sim.leader(EGO_ID, LEADER_RANGE_M)
+    if lead is None or not sim.has_vehicle(lead.id):
+        return math.inf
+    closing = ego.v_mps - sim.vehicle(lead.id).v_mps
+    if lead.gap_m <= 0.0:
+        return 0.0
+    return lead.gap_m / closing if closing > 1e-6 else math.inf
+
+
+def _traffic_scales(scenario: Any, traffic_scale: float) -> tuple[float, float]:
+    """(factor for the generated vehicles_per_hour, SUMO --scale for the routes file).
+
+    sumo_scenarios.suite.scenario_with already applies its scale to [traffic] and records it in
+    `scenario.traffic_scale`; a plain loaded scenario has 1.0 there and gets `traffic_scale`.
+    """
+    applied = float(getattr(scenario, "traffic_scale", 1.0))
+    if applied != 1.0:
+        if traffic_scale not in (1.0, applied):
+            raise ValueError(f"traffic_scale {traffic_scale} conflicts with the scenario's applied {applied}")
+        return 1.0, applied
+    return float(traffic_scale), float(traffic_scale)
+
+
+def run_scenario(
+    scenario: Any,
+    variant: str,
+    seed: int,
+    out_dir: Path,
+    planning_period_s: float = 0.1,
+    traffic_scale: float = 1.0,
+    run_name: str | None = None,
+    gui: bool = False,
+    *,
+    planner: Any | None = None,
+) -> RunOutcome:
+    """Run one scenario in closed loop and return its trace and outcome (see module docstring).
+
+    `scenario` is a sumo_scenarios.manifest.Scenario (duck-typed: name, network, routes,
+    duration_s, ego, traffic, random_accel_mps2, traffic_scale). Raises ValueError for an
+    unknown / unavailable variant or bad arguments before SUMO starts; every later failure is
+    returned as status "error". `planner` (keyword) overrides the variant's planner (tests,
+    scripted replays); `variant` is then only the label.
+    """
+    wall0 = time.perf_counter()
+    if planner is None and variant != SUMO_VARIANT:
+        planner = load_planner(variant)
+    if planning_period_s < STEP_LENGTH_S - 1e-9:
+        raise ValueError(f"planning_period_s must be >= the step {STEP_LENGTH_S} s, got {planning_period_s}")
+    name = run_name or scenario.name
+    out_dir = Path(out_dir)
+    work = out_dir / "sumo" / f"{name}__{seed}__{variant}"
+    work.mkdir(parents=True, exist_ok=True)
+    vph_factor, routes_scale = _traffic_scales(scenario, traffic_scale)
+    route_files: list[Path] = []
+    if scenario.routes is not None:
+        route_files.append(Path(scenario.routes))
+    if scenario.traffic is not None:
+        route_files.append(write_traffic_routes(scenario, work / "traffic.rou.xml", seed, scale=vph_factor))
+    if scenario.routes is None:
+        routes_scale = 1.0
+    cfg = SumoConfig(Path(scenario.network), tuple(route_files), seed=int(seed), step_length_s=STEP_LENGTH_S,
+                     error_log=work / "sumo-errors.log", demand_scale=routes_scale, gui=gui)
+    ego_spec = scenario.ego
+    accel_amp = float(getattr(scenario, "random_accel_mps2", 1.0))
+    rng = np.random.default_rng([int(seed), 2])  # background accelerations; traffic uses [seed, 1]
+    rows: list[dict[str, Any]] = []
+    events: list[CollisionEvent] = []
+    status, reason, goal = "ok", "duration reached", False
+    background = 0
+    observer = Observer(scenario.network, tuple(ego_spec.route), ego_spec.desired_speed_mps)
+    progress = 0.0
+    try:
+        with SumoSim(cfg) as sim:
+            ego = sim.add_ego(ego_spec.route, ego_spec.depart_lane, ego_spec.depart_pos_m,
+                              ego_spec.depart_speed_mps, controlled=planner is not None,
+                              desired_speed_mps=ego_spec.desired_speed_mps)
+            traj: Trajectory | None = None
+            t_plan = -math.inf
+            a_cmd = ego.a_mps2 if planner is None else 0.0
+            prev_a, prev_h = a_cmd, ego.heading_rad
+            progress = observer.progress_m(ego.lane_id, ego.lane_pos_m)
+            row = _row(sim, ego, a_cmd, 0.0, progress, 0.0, [], [])
+            rows.append(row)
+            while True:
+                now = sim.time_s()
+                if now >= scenario.duration_s - 1e-9:
+                    break
+                plan_fig: dict[str, Any] = {}
+                if planner is not None:
+                    if traj is None or now - t_plan >= planning_period_s - 1e-6:
+                        obs = observer.observe(sim, ego_accel_mps2=a_cmd, previous=traj)
+                        t0 = time.perf_counter()
+                        try:
+                            res = planner.plan(obs)
+                        except Exception as e:  # the contract says never; a bug must not lose the run
+                            status, reason = "error", f"planner raised {type(e).__name__}: {e}"
+                            break
+                        runtime_ms = (time.perf_counter() - t0) * 1e3
+                        traj, t_plan = res.trajectory, now
+                        plan_fig = dict(planned=1, plan_runtime_ms=runtime_ms, nodes_expanded=res.nodes_expanded,
+                                        nodes_generated=res.nodes_generated, fallback=int(bool(res.fallback)),
+                                        plan_cost=float(res.cost))
+                    x, y, h, v, a_cmd = sample_trajectory(traj, now + STEP_LENGTH_S - t_plan)
+                    sim.move_ego(x, y, h, v)
+                sim.apply_random_acceleration(rng, accel_amp, BACKGROUND_TRACKING_GAIN_1PS)
+                sim.step()
+                if not sim.has_vehicle(EGO_ID):
+                    if EGO_ID in sim.arrived_ids() or progress >= observer.route_length_m - 4 * GOAL_TOLERANCE_M:
+                        goal, reason = True, "goal"
+                    else:
+                        status, reason = "error", "SUMO removed the ego before its route end"
+                    break
+                if planner is not None:
+                    sim.keep_ego_route()
+                ego = sim.vehicle(EGO_ID)
+                a = a_cmd if planner is not None else ego.a_mps2
+                try:
+                    progress = observer.progress_m(ego.lane_id, ego.lane_pos_m)
+                except OffRouteError as e:
+                    status, reason = "error", str(e)
+                    break
+                jerk = (a - prev_a) / STEP_LENGTH_S
+                yaw_rate = _wrap(ego.heading_rad - prev_h) / STEP_LENGTH_S
+                prev_a, prev_h = a, ego.heading_rad
+                sumo_hits = []
+                for c in sim.collisions():
+                    if EGO_ID in (c.collider, c.victim):
+                        sumo_hits.append(c)
+                    else:
+                        background += 1
+                geo = geometric_hits(sim, ego)
+                row = _row(sim, ego, a, jerk, progress, yaw_rate, sumo_hits, geo)
+                row.update(plan_fig)
+                rows.append(row)
+                if sumo_hits or geo:
+                    events.extend(sumo_hits)
+                    t = sim.time_s()
+                    events.extend(CollisionEvent(t, EGO_ID, vid, "geometric", ego.lane_id, ego.lane_pos_m, "geometric")
+                                  for vid in geo)
+                    others = sorted({c.victim if c.collider == EGO_ID else c.collider for c in sumo_hits} | set(geo))
+                    status = "collision"
+                    reason = f"ego collided with {', '.join(others)} at t={t:.1f} s (sumo: {len(sumo_hits)}, " \
+                             f"boxes: {len(geo)})"
+                    break
+                if progress >= observer.route_length_m - GOAL_TOLERANCE_M:
+                    goal, reason = True, "goal"
+                    break
+            sim_time = sim.time_s()
+    except (SumoError, OffRouteError) as e:
+        status, reason = "error", f"{type(e).__name__}: {e}"
+        sim_time = rows[-1]["t"] if rows else 0.0
+    steps = pd.DataFrame(rows, columns=list(STEP_COLUMNS))
+    for col in ("planned", "fallback", "collisions", "collisions_geometric"):
+        steps[col] = steps[col].fillna(0).astype(int)
+    return RunOutcome(
+        scenario=name, variant=variant, seed=int(seed), steps=steps, status=status, reason=reason,
+        goal_reached=goal, sim_time_s=float(sim_time), progress_m=float(progress - (steps["s"].iloc[0] if len(steps) else 0.0)),
+        route_length_m=float(observer.route_length_m), desired_speed_mps=float(ego_spec.desired_speed_mps),
+        wall_s=time.perf_counter() - wall0, collision_events=events, background_collisions=background,
+    )
+
+
+def _row(sim: SumoSim, ego: VehicleState, a: float, jerk: float, s: float, yaw_rate: float,
+         sumo_hits: list[CollisionEvent], geo: list[str]) -> dict[str, Any]:
+    return dict(
+        t=round(sim.time_s(), 6), x=ego.x_m, y=ego.y_m, heading=ego.heading_rad, v=ego.v_mps, a=a, jerk=jerk,
+        lane=ego.lane_id, s=s, d=ego.lateral_offset_m, a_lat=ego.v_mps * yaw_rate, yaw_rate=yaw_rate,
+        ttc_s=ttc_to_leader(sim, ego), collisions=len(sumo_hits), collisions_geometric=len(geo),
+        planned=0, plan_runtime_ms=math.nan, nodes_expanded=math.nan, nodes_generated=math.nan, fallback=0,
+        plan_cost=math.nan,
+    )
+
+
+def write_steps(outcome: RunOutcome, path: Path) -> Path:
+    """Write the step trace as CSV (columns runner.metrics.STEP_COLUMNS)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    outcome.steps.to_csv(path, index=False)
+    return path
+
+
+def steps_file(out_dir: Path, run_name: str, seed: int, variant: str) -> Path:
+    """out_dir/steps/<run_name>__<seed>__<variant>.csv"""
+    return Path(out_dir) / "steps" / f"{run_name}__{seed}__{variant}.csv"
