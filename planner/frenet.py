@@ -101,6 +101,7 @@ class FrenetFrame:
         self._l_ux, self._l_uy = ux.tolist(), uy.tolist()
         self._l_nx, self._l_ny = nx.tolist(), ny.tolist()
         self._l_ks, self._l_kh = self._ks.tolist(), self._kh.tolist()
+        self._build_curvature_table()
 
     @property
     def length(self) -> float:
@@ -324,16 +325,7 @@ class FrenetFrame:
     def heading_many(self, s: np.ndarray) -> np.ndarray:
         return np.interp(np.asarray(s, dtype=float), self._ks, self._kh)
 
-    def curvature(self, s: float) -> float:
-        """Smoothed path curvature at s [1/m] (module docstring)."""
-        lo = max(s - self._w, self._l_ks[0])
-        hi = min(s + self._w, self._l_ks[-1])
-        if hi - lo < 1e-9:
-            return 0.0
-        return (self._theta(hi) - self._theta(lo)) / (hi - lo)
-
-    def curvature_many(self, s: np.ndarray) -> np.ndarray:
-        s = np.asarray(s, dtype=float)
+    def _curvature_exact(self, s: np.ndarray) -> np.ndarray:
         lo = np.maximum(s - self._w, self._ks[0])
         hi = np.minimum(s + self._w, self._ks[-1])
         span = hi - lo
@@ -341,3 +333,28 @@ class FrenetFrame:
         ok = span > 1e-9
         out[ok] = (np.interp(hi[ok], self._ks, self._kh) - np.interp(lo[ok], self._ks, self._kh)) / span[ok]
         return out
+
+    def _build_curvature_table(self) -> None:
+        """The window average of the piecewise-constant d theta/ds is piecewise linear with
+        breakpoints at knots +- w: tabulate it there (exact), plus extra points near the ends
+        where the clipped window makes it nonlinear."""
+        ks, w = self._ks, self._w
+        ends = np.concatenate(
+            (np.linspace(ks[0], min(ks[0] + w, ks[-1]), 9), np.linspace(max(ks[-1] - w, ks[0]), ks[-1], 9))
+        )
+        b = np.unique(np.clip(np.concatenate((ks - w, ks + w, ks, ends)), ks[0], ks[-1]))
+        self._cs, self._cv = b, self._curvature_exact(b)
+        self._l_cs, self._l_cv = self._cs.tolist(), self._cv.tolist()
+
+    def curvature(self, s: float) -> float:
+        """Smoothed path curvature at s [1/m] (module docstring)."""
+        cs, cv = self._l_cs, self._l_cv
+        if s <= cs[0]:
+            return cv[0]
+        if s >= cs[-1]:
+            return cv[-1]
+        i = bisect_right(cs, s) - 1
+        return cv[i] + (cv[i + 1] - cv[i]) * (s - cs[i]) / (cs[i + 1] - cs[i])
+
+    def curvature_many(self, s: np.ndarray) -> np.ndarray:
+        return np.interp(np.asarray(s, dtype=float), self._cs, self._cv)

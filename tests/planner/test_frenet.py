@@ -122,3 +122,18 @@ def test_scalar_and_array_inverse_agree_without_hint():
     for k in range(0, 100, 9):
         assert f.to_frenet(float(qx[k]), float(qy[k])) == pytest.approx((ss[k], dd[k]), abs=1e-9)
         assert f.to_cartesian(float(qs[k]), float(qd[k])) == pytest.approx((qx[k], qy[k]), abs=1e-9)
+
+
+def test_tabulated_curvature_equals_window_average():
+    rng = np.random.default_rng(9)
+    s_v = np.concatenate(([0.0], np.cumsum(rng.uniform(0.2, 6.0, 120))))
+    h = np.cumsum(rng.normal(0.0, 0.08, len(s_v)))
+    x = np.concatenate(([0.0], np.cumsum(np.diff(s_v) * np.cos(h[:-1]))))
+    y = np.concatenate(([0.0], np.cumsum(np.diff(s_v) * np.sin(h[:-1]))))
+    f = FrenetFrame(x=x, y=y)
+    s = rng.uniform(-5.0, f.length + 5.0, 2000)
+    exact = f._curvature_exact(s)
+    inner = (s > f._ks[0] + f._w) & (s < f._ks[-1] - f._w)  # away from the clipped ends
+    assert np.abs(f.curvature_many(s)[inner] - exact[inner]).max() < 1e-9
+    assert np.abs(f.curvature_many(s) - exact).max() < 0.05 * np.abs(exact).max()
+    assert all(f.curvature(float(si)) == pytest.approx(f.curvature_many(si), abs=1e-12) for si in s[:50])
