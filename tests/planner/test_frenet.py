@@ -135,5 +135,6 @@ def test_tabulated_curvature_equals_window_average():
     exact = f._curvature_exact(s)
     inner = (s > f._ks[0] + f._w) & (s < f._ks[-1] - f._w)  # away from the clipped ends
     assert np.abs(f.curvature_many(s)[inner] - exact[inner]).max() < 1e-9
-    assert np.abs(f.curvature_many(s) - exact).max() < 0.05 * np.abs(exact).max()
+    on = (s >= f._ks[0]) & (s <= f._ks[-1])  # beyond the knots the end value is kept
+    assert np.abs(f.curvature_many(s)[on] - exact[on]).max() < 0.05 * np.abs(exact).max()
     assert all(f.curvature(float(si)) == pytest.approx(f.curvature_many(si), abs=1e-12) for si in s[:50])
