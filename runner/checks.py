@@ -48,8 +48,8 @@ class ComfortBounds:
 @dataclass(frozen=True)
 class CheckResult:
     name: str
-    bound: str              # human-readable bound, e.g. "|jerk| <= 4.13 m/s^3"
-    worst: float            # the most extreme value of the checked (filtered) signal; NaN if none
+    bound: str  # human-readable bound, e.g. "|jerk| <= 4.13 m/s^3"
+    worst: float  # the most extreme value of the checked (filtered) signal; NaN if none
     n_samples: int
     n_violations: int
 
@@ -171,14 +171,34 @@ def check_trace(steps: pd.DataFrame, bounds: ComfortBounds = ComfortBounds()) ->
     ttc = ttc[np.isfinite(ttc) & (ttc >= 0)]
     b = bounds
     return TraceChecks(
-        accel_lon=_result("accel_lon", f"{b.accel_lon_min_mps2} <= a <= {b.accel_lon_max_mps2} m/s^2",
-                          a, b.accel_lon_min_mps2, b.accel_lon_max_mps2),
-        accel_lat=_result("accel_lat", f"|a_lat| <= {b.accel_lat_abs_max_mps2} m/s^2",
-                          a_lat, -b.accel_lat_abs_max_mps2, b.accel_lat_abs_max_mps2),
-        jerk_lon=_result("jerk_lon", f"|jerk| <= {b.jerk_lon_abs_max_mps3} m/s^3",
-                         jerk, -b.jerk_lon_abs_max_mps3, b.jerk_lon_abs_max_mps3),
-        yaw_rate=_result("yaw_rate", f"|yaw rate| <= {b.yaw_rate_abs_max_radps} rad/s",
-                         yaw, -b.yaw_rate_abs_max_radps, b.yaw_rate_abs_max_radps),
+        accel_lon=_result(
+            "accel_lon",
+            f"{b.accel_lon_min_mps2} <= a <= {b.accel_lon_max_mps2} m/s^2",
+            a,
+            b.accel_lon_min_mps2,
+            b.accel_lon_max_mps2,
+        ),
+        accel_lat=_result(
+            "accel_lat",
+            f"|a_lat| <= {b.accel_lat_abs_max_mps2} m/s^2",
+            a_lat,
+            -b.accel_lat_abs_max_mps2,
+            b.accel_lat_abs_max_mps2,
+        ),
+        jerk_lon=_result(
+            "jerk_lon",
+            f"|jerk| <= {b.jerk_lon_abs_max_mps3} m/s^3",
+            jerk,
+            -b.jerk_lon_abs_max_mps3,
+            b.jerk_lon_abs_max_mps3,
+        ),
+        yaw_rate=_result(
+            "yaw_rate",
+            f"|yaw rate| <= {b.yaw_rate_abs_max_radps} rad/s",
+            yaw,
+            -b.yaw_rate_abs_max_radps,
+            b.yaw_rate_abs_max_radps,
+        ),
         ttc=_result("ttc", f"TTC >= {b.ttc_min_s} s", ttc, b.ttc_min_s, math.inf),
     )
 
@@ -207,10 +227,10 @@ class AgentState:
 
 @dataclass(frozen=True)
 class FaultRules:
-    stopped_speed_mps: float = 0.1       # ego slower than this is "stopped"
-    lateral_speed_mps: float = 0.2       # |d d/dt| above this is lateral motion (lane change)
-    lateral_window_s: float = 1.0        # looked back over this long before the collision
-    closing_speed_mps: float = 0.0       # ego faster than other along ego heading by more than this
+    stopped_speed_mps: float = 0.1  # ego slower than this is "stopped"
+    lateral_speed_mps: float = 0.2  # |d d/dt| above this is lateral motion (lane change)
+    lateral_window_s: float = 1.0  # looked back over this long before the collision
+    closing_speed_mps: float = 0.0  # ego faster than other along ego heading by more than this
     same_direction_rad: float = math.pi / 4  # rear-end needs headings within this
 
 
@@ -218,27 +238,34 @@ class FaultRules:
 class CollisionEvent:
     t_s: float
     step: int
-    source: str          # "sumo", "geometric" or "both": which count rose at this step
-    at_fault: str        # one of AT_FAULT_CLASSES
-    basis: str           # "other_state" (other vehicle's state in the trace) or "ego_trace_only"
+    source: str  # "sumo", "geometric" or "both": which count rose at this step
+    at_fault: str  # one of AT_FAULT_CLASSES
+    basis: str  # "other_state" (other vehicle's state in the trace) or "ego_trace_only"
     why: str
     other_id: str = ""
 
 
 def _relative(ego: AgentState, other: AgentState) -> tuple[float, float]:
     """Other's box centre relative to ego's box centre, in ego's frame (lon ahead +, lat left +)."""
-    ce = (ego.x_m - 0.5 * ego.length_m * math.cos(ego.heading_rad),
-          ego.y_m - 0.5 * ego.length_m * math.sin(ego.heading_rad))
-    co = (other.x_m - 0.5 * other.length_m * math.cos(other.heading_rad),
-          other.y_m - 0.5 * other.length_m * math.sin(other.heading_rad))
+    ce = (
+        ego.x_m - 0.5 * ego.length_m * math.cos(ego.heading_rad),
+        ego.y_m - 0.5 * ego.length_m * math.sin(ego.heading_rad),
+    )
+    co = (
+        other.x_m - 0.5 * other.length_m * math.cos(other.heading_rad),
+        other.y_m - 0.5 * other.length_m * math.sin(other.heading_rad),
+    )
     dx, dy = co[0] - ce[0], co[1] - ce[1]
     c, s = math.cos(ego.heading_rad), math.sin(ego.heading_rad)
     return dx * c + dy * s, -dx * s + dy * c
 
 
 def classify_collision(
-    ego: AgentState, other: AgentState | None, ego_lateral_speed_mps: float,
-    ttc_before_s: float = NAN, rules: FaultRules = FaultRules(),
+    ego: AgentState,
+    other: AgentState | None,
+    ego_lateral_speed_mps: float,
+    ttc_before_s: float = NAN,
+    rules: FaultRules = FaultRules(),
 ) -> tuple[str, str]:
     """(at_fault class, why). Rules, first match wins:
 
@@ -259,15 +286,19 @@ def classify_collision(
     lateral = abs(ego_lateral_speed_mps) >= rules.lateral_speed_mps
     if other is not None:
         lon, lat = _relative(ego, other)
-        dh = math.atan2(math.sin(other.heading_rad - ego.heading_rad), math.cos(other.heading_rad - ego.heading_rad))
+        dh = math.atan2(
+            math.sin(other.heading_rad - ego.heading_rad), math.cos(other.heading_rad - ego.heading_rad)
+        )
         closing = ego.v_mps - other.v_mps * math.cos(dh)
         ahead = lon > 0 and lon > abs(lat)
         if ahead and abs(dh) <= rules.same_direction_rad and closing > rules.closing_speed_mps:
             return "ego_rear_ends", f"other {lon:.1f} m ahead, ego closing at {closing:.2f} m/s"
         towards = lat * ego_lateral_speed_mps > 0
         if lateral and (towards or lon <= 0):
-            return "ego_cuts_in", (f"ego lateral speed {ego_lateral_speed_mps:.2f} m/s, "
-                                   f"other at lon {lon:.1f} m, lat {lat:.1f} m")
+            return "ego_cuts_in", (
+                f"ego lateral speed {ego_lateral_speed_mps:.2f} m/s, "
+                f"other at lon {lon:.1f} m, lat {lat:.1f} m"
+            )
         return "other", f"other at lon {lon:.1f} m, lat {lat:.1f} m, closing {closing:.2f} m/s"
     if lateral:
         return "ego_cuts_in", f"ego lateral speed {ego_lateral_speed_mps:.2f} m/s (no other state)"
@@ -282,12 +313,15 @@ def _other_at(steps: pd.DataFrame, i: int) -> tuple[AgentState | None, str]:
         if x not in steps.columns or y not in steps.columns:
             continue
         row = steps.iloc[i]
-        vals = {k: pd.to_numeric(row.get(f"{p}{k}", NAN), errors="coerce")
-                for k in ("x", "y", "heading", "v", "length", "width")}
+        vals = {
+            k: pd.to_numeric(row.get(f"{p}{k}", NAN), errors="coerce")
+            for k in ("x", "y", "heading", "v", "length", "width")
+        }
         if not (np.isfinite(vals["x"]) and np.isfinite(vals["y"])):
             continue
         other = AgentState(
-            float(vals["x"]), float(vals["y"]),
+            float(vals["x"]),
+            float(vals["y"]),
             float(vals["heading"]) if np.isfinite(vals["heading"]) else NAN,
             float(vals["v"]) if np.isfinite(vals["v"]) else 0.0,
             float(vals["length"]) if np.isfinite(vals["length"]) else 5.0,
@@ -303,7 +337,7 @@ def _lateral_speed(t: np.ndarray, d: np.ndarray, i: int, window_s: float) -> flo
     lo = i
     while lo > 0 and t[i] - t[lo - 1] <= window_s + 1e-9:
         lo -= 1
-    tt, dd = t[lo:i + 1], d[lo:i + 1]
+    tt, dd = t[lo : i + 1], d[lo : i + 1]
     with np.errstate(divide="ignore", invalid="ignore"):
         r = np.diff(dd) / np.diff(tt)
     r = r[np.isfinite(r)]
@@ -326,22 +360,39 @@ def collision_events(steps: pd.DataFrame, rules: FaultRules = FaultRules()) -> t
     for i in np.flatnonzero(rises["collisions"] | rises["collisions_geometric"]):
         sumo, geo = bool(rises["collisions"][i]), bool(rises["collisions_geometric"][i])
         source = "both" if sumo and geo else ("sumo" if sumo else "geometric")
-        ego = AgentState(float(x[i]), float(y[i]), float(np.nan_to_num(h[i])), float(np.nan_to_num(v[i])),
-                         float(length[i]) if np.isfinite(length[i]) else 5.0,
-                         float(width[i]) if np.isfinite(width[i]) else 1.8)
+        ego = AgentState(
+            float(x[i]),
+            float(y[i]),
+            float(np.nan_to_num(h[i])),
+            float(np.nan_to_num(v[i])),
+            float(length[i]) if np.isfinite(length[i]) else 5.0,
+            float(width[i]) if np.isfinite(width[i]) else 1.8,
+        )
         other, oid = _other_at(steps, int(i))
         if other is not None and not math.isfinite(other.heading_rad):
-            other = AgentState(other.x_m, other.y_m, ego.heading_rad, other.v_mps, other.length_m, other.width_m)
+            other = AgentState(
+                other.x_m, other.y_m, ego.heading_rad, other.v_mps, other.length_m, other.width_m
+            )
         lat_v = _lateral_speed(t, d, int(i), rules.lateral_window_s) if np.isfinite(d).any() else 0.0
-        before = ttc[max(0, int(i) - 5):int(i) + 1]
+        before = ttc[max(0, int(i) - 5) : int(i) + 1]
         before = before[np.isfinite(before) & (before >= 0)]
         cls, why = classify_collision(ego, other, lat_v, float(before.min()) if before.size else NAN, rules)
-        events.append(CollisionEvent(float(t[i]), int(i), source, cls,
-                                     "other_state" if other is not None else "ego_trace_only", why, oid))
+        events.append(
+            CollisionEvent(
+                float(t[i]),
+                int(i),
+                source,
+                cls,
+                "other_state" if other is not None else "ego_trace_only",
+                why,
+                oid,
+            )
+        )
     return tuple(events)
 
 
 # ---------------------------------------------------------------- progress vs the sumo variant
+
 
 @dataclass(frozen=True)
 class ProgressRatio:
@@ -353,7 +404,10 @@ class ProgressRatio:
 
     @property
     def ratio(self) -> float:
-        if not (math.isfinite(self.progress_m) and math.isfinite(self.sumo_progress_m)) or self.sumo_progress_m <= 0:
+        if (
+            not (math.isfinite(self.progress_m) and math.isfinite(self.sumo_progress_m))
+            or self.sumo_progress_m <= 0
+        ):
             return NAN
         return self.progress_m / self.sumo_progress_m
 
@@ -368,10 +422,13 @@ def progress_ratios(runs: pd.DataFrame, reference: str = "sumo") -> tuple[Progre
     if runs.empty or not need <= set(runs.columns):
         return ()
     prog = pd.to_numeric(runs["progress_m"], errors="coerce")
-    ref = {(str(s), int(sd)): float(p) for s, sd, var, p in
-           zip(runs["scenario"], runs["seed"], runs["variant"], prog) if var == reference}
+    ref = {
+        (str(s), int(sd)): float(p)
+        for s, sd, var, p in zip(runs["scenario"], runs["seed"], runs["variant"], prog, strict=True)
+        if var == reference
+    }
     out = []
-    for s, sd, var, p in zip(runs["scenario"], runs["seed"], runs["variant"], prog):
+    for s, sd, var, p in zip(runs["scenario"], runs["seed"], runs["variant"], prog, strict=True):
         if var == reference:
             continue
         out.append(ProgressRatio(str(s), int(sd), str(var), float(p), ref.get((str(s), int(sd)), NAN)))

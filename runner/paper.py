@@ -9,9 +9,9 @@ Nothing here is computed from our runs; `runner.report` puts our figures beside 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Mapping
 
 
 @dataclass(frozen=True)
@@ -31,13 +31,17 @@ TABLE_METRICS: tuple[tuple[str, str, str], ...] = (
 )
 
 
-def _table(source: str, lines: Mapping[str, int], cols: Mapping[str, tuple[float, ...]]) -> Mapping[str, Mapping[str, PaperValue]]:
+def _table(
+    source: str, lines: Mapping[str, int], cols: Mapping[str, tuple[float, ...]]
+) -> Mapping[str, Mapping[str, PaperValue]]:
     out: dict[str, Mapping[str, PaperValue]] = {}
     for variant, values in cols.items():
-        out[variant] = MappingProxyType({
-            col: PaperValue(v, unit, f"{source}, row '{label}', column {variant!r}; line {lines[col]}")
-            for (col, label, unit), v in zip(TABLE_METRICS, values)
-        })
+        out[variant] = MappingProxyType(
+            {
+                col: PaperValue(v, unit, f"{source}, row '{label}', column {variant!r}; line {lines[col]}")
+                for (col, label, unit), v in zip(TABLE_METRICS, values, strict=True)
+            }
+        )
     return MappingProxyType(out)
 
 
@@ -78,24 +82,69 @@ class Claim:
 
 
 CLAIMS: tuple[Claim, ...] = (
-    Claim("selection_runtime_cut", "the proposed action selection cuts mean runtime by ~90 % vs passive",
-          90.0, "%", "Sec. 4.1, line 1095 (Table 1: 1 - 18.09/189.61 = 90.5 %)"),
-    Claim("selection_equal_comfort", "... at equal comfort (mean squared jerk and acceleration as passive)",
-          0.0, "% difference", "Sec. 4.1, lines 1094-1095 (Table 1: 0.056 vs 0.056, 0.39 vs 0.39)"),
-    Claim("heuristic_mean_runtime_cut", "the heuristics h_all cut mean runtime by ~17 % vs h0",
-          17.0, "%", "Sec. 4.1, line 1118 (Table 2: 1 - 14.96/18.09 = 17.3 %)"),
-    Claim("heuristic_max_runtime_cut", "the heuristics h_all cut max runtime by ~60 % vs h0",
-          60.0, "%", "Sec. 4.1, line 1118 (Table 2: 158.3 -> 62.67 ms, 60.4 %)"),
-    Claim("heuristic_same_optimum", "with h_all the behaviour plan remains optimal (same cost as h0)",
-          0.0, "% of cycles differing", "Sec. 3 line 255 and Sec. 4.1 line 1118"),
-    Claim("branching_jerk_cut", "multi-model branching lowers mean squared jerk by ~25 % vs the baseline",
-          25.0, "%", "Sec. 4.1, line 1117 (Table 2: 1 - 0.055/0.073 = 24.7 %)"),
-    Claim("branching_accel_not_worse", "mean squared acceleration slightly reduced vs the baseline",
-          2.5, "%", "Sec. 4.1, line 1117 (Table 2: 0.39 vs 0.40)"),
-    Claim("no_collisions", "no collisions in ~250 scenarios (proposed)",
-          0.0, "collisions", "Sec. 4.2, line 1143 (and line 1090: ~250 scenarios)"),
-    Claim("max_planning_time", "max overall motion-planning time 89.33 ms (proposed)",
-          89.33, "ms", "Sec. 4.2, line 1143"),
+    Claim(
+        "selection_runtime_cut",
+        "the proposed action selection cuts mean runtime by ~90 % vs passive",
+        90.0,
+        "%",
+        "Sec. 4.1, line 1095 (Table 1: 1 - 18.09/189.61 = 90.5 %)",
+    ),
+    Claim(
+        "selection_equal_comfort",
+        "... at equal comfort (mean squared jerk and acceleration as passive)",
+        0.0,
+        "% difference",
+        "Sec. 4.1, lines 1094-1095 (Table 1: 0.056 vs 0.056, 0.39 vs 0.39)",
+    ),
+    Claim(
+        "heuristic_mean_runtime_cut",
+        "the heuristics h_all cut mean runtime by ~17 % vs h0",
+        17.0,
+        "%",
+        "Sec. 4.1, line 1118 (Table 2: 1 - 14.96/18.09 = 17.3 %)",
+    ),
+    Claim(
+        "heuristic_max_runtime_cut",
+        "the heuristics h_all cut max runtime by ~60 % vs h0",
+        60.0,
+        "%",
+        "Sec. 4.1, line 1118 (Table 2: 158.3 -> 62.67 ms, 60.4 %)",
+    ),
+    Claim(
+        "heuristic_same_optimum",
+        "with h_all the behaviour plan remains optimal (same cost as h0)",
+        0.0,
+        "% of cycles differing",
+        "Sec. 3 line 255 and Sec. 4.1 line 1118",
+    ),
+    Claim(
+        "branching_jerk_cut",
+        "multi-model branching lowers mean squared jerk by ~25 % vs the baseline",
+        25.0,
+        "%",
+        "Sec. 4.1, line 1117 (Table 2: 1 - 0.055/0.073 = 24.7 %)",
+    ),
+    Claim(
+        "branching_accel_not_worse",
+        "mean squared acceleration slightly reduced vs the baseline",
+        2.5,
+        "%",
+        "Sec. 4.1, line 1117 (Table 2: 0.39 vs 0.40)",
+    ),
+    Claim(
+        "no_collisions",
+        "no collisions in ~250 scenarios (proposed)",
+        0.0,
+        "collisions",
+        "Sec. 4.2, line 1143 (and line 1090: ~250 scenarios)",
+    ),
+    Claim(
+        "max_planning_time",
+        "max overall motion-planning time 89.33 ms (proposed)",
+        89.33,
+        "ms",
+        "Sec. 4.2, line 1143",
+    ),
 )
 
 CLAIMS_BY_KEY: Mapping[str, Claim] = MappingProxyType({c.key: c for c in CLAIMS})

@@ -72,13 +72,25 @@ def figure3_instants(t: np.ndarray) -> tuple[float, float, float]:
 def _box(ax, x: float, y: float, h: float, length: float, width: float, color: str, z: int) -> None:
     if not all(math.isfinite(v) for v in (x, y, h)):
         return
-    ax.add_patch(Polygon(box_from_front(x, y, h, length, width).corners(), closed=True,
-                         facecolor=color, edgecolor="black", lw=0.6, alpha=0.85, zorder=z))
+    ax.add_patch(
+        Polygon(
+            box_from_front(x, y, h, length, width).corners(),
+            closed=True,
+            facecolor=color,
+            edgecolor="black",
+            lw=0.6,
+            alpha=0.85,
+            zorder=z,
+        )
+    )
 
 
 def plot_figure3(
-    steps: pd.DataFrame, title: str = "", out: Path | None = None,
-    plans: pd.DataFrame | None = None, others: pd.DataFrame | None = None,
+    steps: pd.DataFrame,
+    title: str = "",
+    out: Path | None = None,
+    plans: pd.DataFrame | None = None,
+    others: pd.DataFrame | None = None,
     instants: Sequence[float] | None = None,
 ) -> Figure:
     """Top view at three instants over v(t) and a(t) (the paper's Figure 3) for one trace.
@@ -89,15 +101,21 @@ def plot_figure3(
     v, a = _num(steps, "v"), _num(steps, "a")
     inst = tuple(instants) if instants is not None else figure3_instants(t)
     if others is None and {"other_x", "other_y"} <= set(steps.columns):
-        others = pd.DataFrame({"t": t, "id": steps.get("other_id", pd.Series("other", index=steps.index)),
-                               "x": _num(steps, "other_x"), "y": _num(steps, "other_y"),
-                               "heading": _num(steps, "other_heading")})
+        others = pd.DataFrame(
+            {
+                "t": t,
+                "id": steps.get("other_id", pd.Series("other", index=steps.index)),
+                "x": _num(steps, "other_x"),
+                "y": _num(steps, "other_y"),
+                "heading": _num(steps, "other_heading"),
+            }
+        )
     fig = plt.figure(figsize=(12, 7.2))
     gs = fig.add_gridspec(3, 3, height_ratios=[2.2, 1, 1], hspace=0.55, wspace=0.25)
     tops = [fig.add_subplot(gs[0, i]) for i in range(3)]
     ax_v = fig.add_subplot(gs[1, :])
     ax_a = fig.add_subplot(gs[2, :], sharex=ax_v)
-    for k, (ax, ti) in enumerate(zip(tops, inst), start=1):
+    for k, (ax, ti) in enumerate(zip(tops, inst, strict=True), start=1):
         i = int(np.nanargmin(np.abs(t - ti))) if np.isfinite(t).any() else 0
         ax.plot(x, y, color="0.75", lw=1.0, label="driven path (whole run)")
         ax.plot(x[: i + 1], y[: i + 1], color="tab:red", lw=1.6, label="driven so far")
@@ -107,14 +125,29 @@ def plot_figure3(
             cycles = np.unique(tp[np.isfinite(tp) & (tp <= t[i] + 1e-9)])
             if cycles.size:
                 sel = plans[np.isclose(tp, cycles[-1])]
-                ax.scatter(_num(sel, "x"), _num(sel, "y"), c=_num(sel, "t"), cmap="autumn_r", s=9, zorder=6,
-                           label="planned trajectory")
+                ax.scatter(
+                    _num(sel, "x"),
+                    _num(sel, "y"),
+                    c=_num(sel, "t"),
+                    cmap="autumn_r",
+                    s=9,
+                    zorder=6,
+                    label="planned trajectory",
+                )
         if others is not None and len(others):
             to = _num(others, "t")
             sel = others[np.isclose(to, t[i], atol=1e-6)]
             for _, r in sel.iterrows():
-                _box(ax, float(r["x"]), float(r["y"]), float(r.get("heading", np.nan)),
-                     float(r.get("length", EGO_LENGTH_M)), float(r.get("width", EGO_WIDTH_M)), "tab:blue", 4)
+                _box(
+                    ax,
+                    float(r["x"]),
+                    float(r["y"]),
+                    float(r.get("heading", np.nan)),
+                    float(r.get("length", EGO_LENGTH_M)),
+                    float(r.get("width", EGO_WIDTH_M)),
+                    "tab:blue",
+                    4,
+                )
         if math.isfinite(x[i]) and math.isfinite(y[i]):
             ax.set_xlim(x[i] - VIEW_HALF_M, x[i] + VIEW_HALF_M)
             ax.set_ylim(y[i] - VIEW_HALF_M, y[i] + VIEW_HALF_M)
@@ -135,7 +168,9 @@ def plot_figure3(
     for ax in (ax_v, ax_a):
         for k, ti in enumerate(inst, start=1):
             ax.axvline(ti, color="black", lw=0.8)
-            ax.annotate(str(k), (ti, 1.0), xycoords=("data", "axes fraction"), ha="right", va="top", fontsize=8)
+            ax.annotate(
+                str(k), (ti, 1.0), xycoords=("data", "axes fraction"), ha="right", va="top", fontsize=8
+            )
         ax.grid(alpha=0.3)
     if np.isfinite(t).any():
         ax_v.set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
@@ -144,24 +179,31 @@ def plot_figure3(
         missing.append("planned trajectory not recorded")
     if others is None or not len(others):
         missing.append("other vehicles' positions not in the trace: only the ego is drawn")
-    caption = "Ego (red box), driven path; " + ("; ".join(missing) if missing else "others blue, plan dots by time")
-    fig.suptitle(title or "Figure 3 (cf. paper): top view at three instants, velocity and acceleration",
-                 fontsize=11)
+    caption = "Ego (red box), driven path; " + (
+        "; ".join(missing) if missing else "others blue, plan dots by time"
+    )
+    fig.suptitle(
+        title or "Figure 3 (cf. paper): top view at three instants, velocity and acceleration", fontsize=11
+    )
     fig.text(0.5, 0.005, caption, ha="center", va="bottom", fontsize=8, style="italic")
     return _save(fig, out)
 
 
-def plot_runtime_histograms(runtimes_ms: Mapping[str, np.ndarray], out: Path | None = None,
-                            source: str = "per planning cycle (traces)") -> Figure:
+def plot_runtime_histograms(
+    runtimes_ms: Mapping[str, np.ndarray],
+    out: Path | None = None,
+    source: str = "per planning cycle (traces)",
+) -> Figure:
     """One histogram per variant on a shared log-spaced runtime axis."""
     variants = [v for v in _order(list(runtimes_ms)) if np.asarray(runtimes_ms[v]).size]
-    fig, axes = plt.subplots(max(1, len(variants)), 1, figsize=(8, 1.9 * max(1, len(variants)) + 0.6),
-                             sharex=True, squeeze=False)
+    fig, axes = plt.subplots(
+        max(1, len(variants)), 1, figsize=(8, 1.9 * max(1, len(variants)) + 0.6), sharex=True, squeeze=False
+    )
     allv = np.concatenate([np.asarray(runtimes_ms[v], float) for v in variants]) if variants else np.zeros(0)
     allv = allv[np.isfinite(allv) & (allv > 0)]
     lo, hi = (max(float(allv.min()), 1e-3), float(allv.max())) if allv.size else (0.1, 1000.0)
     bins = np.geomspace(lo, hi * 1.0001 if hi > lo else lo * 10, 40)
-    for ax, v in zip(axes[:, 0], variants):
+    for ax, v in zip(axes[:, 0], variants, strict=True):
         r = np.asarray(runtimes_ms[v], float)
         r = r[np.isfinite(r) & (r > 0)]
         ax.hist(r, bins=bins, color="tab:blue", alpha=0.8)
@@ -173,7 +215,9 @@ def plot_runtime_histograms(runtimes_ms: Mapping[str, np.ndarray], out: Path | N
         ax.legend(fontsize=7, loc="upper right")
     axes[-1, 0].set_xlabel("plan() runtime [ms]")
     if not variants:
-        axes[0, 0].text(0.5, 0.5, "no runtimes recorded", ha="center", va="center", transform=axes[0, 0].transAxes)
+        axes[0, 0].text(
+            0.5, 0.5, "no runtimes recorded", ha="center", va="center", transform=axes[0, 0].transAxes
+        )
     fig.suptitle(f"Planning runtime per variant, {source}", fontsize=10)
     fig.tight_layout()
     return _save(fig, out)
@@ -187,8 +231,10 @@ def plot_comfort_boxplots(runs: pd.DataFrame, out: Path | None = None) -> Figure
     fig, axes = plt.subplots(2, 1, figsize=(max(8, 1.2 * len(cats) * max(1, len(variants)) * 0.5 + 3), 7))
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     width = 0.8 / max(1, len(variants))
-    for ax, col, label in ((axes[0], "jerk_sq_mean", "mean squared jerk [(m/s³)²]"),
-                           (axes[1], "accel_sq_mean", "mean squared accel. [(m/s²)²]")):
+    for ax, col, label in (
+        (axes[0], "jerk_sq_mean", "mean squared jerk [(m/s³)²]"),
+        (axes[1], "accel_sq_mean", "mean squared accel. [(m/s²)²]"),
+    ):
         for j, var in enumerate(variants):
             data, pos = [], []
             for i, cat in enumerate(cats):
@@ -199,12 +245,19 @@ def plot_comfort_boxplots(runs: pd.DataFrame, out: Path | None = None) -> Figure
                     data.append(d)
                     pos.append(i + (j - (len(variants) - 1) / 2) * width)
             if data:
-                bp = ax.boxplot(data, positions=pos, widths=width * 0.9, patch_artist=True, showfliers=False,
-                                manage_ticks=False, medianprops={"color": "black"})
+                bp = ax.boxplot(
+                    data,
+                    positions=pos,
+                    widths=width * 0.9,
+                    patch_artist=True,
+                    showfliers=False,
+                    manage_ticks=False,
+                    medianprops={"color": "black"},
+                )
                 for patch in bp["boxes"]:
                     patch.set_facecolor(colors[j % len(colors)])
                     patch.set_alpha(0.7)
-                for p_, d in zip(pos, data):  # every run as a dot: small groups stay visible
+                for p_, d in zip(pos, data, strict=True):  # every run as a dot: small groups stay visible
                     ax.scatter(np.full(d.size, p_), d, s=8, color="black", alpha=0.6, zorder=3)
                 ax.plot([], [], color=colors[j % len(colors)], lw=6, alpha=0.7, label=var)
         ax.set_xticks(range(len(cats)))
@@ -218,15 +271,22 @@ def plot_comfort_boxplots(runs: pd.DataFrame, out: Path | None = None) -> Figure
     return _save(fig, out)
 
 
-def choose_figure3_run(runs: pd.DataFrame, available: Sequence[tuple[str, int, str]]) -> tuple[str, int, str] | None:
+def choose_figure3_run(
+    runs: pd.DataFrame, available: Sequence[tuple[str, int, str]]
+) -> tuple[str, int, str] | None:
     """An intersection run of `proposed` with a trace, else any proposed run, else the first one."""
     avail = list(available)
     if not avail:
         return None
-    cat = {(str(s), int(sd), str(v)): str(c) for s, sd, v, c in
-           zip(runs["scenario"], runs["seed"], runs["variant"], runs["category"])}
-    for pred in (lambda k: k[2] == "proposed" and cat.get(k) == "intersection",
-                 lambda k: k[2] == "proposed", lambda k: True):
+    cat = {
+        (str(s), int(sd), str(v)): str(c)
+        for s, sd, v, c in zip(runs["scenario"], runs["seed"], runs["variant"], runs["category"], strict=True)
+    }
+    for pred in (
+        lambda k: k[2] == "proposed" and cat.get(k) == "intersection",
+        lambda k: k[2] == "proposed",
+        lambda k: True,
+    ):
         hits = [k for k in avail if pred(k)]
         if hits:
             return hits[0]
@@ -256,8 +316,13 @@ def make_plots(rep: Report, figure3_run: tuple[str, int, str] | None = None) -> 
         steps = load_trace(tp)
         if steps is not None:
             p = out_dir / "figure3.png"
-            fig = plot_figure3(steps, f"Figure 3 (cf. paper): {key[0]} seed {key[1]}, {key[2]}", p,
-                               plans=_sidecar(tp, ".plans.csv"), others=_sidecar(tp, ".others.csv"))
+            fig = plot_figure3(
+                steps,
+                f"Figure 3 (cf. paper): {key[0]} seed {key[1]}, {key[2]}",
+                p,
+                plans=_sidecar(tp, ".plans.csv"),
+                others=_sidecar(tp, ".others.csv"),
+            )
             plt.close(fig)
             paths["figure3"] = p
     rts = rep.cycle_runtimes()
@@ -268,7 +333,9 @@ def make_plots(rep: Report, figure3_run: tuple[str, int, str] | None = None) -> 
         for v, g in rep.runs.groupby("variant"):
             r = _num(g, "runtime_mean_ms")
             fallback[str(v)] = r[np.isfinite(r)]
-        fig = plot_runtime_histograms(fallback, out_dir / "runtime_hist.png", source="per-run means (runs.csv)")
+        fig = plot_runtime_histograms(
+            fallback, out_dir / "runtime_hist.png", source="per-run means (runs.csv)"
+        )
     plt.close(fig)
     paths["runtime_hist"] = out_dir / "runtime_hist.png"
     fig = plot_comfort_boxplots(rep.runs, out_dir / "comfort_box.png")

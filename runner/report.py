@@ -48,10 +48,17 @@ _TEXT_COLUMNS = ("scenario", "category", "variant", "status", "reason", "scenari
 _BOOL_COLUMNS = ("goal_reached",)
 
 EXTRA_SUMMARY_COLUMNS: tuple[str, ...] = (
-    "runtime_p95_ms", "n_traces",
-    "pass_accel_lon", "pass_accel_lat", "pass_jerk_lon", "pass_yaw_rate", "pass_ttc", "pass_comfort",
+    "runtime_p95_ms",
+    "n_traces",
+    "pass_accel_lon",
+    "pass_accel_lat",
+    "pass_jerk_lon",
+    "pass_yaw_rate",
+    "pass_ttc",
+    "pass_comfort",
     *(f"fault_{c}" for c in AT_FAULT_CLASSES),
-    "progress_ratio_vs_sumo", "pass_progress",
+    "progress_ratio_vs_sumo",
+    "pass_progress",
 )
 
 # A claimed reduction of X % "holds" if ours is at least X - CLAIM_TOLERANCE_PP percentage points.
@@ -86,14 +93,18 @@ def load_runs(run_dir: Path) -> pd.DataFrame:
             low = raw.str.lower()
             bad = ~low.isin(("true", "false", "1", "0", "1.0", "0.0", ""))
             if bad.any():
-                raise InputError(path, col, f"True/False, got {raw[bad].iloc[0]!r} in data row {int(bad.idxmax()) + 1}")
+                raise InputError(
+                    path, col, f"True/False, got {raw[bad].iloc[0]!r} in data row {int(bad.idxmax()) + 1}"
+                )
             df[col] = low.isin(("true", "1", "1.0"))
             continue
         num = pd.to_numeric(raw.replace("", np.nan), errors="coerce")
         bad = num.isna() & (raw != "") & ~raw.str.lower().isin(("nan", "inf", "-inf"))
         if bad.any():
             if col in REQUIRED_RUNS_COLUMNS:
-                raise InputError(path, col, f"a number, got {raw[bad].iloc[0]!r} in data row {int(bad.idxmax()) + 1}")
+                raise InputError(
+                    path, col, f"a number, got {raw[bad].iloc[0]!r} in data row {int(bad.idxmax()) + 1}"
+                )
             continue  # an unknown extra text column: keep as text
         df[col] = num.astype(float)
     if df["seed"].isna().any():
@@ -140,23 +151,34 @@ def cost_term_columns(steps: pd.DataFrame) -> tuple[str, ...]:
 
 
 def trace_figures(steps: pd.DataFrame, scenario: str, seed: int, variant: str, category: str) -> TraceFigures:
-    planned = pd.to_numeric(steps.get("planned", pd.Series(0, index=steps.index)), errors="coerce").fillna(0) > 0.5
+    planned = (
+        pd.to_numeric(steps.get("planned", pd.Series(0, index=steps.index)), errors="coerce").fillna(0) > 0.5
+    )
     rt = pd.to_numeric(steps.get("plan_runtime_ms", pd.Series(np.nan, index=steps.index)), errors="coerce")
     rt = rt[planned].to_numpy(dtype=float)
-    cost = pd.to_numeric(steps.get("plan_cost", pd.Series(np.nan, index=steps.index)), errors="coerce")[planned]
+    cost = pd.to_numeric(steps.get("plan_cost", pd.Series(np.nan, index=steps.index)), errors="coerce")[
+        planned
+    ]
     cost = cost[np.isfinite(cost)]
     terms = {}
     for c in cost_term_columns(steps):
         x = pd.to_numeric(steps[c], errors="coerce")[planned]
         x = x[np.isfinite(x)]
         if len(x):
-            terms[c[len("cost_"):]] = float(x.mean())
+            terms[c[len("cost_") :]] = float(x.mean())
     faults = dict.fromkeys(AT_FAULT_CLASSES, 0)
     for ev in collision_events(steps):
         faults[ev.at_fault] += 1
     return TraceFigures(
-        scenario, int(seed), variant, category, check_trace(steps), MappingProxyType(faults),
-        rt[np.isfinite(rt)], float(cost.iloc[0]) if len(cost) else NAN, MappingProxyType(terms),
+        scenario,
+        int(seed),
+        variant,
+        category,
+        check_trace(steps),
+        MappingProxyType(faults),
+        rt[np.isfinite(rt)],
+        float(cost.iloc[0]) if len(cost) else NAN,
+        MappingProxyType(terms),
     )
 
 
@@ -176,9 +198,9 @@ class TableRow:
 class PaperTable:
     title: str
     variants: tuple[str, ...]
-    n_pairs: int                  # (scenario, seed) pairs every variant of the table ran with plans
+    n_pairs: int  # (scenario, seed) pairs every variant of the table ran with plans
     rows: tuple[TableRow, ...]
-    missing: tuple[str, ...]      # table variants absent from the run
+    missing: tuple[str, ...]  # table variants absent from the run
 
     def ours(self, column: str, variant: str) -> float:
         return next(r.ours[variant] for r in self.rows if r.column == column)
@@ -197,12 +219,16 @@ def paired_runs(runs: pd.DataFrame, variants: Sequence[str]) -> pd.DataFrame:
         return use
     n = use.groupby(["scenario", "seed"])["variant"].nunique()
     keys = set(n[n == len(set(variants))].index)
-    mask = [(s, sd) in keys for s, sd in zip(use["scenario"], use["seed"])]
+    mask = [(s, sd) in keys for s, sd in zip(use["scenario"], use["seed"], strict=True)]
     return use[mask]
 
 
-def compute_table(runs: pd.DataFrame, title: str, variants: Sequence[str],
-                  reference: Mapping[str, Mapping[str, paper.PaperValue]]) -> PaperTable:
+def compute_table(
+    runs: pd.DataFrame,
+    title: str,
+    variants: Sequence[str],
+    reference: Mapping[str, Mapping[str, paper.PaperValue]],
+) -> PaperTable:
     present = set(runs["variant"])
     missing = tuple(v for v in variants if v not in present)
     pr = paired_runs(runs, variants)
@@ -225,11 +251,11 @@ class ClaimResult:
     key: str
     text: str
     source: str
-    claimed: str       # as the paper states it
-    ours: float        # our figure, in `unit`
+    claimed: str  # as the paper states it
+    ours: float  # our figure, in `unit`
     unit: str
-    verdict: str       # "holds" | "does not hold" | "not measured"
-    why: str           # how it was measured, and why it does not hold where it does not
+    verdict: str  # "holds" | "does not hold" | "not measured"
+    why: str  # how it was measured, and why it does not hold where it does not
 
 
 def _reduction_pct(new: float, old: float) -> float:
@@ -238,41 +264,80 @@ def _reduction_pct(new: float, old: float) -> float:
     return 100.0 * (1.0 - new / old)
 
 
-def _reduction_claim(c: paper.Claim, new: float, old: float, new_name: str, old_name: str,
-                     what: str, n: int) -> ClaimResult:
+def _reduction_claim(
+    c: paper.Claim, new: float, old: float, new_name: str, old_name: str, what: str, n: int
+) -> ClaimResult:
     red = _reduction_pct(new, old)
     need = c.claimed - CLAIM_TOLERANCE_PP
     base = f"{what}: {new_name} {new:.4g} vs {old_name} {old:.4g} over {n} paired runs"
     if not math.isfinite(red) or n == 0:
-        return ClaimResult(c.key, c.text, c.source, f"~{c.claimed:g} %", NAN, "%", "not measured",
-                           f"needs runs of {new_name} and {old_name} with planning cycles on the same scenario/seed")
+        return ClaimResult(
+            c.key,
+            c.text,
+            c.source,
+            f"~{c.claimed:g} %",
+            NAN,
+            "%",
+            "not measured",
+            f"needs runs of {new_name} and {old_name} with planning cycles on the same scenario/seed",
+        )
     if red >= need:
         return ClaimResult(c.key, c.text, c.source, f"~{c.claimed:g} %", red, "%", "holds", base)
-    return ClaimResult(c.key, c.text, c.source, f"~{c.claimed:g} %", red, "%", "does not hold",
-                       f"{base}: {red:.1f} % < {need:g} % (claimed {c.claimed:g} % less {CLAIM_TOLERANCE_PP:g} pp)")
+    return ClaimResult(
+        c.key,
+        c.text,
+        c.source,
+        f"~{c.claimed:g} %",
+        red,
+        "%",
+        "does not hold",
+        f"{base}: {red:.1f} % < {need:g} % (claimed {c.claimed:g} % less {CLAIM_TOLERANCE_PP:g} pp)",
+    )
 
 
 def _same_optimum(c: paper.Claim, figures: Sequence[TraceFigures]) -> ClaimResult:
     by = {(f.scenario, f.seed, f.variant): f.first_plan_cost for f in figures}
-    pairs = [(by[(s, sd, "proposed")], by[(s, sd, "proposed-h0")])
-             for (s, sd, v) in by if v == "proposed" and (s, sd, "proposed-h0") in by]
+    pairs = [
+        (by[(s, sd, "proposed")], by[(s, sd, "proposed-h0")])
+        for (s, sd, v) in by
+        if v == "proposed" and (s, sd, "proposed-h0") in by
+    ]
     pairs = [(a, b) for a, b in pairs if math.isfinite(a) and math.isfinite(b)]
     if not pairs:
-        return ClaimResult(c.key, c.text, c.source, "0 % differing", NAN, "% of pairs", "not measured",
-                           "needs proposed and proposed-h0 traces with plan_cost on the same scenario/seed")
+        return ClaimResult(
+            c.key,
+            c.text,
+            c.source,
+            "0 % differing",
+            NAN,
+            "% of pairs",
+            "not measured",
+            "needs proposed and proposed-h0 traces with plan_cost on the same scenario/seed",
+        )
     differ = [abs(a - b) > SAME_COST_RTOL * max(1.0, abs(a), abs(b)) for a, b in pairs]
     pct = 100.0 * sum(differ) / len(pairs)
-    why = (f"optimal cost of the first planning cycle (identical observation) equal within rtol {SAME_COST_RTOL:g} "
-           f"in {len(pairs) - sum(differ)} of {len(pairs)} scenario/seed pairs")
+    why = (
+        "optimal cost of the first planning cycle (identical observation) equal within rtol "
+        f"{SAME_COST_RTOL:g} in {len(pairs) - sum(differ)} of {len(pairs)} scenario/seed pairs"
+    )
     if pct == 0:
         return ClaimResult(c.key, c.text, c.source, "0 % differing", pct, "% of pairs", "holds", why)
     worst = max(abs(a - b) / max(1.0, abs(b)) for a, b in pairs)
-    return ClaimResult(c.key, c.text, c.source, "0 % differing", pct, "% of pairs", "does not hold",
-                       f"{why}; largest relative difference {worst:.3g}: h_all is not admissible there")
+    return ClaimResult(
+        c.key,
+        c.text,
+        c.source,
+        "0 % differing",
+        pct,
+        "% of pairs",
+        "does not hold",
+        f"{why}; largest relative difference {worst:.3g}: h_all is not admissible there",
+    )
 
 
-def evaluate_claims(runs: pd.DataFrame, table1: PaperTable, table2: PaperTable,
-                    figures: Sequence[TraceFigures]) -> tuple[ClaimResult, ...]:
+def evaluate_claims(
+    runs: pd.DataFrame, table1: PaperTable, table2: PaperTable, figures: Sequence[TraceFigures]
+) -> tuple[ClaimResult, ...]:
     """Each claim of `runner.paper.CLAIMS` against our figures of the same run folder.
 
     Reductions hold if ours >= claimed - CLAIM_TOLERANCE_PP (exceeding the claim counts as holding);
@@ -284,81 +349,191 @@ def evaluate_claims(runs: pd.DataFrame, table1: PaperTable, table2: PaperTable,
     C = paper.CLAIMS_BY_KEY
     out = []
     t1, t2 = table1, table2
-    out.append(_reduction_claim(C["selection_runtime_cut"], t1.ours("runtime_mean_ms", "proposed-h0"),
-                                t1.ours("runtime_mean_ms", "passive"), "proposed-h0", "passive",
-                                "mean runtime [ms]", t1.n_pairs))
+    out.append(
+        _reduction_claim(
+            C["selection_runtime_cut"],
+            t1.ours("runtime_mean_ms", "proposed-h0"),
+            t1.ours("runtime_mean_ms", "passive"),
+            "proposed-h0",
+            "passive",
+            "mean runtime [ms]",
+            t1.n_pairs,
+        )
+    )
     c = C["selection_equal_comfort"]
     diffs = []
     for col in ("jerk_sq_mean", "accel_sq_mean"):
         a, b = t1.ours(col, "proposed-h0"), t1.ours(col, "passive")
         diffs.append(100.0 * abs(a - b) / b if math.isfinite(a) and math.isfinite(b) and b > 0 else NAN)
     if t1.n_pairs == 0 or not all(math.isfinite(d) for d in diffs):
-        out.append(ClaimResult(c.key, c.text, c.source, "equal (0.056/0.39 both)", NAN, "% difference",
-                               "not measured", "needs paired proposed-h0 and passive runs"))
+        out.append(
+            ClaimResult(
+                c.key,
+                c.text,
+                c.source,
+                "equal (0.056/0.39 both)",
+                NAN,
+                "% difference",
+                "not measured",
+                "needs paired proposed-h0 and passive runs",
+            )
+        )
     else:
         worst = max(diffs)
-        base = (f"jerk^2 {t1.ours('jerk_sq_mean', 'proposed-h0'):.4g} vs {t1.ours('jerk_sq_mean', 'passive'):.4g}, "
-                f"accel^2 {t1.ours('accel_sq_mean', 'proposed-h0'):.4g} vs {t1.ours('accel_sq_mean', 'passive'):.4g}")
+        j0, j1 = t1.ours("jerk_sq_mean", "proposed-h0"), t1.ours("jerk_sq_mean", "passive")
+        a0, a1 = t1.ours("accel_sq_mean", "proposed-h0"), t1.ours("accel_sq_mean", "passive")
+        base = f"jerk^2 {j0:.4g} vs {j1:.4g}, accel^2 {a0:.4g} vs {a1:.4g}"
         ok = worst <= EQUAL_COMFORT_TOLERANCE_PCT
-        out.append(ClaimResult(c.key, c.text, c.source, "equal (0.056/0.39 both)", worst, "% difference",
-                               "holds" if ok else "does not hold",
-                               base if ok else f"{base}: differ by {worst:.1f} % > {EQUAL_COMFORT_TOLERANCE_PCT:g} %"))
-    out.append(_reduction_claim(C["heuristic_mean_runtime_cut"], t2.ours("runtime_mean_ms", "proposed"),
-                                t2.ours("runtime_mean_ms", "proposed-h0"), "proposed", "proposed-h0",
-                                "mean runtime [ms]", t2.n_pairs))
-    out.append(_reduction_claim(C["heuristic_max_runtime_cut"], t2.ours("runtime_max_ms", "proposed"),
-                                t2.ours("runtime_max_ms", "proposed-h0"), "proposed", "proposed-h0",
-                                "max runtime [ms]", t2.n_pairs))
+        out.append(
+            ClaimResult(
+                c.key,
+                c.text,
+                c.source,
+                "equal (0.056/0.39 both)",
+                worst,
+                "% difference",
+                "holds" if ok else "does not hold",
+                base if ok else f"{base}: differ by {worst:.1f} % > {EQUAL_COMFORT_TOLERANCE_PCT:g} %",
+            )
+        )
+    out.append(
+        _reduction_claim(
+            C["heuristic_mean_runtime_cut"],
+            t2.ours("runtime_mean_ms", "proposed"),
+            t2.ours("runtime_mean_ms", "proposed-h0"),
+            "proposed",
+            "proposed-h0",
+            "mean runtime [ms]",
+            t2.n_pairs,
+        )
+    )
+    out.append(
+        _reduction_claim(
+            C["heuristic_max_runtime_cut"],
+            t2.ours("runtime_max_ms", "proposed"),
+            t2.ours("runtime_max_ms", "proposed-h0"),
+            "proposed",
+            "proposed-h0",
+            "max runtime [ms]",
+            t2.n_pairs,
+        )
+    )
     out.append(_same_optimum(C["heuristic_same_optimum"], figures))
-    out.append(_reduction_claim(C["branching_jerk_cut"], t2.ours("jerk_sq_mean", "proposed"),
-                                t2.ours("jerk_sq_mean", "baseline"), "proposed", "baseline",
-                                "mean squared jerk", t2.n_pairs))
+    out.append(
+        _reduction_claim(
+            C["branching_jerk_cut"],
+            t2.ours("jerk_sq_mean", "proposed"),
+            t2.ours("jerk_sq_mean", "baseline"),
+            "proposed",
+            "baseline",
+            "mean squared jerk",
+            t2.n_pairs,
+        )
+    )
     c = C["branching_accel_not_worse"]
     red = _reduction_pct(t2.ours("accel_sq_mean", "proposed"), t2.ours("accel_sq_mean", "baseline"))
     if not math.isfinite(red) or t2.n_pairs == 0:
-        out.append(ClaimResult(c.key, c.text, c.source, "0.39 vs 0.40", NAN, "%", "not measured",
-                               "needs paired proposed and baseline runs"))
+        out.append(
+            ClaimResult(
+                c.key,
+                c.text,
+                c.source,
+                "0.39 vs 0.40",
+                NAN,
+                "%",
+                "not measured",
+                "needs paired proposed and baseline runs",
+            )
+        )
     else:
-        base = (f"accel^2 proposed {t2.ours('accel_sq_mean', 'proposed'):.4g} vs baseline "
-                f"{t2.ours('accel_sq_mean', 'baseline'):.4g}")
-        out.append(ClaimResult(c.key, c.text, c.source, "0.39 vs 0.40", red, "%",
-                               "holds" if red >= 0 else "does not hold",
-                               base if red >= 0 else f"{base}: proposed is {-red:.1f} % higher"))
+        base = (
+            f"accel^2 proposed {t2.ours('accel_sq_mean', 'proposed'):.4g} vs baseline "
+            f"{t2.ours('accel_sq_mean', 'baseline'):.4g}"
+        )
+        out.append(
+            ClaimResult(
+                c.key,
+                c.text,
+                c.source,
+                "0.39 vs 0.40",
+                red,
+                "%",
+                "holds" if red >= 0 else "does not hold",
+                base if red >= 0 else f"{base}: proposed is {-red:.1f} % higher",
+            )
+        )
     prop = runs[runs["variant"] == "proposed"]
     prop_traced = prop[prop["status"].isin(PLANNED_STATUSES)]
     c = C["no_collisions"]
     if prop_traced.empty:
-        out.append(ClaimResult(c.key, c.text, c.source, "0 in ~250", NAN, "collisions", "not measured",
-                               "no completed proposed runs"))
+        out.append(
+            ClaimResult(
+                c.key,
+                c.text,
+                c.source,
+                "0 in ~250",
+                NAN,
+                "collisions",
+                "not measured",
+                "no completed proposed runs",
+            )
+        )
     else:
         n_sumo = int(prop_traced["collisions"].fillna(0).sum())
         n_geo = int(prop_traced["collisions_geometric"].fillna(0).sum())
         base = f"{n_sumo} SUMO / {n_geo} box collision events in {len(prop_traced)} proposed runs"
         ok = n_sumo == 0 and n_geo == 0
-        bad = prop_traced[(prop_traced["collisions"].fillna(0) > 0) | (prop_traced["collisions_geometric"].fillna(0) > 0)]
-        where = ", ".join(f"{s}/{sd}" for s, sd in zip(bad["scenario"][:3], bad["seed"][:3]))
-        out.append(ClaimResult(c.key, c.text, c.source, "0 in ~250", float(max(n_sumo, n_geo)), "collisions",
-                               "holds" if ok else "does not hold", base if ok else f"{base} (e.g. {where})"))
+        bad = prop_traced[
+            (prop_traced["collisions"].fillna(0) > 0) | (prop_traced["collisions_geometric"].fillna(0) > 0)
+        ]
+        where = ", ".join(f"{s}/{sd}" for s, sd in zip(bad["scenario"][:3], bad["seed"][:3], strict=True))
+        out.append(
+            ClaimResult(
+                c.key,
+                c.text,
+                c.source,
+                "0 in ~250",
+                float(max(n_sumo, n_geo)),
+                "collisions",
+                "holds" if ok else "does not hold",
+                base if ok else f"{base} (e.g. {where})",
+            )
+        )
     c = C["max_planning_time"]
     mx = pd.to_numeric(prop_traced["runtime_max_ms"], errors="coerce").max() if len(prop_traced) else NAN
     if not (isinstance(mx, float) and math.isfinite(mx)):
-        out.append(ClaimResult(c.key, c.text, c.source, "89.33 ms", NAN, "ms", "not measured",
-                               "no proposed planning cycles"))
+        out.append(
+            ClaimResult(
+                c.key, c.text, c.source, "89.33 ms", NAN, "ms", "not measured", "no proposed planning cycles"
+            )
+        )
     else:
         base = f"max plan() wall clock over {int(prop_traced['plans'].fillna(0).sum())} proposed cycles"
         ok = mx <= c.claimed
-        out.append(ClaimResult(c.key, c.text, c.source, "89.33 ms", float(mx), "ms",
-                               "holds" if ok else "does not hold",
-                               base if ok else f"{base} is {mx:.1f} ms > 89.33 ms (Python on a shared 2-core "
-                                               "machine vs the paper's single-thread C++ on a 3.2 GHz Xeon)"))
+        out.append(
+            ClaimResult(
+                c.key,
+                c.text,
+                c.source,
+                "89.33 ms",
+                float(mx),
+                "ms",
+                "holds" if ok else "does not hold",
+                base
+                if ok
+                else f"{base} is {mx:.1f} ms > 89.33 ms (Python on a shared 2-core "
+                "machine vs the paper's single-thread C++ on a 3.2 GHz Xeon)",
+            )
+        )
     return tuple(out)
 
 
 # ---------------------------------------------------------------- summary
 
 
-def _extra_summary_row(g_runs: pd.DataFrame, figs: Sequence[TraceFigures],
-                       ratios: Mapping[tuple[str, int, str], float]) -> dict[str, float]:
+def _extra_summary_row(
+    g_runs: pd.DataFrame, figs: Sequence[TraceFigures], ratios: Mapping[tuple[str, int, str], float]
+) -> dict[str, float]:
     rts = [f.cycle_runtimes_ms for f in figs if f.cycle_runtimes_ms.size]
     if rts:
         p95 = float(np.percentile(np.concatenate(rts), 95))
@@ -371,8 +546,13 @@ def _extra_summary_row(g_runs: pd.DataFrame, figs: Sequence[TraceFigures],
     row.update(summarize_checks([f.checks for f in figs]))
     for cls in AT_FAULT_CLASSES:
         row[f"fault_{cls}"] = float(sum(f.fault_counts[cls] for f in figs))
-    r = np.array([ratios.get((s, int(sd), v), NAN) for s, sd, v in
-                  zip(g_runs["scenario"], g_runs["seed"], g_runs["variant"])], dtype=float)
+    r = np.array(
+        [
+            ratios.get((s, int(sd), v), NAN)
+            for s, sd, v in zip(g_runs["scenario"], g_runs["seed"], g_runs["variant"], strict=True)
+        ],
+        dtype=float,
+    )
     r = r[np.isfinite(r)]
     row["progress_ratio_vs_sumo"] = float(np.mean(r)) if r.size else NAN
     row["pass_progress"] = float(np.mean(r >= MIN_PROGRESS_RATIO)) if r.size else NAN
@@ -384,7 +564,7 @@ def build_summary(runs: pd.DataFrame, figures: Sequence[TraceFigures]) -> pd.Dat
     base = summarize_runs(runs)
     ratios = {(p.scenario, p.seed, p.variant): p.ratio for p in progress_ratios(runs)}
     extra = []
-    for variant, category in zip(base["variant"], base["category"]):
+    for variant, category in zip(base["variant"], base["category"], strict=True):
         g = runs[runs["variant"] == variant]
         figs = [f for f in figures if f.variant == variant]
         if category != "all":
@@ -407,7 +587,7 @@ class Report:
     table2: PaperTable
     claims: tuple[ClaimResult, ...]
     figures: tuple[TraceFigures, ...] = field(repr=False)
-    cost_terms: pd.DataFrame = field(repr=False)   # variant x term mean; empty if no cost-term columns
+    cost_terms: pd.DataFrame = field(repr=False)  # variant x term mean; empty if no cost-term columns
     markdown: str = field(repr=False)
 
     def claim(self, key: str) -> ClaimResult:
@@ -433,7 +613,9 @@ def build_report(run_dir: str | Path) -> Report:
     run_dir = Path(run_dir)
     runs = load_runs(run_dir)
     figures = []
-    for s, sd, v, cat, st in zip(runs["scenario"], runs["seed"], runs["variant"], runs["category"], runs["status"]):
+    for s, sd, v, cat, _st in zip(
+        runs["scenario"], runs["seed"], runs["variant"], runs["category"], runs["status"], strict=True
+    ):
         steps = load_trace(trace_path(run_dir, s, sd, v))
         if steps is not None and len(steps):
             figures.append(trace_figures(steps, str(s), int(sd), str(v), str(cat)))
@@ -469,8 +651,12 @@ def md_table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
 
 def _table_md(t: PaperTable) -> str:
     headers = ["metric"] + [f"{v} (ours)" for v in t.variants] + [f"{v} (paper)" for v in t.variants]
-    rows = [[f"{r.label} [{r.unit}]"] + [_fmt(r.ours[v], 4) for v in t.variants] + [f"{r.paper[v]:g}" for v in t.variants]
-            for r in t.rows]
+    rows = [
+        [f"{r.label} [{r.unit}]"]
+        + [_fmt(r.ours[v], 4) for v in t.variants]
+        + [f"{r.paper[v]:g}" for v in t.variants]
+        for r in t.rows
+    ]
     note = f"N = {t.n_pairs} (scenario, seed) pairs run by all of {', '.join(t.variants)}"
     if t.missing:
         note += f"; not in this run: {', '.join(t.missing)}"
@@ -485,49 +671,110 @@ def render_markdown(rep: Report) -> str:
     for v, g in runs.groupby("variant", sort=True):
         st = g["status"].value_counts()
         n_traces = sum(1 for f in rep.figures if f.variant == v)
-        n_rows.append([v, len(g), *(int(st.get(s, 0)) for s in ("ok", "collision", "timeout", "error")), n_traces])
-    parts.append("## Runs per variant\n\n" + md_table(
-        ["variant", "runs", "ok", "collision", "timeout", "error", "traces"], n_rows) + "\n")
+        n_rows.append(
+            [v, len(g), *(int(st.get(s, 0)) for s in ("ok", "collision", "timeout", "error")), n_traces]
+        )
+    parts.append(
+        "## Runs per variant\n\n"
+        + md_table(["variant", "runs", "ok", "collision", "timeout", "error", "traces"], n_rows)
+        + "\n"
+    )
     parts.append("## The paper's tables, ours beside the paper's\n")
     parts.append(_table_md(rep.table1))
     parts.append(_table_md(rep.table2))
     parts.append(
         "Runtime is the wall clock of plan() per planning cycle (mean over all cycles, max over runs); "
         "squared jerk and acceleration are means over the driven samples (runs weighted by sim time). "
-        "The paper's runtimes are single-thread C++ on a 3.2 GHz Xeon; ours are Python.\n")
+        "The paper's runtimes are single-thread C++ on a 3.2 GHz Xeon; ours are Python.\n"
+    )
     # claims
-    parts.append("## Claims\n\n" + md_table(
-        ["claim", "paper", "ours", "verdict", "how measured / why not"],
-        [[c.text, c.claimed, f"{_fmt(c.ours)} {c.unit}" if math.isfinite(c.ours) else "-", c.verdict, c.why]
-         for c in rep.claims]))
-    parts.append(f"\nA claimed reduction of X % holds if ours is at least X - {CLAIM_TOLERANCE_PP:g} pp; "
-                 f"equal comfort: within {EQUAL_COMFORT_TOLERANCE_PCT:g} %. Sources: runner/paper.py.\n")
+    parts.append(
+        "## Claims\n\n"
+        + md_table(
+            ["claim", "paper", "ours", "verdict", "how measured / why not"],
+            [
+                [
+                    c.text,
+                    c.claimed,
+                    f"{_fmt(c.ours)} {c.unit}" if math.isfinite(c.ours) else "-",
+                    c.verdict,
+                    c.why,
+                ]
+                for c in rep.claims
+            ],
+        )
+    )
+    parts.append(
+        f"\nA claimed reduction of X % holds if ours is at least X - {CLAIM_TOLERANCE_PP:g} pp; "
+        f"equal comfort: within {EQUAL_COMFORT_TOLERANCE_PCT:g} %. Sources: runner/paper.py.\n"
+    )
     # per category
     cat = summ[summ["category"] != "all"].sort_values(["category", "variant"], kind="stable")
-    cols = ["collisions", "collisions_geometric", "goal_rate", "fallbacks", "min_ttc_s", "pass_accel_lon",
-            "pass_accel_lat", "pass_jerk_lon", "pass_yaw_rate", "pass_ttc", "pass_comfort",
-            "progress_ratio_vs_sumo"]
-    parts.append("## Per category\n\n" + md_table(
-        ["category", "variant", "runs", "SUMO coll.", "box coll.", "goal rate", "fallbacks", "min TTC [s]",
-         "pass a_lon", "pass a_lat", "pass jerk", "pass yaw", "pass TTC", "pass comfort", "progress/sumo"],
-        [[r["category"], r["variant"], r["n_runs"], *(r[c] for c in cols)] for _, r in cat.iterrows()]))
+    cols = [
+        "collisions",
+        "collisions_geometric",
+        "goal_rate",
+        "fallbacks",
+        "min_ttc_s",
+        "pass_accel_lon",
+        "pass_accel_lat",
+        "pass_jerk_lon",
+        "pass_yaw_rate",
+        "pass_ttc",
+        "pass_comfort",
+        "progress_ratio_vs_sumo",
+    ]
+    parts.append(
+        "## Per category\n\n"
+        + md_table(
+            [
+                "category",
+                "variant",
+                "runs",
+                "SUMO coll.",
+                "box coll.",
+                "goal rate",
+                "fallbacks",
+                "min TTC [s]",
+                "pass a_lon",
+                "pass a_lat",
+                "pass jerk",
+                "pass yaw",
+                "pass TTC",
+                "pass comfort",
+                "progress/sumo",
+            ],
+            [[r["category"], r["variant"], r["n_runs"], *(r[c] for c in cols)] for _, r in cat.iterrows()],
+        )
+    )
     parts.append(
         "\nChecks (runner/checks.py): nuPlan comfort bounds on Savitzky-Golay-filtered signals "
-        "(0.7 s window, order 2); pass rate = share of traces with no violating sample.\n")
+        "(0.7 s window, order 2); pass rate = share of traces with no violating sample.\n"
+    )
     # at-fault
     fault_cols = [f"fault_{c}" for c in AT_FAULT_CLASSES]
     allv = summ[summ["category"] == "all"]
     if len(allv) and allv[fault_cols].fillna(0).to_numpy().sum() > 0:
-        parts.append("## Collisions by at-fault class\n\n" + md_table(
-            ["variant", *AT_FAULT_CLASSES], [[r["variant"], *(int(r[c]) for c in fault_cols)]
-                                              for _, r in allv.iterrows()]) + "\n")
+        parts.append(
+            "## Collisions by at-fault class\n\n"
+            + md_table(
+                ["variant", *AT_FAULT_CLASSES],
+                [[r["variant"], *(int(r[c]) for c in fault_cols)] for _, r in allv.iterrows()],
+            )
+            + "\n"
+        )
     # cost terms
     if rep.cost_terms.empty:
-        parts.append("## Cost terms\n\nThe traces have no cost-term columns (cost_<term>); not broken down.\n")
+        parts.append(
+            "## Cost terms\n\nThe traces have no cost-term columns (cost_<term>); not broken down.\n"
+        )
     else:
         ct = rep.cost_terms
-        parts.append("## Cost terms (mean per planning cycle of the optimal plan)\n\n" + md_table(
-            ["variant", *ct.columns], [[v, *ct.loc[v].tolist()] for v in ct.index]) + "\n")
+        parts.append(
+            "## Cost terms (mean per planning cycle of the optimal plan)\n\n"
+            + md_table(["variant", *ct.columns], [[v, *ct.loc[v].tolist()] for v in ct.index])
+            + "\n"
+        )
     return "\n".join(parts) + "\n"
 
 

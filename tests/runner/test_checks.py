@@ -30,17 +30,17 @@ def test_smooth_trace_passes_everything():
 
 def test_jerk_step_violates_jerk_bound_only():
     tr = make_trace(amp=0.5)
-    tr.loc[50:, "a"] = tr.loc[50:, "a"] - 3.0    # a drops by 3 m/s^2 within one 0.1 s step
+    tr.loc[50:, "a"] = tr.loc[50:, "a"] - 3.0  # a drops by 3 m/s^2 within one 0.1 s step
     c = check_trace(tr)
     assert not c.jerk_lon.passed and c.jerk_lon.worst < -4.13
     assert 0.0 < c.jerk_lon.fraction_violating < 0.2
-    assert c.accel_lon.passed                    # a stays >= -3.5 > -4.05
+    assert c.accel_lon.passed  # a stays >= -3.5 > -4.05
     assert not c.comfort_passed
 
 
 def test_filter_absorbs_a_single_sample_glitch():
     tr = make_trace(amp=0.0)
-    tr.loc[50, "a"] = 1.0                        # raw differences: +-10 m/s^3
+    tr.loc[50, "a"] = 1.0  # raw differences: +-10 m/s^3
     assert check_trace(tr).jerk_lon.passed
     assert not check_trace(tr, ComfortBounds(filter_window_s=0.0)).jerk_lon.passed
 
@@ -56,7 +56,7 @@ def test_yaw_rate_from_wrapped_heading_and_lateral_acceleration():
     tr = make_trace(amp=0.0, v0=10.0)
     tr["yaw_rate"] = np.nan
     tr["a_lat"] = np.nan
-    tr["heading"] = np.angle(np.exp(1j * (3.0 + 0.6 * tr["t"])))   # 0.6 rad/s, wraps through pi
+    tr["heading"] = np.angle(np.exp(1j * (3.0 + 0.6 * tr["t"])))  # 0.6 rad/s, wraps through pi
     c = check_trace(tr)
     assert c.yaw_rate.passed and abs(c.yaw_rate.worst) == pytest.approx(0.6, rel=1e-3)
     assert not c.accel_lat.passed and abs(c.accel_lat.worst) == pytest.approx(6.0, rel=1e-3)  # v * yaw
@@ -83,7 +83,9 @@ def test_summarize_checks_pass_rates():
 # ---------------------------------------------------------------- at-fault
 
 
-def _collision_trace(ego_v: float, other: dict | None, d_rate: float = 0.0, ttc: float = np.nan) -> pd.DataFrame:
+def _collision_trace(
+    ego_v: float, other: dict | None, d_rate: float = 0.0, ttc: float = np.nan
+) -> pd.DataFrame:
     """Ego on +x at v; contact from step 60 on (counted once); `other` = state columns at contact."""
     tr = make_trace(amp=0.0, v0=max(ego_v, 0.0))
     tr["v"] = ego_v
@@ -102,28 +104,33 @@ def _ego_x(tr: pd.DataFrame) -> float:
     return float(tr.loc[60, "x"])
 
 
-@pytest.mark.parametrize("case,expected", [
-    ("rear", "ego_rear_ends"), ("cut", "ego_cuts_in"), ("stopped", "ego_hit_while_stopped"),
-    ("from_behind", "other"),
-])
+@pytest.mark.parametrize(
+    "case,expected",
+    [
+        ("rear", "ego_rear_ends"),
+        ("cut", "ego_cuts_in"),
+        ("stopped", "ego_hit_while_stopped"),
+        ("from_behind", "other"),
+    ],
+)
 def test_at_fault_classes_with_other_state(case, expected):
-    if case == "rear":     # other 6 m ahead (front bumpers), same heading, slower
+    if case == "rear":  # other 6 m ahead (front bumpers), same heading, slower
         tr = _collision_trace(10.0, None)
         oth = {"x": _ego_x(tr) + 6.0, "y": 0.0, "heading": 0.0, "v": 5.0, "id": "veh7"}
-    elif case == "cut":    # ego moves left at 1 m/s into a vehicle alongside on the left
+    elif case == "cut":  # ego moves left at 1 m/s into a vehicle alongside on the left
         tr = _collision_trace(10.0, None, d_rate=1.0)
         oth = {"x": _ego_x(tr) + 1.0, "y": 2.0, "heading": 0.0, "v": 10.0}
     elif case == "stopped":  # ego stands, hit from behind
         tr = _collision_trace(0.0, None)
         oth = {"x": _ego_x(tr) - 4.5, "y": 0.0, "heading": 0.0, "v": 6.0}
-    else:                   # ego in lane, a faster vehicle runs into it from behind
+    else:  # ego in lane, a faster vehicle runs into it from behind
         tr = _collision_trace(8.0, None)
         oth = {"x": _ego_x(tr) - 4.5, "y": 0.0, "heading": 0.0, "v": 12.0}
     for k, val in oth.items():
         tr[f"other_{k}"] = np.nan if k != "id" else ""
         tr.loc[60, f"other_{k}"] = val
     ev = collision_events(tr)
-    assert len(ev) == 1                      # sustained contact counts once
+    assert len(ev) == 1  # sustained contact counts once
     e = ev[0]
     assert e.at_fault == expected, e
     assert e.basis == "other_state" and e.source == "both" and e.t_s == pytest.approx(6.0)
@@ -143,8 +150,8 @@ def test_at_fault_from_ego_trace_only():
 def test_sumo_only_and_geometric_only_sources_and_second_vehicle():
     tr = _collision_trace(10.0, None)
     tr["collisions_geometric"] = 0
-    tr.loc[58:, "collisions_geometric"] = 1      # boxes overlap 0.2 s before SUMO reports
-    tr.loc[80:, "collisions"] = 2                # a second vehicle joins
+    tr.loc[58:, "collisions_geometric"] = 1  # boxes overlap 0.2 s before SUMO reports
+    tr.loc[80:, "collisions"] = 2  # a second vehicle joins
     ev = collision_events(tr)
     assert [e.source for e in ev] == ["geometric", "sumo", "sumo"]
 
@@ -160,10 +167,15 @@ def test_classify_rear_end_needs_closing():
 
 
 def test_progress_ratio_against_sumo():
-    runs = pd.DataFrame([run_row("A", 1, "sumo", progress_m=200.0), run_row("A", 1, "proposed", progress_m=50.0),
-                         run_row("A", 2, "proposed", progress_m=50.0)])
+    runs = pd.DataFrame(
+        [
+            run_row("A", 1, "sumo", progress_m=200.0),
+            run_row("A", 1, "proposed", progress_m=50.0),
+            run_row("A", 2, "proposed", progress_m=50.0),
+        ]
+    )
     runs["progress_m"] = runs["progress_m"].astype(float)
     r = {(p.scenario, p.seed, p.variant): p.ratio for p in progress_ratios(runs)}
     assert r[("A", 1, "proposed")] == pytest.approx(0.25)
-    assert math.isnan(r[("A", 2, "proposed")])    # no sumo run on seed 2
+    assert math.isnan(r[("A", 2, "proposed")])  # no sumo run on seed 2
     assert ("A", 1, "sumo") not in r

@@ -52,11 +52,11 @@ def test_figure3_axes_hold_the_trace(tmp_path):
     # the paper's instants 6/11/16 s of 17.95 s, rescaled to this 18 s trace
     inst = figure3_instants(tr["t"].to_numpy())
     assert inst == pytest.approx((6.0 * 18 / 17.95, 11.0 * 18 / 17.95, 16.0 * 18 / 17.95))
-    for ax, ti in zip(tops, inst):
+    for ax, ti in zip(tops, inst, strict=True):
         i = int(np.argmin(np.abs(tr["t"] - ti)))
         cx, cy = np.mean(ax.get_xlim()), np.mean(ax.get_ylim())
-        assert (cx, cy) == pytest.approx((tr["x"][i], tr["y"][i]), abs=1e-6)   # view centred on the ego
-        assert len(ax.patches) == 1                                              # only the ego box
+        assert (cx, cy) == pytest.approx((tr["x"][i], tr["y"][i]), abs=1e-6)  # view centred on the ego
+        assert len(ax.patches) == 1  # only the ego box
         driven = ax.lines[1].get_xydata()
         assert len(driven) == i + 1
     assert "only the ego is drawn" in " ".join(t.get_text() for t in fig.texts)
@@ -64,12 +64,15 @@ def test_figure3_axes_hold_the_trace(tmp_path):
 
 def test_figure3_draws_others_and_plans_when_present(tmp_path):
     tr = _turn_trace()
-    others = pd.DataFrame({"t": tr["t"], "id": "v1", "x": tr["x"] + 10, "y": tr["y"], "heading": tr["heading"]})
-    plans = pd.DataFrame({"t_plan": 0.0, "t": np.arange(0, 10.0, 0.5), "x": np.arange(0, 10.0, 0.5) * 8,
-                          "y": 0.0})
+    others = pd.DataFrame(
+        {"t": tr["t"], "id": "v1", "x": tr["x"] + 10, "y": tr["y"], "heading": tr["heading"]}
+    )
+    plans = pd.DataFrame(
+        {"t_plan": 0.0, "t": np.arange(0, 10.0, 0.5), "x": np.arange(0, 10.0, 0.5) * 8, "y": 0.0}
+    )
     fig = plot_figure3(tr, plans=plans, others=others)
     assert len(fig.axes[0].patches) == 2
-    assert len(fig.axes[0].collections) == 1   # planned trajectory dots
+    assert len(fig.axes[0].collections) == 1  # planned trajectory dots
     assert "only the ego" not in " ".join(t.get_text() for t in fig.texts)
 
 
@@ -81,9 +84,21 @@ def test_runtime_histograms_and_boxplots_written(tmp_path):
     assert len(fig.axes) == 2 and fig.axes[0].get_title(loc="left").startswith("proposed  (n = 400)")
     counts = sum(p.get_height() for p in fig.axes[1].patches)
     assert counts == 400
-    runs = pd.DataFrame([run_row(f"S{i}", 1, v, category=c, jerk_sq_mean=rng.uniform(0, 0.1),
-                                 accel_sq_mean=rng.uniform(0.2, 0.6))
-                         for i in range(4) for v in ("proposed", "baseline") for c in ("intersection", "on_ramp")])
+    runs = pd.DataFrame(
+        [
+            run_row(
+                f"S{i}",
+                1,
+                v,
+                category=c,
+                jerk_sq_mean=rng.uniform(0, 0.1),
+                accel_sq_mean=rng.uniform(0.2, 0.6),
+            )
+            for i in range(4)
+            for v in ("proposed", "baseline")
+            for c in ("intersection", "on_ramp")
+        ]
+    )
     for c in ("jerk_sq_mean", "accel_sq_mean"):
         runs[c] = runs[c].astype(float)
     fig = plot_comfort_boxplots(runs, tmp_path / "b.png")
@@ -92,12 +107,22 @@ def test_runtime_histograms_and_boxplots_written(tmp_path):
 
 
 def test_make_plots_picks_intersection_proposed_and_falls_back_to_runs_csv(tmp_path):
-    rows = [run_row("L", 1, "proposed"), run_row("X", 1, "proposed", category="intersection"),
-            run_row("X", 1, "baseline", category="intersection")]
-    tr = {("L", 1, "proposed"): make_trace(), ("X", 1, "proposed"): _turn_trace(),
-          ("X", 1, "baseline"): make_trace()}
+    rows = [
+        run_row("L", 1, "proposed"),
+        run_row("X", 1, "proposed", category="intersection"),
+        run_row("X", 1, "baseline", category="intersection"),
+    ]
+    tr = {
+        ("L", 1, "proposed"): make_trace(),
+        ("X", 1, "proposed"): _turn_trace(),
+        ("X", 1, "baseline"): make_trace(),
+    }
     rep = build_report(write_run_dir(tmp_path / "with", rows, tr))
-    assert choose_figure3_run(rep.runs, [(f.scenario, f.seed, f.variant) for f in rep.figures]) == ("X", 1, "proposed")
+    assert choose_figure3_run(rep.runs, [(f.scenario, f.seed, f.variant) for f in rep.figures]) == (
+        "X",
+        1,
+        "proposed",
+    )
     paths = make_plots(rep)
     assert set(paths) == {"figure3", "runtime_hist", "comfort_box"}
     assert all(_is_png(p) for p in paths.values())

@@ -22,20 +22,48 @@ from runner.report import (
 from sumo_scenarios.errors import InputError
 
 
-def make_trace(n: int = 101, dt: float = 0.1, v0: float = 8.0, amp: float = 0.5, period_s: float = 4.0,
-               runtimes=None, plan_cost: float = 10.0, heading: float = 0.0, **extra) -> pd.DataFrame:
+def make_trace(
+    n: int = 101,
+    dt: float = 0.1,
+    v0: float = 8.0,
+    amp: float = 0.5,
+    period_s: float = 4.0,
+    runtimes=None,
+    plan_cost: float = 10.0,
+    heading: float = 0.0,
+    **extra,
+) -> pd.DataFrame:
     """A smooth straight-line trace: a = amp sin(2 pi t / period), planned every step."""
     t = dt * np.arange(n)
     a = amp * np.sin(2 * np.pi * t / period_s)
     v = v0 + np.concatenate(([0.0], np.cumsum(0.5 * (a[1:] + a[:-1]) * dt)))
     s = np.concatenate(([0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * dt)))
     rt = np.full(n, 10.0) if runtimes is None else np.asarray(runtimes, float)
-    df = pd.DataFrame({
-        "t": t, "x": s * math.cos(heading), "y": s * math.sin(heading), "heading": heading, "v": v, "a": a,
-        "jerk": np.gradient(a, dt), "lane": "e0_0", "s": s, "d": 0.0, "a_lat": 0.0, "yaw_rate": 0.0,
-        "ttc_s": np.nan, "collisions": 0, "collisions_geometric": 0, "planned": 1, "plan_runtime_ms": rt,
-        "nodes_expanded": 50, "nodes_generated": 200, "fallback": 0, "plan_cost": plan_cost,
-    })
+    df = pd.DataFrame(
+        {
+            "t": t,
+            "x": s * math.cos(heading),
+            "y": s * math.sin(heading),
+            "heading": heading,
+            "v": v,
+            "a": a,
+            "jerk": np.gradient(a, dt),
+            "lane": "e0_0",
+            "s": s,
+            "d": 0.0,
+            "a_lat": 0.0,
+            "yaw_rate": 0.0,
+            "ttc_s": np.nan,
+            "collisions": 0,
+            "collisions_geometric": 0,
+            "planned": 1,
+            "plan_runtime_ms": rt,
+            "nodes_expanded": 50,
+            "nodes_generated": 200,
+            "fallback": 0,
+            "plan_cost": plan_cost,
+        }
+    )
     for k, val in extra.items():
         df[k] = val
     return df[[*STEP_COLUMNS, *extra]]
@@ -43,12 +71,35 @@ def make_trace(n: int = 101, dt: float = 0.1, v0: float = 8.0, amp: float = 0.5,
 
 def run_row(scenario: str, seed: int, variant: str, category: str = "lane_change", **kw) -> dict:
     row = dict.fromkeys(RUNS_COLUMNS, "")
-    row.update(scenario=scenario, category=category, seed=seed, variant=variant, status="ok", reason="",
-               sim_time_s=10.0, goal_reached=True, collisions=0, collisions_geometric=0, plans=100,
-               runtime_mean_ms=10.0, runtime_max_ms=20.0, runtime_p95_ms=15.0, nodes_expanded_mean=50,
-               nodes_expanded_max=80, jerk_sq_mean=0.05, accel_sq_mean=0.4, accel_lat_max=0.5,
-               jerk_abs_max=1.0, min_ttc_s=5.0, progress_m=100.0, mean_speed_ratio=0.9, fallbacks=0,
-               wall_s=3.0, scenario_name=scenario, traffic_scale=1.0)
+    row.update(
+        scenario=scenario,
+        category=category,
+        seed=seed,
+        variant=variant,
+        status="ok",
+        reason="",
+        sim_time_s=10.0,
+        goal_reached=True,
+        collisions=0,
+        collisions_geometric=0,
+        plans=100,
+        runtime_mean_ms=10.0,
+        runtime_max_ms=20.0,
+        runtime_p95_ms=15.0,
+        nodes_expanded_mean=50,
+        nodes_expanded_max=80,
+        jerk_sq_mean=0.05,
+        accel_sq_mean=0.4,
+        accel_lat_max=0.5,
+        jerk_abs_max=1.0,
+        min_ttc_s=5.0,
+        progress_m=100.0,
+        mean_speed_ratio=0.9,
+        fallbacks=0,
+        wall_s=3.0,
+        scenario_name=scenario,
+        traffic_scale=1.0,
+    )
     row.update(kw)
     return row
 
@@ -67,26 +118,114 @@ def _table_rows() -> list[dict]:
     """Two scenarios x {proposed-h0, passive, proposed, baseline}, plus an unpaired passive run."""
     r = []
     # scenario A: plans 100, sim 10 s;  scenario B: plans 300, sim 30 s
-    r.append(run_row("A", 1, "proposed-h0", plans=100, sim_time_s=10, runtime_mean_ms=20, runtime_max_ms=100,
-                     jerk_sq_mean=0.06, accel_sq_mean=0.40))
-    r.append(run_row("B", 1, "proposed-h0", plans=300, sim_time_s=30, runtime_mean_ms=16, runtime_max_ms=150,
-                     jerk_sq_mean=0.02, accel_sq_mean=0.20))
-    r.append(run_row("A", 1, "passive", plans=100, sim_time_s=10, runtime_mean_ms=200, runtime_max_ms=1500,
-                     jerk_sq_mean=0.06, accel_sq_mean=0.40))
-    r.append(run_row("B", 1, "passive", plans=300, sim_time_s=30, runtime_mean_ms=180, runtime_max_ms=1000,
-                     jerk_sq_mean=0.02, accel_sq_mean=0.20))
+    r.append(
+        run_row(
+            "A",
+            1,
+            "proposed-h0",
+            plans=100,
+            sim_time_s=10,
+            runtime_mean_ms=20,
+            runtime_max_ms=100,
+            jerk_sq_mean=0.06,
+            accel_sq_mean=0.40,
+        )
+    )
+    r.append(
+        run_row(
+            "B",
+            1,
+            "proposed-h0",
+            plans=300,
+            sim_time_s=30,
+            runtime_mean_ms=16,
+            runtime_max_ms=150,
+            jerk_sq_mean=0.02,
+            accel_sq_mean=0.20,
+        )
+    )
+    r.append(
+        run_row(
+            "A",
+            1,
+            "passive",
+            plans=100,
+            sim_time_s=10,
+            runtime_mean_ms=200,
+            runtime_max_ms=1500,
+            jerk_sq_mean=0.06,
+            accel_sq_mean=0.40,
+        )
+    )
+    r.append(
+        run_row(
+            "B",
+            1,
+            "passive",
+            plans=300,
+            sim_time_s=30,
+            runtime_mean_ms=180,
+            runtime_max_ms=1000,
+            jerk_sq_mean=0.02,
+            accel_sq_mean=0.20,
+        )
+    )
     # unpaired: only passive ran scenario C -> must not enter Table 1
     r.append(run_row("C", 1, "passive", plans=100, sim_time_s=10, runtime_mean_ms=5000, runtime_max_ms=9000))
     # a timeout row of proposed-h0 on C (no metrics) does not pair either
     r.append(run_row("C", 1, "proposed-h0", status="timeout", plans=0, runtime_mean_ms="", runtime_max_ms=""))
-    r.append(run_row("A", 1, "proposed", plans=100, sim_time_s=10, runtime_mean_ms=12, runtime_max_ms=40,
-                     jerk_sq_mean=0.05, accel_sq_mean=0.40))
-    r.append(run_row("B", 1, "proposed", plans=300, sim_time_s=30, runtime_mean_ms=16, runtime_max_ms=60,
-                     jerk_sq_mean=0.02, accel_sq_mean=0.20))
-    r.append(run_row("A", 1, "baseline", plans=100, sim_time_s=10, runtime_mean_ms=14, runtime_max_ms=90,
-                     jerk_sq_mean=0.08, accel_sq_mean=0.44))
-    r.append(run_row("B", 1, "baseline", plans=300, sim_time_s=30, runtime_mean_ms=14, runtime_max_ms=100,
-                     jerk_sq_mean=0.04, accel_sq_mean=0.24))
+    r.append(
+        run_row(
+            "A",
+            1,
+            "proposed",
+            plans=100,
+            sim_time_s=10,
+            runtime_mean_ms=12,
+            runtime_max_ms=40,
+            jerk_sq_mean=0.05,
+            accel_sq_mean=0.40,
+        )
+    )
+    r.append(
+        run_row(
+            "B",
+            1,
+            "proposed",
+            plans=300,
+            sim_time_s=30,
+            runtime_mean_ms=16,
+            runtime_max_ms=60,
+            jerk_sq_mean=0.02,
+            accel_sq_mean=0.20,
+        )
+    )
+    r.append(
+        run_row(
+            "A",
+            1,
+            "baseline",
+            plans=100,
+            sim_time_s=10,
+            runtime_mean_ms=14,
+            runtime_max_ms=90,
+            jerk_sq_mean=0.08,
+            accel_sq_mean=0.44,
+        )
+    )
+    r.append(
+        run_row(
+            "B",
+            1,
+            "baseline",
+            plans=300,
+            sim_time_s=30,
+            runtime_mean_ms=14,
+            runtime_max_ms=100,
+            jerk_sq_mean=0.04,
+            accel_sq_mean=0.24,
+        )
+    )
     return r
 
 
@@ -96,7 +235,7 @@ def test_tables_equal_hand_computed_values(tmp_path):
     assert t1.n_pairs == 2 and t2.n_pairs == 2
     # runtime mean weighted by plans: (20*100 + 16*300) / 400 = 17.0; passive (200*100+180*300)/400 = 185
     assert t1.ours("runtime_mean_ms", "proposed-h0") == pytest.approx(17.0)
-    assert t1.ours("runtime_mean_ms", "passive") == pytest.approx(185.0)   # C (5000 ms) excluded: unpaired
+    assert t1.ours("runtime_mean_ms", "passive") == pytest.approx(185.0)  # C (5000 ms) excluded: unpaired
     assert t1.ours("runtime_max_ms", "passive") == pytest.approx(1500.0)
     # jerk^2 weighted by sim time: (0.06*10 + 0.02*30) / 40 = 0.03
     assert t1.ours("jerk_sq_mean", "proposed-h0") == pytest.approx(0.03)
@@ -111,7 +250,7 @@ def test_tables_equal_hand_computed_values(tmp_path):
 def test_claims_verdicts_follow_our_numbers(tmp_path):
     rep = build_report(write_run_dir(tmp_path, _table_rows()))
     c = rep.claim("selection_runtime_cut")
-    assert c.ours == pytest.approx(100 * (1 - 17.0 / 185.0)) and c.verdict == "holds"      # 90.8 %
+    assert c.ours == pytest.approx(100 * (1 - 17.0 / 185.0)) and c.verdict == "holds"  # 90.8 %
     c = rep.claim("selection_equal_comfort")
     assert c.verdict == "holds" and c.ours == pytest.approx(0.0)
     # heuristics: mean 15.0 vs 17.0 -> 11.8 % >= 17 - 10: holds; max 60 vs 150 -> 60 %: holds
@@ -121,22 +260,29 @@ def test_claims_verdicts_follow_our_numbers(tmp_path):
     # jerk: proposed (0.05*10+0.02*30)/40 = 0.0275 vs baseline 0.05 -> 45 % cut: holds
     assert rep.claim("branching_jerk_cut").ours == pytest.approx(45.0)
     assert rep.claim("no_collisions").verdict == "holds"
-    assert rep.claim("max_planning_time").verdict == "holds"   # 60 ms <= 89.33
+    assert rep.claim("max_planning_time").verdict == "holds"  # 60 ms <= 89.33
     assert rep.claim("heuristic_same_optimum").verdict == "not measured"  # no traces
 
 
 def test_claims_do_not_hold_when_numbers_contradict(tmp_path):
     rows = _table_rows()
     for r in rows:
-        if r["variant"] == "proposed":   # slower than h0, jerkier than the baseline, a collision
+        if r["variant"] == "proposed":  # slower than h0, jerkier than the baseline, a collision
             r.update(runtime_mean_ms=30, runtime_max_ms=400, jerk_sq_mean=0.09, accel_sq_mean=0.6)
         if r["variant"] == "passive" and r["scenario"] in "AB":
             r.update(runtime_mean_ms=25, jerk_sq_mean=0.2)
     rows[6].update(collisions=1, status="collision")
     rep = build_report(write_run_dir(tmp_path, rows))
-    for key in ("selection_runtime_cut", "selection_equal_comfort", "heuristic_mean_runtime_cut",
-                "heuristic_max_runtime_cut", "branching_jerk_cut", "branching_accel_not_worse",
-                "no_collisions", "max_planning_time"):
+    for key in (
+        "selection_runtime_cut",
+        "selection_equal_comfort",
+        "heuristic_mean_runtime_cut",
+        "heuristic_max_runtime_cut",
+        "branching_jerk_cut",
+        "branching_accel_not_worse",
+        "no_collisions",
+        "max_planning_time",
+    ):
         c = rep.claim(key)
         assert c.verdict == "does not hold", (key, c)
         assert c.why
@@ -154,26 +300,37 @@ def test_claims_not_measured_without_variants(tmp_path):
 
 
 def test_same_optimum_from_first_cycle_costs(tmp_path):
-    rows = [run_row("A", 1, "proposed"), run_row("A", 1, "proposed-h0"),
-            run_row("B", 1, "proposed"), run_row("B", 1, "proposed-h0")]
-    tr = {("A", 1, "proposed"): make_trace(plan_cost=12.5), ("A", 1, "proposed-h0"): make_trace(plan_cost=12.5),
-          ("B", 1, "proposed"): make_trace(plan_cost=12.5), ("B", 1, "proposed-h0"): make_trace(plan_cost=12.5)}
+    rows = [
+        run_row("A", 1, "proposed"),
+        run_row("A", 1, "proposed-h0"),
+        run_row("B", 1, "proposed"),
+        run_row("B", 1, "proposed-h0"),
+    ]
+    tr = {
+        ("A", 1, "proposed"): make_trace(plan_cost=12.5),
+        ("A", 1, "proposed-h0"): make_trace(plan_cost=12.5),
+        ("B", 1, "proposed"): make_trace(plan_cost=12.5),
+        ("B", 1, "proposed-h0"): make_trace(plan_cost=12.5),
+    }
     rep = build_report(write_run_dir(tmp_path / "same", rows, tr))
     assert rep.claim("heuristic_same_optimum").verdict == "holds"
-    tr[("B", 1, "proposed")] = make_trace(plan_cost=13.0)   # h_all found a worse plan: inadmissible
+    tr[("B", 1, "proposed")] = make_trace(plan_cost=13.0)  # h_all found a worse plan: inadmissible
     rep = build_report(write_run_dir(tmp_path / "diff", rows, tr))
     c = rep.claim("heuristic_same_optimum")
     assert c.verdict == "does not hold" and c.ours == pytest.approx(50.0)
 
 
 def test_summary_extra_columns_from_traces(tmp_path):
-    rows = [run_row("A", 1, "proposed", category="intersection"), run_row("B", 1, "proposed"),
-            run_row("A", 1, "sumo", category="intersection", plans=0, progress_m=200.0),
-            run_row("B", 1, "sumo", plans=0, progress_m=10.0)]
-    rows[0]["progress_m"] = 30.0    # 30/200 = 0.15 < 0.2: not making progress
-    rows[1]["progress_m"] = 20.0    # 20/10 = 2.0
+    rows = [
+        run_row("A", 1, "proposed", category="intersection"),
+        run_row("B", 1, "proposed"),
+        run_row("A", 1, "sumo", category="intersection", plans=0, progress_m=200.0),
+        run_row("B", 1, "sumo", plans=0, progress_m=10.0),
+    ]
+    rows[0]["progress_m"] = 30.0  # 30/200 = 0.15 < 0.2: not making progress
+    rows[1]["progress_m"] = 20.0  # 20/10 = 2.0
     spike = make_trace(runtimes=np.arange(1, 102, dtype=float))
-    spike.loc[50:, "a"] = spike.loc[50:, "a"] + 3.0      # a 3 m/s^2 step: jerk bound violated
+    spike.loc[50:, "a"] = spike.loc[50:, "a"] + 3.0  # a 3 m/s^2 step: jerk bound violated
     smooth = make_trace(runtimes=np.full(101, 5.0))
     tr = {("A", 1, "proposed"): spike, ("B", 1, "proposed"): smooth}
     rd = write_run_dir(tmp_path, rows, tr)
@@ -201,11 +358,15 @@ def test_missing_or_malformed_runs_csv_names_file_and_column(tmp_path):
     with pytest.raises(InputError) as e:
         load_runs(tmp_path)
     assert "runs.csv" in str(e.value)
-    pd.DataFrame([run_row("A", 1, "proposed")]).drop(columns=["plans"]).to_csv(tmp_path / "runs.csv", index=False)
+    pd.DataFrame([run_row("A", 1, "proposed")]).drop(columns=["plans"]).to_csv(
+        tmp_path / "runs.csv", index=False
+    )
     with pytest.raises(InputError) as e:
         load_runs(tmp_path)
     assert e.value.key == "plans" and e.value.file.endswith("runs.csv")
-    pd.DataFrame([run_row("A", 1, "proposed", runtime_mean_ms="fast")]).to_csv(tmp_path / "runs.csv", index=False)
+    pd.DataFrame([run_row("A", 1, "proposed", runtime_mean_ms="fast")]).to_csv(
+        tmp_path / "runs.csv", index=False
+    )
     with pytest.raises(InputError) as e:
         load_runs(tmp_path)
     assert e.value.key == "runtime_mean_ms"
