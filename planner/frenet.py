@@ -21,7 +21,9 @@ heading. Curvature [1/m] is the window average of d theta / ds:
     kappa(s) = (theta(s + w) - theta(s - w)) / (2 w),   w = curvature_halfwidth_m
 
 (clipped to the knot range at the ends), which is exact for circles and linear curvature and
-robust at sharp polyline joints.
+robust at sharp polyline joints. Being the window average of a piecewise-constant function it
+is piecewise linear with breakpoints at the knots +- w: it is tabulated there once, so a
+scalar lookup is one bisection (beyond the knots the end value is kept).
 """
 
 from __future__ import annotations
