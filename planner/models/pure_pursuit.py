@@ -25,7 +25,6 @@ import math
 from dataclasses import dataclass
 
 from planner.frenet import FrenetFrame
-from planner.models.transitions import const_jerk_sample
 
 __all__ = [
     "LateralLimits",
@@ -131,6 +130,7 @@ def simulate_lateral(
     k_max = lim.kappa_max_1pm
     a2_max = lim.a_abs_max_mps2 * lim.a_abs_max_mps2
     to_xy, head, curv = frame.to_cartesian, frame.heading, frame.curvature
+    gain, l_min, l_max = p.lookahead_gain_s, p.lookahead_min_m, p.lookahead_max_m
     ts: list[float] = []
     ss: list[float] = []
     ds: list[float] = []
@@ -146,15 +146,22 @@ def simulate_lateral(
         t1 = dt if i == n else i * h
         step = t1 - t
         # Pure Pursuit command at the start of the step.
-        L = lookahead_m(v_cur if v_cur > 0.0 else 0.0, p)
+        L = gain * v_cur  # lookahead_m, inlined
+        L = l_min if L < l_min else (l_max if L > l_max else L)
         x, y = to_xy(s, d)
         tx, ty = to_xy(s + L, d_target)
-        k_cmd = pure_pursuit_curvature(x, y, head(s) + theta_rel, tx, ty)
+        psi = head(s) + theta_rel
+        ex, ey = tx - x, ty - y  # pure_pursuit_curvature, inlined
+        ld2 = ex * ex + ey * ey
+        k_cmd = 2.0 * (math.cos(psi) * ey - math.sin(psi) * ex) / ld2 if ld2 > 1e-18 else 0.0
         dk = dk_max * step
         diff = k_cmd - kappa
         k_new = kappa + (dk if diff > dk else (-dk if diff < -dk else diff))
         # Longitudinal constant jerk (exact): distance travelled in this step.
-        s1_lon, v1, a1 = const_jerk_sample(0.0, v, a, j, t1)
+        tt = t1 * t1
+        s1_lon = v * t1 + 0.5 * a * tt + j * tt * t1 / 6.0
+        v1 = v + a * t1 + 0.5 * j * tt
+        a1 = a + j * t1
         if v1 < 0.0:
             return None
         sigma = s1_lon - s_lon
