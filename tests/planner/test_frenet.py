@@ -138,3 +138,26 @@ def test_tabulated_curvature_equals_window_average():
     on = (s >= f._ks[0]) & (s <= f._ks[-1])  # beyond the knots the end value is kept
     assert np.abs(f.curvature_many(s)[on] - exact[on]).max() < 0.05 * np.abs(exact).max()
     assert all(f.curvature(float(si)) == pytest.approx(f.curvature_many(si), abs=1e-12) for si in s[:50])
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_polylines_round_trip(seed):
+    rng = np.random.default_rng(seed)
+    s_v = np.concatenate(([0.0], np.cumsum(rng.uniform(0.2, 8.0, 100))))
+    for sigma, exact_sd in ((0.05, True), (0.4, False)):
+        h = np.cumsum(rng.normal(0.0, sigma, len(s_v)))
+        x = np.concatenate(([0.0], np.cumsum(np.diff(s_v) * np.cos(h[:-1]))))
+        y = np.concatenate(([0.0], np.cumsum(np.diff(s_v) * np.sin(h[:-1]))))
+        f = FrenetFrame(x=x, y=y)
+        qs, qd = rng.uniform(-5.0, f.length + 5.0, 300), rng.uniform(-3.0, 3.0, 300)
+        qx, qy = f.to_cartesian_many(qs, qd)
+        ss, dd = f.to_frenet_many(qx, qy)
+        bx, by = f.to_cartesian_many(ss, dd)
+        assert np.hypot(bx - qx, by - qy).max() < 1e-6  # always the same point
+        if exact_sd:  # gently curved: (s, d) is unique and recovered
+            assert np.abs(ss - qs).max() < 1e-6 and np.abs(dd - qd).max() < 1e-6
+            for k in range(0, 300, 30):
+                hint = float(qs[k]) + rng.uniform(-5.0, 5.0)
+                assert f.to_frenet(float(qx[k]), float(qy[k]), hint) == pytest.approx(
+                    (qs[k], qd[k]), abs=1e-6
+                )
