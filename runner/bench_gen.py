@@ -36,6 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
+from planner.models.idm import idm_acceleration
 from planner.serialize import Problem, dump_problems
 from planner.types import Agent, EgoState, JunctionInfo, LaneBand, Observation, Polyline, StopLine
 
@@ -293,8 +294,19 @@ def _ahead(v_max: float) -> float:
     return float(max(250.0, v_max * HORIZON * 1.2 + 120.0))
 
 
-def _ego_a(rng: Rng, v: float) -> float:
-    return 0.0 if v == 0.0 else float(rng.uniform(-1.0, 1.0))
+def _ego_a(rng: Rng, v: float, v_desired: float, gap_m: float = math.inf, v_leader: float | None = None) -> float:
+    """What a human-like driver would be doing now: IDM towards the leader / stop point, +-0.4."""
+    a = idm_acceleration(v, v_desired, gap_m, v_leader) + float(rng.uniform(-0.4, 0.4))
+    a = float(np.clip(a, -2.5, 1.0))
+    return max(a, 0.0) if v == 0.0 else a
+
+
+def _follower(sc: _Scene, course: _Course, s_e: float, v_e: float, limit: float, lane_id: str) -> None:
+    """A vehicle behind the ego in its lane, keeping a plausible headway (SUMO-like)."""
+    rng = sc.rng
+    v_f = float(np.clip(v_e + rng.uniform(-3.0, 1.0), 0.0, limit))
+    gap = 2.5 + v_f * float(rng.uniform(1.0, 2.5)) + float(rng.uniform(0.0, 10.0))
+    _on_course(sc, course, s_e - 5.0 - gap, 0.0, v_f, float(rng.uniform(-0.5, 0.3)), lane_id=lane_id)
 
 
 # ---------------------------------------------------------------- categories
@@ -309,7 +321,7 @@ def _car_following(rng: Rng) -> tuple[str, Observation]:
     gap = _follow_gap(rng, v_e, v_l, a_l)
     s_e = round(float(rng.uniform(15.0, 30.0)), 1)
     ahead = _ahead(max(v_e, v_l, desired))
-    ego = _Ego(_road(rng, s_e + ahead + 200.0, urban), s_e, v_e, _ego_a(rng, v_e), ahead)
+    ego = _Ego(_road(rng, s_e + ahead + 200.0, urban), s_e, v_e, _ego_a(rng, v_e, desired, gap, v_l), ahead)
     sc = _Scene(rng, _ego_box(ego))
     size = sc.vehicle_size(0.15)
     s_l = s_e + gap + size[0]
@@ -321,8 +333,7 @@ def _car_following(rng: Rng) -> tuple[str, Observation]:
         _on_course(sc, ego.course, s2, 0.0, v2, float(rng.uniform(-1, 1)), lane_id="lane_0")
         extra.append("platoon")
     if rng.random() < 0.4:
-        _on_course(sc, ego.course, s_e - 5.0 - rng.uniform(8.0, 40.0), 0.0,
-                   float(np.clip(v_e + rng.uniform(-3, 3), 0, limit)), float(rng.uniform(-1, 1)), lane_id="lane_0")
+        _follower(sc, ego.course, s_e, v_e, limit, "lane_0")
         extra.append("follower")
     offsets = [0]
     if rng.random() < 0.4:
@@ -345,14 +356,13 @@ def _free_road(rng: Rng) -> tuple[str, Observation]:
         v_e = 0.0 if rng.random() < 0.1 else float(rng.uniform(0.0, 0.95) * desired)
     s_e = round(float(rng.uniform(15.0, 30.0)), 1)
     ahead = _ahead(max(v_e, desired))
-    ego = _Ego(_road(rng, s_e + ahead + 200.0, urban), s_e, v_e, _ego_a(rng, v_e), ahead)
+    ego = _Ego(_road(rng, s_e + ahead + 200.0, urban), s_e, v_e, _ego_a(rng, v_e, desired), ahead)
     sc = _Scene(rng, _ego_box(ego))
     n_lanes = int(rng.integers(1, 4))
     offsets = list(range(n_lanes)) if rng.random() < 0.7 else list(range(-(n_lanes - 1), 1))
     extra = []
     if rng.random() < 0.3:
-        _on_course(sc, ego.course, s_e - 5.0 - rng.uniform(15.0, 60.0), 0.0,
-                   float(np.clip(v_e + rng.uniform(-3, 3), 0, limit)), float(rng.uniform(-1, 1)), lane_id="lane_0")
+        _follower(sc, ego.course, s_e, v_e, limit, "lane_0")
         extra.append("follower")
     for o in offsets:
         if o != 0 and rng.random() < 0.5:
@@ -375,7 +385,7 @@ def _overtake(rng: Rng) -> tuple[str, Observation]:
     gap = min(gap, 90.0)
     s_e = round(float(rng.uniform(15.0, 30.0)), 1)
     ahead = _ahead(max(v_e, desired))
-    ego = _Ego(_road(rng, s_e + ahead + 200.0, urban), s_e, v_e, _ego_a(rng, v_e), ahead)
+    ego = _Ego(_road(rng, s_e + ahead + 200.0, urban), s_e, v_e, _ego_a(rng, v_e, desired, gap, v_l), ahead)
     sc = _Scene(rng, _ego_box(ego))
     offsets = [[0, 1], [0, 1, 2], [-1, 0, 1]][int(rng.integers(0, 3))]
     size = sc.vehicle_size(0.3)
@@ -409,7 +419,7 @@ def _merge(rng: Rng) -> tuple[str, Observation]:
     ahead = _ahead(desired)
     if rng.random() < 0.6:  # ego on the ramp, its lane ends; main road to its left
         v_e = float(rng.uniform(8.0, min(25.0, limit)))
-        ego = _Ego(_road(rng, s_e + ahead + 200.0, urban=False), s_e, v_e, _ego_a(rng, v_e), ahead)
+        ego = _Ego(_road(rng, s_e + ahead + 200.0, urban=False), s_e, v_e, _ego_a(rng, v_e, desired), ahead)
         sc = _Scene(rng, _ego_box(ego))
         ramp_end = s_e + float(rng.uniform(60.0, 250.0))
         main_start = max(0.0, s_e + float(rng.uniform(-20.0, 20.0)))
@@ -432,15 +442,20 @@ def _merge(rng: Rng) -> tuple[str, Observation]:
                 f"s={main_start:.0f} m, {len(sc.agents)} agents{' (congested)' if congested else ''}")
     else:  # ego on the main road, an agent merges in from the ramp on the right
         v_e = float(rng.uniform(0.6, 1.0) * desired)
-        ego = _Ego(_road(rng, s_e + ahead + 200.0, urban=False), s_e, v_e, _ego_a(rng, v_e), ahead)
+        ego = _Ego(_road(rng, s_e + ahead + 200.0, urban=False), s_e, v_e, _ego_a(rng, v_e, desired), ahead)
         sc = _Scene(rng, _ego_box(ego))
         ramp_end = s_e + float(rng.uniform(60.0, 180.0))
         lanes = [LaneBand(0, 0.0, round(s_e + ahead, 3), 0.0, LANE_W, True, "main_0"),
                  LaneBand(-1, 0.0, round(ramp_end, 3), -LANE_W, LANE_W, False, "ramp_0")]
         if rng.random() < 0.5:
             lanes.append(LaneBand(1, 0.0, round(s_e + ahead, 3), LANE_W, LANE_W, True, "main_1"))
-        s_m = s_e + float(rng.uniform(-25.0, 40.0))
         v_m = float(rng.uniform(8.0, min(22.0, limit)))
+        if rng.random() < 0.5:  # ahead of the ego, far enough to merge in front of it
+            gap_m = 3.0 + 0.8 * v_e + max(0.0, v_e**2 - v_m**2) / (2.0 * 2.5) + float(rng.uniform(0.0, 20.0))
+            s_m = s_e + gap_m + 4.6
+        else:  # behind the ego (its front beside or behind the ego's rear)
+            s_m = s_e - 5.0 - float(rng.uniform(0.0, 25.0))
+            v_m = min(v_m, v_e + 2.0)
         lc_end = ramp_end - float(rng.uniform(5.0, 20.0))
         lc_start = max(s_m + 5.0, lc_end - float(rng.uniform(30.0, 60.0)))
         lc_end = max(lc_end, lc_start + 20.0)
@@ -498,7 +513,7 @@ def _intersection(rng: Rng) -> tuple[str, Observation]:
         width = r * math.pi / 2
         segs = [_Seg(s_in, 0.0), _Seg(width, (1.0 if move == "left" else -1.0) / r), _Seg(ahead + 200.0, 0.0)]
     course = _Course(x0, y0, h0, segs)
-    ego = _Ego(course, s_e, v_e, _ego_a(rng, v_e), ahead)
+    ego = _Ego(course, s_e, v_e, _ego_a(rng, v_e, desired), ahead)
     s_out = s_in + width
     must_yield = bool(rng.random() < 0.5)
     sc = _Scene(rng, _ego_box(ego))
@@ -542,7 +557,7 @@ def _roundabout(rng: Rng) -> tuple[str, Observation]:
     xr, yr, hr = course.point(s_ring_in)
     cx, cy = xr - r_c * math.sin(hr), yr + r_c * math.cos(hr)
     alpha_in = math.atan2(yr - cy, xr - cx)
-    ego = _Ego(course, s_e, v_e, _ego_a(rng, v_e), ahead)
+    ego = _Ego(course, s_e, v_e, float(np.clip(_ego_a(rng, v_e, desired), -1.5, 0.5)), ahead)
     sc = _Scene(rng, _ego_box(ego))
 
     def circulating(alpha: float, v: float, exit_after: float) -> bool:
@@ -590,7 +605,7 @@ def _red_light(rng: Rng) -> tuple[str, Observation]:
     s_line = s_e + d_stop
     ahead = _ahead(desired)
     course = _road(rng, s_e + ahead + 200.0, urban=True)
-    ego = _Ego(course, s_e, v_e, _ego_a(rng, v_e), ahead)
+    ego = _Ego(course, s_e, v_e, 0.0 if stopped else _ego_a(rng, v_e, desired, gap_to_stop, 0.0), ahead)
     sc = _Scene(rng, _ego_box(ego))
     for f, size in zip(fronts, sizes):
         _on_course(sc, course, s_line + f, 0.0, 0.0, 0.0, size, lane_id="lane_0")
