@@ -33,6 +33,7 @@ __all__ = [
     "reachable_within",
     "stops_within",
     "velocity_profile",
+    "velocity_transition_time",
 ]
 
 
@@ -226,6 +227,39 @@ def _up_segments(dv: float, a0: float, a_lim: float, j: float) -> list[tuple[flo
     dv3 = a_lim * a_lim / (2.0 * j)
     t2 = max(0.0, (dv - dv1 - dv3) / a_lim)
     return [(t1, j1), (t2, 0.0), (a_lim / j, -j)]
+
+
+def _up_duration(dv: float, a0: float, a_lim: float, j: float) -> float:
+    """Duration [s] of `_up_segments` (same cases, no allocation)."""
+    a_peak = math.sqrt(max(0.0, (2.0 * j * dv + a0 * a0) * 0.5))
+    if a_peak <= a_lim:
+        return (2.0 * a_peak - a0) / j
+    if a0 <= a_lim:
+        t1, dv1 = (a_lim - a0) / j, (a_lim * a_lim - a0 * a0) / (2.0 * j)
+    else:
+        t1, dv1 = (a0 - a_lim) / j, (a0 * a0 - a_lim * a_lim) / (2.0 * j)
+    t2 = (dv - dv1 - a_lim * a_lim / (2.0 * j)) / a_lim
+    return t1 + (t2 if t2 > 0.0 else 0.0) + a_lim / j
+
+
+def velocity_transition_time(
+    v0: float, a0: float, v_target: float, lim: VelocityLimits = VelocityLimits()
+) -> float:
+    """duration_s of `velocity_profile(v0, a0, v_target, lim)` [s], computed without building
+    the profile (cheap reachability test: expand a velocity target only if this <= dt)."""
+    j = lim.j_max_mps3
+    if v_target < 0.0:
+        v_target = 0.0
+    if v_target == 0.0 and v0 <= 0.0:
+        return 0.0
+    v_stop = v0 + a0 * abs(a0) / (2.0 * j)
+    if v_target > v_stop + 1e-12:
+        if v_target == 0.0:
+            return 2.0 * v0 / -a0
+        return _up_duration(v_target - v0, a0, lim.a_max_mps2, j)
+    if v_target < v_stop - 1e-12:
+        return _up_duration(v0 - v_target, -a0, lim.d_max_mps2, j)
+    return abs(a0) / j
 
 
 def velocity_profile(

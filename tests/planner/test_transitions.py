@@ -15,6 +15,7 @@ from planner.models.transitions import (
     reachable_within,
     stops_within,
     velocity_profile,
+    velocity_transition_time,
 )
 
 
@@ -157,3 +158,15 @@ def test_profile_sampling_is_continuous():
     st = np.array([prof.sample(t) for t in ts])
     assert np.abs(np.diff(st[:, 1])).max() < 0.01
     assert np.abs(np.diff(st[:, 2])).max() < 0.01
+
+
+def test_transition_time_equals_profile_duration():
+    rng = np.random.default_rng(99)
+    for _ in range(2000):
+        lim = VelocityLimits(rng.uniform(0.5, 3.0), rng.uniform(0.5, 4.0), rng.uniform(0.5, 3.0))
+        v0, a0 = rng.uniform(0, 30), rng.uniform(-4, 4)
+        vt = 0.0 if rng.random() < 0.3 else rng.uniform(0, 30)
+        assert velocity_transition_time(v0, a0, vt, lim) == pytest.approx(
+            velocity_profile(v0, a0, vt, lim).duration_s, abs=1e-9
+        )
+    assert velocity_transition_time(0.0, -1.0, 0.0) == 0.0
