@@ -68,6 +68,8 @@ EQUAL_COMFORT_TOLERANCE_PCT = 10.0
 # Plans of proposed and proposed-h0 "have the same optimum" if costs agree to this relative tolerance.
 SAME_COST_RTOL = 1e-6
 PLANNED_STATUSES = ("ok", "collision")
+OPTIMUM_VARIANTS = ("proposed", "proposed-h0")  # h_all vs h0: same optimal cost expected
+STATE_ATOL = 1e-6  # ego x, y [m], v [m/s] equal within this: the two runs have not diverged yet
 
 
 # ---------------------------------------------------------------- loading
@@ -143,6 +145,8 @@ class TraceFigures:
     cycle_runtimes_ms: np.ndarray = field(repr=False)
     first_plan_cost: float
     cost_terms: Mapping[str, float]  # mean over planning cycles of each cost-term column
+    # rows x (x, y, v, plan_cost; cost NaN where no cycle ran): only for OPTIMUM_VARIANTS, else None
+    states: np.ndarray | None = field(default=None, repr=False)
 
 
 def cost_term_columns(steps: pd.DataFrame) -> tuple[str, ...]:
@@ -169,6 +173,14 @@ def trace_figures(steps: pd.DataFrame, scenario: str, seed: int, variant: str, c
     faults = dict.fromkeys(AT_FAULT_CLASSES, 0)
     for ev in collision_events(steps):
         faults[ev.at_fault] += 1
+    states = None
+    if variant in OPTIMUM_VARIANTS:
+        cols = [
+            pd.to_numeric(steps.get(k, pd.Series(np.nan, index=steps.index)), errors="coerce")
+            for k in ("x", "y", "v", "plan_cost")
+        ]
+        cols[3] = cols[3].where(planned)
+        states = np.column_stack([c.to_numpy(dtype=float) for c in cols])
     return TraceFigures(
         scenario,
         int(seed),
@@ -179,6 +191,7 @@ def trace_figures(steps: pd.DataFrame, scenario: str, seed: int, variant: str, c
         rt[np.isfinite(rt)],
         float(cost.iloc[0]) if len(cost) else NAN,
         MappingProxyType(terms),
+        states,
     )
 
 
@@ -295,43 +308,64 @@ def _reduction_claim(
     )
 
 
+def common_prefix_costs(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Plan costs of the cycles two runs planned from identical ego states.
+
+    `a`, `b`: rows x (x, y, v, plan_cost). Row k's cycle planned from the state recorded at row
+    k - 1, so cycles are compared up to and including the first row whose state differs.
+    """
+    n = min(len(a), len(b))
+    same = np.all(np.abs(a[:n, :3] - b[:n, :3]) <= STATE_ATOL, axis=1)
+    first_diff = int(np.argmin(same)) if not same.all() else n - 1
+    ca, cb = a[: first_diff + 1, 3], b[: first_diff + 1, 3]
+    ok = np.isfinite(ca) & np.isfinite(cb)
+    return ca[ok], cb[ok]
+
+
 def _same_optimum(c: paper.Claim, figures: Sequence[TraceFigures]) -> ClaimResult:
-    by = {(f.scenario, f.seed, f.variant): f.first_plan_cost for f in figures}
-    pairs = [
-        (by[(s, sd, "proposed")], by[(s, sd, "proposed-h0")])
-        for (s, sd, v) in by
-        if v == "proposed" and (s, sd, "proposed-h0") in by
-    ]
-    pairs = [(a, b) for a, b in pairs if math.isfinite(a) and math.isfinite(b)]
-    if not pairs:
+    by = {(f.scenario, f.seed, f.variant): f.states for f in figures if f.states is not None}
+    n_pairs, n_cycles, n_differ, worst, bad_pairs = 0, 0, 0, 0.0, 0
+    for s, sd, v in list(by):
+        if v != "proposed" or (s, sd, "proposed-h0") not in by:
+            continue
+        ca, cb = common_prefix_costs(by[(s, sd, "proposed")], by[(s, sd, "proposed-h0")])
+        if not ca.size:
+            continue
+        rel = np.abs(ca - cb) / np.maximum(1.0, np.maximum(np.abs(ca), np.abs(cb)))
+        n_pairs += 1
+        n_cycles += int(ca.size)
+        n_differ += int((rel > SAME_COST_RTOL).sum())
+        bad_pairs += int((rel > SAME_COST_RTOL).any())
+        worst = max(worst, float(rel.max()))
+    claimed = "0 % differing"
+    if n_cycles == 0:
         return ClaimResult(
             c.key,
             c.text,
             c.source,
-            "0 % differing",
+            claimed,
             NAN,
-            "% of pairs",
+            "% of cycles",
             "not measured",
             "needs proposed and proposed-h0 traces with plan_cost on the same scenario/seed",
         )
-    differ = [abs(a - b) > SAME_COST_RTOL * max(1.0, abs(a), abs(b)) for a, b in pairs]
-    pct = 100.0 * sum(differ) / len(pairs)
+    pct = 100.0 * n_differ / n_cycles
     why = (
-        "optimal cost of the first planning cycle (identical observation) equal within rtol "
-        f"{SAME_COST_RTOL:g} in {len(pairs) - sum(differ)} of {len(pairs)} scenario/seed pairs"
+        f"optimal plan cost equal within rtol {SAME_COST_RTOL:g} in {n_cycles - n_differ} of {n_cycles} "
+        f"cycles planned from identical ego states ({n_pairs} scenario/seed pairs)"
     )
-    if pct == 0:
-        return ClaimResult(c.key, c.text, c.source, "0 % differing", pct, "% of pairs", "holds", why)
-    worst = max(abs(a - b) / max(1.0, abs(b)) for a, b in pairs)
+    if n_differ == 0:
+        return ClaimResult(c.key, c.text, c.source, claimed, pct, "% of cycles", "holds", why)
     return ClaimResult(
         c.key,
         c.text,
         c.source,
-        "0 % differing",
+        claimed,
         pct,
-        "% of pairs",
+        "% of cycles",
         "does not hold",
-        f"{why}; largest relative difference {worst:.3g}: h_all is not admissible there",
+        f"{why}; {bad_pairs} pairs differ, largest relative difference {worst:.3g}: "
+        "h_all is not admissible there (or the search is not exhaustive)",
     )
 
 

@@ -320,6 +320,24 @@ def test_same_optimum_from_first_cycle_costs(tmp_path):
     assert c.verdict == "does not hold" and c.ours == pytest.approx(50.0)
 
 
+def test_same_optimum_compares_only_cycles_before_the_runs_diverge(tmp_path):
+    rows = [run_row("A", 1, "proposed"), run_row("A", 1, "proposed-h0")]
+    h_all, h0 = make_trace(plan_cost=12.5), make_trace(plan_cost=12.5)
+    h_all.loc[30:, "x"] += 0.5  # trajectories diverge at row 30 (a tie broken differently)
+    h_all.loc[40:, "plan_cost"] = 99.0  # later costs differ: planned from different states, not compared
+    rep = build_report(
+        write_run_dir(tmp_path / "a", rows, {("A", 1, "proposed"): h_all, ("A", 1, "proposed-h0"): h0})
+    )
+    c = rep.claim("heuristic_same_optimum")
+    assert c.verdict == "holds" and "31 of 31 cycles" in c.why
+    h_all.loc[30, "plan_cost"] = 12.6  # the cycle at the divergence row planned from identical states
+    rep = build_report(
+        write_run_dir(tmp_path / "b", rows, {("A", 1, "proposed"): h_all, ("A", 1, "proposed-h0"): h0})
+    )
+    c = rep.claim("heuristic_same_optimum")
+    assert c.verdict == "does not hold" and c.ours == pytest.approx(100 / 31)
+
+
 def test_summary_extra_columns_from_traces(tmp_path):
     rows = [
         run_row("A", 1, "proposed", category="intersection"),
