@@ -7,8 +7,8 @@ process holds exactly one libsumo simulation) with a wall-clock limit; a worker 
 or raises becomes an `error` / `timeout` row and the batch goes on. Rows are appended to runs.csv
 as runs finish (runner.runs_csv); `--resume` skips keys already in the file.
 
-Test hook: if the environment variable GBMP_TEST_KILL_RUN equals a run's key
-(`<scenario>__<seed>__<variant>`), that run's worker SIGKILLs itself right after it starts.
+Test hook: if the environment variable GBMP_TEST_KILL_RUN (read by the batch process) equals a
+run's key (`<scenario>__<seed>__<variant>`), that run's worker SIGKILLs itself right after it starts.
 It exists only so the tests can exercise the crash path with a real worker.
 """
 
@@ -78,7 +78,9 @@ def check_variants(names: Iterable[str], where: str = "--variants") -> tuple[str
     valid = valid_variants()
     bad = [n for n in names if n not in valid]
     if bad or not names:
-        raise InputError(None, where, f"variant names from {', '.join(valid)} (got {', '.join(bad) or 'none'})")
+        raise InputError(
+            None, where, f"variant names from {', '.join(valid)} (got {', '.join(bad) or 'none'})"
+        )
     return names
 
 
@@ -96,27 +98,46 @@ def execute(job: RunJob) -> dict[str, Any]:
     """
     from runner.loop import run_scenario, write_steps
     from sumo_scenarios.manifest import load_manifest
+    from sumo_scenarios.suite import scenario_with
 
-    scenario = load_manifest(job.scenario_path)
-    if scenario.seed != job.seed or scenario.traffic_scale != job.traffic_scale:
-        from sumo_scenarios.suite import scenario_with
-
-        scenario = scenario_with(scenario, job.seed, job.traffic_scale)
+    scenario = scenario_with(load_manifest(job.scenario_path), job.seed, job.traffic_scale)
     out_dir = Path(job.out_dir)
     outcome = run_scenario(
-        scenario, job.variant, job.seed, out_dir, planning_period_s=job.planning_period_s,
-        traffic_scale=job.traffic_scale, run_name=job.scenario, gui=job.gui,
+        scenario,
+        job.variant,
+        job.seed,
+        out_dir,
+        planning_period_s=job.planning_period_s,
+        traffic_scale=job.traffic_scale,
+        run_name=job.scenario,
+        gui=job.gui,
     )
     path = steps_path(out_dir, job.scenario, job.seed, job.variant)
     path.parent.mkdir(parents=True, exist_ok=True)
     write_steps(outcome, path)
-    return run_row(outcome, job.scenario, job.category, job.seed, job.variant,
-                   scenario_name=job.scenario_name, traffic_scale=job.traffic_scale)
+    return run_row(
+        outcome,
+        job.scenario,
+        job.category,
+        job.seed,
+        job.variant,
+        scenario_name=job.scenario_name,
+        traffic_scale=job.traffic_scale,
+    )
 
 
 def failure_row(job: RunJob, status: str, reason: str, wall_s: float) -> dict[str, Any]:
-    return empty_row(job.scenario, job.category, job.seed, job.variant, status, reason, wall_s,
-                     job.scenario_name, job.traffic_scale)
+    return empty_row(
+        job.scenario,
+        job.category,
+        job.seed,
+        job.variant,
+        status,
+        reason,
+        wall_s,
+        job.scenario_name,
+        job.traffic_scale,
+    )
 
 
 def _one_line(text: str, limit: int = 300) -> str:
@@ -131,10 +152,10 @@ def _write_traceback(job: RunJob, text: str) -> Path:
     return p
 
 
-def _worker_main(job: RunJob, conn: Connection) -> None:
+def _worker_main(job: RunJob, conn: Connection, kill_self: bool = False) -> None:
     """Worker process entry: run, send the row, exit. The parent handles Ctrl-C."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    if os.environ.get(KILL_HOOK_ENV) == job.key:
+    if kill_self:  # test hook, see module docstring
         os.kill(os.getpid(), signal.SIGKILL)
     t0 = time.perf_counter()
     try:
@@ -176,12 +197,17 @@ def _context() -> Any:
     ctx = mp.get_context(method)
     if method == "forkserver":
         # modules the forkserver imports once; each run forks from it (faster than spawn)
-        ctx.set_forkserver_preload(["numpy", "pandas", "runner.metrics", "sumo_scenarios.manifest"])
+        ctx.set_forkserver_preload(
+            ["numpy", "pandas", "runner.metrics", "sumo_scenarios.manifest", "runner.loop"]
+        )
     return ctx
 
 
 def run_local(
-    jobs: Sequence[RunJob], workers: int, timeout_s: float, on_row: Callable[[dict[str, Any]], None],
+    jobs: Sequence[RunJob],
+    workers: int,
+    timeout_s: float,
+    on_row: Callable[[dict[str, Any]], None],
 ) -> None:
     """Run `jobs`, `workers` at a time, each in a fresh process; `on_row` gets every row in finish order.
 
@@ -189,6 +215,7 @@ def run_local(
     produce no row.
     """
     ctx = _context()
+    kill_key = os.environ.get(KILL_HOOK_ENV)  # read here: forkserver children keep the server's env
     pending = list(jobs)[::-1]
     running: list[_Running] = []
     workers = max(1, int(workers))
@@ -203,7 +230,12 @@ def run_local(
             while pending and len(running) < workers:
                 job = pending.pop()
                 parent, child = ctx.Pipe(duplex=False)
-                proc = ctx.Process(target=_worker_main, args=(job, child), name=f"gbmp-{job.key}", daemon=True)
+                proc = ctx.Process(
+                    target=_worker_main,
+                    args=(job, child, job.key == kill_key),
+                    name=f"gbmp-{job.key}",
+                    daemon=True,
+                )
                 proc.start()
                 child.close()
                 running.append(_Running(job, proc, parent, time.monotonic()))
@@ -230,8 +262,15 @@ def run_local(
                 elif now - r.started > timeout_s:
                     r.proc.kill()
                     r.proc.join()
-                    finish(r, failure_row(r.job, "timeout", f"wall-clock limit {timeout_s:g} s exceeded; worker killed",
-                                          now - r.started))
+                    finish(
+                        r,
+                        failure_row(
+                            r.job,
+                            "timeout",
+                            f"wall-clock limit {timeout_s:g} s exceeded; worker killed",
+                            now - r.started,
+                        ),
+                    )
     except BaseException:
         for r in running:
             if r.proc.is_alive():
@@ -242,23 +281,35 @@ def run_local(
         raise
 
 
-def run_ray(jobs: Sequence[RunJob], workers: int, timeout_s: float, on_row: Callable[[dict[str, Any]], None]) -> None:
+def run_ray(
+    jobs: Sequence[RunJob], workers: int, timeout_s: float, on_row: Callable[[dict[str, Any]], None]
+) -> None:
     raise InputError(None, "--backend", "local (the ray backend is not implemented yet)")
 
 
 # ---------------------------------------------------------------- batch
 
 
-def _jobs_from_suite(suite: Any, variants: Sequence[str], out_dir: Path, planning_period_s: float) -> list[RunJob]:
+def _jobs_from_suite(
+    suite: Any, variants: Sequence[str], out_dir: Path, planning_period_s: float
+) -> list[RunJob]:
     from sumo_scenarios.suite import expand
 
     jobs = []
     for spec, variant in expand(suite, list(variants)):
-        jobs.append(RunJob(
-            scenario_path=str(spec.scenario_path), scenario=str(spec.run_name), scenario_name=str(spec.scenario_name),
-            category=str(spec.category), seed=int(spec.seed), variant=str(variant),
-            traffic_scale=float(spec.traffic_scale), out_dir=str(out_dir), planning_period_s=planning_period_s,
-        ))
+        jobs.append(
+            RunJob(
+                scenario_path=str(spec.scenario_path),
+                scenario=str(spec.run_name),
+                scenario_name=str(spec.scenario_name),
+                category=str(spec.category),
+                seed=int(spec.seed),
+                variant=str(variant),
+                traffic_scale=float(spec.traffic_scale),
+                out_dir=str(out_dir),
+                planning_period_s=planning_period_s,
+            )
+        )
     return jobs
 
 
@@ -275,7 +326,9 @@ def _default_out(suite_name: str, resume: bool) -> Path:
     if resume:
         found = sorted(p for p in base.glob(f"{suite_name}-*") if (p / "runs.csv").exists())
         if not found:
-            raise InputError(base, "--resume", f"--out DIR, or an existing results/{suite_name}-*/runs.csv to resume")
+            raise InputError(
+                base, "--resume", f"--out DIR, or an existing results/{suite_name}-*/runs.csv to resume"
+            )
         return found[-1]
     return base / f"{suite_name}-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
 
@@ -285,8 +338,11 @@ def cmd_batch(args: argparse.Namespace) -> int:
 
     suite_path = Path(args.suite) if args.suite else default_suite_path()
     suite = load_suite(suite_path)
-    variants = check_variants(args.variants.split(",")) if args.variants else check_variants(
-        suite.variants, where=f"{suite_path}: variants")
+    variants = (
+        check_variants(args.variants.split(","))
+        if args.variants
+        else check_variants(suite.variants, where=f"{suite_path}: variants")
+    )
     if args.workers is not None and args.workers < 1:
         raise InputError(None, "--workers", "a positive integer")
     if args.timeout is not None and args.timeout <= 0:
@@ -298,7 +354,9 @@ def cmd_batch(args: argparse.Namespace) -> int:
         jobs = jobs[: max(0, args.limit)]
     runs_path = out_dir / "runs.csv"
     if runs_path.exists() and not args.resume and read_rows(runs_path):
-        raise InputError(runs_path, None, "a new output folder (this one has runs; pass --resume to continue it)")
+        raise InputError(
+            runs_path, None, "a new output folder (this one has runs; pass --resume to continue it)"
+        )
     out_dir.mkdir(parents=True, exist_ok=True)
 
     backend = run_ray if args.backend == "ray" else run_local
@@ -309,8 +367,11 @@ def cmd_batch(args: argparse.Namespace) -> int:
         todo = [j for j in jobs if run_key(j.scenario, j.seed, j.variant) not in out.keys]
         seen: set[str] = set()
         todo = [j for j in todo if not (j.key in seen or seen.add(j.key))]  # type: ignore[func-returns-value]
-        print(f"{suite.name}: {len(jobs)} runs, {len(jobs) - len(todo)} already done, {len(todo)} to go, "
-              f"{workers} workers -> {out_dir}", file=sys.stderr)
+        print(
+            f"{suite.name}: {len(jobs)} runs, {len(jobs) - len(todo)} already done, {len(todo)} to go, "
+            f"{workers} workers -> {out_dir}",
+            file=sys.stderr,
+        )
         from tqdm import tqdm
 
         bar = tqdm(total=len(todo), unit="run", file=sys.stderr, dynamic_ncols=True, mininterval=1.0)
@@ -326,8 +387,9 @@ def cmd_batch(args: argparse.Namespace) -> int:
         finally:
             bar.close()
             write_summary(out_dir)
-    print(f"done: {sum(counts.values())} runs ({', '.join(f'{k} {v}' for k, v in sorted(counts.items())) or 'none'}); "
-          f"{runs_path}, {out_dir / 'summary.csv'}", file=sys.stderr)
+    tally = ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) or "none"
+    n_done = sum(counts.values())
+    print(f"done: {n_done} runs ({tally}); {runs_path}, {out_dir / 'summary.csv'}", file=sys.stderr)
     return 0
 
 
@@ -350,12 +412,21 @@ def cmd_run(args: argparse.Namespace) -> int:
     path = _resolve_scenario(args.scenario)
     scenario = load_manifest(path)
     seed = scenario.seed if args.seed is None else int(args.seed)
-    out_dir = Path(args.out) if args.out else Path("results") / f"run-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
+    out_dir = (
+        Path(args.out) if args.out else Path("results") / f"run-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
+    )
     out_dir.mkdir(parents=True, exist_ok=True)
     job = RunJob(
-        scenario_path=str(path), scenario=scenario.name, scenario_name=scenario.name, category=scenario.category,
-        seed=seed, variant=variant, traffic_scale=float(scenario.traffic_scale), out_dir=str(out_dir),
-        planning_period_s=float(args.planning_period), gui=bool(args.gui),
+        scenario_path=str(path),
+        scenario=scenario.name,
+        scenario_name=scenario.name,
+        category=scenario.category,
+        seed=seed,
+        variant=variant,
+        traffic_scale=float(scenario.traffic_scale),
+        out_dir=str(out_dir),
+        planning_period_s=float(args.planning_period),
+        gui=bool(args.gui),
     )
     t0 = time.perf_counter()
     try:
@@ -380,8 +451,10 @@ def _summary_line(row: dict[str, Any], out_dir: Path) -> str:
         v = row.get(k)
         return "-" if v is None or (isinstance(v, float) and v != v) else format(v, fmt)
 
-    return (f"{row['scenario']} seed {row['seed']} {row['variant']}: {row['status']} ({row['reason']}); "
-            f"t={f('sim_time_s', '.1f')} s, progress {f('progress_m', '.0f')} m, goal {row['goal_reached']}, "
-            f"collisions {row['collisions']}/{row['collisions_geometric']} (sumo/box), plans {row['plans']}, "
-            f"runtime mean/max {f('runtime_mean_ms')}/{f('runtime_max_ms')} ms, jerk^2 {f('jerk_sq_mean')}, "
-            f"a^2 {f('accel_sq_mean')}, wall {f('wall_s', '.1f')} s -> {out_dir}")
+    return (
+        f"{row['scenario']} seed {row['seed']} {row['variant']}: {row['status']} ({row['reason']}); "
+        f"t={f('sim_time_s', '.1f')} s, progress {f('progress_m', '.0f')} m, goal {row['goal_reached']}, "
+        f"collisions {row['collisions']}/{row['collisions_geometric']} (sumo/box), plans {row['plans']}, "
+        f"runtime mean/max {f('runtime_mean_ms')}/{f('runtime_max_ms')} ms, jerk^2 {f('jerk_sq_mean')}, "
+        f"a^2 {f('accel_sq_mean')}, wall {f('wall_s', '.1f')} s -> {out_dir}"
+    )

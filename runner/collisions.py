@@ -40,7 +40,9 @@ class Box:
 def box_from_front(x: float, y: float, heading_rad: float, length_m: float, width_m: float) -> Box:
     """The box of a vehicle whose front-bumper centre is (x, y)."""
     half = 0.5 * length_m
-    return Box(x - half * math.cos(heading_rad), y - half * math.sin(heading_rad), heading_rad, length_m, width_m)
+    return Box(
+        x - half * math.cos(heading_rad), y - half * math.sin(heading_rad), heading_rad, length_m, width_m
+    )
 
 
 def boxes_overlap(a: Box, b: Box) -> bool:

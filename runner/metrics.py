@@ -36,20 +36,63 @@ import numpy as np
 import pandas as pd
 
 STEP_COLUMNS: tuple[str, ...] = (
-    "t", "x", "y", "heading", "v", "a", "jerk", "lane", "s", "d", "a_lat", "yaw_rate", "ttc_s",
-    "collisions", "collisions_geometric",
-    "planned", "plan_runtime_ms", "nodes_expanded", "nodes_generated", "fallback", "plan_cost",
+    "t",
+    "x",
+    "y",
+    "heading",
+    "v",
+    "a",
+    "jerk",
+    "lane",
+    "s",
+    "d",
+    "a_lat",
+    "yaw_rate",
+    "ttc_s",
+    "collisions",
+    "collisions_geometric",
+    "planned",
+    "plan_runtime_ms",
+    "nodes_expanded",
+    "nodes_generated",
+    "fallback",
+    "plan_cost",
 )
 
 # DESIGN.md "Results (CSV)", in this order; extra columns only after them.
 RUNS_COLUMNS: tuple[str, ...] = (
-    "scenario", "category", "seed", "variant", "status", "reason", "sim_time_s", "goal_reached",
-    "collisions", "collisions_geometric", "plans", "runtime_mean_ms", "runtime_max_ms",
-    "runtime_p95_ms", "nodes_expanded_mean", "nodes_expanded_max", "jerk_sq_mean", "accel_sq_mean",
-    "accel_lat_max", "jerk_abs_max", "min_ttc_s", "progress_m", "mean_speed_ratio", "fallbacks",
+    "scenario",
+    "category",
+    "seed",
+    "variant",
+    "status",
+    "reason",
+    "sim_time_s",
+    "goal_reached",
+    "collisions",
+    "collisions_geometric",
+    "plans",
+    "runtime_mean_ms",
+    "runtime_max_ms",
+    "runtime_p95_ms",
+    "nodes_expanded_mean",
+    "nodes_expanded_max",
+    "jerk_sq_mean",
+    "accel_sq_mean",
+    "accel_lat_max",
+    "jerk_abs_max",
+    "min_ttc_s",
+    "progress_m",
+    "mean_speed_ratio",
+    "fallbacks",
     "wall_s",
     # extras
-    "scenario_name", "traffic_scale", "route_length_m", "desired_speed_mps", "cost_mean", "nodes_generated_mean",
+    "scenario_name",
+    "traffic_scale",
+    "route_length_m",
+    "desired_speed_mps",
+    "cost_mean",
+    "nodes_generated_mean",
 )
 
 STATUSES: tuple[str, ...] = ("ok", "collision", "timeout", "error")
@@ -176,24 +219,45 @@ def compute_run_metrics(steps: pd.DataFrame, desired_speed_mps: float) -> dict[s
 
 
 def empty_row(
-    scenario: str, category: str, seed: int, variant: str, status: str, reason: str,
-    wall_s: float = NAN, scenario_name: str = "", traffic_scale: float = 1.0,
+    scenario: str,
+    category: str,
+    seed: int,
+    variant: str,
+    status: str,
+    reason: str,
+    wall_s: float = NAN,
+    scenario_name: str = "",
+    traffic_scale: float = 1.0,
 ) -> dict[str, Any]:
     """A runs.csv row for a run that produced no trace (crash, hang, setup error)."""
     if status not in STATUSES:
         raise ValueError(f"status must be one of {STATUSES}, got {status!r}")
     row: dict[str, Any] = dict.fromkeys(RUNS_COLUMNS, NAN)
     row.update(
-        scenario=scenario, category=category, seed=int(seed), variant=variant, status=status,
-        reason=reason, goal_reached=False, plans=0, fallbacks=0, wall_s=wall_s,
-        scenario_name=scenario_name or scenario, traffic_scale=float(traffic_scale),
+        scenario=scenario,
+        category=category,
+        seed=int(seed),
+        variant=variant,
+        status=status,
+        reason=reason,
+        goal_reached=False,
+        plans=0,
+        fallbacks=0,
+        wall_s=wall_s,
+        scenario_name=scenario_name or scenario,
+        traffic_scale=float(traffic_scale),
     )
     return row
 
 
 def run_row(
-    outcome: Any, scenario: str, category: str, seed: int, variant: str,
-    scenario_name: str = "", traffic_scale: float = 1.0,
+    outcome: Any,
+    scenario: str,
+    category: str,
+    seed: int,
+    variant: str,
+    scenario_name: str = "",
+    traffic_scale: float = 1.0,
 ) -> dict[str, Any]:
     """The runs.csv row of a finished run (keys exactly RUNS_COLUMNS, in order).
 
@@ -204,8 +268,17 @@ def run_row(
     progress = getattr(outcome, "progress_m", None)  # only where the trace has no s
     if not math.isfinite(m["progress_m"]) and progress is not None:
         m["progress_m"] = float(progress)
-    row = empty_row(scenario, category, seed, variant, str(outcome.status), str(outcome.reason or ""),
-                    float(outcome.wall_s), scenario_name, traffic_scale)
+    row = empty_row(
+        scenario,
+        category,
+        seed,
+        variant,
+        str(outcome.status),
+        str(outcome.reason or ""),
+        float(outcome.wall_s),
+        scenario_name,
+        traffic_scale,
+    )
     row.update(m)
     row.update(
         sim_time_s=float(outcome.sim_time_s),
@@ -217,10 +290,28 @@ def run_row(
 
 
 SUMMARY_COLUMNS: tuple[str, ...] = (
-    "variant", "category", "n_runs", "n_ok", "n_collision", "n_timeout", "n_error", "goal_rate",
-    "plans", "runtime_mean_ms", "runtime_max_ms", "nodes_expanded_mean", "nodes_expanded_max",
-    "jerk_sq_mean", "accel_sq_mean", "collisions", "collisions_geometric", "fallbacks", "min_ttc_s",
-    "mean_speed_ratio", "sim_time_s", "wall_s",
+    "variant",
+    "category",
+    "n_runs",
+    "n_ok",
+    "n_collision",
+    "n_timeout",
+    "n_error",
+    "goal_rate",
+    "plans",
+    "runtime_mean_ms",
+    "runtime_max_ms",
+    "nodes_expanded_mean",
+    "nodes_expanded_max",
+    "jerk_sq_mean",
+    "accel_sq_mean",
+    "collisions",
+    "collisions_geometric",
+    "fallbacks",
+    "min_ttc_s",
+    "mean_speed_ratio",
+    "sim_time_s",
+    "wall_s",
 )
 
 
@@ -232,8 +323,11 @@ def _weighted(values: pd.Series, weights: pd.Series) -> float:
 
 
 def _summary_row(g: pd.DataFrame, variant: str, category: str) -> dict[str, Any]:
-    num = {c: pd.to_numeric(g[c], errors="coerce") for c in g.columns if c not in ("scenario", "category",
-                                                                                      "variant", "status", "reason")}
+    num = {
+        c: pd.to_numeric(g[c], errors="coerce")
+        for c in g.columns
+        if c not in ("scenario", "category", "variant", "status", "reason")
+    }
     status = g["status"].astype(str)
     goal = g["goal_reached"].astype(str).str.lower().isin(("true", "1", "1.0"))
     return {
@@ -249,7 +343,9 @@ def _summary_row(g: pd.DataFrame, variant: str, category: str) -> dict[str, Any]
         "runtime_mean_ms": _weighted(num["runtime_mean_ms"], num["plans"]),
         "runtime_max_ms": float(num["runtime_max_ms"].max()) if num["runtime_max_ms"].notna().any() else NAN,
         "nodes_expanded_mean": _weighted(num["nodes_expanded_mean"], num["plans"]),
-        "nodes_expanded_max": float(num["nodes_expanded_max"].max()) if num["nodes_expanded_max"].notna().any() else NAN,
+        "nodes_expanded_max": float(num["nodes_expanded_max"].max())
+        if num["nodes_expanded_max"].notna().any()
+        else NAN,
         "jerk_sq_mean": _weighted(num["jerk_sq_mean"], num["sim_time_s"]),
         "accel_sq_mean": _weighted(num["accel_sq_mean"], num["sim_time_s"]),
         "collisions": int(num["collisions"].fillna(0).sum()),

@@ -78,7 +78,7 @@ def read_rows(path: Path) -> list[dict[str, str]]:
         return []
     if tuple(header[: len(RUNS_COLUMNS)]) != RUNS_COLUMNS:
         raise InputError(path, "header", f"runs.csv columns {list(RUNS_COLUMNS)}")
-    return [dict(zip(header, r)) for r in reader if len(r) == len(header)]
+    return [dict(zip(header, r, strict=True)) for r in reader if len(r) == len(header)]
 
 
 def read_keys(path: Path) -> set[RunKey]:

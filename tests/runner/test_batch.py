@@ -3,11 +3,24 @@
 from __future__ import annotations
 
 import math
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import pandas as pd
 import pytest
 
-from runner.metrics import RUNS_COLUMNS, SUMMARY_COLUMNS, empty_row, summarize_runs
+from runner.cli import main as gbmp
+from runner.metrics import (
+    NONDETERMINISTIC_COLUMNS,
+    RUNS_COLUMNS,
+    SUMMARY_COLUMNS,
+    compute_run_metrics,
+    empty_row,
+    summarize_runs,
+)
 from runner.runs_csv import RunsCsv, read_keys, read_rows
 
 
@@ -66,14 +79,43 @@ def test_foreign_header_is_an_input_error(tmp_path):
 
 
 def test_summary_weights_runtime_by_plans_and_jerk_by_time():
-    runs = pd.DataFrame([
-        _row("a", 1, "proposed", "on_ramp", plans=10, runtime_mean_ms=10.0, runtime_max_ms=50.0, sim_time_s=10.0,
-             jerk_sq_mean=1.0, accel_sq_mean=2.0, goal_reached=True, collisions=0, min_ttc_s=3.0),
-        _row("b", 1, "proposed", "roundabout", plans=30, runtime_mean_ms=20.0, runtime_max_ms=40.0, sim_time_s=30.0,
-             jerk_sq_mean=3.0, accel_sq_mean=4.0, goal_reached=False, collisions=1, status="collision", min_ttc_s=1.0),
-        _row("c", 1, "proposed", "roundabout", status="timeout", reason="wall clock"),
-        _row("a", 1, "sumo", "on_ramp", sim_time_s=20.0, jerk_sq_mean=0.5, goal_reached=True),
-    ])
+    runs = pd.DataFrame(
+        [
+            _row(
+                "a",
+                1,
+                "proposed",
+                "on_ramp",
+                plans=10,
+                runtime_mean_ms=10.0,
+                runtime_max_ms=50.0,
+                sim_time_s=10.0,
+                jerk_sq_mean=1.0,
+                accel_sq_mean=2.0,
+                goal_reached=True,
+                collisions=0,
+                min_ttc_s=3.0,
+            ),
+            _row(
+                "b",
+                1,
+                "proposed",
+                "roundabout",
+                plans=30,
+                runtime_mean_ms=20.0,
+                runtime_max_ms=40.0,
+                sim_time_s=30.0,
+                jerk_sq_mean=3.0,
+                accel_sq_mean=4.0,
+                goal_reached=False,
+                collisions=1,
+                status="collision",
+                min_ttc_s=1.0,
+            ),
+            _row("c", 1, "proposed", "roundabout", status="timeout", reason="wall clock"),
+            _row("a", 1, "sumo", "on_ramp", sim_time_s=20.0, jerk_sq_mean=0.5, goal_reached=True),
+        ]
+    )
     s = summarize_runs(runs)
     assert list(s.columns) == list(SUMMARY_COLUMNS)
     allp = s[(s.variant == "proposed") & (s.category == "all")].iloc[0]
@@ -87,3 +129,237 @@ def test_summary_weights_runtime_by_plans_and_jerk_by_time():
     sumo = s[(s.variant == "sumo") & (s.category == "all")].iloc[0]
     assert sumo.plans == 0 and math.isnan(sumo.runtime_mean_ms) and sumo.goal_rate == 1.0
     assert len(s) == 2 + 3  # two variant rows, three (variant, category) rows
+
+
+# ---------------------------------------------------------------- real runs (sumo variant)
+
+
+NODES = """<nodes>
+    <node id="a" x="0" y="0"/> <node id="b" x="250" y="0"/> <node id="c" x="500" y="0"/>
+</nodes>
+"""
+EDGES = """<edges>
+    <edge id="e0" from="a" to="b" numLanes="2" speed="30"/>
+    <edge id="e1" from="b" to="c" numLanes="2" speed="30"/>
+</edges>
+"""
+MANIFEST = """format = 1
+name = "tiny_road"
+category = "lane_change"
+network = "road.net.xml"
+duration_s = 30.0
+seed = 1
+
+[ego]
+route = ["e0", "e1"]
+depart_lane = 0
+depart_pos_m = 10.0
+depart_speed_mps = 10.0
+desired_speed_mps = 25.0
+
+[traffic]
+vehicles_per_hour = 1800
+random_accel_mps2 = 1.0
+"""
+
+
+@pytest.fixture(scope="module")
+def scenario_dir(tmp_path_factory) -> Path:
+    """A 500 m two-lane road built with netconvert, with generated background traffic."""
+    import sumo
+
+    d = tmp_path_factory.mktemp("tiny_road")
+    (d / "n.nod.xml").write_text(NODES)
+    (d / "n.edg.xml").write_text(EDGES)
+    subprocess.run(
+        [
+            str(Path(sumo.SUMO_HOME) / "bin" / "netconvert"),
+            "--node-files",
+            "n.nod.xml",
+            "--edge-files",
+            "n.edg.xml",
+            "-o",
+            "road.net.xml",
+            "--no-turnarounds",
+            "true",
+            "--no-warnings",
+            "true",
+        ],
+        cwd=d,
+        check=True,
+        capture_output=True,
+    )
+    (d / "scenario.toml").write_text(MANIFEST)
+    return d
+
+
+def _suite(tmp_path: Path, scenario_dir: Path, seeds: list[int]) -> Path:
+    p = tmp_path / "tiny.toml"
+    p.write_text(
+        f'format = 1\nname = "tiny"\nvariants = ["sumo"]\n\n[[scenarios]]\npath = "{scenario_dir}"\n'
+        f"seeds = {seeds}\n"
+    )
+    return p
+
+
+def _runs(out: Path) -> pd.DataFrame:
+    return pd.read_csv(out / "runs.csv", keep_default_na=False, dtype=str)
+
+
+def _keys(df: pd.DataFrame) -> list[tuple[str, str, str]]:
+    return list(zip(df["scenario"], df["seed"], df["variant"], strict=True))
+
+
+@pytest.mark.sumo
+def test_gbmp_run_writes_row_and_trace_that_recompute(scenario_dir, tmp_path, capsys):
+    out = tmp_path / "run"
+    assert (
+        gbmp(
+            [
+                "run",
+                str(scenario_dir / "scenario.toml"),
+                "--variant",
+                "sumo",
+                "--seed",
+                "2",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    line = capsys.readouterr().out
+    assert "tiny_road seed 2 sumo" in line
+    runs = pd.read_csv(out / "runs.csv")
+    assert len(runs) == 1
+    row = runs.iloc[0]
+    assert row["status"] == "ok" and bool(row["goal_reached"]) and row["progress_m"] > 450
+    steps = pd.read_csv(out / "steps" / "tiny_road__2__sumo.csv")
+    assert steps["t"].iloc[-1] == pytest.approx(row["sim_time_s"])
+    assert len(steps) == int(round((steps["t"].iloc[-1] - steps["t"].iloc[0]) / 0.1)) + 1  # every step
+    m = compute_run_metrics(steps, 25.0)  # metrics are a pure function of the trace file
+    for k, v in m.items():
+        if k in runs.columns:
+            assert row[k] == pytest.approx(v, nan_ok=True), k
+
+
+@pytest.mark.sumo
+def test_gbmp_run_input_errors_exit_2(scenario_dir, tmp_path, capsys):
+    assert gbmp(["run", str(scenario_dir), "--variant", "nope", "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err
+    assert "nope" in err and "sumo" in err
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "scenario.toml").write_text(
+        MANIFEST.replace("duration_s = 30.0", "duration_s = -1.0").replace(
+            '"road.net.xml"', f'"{scenario_dir / "road.net.xml"}"'
+        )
+    )
+    assert gbmp(["run", str(bad), "--variant", "sumo", "--out", str(tmp_path / "y")]) == 2
+    assert "duration_s" in capsys.readouterr().err
+    assert (
+        gbmp(
+            [
+                "batch",
+                str(_suite(tmp_path, scenario_dir, [1])),
+                "--variants",
+                "sumo,bogus",
+                "--out",
+                str(tmp_path / "z"),
+            ]
+        )
+        == 2
+    )
+    err = capsys.readouterr().err
+    assert "bogus" in err and "sumo" in err
+    assert not (tmp_path / "z").exists()
+
+
+@pytest.mark.sumo
+def test_same_seed_same_row_and_trace(scenario_dir, tmp_path):
+    suite = _suite(tmp_path, scenario_dir, [1, 2])
+    for name in ("a", "b"):
+        assert gbmp(["batch", str(suite), "--out", str(tmp_path / name), "--workers", "2"]) == 0
+    a, b = _runs(tmp_path / "a"), _runs(tmp_path / "b")
+    a = a.sort_values("seed").reset_index(drop=True).drop(columns=list(NONDETERMINISTIC_COLUMNS))
+    b = b.sort_values("seed").reset_index(drop=True).drop(columns=list(NONDETERMINISTIC_COLUMNS))
+    assert list(a["status"]) == ["ok", "ok"]
+    pd.testing.assert_frame_equal(a, b)
+    for seed in (1, 2):
+        f = f"steps/tiny_road__{seed}__sumo.csv"
+        assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes()
+    summary = pd.read_csv(tmp_path / "a" / "summary.csv")
+    assert list(summary["category"]) == ["all", "lane_change"] and list(summary["n_runs"]) == [2, 2]
+
+
+@pytest.mark.sumo
+def test_killed_worker_becomes_error_row_and_batch_goes_on(scenario_dir, tmp_path, monkeypatch):
+    monkeypatch.setenv("GBMP_TEST_KILL_RUN", "tiny_road__2__sumo")
+    out = tmp_path / "k"
+    assert (
+        gbmp(["batch", str(_suite(tmp_path, scenario_dir, [1, 2, 3])), "--out", str(out), "--workers", "2"])
+        == 0
+    )
+    df = _runs(out).set_index("seed")
+    assert sorted(df.index) == ["1", "2", "3"]
+    assert df.loc["2", "status"] == "error" and "SIGKILL" in df.loc["2", "reason"]
+    assert df.loc["1", "status"] == "ok" and df.loc["3", "status"] == "ok"
+    assert not (out / "steps" / "tiny_road__2__sumo.csv").exists()
+    s = pd.read_csv(out / "summary.csv")
+    assert s.loc[0, "n_error"] == 1 and s.loc[0, "n_ok"] == 2
+
+
+@pytest.mark.sumo
+def test_timeout_becomes_timeout_row(scenario_dir, tmp_path):
+    out = tmp_path / "t"
+    t0 = time.monotonic()
+    assert (
+        gbmp(["batch", str(_suite(tmp_path, scenario_dir, [1, 2])), "--out", str(out), "--timeout", "0.05"])
+        == 0
+    )
+    assert time.monotonic() - t0 < 30
+    df = _runs(out)
+    assert list(df["status"]) == ["timeout", "timeout"]
+    assert all("wall-clock limit" in r for r in df["reason"])
+
+
+@pytest.mark.sumo
+def test_resume_after_limit_runs_each_key_once(scenario_dir, tmp_path):
+    suite, out = _suite(tmp_path, scenario_dir, [1, 2, 3, 4]), tmp_path / "r"
+    assert gbmp(["batch", str(suite), "--out", str(out), "--limit", "2", "--workers", "1"]) == 0
+    assert _keys(_runs(out)) == [("tiny_road", "1", "sumo"), ("tiny_road", "2", "sumo")]
+    # a folder with runs is not silently appended to without --resume
+    assert gbmp(["batch", str(suite), "--out", str(out)]) == 2
+    before = (out / "runs.csv").read_text()
+    assert gbmp(["batch", str(suite), "--out", str(out), "--resume"]) == 0
+    after = (out / "runs.csv").read_text()
+    assert after.startswith(before)  # appended, earlier rows untouched
+    keys = _keys(_runs(out))
+    assert sorted(keys) == [("tiny_road", str(s), "sumo") for s in (1, 2, 3, 4)] and len(set(keys)) == 4
+    assert gbmp(["batch", str(suite), "--out", str(out), "--resume"]) == 0  # nothing left: no change
+    assert (out / "runs.csv").read_text() == after
+
+
+@pytest.mark.sumo
+def test_sigint_leaves_valid_runs_csv_and_resume_completes(scenario_dir, tmp_path):
+    suite, out = _suite(tmp_path, scenario_dir, list(range(1, 13))), tmp_path / "i"
+    cmd = [sys.executable, "-m", "runner.cli", "batch", str(suite), "--out", str(out), "--workers", "1"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        if (out / "runs.csv").exists() and len((out / "runs.csv").read_text().splitlines()) >= 3:
+            break
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    interrupted = proc.returncode == 130
+    rows = _runs(out)
+    assert 2 <= len(rows) <= 12 and set(rows["status"]) == {"ok"}
+    assert (out / "runs.csv").read_text().endswith("\n")
+    if interrupted:
+        assert len(rows) < 12, err
+        assert b"interrupted" in err
+    r = subprocess.run(cmd + ["--resume"], capture_output=True, cwd=tmp_path, timeout=120)
+    assert r.returncode == 0, r.stderr
+    keys = _keys(_runs(out))
+    assert sorted(keys, key=lambda k: int(k[1])) == [("tiny_road", str(s), "sumo") for s in range(1, 13)]

@@ -107,8 +107,13 @@ def test_random_boxes_agree_with_reference():
     n_hits = 0
     for _ in range(3000):
         a = Box(0.0, 0.0, rng.uniform(-math.pi, math.pi), rng.uniform(2, 12), rng.uniform(1, 3))
-        b = Box(rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-math.pi, math.pi),
-                rng.uniform(2, 12), rng.uniform(1, 3))
+        b = Box(
+            rng.uniform(-10, 10),
+            rng.uniform(-10, 10),
+            rng.uniform(-math.pi, math.pi),
+            rng.uniform(2, 12),
+            rng.uniform(1, 3),
+        )
         want = reference_overlap(a, b)
         n_hits += want
         assert boxes_overlap(a, b) is want, (a, b)
@@ -117,6 +122,11 @@ def test_random_boxes_agree_with_reference():
 
 def test_colliding_ids_order_and_filter():
     ego = car(0, 0, 0)
-    others = [("far", car(50, 0, 0)), ("side", car(0, 1.9, 0)), ("gap", car(5.2, 0, 0)), ("rear", car(-4.5, 0, 0))]
+    others = [
+        ("far", car(50, 0, 0)),
+        ("side", car(0, 1.9, 0)),
+        ("gap", car(5.2, 0, 0)),
+        ("rear", car(-4.5, 0, 0)),
+    ]
     assert colliding_ids(ego, others) == ["side", "rear"]
     assert colliding_ids(ego, []) == []

@@ -17,19 +17,28 @@ DT = 0.1
 def trace(n: int, **cols) -> pd.DataFrame:
     t = np.arange(n) * DT
     base = {c: np.zeros(n) for c in STEP_COLUMNS}
-    base.update(t=t, lane=["e_0"] * n, ttc_s=np.full(n, np.nan), a_lat=np.full(n, np.nan),
-                yaw_rate=np.full(n, np.nan), plan_runtime_ms=np.full(n, np.nan),
-                nodes_expanded=np.full(n, np.nan), nodes_generated=np.full(n, np.nan),
-                plan_cost=np.full(n, np.nan))
+    base.update(
+        t=t,
+        lane=["e_0"] * n,
+        ttc_s=np.full(n, np.nan),
+        a_lat=np.full(n, np.nan),
+        yaw_rate=np.full(n, np.nan),
+        plan_runtime_ms=np.full(n, np.nan),
+        nodes_expanded=np.full(n, np.nan),
+        nodes_generated=np.full(n, np.nan),
+        plan_cost=np.full(n, np.nan),
+    )
     base.update(cols)
     return pd.DataFrame(base, columns=list(STEP_COLUMNS))
 
 
 def test_runs_columns_start_with_design_list():
-    design = ("scenario, category, seed, variant, status, reason, sim_time_s, goal_reached, collisions, "
-              "collisions_geometric, plans, runtime_mean_ms, runtime_max_ms, runtime_p95_ms, "
-              "nodes_expanded_mean, nodes_expanded_max, jerk_sq_mean, accel_sq_mean, accel_lat_max, "
-              "jerk_abs_max, min_ttc_s, progress_m, mean_speed_ratio, fallbacks, wall_s").split(", ")
+    design = (
+        "scenario, category, seed, variant, status, reason, sim_time_s, goal_reached, collisions, "
+        "collisions_geometric, plans, runtime_mean_ms, runtime_max_ms, runtime_p95_ms, "
+        "nodes_expanded_mean, nodes_expanded_max, jerk_sq_mean, accel_sq_mean, accel_lat_max, "
+        "jerk_abs_max, min_ttc_s, progress_m, mean_speed_ratio, fallbacks, wall_s"
+    ).split(", ")
     assert list(RUNS_COLUMNS[: len(design)]) == design
     assert len(set(RUNS_COLUMNS)) == len(RUNS_COLUMNS)
 
@@ -68,7 +77,9 @@ def test_planning_cycle_statistics_only_over_planned_rows():
     fb = np.zeros(n)
     fb[20] = 1
     fb[21] = 1  # not a planning row: ignored
-    m = compute_run_metrics(trace(n, planned=planned, plan_runtime_ms=runtime, nodes_expanded=nodes, fallback=fb), 1.0)
+    m = compute_run_metrics(
+        trace(n, planned=planned, plan_runtime_ms=runtime, nodes_expanded=nodes, fallback=fb), 1.0
+    )
     assert m["plans"] == 5
     assert m["runtime_mean_ms"] == pytest.approx(40.0)
     assert m["runtime_max_ms"] == 100.0
@@ -116,8 +127,15 @@ def test_collision_events_count_onsets():
 def test_recompute_from_csv_round_trip(tmp_path):
     n = 40
     t = np.arange(n) * DT
-    df = trace(n, a=np.sin(t), v=5 + t, s=5 * t, ttc_s=np.where(t > 2, 3.0 + t, np.nan),
-               planned=(np.arange(n) % 5 == 0).astype(int), plan_runtime_ms=np.where(np.arange(n) % 5 == 0, t, np.nan))
+    df = trace(
+        n,
+        a=np.sin(t),
+        v=5 + t,
+        s=5 * t,
+        ttc_s=np.where(t > 2, 3.0 + t, np.nan),
+        planned=(np.arange(n) % 5 == 0).astype(int),
+        plan_runtime_ms=np.where(np.arange(n) % 5 == 0, t, np.nan),
+    )
     p = tmp_path / "steps.csv"
     df.to_csv(p, index=False)
     a, b = compute_run_metrics(df, 7.0), compute_run_metrics(pd.read_csv(p), 7.0)
@@ -127,9 +145,18 @@ def test_recompute_from_csv_round_trip(tmp_path):
 
 def test_run_row_has_exact_columns_and_outcome_fields():
     n = 20
-    outcome = SimpleNamespace(steps=trace(n, v=np.full(n, 5.0), s=np.arange(n) * 0.5), status="ok", reason="goal",
-                              goal_reached=True, sim_time_s=1.9, progress_m=9.5, route_length_m=500.0,
-                              desired_speed_mps=10.0, wall_s=0.3, collision_events=())
+    outcome = SimpleNamespace(
+        steps=trace(n, v=np.full(n, 5.0), s=np.arange(n) * 0.5),
+        status="ok",
+        reason="goal",
+        goal_reached=True,
+        sim_time_s=1.9,
+        progress_m=9.5,
+        route_length_m=500.0,
+        desired_speed_mps=10.0,
+        wall_s=0.3,
+        collision_events=(),
+    )
     row = run_row(outcome, "sc", "lane_change", 3, "sumo", traffic_scale=0.5)
     assert tuple(row) == RUNS_COLUMNS
     assert row["status"] == "ok" and row["goal_reached"] is True and row["seed"] == 3
