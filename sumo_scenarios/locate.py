@@ -19,7 +19,8 @@ Every location's ego route has >= `APPROACH_M` of driving before the point of in
 >= `EXIT_M` after it, all edges connected for passenger cars. `write_routes` turns a location
 into a SUMO `.rou.xml` (vTypes + vehicles), deterministic from its seed.
 
-Only sumolib is used (no libsumo).
+Only sumolib is used (no libsumo). Read networks with `read_net` (internal lanes and signal
+programs); with a network read without programs the signal checks are skipped.
 """
 
 from __future__ import annotations
@@ -37,8 +38,10 @@ from sumo_scenarios.network import PASSENGER
 
 APPROACH_M = 220.0  # driving before the point of interest (>= 200 m by contract)
 EXIT_M = 120.0  # driving after it
-MAX_ROUTE_M = 1000.0  # longer routes make slow-planner runs unreasonably long
+MAX_ROUTE_M = 800.0  # longer routes make slow-planner runs unreasonably long
 FOE_APPROACH_M = 300.0
+MAX_PHASE_S = 120.0
+DEPART_ROOM_M = 40.0  # minimum distance from a depart position to the end of its edge
 
 
 @dataclass(frozen=True)
@@ -76,7 +79,7 @@ class Location:
 
     @property
     def key(self) -> str:
-        return f"{self.network}:{self.category}:{self.kind}:{self.node or self.ego_route[0]}"
+        return f"{self.network}:{self.category}:{self.kind}:{self.node or self.ego_route[0]}:{self.ego_route[-1]}"
 
     @property
     def driving_length_m(self) -> float:
@@ -94,6 +97,14 @@ class Location:
 # ---------------------------------------------------------------- network helpers
 
 
+def read_net(path: str | Path) -> sumolib.net.Net:
+    """sumolib network with internal lanes and traffic-light programs (InputError if unreadable)."""
+    from sumo_scenarios.network import load_network
+
+    load_network(path)  # validates the file, raises InputError naming it
+    return sumolib.net.readNet(str(path), withInternal=True, withPrograms=True)
+
+
 def car_lanes(edge: sumolib.net.edge.Edge) -> list[int]:
     return [lane.getIndex() for lane in edge.getLanes() if lane.allows(PASSENGER)]
 
@@ -106,9 +117,13 @@ def _is_reverse(a: sumolib.net.edge.Edge, b: sumolib.net.edge.Edge) -> bool:
     return a.getFromNode() is b.getToNode() and a.getToNode() is b.getFromNode()
 
 
+def _conn_ok(c) -> bool:  # type: ignore[no-untyped-def]
+    """A connection a car may use: the connection and both of its lanes allow passenger cars."""
+    return bool(c.allows(PASSENGER) and c.getFromLane().allows(PASSENGER) and c.getToLane().allows(PASSENGER))
+
+
 def _conns(a: sumolib.net.edge.Edge, b: sumolib.net.edge.Edge) -> list:
-    return [c for c in a.getOutgoing().get(b, []) if c.allows(PASSENGER)
-            and c.getFromLane().allows(PASSENGER) and c.getToLane().allows(PASSENGER)]
+    return [c for c in a.getOutgoing().get(b, []) if _conn_ok(c)]
 
 
 def _succs(edge: sumolib.net.edge.Edge) -> list[sumolib.net.edge.Edge]:
@@ -232,8 +247,21 @@ def _ego(
     offs = offsets(net, route)
     poi = offs[route.index(poi_edge)] + (net.getEdge(poi_edge).getLength() if poi_at_end else 0.0)
     depart = max(0.0, poi - approach_m)
-    depart = min(depart, max(0.0, net.getEdge(route[0]).getLength() - 1.0))
+    # SUMO refuses to insert a vehicle that cannot brake for the junction ahead: keep
+    # DEPART_ROOM_M to the end of the first edge (prepend an edge if the first one is short)
+    if net.getEdge(route[0]).getLength() - depart < DEPART_ROOM_M:
+        for _ in range(4):
+            if net.getEdge(route[0]).getLength() >= DEPART_ROOM_M + 5.0:
+                break
+            preds = [p for p in _preds(net.getEdge(route[0])) if p.getID() not in route]
+            if not preds:
+                break
+            route = [preds[0].getID()] + route
+            poi += offsets(net, route)[1]
+        depart = max(0.0, net.getEdge(route[0]).getLength() - DEPART_ROOM_M)
     total = total_length(net, route)
+    if not route_signals_ok(net, route):
+        return None
     if poi - depart < 200.0 or total - poi < min(exit_m, 60.0) or total - depart > MAX_ROUTE_M:
         return None
     return route, round(depart, 1), poi
@@ -425,6 +453,36 @@ def _circulating(net: sumolib.net.Net, entry_node, rb_edges: set[str]):  # type:
     return None
 
 
+def route_signals_ok(net: sumolib.net.Net, route: Sequence[str]) -> bool:
+    """False when a signalised connection along the route never turns green, or its signal has a
+    phase longer than MAX_PHASE_S (bs3d's game signal waits 1000 s for a player): SUMO's driver
+    would wait there until the run times out."""
+    for a, b in zip(route, route[1:]):
+        greens = []
+        for c in _conns(net.getEdge(a), net.getEdge(b)):
+            if not c.getTLSID():
+                continue
+            idx = c.getTLLinkIndex()
+            try:
+                programs = net.getTLS(c.getTLSID()).getPrograms()
+            except KeyError:
+                continue
+            if not programs:  # network read without withPrograms=True: cannot tell
+                continue
+            phases = active_program(programs).getPhases()
+            if any(ph.duration > MAX_PHASE_S for ph in phases):
+                return False
+            greens.append(any(0 <= idx < len(ph.state) and ph.state[idx] in "Gg" for ph in phases))
+        if greens and not any(greens):
+            return False
+    return True
+
+
+def active_program(programs: dict):  # type: ignore[no-untyped-def,type-arg]
+    """The program SUMO runs by default: the last one in the file."""
+    return list(programs.values())[-1]
+
+
 def _tls_permissive(net: sumolib.net.Net, conn) -> bool:  # type: ignore[no-untyped-def]
     """True when a signalised connection gets minor green 'g' (yield to oncoming) in some phase."""
     tls_id = conn.getTLSID()
@@ -469,7 +527,7 @@ def find_intersections(net: sumolib.net.Net, network: str = "", per_type: int = 
 
 def _intersection_location(net, network, node, inc):  # type: ignore[no-untyped-def]
     cands = []
-    all_conns = [c for e in inc for cs in e.getOutgoing().values() for c in cs if c.allows(PASSENGER)]
+    all_conns = [c for e in inc for cs in e.getOutgoing().values() for c in cs if _conn_ok(c)]
     for c in all_conns:
         if c.getDirection() not in ("s", "l", "r") or not _is_car_edge(c.getTo()):
             continue
@@ -510,11 +568,17 @@ def _intersection_location(net, network, node, inc):  # type: ignore[no-untyped-
 
 
 def find_multilane_segments(net: sumolib.net.Net, network: str = "", min_length_m: float = 300.0,
-                            limit: int = 12) -> list[Location]:
-    """Chains of edges with >= 2 car lanes, >= min_length_m long, speed >= 8 m/s."""
+                            limit: int = 12, min_speed_mps: float = 8.0) -> list[Location]:
+    """Chains of edges with >= 2 car lanes, >= min_length_m long, speed limit >= min_speed_mps.
+
+    Two locations per chain: the ego on the rightmost lane that leads on (slow leaders there,
+    a faster vehicle on the lane to its left), and the ego on that left lane (slow leaders there,
+    the faster vehicle on the right lane: the ego may overtake on neither side without a gap).
+    """
     starts = []
+    _rb_nodes, rb_edges = _roundabout_sets(net)
     for e in net.getEdges():
-        if not _is_car_edge(e) or len(car_lanes(e)) < 2 or e.getSpeed() < 8.0:
+        if not _is_car_edge(e) or len(car_lanes(e)) < 2 or e.getSpeed() < min_speed_mps or e.getID() in rb_edges:
             continue
         preds = [p for p in _preds(e) if len(car_lanes(p)) >= 2]
         if not preds:  # a chain starts here
@@ -527,6 +591,7 @@ def find_multilane_segments(net: sumolib.net.Net, network: str = "", min_length_
         cur = e
         while length < 900.0:
             nxt = [s for s in _succs(cur) if len(car_lanes(s)) >= 2 and s.getID() not in chain
+                   and s.getID() not in rb_edges and s.getSpeed() >= min_speed_mps
                    and any(c.getDirection() == "s" for c in _conns(cur, s))]
             if not nxt:
                 break
@@ -541,6 +606,8 @@ def find_multilane_segments(net: sumolib.net.Net, network: str = "", min_length_
         if len(out) >= limit:
             break
         route = list(chain)
+        if not route_signals_ok(net, route):
+            continue
         offs = offsets(net, route)
         total = total_length(net, route)
         # trim to at most ~MAX_ROUTE_M of driving
@@ -553,18 +620,24 @@ def find_multilane_segments(net: sumolib.net.Net, network: str = "", min_length_
             continue
         first = net.getEdge(route[0])
         lanes = car_lanes(first)
-        ego_lane = lanes[0]
+        ego_lane = _first_lane(net, route)
+        if ego_lane not in lanes or len(lanes) < 2:
+            continue
+        other = lanes[lanes.index(ego_lane) + 1] if lanes.index(ego_lane) + 1 < len(lanes) else lanes[0]
         v = min(_speed(net, route), 33.0)
-        slow = Stream("slow_leader", tuple(route), depart + 45.0, ego_lane, round(max(5.0, 0.5 * v), 1),
-                      count=2, headway_s=0.0)
-        adj = Stream("adjacent", tuple(route), depart - 30.0, lanes[1], round(0.95 * v, 1), count=1, headway_s=0.0)
-        out.append(Location(
-            "lane_change", network,
-            f"{len(lanes)}-lane road {route[0]} .. {route[-1]} ({total - depart:.0f} m): slow leaders on the ego's lane",
-            tuple(route), round(depart, 1), ego_lane, depart + 45.0, total, v, "multilane", "",
-            (slow, adj),
-        ))
-    return out
+        for kind, lane, beside in (("multilane", ego_lane, other), ("multilane_left", other, ego_lane)):
+            slow = Stream("slow_leader", tuple(route), depart + 45.0, lane, round(max(5.0, 0.55 * v), 1),
+                          count=2, headway_s=0.0)
+            adj = Stream("adjacent", tuple(route), depart - 30.0, beside, round(0.95 * v, 1), count=1, headway_s=0.0)
+            side = "left" if kind == "multilane_left" else "right"
+            out.append(Location(
+                "lane_change", network,
+                f"{len(lanes)}-lane road {route[0]} .. {route[-1]} ({total - depart:.0f} m): "
+                f"slow leaders on the ego's lane ({side} lane)",
+                tuple(route), round(depart, 1), lane, depart + 45.0, total, v, kind, "",
+                (slow, adj),
+            ))
+    return out[: 2 * limit]
 
 
 def find_all(net: sumolib.net.Net, network: str = "") -> list[Location]:
@@ -627,8 +700,11 @@ def build_vehicles(net: sumolib.net.Net, loc: Location, seed: int, depart_speed_
                 continue
             vehicles.append({
                 "id": f"{st.role}{si}_{k}", "type": vtype, "depart": f"{t_dep:.1f}",
-                "departLane": str(st.lane if route[0] == st.route[0] else "best"),
-                "departPos": f"{pos:.1f}", "departSpeed": f"{min(speed, net.getEdge(route[0]).getSpeed()):.1f}",
+                # lane-change streams keep their lane (the ego's / the one next to it); the others
+                # start on the rightmost lane that leads on along their route
+                "departLane": str(st.lane if st.role in ("slow_leader", "adjacent") and route[0] == st.route[0]
+                                  else _first_lane(net, route)),
+                "departPos": f"{pos:.1f}", "departSpeed": "max",  # a numeric speed may be refused near junctions
                 "speedFactor": f"{speed / max(net.getEdge(route[0]).getSpeed(), 1.0):.3f}"
                 if st.role != "slow_leader" else "1.0",
                 "maxSpeed": f"{speed:.1f}" if st.role == "slow_leader" else "",
