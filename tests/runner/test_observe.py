@@ -1,0 +1,166 @@
+"""runner.observe on real networks: reference path, s, lane bands, agents, right of way."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from planner.types import Observation
+from runner.observe import Observer, lane_graph, project
+from runner.sumo import EGO_ID, SumoConfig, SumoSim
+from tests.runner.conftest import A10_ROUNDABOUT_ROUTE
+
+pytestmark = pytest.mark.sumo
+
+
+def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    return np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
+
+
+def _observe(net: Path, route: tuple[str, ...], lane: int, pos: float, speed: float = 10.0,
+             others: tuple[tuple[str, tuple[str, ...], int, float, float], ...] = ()) -> tuple[Observation, dict]:
+    with SumoSim(SumoConfig(net, seed=1)) as sim:
+        for vid, r, ln, p, v in others:
+            sim.add_vehicle(vid, r, ln, p, v)
+        sim.add_ego(route, lane, pos, speed, controlled=True, desired_speed_mps=12.0)
+        assert all(sim.has_vehicle(o[0]) for o in others), [o[0] for o in others if not sim.has_vehicle(o[0])]
+        obs = Observer(net, route, 12.0).observe(sim)
+        ego = sim.vehicle(EGO_ID)
+        info = {"lane_id": ego.lane_id, "lane_pos": ego.lane_pos_m}
+    return obs, info
+
+
+def _s_d(obs: Observation, x: float, y: float) -> tuple[float, float, float]:
+    px, py = obs.reference_path.x, obs.reference_path.y
+    return project(px, py, _cum(px, py), x, y)
+
+
+def test_reference_path_through_ego_and_s_consistent_with_lane_position(cross_net: Path) -> None:
+    obs, info = _observe(cross_net, ("WC", "CE"), 0, 100.0, speed=10.0)
+    s, d, dist = _s_d(obs, obs.ego.x_m, obs.ego.y_m)
+    assert dist < 0.5
+    assert s == pytest.approx(20.0, abs=0.5)  # the path starts 20 m behind the front bumper
+    lane = lane_graph(str(cross_net.resolve())).lane("WC_0")
+    end_x, end_y = lane.getShape()[-1]
+    s_end, _, _ = _s_d(obs, end_x, end_y)
+    assert s_end - s == pytest.approx(lane.getLength() - info["lane_pos"], abs=0.5)
+    length = float(_cum(obs.reference_path.x, obs.reference_path.y)[-1])
+    assert length >= 20.0 + 10.0 * 10.0 + 50.0 - 1e-6  # v * 10 s + 50 m ahead
+    assert obs.goal_s_m is None
+    assert obs.speed_limit_mps == pytest.approx(13.89)
+
+
+def test_reference_path_on_a10kw_follows_the_route_to_its_end(a10_net: Path) -> None:
+    obs, info = _observe(a10_net, A10_ROUNDABOUT_ROUTE, 0, 30.0, speed=12.0)
+    s, _, dist = _s_d(obs, obs.ego.x_m, obs.ego.y_m)
+    assert dist < 0.5
+    assert s == pytest.approx(20.0, abs=0.5)
+    length = float(_cum(obs.reference_path.x, obs.reference_path.y)[-1])
+    assert length >= 20.0 + 12.0 * 10.0 + 50.0 - 1e-6 or obs.goal_s_m is not None
+    # every vertex of the path lies on a lane of the route (or a junction-internal lane)
+    net = lane_graph(str(a10_net.resolve())).net
+    for x, y in zip(obs.reference_path.x[::3], obs.reference_path.y[::3]):
+        near = net.getNeighboringLanes(x, y, r=0.6, includeJunctions=True)
+        edges = {ln.getEdge().getID() for ln, _ in near}
+        assert edges & set(A10_ROUNDABOUT_ROUTE) or any(e.startswith(":") for e in edges), (x, y, edges)
+
+
+def test_goal_s_is_the_route_end(cross_net: Path) -> None:
+    obs, info = _observe(cross_net, ("CE",), 0, 100.0, speed=13.0)
+    goal = Observer(cross_net, ("CE",), 12.0)
+    remaining = goal.route_length_m - goal.progress_m(info["lane_id"], info["lane_pos"])
+    assert obs.goal_s_m is not None
+    assert obs.goal_s_m - 20.0 == pytest.approx(remaining, abs=1.0)
+
+
+def test_neighbour_bands_on_a_three_lane_motorway_edge(a10_net: Path) -> None:
+    g = lane_graph(str(a10_net.resolve()))
+    edge = g.net.getEdge("264306385")
+    assert edge.getLaneNumber() == 3
+    nxt = sorted({c.getTo().getID() for c in edge.getOutgoing() for c in edge.getOutgoing()[c]})[0]
+    obs, _ = _observe(a10_net, ("264306385", nxt), 1, 400.0, speed=20.0)
+    s_ego = 20.0
+    at_ego = {b.offset: b for b in obs.lanes if b.s_start_m <= s_ego <= b.s_end_m}
+    assert set(at_ego) == {-1, 0, 1}
+    widths = [ln.getWidth() for ln in edge.getLanes()]
+    assert at_ego[0].d_center_m == 0.0
+    assert at_ego[1].d_center_m == pytest.approx(0.5 * (widths[1] + widths[2]), abs=1e-6)
+    assert at_ego[-1].d_center_m == pytest.approx(-0.5 * (widths[0] + widths[1]), abs=1e-6)
+    assert at_ego[1].lane_id == "264306385_2" and at_ego[-1].lane_id == "264306385_0"
+    # the neighbour centres really are where SUMO's lanes are
+    for off in (-1, 1):
+        pts = np.asarray(edge.getLanes()[1 + off].getShape())
+        lc = _cum(pts[:, 0], pts[:, 1])
+        ls, _, _ = project(pts[:, 0], pts[:, 1], lc, obs.ego.x_m, obs.ego.y_m)
+        _, d, _ = _s_d(obs, float(np.interp(ls, lc, pts[:, 0])), float(np.interp(ls, lc, pts[:, 1])))
+        assert d == pytest.approx(at_ego[off].d_center_m, abs=0.3)
+
+
+def test_lane_that_does_not_continue_the_route_ends_its_band(cross_net: Path) -> None:
+    # WC_0 goes straight / right only; the left turn to CN needs lane WC_1
+    obs, info = _observe(cross_net, ("WC", "CN"), 0, 150.0, speed=10.0)
+    b0 = [b for b in obs.lanes if b.offset == 0]
+    b1 = [b for b in obs.lanes if b.offset == 1]
+    assert len(b0) == 1 and not b0[0].continues_route
+    lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
+    assert b0[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"], abs=0.5)
+    assert b1 and b1[0].continues_route and b1[0].d_center_m == pytest.approx(3.2)
+    # the path still leads to the goal edge: its end is on CN (north of the junction)
+    assert obs.reference_path.y[-1] > 260.0
+
+
+def test_right_of_way_at_a_priority_junction(cross_net: Path) -> None:
+    others = (
+        ("main", ("WC", "CE"), 1, 180.0, 5.0),  # on the main road towards C: priority over the ego
+        ("opposite", ("NC", "CS"), 0, 200.0, 0.0),  # minor road opposite, straight: no conflict
+        ("gone", ("CW",), 0, 20.0, 5.0),  # already past the junction
+    )
+    obs, _ = _observe(cross_net, ("SC", "CN"), 0, 200.0, speed=0.0, others=others)
+    agents = {a.id: a for a in obs.agents}
+    assert set(agents) == {"main", "opposite", "gone"}
+    assert agents["main"].ego_must_yield
+    assert not agents["opposite"].ego_must_yield
+    assert not agents["gone"].ego_must_yield
+    j = obs.junctions[0]
+    assert not j.ego_has_priority and j.kind == "priority"
+    assert j.s_entry_m == pytest.approx(20.0 + (239.6 - 200.0), abs=1.0)
+    assert j.s_exit_m > j.s_entry_m + 10.0
+    for a in obs.agents:  # each path starts at the agent's front bumper and covers the horizon
+        assert math.hypot(a.path.x[0] - a.x_m, a.path.y[0] - a.y_m) < 1.0
+        assert float(_cum(a.path.x, a.path.y)[-1]) >= 30.0 - 1e-6 or a.id == "gone"
+
+
+def test_main_road_ego_does_not_yield_to_the_minor_road(cross_net: Path) -> None:
+    others = (("minor", ("SC", "CN"), 0, 200.0, 0.0),)
+    obs, _ = _observe(cross_net, ("WC", "CE"), 0, 180.0, speed=5.0, others=others)
+    assert [a.id for a in obs.agents] == ["minor"]
+    assert not obs.agents[0].ego_must_yield
+    assert obs.junctions[0].ego_has_priority
+
+
+def test_left_turn_yields_to_oncoming_traffic(cross_net: Path) -> None:
+    others = (("oncoming", ("EC", "CW"), 1, 180.0, 5.0),)
+    obs, _ = _observe(cross_net, ("WC", "CN"), 1, 200.0, speed=5.0, others=others)
+    assert obs.agents[0].ego_must_yield
+    assert not obs.junctions[0].ego_has_priority
+
+
+def test_roundabout_entry_yields_to_circulating_traffic(a10_net: Path) -> None:
+    g = lane_graph(str(a10_net.resolve()))
+    entry = g.net.getEdge(A10_ROUNDABOUT_ROUTE[0])
+    node = entry.getToNode()
+    ring = set(g.net.getRoundabouts()[0].getEdges())
+    ring_in = next(e for e in node.getIncoming() if e.getID() in ring)
+    others = (("circulating", (ring_in.getID(), A10_ROUNDABOUT_ROUTE[1]), 0,
+               max(1.0, ring_in.getLength() - 8.0), 3.0),)
+    # the one-lane ring merges into lane 1 of the exit edge: entry lane 1 conflicts with it
+    obs, _ = _observe(a10_net, A10_ROUNDABOUT_ROUTE, 1, entry.getLength() - 15.0, speed=3.0, others=others)
+    a = next(a for a in obs.agents if a.id == "circulating")
+    assert a.ego_must_yield
+    assert obs.junctions[0].kind == "roundabout" and not obs.junctions[0].ego_has_priority
+    # entry lane 0 continues into lane 0, which SUMO's request matrix says has no foe at this node
+    obs, _ = _observe(a10_net, A10_ROUNDABOUT_ROUTE, 0, entry.getLength() - 15.0, speed=3.0, others=others)
+    assert not next(a for a in obs.agents if a.id == "circulating").ego_must_yield
