@@ -50,6 +50,7 @@ _BOOL_COLUMNS = ("goal_reached",)
 EXTRA_SUMMARY_COLUMNS: tuple[str, ...] = (
     "runtime_p95_ms",
     "n_traces",
+    "fallback_share",
     "pass_accel_lon",
     "pass_accel_lat",
     "pass_jerk_lon",
@@ -590,6 +591,9 @@ def _extra_summary_row(
     r = r[np.isfinite(r)]
     row["progress_ratio_vs_sumo"] = float(np.mean(r)) if r.size else NAN
     row["pass_progress"] = float(np.mean(r >= MIN_PROGRESS_RATIO)) if r.size else NAN
+    plans = float(pd.to_numeric(g_runs["plans"], errors="coerce").fillna(0).sum())
+    fb = float(pd.to_numeric(g_runs["fallbacks"], errors="coerce").fillna(0).sum())
+    row["fallback_share"] = fb / plans if plans > 0 else NAN
     return row
 
 
@@ -749,6 +753,7 @@ def render_markdown(rep: Report) -> str:
         "collisions_geometric",
         "goal_rate",
         "fallbacks",
+        "fallback_share",
         "min_ttc_s",
         "pass_accel_lon",
         "pass_accel_lat",
@@ -769,6 +774,7 @@ def render_markdown(rep: Report) -> str:
                 "box coll.",
                 "goal rate",
                 "fallbacks",
+                "fallback share",
                 "min TTC [s]",
                 "pass a_lon",
                 "pass a_lat",

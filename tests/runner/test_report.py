@@ -340,8 +340,8 @@ def test_same_optimum_compares_only_cycles_before_the_runs_diverge(tmp_path):
 
 def test_summary_extra_columns_from_traces(tmp_path):
     rows = [
-        run_row("A", 1, "proposed", category="intersection"),
-        run_row("B", 1, "proposed"),
+        run_row("A", 1, "proposed", category="intersection", fallbacks=30),
+        run_row("B", 1, "proposed", fallbacks=10),
         run_row("A", 1, "sumo", category="intersection", plans=0, progress_m=200.0),
         run_row("B", 1, "sumo", plans=0, progress_m=10.0),
     ]
@@ -359,6 +359,7 @@ def test_summary_extra_columns_from_traces(tmp_path):
         assert col in summ.columns
     allp = summ[(summ.variant == "proposed") & (summ.category == "all")].iloc[0]
     assert allp["n_traces"] == 2
+    assert allp["fallback_share"] == pytest.approx(40 / 200)
     assert allp["pass_jerk_lon"] == pytest.approx(0.5)
     assert allp["pass_comfort"] == pytest.approx(0.5)
     # pooled p95 over the 202 cycles [1..101] + 101 x 5.0
