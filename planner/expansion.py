@@ -19,9 +19,13 @@ Speidel 2019) = acceleration targets and lane changes only.
 
 A child is generated only if every fine sample (t_k + m h, m = 1..n) passes: band exists,
 lateral acceleration v^2 |kappa| <= lat_accel_max (lane keeping; Pure Pursuit checks its own
-limits), and no prediction entry overlaps the ego box [s - L - gap_rear, s + gap_front] in the
-bands it occupies (both bands during a lane change). Rear traffic (Entry.rear) is only a
-collision while lane keeping if it reaches past the ego's front (module prediction).
+limits), and no prediction entry's worst case overlaps the ego box [s - L - gap_rear,
+s + gap_front] in the bands it occupies (during a lane change: a band whose centre is closer
+than W_ego/2 + lat_margin + 1 m, about an agent's half width). Rear traffic
+(Entry.rear, module prediction) counts only once it is ahead of the ego, except in the target
+band of a lane change. At the child node the ego must be able to stop behind its leader's worst
+case (`_can_stop`, terminal_decel), so the horizon never ends in an unavoidable collision.
+Following cost, IDM and MOBIL use the leaders' nominal (constant-velocity) predictions.
 """
 
 from __future__ import annotations
@@ -121,8 +125,9 @@ def _leader(lst: list[Entry], s: float) -> Entry | None:
 
 
 def neighbors(lst: list[Entry], s: float, length: float):
-    """(leader (gap, v_lo), follower (gap, v_hi), overlap) of an ego box [s - length, s] in one
-    band's entry list; gaps bumper to bumper [m]. overlap: some entry intersects the box."""
+    """(leader (gap, v), follower (gap, v), overlap) of an ego box [s - length, s] in one band's
+    entry list, nominal predictions; gaps bumper to bumper [m]. overlap: some entry's worst case
+    intersects the box."""
     lead = None
     fol = None
     fol_front = -_INF
@@ -130,27 +135,45 @@ def neighbors(lst: list[Entry], s: float, length: float):
     rear = s - length
     for e in lst:
         if e.rear_m >= s:
-            lead = (e.rear_m - s, e.v_lo_mps)
+            lead = (e.rear_nom_m - s, e.v_nom_mps)
             break
         if e.front_m <= rear:
-            if e.kind == VEHICLE and e.front_m > fol_front:
-                fol_front = e.front_m
-                fol = (rear - e.front_m, e.v_hi_mps)
-        else:
+            if e.kind == VEHICLE and e.front_nom_m > fol_front:
+                fol_front = e.front_nom_m
+                fol = (rear - e.front_nom_m, e.v_nom_mps)
+        elif not e.rear:
             over = True
     return lead, fol, over
 
 
-def _check(lst: list[Entry], s: float, rear_lim: float, front_lim: float, skip_rear: bool) -> float:
-    """Gap to the leader (inf if none) or -1.0 on a collision (module docstring)."""
+_COLLIDE = object()
+
+
+def _check(lst: list[Entry], s: float, rear_lim: float, front_lim: float, skip_rear: bool):
+    """The leader Entry (None if none) or _COLLIDE if an entry's worst case overlaps
+    [rear_lim, front_lim]; entries flagged rear are skipped while behind the ego's front."""
     for e in lst:
         if e.rear_m >= s:
-            return -1.0 if e.rear_m < front_lim else e.rear_m - s
+            return _COLLIDE if e.rear_m < front_lim else e
         if e.front_m > rear_lim:
-            if skip_rear and e.rear and e.front_m <= s:
+            if skip_rear and e.rear:
                 continue
-            return -1.0
-    return _INF
+            return _COLLIDE
+    return None
+
+
+def _can_stop(e: Entry | None, s: float, v: float, p) -> bool:
+    """Terminal safety at a node: the ego can stop with terminal_decel behind the worst case of
+    its leader, which keeps braking at accel_uncertainty (static obstacles stand):
+    rear - s - gap_front >= v^2 / (2 b) - v_l^2 / (2 b_l)."""
+    if e is None:
+        return True
+    room = e.rear_m - s - p.gap_front_m
+    need = v * v / (2.0 * p.terminal_decel_mps2)
+    if e.kind == VEHICLE and p.accel_uncertainty_mps2 > 0.0:
+        vl = e.v_lo_mps if e.v_lo_mps > 0.0 else 0.0
+        need -= vl * vl / (2.0 * p.accel_uncertainty_mps2)
+    return room >= need
 
 
 def _courtesy(sc: Scene, band: int, j: int, s: float, v: float, lead_gap: float, lead_v: float) -> float:
@@ -163,17 +186,17 @@ def _courtesy(sc: Scene, band: int, j: int, s: float, v: float, lead_gap: float,
     for e in sc.occ[band][j]:
         if e.rear_m >= rear:
             break
-        if e.kind == VEHICLE and e.front_m <= rear and e.front_m > best:
+        if e.kind == VEHICLE and e.front_m <= rear and e.front_nom_m > best:
             if e.rear and band == sc.lane0:
                 continue  # its own follower from the start: the ego did not pull in front of it
-            best = e.front_m
+            best = e.front_nom_m
             fol = e
-    if fol is None or rear - fol.front_m > 80.0:
+    if fol is None or rear - fol.front_nom_m > 80.0:
         return 0.0
-    gap_f = rear - fol.front_m
+    gap_f = rear - fol.front_nom_m
     ahead = None if lead_gap == _INF else (gap_f + L + lead_gap, lead_v)
-    vdes = fol.v_hi_mps if fol.v_hi_mps > 1.0 else 1.0
-    a_ref, a_ego = follower_deceleration(fol.v_hi_mps, gap_f, v, vdes, ahead, p.idm)
+    vdes = fol.v_nom_mps if fol.v_nom_mps > 1.0 else 1.0
+    a_ref, a_ego = follower_deceleration(fol.v_nom_mps, gap_f, v, vdes, ahead, p.idm)
     return courtesy_cost(a_ref, a_ego)
 
 
@@ -189,31 +212,30 @@ def _keep_child(node: Node, sc: Scene, ss, vs, as_, jerk_sq: float, label: str) 
     lat_max = p.lat_accel_max_mps2
     j = node.k * sc.n_sub
     sum_f = sum_v = sum_a = 0.0
-    gap = _INF
-    lead_v = 0.0
+    e = None
     for m in range(len(ss)):
         s, v, a = ss[m], vs[m], as_[m]
         j += 1
         if v * v * abs(sc.kappa_at(s)) > lat_max:
             return None
         lst = lists[j]
-        gap = _check(lst, s, s - L - g_rear, s + g_front, True) if lst else _INF
-        if gap < 0.0:
-            return None
-        if gap != _INF:
-            sum_f += following_cost(gap, v, s0f, tau)
+        if lst:
+            e = _check(lst, s, s - L - g_rear, s + g_front, True)
+            if e is _COLLIDE:
+                return None
+            if e is not None:
+                sum_f += following_cost(e.rear_nom_m - s, v, s0f, tau)
+        else:
+            e = None
         x = v - sc.vd_at(s)
         sum_v += x * x
         sum_a += a * a
     n = len(ss)
     s, v, a = ss[-1], vs[-1], as_[-1]
     seg = sc.band_at(band, s)
-    if seg is None:
+    if seg is None or not _can_stop(e, s, v, p):
         return None
-    if gap != _INF:
-        e = _leader(lists[j], s)
-        lead_v = e.v_lo_mps if e is not None else 0.0
-    jc = _courtesy(sc, band, j, s, v, gap, lead_v)
+    jc = _courtesy(sc, band, j, s, v, *((e.rear_nom_m - s, e.v_nom_mps) if e is not None else (_INF, 0.0)))
     terms = edge_terms(w, p.dt_s, sum_f / n, jc, sum_v / n, sum_a / n, jerk_sq, False)
     g = node.g + terms[0] + terms[1] + terms[2] + terms[3] + terms[4] + terms[5]
     return Node(node.k + 1, s, seg[2], 0.0, sc.kappa_at(s), v, a, band, band, False, node, label, g, terms)
@@ -284,6 +306,9 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     s0f, tau = p.follow_gap_s0_m, p.follow_headway_s
     lists_o, lists_t = sc.occ[node.lane], sc.occ[target]
     same = node.lane == target
+    seg_o = sc.band_at(node.lane, node.s) or seg_t
+    d_o, d_t = seg_o[2], seg_t[2]
+    thr = 0.5 * sc.ego_width_m + p.lat_margin_m + 1.0  # ego overlaps a band's vehicles (~0.9 m half width)
     ratio = max(1, int(round(sc.fine_dt_s / p.pure_pursuit.step_s)))
     idx = list(range(ratio - 1, len(ro.t_samples), ratio))
     if idx[-1] != len(ro.t_samples) - 1:
@@ -291,22 +316,24 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     idx = idx[: sc.n_sub]
     j = node.k * sc.n_sub
     sum_f = sum_v = sum_a = 0.0
-    gap = _INF
+    e1 = e2 = None
     for i in idx:
-        s, v, a = ro.s_samples[i], ro.v_samples[i], ro.a_samples[i]
+        s, v, a, d = ro.s_samples[i], ro.v_samples[i], ro.a_samples[i], ro.d_samples[i]
         j += 1
         if sc.band_at(target, s) is None:
             return None
         lo, hi = s - L - g_rear, s + g_front
-        g1 = _check(lists_o[j], s, lo, hi, True) if lists_o[j] else _INF
-        if g1 < 0.0:
+        in_o = same or abs(d - d_o) < thr
+        in_t = (not same) and abs(d - d_t) < thr
+        e1 = _check(lists_o[j], s, lo, hi, True) if in_o and lists_o[j] else None
+        if e1 is _COLLIDE:
             return None
-        g2 = g1 if same else (_check(lists_t[j], s, lo, hi, False) if lists_t[j] else _INF)
-        if g2 < 0.0:
+        e2 = _check(lists_t[j], s, lo, hi, False) if in_t and lists_t[j] else None
+        if e2 is _COLLIDE:
             return None
-        gap = g1 if g1 < g2 else g2
-        if gap != _INF:
-            sum_f += following_cost(gap, v, s0f, tau)
+        e = e1 if e2 is None or (e1 is not None and e1.rear_nom_m < e2.rear_nom_m) else e2
+        if e is not None:
+            sum_f += following_cost(e.rear_nom_m - s, v, s0f, tau)
         x = v - sc.vd_at(s)
         sum_v += x * x
         sum_a += a * a
@@ -314,12 +341,11 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     jerk = (a_t - node.a) / p.dt_s
     done = abs(ro.d - seg_t[2]) < p.lane_change_done_m
     s, v, a = ro.s, ro.v, ro.a
+    if not _can_stop(e1, s, v, p) or not _can_stop(e2, s, v, p):
+        return None
     band_now = target if abs(ro.d - seg_t[2]) < abs(ro.d - (sc.band_at(node.lane, s) or seg_t)[2]) else node.lane
-    lead_v = 0.0
-    if gap != _INF:
-        e = _leader(sc.occ[band_now][j], s)
-        lead_v = e.v_lo_mps if e is not None else 0.0
-    jc = _courtesy(sc, band_now, j, s, v, gap, lead_v)
+    el = _leader(sc.occ[band_now][j], s)
+    jc = _courtesy(sc, band_now, j, s, v, *((el.rear_nom_m - s, el.v_nom_mps) if el is not None else (_INF, 0.0)))
     terms = edge_terms(w, p.dt_s, sum_f / n, jc, sum_v / n, sum_a / n, jerk * jerk, started)
     g = node.g + terms[0] + terms[1] + terms[2] + terms[3] + terms[4] + terms[5]
     if done:
@@ -365,9 +391,9 @@ def expand(node: Node, sc: Scene, sel: ActionSelection) -> list[Node]:
     if sel.use_idm and lst:
         e = _leader(lst, node.s)
         if e is not None:
-            gap = e.rear_m - node.s
+            gap = e.rear_nom_m - node.s
             if gap < max(p.follow_range_m, p.follow_time_s * node.v):
-                a_idm = idm_acceleration(node.v, vd, gap, e.v_lo_mps, p.idm)
+                a_idm = idm_acceleration(node.v, vd, gap, e.v_nom_mps, p.idm)
                 lo = max(p.idm_min_accel_mps2, a_k - p.max_accel_change_mps2)
                 hi = a_k + p.max_accel_change_mps2
                 a_idm = lo if a_idm < lo else (hi if a_idm > hi else a_idm)

@@ -23,12 +23,28 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   (v - v_d)^2 >= dist([v_lo, v_up], [vd_min, vd_max])^2 ("accelerating at the limit to v_d").
 - acceleration: for a_k > 0, a(tau) >= a_k - j_hi tau, so a^2 >= max(0, a_k - j_hi tau)^2; for
   a_k < 0 the same mirrored, but 0 once v_lo(tau) = 0 (a stop may end the braking at once).
+- velocity behind the leader (single-lane roads, lane keeping): the ego cannot pass the vehicle
+  E ahead of it now while E is in the band, so s(tau_M) <= rear_E(tau_M) - gap_front at every
+  sample. The right sum of sampled speeds exceeds the integral by at most a_abs h / 2 per
+  sample (|a| <= a_abs), so the mean of v_1..v_M is <= V_M = (rear_E - gap_front - s_k) / tau_M
+  + a_abs h / 2, and by Jensen (x -> max(0, vd_min - x)^2 is convex, nonincreasing)
+  sum_{m<=M} (v_m - v_d)^2 >= M max(0, vd_min - V_M)^2. The velocity bound is the largest of
+  this prefix bound plus the pointwise bounds of the samples after M, over the step ends M
+  (and the pointwise bounds alone).
+- stopping cap (same setting): every node k' checks that the ego can stop behind its leader's
+  worst case, C - s_k' >= v_k'^2 / (2 b_t) - v_l^2 / (2 b_l) (C = rear - gap_front). With
+  B = max(b_t, -a_lo) and v_k'^2 >= v(tau)^2 - 2 B (s_k' - s(tau)) this gives, for every sample
+  tau before k', v(tau)^2 <= 2 B (C - s_lo(tau)) + B v_l^2 / b_l (no v_l term for static
+  obstacles), applied with the node ending the sample's step when E is that node's leader (no
+  other entry between the ego and E). v_up is capped by it; the cap keeps v_up's role as an
+  upper bound of v (the early exit below is not used in this setting).
 - jerk: j_jerk >= 0 (bound 0: no constraint of this relaxation forces a change of a).
 - following (single-lane roads, lane keeping; the leader's worst-case prediction is fixed):
   with s in [s_lo, s_up] (integrals of v_lo, v_up, scaled by 0.75 / 1.25 for the Frenet
   progress of lane changes on curves), if no entry's rear lies in [s_lo, s_up] the gap is at
-  most R - s_lo (R: first rear >= s_lo), the desired gap at least s0 + tau v_lo, and j_f is
-  decreasing in gap and increasing in v: j_f >= following_cost(R - s_lo, v_lo). Evaluated
+  most R_nom - s_lo (R: first worst-case rear >= s_lo, which is the leader of every s in the
+  range; R_nom its nominal rear, which the cost uses), the desired gap at least s0 + tau v_lo,
+  and j_f is decreasing in gap and increasing in v: j_f >= following_cost(R_nom - s_lo, v_lo). Evaluated
   only at the last sample of each step (the others count 0); 0 if an entry lies in the range.
 - courtesy, lane change: bound 0 (keeping the lane behind the same vehicles costs none).
 Goal: step i only counts if the goal may not have been reached at step i - 1 (s_up < goal).
@@ -42,7 +58,7 @@ from dataclasses import dataclass
 from planner.costs import following_cost
 from planner.expansion import Node
 from planner.params import PlannerParams
-from planner.prediction import Scene
+from planner.prediction import VEHICLE, Scene
 
 __all__ = ["HeuristicBounds", "h_zero", "h_all", "make_bounds"]
 
@@ -97,18 +113,59 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
         vd_lo, vd_hi = min(sl), max(sl)
     goal = sc.goal_s_m
     use_goal = goal != math.inf
-    follow = sc.single_lane and not node.lc and w.w_f > 0.0
-    lists = sc.occ[node.lane] if follow else None
+    follow = sc.single_lane and not node.lc
+    lists = sc.occ[node.lane]
     s0f, tau_h = p.follow_gap_s0_m, p.follow_headway_s
+    g_front = p.gap_front_m
+    # the leader now: on a single-lane road it stays ahead while it is in the band
+    leader = None
+    if follow:
+        for e in lists[k * n]:
+            if e.rear_m >= node.s:
+                leader = e.agent
+                break
+    # stopping caps per remaining step (the leader E at that step's node, module docstring)
+    caps: list[tuple[float, float] | None] = []
+    if leader is not None:
+        B = max(p.terminal_decel_mps2, -hb.a_lo)
+        b_l = p.accel_uncertainty_mps2
+        for i in range(1, T - k + 1):
+            E = None
+            ok = True
+            for e in lists[(k + i) * n]:
+                if e.agent == leader:
+                    E = e
+                    break
+                if e.rear_m >= node.s:
+                    ok = False  # another obstacle may be between the ego and E
+                    break
+            if E is None or not ok:
+                break
+            extra = 0.0
+            if E.kind == VEHICLE:
+                if b_l <= 0.0:
+                    break
+                vl = E.v_lo_mps if E.v_lo_mps > 0.0 else 0.0
+                extra = B * vl * vl / b_l
+            caps.append((E.rear_m - g_front, extra))
+        n_caps = len(caps)
+        two_b = 2.0 * B
+    else:
+        n_caps = 0
+        two_b = 0.0
+    a_abs = max(a_cap, -a_fl, -hb.a_lo, hb.a_hi)
+    slack = 0.5 * a_abs * h  # mean of sampled v minus mean of v over the prefix, at most
     # closed-form envelope pieces
     t_up = (a_cap - a_pl) / j_hi  # a_up reaches a_cap
     t_dn = (a - a_fl) / j_hi  # a_dn reaches a_fl
     t_zero_dn = a / j_hi if a > 0.0 else 0.0  # a_dn <= 0 from here on
     t_acc0 = abs(a) / j_hi  # the acceleration bound is 0 from here on
     wv, wa, wf = w.w_v * p.dt_s / n, w.w_a * p.dt_s / n, w.w_f * p.dt_s / n
-    total = 0.0
+    other = 0.0
+    pv: list[float] = []  # pointwise velocity bound per sample (weighted)
+    jensen: list[tuple[int, float]] = []
     s_up = s_lo = node.s
-    v_up_prev = v_lo_prev = v
+    v_lo_prev = v
     stopped = False
     m_total = (T - k) * n
     for m in range(1, m_total + 1):
@@ -131,33 +188,64 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
                 stopped = True
         s_up += 1.25 * h * v_up  # v_up is nondecreasing: right endpoint
         s_lo += 0.75 * h * (v_lo if v_lo < v_lo_prev else v_lo_prev)  # unimodal: min of endpoints
-        v_up_prev, v_lo_prev = v_up, v_lo
-        # velocity
+        v_lo_prev = v_lo
+        i_step = (m - 1) // n
+        if i_step < n_caps:
+            C, extra = caps[i_step]
+            cap2 = two_b * (C - s_lo) + extra
+            if cap2 < v_up * v_up:
+                v_up = math.sqrt(cap2) if cap2 > 0.0 else 0.0
+        # velocity, pointwise
         if v_up < vd_lo:
             x = vd_lo - v_up
-            total += wv * x * x
+            pv.append(wv * x * x)
         elif v_lo > vd_hi:
             x = v_lo - vd_hi
-            total += wv * x * x
+            pv.append(wv * x * x)
+        else:
+            pv.append(0.0)
         # acceleration
         acc_zero = tau >= t_acc0
         if not acc_zero:
             if a > 0.0:
                 x = a - j_hi * tau
-                total += wa * x * x
+                other += wa * x * x
             elif v_lo > 0.0:
                 x = -a - j_hi * tau
-                total += wa * x * x
-        # following, at the last sample of each step
+                other += wa * x * x
         if follow and m % n == 0:
             lst = lists[k * n + m]
-            R = math.inf
+            # following, at the last sample of each step
+            R = R_nom = math.inf
             for e in lst:
                 if e.rear_m >= s_lo:
-                    R = e.rear_m
+                    R, R_nom = e.rear_m, e.rear_nom_m
                     break
             if R != math.inf and R > s_up:
-                total += wf * following_cost(R - s_lo, v_lo, s0f, tau_h)
+                other += wf * following_cost(R_nom - s_lo, v_lo, s0f, tau_h)
+            # velocity, prefix bound behind the leader (Jensen)
+            if leader is not None:
+                E = None
+                for e in lst:
+                    if e.agent == leader:
+                        E = e
+                        break
+                if E is None:
+                    leader = None
+                else:
+                    V = (E.rear_m - g_front - node.s) / tau + slack
+                    if V < vd_lo:
+                        x = vd_lo - V
+                        jensen.append((m, wv * m * x * x))
         elif not follow and acc_zero and tau >= t_zero_dn and v_up >= vd_lo and v_lo <= vd_hi:
             break  # all later bounds are 0: v_up nondecreasing, v_lo nonincreasing
-    return total
+    vel = sum(pv)
+    if jensen:
+        suffix = [0.0] * (len(pv) + 1)
+        for i in range(len(pv) - 1, -1, -1):
+            suffix[i] = suffix[i + 1] + pv[i]
+        for m, jv in jensen:
+            c = jv + suffix[m]
+            if c > vel:
+                vel = c
+    return other + vel

@@ -2,9 +2,15 @@
 
 Every agent drives along its own path (`Agent.path`) with one of a set of accelerations:
 a = 0 (constant velocity) and a = +-accel_uncertainty (the bounds of the simulation's uniform
-random acceleration), clamped at v >= 0:
+random acceleration), held for accel_uncertainty_duration_s and then constant speed, clamped
+at v >= 0:
 
-    u_p(t) = u_0 + v t + a_p t^2 / 2       (until v + a_p t = 0, then standing)   [m along its path]
+    u_p(t) = u_0 + v t + a_p t^2 / 2   (t <= t_a = min(duration, stop time); later constant speed)
+
+Why a duration: a leader braking at -1 m/s^2 for the whole 10 s horizon (about 17 standard
+deviations of the simulation's i.i.d. random acceleration) forces the ego down to a crawl
+behind every car. Safety beyond that time comes from the terminal check of every node
+(expansion._can_stop: the ego can still stop if the leader keeps braking at accel_uncertainty).
 
 Each predicted box (length, width, heading) is mapped to the ego's Frenet frame: centre (s, d),
 relative heading phi, projected half extents
@@ -24,9 +30,10 @@ Right of way (`Agent.ego_must_yield`):
   part of the ego path its boxes cover where it enters the ego's lanes) is blocked in every
   band from yield_buffer_s before its earliest predicted entry until yield_buffer_s after its
   latest predicted exit (or the horizon). Not applied if the ego's front is already past s_in.
-Rear traffic: an agent behind the ego in its lane at t = 0 (aligned, front behind the ego's
-rear) is flagged `rear`; while the ego keeps its lane it is that vehicle's duty to keep its
-distance, so lane-keeping checks only reject it overlapping the ego's front (see expansion).
+Rear traffic: an agent in a band behind the ego at t = 0 (aligned, front behind the ego's rear,
+not one the ego must yield to) is flagged `rear` in that band: it is that vehicle's duty to keep
+its distance, so it only counts as an obstacle once it is ahead of the ego (see expansion),
+except in the target band of a lane change (the ego must not cut in).
 
 Virtual static obstacles (kind STATIC, in their band for all j): must-stop lines (all bands,
 rear at s_stop - stop_line_margin + gap_front so the ego's front stays stop_line_margin before
@@ -52,21 +59,34 @@ _INF = math.inf
 
 
 class Entry:
-    """Occupied s-interval of one obstacle in one band at one fine time (see module docstring)."""
+    """Occupied s-interval of one obstacle in one band at one fine time (see module docstring).
 
-    __slots__ = ("rear_m", "front_m", "v_lo_mps", "v_hi_mps", "rear", "kind", "agent")
+    rear_m / v_lo_mps: the worst case for a vehicle behind it (smallest rear over the predictions
+    in the band, its speed along the ego path); front_m / v_hi_mps: the worst case for one ahead
+    of it; *_nom: the nominal (constant-velocity) prediction, or the worst case where the nominal
+    one is not in this band. Collision checks use the worst cases, the following cost, IDM and
+    MOBIL the nominal values.
+    """
 
-    def __init__(self, rear_m, front_m, v_lo_mps, v_hi_mps, rear, kind, agent):
+    __slots__ = ("rear_m", "front_m", "v_lo_mps", "v_hi_mps", "rear_nom_m", "front_nom_m", "v_nom_mps",
+                 "rear", "kind", "agent")
+
+    def __init__(self, rear_m, front_m, v_lo_mps, v_hi_mps, rear, kind, agent,
+                 rear_nom_m=None, front_nom_m=None, v_nom_mps=None):
         self.rear_m = rear_m
         self.front_m = front_m
         self.v_lo_mps = v_lo_mps
         self.v_hi_mps = v_hi_mps
+        self.rear_nom_m = rear_m if rear_nom_m is None else rear_nom_m
+        self.front_nom_m = front_m if front_nom_m is None else front_nom_m
+        self.v_nom_mps = v_lo_mps if v_nom_mps is None else v_nom_mps
         self.rear = rear
         self.kind = kind
         self.agent = agent
 
     def __repr__(self) -> str:
-        return f"Entry({self.agent} kind={self.kind} [{self.rear_m:.2f}, {self.front_m:.2f}] v={self.v_lo_mps:.2f}..{self.v_hi_mps:.2f})"
+        return (f"Entry({self.agent} kind={self.kind} [{self.rear_m:.2f}, {self.front_m:.2f}] "
+                f"nom [{self.rear_nom_m:.2f}, {self.front_nom_m:.2f}] v={self.v_lo_mps:.2f}..{self.v_hi_mps:.2f})")
 
 
 @dataclass(eq=False)
@@ -132,16 +152,18 @@ class Scene:
         return self.vd_suffix_min[i], self.vd_suffix_max[i]
 
 
-def predict_along_path(u0: float, v0: float, accels: tuple[float, ...], t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Arc length u [m] and speed v [m/s] along the agent's path, shape (len(accels), len(t)),
-    for constant accelerations clamped at standstill (module docstring)."""
+def predict_along_path(
+    u0: float, v0: float, accels: tuple[float, ...], t: np.ndarray, duration_s: float = math.inf
+) -> tuple[np.ndarray, np.ndarray]:
+    """Arc length u [m] and speed v [m/s] along the agent's path, shape (len(accels), len(t)):
+    constant acceleration a_p for duration_s, then constant speed, clamped at standstill."""
     a = np.asarray(accels, dtype=float)[:, None]
     tt = t[None, :]
-    v = v0 + a * tt
     t_stop = np.where(a < 0, v0 / np.maximum(-a, 1e-12), np.inf)
-    te = np.minimum(tt, t_stop)
-    u = u0 + v0 * te + 0.5 * a * te * te
-    return u, np.maximum(v, 0.0)
+    ta = np.minimum(np.minimum(tt, t_stop), duration_s)  # time spent accelerating
+    v_end = v0 + a * ta
+    u = u0 + v0 * ta + 0.5 * a * ta * ta + np.maximum(v_end, 0.0) * (tt - ta)
+    return u, np.maximum(v_end, 0.0)
 
 
 def _project(frame: FrenetFrame, xs: np.ndarray, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -280,7 +302,7 @@ def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, 
     tt = np.clip(rx * ux + ry * uy, 0.0, segl)
     i0 = int(np.argmin((rx - tt * ux) ** 2 + (ry - tt * uy) ** 2))
     u0 = float(u[i0] + tt[i0])
-    uu, vv = predict_along_path(u0, max(agent.v_mps, 0.0), accels, t)
+    uu, vv = predict_along_path(u0, max(agent.v_mps, 0.0), accels, t, p.accel_uncertainty_duration_s)
     uc = uu - 0.5 * agent.length_m  # box centre
     # arc-length grid along the agent path, mapped once into ego coordinates
     lo, hi = float(uc.min()) - 2.0, float(uc.max()) + 2.0
@@ -336,9 +358,15 @@ def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, 
         fmax = ff[jf, cols]
         vlo = v_along[ir, cols]
         vhi = v_along[jf, cols]
+        nom = m[0]  # prediction 0 is the nominal (constant velocity) one
+        rnom = np.where(nom, rear[0], rmin)
+        fnom = np.where(nom, front[0], fmax)
+        vnom = np.where(nom, v_along[0], vlo)
         lists = occ[o]
+        rear_o = is_rear and bool(ov_band[o][:, 0].any())
         for j in np.nonzero(m.any(axis=0))[0].tolist():
-            lists[j].append(Entry(float(rmin[j]), float(fmax[j]), float(vlo[j]), float(vhi[j]), is_rear, VEHICLE, agent.id))
+            lists[j].append(Entry(float(rmin[j]), float(fmax[j]), float(vlo[j]), float(vhi[j]), rear_o, VEHICLE,
+                                  agent.id, float(rnom[j]), float(fnom[j]), float(vnom[j])))
     if agent.ego_must_yield and not in_at_start and any_ov.any():
         _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine)
 
