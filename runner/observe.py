@@ -358,7 +358,7 @@ class Observer:
         offs = [0.0]
         for i in range(len(self.route) - 1):
             st = g.step(g.passenger_lanes(self.route[i])[0].getID(), self.route[i + 1])
-            junction = sum(g.shape(ln)[2][-1] for ln in st.internal) if st is not None else 0.0
+            junction = sum(float(g.lane(ln).getLength()) for ln in st.internal) if st is not None else 0.0
             offs.append(offs[-1] + self._edge_len[i] + float(junction))
         self._offsets = offs
         self.route_length_m = offs[-1] + self._edge_len[-1]
@@ -384,7 +384,12 @@ class Observer:
         """Distance along the route (SUMO lane-length units) of a lane position."""
         k = self.route_index(lane_id)
         if lane_id.startswith(":"):
-            return self._offsets[k] + self._edge_len[k] + lane_pos_m
+            before = 0.0
+            c = self.graph.connection_of_internal(lane_id)
+            if c is not None:
+                chain = self.graph.via_chain(c)
+                before = sum(float(self.graph.lane(ln).getLength()) for ln in chain[: chain.index(lane_id)])
+            return self._offsets[k] + self._edge_len[k] + before + lane_pos_m
         return self._offsets[k] + lane_pos_m
 
     # ---- the observation -------------------------------------------------------------------------

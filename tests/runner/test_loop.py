@@ -1,0 +1,115 @@
+"""runner.loop.run_scenario in closed loop with real libsumo."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from planner.types import Trajectory
+from runner.loop import run_scenario, sample_trajectory, steps_file, write_steps
+from runner.metrics import STEP_COLUMNS
+from tests.runner.conftest import A10_ROUNDABOUT_ROUTE, PathFollower, make_scenario, write_obstacle_routes
+
+pytestmark = pytest.mark.sumo
+
+TIMING = ("plan_runtime_ms",)
+
+
+def test_sumo_variant_reaches_the_goal_and_writes_the_trace(cross_net: Path, tmp_path: Path) -> None:
+    sc = make_scenario(cross_net, ("WC", "CE"), pos=10.0, speed=10.0, desired=12.0, duration=60.0)
+    out = run_scenario(sc, "sumo", 1, tmp_path)
+    assert out.status == "ok" and out.goal_reached and out.reason == "goal"
+    assert list(out.steps.columns) == list(STEP_COLUMNS)
+    assert out.progress_m == pytest.approx(out.route_length_m - 10.0, abs=5.0)
+    assert out.steps["v"].max() == pytest.approx(12.0, abs=0.05)  # drives at the desired speed
+    assert (out.steps["planned"] == 0).all()
+    assert np.allclose(np.diff(out.steps["t"]), 0.1)
+    path = write_steps(out, steps_file(tmp_path, "cross", 1, "sumo"))
+    assert path.name == "cross__1__sumo.csv"
+    back = pd.read_csv(path)
+    assert list(back.columns) == list(STEP_COLUMNS) and len(back) == len(out.steps)
+
+
+def test_unknown_variant_is_a_clear_error(cross_net: Path, tmp_path: Path) -> None:
+    sc = make_scenario(cross_net, ("WC", "CE"))
+    with pytest.raises(ValueError, match=r"variant 'nope'.*valid: .*sumo"):
+        run_scenario(sc, "nope", 1, tmp_path)
+
+
+def test_planner_drives_the_ego_along_its_route_through_the_junction(cross_net: Path, tmp_path: Path) -> None:
+    sc = make_scenario(cross_net, ("WC", "CN"), lane=1, pos=150.0, speed=8.0, duration=60.0)
+    follower = PathFollower(speed_mps=8.0)
+    out = run_scenario(sc, "follower", 1, tmp_path, planner=follower)
+    assert out.status == "ok" and out.goal_reached, out.reason
+    assert follower.calls == int(out.steps["planned"].sum()) == len(out.steps) - 1  # every step (0.1 s)
+    lanes = list(dict.fromkeys(out.steps["lane"]))
+    assert lanes[0] == "WC_1" and lanes[-1] == "CN_0" and any(ln.startswith(":C_") for ln in lanes)
+    assert out.steps["v"].iloc[1:].to_numpy() == pytest.approx(8.0)
+    assert np.all(np.diff(out.steps["s"]) > 0.0)
+
+
+def test_planning_period_and_lane_change_via_trajectory(cross_net: Path, tmp_path: Path) -> None:
+    sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=20.0, speed=10.0, duration=12.0)
+    follower = PathFollower(speed_mps=10.0, target_offset=1, lc_start_s=2.0, lc_duration_s=4.0)
+    out = run_scenario(sc, "follower", 1, tmp_path, planning_period_s=0.5, planner=follower)
+    assert out.status == "ok", out.reason
+    planned_t = out.steps.loc[out.steps["planned"] == 1, "t"].to_numpy()
+    assert np.allclose(np.diff(planned_t), 0.5)
+    # the ego ended in the left lane and stayed on its centre; the reference followed it
+    assert out.steps["lane"].iloc[0] == "WC_0" and out.steps["lane"].iloc[-1] == "WC_1"
+    assert abs(out.steps["d"].iloc[-1]) < 0.1
+    assert out.steps["y"].iloc[-1] - out.steps["y"].iloc[0] == pytest.approx(3.2, abs=0.1)
+
+
+def test_crash_into_stopped_vehicle_ends_the_run_as_collision(cross_net: Path, tmp_path: Path) -> None:
+    routes = write_obstacle_routes(tmp_path / "obst.rou.xml", ("WC", "CE"), 0, 120.0)
+    sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=10.0, speed=10.0, duration=30.0, routes=routes)
+    out = run_scenario(sc, "follower", 1, tmp_path, planner=PathFollower(speed_mps=10.0))
+    assert out.status == "collision"
+    assert "obstacle" in out.reason
+    last = out.steps.iloc[-1]
+    assert last["collisions_geometric"] >= 1
+    assert any(e.source == "geometric" and e.victim == "obstacle" for e in out.collision_events)
+    assert out.steps["x"].iloc[-1] == pytest.approx(115.0, abs=1.1)  # front bumper at the obstacle's rear
+
+
+def _same_traces(a: pd.DataFrame, b: pd.DataFrame) -> bool:
+    cols = [c for c in a.columns if c not in TIMING]
+    return a[cols].equals(b[cols])
+
+
+def test_same_seed_reproduces_the_trace_and_other_seeds_differ(a10_net: Path, tmp_path: Path) -> None:
+    sc = make_scenario(a10_net, A10_ROUNDABOUT_ROUTE, lane=0, pos=20.0, speed=8.0, desired=12.0, duration=25.0,
+                       vph=2000.0)
+    r1 = run_scenario(sc, "sumo", 7, tmp_path / "a")
+    r2 = run_scenario(sc, "sumo", 7, tmp_path / "b")
+    r3 = run_scenario(sc, "sumo", 8, tmp_path / "c")
+    assert r1.status == r2.status and len(r1.steps) > 100
+    assert _same_traces(r1.steps, r2.steps)
+    assert not _same_traces(r1.steps, r3.steps)
+    assert (tmp_path / "a" / "sumo").exists()
+    f1 = next((tmp_path / "a" / "sumo").glob("*/traffic.rou.xml")).read_text()
+    f2 = next((tmp_path / "b" / "sumo").glob("*/traffic.rou.xml")).read_text()
+    assert f1 == f2
+
+
+def test_planner_runs_are_reproducible(cross_net: Path, tmp_path: Path) -> None:
+    sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=20.0, speed=10.0, duration=15.0, vph=1500.0)
+    r1 = run_scenario(sc, "follower", 3, tmp_path / "a", planner=PathFollower(speed_mps=6.0))
+    r2 = run_scenario(sc, "follower", 3, tmp_path / "b", planner=PathFollower(speed_mps=6.0))
+    assert _same_traces(r1.steps, r2.steps)
+    assert r1.status == r2.status and r1.reason == r2.reason
+
+
+def test_sample_trajectory_interpolates_and_extrapolates() -> None:
+    t = np.array([0.0, 1.0])
+    traj = Trajectory(t, np.array([0.0, 10.0]), np.array([0.0, 0.0]), np.array([0.0, 0.0]), np.array([10.0, 10.0]),
+                      np.array([0.0, 0.0]), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2, dtype=int))
+    assert sample_trajectory(traj, 0.25)[0] == pytest.approx(2.5)
+    x, y, h, v, a = sample_trajectory(traj, 1.5)
+    assert (x, y, h, v, a) == pytest.approx((15.0, 0.0, 0.0, 10.0, 0.0))
+    assert math.isfinite(sample_trajectory(traj, -1.0)[0])
