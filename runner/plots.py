@@ -115,7 +115,7 @@ def plot_figure3(
     tops = [fig.add_subplot(gs[0, i]) for i in range(3)]
     ax_v = fig.add_subplot(gs[1, :])
     ax_a = fig.add_subplot(gs[2, :], sharex=ax_v)
-    for k, (ax, ti) in enumerate(zip(tops, inst, strict=True), start=1):
+    for k, (ax, ti) in enumerate(zip(tops, inst, strict=False), start=1):
         i = int(np.nanargmin(np.abs(t - ti))) if np.isfinite(t).any() else 0
         ax.plot(x, y, color="0.75", lw=1.0, label="driven path (whole run)")
         ax.plot(x[: i + 1], y[: i + 1], color="tab:red", lw=1.6, label="driven so far")
@@ -203,7 +203,7 @@ def plot_runtime_histograms(
     allv = allv[np.isfinite(allv) & (allv > 0)]
     lo, hi = (max(float(allv.min()), 1e-3), float(allv.max())) if allv.size else (0.1, 1000.0)
     bins = np.geomspace(lo, hi * 1.0001 if hi > lo else lo * 10, 40)
-    for ax, v in zip(axes[:, 0], variants, strict=True):
+    for ax, v in zip(axes[:, 0], variants, strict=False):
         r = np.asarray(runtimes_ms[v], float)
         r = r[np.isfinite(r) & (r > 0)]
         ax.hist(r, bins=bins, color="tab:blue", alpha=0.8)

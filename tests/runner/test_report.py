@@ -413,3 +413,31 @@ def test_paper_constants_have_sources():
                 assert "line" in pv.source
     assert paper.TABLE2["baseline"]["jerk_sq_mean"].value == 0.073
     assert all("line" in c.source for c in paper.CLAIMS)
+
+
+def test_report_on_header_only_and_failed_runs(tmp_path, capsys):
+    empty = write_run_dir(tmp_path / "empty", [])
+    assert cmd_report(argparse.Namespace(run_dir=str(empty))) == 0
+    failed = write_run_dir(
+        tmp_path / "failed",
+        [
+            run_row(
+                "A",
+                1,
+                "proposed",
+                status="error",
+                plans=0,
+                runtime_mean_ms="",
+                runtime_max_ms="",
+                jerk_sq_mean="",
+                accel_sq_mean="",
+            ),
+            run_row("A", 1, "proposed-h0", status="timeout", plans=0, runtime_mean_ms="", runtime_max_ms=""),
+        ],
+    )
+    assert cmd_report(argparse.Namespace(run_dir=str(failed))) == 0
+    out = capsys.readouterr().out
+    assert "Table 2: heuristics and branching" in out and "| proposed | 1 | 0 | 0 | 0 | 1 | 0 |" in out
+    rep = build_report(failed)
+    assert rep.claim("no_collisions").verdict == "not measured"
+    assert (failed / "plots" / "runtime_hist.png").is_file()
