@@ -260,13 +260,19 @@ def plot_comfort_boxplots(runs: pd.DataFrame, out: Path | None = None) -> Figure
                 for p_, d in zip(pos, data, strict=True):  # every run as a dot: small groups stay visible
                     ax.scatter(np.full(d.size, p_), d, s=8, color="black", alpha=0.6, zorder=3)
                 ax.plot([], [], color=colors[j % len(colors)], lw=6, alpha=0.7, label=var)
+        vals = _num(runs, col)
+        vals = vals[np.isfinite(vals)]
+        if vals.size and vals.min() > 0 and vals.max() / vals.min() > 30:
+            ax.set_yscale("log")  # e.g. SUMO's driver beside the planners: keep both readable
         ax.set_xticks(range(len(cats)))
         ax.set_xticklabels(cats)
         ax.set_ylabel(label)
         ax.grid(axis="y", alpha=0.3)
     if variants:
-        axes[0].legend(fontsize=8, ncol=len(variants), loc="upper right")
-    fig.suptitle("Comfort per run, by category and variant", fontsize=10)
+        axes[0].legend(
+            fontsize=8, ncol=len(variants), loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False
+        )
+    fig.suptitle("Comfort per run (dots), by category and variant", fontsize=10)
     fig.tight_layout()
     return _save(fig, out)
 

@@ -827,13 +827,19 @@ def write_report(rep: Report) -> dict[str, Path]:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from runner.plots import make_plots
+    from runner.plots import choose_figure3_run, make_plots
 
     rep = build_report(Path(args.run_dir))
     paths = write_report(rep)
-    pngs = make_plots(rep)
+    key = choose_figure3_run(rep.runs, [(f.scenario, f.seed, f.variant) for f in rep.figures])
+    pngs = make_plots(rep, key)
     if pngs:
-        rel = "\n".join(f"- plots/{p.name}" for p in pngs.values())
+        what = {
+            "figure3": f"Figure 3 (cf. paper) for {key[0]} seed {key[1]}, {key[2]}" if key else "Figure 3",
+            "runtime_hist": "plan() runtime histograms per variant",
+            "comfort_box": "squared jerk / acceleration per run, by variant and category",
+        }
+        rel = "\n".join(f"- plots/{p.name}: {what.get(k, k)}" for k, p in pngs.items())
         rep_md = rep.markdown + f"## Plots\n\n{rel}\n"
         paths["report"].write_text(rep_md)
     print(rep.markdown)
