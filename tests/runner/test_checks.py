@@ -179,3 +179,14 @@ def test_progress_ratio_against_sumo():
     assert r[("A", 1, "proposed")] == pytest.approx(0.25)
     assert math.isnan(r[("A", 2, "proposed")])  # no sumo run on seed 2
     assert ("A", 1, "sumo") not in r
+
+
+def test_cut_in_detected_across_the_reference_lane_switch():
+    # a left lane change: d rises at 1 m/s, jumps from +1.6 to -1.6 m when SUMO maps the ego onto the
+    # new lane, keeps rising; the median lateral speed over the last second ignores the jump
+    tr = _collision_trace(10.0, None)
+    d = np.clip(tr["t"].to_numpy() - 4.0, 0.0, None)  # jump at t = 5.6 s, contact at 6.0 s
+    d = np.where(d > 1.6, d - 3.2, d)
+    tr["d"] = d
+    e = collision_events(tr)[0]
+    assert e.at_fault == "ego_cuts_in" and "lateral speed 1.00" in e.why
