@@ -1,0 +1,117 @@
+"""Predictions mapped into the ego's lanes: leaders, followers, neighbours, crossings, virtual obstacles."""
+
+import numpy as np
+import pytest
+
+from planner.frenet import FrenetFrame
+from planner.params import PlannerParams
+from planner.prediction import CONFLICT, STATIC, VEHICLE, build_scene, predict_along_path
+from tests.planner.obs_factory import crossing_vehicle, observation, red_light, straight_road, vehicle
+
+P = PlannerParams()
+
+
+def scene(obs, p=P):
+    return build_scene(obs, FrenetFrame(obs.reference_path), p)
+
+
+def entries(sc, band, j, kind=None, agent=None):
+    return [e for e in sc.occ[band][j] if (kind is None or e.kind == kind) and (agent is None or e.agent == agent)]
+
+
+def test_predict_along_path_bounds_and_standstill():
+    t = np.arange(0, 10.01, 0.2)
+    u, v = predict_along_path(0.0, 2.0, (0.0, 1.0, -1.0), t)
+    assert u[0, -1] == pytest.approx(20.0)
+    assert u[1, -1] == pytest.approx(20.0 + 50.0)
+    assert u[2, -1] == pytest.approx(2.0)  # stops after 2 s, 2 m
+    assert v.min() >= 0.0 and np.all(np.diff(u[2]) >= -1e-12)
+    u, v = predict_along_path(0.0, 10.0, (0.0, 1.0, -1.0), t, duration_s=3.0)
+    assert v[2, -1] == pytest.approx(7.0) and u[2, -1] == pytest.approx(30.0 - 4.5 + 7.0 * 7.0)
+
+
+def test_leader_in_own_band_worst_case_and_nominal():
+    road = straight_road(lanes_left=1)
+    obs = observation(road, ego_v_mps=10, agents=[vehicle(road, "L", 30, 0, v_mps=10)])
+    sc = scene(obs)
+    j = 10  # t = 2 s
+    (e,) = entries(sc, 0, j, VEHICLE)
+    s_front0 = road.s(30)
+    assert e.rear_nom_m == pytest.approx(s_front0 - 5 + 20, abs=0.05)
+    assert e.rear_m == pytest.approx(s_front0 - 5 + 20 - 2.0, abs=0.05)  # braking at -1 for 2 s
+    assert e.front_m == pytest.approx(s_front0 + 20 + 2.0, abs=0.05)
+    assert e.v_lo_mps == pytest.approx(8.0, abs=0.01) and e.v_hi_mps == pytest.approx(12.0, abs=0.01)
+    assert not e.rear
+    assert entries(sc, 1, j) == []  # not in the left lane
+
+
+def test_follower_flagged_rear_and_neighbour_only_in_its_band():
+    road = straight_road(lanes_left=1)
+    obs = observation(road, ego_v_mps=10, agents=[vehicle(road, "F", -15, 0, v_mps=12), vehicle(road, "N", 5, 1)])
+    sc = scene(obs)
+    (f,) = entries(sc, 0, 0, agent="F")
+    assert f.rear and f.front_m == pytest.approx(road.s(-15), abs=0.05)
+    assert entries(sc, 0, 0, agent="N") == []
+    (n,) = entries(sc, 1, 0, agent="N")
+    assert not n.rear
+
+
+def test_red_light_is_a_static_obstacle_in_all_bands_goal_is_not():
+    road = straight_road(lanes_left=1)
+    obs = observation(road, ego_v_mps=5, stop_lines=[red_light(road, 50)], goal_s_m=80)
+    sc = scene(obs)
+    for band in (0, 1):
+        for j in (0, 25, 50):
+            (e,) = entries(sc, band, j)
+            assert e.kind == STATIC
+            # the ego's front may come to stop_line_margin before the line, not closer
+            assert e.rear_m - P.gap_front_m == pytest.approx(road.s(50) - P.stop_line_margin_m)
+    green = observation(road, ego_v_mps=5, stop_lines=[red_light(road, 50, state="G")])
+    assert all(not lst for lst in scene(green).occ[0])
+
+
+def test_lane_end_is_a_static_obstacle():
+    road = straight_road(lanes_left=1)
+    from planner.types import LaneBand
+
+    lanes = (LaneBand(0, 0.0, road.s(120), 0.0, 3.5, continues_route=False), road.lanes[1])
+    obs = observation(road, ego_v_mps=10)
+    obs = type(obs)(**{**obs.__dict__, "lanes": lanes})
+    sc = scene(obs)
+    (e,) = entries(sc, 0, 0)
+    assert e.kind == STATIC and e.rear_m == pytest.approx(road.s(120))
+    assert entries(sc, 1, 0) == []
+
+
+def test_crossing_with_right_of_way_blocks_the_conflict_zone_in_time():
+    road = straight_road(lanes_left=1)
+    c = crossing_vehicle(road, "C", 60, dist_m=20, v_mps=10, ego_must_yield=True)
+    sc = scene(observation(road, ego_v_mps=10, agents=[c]))
+    zone = [j for j in range(len(sc.occ[0])) if entries(sc, 0, j, CONFLICT)]
+    assert zone, "a conflict zone must be blocked"
+    e = entries(sc, 0, zone[0], CONFLICT)[0]
+    assert e.rear_m < road.s(60) < e.front_m
+    t0, t1 = zone[0] * P.collision_check_step_s, zone[-1] * P.collision_check_step_s
+    # its fastest prediction reaches the ego corridor after ~ (20 - 0.9 - 3.5/2 - 1.2) / 11 s; 1 s buffer
+    assert 0.0 <= t0 <= 1.5 and t1 >= 2.5
+    assert entries(sc, 1, zone[0], CONFLICT)  # all bands
+
+
+def test_crossing_without_right_of_way_waits_outside():
+    road = straight_road()
+    c = crossing_vehicle(road, "C", 60, dist_m=20, v_mps=10, ego_must_yield=False)
+    sc = scene(observation(road, ego_v_mps=10, agents=[c]))
+    assert all(not lst for lst in sc.occ[0])
+    # but one already in the ego's lane stays an obstacle
+    c_in = crossing_vehicle(road, "C", 60, dist_m=0.5, v_mps=2, ego_must_yield=False)
+    sc = scene(observation(road, ego_v_mps=10, agents=[c_in]))
+    assert entries(sc, 0, 0, VEHICLE)
+
+
+def test_desired_speed_grid_respects_curvature():
+    from tests.planner.obs_factory import curved_road
+
+    road = curved_road(radius_m=50)
+    sc = scene(observation(road, ego_v_mps=10, desired_speed_mps=20))
+    assert sc.vd_at(road.s(-20)) == pytest.approx(20.0)
+    assert sc.vd_at(road.s(40)) == pytest.approx((P.lat_accel_comfort_mps2 * 50) ** 0.5, rel=0.05)

@@ -1,0 +1,121 @@
+"""A* against the exhaustive reference: the same optimum for every variant, h_all admissible
+(h_all(x) <= optimal cost-to-go for every state of the graph), fewer expansions with h_all."""
+
+import math
+import time
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from planner.expansion import BASELINE, PASSIVE, PROPOSED, expand, make_root
+from planner.frenet import FrenetFrame
+from planner.heuristics import h_all, h_zero, make_bounds
+from planner.params import PlannerParams
+from planner.prediction import build_scene
+from planner.search import astar, exhaustive_cost_to_go, is_goal
+from tests.planner.obs_factory import observation, red_light, straight_road, vehicle
+
+
+def scene(obs, p):
+    return build_scene(obs, FrenetFrame(obs.reference_path), p)
+
+
+@st.composite
+def problems(draw):
+    """Small random problems: 1-2 lanes, a leader, maybe a red light / a neighbour, horizon 3-4 s."""
+    lanes_left = draw(st.integers(0, 1))
+    road = straight_road(length_m=500.0, lanes_left=lanes_left)
+    v0 = draw(st.floats(0.0, 15.0))
+    a0 = draw(st.sampled_from([-1.0, 0.0, 0.5, 1.0]))
+    agents = []
+    if draw(st.booleans()):
+        agents.append(vehicle(road, "L", draw(st.floats(15.0, 70.0)), 0, v_mps=draw(st.floats(0.0, 15.0))))
+    if lanes_left and draw(st.booleans()):
+        agents.append(vehicle(road, "N", draw(st.floats(-30.0, 40.0)), 1, v_mps=draw(st.floats(5.0, 15.0))))
+    stops = [red_light(road, draw(st.floats(25.0, 90.0)))] if draw(st.booleans()) else []
+    vd = draw(st.floats(5.0, 16.0))
+    horizon = draw(st.sampled_from([3.0, 4.0]))
+    obs = observation(road, ego_v_mps=v0, ego_a_mps2=a0, agents=agents, stop_lines=stops, desired_speed_mps=vd)
+    return obs, PlannerParams(horizon_s=horizon, deadline_ms=math.inf)
+
+
+def all_nodes(sc, sel):
+    """Every node of the graph (one per state key, the cheapest copy is not needed for h)."""
+    root = make_root(sc)
+    out, stack, seen = [], [root], {root.key()}
+    while stack:
+        n = stack.pop()
+        out.append(n)
+        if is_goal(n, sc):
+            continue
+        for c in expand(n, sc, sel):
+            if c.key() not in seen:
+                seen.add(c.key())
+                stack.append(c)
+    return out
+
+
+@given(problems())
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)
+def test_h_all_admissible_and_optimal(problem):
+    obs, p = problem
+    sc = scene(obs, p)
+    ctg = exhaustive_cost_to_go(sc, PROPOSED)
+    root = make_root(sc)
+    opt = ctg[root.key()]
+    hb = make_bounds(p)
+    for n in all_nodes(sc, PROPOSED):
+        c = ctg[n.key()]
+        if c < math.inf:
+            assert h_all(n, sc, hb) <= c + 1e-9 * max(1.0, c), (n, h_all(n, sc, hb), c)
+    r0 = astar(sc, PROPOSED, h_zero)
+    r1 = astar(sc, PROPOSED, h_all)
+    if opt == math.inf:
+        assert r0.goal is None and r1.goal is None
+        return
+    assert r0.goal.g == pytest.approx(opt, rel=1e-9, abs=1e-9)
+    assert r1.goal.g == pytest.approx(opt, rel=1e-9, abs=1e-9)
+    assert r1.nodes_expanded <= r0.nodes_expanded
+    for n in r1.path:  # along the optimal path: g + h <= optimum
+        assert n.g + h_all(n, sc, hb) <= opt + 1e-9 * max(1.0, opt)
+
+
+@pytest.mark.parametrize("sel", [PROPOSED, PASSIVE, BASELINE])
+def test_astar_matches_exhaustive_for_each_variant(sel):
+    road = straight_road(lanes_left=1)
+    obs = observation(road, ego_v_mps=11, agents=[vehicle(road, "L", 30, v_mps=7), vehicle(road, "N", -10, 1, v_mps=12)])
+    sc = scene(obs, PlannerParams(horizon_s=3.0, deadline_ms=math.inf))
+    opt = exhaustive_cost_to_go(sc, sel)[make_root(sc).key()]
+    r = astar(sc, sel, h_zero)
+    assert r.goal is not None and r.goal.g == pytest.approx(opt, rel=1e-12)
+    assert [n.k for n in r.path] == [0, 1, 2, 3]
+    assert r.nodes_generated >= r.nodes_expanded > 0
+
+
+def test_heuristic_is_informative_and_saves_expansions():
+    road = straight_road()
+    obs = observation(road, ego_v_mps=12, agents=[vehicle(road, "L", 30, v_mps=10)], desired_speed_mps=15)
+    sc = scene(obs, PlannerParams(deadline_ms=math.inf))
+    hb = make_bounds(sc.params)
+    assert h_all(make_root(sc), sc, hb) > 1.0
+    r0 = astar(sc, PROPOSED, h_zero)
+    r1 = astar(sc, PROPOSED, h_all)
+    assert r1.goal.g == pytest.approx(r0.goal.g, rel=1e-9)
+    assert r1.nodes_expanded < 0.6 * r0.nodes_expanded
+
+
+def test_deadline_stops_the_search():
+    road = straight_road()
+    obs = observation(road, ego_v_mps=12, agents=[vehicle(road, "L", 30, v_mps=10)], desired_speed_mps=15)
+    sc = scene(obs, PlannerParams())
+    r = astar(sc, PASSIVE, h_zero, deadline_s=time.perf_counter() - 1.0)
+    assert r.timed_out and r.goal is None
+
+
+def test_goal_ends_the_search_early():
+    road = straight_road()
+    obs = observation(road, ego_v_mps=10, desired_speed_mps=10, goal_s_m=25.0)
+    sc = scene(obs, PlannerParams(deadline_ms=math.inf))
+    r = astar(sc, PROPOSED, h_all)
+    assert r.goal is not None and r.goal.s >= sc.goal_s_m and r.goal.k == 3
