@@ -31,6 +31,7 @@ from runner import paper
 from runner.checks import (
     AT_FAULT_CLASSES,
     MIN_PROGRESS_RATIO,
+    CollisionEvent,
     TraceChecks,
     check_trace,
     collision_events,
@@ -69,6 +70,7 @@ EQUAL_COMFORT_TOLERANCE_PCT = 10.0
 # Plans of proposed and proposed-h0 "have the same optimum" if costs agree to this relative tolerance.
 SAME_COST_RTOL = 1e-6
 PLANNED_STATUSES = ("ok", "collision")
+MAX_LISTED_EVENTS = 30  # collision events listed one by one in report.md
 OPTIMUM_VARIANTS = ("proposed", "proposed-h0")  # h_all vs h0: same optimal cost expected
 STATE_ATOL = 1e-6  # ego x, y [m], v [m/s] equal within this: the two runs have not diverged yet
 
@@ -148,6 +150,7 @@ class TraceFigures:
     cost_terms: Mapping[str, float]  # mean over planning cycles of each cost-term column
     # rows x (x, y, v, plan_cost; cost NaN where no cycle ran): only for OPTIMUM_VARIANTS, else None
     states: np.ndarray | None = field(default=None, repr=False)
+    events: tuple[CollisionEvent, ...] = ()
 
 
 def cost_term_columns(steps: pd.DataFrame) -> tuple[str, ...]:
@@ -172,7 +175,8 @@ def trace_figures(steps: pd.DataFrame, scenario: str, seed: int, variant: str, c
         if len(x):
             terms[c[len("cost_") :]] = float(x.mean())
     faults = dict.fromkeys(AT_FAULT_CLASSES, 0)
-    for ev in collision_events(steps):
+    events = collision_events(steps)
+    for ev in events:
         faults[ev.at_fault] += 1
     states = None
     if variant in OPTIMUM_VARIANTS:
@@ -193,6 +197,7 @@ def trace_figures(steps: pd.DataFrame, scenario: str, seed: int, variant: str, c
         float(cost.iloc[0]) if len(cost) else NAN,
         MappingProxyType(terms),
         states,
+        events,
     )
 
 
@@ -802,6 +807,26 @@ def render_markdown(rep: Report) -> str:
                 [[r["variant"], *(int(r[c]) for c in fault_cols)] for _, r in allv.iterrows()],
             )
             + "\n"
+        )
+        evs = [(f, e) for f in rep.figures for e in f.events]
+        parts.append(
+            md_table(
+                ["scenario", "seed", "variant", "t [s]", "detected by", "at fault", "basis", "why"],
+                [
+                    [f.scenario, f.seed, f.variant, e.t_s, e.source, e.at_fault, e.basis, e.why]
+                    for f, e in evs[:MAX_LISTED_EVENTS]
+                ],
+            )
+            + (
+                f"\n\n({len(evs) - MAX_LISTED_EVENTS} more not listed)"
+                if len(evs) > MAX_LISTED_EVENTS
+                else ""
+            )
+            + "\n\nRules (runner/checks.py classify_collision, first match): ego speed < 0.1 m/s -> "
+            "ego_hit_while_stopped; other ahead in ego's heading and ego closing -> ego_rear_ends; ego "
+            "moving laterally (|dd/dt| >= 0.2 m/s over the last 1 s) towards it -> ego_cuts_in; else other. "
+            "Without the other vehicle's state in the trace (basis ego_trace_only), a closing leader "
+            "(finite TTC) just before stands for 'other ahead'.\n"
         )
     # cost terms
     if rep.cost_terms.empty:

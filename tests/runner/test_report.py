@@ -441,3 +441,18 @@ def test_report_on_header_only_and_failed_runs(tmp_path, capsys):
     rep = build_report(failed)
     assert rep.claim("no_collisions").verdict == "not measured"
     assert (failed / "plots" / "runtime_hist.png").is_file()
+
+
+def test_collision_at_fault_counted_in_summary_and_listed(tmp_path):
+    tr = make_trace(amp=0.0)
+    tr.loc[55:59, "ttc_s"] = 0.3  # closing on the leader
+    tr.loc[60:, "collisions"] = 1
+    rows = [run_row("A", 1, "proposed", status="collision", collisions=1), run_row("B", 1, "proposed")]
+    rep = build_report(
+        write_run_dir(tmp_path, rows, {("A", 1, "proposed"): tr, ("B", 1, "proposed"): make_trace()})
+    )
+    allp = rep.summary[(rep.summary.variant == "proposed") & (rep.summary.category == "all")].iloc[0]
+    assert allp["fault_ego_rear_ends"] == 1 and allp["fault_other"] == 0
+    assert allp["pass_ttc"] == pytest.approx(0.0)  # the one trace with a leader had TTC 0.3 s
+    assert "| A | 1 | proposed | 6 | sumo | ego_rear_ends | ego_trace_only |" in rep.markdown
+    assert rep.claim("no_collisions").verdict == "does not hold"
