@@ -118,6 +118,14 @@ CLAIMS: tuple[Claim, ...] = (
         "Sec. 3 line 255 and Sec. 4.1 line 1118",
     ),
     Claim(
+        "heuristic_fewer_nodes",
+        "h_all expands fewer nodes than h0 (what makes it faster)",
+        0.0,
+        "% fewer nodes",
+        "Sec. 3 line 255 ('significant reduction of calculation times'; node counts are not given); "
+        "DESIGN.md 'while expanding fewer nodes'",
+    ),
+    Claim(
         "branching_jerk_cut",
         "multi-model branching lowers mean squared jerk by ~25 % vs the baseline",
         25.0,

@@ -375,6 +375,41 @@ def _same_optimum(c: paper.Claim, figures: Sequence[TraceFigures]) -> ClaimResul
     )
 
 
+def _fewer_nodes(c: paper.Claim, runs: pd.DataFrame) -> ClaimResult:
+    pr = paired_runs(runs, ("proposed", "proposed-h0"))
+    summ = summarize_runs(pr) if len(pr) else pd.DataFrame(columns=["variant", "category"])
+    summ = summ[summ["category"] == "all"].set_index("variant")
+    n_all = summ["nodes_expanded_mean"].get("proposed", NAN) if len(summ) else NAN
+    n_h0 = summ["nodes_expanded_mean"].get("proposed-h0", NAN) if len(summ) else NAN
+    red = _reduction_pct(float(n_all), float(n_h0))
+    if not math.isfinite(red):
+        return ClaimResult(
+            c.key,
+            c.text,
+            c.source,
+            "fewer",
+            NAN,
+            "%",
+            "not measured",
+            "needs paired proposed and proposed-h0 runs with nodes_expanded",
+        )
+    n = int(pr.groupby(["scenario", "seed"]).ngroups)
+    base = (
+        f"mean nodes expanded per cycle: proposed {n_all:.4g} vs proposed-h0 {n_h0:.4g} over {n} paired runs"
+    )
+    ok = red > 0
+    return ClaimResult(
+        c.key,
+        c.text,
+        c.source,
+        "fewer",
+        red,
+        "%",
+        "holds" if ok else "does not hold",
+        base if ok else f"{base}: h_all expands {-red:.1f} % more",
+    )
+
+
 def evaluate_claims(
     runs: pd.DataFrame, table1: PaperTable, table2: PaperTable, figures: Sequence[TraceFigures]
 ) -> tuple[ClaimResult, ...]:
@@ -459,6 +494,7 @@ def evaluate_claims(
         )
     )
     out.append(_same_optimum(C["heuristic_same_optimum"], figures))
+    out.append(_fewer_nodes(C["heuristic_fewer_nodes"], runs))
     out.append(
         _reduction_claim(
             C["branching_jerk_cut"],

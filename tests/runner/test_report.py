@@ -179,6 +179,7 @@ def _table_rows() -> list[dict]:
             "A",
             1,
             "proposed",
+            nodes_expanded_mean=30,
             plans=100,
             sim_time_s=10,
             runtime_mean_ms=12,
@@ -192,6 +193,7 @@ def _table_rows() -> list[dict]:
             "B",
             1,
             "proposed",
+            nodes_expanded_mean=30,
             plans=300,
             sim_time_s=30,
             runtime_mean_ms=16,
@@ -262,13 +264,21 @@ def test_claims_verdicts_follow_our_numbers(tmp_path):
     assert rep.claim("no_collisions").verdict == "holds"
     assert rep.claim("max_planning_time").verdict == "holds"  # 60 ms <= 89.33
     assert rep.claim("heuristic_same_optimum").verdict == "not measured"  # no traces
+    assert rep.claim("heuristic_fewer_nodes").ours == pytest.approx(40.0)  # 30 vs 50 nodes per cycle
+    assert rep.claim("heuristic_fewer_nodes").verdict == "holds"
 
 
 def test_claims_do_not_hold_when_numbers_contradict(tmp_path):
     rows = _table_rows()
     for r in rows:
         if r["variant"] == "proposed":  # slower than h0, jerkier than the baseline, a collision
-            r.update(runtime_mean_ms=30, runtime_max_ms=400, jerk_sq_mean=0.09, accel_sq_mean=0.6)
+            r.update(
+                runtime_mean_ms=30,
+                runtime_max_ms=400,
+                jerk_sq_mean=0.09,
+                accel_sq_mean=0.6,
+                nodes_expanded_mean=80,
+            )
         if r["variant"] == "passive" and r["scenario"] in "AB":
             r.update(runtime_mean_ms=25, jerk_sq_mean=0.2)
     rows[6].update(collisions=1, status="collision")
@@ -278,6 +288,7 @@ def test_claims_do_not_hold_when_numbers_contradict(tmp_path):
         "selection_equal_comfort",
         "heuristic_mean_runtime_cut",
         "heuristic_max_runtime_cut",
+        "heuristic_fewer_nodes",
         "branching_jerk_cut",
         "branching_accel_not_worse",
         "no_collisions",
