@@ -1,4 +1,4 @@
-"""`gbmp run` and `gbmp batch`: one run as a pure function, many runs in isolated workers.
+"""`gbmp run` and `gbmp batch`: one run as a pure function, many runs in isolated workers (local or ray).
 
 A run is `execute(job) -> row`: it loads the manifest, runs the closed loop (runner.loop), writes
 the step trace into `<out>/steps/<scenario>__<seed>__<variant>.csv` and returns the runs.csv row.
@@ -152,20 +152,23 @@ def _write_traceback(job: RunJob, text: str) -> Path:
     return p
 
 
-def _worker_main(job: RunJob, conn: Connection, kill_self: bool = False) -> None:
-    """Worker process entry: run, send the row, exit. The parent handles Ctrl-C."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
+def execute_safely(job: RunJob, kill_self: bool = False) -> dict[str, Any]:
+    """`execute` for a worker: every failure becomes an `error` row (traceback in errors/<key>.txt)."""
     if kill_self:  # test hook, see module docstring
         os.kill(os.getpid(), signal.SIGKILL)
     t0 = time.perf_counter()
     try:
-        row = execute(job)
+        return execute(job)
     except BaseException as e:  # noqa: B036 - every failure must become a row
-        tb = traceback.format_exc()
-        _write_traceback(job, tb)
+        _write_traceback(job, traceback.format_exc())
         reason = e.describe() if isinstance(e, InputError) else f"{type(e).__name__}: {e}"
-        row = failure_row(job, "error", _one_line(reason), time.perf_counter() - t0)
-    conn.send(row)
+        return failure_row(job, "error", _one_line(reason), time.perf_counter() - t0)
+
+
+def _worker_main(job: RunJob, conn: Connection, kill_self: bool = False) -> None:
+    """Worker process entry: run, send the row, exit. The parent handles Ctrl-C."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    conn.send(execute_safely(job, kill_self))
     conn.close()
 
 
@@ -198,7 +201,14 @@ def _context() -> Any:
     if method == "forkserver":
         # modules the forkserver imports once; each run forks from it (faster than spawn)
         ctx.set_forkserver_preload(
-            ["numpy", "pandas", "runner.metrics", "sumo_scenarios.manifest", "runner.loop"]
+            [
+                "numpy",
+                "pandas",
+                "runner.metrics",
+                "sumo_scenarios.manifest",
+                "runner.loop",
+                "planner.variants",
+            ]
         )
     return ctx
 
@@ -281,10 +291,83 @@ def run_local(
         raise
 
 
+def _ray_task(job: RunJob, kill_self: bool) -> tuple[dict[str, Any], bytes | None]:
+    """One run in a ray worker (max_calls=1: a fresh process per run); returns the row and the
+    step trace's bytes so the driver can write them where the worker's filesystem is not shared."""
+    row = execute_safely(job, kill_self)
+    p = steps_path(Path(job.out_dir), job.scenario, job.seed, job.variant)
+    return row, (p.read_bytes() if p.exists() else None)
+
+
 def run_ray(
     jobs: Sequence[RunJob], workers: int, timeout_s: float, on_row: Callable[[dict[str, Any]], None]
 ) -> None:
-    raise InputError(None, "--backend", "local (the ray backend is not implemented yet)")
+    """Same contract as `run_local`, on ray: a local ray instance with `workers` CPUs, or the
+    cluster named by RAY_ADDRESS (e.g. `auto`; then `workers` bounds the runs in flight).
+
+    Each run is a task with max_calls=1 (a fresh worker process, one libsumo) and no retries; a
+    crashed worker becomes an `error` row, a run over the limit is force-cancelled (`timeout`).
+    The wall-clock limit counts from submission; at most `workers` tasks are in flight.
+    """
+    try:
+        import ray
+        from ray.exceptions import RayError
+    except ImportError as e:
+        raise InputError(None, "--backend", f"ray installed (pip install 'gbmp[ray]'): {e}") from e
+
+    address = os.environ.get("RAY_ADDRESS")
+    started_here = not ray.is_initialized()
+    if started_here:
+        kw: dict[str, Any] = dict(include_dashboard=False, log_to_driver=False, logging_level="ERROR")
+        ray.init(address=address, **kw) if address else ray.init(num_cpus=max(1, int(workers)), **kw)
+    task = ray.remote(num_cpus=1, max_calls=1, max_retries=0)(_ray_task)
+    kill_key = os.environ.get(KILL_HOOK_ENV)
+    pending = list(jobs)[::-1]
+    running: dict[Any, tuple[RunJob, float]] = {}
+    try:
+        while pending or running:
+            while pending and len(running) < max(1, int(workers)):
+                job = pending.pop()
+                running[task.remote(job, job.key == kill_key)] = (job, time.monotonic())
+            now = time.monotonic()
+            wait_s = min([0.5] + [max(0.0, t0 + timeout_s - now) for _, t0 in running.values()])
+            done, _ = ray.wait(list(running), num_returns=1, timeout=wait_s)
+            now = time.monotonic()
+            for ref in done:
+                job, t0 = running.pop(ref)
+                try:
+                    row, trace = ray.get(ref)
+                except RayError as e:
+                    first = str(e).strip().splitlines()[0] if str(e).strip() else ""
+                    row, trace = (
+                        failure_row(job, "error", _one_line(f"{type(e).__name__}: {first}"), now - t0),
+                        None,
+                    )
+                if trace is not None:
+                    p = steps_path(Path(job.out_dir), job.scenario, job.seed, job.variant)
+                    if not p.exists():
+                        p.parent.mkdir(parents=True, exist_ok=True)
+                        p.write_bytes(trace)
+                on_row(row)
+            for ref, (job, t0) in list(running.items()):
+                if now - t0 > timeout_s:
+                    ray.cancel(ref, force=True)
+                    del running[ref]
+                    on_row(
+                        failure_row(
+                            job,
+                            "timeout",
+                            f"wall-clock limit {timeout_s:g} s exceeded; task killed",
+                            now - t0,
+                        )
+                    )
+    except BaseException:
+        for ref in running:
+            ray.cancel(ref, force=True)
+        raise
+    finally:
+        if started_here:
+            ray.shutdown()
 
 
 # ---------------------------------------------------------------- batch

@@ -363,3 +363,23 @@ def test_sigint_leaves_valid_runs_csv_and_resume_completes(scenario_dir, tmp_pat
     assert r.returncode == 0, r.stderr
     keys = _keys(_runs(out))
     assert sorted(keys, key=lambda k: int(k[1])) == [("tiny_road", str(s), "sumo") for s in range(1, 13)]
+
+
+@pytest.mark.sumo
+@pytest.mark.slow
+def test_ray_backend_gives_the_local_rows(scenario_dir, tmp_path, monkeypatch):
+    pytest.importorskip("ray")
+    monkeypatch.setenv("GBMP_TEST_KILL_RUN", "tiny_road__2__sumo")
+    suite = _suite(tmp_path, scenario_dir, [1, 2, 3])
+    assert gbmp(["batch", str(suite), "--out", str(tmp_path / "l"), "--workers", "2"]) == 0
+    assert (
+        gbmp(["batch", str(suite), "--out", str(tmp_path / "r"), "--workers", "2", "--backend", "ray"]) == 0
+    )
+    drop = [*NONDETERMINISTIC_COLUMNS, "reason"]
+    local = _runs(tmp_path / "l").sort_values("seed").reset_index(drop=True)
+    ray_ = _runs(tmp_path / "r").sort_values("seed").reset_index(drop=True)
+    assert list(ray_["status"]) == ["ok", "error", "ok"] and "Worker" in ray_.loc[1, "reason"]
+    pd.testing.assert_frame_equal(local.drop(columns=drop), ray_.drop(columns=drop))
+    for seed in (1, 3):
+        f = f"steps/tiny_road__{seed}__sumo.csv"
+        assert (tmp_path / "l" / f).read_bytes() == (tmp_path / "r" / f).read_bytes()
