@@ -65,7 +65,7 @@ class PlannerParams:
     stop_line_margin_m: float = 1.0  # the ego's front stays this far before a must-stop line [m]
     # Predictions.
     accel_uncertainty_mps2: float = 1.0  # agents: predictions at a = 0 and a = +-this [m/s^2]
-    accel_uncertainty_duration_s: float = 3.0  # ... held this long, then constant speed [s]
+    accel_uncertainty_duration_s: float = 2.0  # ... held this long, then constant speed [s]
     yield_buffer_s: float = 1.0  # conflict zone blocked this long before / after the agent [s]
     aligned_heading_rad: float = 0.6  # |heading difference| below this: driving along a band
     relevance_radius_m: float = 250.0  # agents farther from the ego than this are ignored [m]

@@ -1,0 +1,135 @@
+"""The planner variants end to end on constructed observations, some in closed loop."""
+
+import math
+
+import numpy as np
+import pytest
+
+from planner.params import PlannerParams
+from planner.types import Agent, Polyline
+from planner.variants import VARIANTS, make_planner
+from tests.planner.obs_factory import crossing_vehicle, observation, red_light, straight_road, vehicle
+
+P = PlannerParams(deadline_ms=math.inf)  # outcome tests must not depend on the machine's speed
+
+
+def test_variant_names_and_unknown_name():
+    assert VARIANTS == ("proposed", "proposed-h0", "passive", "baseline")
+    for v in VARIANTS:
+        assert make_planner(v).name == v
+    with pytest.raises(ValueError) as e:
+        make_planner("sumo-ish")
+    assert all(v in str(e.value) for v in VARIANTS)
+
+
+def _advance(res, t_exec):
+    tr = res.trajectory
+    i = int(np.searchsorted(tr.t_s, t_exec - 1e-9))
+    i = min(i, len(tr) - 1)
+    return float(tr.s_m[i]), float(tr.v_mps[i]), float(tr.a_mps2[i])
+
+
+def test_car_following_converges_to_a_safe_gap():
+    road = straight_road(length_m=1500)
+    planner = make_planner("proposed", P)
+    s_e, v_e, a_e, s_l, v_l = 0.0, 14.0, 0.0, 30.0, 10.0
+    dt = 0.5
+    gaps, speeds = [], []
+    for _ in range(40):
+        obs = observation(road, ego_s_m=s_e, ego_v_mps=v_e, ego_a_mps2=a_e,
+                          agents=[vehicle(road, "L", s_l, v_mps=v_l)], desired_speed_mps=15)
+        res = planner.plan(obs)
+        assert not res.fallback, res.reason
+        assert res.cost == pytest.approx(res.cost_terms.total, rel=1e-9)
+        s_new, v_e, a_e = _advance(res, dt)
+        s_e = s_new - road.s_offset_m
+        s_l += v_l * dt
+        gap = (s_l - 5.0) - s_e
+        assert gap > 2.0  # never closer than the safety margin
+        gaps.append(gap)
+        speeds.append(v_e)
+    # steady state: the leader's speed at a time gap of about 1.2 .. 3 s
+    assert abs(np.mean(speeds[-6:]) - v_l) < 1.0
+    headway = np.mean(gaps[-6:]) / v_l
+    assert 1.0 < headway < 3.0, headway
+
+
+def test_stops_before_red_light():
+    road = straight_road()
+    planner = make_planner("proposed", P)
+    s_e, v_e, a_e = 0.0, 12.0, 0.0
+    line = 60.0
+    for _ in range(40):
+        obs = observation(road, ego_s_m=s_e, ego_v_mps=v_e, ego_a_mps2=a_e, stop_lines=[red_light(road, line)])
+        res = planner.plan(obs)
+        assert not res.fallback, res.reason
+        assert res.behavior[-1].s_m < road.s(line)  # the plan itself ends before the line
+        s_new, v_e, a_e = _advance(res, 0.5)
+        s_e = s_new - road.s_offset_m
+        assert s_e < line
+        assert a_e > -3.5  # smooth, not an emergency stop
+    assert v_e < 0.3
+    assert line - 4.0 < s_e < line
+
+
+def test_lane_change_behind_slow_leader_only_when_left_lane_free():
+    road = straight_road(lanes_left=1)
+    slow = vehicle(road, "L", 30, v_mps=8)
+    planner = make_planner("proposed", P)
+    res = planner.plan(observation(road, ego_v_mps=12, agents=[slow], desired_speed_mps=15))
+    assert not res.fallback
+    assert res.behavior[1].action.startswith("lc_left")
+    assert res.behavior[-1].lane_offset == 1
+    assert res.cost_terms.lane_change > 0.0
+    assert set(np.unique(res.trajectory.lane_offset)) == {0, 1}
+    close = vehicle(road, "F", -3, 1, v_mps=14)
+    res = planner.plan(observation(road, ego_v_mps=12, agents=[slow, close], desired_speed_mps=15))
+    assert not res.fallback
+    assert not res.behavior[1].action.startswith("lc")
+    assert res.behavior[1].lane_offset == 0
+
+
+def test_waits_for_crossing_vehicle_with_right_of_way():
+    road = straight_road()
+    c = crossing_vehicle(road, "C", 40, dist_m=15, v_mps=8, ego_must_yield=True)
+    res = make_planner("proposed", P).plan(observation(road, ego_v_mps=10, agents=[c], desired_speed_mps=12))
+    assert not res.fallback
+    # the crossing agent needs ~ (15 - 2.7) / 9 .. (15 + 7.7) / 7 s to clear; with the 1 s buffer
+    # the ego must not reach the crossing (s = 40 - ~1.5 m) before t = 2 s
+    tr = res.trajectory
+    early = tr.t_s <= 2.0
+    assert np.all(tr.s_m[early] < road.s(40) - 2.0)
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_every_variant_plans_the_same_simple_problem(variant):
+    road = straight_road(lanes_left=1)
+    obs = observation(road, ego_v_mps=12, agents=[vehicle(road, "L", 30, v_mps=8)], desired_speed_mps=15)
+    res = make_planner(variant, P).plan(obs)
+    assert not res.fallback and res.reason == ""
+    assert len(res.behavior) == P.n_steps + 1
+    assert res.nodes_generated >= res.nodes_expanded > 0 and res.runtime_ms > 0
+    assert res.trajectory.t_s[-1] == pytest.approx(P.horizon_s)
+    assert np.all(res.trajectory.v_mps >= 0.0)
+
+
+def test_h_all_same_cost_as_h0():
+    road = straight_road()
+    obs = observation(road, ego_v_mps=12, agents=[vehicle(road, "L", 30, v_mps=10)], desired_speed_mps=15)
+    a = make_planner("proposed", P).plan(obs)
+    b = make_planner("proposed-h0", P).plan(obs)
+    assert a.cost == pytest.approx(b.cost, rel=1e-9)
+    assert a.nodes_expanded <= 0.6 * b.nodes_expanded
+
+
+def test_never_raises_deadline_and_broken_input_give_fallbacks():
+    road = straight_road()
+    obs = observation(road, ego_v_mps=12, agents=[vehicle(road, "L", 30, v_mps=10)], desired_speed_mps=15)
+    res = make_planner("passive", PlannerParams(deadline_ms=0.0)).plan(obs)
+    assert res.fallback and res.reason == "deadline"
+    assert res.trajectory.v_mps[-1] < 12.0
+    bad = Agent("X", float("nan"), 0.0, 0.0, 5.0, 0.0, 5.0, 1.8, Polyline(np.array([0.0, np.nan]), np.array([0.0, 1.0])))
+    obs_bad = observation(road, ego_v_mps=12, agents=[bad])
+    res = make_planner("proposed", P).plan(obs_bad)
+    assert isinstance(res.fallback, bool)  # returned, did not raise
+    assert len(res.trajectory) >= 1
