@@ -373,27 +373,32 @@ def run_ray(
 # ---------------------------------------------------------------- batch
 
 
+def job_for(spec: Any, variant: str, out_dir: Path, planning_period_s: float = 0.1) -> RunJob:
+    """The job of a sumo_scenarios.suite.RunSpec crossed with a variant."""
+    return RunJob(
+        scenario_path=str(spec.scenario_path),
+        scenario=str(spec.run_name),
+        scenario_name=str(spec.scenario_name),
+        category=str(spec.category),
+        seed=int(spec.seed),
+        variant=str(variant),
+        traffic_scale=float(spec.traffic_scale),
+        out_dir=str(out_dir),
+        planning_period_s=float(planning_period_s),
+    )
+
+
+def run_one(spec: Any, variant: str, out_dir: Path, planning_period_s: float = 0.1) -> dict[str, Any]:
+    """(RunSpec, variant, out_dir) -> runs.csv row, in this process (writes the step trace)."""
+    return execute(job_for(spec, variant, out_dir, planning_period_s))
+
+
 def _jobs_from_suite(
     suite: Any, variants: Sequence[str], out_dir: Path, planning_period_s: float
 ) -> list[RunJob]:
     from sumo_scenarios.suite import expand
 
-    jobs = []
-    for spec, variant in expand(suite, list(variants)):
-        jobs.append(
-            RunJob(
-                scenario_path=str(spec.scenario_path),
-                scenario=str(spec.run_name),
-                scenario_name=str(spec.scenario_name),
-                category=str(spec.category),
-                seed=int(spec.seed),
-                variant=str(variant),
-                traffic_scale=float(spec.traffic_scale),
-                out_dir=str(out_dir),
-                planning_period_s=planning_period_s,
-            )
-        )
-    return jobs
+    return [job_for(spec, v, out_dir, planning_period_s) for spec, v in expand(suite, list(variants))]
 
 
 def write_summary(out_dir: Path) -> Path:

@@ -288,6 +288,15 @@ def test_same_seed_same_row_and_trace(scenario_dir, tmp_path):
     for seed in (1, 2):
         f = f"steps/tiny_road__{seed}__sumo.csv"
         assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes()
+    # the same run in this process (the function both backends call) gives the same row
+    from runner.batch import run_one
+    from sumo_scenarios.suite import load_suite
+
+    spec = next(r for r in load_suite(suite).runs if r.seed == 2)
+    with RunsCsv(tmp_path / "c" / "runs.csv") as out:
+        out.append(run_one(spec, "sumo", tmp_path / "c"))
+    c = _runs(tmp_path / "c").drop(columns=list(NONDETERMINISTIC_COLUMNS))
+    pd.testing.assert_frame_equal(c, a[a["seed"] == "2"].reset_index(drop=True))
     summary = pd.read_csv(tmp_path / "a" / "summary.csv")
     assert list(summary["category"]) == ["all", "lane_change"] and list(summary["n_runs"]) == [2, 2]
 
