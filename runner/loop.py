@@ -75,7 +75,8 @@ def load_planner(variant: str) -> Any:
         from planner import variants as pv
     except ImportError as e:
         raise ValueError(
-            f"variant {variant!r} is not available: planner.variants not installed ({e}); valid: {SUMO_VARIANT}"
+            f"variant {variant!r} is not available: planner.variants not installed ({e}); "
+            f"valid: {SUMO_VARIANT}"
         ) from e
     valid = tuple(pv.VARIANTS)
     if variant not in valid:
@@ -94,12 +95,22 @@ def sample_trajectory(traj: Trajectory, t_s: float) -> tuple[float, float, float
     h = np.unwrap(np.asarray(traj.heading_rad, dtype=float))
     if t_s <= t[-1] or len(t) == 1:
         tt = min(max(t_s, t[0]), t[-1])
-        return (float(np.interp(tt, t, traj.x_m)), float(np.interp(tt, t, traj.y_m)), float(np.interp(tt, t, h)),
-                float(np.interp(tt, t, traj.v_mps)), float(np.interp(tt, t, traj.a_mps2)))
+        return (
+            float(np.interp(tt, t, traj.x_m)),
+            float(np.interp(tt, t, traj.y_m)),
+            float(np.interp(tt, t, h)),
+            float(np.interp(tt, t, traj.v_mps)),
+            float(np.interp(tt, t, traj.a_mps2)),
+        )
     dt = t_s - t[-1]
     v = max(0.0, float(traj.v_mps[-1]))
-    return (float(traj.x_m[-1] + v * dt * math.cos(h[-1])), float(traj.y_m[-1] + v * dt * math.sin(h[-1])),
-            float(h[-1]), v, 0.0)
+    return (
+        float(traj.x_m[-1] + v * dt * math.cos(h[-1])),
+        float(traj.y_m[-1] + v * dt * math.sin(h[-1])),
+        float(h[-1]),
+        v,
+        0.0,
+    )
 
 
 def _wrap(a: float) -> float:
@@ -186,8 +197,15 @@ def run_scenario(
         route_files.append(write_traffic_routes(scenario, work / "traffic.rou.xml", seed, scale=vph_factor))
     if scenario.routes is None:
         routes_scale = 1.0
-    cfg = SumoConfig(Path(scenario.network), tuple(route_files), seed=int(seed), step_length_s=STEP_LENGTH_S,
-                     error_log=work / "sumo-errors.log", demand_scale=routes_scale, gui=gui)
+    cfg = SumoConfig(
+        Path(scenario.network),
+        tuple(route_files),
+        seed=int(seed),
+        step_length_s=STEP_LENGTH_S,
+        error_log=work / "sumo-errors.log",
+        demand_scale=routes_scale,
+        gui=gui,
+    )
     ego_spec = scenario.ego
     accel_amp = float(getattr(scenario, "random_accel_mps2", 1.0))
     rng = np.random.default_rng([int(seed), 2])  # background accelerations; traffic uses [seed, 1]
@@ -199,9 +217,14 @@ def run_scenario(
     progress = 0.0
     try:
         with SumoSim(cfg) as sim:
-            ego = sim.add_ego(ego_spec.route, ego_spec.depart_lane, ego_spec.depart_pos_m,
-                              ego_spec.depart_speed_mps, controlled=planner is not None,
-                              desired_speed_mps=ego_spec.desired_speed_mps)
+            ego = sim.add_ego(
+                ego_spec.route,
+                ego_spec.depart_lane,
+                ego_spec.depart_pos_m,
+                ego_spec.depart_speed_mps,
+                controlled=planner is not None,
+                desired_speed_mps=ego_spec.desired_speed_mps,
+            )
             traj: Trajectory | None = None
             t_plan = -math.inf
             a_cmd = ego.a_mps2 if planner is None else 0.0
@@ -225,15 +248,23 @@ def run_scenario(
                             break
                         runtime_ms = (time.perf_counter() - t0) * 1e3
                         traj, t_plan = res.trajectory, now
-                        plan_fig = dict(planned=1, plan_runtime_ms=runtime_ms, nodes_expanded=res.nodes_expanded,
-                                        nodes_generated=res.nodes_generated, fallback=int(bool(res.fallback)),
-                                        plan_cost=float(res.cost))
+                        plan_fig = dict(
+                            planned=1,
+                            plan_runtime_ms=runtime_ms,
+                            nodes_expanded=res.nodes_expanded,
+                            nodes_generated=res.nodes_generated,
+                            fallback=int(bool(res.fallback)),
+                            plan_cost=float(res.cost),
+                        )
                     x, y, h, v, a_cmd = sample_trajectory(traj, now + STEP_LENGTH_S - t_plan)
                     sim.move_ego(x, y, h, v)
                 sim.apply_random_acceleration(rng, accel_amp, BACKGROUND_TRACKING_GAIN_1PS)
                 sim.step()
                 if not sim.has_vehicle(EGO_ID):
-                    if EGO_ID in sim.arrived_ids() or progress >= observer.route_length_m - 4 * GOAL_TOLERANCE_M:
+                    if (
+                        EGO_ID in sim.arrived_ids()
+                        or progress >= observer.route_length_m - 4 * GOAL_TOLERANCE_M
+                    ):
                         goal, reason = True, "goal"
                     else:
                         status, reason = "error", "SUMO removed the ego before its route end"
@@ -263,12 +294,18 @@ def run_scenario(
                 if sumo_hits or geo:
                     events.extend(sumo_hits)
                     t = sim.time_s()
-                    events.extend(CollisionEvent(t, EGO_ID, vid, "geometric", ego.lane_id, ego.lane_pos_m, "geometric")
-                                  for vid in geo)
-                    others = sorted({c.victim if c.collider == EGO_ID else c.collider for c in sumo_hits} | set(geo))
+                    events.extend(
+                        CollisionEvent(t, EGO_ID, vid, "geometric", ego.lane_id, ego.lane_pos_m, "geometric")
+                        for vid in geo
+                    )
+                    others = sorted(
+                        {c.victim if c.collider == EGO_ID else c.collider for c in sumo_hits} | set(geo)
+                    )
                     status = "collision"
-                    reason = f"ego collided with {', '.join(others)} at t={t:.1f} s (sumo: {len(sumo_hits)}, " \
-                             f"boxes: {len(geo)})"
+                    reason = (
+                        f"ego collided with {', '.join(others)} at t={t:.1f} s (sumo: {len(sumo_hits)}, "
+                        f"boxes: {len(geo)})"
+                    )
                     break
                 if progress >= observer.route_length_m - GOAL_TOLERANCE_M:
                     goal, reason = True, "goal"
@@ -281,20 +318,54 @@ def run_scenario(
     for col in ("planned", "fallback", "collisions", "collisions_geometric"):
         steps[col] = steps[col].fillna(0).astype(int)
     return RunOutcome(
-        scenario=name, variant=variant, seed=int(seed), steps=steps, status=status, reason=reason,
-        goal_reached=goal, sim_time_s=float(sim_time), progress_m=float(progress - (steps["s"].iloc[0] if len(steps) else 0.0)),
-        route_length_m=float(observer.route_length_m), desired_speed_mps=float(ego_spec.desired_speed_mps),
-        wall_s=time.perf_counter() - wall0, collision_events=events, background_collisions=background,
+        scenario=name,
+        variant=variant,
+        seed=int(seed),
+        steps=steps,
+        status=status,
+        reason=reason,
+        goal_reached=goal,
+        sim_time_s=float(sim_time),
+        progress_m=float(progress - (steps["s"].iloc[0] if len(steps) else 0.0)),
+        route_length_m=float(observer.route_length_m),
+        desired_speed_mps=float(ego_spec.desired_speed_mps),
+        wall_s=time.perf_counter() - wall0,
+        collision_events=events,
+        background_collisions=background,
     )
 
 
-def _row(sim: SumoSim, ego: VehicleState, a: float, jerk: float, s: float, yaw_rate: float,
-         sumo_hits: list[CollisionEvent], geo: list[str]) -> dict[str, Any]:
+def _row(
+    sim: SumoSim,
+    ego: VehicleState,
+    a: float,
+    jerk: float,
+    s: float,
+    yaw_rate: float,
+    sumo_hits: list[CollisionEvent],
+    geo: list[str],
+) -> dict[str, Any]:
     return dict(
-        t=round(sim.time_s(), 6), x=ego.x_m, y=ego.y_m, heading=ego.heading_rad, v=ego.v_mps, a=a, jerk=jerk,
-        lane=ego.lane_id, s=s, d=ego.lateral_offset_m, a_lat=ego.v_mps * yaw_rate, yaw_rate=yaw_rate,
-        ttc_s=ttc_to_leader(sim, ego), collisions=len(sumo_hits), collisions_geometric=len(geo),
-        planned=0, plan_runtime_ms=math.nan, nodes_expanded=math.nan, nodes_generated=math.nan, fallback=0,
+        t=round(sim.time_s(), 6),
+        x=ego.x_m,
+        y=ego.y_m,
+        heading=ego.heading_rad,
+        v=ego.v_mps,
+        a=a,
+        jerk=jerk,
+        lane=ego.lane_id,
+        s=s,
+        d=ego.lateral_offset_m,
+        a_lat=ego.v_mps * yaw_rate,
+        yaw_rate=yaw_rate,
+        ttc_s=ttc_to_leader(sim, ego),
+        collisions=len(sumo_hits),
+        collisions_geometric=len(geo),
+        planned=0,
+        plan_runtime_ms=math.nan,
+        nodes_expanded=math.nan,
+        nodes_generated=math.nan,
+        fallback=0,
         plan_cost=math.nan,
     )
 

@@ -98,7 +98,9 @@ def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
 
 
-def project(x: np.ndarray, y: np.ndarray, cum: np.ndarray, px: float, py: float) -> tuple[float, float, float]:
+def project(
+    x: np.ndarray, y: np.ndarray, cum: np.ndarray, px: float, py: float
+) -> tuple[float, float, float]:
     """(s, d, distance) of point p on the polyline; d positive to the left."""
     x0, y0 = x[:-1], y[:-1]
     dx, dy = np.diff(x), np.diff(y)
@@ -111,7 +113,11 @@ def project(x: np.ndarray, y: np.ndarray, cum: np.ndarray, px: float, py: float)
     seg = math.sqrt(seg2[i])
     s = float(cum[i] + u[i] * seg)
     cross = dx[i] * (py - y0[i]) - dy[i] * (px - x0[i])
-    return s, float(math.copysign(math.sqrt(dist2[i]), cross) if cross != 0 else 0.0), float(math.sqrt(dist2[i]))
+    return (
+        s,
+        float(math.copysign(math.sqrt(dist2[i]), cross) if cross != 0 else 0.0),
+        float(math.sqrt(dist2[i])),
+    )
 
 
 def cut(x: np.ndarray, y: np.ndarray, cum: np.ndarray, s0: float, s1: float) -> tuple[np.ndarray, np.ndarray]:
@@ -256,11 +262,16 @@ class LaneGraph:
         for ln in self.passenger_lanes(prev_edge):
             for c in ln.getOutgoing():
                 if c.getToLane() is target:
-                    jump = float(np.hypot(*(np.asarray(ln.getShape()[-1]) - np.asarray(target.getShape()[0]))))
+                    jump = float(
+                        np.hypot(*(np.asarray(ln.getShape()[-1]) - np.asarray(target.getShape()[0])))
+                    )
                     if best is None or jump < best[0]:
                         best = (jump, c)
-        res = None if best is None else _Step(best[1], best[1].getFromLane().getID(),
-                                               self.via_chain(best[1]), lane_id)
+        res = (
+            None
+            if best is None
+            else _Step(best[1], best[1].getFromLane().getID(), self.via_chain(best[1]), lane_id)
+        )
         self._steps[key] = res
         return res
 
@@ -268,8 +279,15 @@ class LaneGraph:
         return any(c.getToLane().getEdge().getID() == edge_id for c in lane.getOutgoing())
 
     # ---- chains ----------------------------------------------------------------------------------
-    def chain(self, lane_id: str, route: tuple[str, ...], k: int, need_m: float,
-              behind_m: float = 0.0, lane_s_m: float = 0.0) -> _Chain:
+    def chain(
+        self,
+        lane_id: str,
+        route: tuple[str, ...],
+        k: int,
+        need_m: float,
+        behind_m: float = 0.0,
+        lane_s_m: float = 0.0,
+    ) -> _Chain:
         """Lanes from `lane_id` (on route edge k, or inside the junction after it) along the route.
 
         Reaches at least `need_m` beyond the start of `lane_id` (or the route end). With
@@ -321,7 +339,9 @@ class LaneGraph:
         X, Y = np.concatenate(xs), np.concatenate(ys)
         return _Chain(lanes, starts, X, Y, _cum(X, Y), conns, ends)
 
-    def _backward(self, lane_id: str, route: tuple[str, ...], k: int) -> tuple[list[str], list[tuple[Any, int]]]:
+    def _backward(
+        self, lane_id: str, route: tuple[str, ...], k: int
+    ) -> tuple[list[str], list[tuple[Any, int]]]:
         if lane_id.startswith(":"):
             c = self.connection_of_internal(lane_id)
             if c is None:
@@ -346,8 +366,13 @@ def lane_graph(net_file: str) -> LaneGraph:
 class Observer:
     """Builds the ego's Observation from a running SumoSim, along the ego's planned route."""
 
-    def __init__(self, net_file: str | Path, ego_route: tuple[str, ...], desired_speed_mps: float,
-                 params: ObserverParams = ObserverParams()) -> None:
+    def __init__(
+        self,
+        net_file: str | Path,
+        ego_route: tuple[str, ...],
+        desired_speed_mps: float,
+        params: ObserverParams = ObserverParams(),
+    ) -> None:
         self.graph = lane_graph(str(Path(net_file).resolve()))
         self.route = tuple(ego_route)
         self.desired_speed_mps = float(desired_speed_mps)
@@ -393,8 +418,9 @@ class Observer:
         return self._offsets[k] + lane_pos_m
 
     # ---- the observation -------------------------------------------------------------------------
-    def observe(self, sim: SumoSim, *, ego_accel_mps2: float | None = None,
-                previous: Trajectory | None = None) -> Observation:
+    def observe(
+        self, sim: SumoSim, *, ego_accel_mps2: float | None = None, previous: Trajectory | None = None
+    ) -> Observation:
         p = self.params
         g = self.graph
         ev = sim.vehicle(EGO_ID)
@@ -403,7 +429,9 @@ class Observer:
         lx, ly, lcum = g.shape(ev.lane_id)
         s_lane, _, _ = project(lx, ly, lcum, ev.x_m, ev.y_m)
         ahead = max(ev.v_mps, 0.0) * p.path_horizon_s + p.path_margin_m
-        ch = g.chain(ev.lane_id, self.route, k, need_m=s_lane + ahead, behind_m=p.path_behind_m, lane_s_m=s_lane)
+        ch = g.chain(
+            ev.lane_id, self.route, k, need_m=s_lane + ahead, behind_m=p.path_behind_m, lane_s_m=s_lane
+        )
         i_ego = ch.lanes.index(ev.lane_id)
         s_ego = ch.starts[i_ego] + s_lane
         X, Y, C = ch.x, ch.y, ch.cum
@@ -432,10 +460,17 @@ class Observer:
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
         ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, ev.v_mps, a, ev.length_m, ev.width_m)
         return Observation(
-            time_s=sim.time_s(), ego=ego, reference_path=Polyline(px, py), lanes=lanes, agents=agents,
+            time_s=sim.time_s(),
+            ego=ego,
+            reference_path=Polyline(px, py),
+            lanes=lanes,
+            agents=agents,
             desired_speed_mps=self.desired_speed_mps,
-            speed_limit_mps=float(g.lane(ev.lane_id).getSpeed()), goal_s_m=goal,
-            stop_lines=stop_lines, junctions=junctions, previous=previous,
+            speed_limit_mps=float(g.lane(ev.lane_id).getSpeed()),
+            goal_s_m=goal,
+            stop_lines=stop_lines,
+            junctions=junctions,
+            previous=previous,
         )
 
     def _bands(self, ch: _Chain, starts: list[float], length: float) -> tuple[LaneBand, ...]:
@@ -450,11 +485,15 @@ class Observer:
             lane = g.lane(lid)
             edge_id = lane.getEdge().getID()
             if prev_path_lane is not None:  # a jump: the path did not follow the previous lane
-                jumped = [c for c, _ in ch.conns if c.getToLane() is lane and c.getFromLane() is not prev_path_lane]
+                jumped = [
+                    c for c, _ in ch.conns if c.getToLane() is lane and c.getFromLane() is not prev_path_lane
+                ]
                 if jumped:
                     prev_lanes = g.passenger_lanes(prev_path_lane.getEdge().getID())
                     rank = {ln.getID(): r for r, ln in enumerate(prev_lanes)}
-                    shift += rank.get(jumped[0].getFromLane().getID(), 0) - rank.get(prev_path_lane.getID(), 0)
+                    shift += rank.get(jumped[0].getFromLane().getID(), 0) - rank.get(
+                        prev_path_lane.getID(), 0
+                    )
             a = 0.0 if not (open_ or done) else max(0.0, starts[i])
             b = length if n == len(normal) - 1 else min(length, starts[i] + float(g.shape(lid)[2][-1]))
             if b <= a:
@@ -472,9 +511,9 @@ class Observer:
             for r, ln in enumerate(lanes):
                 off = r - me + shift
                 if r >= me:
-                    d = sum(widths[me:r + 1]) - 0.5 * (widths[me] + widths[r])
+                    d = sum(widths[me : r + 1]) - 0.5 * (widths[me] + widths[r])
                 else:
-                    d = -(sum(widths[r:me + 1]) - 0.5 * (widths[me] + widths[r]))
+                    d = -(sum(widths[r : me + 1]) - 0.5 * (widths[me] + widths[r]))
                 cont = True if next_edge is None else g.connects_to_edge(ln, next_edge)
                 seen.add(off)
                 prev = open_.get(off)
@@ -482,8 +521,12 @@ class Observer:
                     band, prev_ln = prev
                     linked = any(c.getToLane() is ln for c in prev_ln.getOutgoing()) or prev_ln is ln
                     if linked and abs(band.d_center_m - d) <= tol:
-                        open_[off] = (LaneBand(off, band.s_start_m, b, band.d_center_m, band.width_m, cont,
-                                               band.lane_id), ln)
+                        open_[off] = (
+                            LaneBand(
+                                off, band.s_start_m, b, band.d_center_m, band.width_m, cont, band.lane_id
+                            ),
+                            ln,
+                        )
                         continue
                     done.append(band)
                 open_[off] = (LaneBand(off, a, b, d, widths[r], cont, ln.getID()), ln)
@@ -502,8 +545,9 @@ class Observer:
                 return state[idx]
         return conn.getState() or "M"
 
-    def _right_of_way(self, sim: SumoSim, ch: _Chain, starts: list[float], s_ego: float,
-                      ego_lane: str) -> tuple[tuple[StopLine, ...], tuple[JunctionInfo, ...], tuple | None]:
+    def _right_of_way(
+        self, sim: SumoSim, ch: _Chain, starts: list[float], s_ego: float, ego_lane: str
+    ) -> tuple[tuple[StopLine, ...], tuple[JunctionInfo, ...], tuple | None]:
         g = self.graph
         stops: list[StopLine] = []
         juncs: list[JunctionInfo] = []
@@ -546,7 +590,7 @@ class Observer:
             return ()
         d2 = (xy[:, 0] - ev.x_m) ** 2 + (xy[:, 1] - ev.y_m) ** 2
         out: list[Agent] = []
-        for j in np.nonzero(d2 <= p.agent_radius_m ** 2)[0]:
+        for j in np.nonzero(d2 <= p.agent_radius_m**2)[0]:
             vid = ids[int(j)]
             if vid == EGO_ID:
                 continue
@@ -565,12 +609,27 @@ class Observer:
             s1 = min(float(ch.cum[-1]), s0 + need)
             if s1 - s0 < 0.5:  # at the end of its route: a short stub along its heading
                 hx, hy = math.cos(av.heading_rad), math.sin(av.heading_rad)
-                path = Polyline(np.array([av.x_m, av.x_m + need * hx]), np.array([av.y_m, av.y_m + need * hy]))
+                path = Polyline(
+                    np.array([av.x_m, av.x_m + need * hx]), np.array([av.y_m, av.y_m + need * hy])
+                )
             else:
                 path = Polyline(*cut(ch.x, ch.y, ch.cum, s0, s1))
             must_yield = self._must_yield(sim, av, ch, ego_junction)
-            out.append(Agent(vid, av.x_m, av.y_m, av.heading_rad, av.v_mps, av.a_mps2, av.length_m, av.width_m,
-                             path, must_yield, av.lane_id))
+            out.append(
+                Agent(
+                    vid,
+                    av.x_m,
+                    av.y_m,
+                    av.heading_rad,
+                    av.v_mps,
+                    av.a_mps2,
+                    av.length_m,
+                    av.width_m,
+                    path,
+                    must_yield,
+                    av.lane_id,
+                )
+            )
         return tuple(out)
 
     def _must_yield(self, sim: SumoSim, av: VehicleState, ch: _Chain, ego_junction: tuple | None) -> bool:

@@ -31,8 +31,16 @@ EGO_LENGTH_M = 5.0
 EGO_WIDTH_M = 1.8
 
 _SUBSCRIBED_VARS = (
-    tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_ACCELERATION, tc.VAR_LANE_ID,
-    tc.VAR_LANE_INDEX, tc.VAR_LANEPOSITION, tc.VAR_LANEPOSITION_LAT, tc.VAR_ROAD_ID, tc.VAR_ROUTE_INDEX,
+    tc.VAR_POSITION,
+    tc.VAR_ANGLE,
+    tc.VAR_SPEED,
+    tc.VAR_ACCELERATION,
+    tc.VAR_LANE_ID,
+    tc.VAR_LANE_INDEX,
+    tc.VAR_LANEPOSITION,
+    tc.VAR_LANEPOSITION_LAT,
+    tc.VAR_ROAD_ID,
+    tc.VAR_ROUTE_INDEX,
     tc.VAR_ALLOWED_SPEED,
 )
 
@@ -76,11 +84,25 @@ class SumoConfig:
     def command(self) -> list[str]:
         binary = Path(_sumo_pkg.SUMO_HOME) / "bin" / ("sumo-gui" if self.gui else "sumo")
         cmd = [
-            str(binary), "--net-file", str(self.net_file),
-            "--step-length", f"{self.step_length_s:g}", "--seed", str(int(self.seed)),
-            "--collision.action", "warn", "--collision.check-junctions", "true",
-            "--collision.mingap-factor", "0", "--time-to-teleport", "-1",
-            "--no-step-log", "true", "--no-warnings", "true",
+            str(binary),
+            "--net-file",
+            str(self.net_file),
+            "--step-length",
+            f"{self.step_length_s:g}",
+            "--seed",
+            str(int(self.seed)),
+            "--collision.action",
+            "warn",
+            "--collision.check-junctions",
+            "true",
+            "--collision.mingap-factor",
+            "0",
+            "--time-to-teleport",
+            "-1",
+            "--no-step-log",
+            "true",
+            "--no-warnings",
+            "true",
         ]
         if self.route_files:
             cmd += ["--route-files", ",".join(str(p) for p in self.route_files)]
@@ -249,9 +271,19 @@ class SumoSim:
         length, width = self._static[vid]
         x, y = r[tc.VAR_POSITION]
         return VehicleState(
-            vid, float(x), float(y), enu_rad_from_nav_deg(r[tc.VAR_ANGLE]), float(r[tc.VAR_SPEED]),
-            float(r[tc.VAR_ACCELERATION]), length, width, r[tc.VAR_LANE_ID], int(r[tc.VAR_LANE_INDEX]),
-            float(r[tc.VAR_LANEPOSITION]), float(r[tc.VAR_LANEPOSITION_LAT]), r[tc.VAR_ROAD_ID],
+            vid,
+            float(x),
+            float(y),
+            enu_rad_from_nav_deg(r[tc.VAR_ANGLE]),
+            float(r[tc.VAR_SPEED]),
+            float(r[tc.VAR_ACCELERATION]),
+            length,
+            width,
+            r[tc.VAR_LANE_ID],
+            int(r[tc.VAR_LANE_INDEX]),
+            float(r[tc.VAR_LANEPOSITION]),
+            float(r[tc.VAR_LANEPOSITION_LAT]),
+            r[tc.VAR_ROAD_ID],
             int(r[tc.VAR_ROUTE_INDEX]),
         )
 
@@ -286,7 +318,9 @@ class SumoSim:
 
     def next_tls(self, vid: str) -> list[TlsAhead]:
         with self._sorted_errors(f"getNextTLS({vid})"):
-            return [TlsAhead(t[0], int(t[1]), float(t[2]), str(t[3])) for t in self._api.vehicle.getNextTLS(vid)]
+            return [
+                TlsAhead(t[0], int(t[1]), float(t[2]), str(t[3])) for t in self._api.vehicle.getNextTLS(vid)
+            ]
 
     def tls_state(self, tls_id: str) -> str:
         """The red-yellow-green string of a traffic light (one char per link index), per step."""
@@ -335,11 +369,18 @@ class SumoSim:
                 api.vehicletype.setImperfection(EGO_TYPE_ID, 0.0)
                 api.vehicletype.setMaxSpeed(EGO_TYPE_ID, desired_speed_mps)
                 limits = [api.lane.getMaxSpeed(f"{e}_0") for e in route]
-                api.vehicletype.setSpeedFactor(EGO_TYPE_ID, max(1.0, desired_speed_mps / max(1e-3, min(limits))))
+                api.vehicletype.setSpeedFactor(
+                    EGO_TYPE_ID, max(1.0, desired_speed_mps / max(1e-3, min(limits)))
+                )
             api.route.add(EGO_ROUTE_ID, list(route))
             api.vehicle.add(
-                EGO_ID, EGO_ROUTE_ID, typeID=EGO_TYPE_ID, depart="now", departLane=str(int(depart_lane)),
-                departPos=f"{depart_pos_m:.3f}", departSpeed=f"{max(0.0, depart_speed_mps):.3f}",
+                EGO_ID,
+                EGO_ROUTE_ID,
+                typeID=EGO_TYPE_ID,
+                depart="now",
+                departLane=str(int(depart_lane)),
+                departPos=f"{depart_pos_m:.3f}",
+                departSpeed=f"{max(0.0, depart_speed_mps):.3f}",
             )
             if controlled:
                 api.vehicle.setSpeedMode(EGO_ID, 0)
@@ -375,9 +416,9 @@ class SumoSim:
         road = st[tc.VAR_ROAD_ID]
         if road.startswith(":") or road not in self._ego_route:
             return
-        want = self._ego_route[self._ego_route.index(road):]
+        want = self._ego_route[self._ego_route.index(road) :]
         with self._sorted_errors("setRoute(ego)"):
-            have = tuple(self._api.vehicle.getRoute(EGO_ID))[int(st[tc.VAR_ROUTE_INDEX]):]
+            have = tuple(self._api.vehicle.getRoute(EGO_ID))[int(st[tc.VAR_ROUTE_INDEX]) :]
             if have != want:
                 self._api.vehicle.setRoute(EGO_ID, list(want))
 
@@ -385,14 +426,28 @@ class SumoSim:
         with self._sorted_errors(f"remove({vid})"):
             self._api.vehicle.remove(vid)
 
-    def add_vehicle(self, vid: str, route: Sequence[str], depart_lane: int, depart_pos_m: float,
-                    depart_speed_mps: float, type_id: str = "DEFAULT_VEHTYPE") -> None:
+    def add_vehicle(
+        self,
+        vid: str,
+        route: Sequence[str],
+        depart_lane: int,
+        depart_pos_m: float,
+        depart_speed_mps: float,
+        type_id: str = "DEFAULT_VEHTYPE",
+    ) -> None:
         """Insert another vehicle now (tests and scripted obstacles)."""
         with self._sorted_errors(f"add({vid})"):
             rid = f"gbmp_route_{vid}"
             self._api.route.add(rid, list(route))
-            self._api.vehicle.add(vid, rid, typeID=type_id, depart="now", departLane=str(depart_lane),
-                                  departPos=f"{depart_pos_m:.3f}", departSpeed=f"{depart_speed_mps:.3f}")
+            self._api.vehicle.add(
+                vid,
+                rid,
+                typeID=type_id,
+                depart="now",
+                departLane=str(depart_lane),
+                departPos=f"{depart_pos_m:.3f}",
+                departSpeed=f"{depart_speed_mps:.3f}",
+            )
 
     def set_speed(self, vid: str, v_mps: float) -> None:
         """Fix a vehicle's speed (-1 gives control back to its car-following model)."""
@@ -404,9 +459,13 @@ class SumoSim:
             self._api.vehicle.setSpeedMode(vid, mode)
 
     # ---- background rule -------------------------------------------------------------------------
-    def apply_random_acceleration(self, rng: np.random.Generator, amplitude_mps2: float,
-                                  tracking_gain_1ps: float = 0.5,
-                                  exclude: frozenset[str] = frozenset({EGO_ID})) -> int:
+    def apply_random_acceleration(
+        self,
+        rng: np.random.Generator,
+        amplitude_mps2: float,
+        tracking_gain_1ps: float = 0.5,
+        exclude: frozenset[str] = frozenset({EGO_ID}),
+    ) -> int:
         """The paper's background rule: every other vehicle draws e ~ U[-x, x] for the next step.
 
         Commanded as setAcceleration(id, a, step) with SUMO's default speedMode 31, so SUMO's
@@ -425,7 +484,7 @@ class SumoSim:
         acc = rng.uniform(-amplitude_mps2, amplitude_mps2, size=len(ids))
         dt = self.step_length_s
         with self._sorted_errors("setAcceleration"):
-            for vid, e in zip(ids, acc):
+            for vid, e in zip(ids, acc, strict=False):
                 a = float(e)
                 if tracking_gain_1ps > 0.0:
                     r = self._sub[vid]

@@ -34,6 +34,7 @@ from sumo_scenarios.network import load_network
 
 PASSENGER = "passenger"
 VTYPE_ID = "gbmp_bg"
+INSERT_AFTER_EGO_S = 0.1
 
 
 @dataclass(frozen=True)
@@ -68,14 +69,16 @@ class TrafficPlan:
 
 
 def _passenger_edges(net: Any) -> list[Any]:
-    return sorted((e for e in net.getEdges() if e.getFunction() != "internal" and e.allows(PASSENGER)),
-                  key=lambda e: e.getID())
+    return sorted(
+        (e for e in net.getEdges() if e.getFunction() != "internal" and e.allows(PASSENGER)),
+        key=lambda e: e.getID(),
+    )
 
 
 def _sample(shape: list[tuple[float, float]], step_m: float) -> np.ndarray:
     pts = np.asarray(shape, dtype=float)[:, :2]
     out = [pts[:1]]
-    for a, b in zip(pts[:-1], pts[1:]):
+    for a, b in zip(pts[:-1], pts[1:], strict=False):
         n = max(1, int(math.ceil(float(np.hypot(*(b - a))) / step_m)))
         out.append(a + (b - a) * (np.arange(1, n + 1)[:, None] / n))
     return np.concatenate(out)
@@ -127,8 +130,10 @@ def _routes_through(area: list[Any], ego_route: tuple[str, ...], max_routes: int
             while path[-1] != src:
                 path.append(prev[path[-1]])
             found.append((dist[dst], tuple(reversed(path))))
+
     def interacts(r: tuple[str, ...]) -> bool:
         return bool(ego_edges.intersection(r)) or any(n in ego_nodes for e in r for n in node_of[e])
+
     keep = [x for x in found if interacts(x[1]) and x[1] != tuple(ego_route)]
     if not keep:
         keep = found
@@ -136,7 +141,9 @@ def _routes_through(area: list[Any], ego_route: tuple[str, ...], max_routes: int
     return [r for _, r in keep[:max_routes]]
 
 
-def plan_traffic(scenario: Any, seed: int, scale: float = 1.0, params: TrafficParams = TrafficParams()) -> TrafficPlan:
+def plan_traffic(
+    scenario: Any, seed: int, scale: float = 1.0, params: TrafficParams = TrafficParams()
+) -> TrafficPlan:
     """The background vehicles for a scenario with `[traffic]` (see the module docstring)."""
     if scenario.traffic is None:
         return TrafficPlan((), (), ())
@@ -163,15 +170,22 @@ def plan_traffic(scenario: Any, seed: int, scale: float = 1.0, params: TrafficPa
     for r in routes:
         for i, e in enumerate(r):
             on_edge.setdefault(e, []).append(r[i:])
-    ego_edge, ego_lane, ego_pos = ego_route[0], int(scenario.ego.depart_lane), float(scenario.ego.depart_pos_m)
+    ego_edge, ego_lane, ego_pos = (
+        ego_route[0],
+        int(scenario.ego.depart_lane),
+        float(scenario.ego.depart_pos_m),
+    )
     for eid in sorted(on_edge):
         edge = net.getEdge(eid)
         suffixes = sorted(set(on_edge[eid]))
         for lane in edge.getLanes():
             if not lane.allows(PASSENGER):
                 continue
-            fits = [r for r in suffixes if len(r) == 1 or any(c.getToLane().getEdge().getID() == r[1]
-                                                              for c in lane.getOutgoing())]
+            fits = [
+                r
+                for r in suffixes
+                if len(r) == 1 or any(c.getToLane().getEdge().getID() == r[1] for c in lane.getOutgoing())
+            ]
             if not fits:
                 continue
             q_lane = max(q_vph / max(1, len(edge.getLanes())), 1.0)
@@ -188,29 +202,37 @@ def plan_traffic(scenario: Any, seed: int, scale: float = 1.0, params: TrafficPa
                     r = fits[int(rng.integers(len(fits)))]
                     vehicles.append((0.0, r, str(lane.getIndex()), f"{pos:.1f}"))
                 pos += spacing * float(rng.uniform(0.7, 1.3))
+    # depart no earlier than 0.1 s: SUMO inserts the ego (added at t = 0) first, so generated
+    # vehicles never take its depart place
+    vehicles = [(max(t, INSERT_AFTER_EGO_S), r, lane, pos) for t, r, lane, pos in vehicles]
     vehicles.sort(key=lambda v: v[0])  # stable: initial population first, in edge/lane order
     out = tuple(BackgroundVehicle(f"bg.{i}", t, r, lane, pos) for i, (t, r, lane, pos) in enumerate(vehicles))
     return TrafficPlan(tuple(e.getID() for e in area), tuple(routes), out)
 
 
-def write_traffic_routes(scenario: Any, out_path: Path, seed: int, scale: float = 1.0,
-                         params: TrafficParams = TrafficParams()) -> Path:
+def write_traffic_routes(
+    scenario: Any, out_path: Path, seed: int, scale: float = 1.0, params: TrafficParams = TrafficParams()
+) -> Path:
     """Write the generated traffic of `scenario` to `out_path` (.rou.xml) and return the path."""
     plan = plan_traffic(scenario, seed, scale, params)
     route_ids: dict[tuple[str, ...], str] = {}
     for r in (*plan.routes, *(v.route for v in plan.vehicles)):
         route_ids.setdefault(r, f"bg_route{len(route_ids)}")
-    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
-             f"<!-- gbmp generated background traffic: scenario {scenario.name}, seed {seed}, scale {scale:g} -->",
-             "<routes>",
-             f'    <vType id="{VTYPE_ID}" vClass="passenger" length="{params.length_m}" width="{params.width_m}" '
-             f'sigma="{params.sigma}" speedDev="{params.speed_dev}"/>']
+    lines = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f"<!-- gbmp generated background traffic: scenario {scenario.name}, seed {seed}, scale {scale:g} -->",
+        "<routes>",
+        f'    <vType id="{VTYPE_ID}" vClass="passenger" length="{params.length_m}" width="{params.width_m}" '
+        f'sigma="{params.sigma}" speedDev="{params.speed_dev}"/>',
+    ]
     for r, rid in route_ids.items():
         lines.append(f"    <route id={quoteattr(rid)} edges={quoteattr(' '.join(r))}/>")
     for v in plan.vehicles:
-        lines.append(f'    <vehicle id="{v.id}" type="{VTYPE_ID}" route="{route_ids[v.route]}" '
-                     f'depart="{v.depart_s:.1f}" departLane="{v.depart_lane}" departPos="{v.depart_pos}" '
-                     f'departSpeed="max"/>')
+        lines.append(
+            f'    <vehicle id="{v.id}" type="{VTYPE_ID}" route="{route_ids[v.route]}" '
+            f'depart="{v.depart_s:.1f}" departLane="{v.depart_lane}" departPos="{v.depart_pos}" '
+            f'departSpeed="max"/>'
+        )
     lines.append("</routes>")
     out_path = Path(out_path)
     out_path.parent.mkdir(parents=True, exist_ok=True)

@@ -22,7 +22,15 @@ NETS = Path(__file__).resolve().parent / "nets"
 ROOT = Path(__file__).resolve().parents[2]
 A10KW = ROOT / "sumo_scenarios" / "networks" / "a10kw" / "osm.net.xml.gz"
 # Entry 151495035#2 (2 lanes) -> once around most of the roundabout -> exit 4935288.
-A10_ROUNDABOUT_ROUTE = ("151495035#2", "253109041", "253109045", "253109042", "253109039", "253109043", "4935288")
+A10_ROUNDABOUT_ROUTE = (
+    "151495035#2",
+    "253109041",
+    "253109045",
+    "253109042",
+    "253109039",
+    "253109043",
+    "4935288",
+)
 
 
 def _build_cross() -> Path:
@@ -31,10 +39,21 @@ def _build_cross() -> Path:
         import sumo
 
         subprocess.run(
-            [str(Path(sumo.SUMO_HOME) / "bin" / "netconvert"), "--node-files", str(NETS / "cross.nod.xml"),
-             "--edge-files", str(NETS / "cross.edg.xml"), "--no-turnarounds", "true",
-             "--output-file", str(net), "--no-warnings", "true"],
-            check=True, capture_output=True,
+            [
+                str(Path(sumo.SUMO_HOME) / "bin" / "netconvert"),
+                "--node-files",
+                str(NETS / "cross.nod.xml"),
+                "--edge-files",
+                str(NETS / "cross.edg.xml"),
+                "--no-turnarounds",
+                "true",
+                "--output-file",
+                str(net),
+                "--no-warnings",
+                "true",
+            ],
+            check=True,
+            capture_output=True,
         )
     return net
 
@@ -51,13 +70,35 @@ def a10_net() -> Path:
     return A10KW
 
 
-def make_scenario(net: Path, route: tuple[str, ...], *, lane: int = 0, pos: float = 10.0, speed: float = 10.0,
-                  desired: float = 12.0, duration: float = 30.0, seed: int = 1, vph: float | None = None,
-                  accel: float = 1.0, routes: Path | None = None, name: str = "test") -> Scenario:
+def make_scenario(
+    net: Path,
+    route: tuple[str, ...],
+    *,
+    lane: int = 0,
+    pos: float = 10.0,
+    speed: float = 10.0,
+    desired: float = 12.0,
+    duration: float = 30.0,
+    seed: int = 1,
+    vph: float | None = None,
+    accel: float = 1.0,
+    routes: Path | None = None,
+    name: str = "test",
+) -> Scenario:
     traffic = TrafficSpec(vph, accel) if vph is not None else None
-    return Scenario(name=name, category="intersection", network=Path(net), routes=routes, duration_s=duration,
-                    seed=seed, ego=EgoSpec(tuple(route), lane, pos, speed, desired), traffic=traffic,
-                    manifest_path=Path(net), folder=Path(net).parent, random_accel_mps2=accel)
+    return Scenario(
+        name=name,
+        category="intersection",
+        network=Path(net),
+        routes=routes,
+        duration_s=duration,
+        seed=seed,
+        ego=EgoSpec(tuple(route), lane, pos, speed, desired),
+        traffic=traffic,
+        manifest_path=Path(net),
+        folder=Path(net).parent,
+        random_accel_mps2=accel,
+    )
 
 
 @dataclasses.dataclass
@@ -88,8 +129,10 @@ class PathFollower:
             # afterwards the path is the target lane and d (now of the other sign) goes to 0
             side = math.copysign(1.0, self.target_offset)
             switched = d0 * side < -0.1
-            band = next((b for b in obs.lanes if b.offset == self.target_offset and b.s_start_m <= s0 <= b.s_end_m),
-                        None)
+            band = next(
+                (b for b in obs.lanes if b.offset == self.target_offset and b.s_start_m <= s0 <= b.s_end_m),
+                None,
+            )
             d_goal = 0.0 if switched or band is None else band.d_center_m
             begin = max(obs.time_s, self.lc_start_s)
             end_t = self.lc_start_s + self.lc_duration_s
@@ -102,8 +145,18 @@ class PathFollower:
         y = np.interp(s, cum, py) + np.cos(theta) * d
         heading = np.unwrap(np.arctan2(np.gradient(y), np.gradient(x)))
         n = len(t)
-        traj = Trajectory(t, x, y, heading, np.full(n, self.speed_mps), np.zeros(n), np.zeros(n), s, d,
-                          np.zeros(n, dtype=int))
+        traj = Trajectory(
+            t,
+            x,
+            y,
+            heading,
+            np.full(n, self.speed_mps),
+            np.zeros(n),
+            np.zeros(n),
+            s,
+            d,
+            np.zeros(n, dtype=int),
+        )
         return PlanResult(traj, (), 0.0, CostTerms(), 1, 1, 0.0, False)
 
 
@@ -115,11 +168,11 @@ def path_follower() -> type[PathFollower]:
 def write_obstacle_routes(path: Path, edge_route: tuple[str, ...], lane: int, stop_pos_m: float) -> Path:
     """A route file with one vehicle 'obstacle' parked (stopped) on `lane` at `stop_pos_m`."""
     path.write_text(
-        '<routes>\n'
+        "<routes>\n"
         f'  <route id="obst_r" edges="{" ".join(edge_route)}"/>\n'
-        f'  <vehicle id="obstacle" route="obst_r" depart="0" departLane="{lane}" departPos="{stop_pos_m - 5:.1f}"'
-        ' departSpeed="0">\n'
+        f'  <vehicle id="obstacle" route="obst_r" depart="0" departLane="{lane}" '
+        f'departPos="{stop_pos_m - 5:.1f}" departSpeed="0">\n'
         f'    <stop lane="{edge_route[0]}_{lane}" endPos="{stop_pos_m:.1f}" duration="10000"/>\n'
-        '  </vehicle>\n</routes>\n'
+        "  </vehicle>\n</routes>\n"
     )
     return path

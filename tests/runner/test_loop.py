@@ -83,8 +83,9 @@ def _same_traces(a: pd.DataFrame, b: pd.DataFrame) -> bool:
 
 
 def test_same_seed_reproduces_the_trace_and_other_seeds_differ(a10_net: Path, tmp_path: Path) -> None:
-    sc = make_scenario(a10_net, A10_ROUNDABOUT_ROUTE, lane=0, pos=20.0, speed=8.0, desired=12.0, duration=25.0,
-                       vph=2000.0)
+    sc = make_scenario(
+        a10_net, A10_ROUNDABOUT_ROUTE, lane=0, pos=20.0, speed=8.0, desired=12.0, duration=25.0, vph=2000.0
+    )
     r1 = run_scenario(sc, "sumo", 7, tmp_path / "a")
     r2 = run_scenario(sc, "sumo", 7, tmp_path / "b")
     r3 = run_scenario(sc, "sumo", 8, tmp_path / "c")
@@ -107,8 +108,18 @@ def test_planner_runs_are_reproducible(cross_net: Path, tmp_path: Path) -> None:
 
 def test_sample_trajectory_interpolates_and_extrapolates() -> None:
     t = np.array([0.0, 1.0])
-    traj = Trajectory(t, np.array([0.0, 10.0]), np.array([0.0, 0.0]), np.array([0.0, 0.0]), np.array([10.0, 10.0]),
-                      np.array([0.0, 0.0]), np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2, dtype=int))
+    traj = Trajectory(
+        t,
+        np.array([0.0, 10.0]),
+        np.array([0.0, 0.0]),
+        np.array([0.0, 0.0]),
+        np.array([10.0, 10.0]),
+        np.array([0.0, 0.0]),
+        np.zeros(2),
+        np.zeros(2),
+        np.zeros(2),
+        np.zeros(2, dtype=int),
+    )
     assert sample_trajectory(traj, 0.25)[0] == pytest.approx(2.5)
     x, y, h, v, a = sample_trajectory(traj, 1.5)
     assert (x, y, h, v, a) == pytest.approx((15.0, 0.0, 0.0, 10.0, 0.0))

@@ -20,8 +20,14 @@ def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     return np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
 
 
-def _observe(net: Path, route: tuple[str, ...], lane: int, pos: float, speed: float = 10.0,
-             others: tuple[tuple[str, tuple[str, ...], int, float, float], ...] = ()) -> tuple[Observation, dict]:
+def _observe(
+    net: Path,
+    route: tuple[str, ...],
+    lane: int,
+    pos: float,
+    speed: float = 10.0,
+    others: tuple[tuple[str, tuple[str, ...], int, float, float], ...] = (),
+) -> tuple[Observation, dict]:
     with SumoSim(SumoConfig(net, seed=1)) as sim:
         for vid, r, ln, p, v in others:
             sim.add_vehicle(vid, r, ln, p, v)
@@ -62,7 +68,7 @@ def test_reference_path_on_a10kw_follows_the_route_to_its_end(a10_net: Path) -> 
     assert length >= 20.0 + 12.0 * 10.0 + 50.0 - 1e-6 or obs.goal_s_m is not None
     # every vertex of the path lies on a lane of the route (or a junction-internal lane)
     net = lane_graph(str(a10_net.resolve())).net
-    for x, y in zip(obs.reference_path.x[::3], obs.reference_path.y[::3]):
+    for x, y in zip(obs.reference_path.x[::3], obs.reference_path.y[::3], strict=False):
         near = net.getNeighboringLanes(x, y, r=0.6, includeJunctions=True)
         edges = {ln.getEdge().getID() for ln, _ in near}
         assert edges & set(A10_ROUNDABOUT_ROUTE) or any(e.startswith(":") for e in edges), (x, y, edges)
@@ -154,8 +160,15 @@ def test_roundabout_entry_yields_to_circulating_traffic(a10_net: Path) -> None:
     node = entry.getToNode()
     ring = set(g.net.getRoundabouts()[0].getEdges())
     ring_in = next(e for e in node.getIncoming() if e.getID() in ring)
-    others = (("circulating", (ring_in.getID(), A10_ROUNDABOUT_ROUTE[1]), 0,
-               max(1.0, ring_in.getLength() - 8.0), 3.0),)
+    others = (
+        (
+            "circulating",
+            (ring_in.getID(), A10_ROUNDABOUT_ROUTE[1]),
+            0,
+            max(1.0, ring_in.getLength() - 8.0),
+            3.0,
+        ),
+    )
     # the one-lane ring merges into lane 1 of the exit edge: entry lane 1 conflicts with it
     obs, _ = _observe(a10_net, A10_ROUNDABOUT_ROUTE, 1, entry.getLength() - 15.0, speed=3.0, others=others)
     a = next(a for a in obs.agents if a.id == "circulating")

@@ -33,7 +33,9 @@ def test_angle_conversion_round_trip() -> None:
         assert enu_rad_from_nav_deg(nav_deg_from_enu_rad(h)) == pytest.approx(h, abs=1e-12)
 
 
-def _replay(net: Path, route: tuple[str, ...], lane: int, depart_pos: float, v: float) -> tuple[float, float, list[str]]:
+def _replay(
+    net: Path, route: tuple[str, ...], lane: int, depart_pos: float, v: float
+) -> tuple[float, float, list[str]]:
     """Drive the ego along the centre line of its lanes (internal lanes included) at speed v.
 
     Returns the max position error, max heading error and the lanes SUMO reported."""
@@ -45,7 +47,9 @@ def _replay(net: Path, route: tuple[str, ...], lane: int, depart_pos: float, v: 
     with SumoSim(SumoConfig(net, seed=3)) as sim:
         start = sim.add_ego(route, lane, depart_pos, v, controlled=True, desired_speed_mps=v)
         s = depart_pos
-        assert math.hypot(start.x_m - np.interp(s, cum, X), start.y_m - np.interp(s, cum, Y)) < 1.0  # lane-length vs shape units
+        assert (
+            math.hypot(start.x_m - np.interp(s, cum, X), start.y_m - np.interp(s, cum, Y)) < 1.0
+        )  # lane-length vs shape units
         while s + v * sim.step_length_s < s_end:
             s += v * sim.step_length_s
             x, y = float(np.interp(s, cum, X)), float(np.interp(s, cum, Y))
@@ -104,7 +108,11 @@ def test_rear_end_into_stopped_vehicle_detected_by_both_checks(cross_net: Path, 
     with SumoSim(SumoConfig(cross_net, (routes,), seed=1)) as sim:
         for _ in range(100):
             sim.step()
-            if sim.has_vehicle("obstacle") and sim.vehicle("obstacle").lane_pos_m > 149.0 and sim.vehicle("obstacle").v_mps == 0.0:
+            if (
+                sim.has_vehicle("obstacle")
+                and sim.vehicle("obstacle").lane_pos_m > 149.0
+                and sim.vehicle("obstacle").v_mps == 0.0
+            ):
                 break
         obst = sim.vehicle("obstacle")
         assert obst.v_mps == 0.0
@@ -149,7 +157,9 @@ def test_crossing_collision_inside_junction_detected_by_both_checks(cross_net: P
         assert ev.lane_id.startswith(":C_") or ev.kind == "junction"
 
 
-def test_random_acceleration_background_is_collision_free_in_dense_traffic(a10_net: Path, tmp_path: Path) -> None:
+def test_random_acceleration_background_is_collision_free_in_dense_traffic(
+    a10_net: Path, tmp_path: Path
+) -> None:
     sc = make_scenario(a10_net, A10_ROUNDABOUT_ROUTE, duration=60.0, vph=4000.0)
     routes = write_traffic_routes(sc, tmp_path / "dense.rou.xml", seed=5)
     rng = np.random.default_rng(5)

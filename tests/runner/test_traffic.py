@@ -30,16 +30,22 @@ def test_routes_interact_with_the_ego_route(a10_net: Path) -> None:
     from sumo_scenarios.network import load_network
 
     net = load_network(a10_net)
-    ego_nodes = {n for e in ego_edges for n in (net.getEdge(e).getFromNode().getID(), net.getEdge(e).getToNode().getID())}
+    ego_nodes = {
+        n
+        for e in ego_edges
+        for n in (net.getEdge(e).getFromNode().getID(), net.getEdge(e).getToNode().getID())
+    }
     for r in plan.routes[1:]:
-        nodes = {n for e in r for n in (net.getEdge(e).getFromNode().getID(), net.getEdge(e).getToNode().getID())}
+        nodes = {
+            n for e in r for n in (net.getEdge(e).getFromNode().getID(), net.getEdge(e).getToNode().getID())
+        }
         assert ego_edges & set(r) or ego_nodes & nodes, r
     # consecutive edges are connected (SUMO would reject the route otherwise)
     for r in plan.routes:
-        for u, w in zip(r, r[1:]):
+        for u, w in zip(r, r[1:], strict=False):
             assert net.getEdge(w) in net.getEdge(u).getOutgoing(), (u, w)
     # an initial population ahead of the ego on its own route, none right at the ego
-    first = [v for v in plan.vehicles if v.depart_s == 0.0 and v.route[0] == A10_ROUNDABOUT_ROUTE[0]]
+    first = [v for v in plan.vehicles if v.depart_s <= 0.1 and v.route[0] == A10_ROUNDABOUT_ROUTE[0]]
     assert first
     for v in first:
         if v.depart_lane == "0":
@@ -49,11 +55,11 @@ def test_routes_interact_with_the_ego_route(a10_net: Path) -> None:
 def test_demand_scales_with_vehicles_per_hour(cross_net: Path) -> None:
     lo = plan_traffic(make_scenario(cross_net, ("WC", "CE"), duration=600.0, vph=600.0), seed=2)
     hi = plan_traffic(make_scenario(cross_net, ("WC", "CE"), duration=600.0, vph=1800.0), seed=2)
-    n_lo = sum(v.depart_s > 0 for v in lo.vehicles)
-    n_hi = sum(v.depart_s > 0 for v in hi.vehicles)
+    n_lo = sum(v.depart_s > 0.1 for v in lo.vehicles)
+    n_hi = sum(v.depart_s > 0.1 for v in hi.vehicles)
     assert n_lo == pytest.approx(100, rel=0.3)  # Poisson(600 / h * 600 s)
     assert n_hi == pytest.approx(300, rel=0.2)
-    assert sum(v.depart_s == 0 for v in hi.vehicles) > sum(v.depart_s == 0 for v in lo.vehicles)
+    assert sum(v.depart_s <= 0.1 for v in hi.vehicles) > sum(v.depart_s <= 0.1 for v in lo.vehicles)
 
 
 @pytest.mark.sumo
@@ -72,7 +78,7 @@ def test_generated_traffic_loads_and_meets_the_ego(cross_net: Path, tmp_path: Pa
             seen |= set(sim.vehicle_ids())
             e = sim.vehicle(EGO_ID)
             _, xy = sim.positions()
-            met = max(met, int((((xy[:, 0] - e.x_m) ** 2 + (xy[:, 1] - e.y_m) ** 2) < 100.0 ** 2).sum()) - 1)
+            met = max(met, int((((xy[:, 0] - e.x_m) ** 2 + (xy[:, 1] - e.y_m) ** 2) < 100.0**2).sum()) - 1)
     assert len(seen) > 40
     assert met >= 5  # vehicles within 100 m of the ego at some step
     assert "Error" not in log.read_text()
