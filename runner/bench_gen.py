@@ -419,14 +419,19 @@ def _merge(rng: Rng) -> tuple[str, Observation]:
     ahead = _ahead(desired)
     if rng.random() < 0.6:  # ego on the ramp, its lane ends; main road to its left
         v_e = float(rng.uniform(8.0, min(25.0, limit)))
-        ego = _Ego(_road(rng, s_e + ahead + 200.0, urban=False), s_e, v_e, _ego_a(rng, v_e, desired), ahead)
+        ramp_leader = rng.random() < 0.2
+        v_r = float(np.clip(v_e + rng.uniform(-4, 2), 0, limit))
+        gap_r = _follow_gap(rng, v_e, v_r) if ramp_leader else math.inf
+        ego = _Ego(_road(rng, s_e + ahead + 200.0, urban=False), s_e, v_e,
+                   _ego_a(rng, v_e, desired, gap_r, v_r if ramp_leader else None), ahead)
         sc = _Scene(rng, _ego_box(ego))
-        ramp_end = s_e + float(rng.uniform(60.0, 250.0))
+        # acceleration lanes are 150-300 m; never shorter than a comfortable stop (2 m/s^2) + 20 m
+        ramp_end = s_e + max(float(rng.uniform(60.0, 250.0)), v_e**2 / (2 * 2.0) + 20.0)
         main_start = max(0.0, s_e + float(rng.uniform(-20.0, 20.0)))
         lanes = [LaneBand(0, 0.0, round(ramp_end, 3), 0.0, LANE_W, False, "ramp_0"),
                  LaneBand(1, round(main_start, 3), round(s_e + ahead, 3), LANE_W, LANE_W, True, "main_0")]
         if rng.random() < 0.4:
-            lanes.append(LaneBand(2, 0.0, round(s_e + ahead, 3), 2 * LANE_W, LANE_W, True, "main_1"))
+            lanes.append(LaneBand(2, round(main_start, 3), round(s_e + ahead, 3), 2 * LANE_W, LANE_W, True, "main_1"))
         congested = rng.random() < 0.2
         v_lo, v_hi = (5.0, 15.0) if congested else (0.6 * limit, limit)
         n_main = int(rng.integers(0, 5))
@@ -434,15 +439,17 @@ def _merge(rng: Rng) -> tuple[str, Observation]:
         if len(lanes) == 3:
             _lane_traffic(sc, ego.course, 2, s_e - 80.0, s_e + 120.0, v_lo, v_hi, int(rng.integers(0, 3)), "main_1",
                           must_yield=True)
-        if rng.random() < 0.2:  # a vehicle ahead on the ramp
-            v_r = float(np.clip(v_e + rng.uniform(-4, 2), 0, limit))
-            _on_course(sc, ego.course, s_e + _follow_gap(rng, v_e, v_r) + 5.0, 0.0, v_r,
-                       float(rng.uniform(-1, 1)), lane_id="ramp_0")
+        if ramp_leader:  # a vehicle ahead on the ramp
+            _on_course(sc, ego.course, s_e + gap_r + 5.0, 0.0, v_r, float(rng.uniform(-1, 1)), lane_id="ramp_0")
         desc = (f"ego on on-ramp at {v_e:.1f} m/s, lane ends {ramp_end - s_e:.0f} m ahead, main lane from "
                 f"s={main_start:.0f} m, {len(sc.agents)} agents{' (congested)' if congested else ''}")
     else:  # ego on the main road, an agent merges in from the ramp on the right
         v_e = float(rng.uniform(0.6, 1.0) * desired)
-        ego = _Ego(_road(rng, s_e + ahead + 200.0, urban=False), s_e, v_e, _ego_a(rng, v_e, desired), ahead)
+        main_leader = rng.random() < 0.5
+        v_l = float(np.clip(v_e + rng.uniform(-5, 2), 0, limit))
+        gap_l = _follow_gap(rng, v_e, v_l) if main_leader else math.inf
+        ego = _Ego(_road(rng, s_e + ahead + 200.0, urban=False), s_e, v_e,
+                   _ego_a(rng, v_e, desired, gap_l, v_l if main_leader else None), ahead)
         sc = _Scene(rng, _ego_box(ego))
         ramp_end = s_e + float(rng.uniform(60.0, 180.0))
         lanes = [LaneBand(0, 0.0, round(s_e + ahead, 3), 0.0, LANE_W, True, "main_0"),
@@ -466,10 +473,8 @@ def _merge(rng: Rng) -> tuple[str, Observation]:
 
         _on_course(sc, ego.course, s_m, offset, v_m, float(rng.uniform(-0.5, 1.0)), must_yield=False,
                    lane_id="ramp_0")
-        if rng.random() < 0.5:
-            v_l = float(np.clip(v_e + rng.uniform(-5, 2), 0, limit))
-            _on_course(sc, ego.course, s_e + _follow_gap(rng, v_e, v_l) + 5.0, 0.0, v_l,
-                       float(rng.uniform(-1, 1)), lane_id="main_0")
+        if main_leader:
+            _on_course(sc, ego.course, s_e + gap_l + 5.0, 0.0, v_l, float(rng.uniform(-1, 1)), lane_id="main_0")
         if len(lanes) == 3 and rng.random() < 0.5:
             _lane_traffic(sc, ego.course, 1, s_e - 40.0, s_e + 60.0, 0.6 * limit, limit, 2, "main_1")
         desc = (f"ego on main road at {v_e:.1f} m/s, agent merging from the ramp {s_m - s_e:+.0f} m at "
@@ -511,9 +516,14 @@ def _intersection(rng: Rng) -> tuple[str, Observation]:
     else:
         r = float(rng.uniform(11.0, 18.0)) if move == "left" else float(rng.uniform(7.0, 12.0))
         width = r * math.pi / 2
+        # a driver about to turn is slow enough to reach the turn speed (2 m/s^2 lateral) at 1.5 m/s^2
+        v_e = min(v_e, math.sqrt(2.0 * r + 2 * 1.5 * (s_in - s_e)) - 1.0)
         segs = [_Seg(s_in, 0.0), _Seg(width, (1.0 if move == "left" else -1.0) / r), _Seg(ahead + 200.0, 0.0)]
     course = _Course(x0, y0, h0, segs)
-    ego = _Ego(course, s_e, v_e, _ego_a(rng, v_e, desired), ahead)
+    leader = rng.random() < 0.2
+    v_l = float(np.clip(v_e + rng.uniform(-3, 3), 0, limit))
+    gap = _follow_gap(rng, v_e, v_l) if leader else math.inf
+    ego = _Ego(course, s_e, v_e, _ego_a(rng, v_e, desired, gap, v_l if leader else None), ahead)
     s_out = s_in + width
     must_yield = bool(rng.random() < 0.5)
     sc = _Scene(rng, _ego_box(ego))
@@ -529,10 +539,8 @@ def _intersection(rng: Rng) -> tuple[str, Observation]:
         s0 = 40.0 - v_o * max(0.5, t_e + float(rng.uniform(-2.0, 2.0)))  # reaches the entry line around t_e
         n += _on_course(sc, line, max(0.0, s0), 0.0, v_o, float(rng.uniform(-1, 1)), must_yield=True,
                         lane_id="oncoming_0")
-    if rng.random() < 0.2:
-        v_l = float(np.clip(v_e + rng.uniform(-3, 3), 0, limit))
-        _on_course(sc, course, s_e + _follow_gap(rng, v_e, v_l) + 5.0, 0.0, v_l, float(rng.uniform(-1, 1)),
-                   lane_id="lane_0")
+    if leader:
+        _on_course(sc, course, s_e + gap + 5.0, 0.0, v_l, float(rng.uniform(-1, 1)), lane_id="lane_0")
     junction = JunctionInfo(round(s_in, 3), round(s_out, 3), not must_yield, "priority")
     desc = (f"intersection {s_in - s_e:.0f} m ahead, ego goes {move} at {v_e:.1f} m/s, {n} crossing agent(s), "
             f"ego {'must yield' if must_yield else 'has priority'}")
