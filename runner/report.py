@@ -277,41 +277,33 @@ class ClaimResult:
     why: str  # how it was measured, and why it does not hold where it does not
 
 
+def _verdict(
+    c: paper.Claim, claimed: str, unit: str, ours: float, ok: bool, why: str, why_not: str
+) -> ClaimResult:
+    """holds / does not hold (with `why_not` appended to `why`), or not measured if `ours` is NaN."""
+    if not math.isfinite(ours):
+        return ClaimResult(c.key, c.text, c.source, claimed, NAN, unit, "not measured", why)
+    if ok:
+        return ClaimResult(c.key, c.text, c.source, claimed, ours, unit, "holds", why)
+    return ClaimResult(c.key, c.text, c.source, claimed, ours, unit, "does not hold", f"{why}: {why_not}")
+
+
 def _reduction_pct(new: float, old: float) -> float:
     if not (math.isfinite(new) and math.isfinite(old)) or old <= 0:
         return NAN
     return 100.0 * (1.0 - new / old)
 
 
-def _reduction_claim(
-    c: paper.Claim, new: float, old: float, new_name: str, old_name: str, what: str, n: int
-) -> ClaimResult:
-    red = _reduction_pct(new, old)
+def _reduction_claim(c: paper.Claim, t: PaperTable, col: str, new: str, old: str, what: str) -> ClaimResult:
+    a, b = t.ours(col, new), t.ours(col, old)
+    red = _reduction_pct(a, b) if t.n_pairs else NAN
     need = c.claimed - CLAIM_TOLERANCE_PP
-    base = f"{what}: {new_name} {new:.4g} vs {old_name} {old:.4g} over {n} paired runs"
-    if not math.isfinite(red) or n == 0:
-        return ClaimResult(
-            c.key,
-            c.text,
-            c.source,
-            f"~{c.claimed:g} %",
-            NAN,
-            "%",
-            "not measured",
-            f"needs runs of {new_name} and {old_name} with planning cycles on the same scenario/seed",
-        )
-    if red >= need:
-        return ClaimResult(c.key, c.text, c.source, f"~{c.claimed:g} %", red, "%", "holds", base)
-    return ClaimResult(
-        c.key,
-        c.text,
-        c.source,
-        f"~{c.claimed:g} %",
-        red,
-        "%",
-        "does not hold",
-        f"{base}: {red:.1f} % < {need:g} % (claimed {c.claimed:g} % less {CLAIM_TOLERANCE_PP:g} pp)",
-    )
+    if not math.isfinite(red):
+        why = f"needs runs of {new} and {old} with planning cycles on the same scenario/seed"
+    else:
+        why = f"{what}: {new} {a:.4g} vs {old} {b:.4g} over {t.n_pairs} paired runs"
+    why_not = f"{red:.1f} % < {need:g} % (claimed {c.claimed:g} % less {CLAIM_TOLERANCE_PP:g} pp)"
+    return _verdict(c, f"~{c.claimed:g} %", "%", red, red >= need, why, why_not)
 
 
 def common_prefix_costs(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -334,7 +326,7 @@ def _same_optimum(c: paper.Claim, figures: Sequence[TraceFigures]) -> ClaimResul
     for s, sd, v in list(by):
         if v != "proposed" or (s, sd, "proposed-h0") not in by:
             continue
-        ca, cb = common_prefix_costs(by[(s, sd, "proposed")], by[(s, sd, "proposed-h0")])
+        ca, cb = common_prefix_costs(by[(s, sd, "proposed")], by[(s, sd, "proposed-h0")])  # type: ignore[arg-type]
         if not ca.size:
             continue
         rel = np.abs(ca - cb) / np.maximum(1.0, np.maximum(np.abs(ca), np.abs(cb)))
@@ -343,71 +335,29 @@ def _same_optimum(c: paper.Claim, figures: Sequence[TraceFigures]) -> ClaimResul
         n_differ += int((rel > SAME_COST_RTOL).sum())
         bad_pairs += int((rel > SAME_COST_RTOL).any())
         worst = max(worst, float(rel.max()))
-    claimed = "0 % differing"
     if n_cycles == 0:
-        return ClaimResult(
-            c.key,
-            c.text,
-            c.source,
-            claimed,
-            NAN,
-            "% of cycles",
-            "not measured",
-            "needs proposed and proposed-h0 traces with plan_cost on the same scenario/seed",
-        )
-    pct = 100.0 * n_differ / n_cycles
-    why = (
-        f"optimal plan cost equal within rtol {SAME_COST_RTOL:g} in {n_cycles - n_differ} of {n_cycles} "
-        f"cycles planned from identical ego states ({n_pairs} scenario/seed pairs)"
-    )
-    if n_differ == 0:
-        return ClaimResult(c.key, c.text, c.source, claimed, pct, "% of cycles", "holds", why)
-    return ClaimResult(
-        c.key,
-        c.text,
-        c.source,
-        claimed,
-        pct,
-        "% of cycles",
-        "does not hold",
-        f"{why}; {bad_pairs} pairs differ, largest relative difference {worst:.3g}: "
-        "h_all is not admissible there (or the search is not exhaustive)",
-    )
+        why = "needs proposed and proposed-h0 traces with plan_cost on the same scenario/seed"
+    else:
+        why = (f"optimal plan cost equal within rtol {SAME_COST_RTOL:g} in {n_cycles - n_differ} of "
+               f"{n_cycles} cycles planned from identical ego states ({n_pairs} scenario/seed pairs)")
+    pct = 100.0 * n_differ / n_cycles if n_cycles else NAN
+    why_not = (f"{bad_pairs} pairs differ, largest relative difference {worst:.3g}: h_all is not admissible "
+               "there (or the search is not exhaustive)")
+    return _verdict(c, "0 % differing", "% of cycles", pct, n_differ == 0, why, why_not)
 
 
 def _fewer_nodes(c: paper.Claim, runs: pd.DataFrame) -> ClaimResult:
     pr = paired_runs(runs, ("proposed", "proposed-h0"))
-    summ = summarize_runs(pr) if len(pr) else pd.DataFrame(columns=["variant", "category"])
-    summ = summ[summ["category"] == "all"].set_index("variant")
-    n_all = summ["nodes_expanded_mean"].get("proposed", NAN) if len(summ) else NAN
-    n_h0 = summ["nodes_expanded_mean"].get("proposed-h0", NAN) if len(summ) else NAN
-    red = _reduction_pct(float(n_all), float(n_h0))
-    if not math.isfinite(red):
-        return ClaimResult(
-            c.key,
-            c.text,
-            c.source,
-            "fewer",
-            NAN,
-            "%",
-            "not measured",
-            "needs paired proposed and proposed-h0 runs with nodes_expanded",
-        )
-    n = int(pr.groupby(["scenario", "seed"]).ngroups)
-    base = (
-        f"mean nodes expanded per cycle: proposed {n_all:.4g} vs proposed-h0 {n_h0:.4g} over {n} paired runs"
-    )
-    ok = red > 0
-    return ClaimResult(
-        c.key,
-        c.text,
-        c.source,
-        "fewer",
-        red,
-        "%",
-        "holds" if ok else "does not hold",
-        base if ok else f"{base}: h_all expands {-red:.1f} % more",
-    )
+    empty = pd.DataFrame(columns=["variant", "category", "nodes_expanded_mean"])
+    summ = summarize_runs(pr) if len(pr) else empty
+    nodes = summ[summ["category"] == "all"].set_index("variant")["nodes_expanded_mean"]
+    n_all, n_h0 = float(nodes.get("proposed", NAN)), float(nodes.get("proposed-h0", NAN))
+    red = _reduction_pct(n_all, n_h0)
+    n = int(pr.groupby(["scenario", "seed"]).ngroups) if len(pr) else 0
+    why = (f"mean nodes expanded per cycle: proposed {n_all:.4g} vs proposed-h0 {n_h0:.4g} "
+           f"over {n} paired runs" if math.isfinite(red)
+           else "needs paired proposed and proposed-h0 runs with nodes_expanded")
+    return _verdict(c, "fewer", "%", red, red > 0, why, f"h_all expands {-red:.1f} % more")
 
 
 def evaluate_claims(
@@ -422,185 +372,55 @@ def evaluate_claims(
     plan() wall clock is <= 89.33 ms. Comparisons between variants use the tables' paired runs.
     """
     C = paper.CLAIMS_BY_KEY
-    out = []
     t1, t2 = table1, table2
-    out.append(
-        _reduction_claim(
-            C["selection_runtime_cut"],
-            t1.ours("runtime_mean_ms", "proposed-h0"),
-            t1.ours("runtime_mean_ms", "passive"),
-            "proposed-h0",
-            "passive",
-            "mean runtime [ms]",
-            t1.n_pairs,
-        )
-    )
-    c = C["selection_equal_comfort"]
-    diffs = []
-    for col in ("jerk_sq_mean", "accel_sq_mean"):
-        a, b = t1.ours(col, "proposed-h0"), t1.ours(col, "passive")
-        diffs.append(100.0 * abs(a - b) / b if math.isfinite(a) and math.isfinite(b) and b > 0 else NAN)
-    if t1.n_pairs == 0 or not all(math.isfinite(d) for d in diffs):
-        out.append(
-            ClaimResult(
-                c.key,
-                c.text,
-                c.source,
-                "equal (0.056/0.39 both)",
-                NAN,
-                "% difference",
-                "not measured",
-                "needs paired proposed-h0 and passive runs",
-            )
-        )
-    else:
-        worst = max(diffs)
-        j0, j1 = t1.ours("jerk_sq_mean", "proposed-h0"), t1.ours("jerk_sq_mean", "passive")
-        a0, a1 = t1.ours("accel_sq_mean", "proposed-h0"), t1.ours("accel_sq_mean", "passive")
-        base = f"jerk^2 {j0:.4g} vs {j1:.4g}, accel^2 {a0:.4g} vs {a1:.4g}"
-        ok = worst <= EQUAL_COMFORT_TOLERANCE_PCT
-        out.append(
-            ClaimResult(
-                c.key,
-                c.text,
-                c.source,
-                "equal (0.056/0.39 both)",
-                worst,
-                "% difference",
-                "holds" if ok else "does not hold",
-                base if ok else f"{base}: differ by {worst:.1f} % > {EQUAL_COMFORT_TOLERANCE_PCT:g} %",
-            )
-        )
-    out.append(
-        _reduction_claim(
-            C["heuristic_mean_runtime_cut"],
-            t2.ours("runtime_mean_ms", "proposed"),
-            t2.ours("runtime_mean_ms", "proposed-h0"),
-            "proposed",
-            "proposed-h0",
-            "mean runtime [ms]",
-            t2.n_pairs,
-        )
-    )
-    out.append(
-        _reduction_claim(
-            C["heuristic_max_runtime_cut"],
-            t2.ours("runtime_max_ms", "proposed"),
-            t2.ours("runtime_max_ms", "proposed-h0"),
-            "proposed",
-            "proposed-h0",
-            "max runtime [ms]",
-            t2.n_pairs,
-        )
-    )
+    out = [_reduction_claim(C["selection_runtime_cut"], t1, "runtime_mean_ms", "proposed-h0", "passive",
+                            "mean runtime [ms]")]
+
+    j0, j1 = t1.ours("jerk_sq_mean", "proposed-h0"), t1.ours("jerk_sq_mean", "passive")
+    a0, a1 = t1.ours("accel_sq_mean", "proposed-h0"), t1.ours("accel_sq_mean", "passive")
+    diff = NAN
+    if t1.n_pairs and j1 > 0 and a1 > 0:
+        diff = max(100.0 * abs(j0 - j1) / j1, 100.0 * abs(a0 - a1) / a1)
+    why = (f"jerk^2 {j0:.4g} vs {j1:.4g}, accel^2 {a0:.4g} vs {a1:.4g}" if math.isfinite(diff)
+           else "needs paired proposed-h0 and passive runs")
+    out.append(_verdict(C["selection_equal_comfort"], "equal (0.056/0.39 both)", "% difference", diff,
+                        diff <= EQUAL_COMFORT_TOLERANCE_PCT, why,
+                        f"differ by {diff:.1f} % > {EQUAL_COMFORT_TOLERANCE_PCT:g} %"))
+
+    out.append(_reduction_claim(C["heuristic_mean_runtime_cut"], t2, "runtime_mean_ms", "proposed",
+                                "proposed-h0", "mean runtime [ms]"))
+    out.append(_reduction_claim(C["heuristic_max_runtime_cut"], t2, "runtime_max_ms", "proposed",
+                                "proposed-h0", "max runtime [ms]"))
     out.append(_same_optimum(C["heuristic_same_optimum"], figures))
     out.append(_fewer_nodes(C["heuristic_fewer_nodes"], runs))
-    out.append(
-        _reduction_claim(
-            C["branching_jerk_cut"],
-            t2.ours("jerk_sq_mean", "proposed"),
-            t2.ours("jerk_sq_mean", "baseline"),
-            "proposed",
-            "baseline",
-            "mean squared jerk",
-            t2.n_pairs,
-        )
-    )
-    c = C["branching_accel_not_worse"]
-    red = _reduction_pct(t2.ours("accel_sq_mean", "proposed"), t2.ours("accel_sq_mean", "baseline"))
-    if not math.isfinite(red) or t2.n_pairs == 0:
-        out.append(
-            ClaimResult(
-                c.key,
-                c.text,
-                c.source,
-                "0.39 vs 0.40",
-                NAN,
-                "%",
-                "not measured",
-                "needs paired proposed and baseline runs",
-            )
-        )
-    else:
-        base = (
-            f"accel^2 proposed {t2.ours('accel_sq_mean', 'proposed'):.4g} vs baseline "
-            f"{t2.ours('accel_sq_mean', 'baseline'):.4g}"
-        )
-        out.append(
-            ClaimResult(
-                c.key,
-                c.text,
-                c.source,
-                "0.39 vs 0.40",
-                red,
-                "%",
-                "holds" if red >= 0 else "does not hold",
-                base if red >= 0 else f"{base}: proposed is {-red:.1f} % higher",
-            )
-        )
-    prop = runs[runs["variant"] == "proposed"]
-    prop_traced = prop[prop["status"].isin(PLANNED_STATUSES)]
-    c = C["no_collisions"]
-    if prop_traced.empty:
-        out.append(
-            ClaimResult(
-                c.key,
-                c.text,
-                c.source,
-                "0 in ~250",
-                NAN,
-                "collisions",
-                "not measured",
-                "no completed proposed runs",
-            )
-        )
-    else:
-        n_sumo = int(prop_traced["collisions"].fillna(0).sum())
-        n_geo = int(prop_traced["collisions_geometric"].fillna(0).sum())
-        base = f"{n_sumo} SUMO / {n_geo} box collision events in {len(prop_traced)} proposed runs"
-        ok = n_sumo == 0 and n_geo == 0
-        bad = prop_traced[
-            (prop_traced["collisions"].fillna(0) > 0) | (prop_traced["collisions_geometric"].fillna(0) > 0)
-        ]
-        where = ", ".join(f"{s}/{sd}" for s, sd in zip(bad["scenario"][:3], bad["seed"][:3], strict=True))
-        out.append(
-            ClaimResult(
-                c.key,
-                c.text,
-                c.source,
-                "0 in ~250",
-                float(max(n_sumo, n_geo)),
-                "collisions",
-                "holds" if ok else "does not hold",
-                base if ok else f"{base} (e.g. {where})",
-            )
-        )
+    out.append(_reduction_claim(C["branching_jerk_cut"], t2, "jerk_sq_mean", "proposed", "baseline",
+                                "mean squared jerk"))
+
+    pa, ba = t2.ours("accel_sq_mean", "proposed"), t2.ours("accel_sq_mean", "baseline")
+    red = _reduction_pct(pa, ba) if t2.n_pairs else NAN
+    why = (f"accel^2 proposed {pa:.4g} vs baseline {ba:.4g}" if math.isfinite(red)
+           else "needs paired proposed and baseline runs")
+    out.append(_verdict(C["branching_accel_not_worse"], "0.39 vs 0.40", "%", red, red >= 0, why,
+                        f"proposed is {-red:.1f} % higher"))
+
+    prop = runs[(runs["variant"] == "proposed") & runs["status"].isin(PLANNED_STATUSES)]
+    n_sumo = int(prop["collisions"].fillna(0).sum())
+    n_geo = int(prop["collisions_geometric"].fillna(0).sum())
+    hit = prop[(prop["collisions"].fillna(0) > 0) | (prop["collisions_geometric"].fillna(0) > 0)]
+    where = ", ".join(f"{s}/{sd}" for s, sd in zip(hit["scenario"][:3], hit["seed"][:3], strict=True))
+    why = (f"{n_sumo} SUMO / {n_geo} box collision events in {len(prop)} proposed runs" if len(prop)
+           else "no completed proposed runs")
+    out.append(_verdict(C["no_collisions"], "0 in ~250", "collisions",
+                        float(max(n_sumo, n_geo)) if len(prop) else NAN, n_sumo == 0 and n_geo == 0, why,
+                        f"e.g. {where}"))
+
     c = C["max_planning_time"]
-    mx = pd.to_numeric(prop_traced["runtime_max_ms"], errors="coerce").max() if len(prop_traced) else NAN
-    if not (isinstance(mx, float) and math.isfinite(mx)):
-        out.append(
-            ClaimResult(
-                c.key, c.text, c.source, "89.33 ms", NAN, "ms", "not measured", "no proposed planning cycles"
-            )
-        )
-    else:
-        base = f"max plan() wall clock over {int(prop_traced['plans'].fillna(0).sum())} proposed cycles"
-        ok = mx <= c.claimed
-        out.append(
-            ClaimResult(
-                c.key,
-                c.text,
-                c.source,
-                "89.33 ms",
-                float(mx),
-                "ms",
-                "holds" if ok else "does not hold",
-                base
-                if ok
-                else f"{base} is {mx:.1f} ms > 89.33 ms (Python on a shared 2-core "
-                "machine vs the paper's single-thread C++ on a 3.2 GHz Xeon)",
-            )
-        )
+    mx = float(pd.to_numeric(prop["runtime_max_ms"], errors="coerce").max()) if len(prop) else NAN
+    why = (f"max plan() wall clock over {int(prop['plans'].fillna(0).sum())} proposed cycles"
+           if math.isfinite(mx) else "no proposed planning cycles")
+    out.append(_verdict(c, "89.33 ms", "ms", mx, mx <= c.claimed,
+                        why, f"{mx:.1f} ms > 89.33 ms (Python on a shared 2-core machine vs the paper's "
+                        "single-thread C++ on a 3.2 GHz Xeon)"))
     return tuple(out)
 
 
