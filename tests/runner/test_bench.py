@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from planner.frenet import FrenetFrame
-from planner.serialize import load_problems, observation_to_dict
+from planner.serialize import dump_problems, load_problems, observation_to_dict
 from planner.types import CostTerms, PlanResult, Trajectory
 from runner import bench
 from runner.bench_gen import CATEGORIES, DEFAULT_PATH, _box, _overlap, generate_problems
@@ -222,16 +222,22 @@ def test_deadline_fallbacks_are_reported(problems) -> None:
 
 
 @pytest.mark.skipif(importlib.util.find_spec("planner.variants") is None, reason="planner.variants not there yet")
-def test_gbmp_bench_real_planner_costs_match(tmp_path, capsys) -> None:
+def test_gbmp_bench_real_planner_costs_match(tmp_path, capsys, problems) -> None:
+    """`gbmp bench` end to end on a handful of quick problems, one per category (one with a fallback)."""
     from runner.cli import main
 
+    pick = ("car_following-010", "overtake-025", "merge-017", "intersection-005", "roundabout-006",
+            "red_light-026", "roundabout-009")
+    subset = tmp_path / "few.jsonl.gz"
+    dump_problems(subset, [p for p in problems if p.id in pick])
     out_csv = tmp_path / "b.csv"
-    code = main(["bench", "--limit", "5", "--variants", "proposed,proposed-h0", "--csv", str(out_csv)])
+    code = main(["bench", "--problems", str(subset), "--limit", "7", "--variants", "proposed,proposed-h0",
+                 "--csv", str(out_csv)])
     text = capsys.readouterr().out
     assert code == 0, text
     with open(out_csv) as f:
         rows = list(csv.DictReader(f))
-    assert len(rows) == 10
+    assert len(rows) == 14
     by = {(r["problem"], r["variant"]): r for r in rows}
     searched = 0
     for (prob, v), r in by.items():
