@@ -229,7 +229,11 @@ class _Reader:
     def array(self, d: dict[str, Any], name: str, key: str, dtype: type = float) -> np.ndarray:
         v = self.seq(d, name, key)
         for i, x in enumerate(v):
-            if isinstance(x, bool) or not isinstance(x, (int, float)) or (dtype is int and not isinstance(x, int)):
+            if (
+                isinstance(x, bool)
+                or not isinstance(x, (int, float))
+                or (dtype is int and not isinstance(x, int))
+            ):
                 kind = "integers" if dtype is int else "numbers"
                 raise self.fail(f"{_k(key, name)}[{i}]", f"expected a list of {kind}, got {x!r:.40}")
         return np.asarray(v, dtype=np.int64 if dtype is int else np.float64)
@@ -319,15 +323,19 @@ class _Reader:
             ego=self.ego(self.get(d, "ego", key), f"{key}.ego"),
             reference_path=self.polyline(self.get(d, "reference_path", key), f"{key}.reference_path"),
             lanes=tuple(self.lane(b, f"{key}.lanes[{i}]") for i, b in enumerate(self.seq(d, "lanes", key))),
-            agents=tuple(self.agent(a, f"{key}.agents[{i}]") for i, a in enumerate(self.seq(d, "agents", key))),
+            agents=tuple(
+                self.agent(a, f"{key}.agents[{i}]") for i, a in enumerate(self.seq(d, "agents", key))
+            ),
             desired_speed_mps=self.number(d, "desired_speed_mps", key),
             speed_limit_mps=self.number(d, "speed_limit_mps", key),
             goal_s_m=self.opt_number(d, "goal_s_m", key),
             stop_lines=tuple(
-                self.stop_line(s, f"{key}.stop_lines[{i}]") for i, s in enumerate(self.seq(d, "stop_lines", key, []))
+                self.stop_line(s, f"{key}.stop_lines[{i}]")
+                for i, s in enumerate(self.seq(d, "stop_lines", key, []))
             ),
             junctions=tuple(
-                self.junction(j, f"{key}.junctions[{i}]") for i, j in enumerate(self.seq(d, "junctions", key, []))
+                self.junction(j, f"{key}.junctions[{i}]")
+                for i, j in enumerate(self.seq(d, "junctions", key, []))
             ),
             previous=None if prev is None else self.trajectory(prev, f"{key}.previous"),
         )
@@ -342,7 +350,9 @@ class _Reader:
         )
 
 
-def observation_from_dict(d: dict[str, Any], file: str | Path | None = None, key: str = "observation") -> Observation:
+def observation_from_dict(
+    d: dict[str, Any], file: str | Path | None = None, key: str = "observation"
+) -> Observation:
     """Inverse of `observation_to_dict`; raises InputError(file, key, expected) on bad input."""
     return _Reader(file).observation(d, key)
 
@@ -381,7 +391,10 @@ def dump_problems(path: str | Path, problems: Sequence[Problem]) -> None:
     data = buf.getvalue().encode("utf-8")
     path.parent.mkdir(parents=True, exist_ok=True)
     if path.name.lower().endswith(".gz"):
-        with open(path, "wb") as raw, gzip.GzipFile(filename="", fileobj=raw, mode="wb", mtime=0, compresslevel=9) as gz:
+        with (
+            open(path, "wb") as raw,
+            gzip.GzipFile(filename="", fileobj=raw, mode="wb", mtime=0, compresslevel=9) as gz,
+        ):
             gz.write(data)
     else:
         path.write_bytes(data)
@@ -429,7 +442,9 @@ def load_problems(path: str | Path) -> list[Problem]:
             try:
                 docs.append(json.loads(ln))
             except json.JSONDecodeError as e:
-                raise r.fail(f"line {i}", f"expected one JSON object per line ({e.msg} at column {e.colno})") from e
+                raise r.fail(
+                    f"line {i}", f"expected one JSON object per line ({e.msg} at column {e.colno})"
+                ) from e
         header = _check_header(r, docs[0], "")
         for i, d in enumerate(docs[1:]):
             problems.append(r.problem(d, f"problems[{i}]"))
@@ -440,7 +455,9 @@ def load_problems(path: str | Path) -> list[Problem]:
         try:
             doc = json.loads(text)
         except json.JSONDecodeError as e:
-            raise r.fail(None, f"expected one JSON document ({e.msg} at line {e.lineno} column {e.colno})") from e
+            raise r.fail(
+                None, f"expected one JSON document ({e.msg} at line {e.lineno} column {e.colno})"
+            ) from e
         doc = _check_header(r, doc, "")
         items = r.seq(doc, "problems", "")
         problems = [r.problem(d, f"problems[{i}]") for i, d in enumerate(items)]

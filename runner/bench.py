@@ -51,8 +51,18 @@ __all__ = [
 
 DEFAULT_DEADLINE_MS = 10_000.0
 DEADLINE_ENV = "GBMP_BENCH_DEADLINE_MS"
-CSV_COLUMNS = ("problem", "category", "variant", "runtime_ms", "nodes_expanded", "nodes_generated", "cost",
-               "fallback", "reason", "planner_runtime_ms")
+CSV_COLUMNS = (
+    "problem",
+    "category",
+    "variant",
+    "runtime_ms",
+    "nodes_expanded",
+    "nodes_generated",
+    "cost",
+    "fallback",
+    "reason",
+    "planner_runtime_ms",
+)
 RTOL, ATOL = 1e-9, 1e-12
 
 # The issue's goals: proposed mean / max runtime [ms], nodes(h_all)/nodes(h0), runtime passive/proposed.
@@ -130,12 +140,20 @@ def run_bench(
             if res is None:
                 rows.append(BenchRow(prob.id, prob.category, v, wall, 0, 0, math.nan, True, err, math.nan))
                 continue
-            rows.append(BenchRow(
-                problem=prob.id, category=prob.category, variant=v, runtime_ms=wall,
-                nodes_expanded=int(res.nodes_expanded), nodes_generated=int(res.nodes_generated),
-                cost=float(res.cost), fallback=bool(res.fallback), reason=str(res.reason),
-                planner_runtime_ms=float(res.runtime_ms),
-            ))
+            rows.append(
+                BenchRow(
+                    problem=prob.id,
+                    category=prob.category,
+                    variant=v,
+                    runtime_ms=wall,
+                    nodes_expanded=int(res.nodes_expanded),
+                    nodes_generated=int(res.nodes_generated),
+                    cost=float(res.cost),
+                    fallback=bool(res.fallback),
+                    reason=str(res.reason),
+                    planner_runtime_ms=float(res.runtime_ms),
+                )
+            )
         if progress is not None:
             progress(i + 1, len(problems))
     return rows
@@ -157,7 +175,9 @@ def _by(rows: Sequence[BenchRow], variant: str) -> dict[str, BenchRow]:
     return {r.problem: r for r in rows if r.variant == variant}
 
 
-def compare_costs(rows: Sequence[BenchRow], a: str = "proposed", b: str = "proposed-h0") -> list[tuple[BenchRow, BenchRow]]:
+def compare_costs(
+    rows: Sequence[BenchRow], a: str = "proposed", b: str = "proposed-h0"
+) -> list[tuple[BenchRow, BenchRow]]:
     """Pairs (row of a, row of b) whose costs differ, in problem order; [] if a or b did not run."""
     ra, rb = _by(rows, a), _by(rows, b)
     return [(ra[p], rb[p]) for p in ra if p in rb and not costs_match(ra[p], rb[p])]
@@ -204,24 +224,54 @@ def _f(v: float, nd: int = 2) -> str:
 
 def _table(header: Sequence[str], body: Sequence[Sequence[str]]) -> str:
     widths = [max(len(h), *(len(r[i]) for r in body)) if body else len(h) for i, h in enumerate(header)]
-    line = lambda cells: "  ".join(c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(cells, widths)))  # noqa: E731
+
+    def line(cells: Sequence[str]) -> str:
+        return "  ".join(
+            c.rjust(w) if i else c.ljust(w) for i, (c, w) in enumerate(zip(cells, widths, strict=True))
+        )
+
     return "\n".join([line(header), line(["-" * w for w in widths])] + [line(r) for r in body])
 
 
 def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms: float | None = None) -> str:
     out: list[str] = []
     n_prob = len({r.problem for r in rows})
-    out.append(f"{n_prob} problems x {len(variants)} variants"
-               + (f", search deadline {deadline_ms:g} ms" if deadline_ms is not None else ""))
+    out.append(
+        f"{n_prob} problems x {len(variants)} variants"
+        + (f", search deadline {deadline_ms:g} ms" if deadline_ms is not None else "")
+    )
     out.append("")
-    head = ["variant", "n", "rt_mean", "rt_p95", "rt_max", "exp_mean", "exp_max", "gen_mean", "fallb", "deadl",
-            "cost_mean"]
+    head = [
+        "variant",
+        "n",
+        "rt_mean",
+        "rt_p95",
+        "rt_max",
+        "exp_mean",
+        "exp_max",
+        "gen_mean",
+        "fallb",
+        "deadl",
+        "cost_mean",
+    ]
     body = []
     for v in variants:
         s = _stats([r for r in rows if r.variant == v])
-        body.append([v, str(s["n"]), _f(s["runtime_mean_ms"]), _f(s["runtime_p95_ms"]), _f(s["runtime_max_ms"]),
-                     _f(s["nodes_expanded_mean"], 1), _f(s["nodes_expanded_max"], 0), _f(s["nodes_generated_mean"], 1),
-                     str(s["fallbacks"]), str(s["deadline"]), _f(s["cost_mean"], 3)])
+        body.append(
+            [
+                v,
+                str(s["n"]),
+                _f(s["runtime_mean_ms"]),
+                _f(s["runtime_p95_ms"]),
+                _f(s["runtime_max_ms"]),
+                _f(s["nodes_expanded_mean"], 1),
+                _f(s["nodes_expanded_max"], 0),
+                _f(s["nodes_generated_mean"], 1),
+                str(s["fallbacks"]),
+                str(s["deadline"]),
+                _f(s["cost_mean"], 3),
+            ]
+        )
     out.append("per variant (runtime = wall clock of plan() [ms]; exp/gen = nodes expanded/generated)")
     out.append(_table(head, body))
     out.append("")
@@ -232,9 +282,19 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
     for c in cats:
         for v in variants:
             s = _stats([r for r in rows if r.variant == v and r.category == c])
-            body.append([c, v, str(s["n"]), _f(s["runtime_mean_ms"]), _f(s["runtime_max_ms"]),
-                         _f(s["nodes_expanded_mean"], 1), _f(s["nodes_expanded_max"], 0), str(s["fallbacks"]),
-                         _f(s["cost_mean"], 3)])
+            body.append(
+                [
+                    c,
+                    v,
+                    str(s["n"]),
+                    _f(s["runtime_mean_ms"]),
+                    _f(s["runtime_max_ms"]),
+                    _f(s["nodes_expanded_mean"], 1),
+                    _f(s["nodes_expanded_max"], 0),
+                    str(s["fallbacks"]),
+                    _f(s["cost_mean"], 3),
+                ]
+            )
     out.append("per category")
     out.append(_table(head, body))
     out.append("")
@@ -254,7 +314,9 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
         per, of_means, n = _ratios(rows, a, b, fld)
         ratio[(a, b, fld)] = of_means
         if n:
-            out.append(f"  {label:38s} ratio of means {_f(of_means, 3):>8s}   per-problem {_f(per, 3):>8s}   (n={n})")
+            out.append(
+                f"  {label:38s} ratio of means {_f(of_means, 3):>8s}   per-problem {_f(per, 3):>8s}   (n={n})"
+            )
     out.append("")
 
     def goal(ok: bool | None) -> str:
@@ -265,9 +327,17 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
     pp = ratio.get(("passive", "proposed", "runtime_ms"), math.nan)
     g = [
         f"proposed mean <= {GOALS['runtime_mean_ms']:g} ms: "
-        + (goal(sp["runtime_mean_ms"] <= GOALS["runtime_mean_ms"]) + f" ({_f(sp['runtime_mean_ms'])})" if sp else "n/a"),
+        + (
+            goal(sp["runtime_mean_ms"] <= GOALS["runtime_mean_ms"]) + f" ({_f(sp['runtime_mean_ms'])})"
+            if sp
+            else "n/a"
+        ),
         f"max <= {GOALS['runtime_max_ms']:g} ms: "
-        + (goal(sp["runtime_max_ms"] <= GOALS["runtime_max_ms"]) + f" ({_f(sp['runtime_max_ms'])})" if sp else "n/a"),
+        + (
+            goal(sp["runtime_max_ms"] <= GOALS["runtime_max_ms"]) + f" ({_f(sp['runtime_max_ms'])})"
+            if sp
+            else "n/a"
+        ),
         f"nodes h_all <= {GOALS['nodes_ratio_h']:g} x h0: "
         + (goal(nh <= GOALS["nodes_ratio_h"]) + f" ({_f(nh, 3)})" if not math.isnan(nh) else "n/a"),
         f"passive >= {GOALS['passive_speedup']:g} x proposed (runtime): "
@@ -278,8 +348,11 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
     for v in variants:
         hit = [r.problem for r in rows if r.variant == v and r.hit_deadline]
         if hit:
-            out.append(f"note: {v} hit the planner's deadline on {len(hit)} problem(s): {', '.join(hit[:10])}"
-                       + (" ..." if len(hit) > 10 else "") + " (their runtime is the deadline, not a search)")
+            out.append(
+                f"note: {v} hit the planner's deadline on {len(hit)} problem(s): {', '.join(hit[:10])}"
+                + (" ..." if len(hit) > 10 else "")
+                + " (their runtime is the deadline, not a search)"
+            )
         errs = [r for r in rows if r.variant == v and r.error]
         for r in errs[:5]:
             out.append(f"ERROR: {v} raised on {r.problem}: {r.reason[7:]}")
@@ -295,8 +368,20 @@ def write_csv(path: str | Path, rows: Sequence[BenchRow]) -> None:
         w = csv.writer(f)
         w.writerow(CSV_COLUMNS)
         for r in rows:
-            w.writerow([r.problem, r.category, r.variant, f"{r.runtime_ms:.4f}", r.nodes_expanded, r.nodes_generated,
-                        repr(r.cost), int(r.fallback), r.reason, f"{r.planner_runtime_ms:.4f}"])
+            w.writerow(
+                [
+                    r.problem,
+                    r.category,
+                    r.variant,
+                    f"{r.runtime_ms:.4f}",
+                    r.nodes_expanded,
+                    r.nodes_generated,
+                    repr(r.cost),
+                    int(r.fallback),
+                    r.reason,
+                    f"{r.planner_runtime_ms:.4f}",
+                ]
+            )
 
 
 # ---------------------------------------------------------------- CLI
@@ -310,7 +395,9 @@ def _parse_variants(text: str | None, known: Sequence[str]) -> list[str]:
         raise InputError(None, "--variants", f"expected a comma-separated list of {', '.join(known)}")
     bad = [v for v in names if v not in known]
     if bad:
-        raise InputError(None, "--variants", f"unknown variant(s) {', '.join(bad)}; expected some of {', '.join(known)}")
+        raise InputError(
+            None, "--variants", f"unknown variant(s) {', '.join(bad)}; expected some of {', '.join(known)}"
+        )
     return list(dict.fromkeys(names))
 
 
@@ -349,7 +436,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if not problems:
         raise InputError(path, None, "expected at least one problem")
     deadline = _deadline(args)
-    print(f"gbmp bench: {len(problems)} problems from {path}, variants {', '.join(variants)}", file=sys.stderr)
+    print(
+        f"gbmp bench: {len(problems)} problems from {path}, variants {', '.join(variants)}", file=sys.stderr
+    )
     t0 = time.perf_counter()
     rows = run_bench(problems, variants, factory, _params_with_deadline(deadline), progress=_progress)
     print(format_report(rows, variants, deadline))
@@ -363,14 +452,20 @@ def cmd_bench(args: argparse.Namespace) -> int:
         n = len({r.problem for r in rows})
         if bad:
             status = 1
-            print(f"OPTIMALITY CHECK FAILED: proposed (h_all) and proposed-h0 differ in cost on {len(bad)} of {n} "
-                  "problems:")
+            print(
+                "OPTIMALITY CHECK FAILED: proposed (h_all) and proposed-h0 differ in cost on "
+                f"{len(bad)} of {n} problems:"
+            )
             for a, b in bad:
-                print(f"  {a.problem}: proposed {a.cost!r} ({a.reason or 'searched'}), "
-                      f"proposed-h0 {b.cost!r} ({b.reason or 'searched'})")
+                print(
+                    f"  {a.problem}: proposed {a.cost!r} ({a.reason or 'searched'}), "
+                    f"proposed-h0 {b.cost!r} ({b.reason or 'searched'})"
+                )
         else:
-            print(f"optimality check: proposed (h_all) and proposed-h0 have the same cost on all {n} problems "
-                  f"(rtol {RTOL:g})")
+            print(
+                f"optimality check: proposed (h_all) and proposed-h0 have the same cost on all {n} problems "
+                f"(rtol {RTOL:g})"
+            )
     if any(r.error for r in rows):
         status = 1
         print("a planner raised an exception (see ERROR lines above)")

@@ -146,8 +146,14 @@ def _box(x: float, y: float, h: float, length: float, width: float) -> np.ndarra
     c, s = math.cos(h), math.sin(h)
     fwd, left = np.array([c, s]), np.array([-s, c])
     front = np.array([x, y])
-    return np.array([front + left * width / 2, front - left * width / 2,
-                     front - fwd * length - left * width / 2, front - fwd * length + left * width / 2])
+    return np.array(
+        [
+            front + left * width / 2,
+            front - left * width / 2,
+            front - fwd * length - left * width / 2,
+            front - fwd * length + left * width / 2,
+        ]
+    )
 
 
 def _overlap(a: np.ndarray, b: np.ndarray, margin: float = 0.5) -> bool:
@@ -191,8 +197,16 @@ class _Scene:
             return round(float(self.rng.uniform(10.0, 16.0)), 2), 2.5
         return round(float(self.rng.uniform(4.2, 5.0)), 2), round(float(self.rng.uniform(1.7, 2.0)), 2)
 
-    def add(self, path: Polyline, heading: float, v: float, a: float, size: tuple[float, float],
-            must_yield: bool = False, lane_id: str = "") -> bool:
+    def add(
+        self,
+        path: Polyline,
+        heading: float,
+        v: float,
+        a: float,
+        size: tuple[float, float],
+        must_yield: bool = False,
+        lane_id: str = "",
+    ) -> bool:
         """Add an agent at the start of `path`; False (nothing added) if it would overlap."""
         x, y = float(path.x[0]), float(path.y[0])
         box = _box(x, y, heading, *size)
@@ -201,11 +215,21 @@ class _Scene:
         self.boxes.append(box)
         v = float(np.clip(v, 0.0, V_MAX))
         a = 0.0 if v == 0.0 else a
-        self.agents.append(Agent(
-            id=f"veh{len(self.agents)}", x_m=x, y_m=y, heading_rad=heading, v_mps=round(v, 3),
-            a_mps2=round(a, 3), length_m=size[0], width_m=size[1], path=path,
-            ego_must_yield=must_yield, lane_id=lane_id,
-        ))
+        self.agents.append(
+            Agent(
+                id=f"veh{len(self.agents)}",
+                x_m=x,
+                y_m=y,
+                heading_rad=heading,
+                v_mps=round(v, 3),
+                a_mps2=round(a, 3),
+                length_m=size[0],
+                width_m=size[1],
+                path=path,
+                ego_must_yield=must_yield,
+                lane_id=lane_id,
+            )
+        )
         return True
 
 
@@ -213,17 +237,35 @@ def _agent_path_len(v: float) -> float:
     return v * HORIZON + 0.5 * 1.0 * HORIZON**2 + 40.0  # 10 s at +1 m/s^2 plus a margin
 
 
-def _on_course(sc: _Scene, course: _Course, s: float, d: float | Callable[[np.ndarray], np.ndarray], v: float,
-               a: float, size: tuple[float, float] | None = None, must_yield: bool = False,
-               lane_id: str = "") -> bool:
+def _on_course(
+    sc: _Scene,
+    course: _Course,
+    s: float,
+    d: float | Callable[[np.ndarray], np.ndarray],
+    v: float,
+    a: float,
+    size: tuple[float, float] | None = None,
+    must_yield: bool = False,
+    lane_id: str = "",
+) -> bool:
     """An agent with its front bumper at s on `course`, driving along it at lateral offset d."""
     path = course.polyline(s, s + _agent_path_len(v), d)
     dx, dy = float(path.x[1] - path.x[0]), float(path.y[1] - path.y[0])
     return sc.add(path, math.atan2(dy, dx), v, a, size or sc.vehicle_size(), must_yield, lane_id)
 
 
-def _lane_traffic(sc: _Scene, course: _Course, offset: int, s_lo: float, s_hi: float, v_lo: float,
-                  v_hi: float, n: int, lane_id: str, must_yield: bool = False) -> None:
+def _lane_traffic(
+    sc: _Scene,
+    course: _Course,
+    offset: int,
+    s_lo: float,
+    s_hi: float,
+    v_lo: float,
+    v_hi: float,
+    n: int,
+    lane_id: str,
+    must_yield: bool = False,
+) -> None:
     """Up to n vehicles in the lane at `offset`, placed front to back with realistic gaps."""
     rng = sc.rng
     s = rng.uniform(s_lo, s_hi)
@@ -266,15 +308,27 @@ class _Ego:
     ahead_m: float  # reference path length ahead of the ego
 
 
-def _observation(rng: Rng, ego: _Ego, lanes: tuple[LaneBand, ...], agents: Sequence[Agent], desired: float,
-                 limit: float, stop_lines: tuple[StopLine, ...] = (), junctions: tuple[JunctionInfo, ...] = ()
-                 ) -> Observation:
+def _observation(
+    rng: Rng,
+    ego: _Ego,
+    lanes: tuple[LaneBand, ...],
+    agents: Sequence[Agent],
+    desired: float,
+    limit: float,
+    stop_lines: tuple[StopLine, ...] = (),
+    junctions: tuple[JunctionInfo, ...] = (),
+) -> Observation:
     ref = ego.course.polyline(0.0, ego.s_m + ego.ahead_m)
     x, y, h = ego.course.point(ego.s_m)
     return Observation(
         time_s=round(float(rng.uniform(0.0, 120.0)), 1),
-        ego=EgoState(x_m=round(x, 3), y_m=round(y, 3), heading_rad=h, v_mps=round(min(ego.v_mps, V_MAX), 3),
-                     a_mps2=round(ego.a_mps2, 3)),
+        ego=EgoState(
+            x_m=round(x, 3),
+            y_m=round(y, 3),
+            heading_rad=h,
+            v_mps=round(min(ego.v_mps, V_MAX), 3),
+            a_mps2=round(ego.a_mps2, 3),
+        ),
         reference_path=ref,
         lanes=lanes,
         agents=tuple(agents),
@@ -294,7 +348,9 @@ def _ahead(v_max: float) -> float:
     return float(max(250.0, v_max * HORIZON * 1.2 + 120.0))
 
 
-def _ego_a(rng: Rng, v: float, v_desired: float, gap_m: float = math.inf, v_leader: float | None = None) -> float:
+def _ego_a(
+    rng: Rng, v: float, v_desired: float, gap_m: float = math.inf, v_leader: float | None = None
+) -> float:
     """What a human-like driver would be doing now: IDM towards the leader / stop point, +-0.4."""
     a = idm_acceleration(v, v_desired, gap_m, v_leader) + float(rng.uniform(-0.4, 0.4))
     a = float(np.clip(a, -2.5, 1.0))
@@ -338,11 +394,21 @@ def _car_following(rng: Rng) -> tuple[str, Observation]:
     offsets = [0]
     if rng.random() < 0.4:
         offsets.append(1)
-        _lane_traffic(sc, ego.course, 1, s_e - 40.0, s_e + 60.0, max(0.0, v_l - 3.0), max(v_l + 3.0, 5.0),
-                      int(rng.integers(1, 4)), "lane_1")
+        _lane_traffic(
+            sc,
+            ego.course,
+            1,
+            s_e - 40.0,
+            s_e + 60.0,
+            max(0.0, v_l - 3.0),
+            max(v_l + 3.0, 5.0),
+            int(rng.integers(1, 4)),
+            "lane_1",
+        )
         extra.append("left lane busy")
-    desc = (f"leader {gap:.1f} m ahead at {v_l:.1f} m/s, ego {v_e:.1f} m/s, desired {desired:.1f} m/s"
-            + (f" ({', '.join(extra)})" if extra else ""))
+    desc = f"leader {gap:.1f} m ahead at {v_l:.1f} m/s, ego {v_e:.1f} m/s, desired {desired:.1f} m/s" + (
+        f" ({', '.join(extra)})" if extra else ""
+    )
     return desc, _observation(rng, ego, _bands(offsets, s_e + ahead), sc.agents, desired, limit)
 
 
@@ -366,12 +432,23 @@ def _free_road(rng: Rng) -> tuple[str, Observation]:
         extra.append("follower")
     for o in offsets:
         if o != 0 and rng.random() < 0.5:
-            _lane_traffic(sc, ego.course, o, s_e - 50.0, s_e + 80.0, 0.5 * desired, limit,
-                          int(rng.integers(1, 4)), f"lane_{o}")
+            _lane_traffic(
+                sc,
+                ego.course,
+                o,
+                s_e - 50.0,
+                s_e + 80.0,
+                0.5 * desired,
+                limit,
+                int(rng.integers(1, 4)),
+                f"lane_{o}",
+            )
             extra.append(f"traffic in lane {o:+d}")
-    desc = (f"free road, {n_lanes} lane(s), ego {v_e:.1f} m/s "
-            f"({'at' if at_desired else 'below'} desired {desired:.1f} m/s)"
-            + (f", {', '.join(extra)}" if extra else ""))
+    desc = (
+        f"free road, {n_lanes} lane(s), ego {v_e:.1f} m/s "
+        f"({'at' if at_desired else 'below'} desired {desired:.1f} m/s)"
+        + (f", {', '.join(extra)}" if extra else "")
+    )
     return desc, _observation(rng, ego, _bands(offsets, s_e + ahead), sc.agents, desired, limit)
 
 
@@ -393,23 +470,49 @@ def _overtake(rng: Rng) -> tuple[str, Observation]:
     extra = []
     r = rng.random()
     if r < 0.3:  # someone far behind in the left lane, not faster than the ego by much
-        _on_course(sc, ego.course, s_e - rng.uniform(60.0, 120.0), LANE_W,
-                   float(np.clip(v_e + rng.uniform(-2, 3), 0, limit)), float(rng.uniform(-1, 1)), lane_id="lane_1")
+        _on_course(
+            sc,
+            ego.course,
+            s_e - rng.uniform(60.0, 120.0),
+            LANE_W,
+            float(np.clip(v_e + rng.uniform(-2, 3), 0, limit)),
+            float(rng.uniform(-1, 1)),
+            lane_id="lane_1",
+        )
         extra.append("left lane: vehicle far behind")
     elif r < 0.55:  # someone far ahead in the left lane, faster
-        _on_course(sc, ego.course, s_e + rng.uniform(100.0, 160.0), LANE_W,
-                   float(np.clip(desired + rng.uniform(-1, 2), 0, limit)), float(rng.uniform(-1, 1)),
-                   lane_id="lane_1")
+        _on_course(
+            sc,
+            ego.course,
+            s_e + rng.uniform(100.0, 160.0),
+            LANE_W,
+            float(np.clip(desired + rng.uniform(-1, 2), 0, limit)),
+            float(rng.uniform(-1, 1)),
+            lane_id="lane_1",
+        )
         extra.append("left lane: vehicle far ahead")
     if -1 in offsets and rng.random() < 0.6:
-        _lane_traffic(sc, ego.course, -1, s_e - 30.0, s_e + 60.0, 0.5 * v_l, v_l + 2.0, int(rng.integers(1, 3)),
-                      "lane_-1")
+        _lane_traffic(
+            sc,
+            ego.course,
+            -1,
+            s_e - 30.0,
+            s_e + 60.0,
+            0.5 * v_l,
+            v_l + 2.0,
+            int(rng.integers(1, 3)),
+            "lane_-1",
+        )
         extra.append("right lane busy")
     if 2 in offsets and rng.random() < 0.5:
-        _lane_traffic(sc, ego.course, 2, s_e - 60.0, s_e + 80.0, desired, limit, int(rng.integers(1, 3)), "lane_2")
+        _lane_traffic(
+            sc, ego.course, 2, s_e - 60.0, s_e + 80.0, desired, limit, int(rng.integers(1, 3)), "lane_2"
+        )
         extra.append("lane +2 busy")
-    desc = (f"slow leader {gap:.1f} m ahead at {v_l:.1f} m/s, ego {v_e:.1f} m/s, desired {desired:.1f} m/s, "
-            f"lanes {offsets}, left lane free" + (f" ({', '.join(extra)})" if extra else ""))
+    desc = (
+        f"slow leader {gap:.1f} m ahead at {v_l:.1f} m/s, ego {v_e:.1f} m/s, desired {desired:.1f} m/s, "
+        f"lanes {offsets}, left lane free" + (f" ({', '.join(extra)})" if extra else "")
+    )
     return desc, _observation(rng, ego, _bands(offsets, s_e + ahead), sc.agents, desired, limit)
 
 
@@ -422,38 +525,70 @@ def _merge(rng: Rng) -> tuple[str, Observation]:
         ramp_leader = rng.random() < 0.2
         v_r = float(np.clip(v_e + rng.uniform(-4, 2), 0, limit))
         gap_r = _follow_gap(rng, v_e, v_r) if ramp_leader else math.inf
-        ego = _Ego(_road(rng, s_e + ahead + 200.0, urban=False), s_e, v_e,
-                   _ego_a(rng, v_e, desired, gap_r, v_r if ramp_leader else None), ahead)
+        ego = _Ego(
+            _road(rng, s_e + ahead + 200.0, urban=False),
+            s_e,
+            v_e,
+            _ego_a(rng, v_e, desired, gap_r, v_r if ramp_leader else None),
+            ahead,
+        )
         sc = _Scene(rng, _ego_box(ego))
         # acceleration lanes are 150-300 m; never shorter than a comfortable stop (2 m/s^2) + 20 m
         ramp_end = s_e + max(float(rng.uniform(60.0, 250.0)), v_e**2 / (2 * 2.0) + 20.0)
         main_start = max(0.0, s_e + float(rng.uniform(-20.0, 20.0)))
-        lanes = [LaneBand(0, 0.0, round(ramp_end, 3), 0.0, LANE_W, False, "ramp_0"),
-                 LaneBand(1, round(main_start, 3), round(s_e + ahead, 3), LANE_W, LANE_W, True, "main_0")]
+        lanes = [
+            LaneBand(0, 0.0, round(ramp_end, 3), 0.0, LANE_W, False, "ramp_0"),
+            LaneBand(1, round(main_start, 3), round(s_e + ahead, 3), LANE_W, LANE_W, True, "main_0"),
+        ]
         if rng.random() < 0.4:
-            lanes.append(LaneBand(2, round(main_start, 3), round(s_e + ahead, 3), 2 * LANE_W, LANE_W, True, "main_1"))
+            lanes.append(
+                LaneBand(2, round(main_start, 3), round(s_e + ahead, 3), 2 * LANE_W, LANE_W, True, "main_1")
+            )
         congested = rng.random() < 0.2
         v_lo, v_hi = (5.0, 15.0) if congested else (0.6 * limit, limit)
         n_main = int(rng.integers(0, 5))
-        _lane_traffic(sc, ego.course, 1, s_e - 80.0, s_e + 120.0, v_lo, v_hi, n_main, "main_0", must_yield=True)
+        _lane_traffic(
+            sc, ego.course, 1, s_e - 80.0, s_e + 120.0, v_lo, v_hi, n_main, "main_0", must_yield=True
+        )
         if len(lanes) == 3:
-            _lane_traffic(sc, ego.course, 2, s_e - 80.0, s_e + 120.0, v_lo, v_hi, int(rng.integers(0, 3)), "main_1",
-                          must_yield=True)
+            _lane_traffic(
+                sc,
+                ego.course,
+                2,
+                s_e - 80.0,
+                s_e + 120.0,
+                v_lo,
+                v_hi,
+                int(rng.integers(0, 3)),
+                "main_1",
+                must_yield=True,
+            )
         if ramp_leader:  # a vehicle ahead on the ramp
-            _on_course(sc, ego.course, s_e + gap_r + 5.0, 0.0, v_r, float(rng.uniform(-1, 1)), lane_id="ramp_0")
-        desc = (f"ego on on-ramp at {v_e:.1f} m/s, lane ends {ramp_end - s_e:.0f} m ahead, main lane from "
-                f"s={main_start:.0f} m, {len(sc.agents)} agents{' (congested)' if congested else ''}")
+            _on_course(
+                sc, ego.course, s_e + gap_r + 5.0, 0.0, v_r, float(rng.uniform(-1, 1)), lane_id="ramp_0"
+            )
+        desc = (
+            f"ego on on-ramp at {v_e:.1f} m/s, lane ends {ramp_end - s_e:.0f} m ahead, main lane from "
+            f"s={main_start:.0f} m, {len(sc.agents)} agents{' (congested)' if congested else ''}"
+        )
     else:  # ego on the main road, an agent merges in from the ramp on the right
         v_e = float(rng.uniform(0.6, 1.0) * desired)
         main_leader = rng.random() < 0.5
         v_l = float(np.clip(v_e + rng.uniform(-5, 2), 0, limit))
         gap_l = _follow_gap(rng, v_e, v_l) if main_leader else math.inf
-        ego = _Ego(_road(rng, s_e + ahead + 200.0, urban=False), s_e, v_e,
-                   _ego_a(rng, v_e, desired, gap_l, v_l if main_leader else None), ahead)
+        ego = _Ego(
+            _road(rng, s_e + ahead + 200.0, urban=False),
+            s_e,
+            v_e,
+            _ego_a(rng, v_e, desired, gap_l, v_l if main_leader else None),
+            ahead,
+        )
         sc = _Scene(rng, _ego_box(ego))
         ramp_end = s_e + float(rng.uniform(60.0, 180.0))
-        lanes = [LaneBand(0, 0.0, round(s_e + ahead, 3), 0.0, LANE_W, True, "main_0"),
-                 LaneBand(-1, 0.0, round(ramp_end, 3), -LANE_W, LANE_W, False, "ramp_0")]
+        lanes = [
+            LaneBand(0, 0.0, round(s_e + ahead, 3), 0.0, LANE_W, True, "main_0"),
+            LaneBand(-1, 0.0, round(ramp_end, 3), -LANE_W, LANE_W, False, "ramp_0"),
+        ]
         if rng.random() < 0.5:
             lanes.append(LaneBand(1, 0.0, round(s_e + ahead, 3), LANE_W, LANE_W, True, "main_1"))
         v_m = float(rng.uniform(8.0, min(22.0, limit)))
@@ -471,19 +606,41 @@ def _merge(rng: Rng) -> tuple[str, Observation]:
             u = np.clip((s - a) / (b - a), 0.0, 1.0)
             return -LANE_W * (1.0 - (3 * u**2 - 2 * u**3))
 
-        _on_course(sc, ego.course, s_m, offset, v_m, float(rng.uniform(-0.5, 1.0)), must_yield=False,
-                   lane_id="ramp_0")
+        _on_course(
+            sc,
+            ego.course,
+            s_m,
+            offset,
+            v_m,
+            float(rng.uniform(-0.5, 1.0)),
+            must_yield=False,
+            lane_id="ramp_0",
+        )
         if main_leader:
-            _on_course(sc, ego.course, s_e + gap_l + 5.0, 0.0, v_l, float(rng.uniform(-1, 1)), lane_id="main_0")
+            _on_course(
+                sc, ego.course, s_e + gap_l + 5.0, 0.0, v_l, float(rng.uniform(-1, 1)), lane_id="main_0"
+            )
         if len(lanes) == 3 and rng.random() < 0.5:
             _lane_traffic(sc, ego.course, 1, s_e - 40.0, s_e + 60.0, 0.6 * limit, limit, 2, "main_1")
-        desc = (f"ego on main road at {v_e:.1f} m/s, agent merging from the ramp {s_m - s_e:+.0f} m at "
-                f"{v_m:.1f} m/s (ramp ends {ramp_end - s_e:.0f} m ahead)")
+        desc = (
+            f"ego on main road at {v_e:.1f} m/s, agent merging from the ramp {s_m - s_e:+.0f} m at "
+            f"{v_m:.1f} m/s (ramp ends {ramp_end - s_e:.0f} m ahead)"
+        )
     return desc, _observation(rng, ego, tuple(lanes), sc.agents, desired, limit)
 
 
-def _crossing_agents(sc: _Scene, ego: _Ego, s_c: float, t_arrive: float, n: int, must_yield: bool,
-                     v_lo: float, v_hi: float, direction: float, tag: str) -> int:
+def _crossing_agents(
+    sc: _Scene,
+    ego: _Ego,
+    s_c: float,
+    t_arrive: float,
+    n: int,
+    must_yield: bool,
+    v_lo: float,
+    v_hi: float,
+    direction: float,
+    tag: str,
+) -> int:
     """Agents driving straight across the ego path at s_c (direction +-pi/2 relative to it),
     timed to reach the conflict point around t_arrive; returns how many were placed."""
     rng = sc.rng
@@ -529,22 +686,37 @@ def _intersection(rng: Rng) -> tuple[str, Observation]:
     sc = _Scene(rng, _ego_box(ego))
     s_c = s_in + float(rng.uniform(0.25, 0.75)) * width
     t_e = (s_c - s_e) / max(v_e, 3.0)
-    n = _crossing_agents(sc, ego, s_c, t_e, int(rng.integers(1, 4)), must_yield, 5.0, limit,
-                         float(rng.choice([math.pi / 2, -math.pi / 2])), "cross")
+    n = _crossing_agents(
+        sc,
+        ego,
+        s_c,
+        t_e,
+        int(rng.integers(1, 4)),
+        must_yield,
+        5.0,
+        limit,
+        float(rng.choice([math.pi / 2, -math.pi / 2])),
+        "cross",
+    )
     if move == "left" and rng.random() < 0.6:  # oncoming straight traffic in the opposite lane
         xa, ya, ha = course.point(s_in + 40.0, LANE_W)  # 40 m beyond the junction entry, opposite lane
         v_o = float(rng.uniform(6.0, limit))
         back = ha + math.pi
         line = _Course(xa, ya, back, [_Seg(800.0, 0.0)])
         s0 = 40.0 - v_o * max(0.5, t_e + float(rng.uniform(-2.0, 2.0)))  # reaches the entry line around t_e
-        n += _on_course(sc, line, max(0.0, s0), 0.0, v_o, float(rng.uniform(-1, 1)), must_yield=True,
-                        lane_id="oncoming_0")
+        n += _on_course(
+            sc, line, max(0.0, s0), 0.0, v_o, float(rng.uniform(-1, 1)), must_yield=True, lane_id="oncoming_0"
+        )
     if leader:
         _on_course(sc, course, s_e + gap + 5.0, 0.0, v_l, float(rng.uniform(-1, 1)), lane_id="lane_0")
     junction = JunctionInfo(round(s_in, 3), round(s_out, 3), not must_yield, "priority")
-    desc = (f"intersection {s_in - s_e:.0f} m ahead, ego goes {move} at {v_e:.1f} m/s, {n} crossing agent(s), "
-            f"ego {'must yield' if must_yield else 'has priority'}")
-    return desc, _observation(rng, ego, _bands([0], s_e + ahead), sc.agents, desired, limit, junctions=(junction,))
+    desc = (
+        f"intersection {s_in - s_e:.0f} m ahead, ego goes {move} at {v_e:.1f} m/s, {n} crossing agent(s), "
+        f"ego {'must yield' if must_yield else 'has priority'}"
+    )
+    return desc, _observation(
+        rng, ego, _bands([0], s_e + ahead), sc.agents, desired, limit, junctions=(junction,)
+    )
 
 
 def _roundabout(rng: Rng) -> tuple[str, Observation]:
@@ -558,8 +730,18 @@ def _roundabout(rng: Rng) -> tuple[str, Observation]:
     r_out, th_out = float(rng.uniform(12.0, 20.0)), float(rng.uniform(0.5, 0.9))
     ahead = _ahead(desired)
     x0, y0, h0 = (float(v) for v in np.round(rng.uniform([-500, -500, -math.pi], [500, 500, math.pi]), 3))
-    course = _Course(x0, y0, h0, [_Seg(approach, 0.0), _Seg(r_in * th_in, -1.0 / r_in), _Seg(r_c * phi, 1.0 / r_c),
-                                  _Seg(r_out * th_out, -1.0 / r_out), _Seg(ahead + 200.0, 0.0)])
+    course = _Course(
+        x0,
+        y0,
+        h0,
+        [
+            _Seg(approach, 0.0),
+            _Seg(r_in * th_in, -1.0 / r_in),
+            _Seg(r_c * phi, 1.0 / r_c),
+            _Seg(r_out * th_out, -1.0 / r_out),
+            _Seg(ahead + 200.0, 0.0),
+        ],
+    )
     s_ring_in = approach + r_in * th_in
     s_ring_out = s_ring_in + r_c * phi
     xr, yr, hr = course.point(s_ring_in)
@@ -569,10 +751,23 @@ def _roundabout(rng: Rng) -> tuple[str, Observation]:
     sc = _Scene(rng, _ego_box(ego))
 
     def circulating(alpha: float, v: float, exit_after: float) -> bool:
-        ring = _Course(cx + r_c * math.cos(alpha), cy + r_c * math.sin(alpha), alpha + math.pi / 2,
-                       [_Seg(r_c * exit_after, 1.0 / r_c), _Seg(15.0 * 0.7, -1.0 / 15.0), _Seg(600.0, 0.0)])
-        return _on_course(sc, ring, 0.0, 0.0, v, float(rng.uniform(-1, 1)), sc.vehicle_size(0.03),
-                          must_yield=True, lane_id="ring_0")
+        ring = _Course(
+            cx + r_c * math.cos(alpha),
+            cy + r_c * math.sin(alpha),
+            alpha + math.pi / 2,
+            [_Seg(r_c * exit_after, 1.0 / r_c), _Seg(15.0 * 0.7, -1.0 / 15.0), _Seg(600.0, 0.0)],
+        )
+        return _on_course(
+            sc,
+            ring,
+            0.0,
+            0.0,
+            v,
+            float(rng.uniform(-1, 1)),
+            sc.vehicle_size(0.03),
+            must_yield=True,
+            lane_id="ring_0",
+        )
 
     n_up = int(rng.integers(1, 4))
     alpha = alpha_in - float(rng.uniform(0.3, 1.5))
@@ -582,12 +777,19 @@ def _roundabout(rng: Rng) -> tuple[str, Observation]:
         placed += circulating(alpha, v, (alpha_in - alpha) + float(rng.uniform(0.5, 3.0)))
         alpha -= (8.0 + v * float(rng.uniform(0.8, 2.0))) / r_c
     if rng.random() < 0.3:  # one already past the entry, ahead of the ego in the ring
-        placed += circulating(alpha_in + float(rng.uniform(0.4, 1.5)), float(rng.uniform(4.0, 10.0)),
-                              float(rng.uniform(0.5, 3.0)))
+        placed += circulating(
+            alpha_in + float(rng.uniform(0.4, 1.5)),
+            float(rng.uniform(4.0, 10.0)),
+            float(rng.uniform(0.5, 3.0)),
+        )
     junction = JunctionInfo(round(s_ring_in, 3), round(s_ring_out, 3), False, "roundabout")
-    desc = (f"roundabout entry {s_ring_in - s_e:.0f} m ahead (ring radius {r_c:.0f} m, ego drives "
-            f"{math.degrees(phi):.0f} deg), ego {v_e:.1f} m/s, {placed} circulating agent(s), ego must yield")
-    return desc, _observation(rng, ego, _bands([0], s_e + ahead), sc.agents, desired, limit, junctions=(junction,))
+    desc = (
+        f"roundabout entry {s_ring_in - s_e:.0f} m ahead (ring radius {r_c:.0f} m, ego drives "
+        f"{math.degrees(phi):.0f} deg), ego {v_e:.1f} m/s, {placed} circulating agent(s), ego must yield"
+    )
+    return desc, _observation(
+        rng, ego, _bands([0], s_e + ahead), sc.agents, desired, limit, junctions=(junction,)
+    )
 
 
 def _red_light(rng: Rng) -> tuple[str, Observation]:
@@ -615,21 +817,40 @@ def _red_light(rng: Rng) -> tuple[str, Observation]:
     course = _road(rng, s_e + ahead + 200.0, urban=True)
     ego = _Ego(course, s_e, v_e, 0.0 if stopped else _ego_a(rng, v_e, desired, gap_to_stop, 0.0), ahead)
     sc = _Scene(rng, _ego_box(ego))
-    for f, size in zip(fronts, sizes):
+    for f, size in zip(fronts, sizes, strict=True):
         _on_course(sc, course, s_line + f, 0.0, 0.0, 0.0, size, lane_id="lane_0")
     s_out = s_line + float(rng.uniform(15.0, 25.0))
     n_cross = 0
     if rng.random() < 0.3:  # cross traffic with green through the junction
-        n_cross = _crossing_agents(sc, ego, (s_line + s_out) / 2, float(rng.uniform(0.0, 4.0)),
-                                   int(rng.integers(1, 3)), True, 6.0, limit,
-                                   float(rng.choice([math.pi / 2, -math.pi / 2])), "cross")
+        n_cross = _crossing_agents(
+            sc,
+            ego,
+            (s_line + s_out) / 2,
+            float(rng.uniform(0.0, 4.0)),
+            int(rng.integers(1, 3)),
+            True,
+            6.0,
+            limit,
+            float(rng.choice([math.pi / 2, -math.pi / 2])),
+            "cross",
+        )
     stop = StopLine(round(s_line, 3), "r", "traffic_light")
     junction = JunctionInfo(round(s_line + 0.5, 3), round(s_out, 3), False, "traffic_light")
     state = "stopped" if stopped else f"approaching at {v_e:.1f} m/s"
-    desc = (f"red light {d_stop:.1f} m ahead, ego {state}, {n_queue} queued vehicle(s), "
-            f"{n_cross} crossing agent(s)")
-    return desc, _observation(rng, ego, _bands([0], s_e + ahead), sc.agents, desired, limit,
-                              stop_lines=(stop,), junctions=(junction,))
+    desc = (
+        f"red light {d_stop:.1f} m ahead, ego {state}, {n_queue} queued vehicle(s), "
+        f"{n_cross} crossing agent(s)"
+    )
+    return desc, _observation(
+        rng,
+        ego,
+        _bands([0], s_e + ahead),
+        sc.agents,
+        desired,
+        limit,
+        stop_lines=(stop,),
+        junctions=(junction,),
+    )
 
 
 _MAKERS: dict[str, Callable[[Rng], tuple[str, Observation]]] = {
@@ -643,7 +864,9 @@ _MAKERS: dict[str, Callable[[Rng], tuple[str, Observation]]] = {
 }
 
 
-def generate_problems(seed: int, n_per_category: int, categories: Sequence[str] = CATEGORIES) -> list[Problem]:
+def generate_problems(
+    seed: int, n_per_category: int, categories: Sequence[str] = CATEGORIES
+) -> list[Problem]:
     """`n_per_category` problems of each category, deterministic in `seed`."""
     unknown = [c for c in categories if c not in _MAKERS]
     if unknown:
@@ -666,8 +889,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     problems = generate_problems(a.seed, a.n_per_category)
     dump_problems(a.out, problems)
     size = Path(a.out).stat().st_size
-    print(f"wrote {len(problems)} problems ({len(CATEGORIES)} categories x {a.n_per_category}) "
-          f"to {a.out} ({size / 1e6:.2f} MB)")
+    print(
+        f"wrote {len(problems)} problems ({len(CATEGORIES)} categories x {a.n_per_category}) "
+        f"to {a.out} ({size / 1e6:.2f} MB)"
+    )
     return 0
 
 

@@ -76,8 +76,15 @@ def rich_observation(seed: int = 3, with_previous: bool = True) -> Observation:
         )
     return Observation(
         time_s=12.3 + 1e-12,
-        ego=EgoState(x_m=0.1 + 0.2, y_m=-1.0 / 3.0, heading_rad=math.pi / 7, v_mps=13.89, a_mps2=-0.5,
-                     length_m=4.8, width_m=1.9),
+        ego=EgoState(
+            x_m=0.1 + 0.2,
+            y_m=-1.0 / 3.0,
+            heading_rad=math.pi / 7,
+            v_mps=13.89,
+            a_mps2=-0.5,
+            length_m=4.8,
+            width_m=1.9,
+        ),
         reference_path=ref,
         lanes=lanes,
         agents=agents,
@@ -105,11 +112,13 @@ def assert_same(a: object, b: object, where: str = "obs") -> None:
         return
     if isinstance(a, tuple):
         assert isinstance(b, tuple) and len(a) == len(b), where
-        for i, (x, y) in enumerate(zip(a, b)):
+        for i, (x, y) in enumerate(zip(a, b, strict=True)):
             assert_same(x, y, f"{where}[{i}]")
         return
     if isinstance(a, float):
-        assert isinstance(b, float) and (a == b or (math.isnan(a) and math.isnan(b))), f"{where}: {a!r} vs {b!r}"
+        assert isinstance(b, float) and (a == b or (math.isnan(a) and math.isnan(b))), (
+            f"{where}: {a!r} vs {b!r}"
+        )
         return
     assert type(a) is type(b) and a == b, f"{where}: {a!r} vs {b!r}"
 
@@ -126,7 +135,9 @@ def test_observation_round_trip_via_json_is_exact() -> None:
 
 
 def test_optional_fields_round_trip() -> None:
-    obs = dataclasses.replace(rich_observation(with_previous=False), goal_s_m=None, stop_lines=(), junctions=())
+    obs = dataclasses.replace(
+        rich_observation(with_previous=False), goal_s_m=None, stop_lines=(), junctions=()
+    )
     back = observation_from_dict(json.loads(json.dumps(observation_to_dict(obs))))
     assert back.goal_s_m is None and back.previous is None
     assert back.stop_lines == () and back.junctions == ()
@@ -144,15 +155,19 @@ def test_numpy_scalars_are_written_as_plain_numbers() -> None:
 @pytest.mark.parametrize("name", ["p.json.gz", "p.jsonl.gz", "p.json", "p.jsonl"])
 def test_problem_file_round_trip(tmp_path, name) -> None:
     problems = [
-        Problem(id=f"p{i}", category=("merge", "roundabout")[i % 2], description=f"problem {i}",
-                observation=rich_observation(seed=i, with_previous=bool(i % 2)))
+        Problem(
+            id=f"p{i}",
+            category=("merge", "roundabout")[i % 2],
+            description=f"problem {i}",
+            observation=rich_observation(seed=i, with_previous=bool(i % 2)),
+        )
         for i in range(3)
     ]
     path = tmp_path / name
     dump_problems(path, problems)
     back = load_problems(path)
     assert [p.id for p in back] == ["p0", "p1", "p2"]
-    for a, b in zip(problems, back):
+    for a, b in zip(problems, back, strict=True):
         assert (a.category, a.description) == (b.category, b.description)
         assert_same(a.observation, b.observation, a.id)
 
@@ -171,7 +186,12 @@ def _write_lines(path, docs) -> None:
 
 
 def test_malformed_files_name_file_key_and_expectation(tmp_path) -> None:
-    good = {"id": "x", "category": "c", "description": "", "observation": observation_to_dict(rich_observation())}
+    good = {
+        "id": "x",
+        "category": "c",
+        "description": "",
+        "observation": observation_to_dict(rich_observation()),
+    }
     header = {"format": "gbmp-problems", "version": 1, "count": 1}
 
     bad = json.loads(json.dumps(good))

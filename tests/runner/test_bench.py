@@ -96,7 +96,9 @@ def test_categories_have_their_defining_features(problems) -> None:
         fr = FrenetFrame(o.reference_path)
         s_ego, _ = fr.to_frenet(o.ego.x_m, o.ego.y_m)
         assert len(o.stop_lines) == 1 and o.stop_lines[0].state == "r" and o.stop_lines[0].s_m > s_ego
-    assert any(o.ego.v_mps == 0.0 for o in by_cat["red_light"]) and any(o.ego.v_mps > 3 for o in by_cat["red_light"])
+    assert any(o.ego.v_mps == 0.0 for o in by_cat["red_light"]) and any(
+        o.ego.v_mps > 3 for o in by_cat["red_light"]
+    )
     yields = {a.ego_must_yield for o in by_cat["intersection"] for a in o.agents}
     assert yields == {True, False}
     assert all(o.junctions and o.junctions[0].kind == "priority" for o in by_cat["intersection"])
@@ -113,8 +115,11 @@ def test_categories_have_their_defining_features(problems) -> None:
     for o in by_cat["overtake"]:
         assert any(b.offset == 1 for b in o.lanes) and len(o.lanes) >= 2
     assert all(o.agents for o in by_cat["car_following"])
-    curved = [o for o in by_cat["free_road"]
-              if np.ptp(np.unwrap(np.arctan2(np.diff(o.reference_path.y), np.diff(o.reference_path.x)))) > 0.1]
+    curved = [
+        o
+        for o in by_cat["free_road"]
+        if np.ptp(np.unwrap(np.arctan2(np.diff(o.reference_path.y), np.diff(o.reference_path.x)))) > 0.1
+    ]
     assert 0 < len(curved) < len(by_cat["free_road"])  # straight and curved roads
 
 
@@ -133,8 +138,9 @@ class _FakePlanner:
         cost = self.costs.get(key, 1.0 + obs.ego.v_mps)
         t = Trajectory(*(np.zeros(2) for _ in range(9)), lane_offset=np.zeros(2, dtype=int))
         fb = math.isnan(cost)
-        return PlanResult(t, (), cost, CostTerms(), 10 + int(obs.ego.v_mps), 30, 0.5, fb,
-                          "deadline" if fb else "")
+        return PlanResult(
+            t, (), cost, CostTerms(), 10 + int(obs.ego.v_mps), 30, 0.5, fb, "deadline" if fb else ""
+        )
 
 
 def _fake_factory(overrides: dict[str, dict[str, float]]):
@@ -221,18 +227,38 @@ def test_deadline_fallbacks_are_reported(problems) -> None:
 # ---------------------------------------------------------------- the real planner
 
 
-@pytest.mark.skipif(importlib.util.find_spec("planner.variants") is None, reason="planner.variants not there yet")
+@pytest.mark.skipif(
+    importlib.util.find_spec("planner.variants") is None, reason="planner.variants not there yet"
+)
 def test_gbmp_bench_real_planner_costs_match(tmp_path, capsys, problems) -> None:
     """`gbmp bench` end to end on a handful of quick problems, one per category (one with a fallback)."""
     from runner.cli import main
 
-    pick = ("car_following-010", "overtake-025", "merge-017", "intersection-005", "roundabout-006",
-            "red_light-026", "roundabout-009")
+    pick = (
+        "car_following-010",
+        "overtake-025",
+        "merge-017",
+        "intersection-005",
+        "roundabout-006",
+        "red_light-026",
+        "roundabout-009",
+    )
     subset = tmp_path / "few.jsonl.gz"
     dump_problems(subset, [p for p in problems if p.id in pick])
     out_csv = tmp_path / "b.csv"
-    code = main(["bench", "--problems", str(subset), "--limit", "7", "--variants", "proposed,proposed-h0",
-                 "--csv", str(out_csv)])
+    code = main(
+        [
+            "bench",
+            "--problems",
+            str(subset),
+            "--limit",
+            "7",
+            "--variants",
+            "proposed,proposed-h0",
+            "--csv",
+            str(out_csv),
+        ]
+    )
     text = capsys.readouterr().out
     assert code == 0, text
     with open(out_csv) as f:
