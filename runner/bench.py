@@ -277,25 +277,22 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
     out.append("")
 
     cats = list(dict.fromkeys(r.category for r in rows))
-    head = ["category", "variant", "n", "rt_mean", "rt_max", "exp_mean", "exp_max", "fallb", "cost_mean"]
+    head = ["category", "n"]
+    for v in variants:
+        head += [f"{v} rt", "max", "exp", "fb"]
     body = []
     for c in cats:
+        cell = [c, str(len({r.problem for r in rows if r.category == c}))]
         for v in variants:
             s = _stats([r for r in rows if r.variant == v and r.category == c])
-            body.append(
-                [
-                    c,
-                    v,
-                    str(s["n"]),
-                    _f(s["runtime_mean_ms"]),
-                    _f(s["runtime_max_ms"]),
-                    _f(s["nodes_expanded_mean"], 1),
-                    _f(s["nodes_expanded_max"], 0),
-                    str(s["fallbacks"]),
-                    _f(s["cost_mean"], 3),
-                ]
-            )
-    out.append("per category")
+            cell += [
+                _f(s["runtime_mean_ms"], 1),
+                _f(s["runtime_max_ms"], 0),
+                _f(s["nodes_expanded_mean"], 0),
+                str(s["fallbacks"]),
+            ]
+        body.append(cell)
+    out.append("per category (per variant: runtime mean and max [ms], nodes expanded mean, fallbacks)")
     out.append(_table(head, body))
     out.append("")
 
