@@ -73,8 +73,34 @@ def boxes_overlap(a: Box, b: Box) -> bool:
     return True
 
 
-def colliding_ids(ego: Box, others: Iterable[tuple[str, Box]]) -> list[str]:
-    """Ids of the boxes that overlap `ego`, in input order (circle pre-check, then SAT)."""
+def penetration_m(a: Box, b: Box) -> float:
+    """Depth of overlap along the best separating axis (m): > 0 overlap, <= 0 the gap (negated).
+
+    For disjoint boxes this is minus the largest gap among the four SAT axes (a lower bound of the
+    distance); for overlapping boxes it is the smallest shift along a box axis that separates them.
+    `boxes_overlap(a, b)` is `penetration_m(a, b) >= 0` (up to 1e-9).
+    """
+    dx, dy = b.cx - a.cx, b.cy - a.cy
+    ca, sa = math.cos(a.heading_rad), math.sin(a.heading_rad)
+    cb, sb = math.cos(b.heading_rad), math.sin(b.heading_rad)
+    ahl, ahw = 0.5 * a.length_m, 0.5 * a.width_m
+    bhl, bhw = 0.5 * b.length_m, 0.5 * b.width_m
+    cab = abs(ca * cb + sa * sb)
+    sab = abs(sa * cb - ca * sb)
+    return min(
+        ahl + bhl * cab + bhw * sab - abs(dx * ca + dy * sa),
+        ahw + bhl * sab + bhw * cab - abs(-dx * sa + dy * ca),
+        bhl + ahl * cab + ahw * sab - abs(dx * cb + dy * sb),
+        bhw + ahl * sab + ahw * cab - abs(-dx * sb + dy * cb),
+    )
+
+
+def colliding_ids(ego: Box, others: Iterable[tuple[str, Box]], min_penetration_m: float = 0.0) -> list[str]:
+    """Ids of the boxes that overlap `ego`, in input order (circle pre-check, then SAT).
+
+    `min_penetration_m` > 0 ignores overlaps shallower than that (see `penetration_m`), e.g.
+    the few centimetres two SUMO vehicles on adjacent lanes overlap at a sharp lane-shape kink.
+    """
     r_ego = ego.circumradius_m
     hits = []
     for vid, box in others:
@@ -82,6 +108,9 @@ def colliding_ids(ego: Box, others: Iterable[tuple[str, Box]]) -> list[str]:
         dx, dy = box.cx - ego.cx, box.cy - ego.cy
         if dx * dx + dy * dy > reach * reach:
             continue
-        if boxes_overlap(ego, box):
+        if min_penetration_m > 0.0:
+            if penetration_m(ego, box) >= min_penetration_m:
+                hits.append(vid)
+        elif boxes_overlap(ego, box):
             hits.append(vid)
     return hits

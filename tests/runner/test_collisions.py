@@ -7,7 +7,7 @@ import random
 
 import pytest
 
-from runner.collisions import Box, box_from_front, boxes_overlap, colliding_ids
+from runner.collisions import Box, box_from_front, boxes_overlap, colliding_ids, penetration_m
 
 
 def _seg_intersect(p1, p2, q1, q2) -> bool:
@@ -130,3 +130,24 @@ def test_colliding_ids_order_and_filter():
     ]
     assert colliding_ids(ego, others) == ["side", "rear"]
     assert colliding_ids(ego, []) == []
+
+
+def test_penetration_depth_sign_and_value():
+    ego = car(0, 0, 0)
+    assert penetration_m(ego, car(4.9, 0, 0)) == pytest.approx(0.1)  # rear-end, 0.1 m deep
+    assert penetration_m(ego, car(0, 1.97, 0)) == pytest.approx(0.03)  # 3 cm side overlap
+    assert penetration_m(ego, car(5.3, 0, 0)) == pytest.approx(-0.3)  # 0.3 m gap
+    rng = random.Random(3)
+    for _ in range(2000):
+        a = Box(0.0, 0.0, rng.uniform(-3, 3), rng.uniform(2, 12), rng.uniform(1, 3))
+        b = Box(
+            rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-3, 3), rng.uniform(2, 12), rng.uniform(1, 3)
+        )
+        assert (penetration_m(a, b) >= -1e-9) is boxes_overlap(a, b)
+
+
+def test_colliding_ids_min_penetration_ignores_shallow_overlaps():
+    ego = car(0, 0, 0)
+    others = [("shallow", car(0, 1.97, 0)), ("deep", car(4.0, 0, 0))]
+    assert colliding_ids(ego, others) == ["shallow", "deep"]
+    assert colliding_ids(ego, others, min_penetration_m=0.1) == ["deep"]
