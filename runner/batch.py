@@ -165,11 +165,54 @@ def execute_safely(job: RunJob, kill_self: bool = False) -> dict[str, Any]:
         return failure_row(job, "error", _one_line(reason), time.perf_counter() - t0)
 
 
+def log_path(job: RunJob) -> Path:
+    return Path(job.out_dir) / "logs" / f"{job.key}.log"
+
+
 def _worker_main(job: RunJob, conn: Connection, kill_self: bool = False) -> None:
-    """Worker process entry: run, send the row, exit. The parent handles Ctrl-C."""
+    """Worker process entry: run, send the row, exit. The parent handles Ctrl-C.
+
+    The worker's stdout/stderr (SUMO's messages included) go to logs/<key>.log, with a Python
+    traceback of every thread if it dies of a fatal signal (faulthandler).
+    """
+    import faulthandler
+
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    log = log_path(job)
+    log.parent.mkdir(parents=True, exist_ok=True)
+    with open(log, "w") as f:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os.dup2(f.fileno(), 1)
+        os.dup2(f.fileno(), 2)
+    faulthandler.enable(file=sys.stderr, all_threads=True)
     conn.send(execute_safely(job, kill_self))
     conn.close()
+
+
+def _crash_row(job: RunJob, exitcode: int | None, wall_s: float) -> dict[str, Any]:
+    """Error row of a worker that died without a result; keeps its log, names its last line."""
+    reason = _exit_reason(exitcode)
+    log = log_path(job)
+    if log.exists():
+        lines = [ln.strip() for ln in log.read_text(errors="replace").splitlines() if ln.strip()]
+        fatal = [i for i, ln in enumerate(lines) if ln.startswith("Fatal Python error")]
+        if fatal:  # faulthandler: the error, then the innermost frame of the current thread
+            cur = next(
+                (i for i in range(fatal[0], len(lines)) if lines[i].startswith("Current thread")), fatal[0]
+            )
+            frames = [ln for ln in lines[cur:] if ln.startswith("File ")]
+            reason += f"; {lines[fatal[0]]}" + (f" at {frames[0]}" if frames else "")
+        elif lines:
+            reason += f"; last log line: {lines[-1]}"
+        reason += f" (see logs/{log.name})"
+    return failure_row(job, "error", _one_line(reason), wall_s)
+
+
+def _drop_empty_log(job: RunJob) -> None:
+    log = log_path(job)
+    if log.exists() and log.stat().st_size == 0:
+        log.unlink()
 
 
 # ---------------------------------------------------------------- local backend
@@ -265,10 +308,11 @@ def run_local(
                     if r.proc.is_alive():
                         r.proc.kill()
                         r.proc.join()
+                    _drop_empty_log(r.job)
                     finish(r, row)
                 elif not r.proc.is_alive():
                     r.proc.join()
-                    finish(r, failure_row(r.job, "error", _exit_reason(r.proc.exitcode), now - r.started))
+                    finish(r, _crash_row(r.job, r.proc.exitcode, now - r.started))
                 elif now - r.started > timeout_s:
                     r.proc.kill()
                     r.proc.join()

@@ -314,6 +314,10 @@ def test_killed_worker_becomes_error_row_and_batch_goes_on(scenario_dir, tmp_pat
     assert df.loc["2", "status"] == "error" and "SIGKILL" in df.loc["2", "reason"]
     assert df.loc["1", "status"] == "ok" and df.loc["3", "status"] == "ok"
     assert not (out / "steps" / "tiny_road__2__sumo.csv").exists()
+    assert (
+        "logs/tiny_road__2__sumo.log" in df.loc["2", "reason"]
+        and (out / "logs" / "tiny_road__2__sumo.log").exists()
+    )
     s = pd.read_csv(out / "summary.csv")
     assert s.loc[0, "n_error"] == 1 and s.loc[0, "n_ok"] == 2
 
