@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 
 from planner.types import Trajectory
-from runner.collisions import box_from_front, boxes_overlap
+from runner.collisions import Box, box_from_front, boxes_overlap
 from runner.metrics import STEP_COLUMNS
 from runner.observe import Observer, OffRouteError
 from runner.sumo import EGO_ID, CollisionEvent, SumoConfig, SumoError, SumoSim, VehicleState
@@ -40,6 +40,8 @@ LEADER_RANGE_M = 150.0
 # Background rule: a = min(a_max, gain * (v_allowed - v)) + U[-x, x] (runner.sumo explains the
 # tracking term; 0 gives the literal rule, under which stopped vehicles never get going again).
 BACKGROUND_TRACKING_GAIN_1PS = 0.5
+# The oriented-box check ignores overlaps shallower than this on each side (see geometric_hits).
+GEOMETRIC_MARGIN_M = 0.1
 
 
 @dataclass(frozen=True, eq=False)
@@ -117,21 +119,33 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def geometric_hits(sim: SumoSim, ego: VehicleState) -> list[str]:
-    """Vehicles whose oriented box overlaps the ego's (front bumper -> box centre), all of them."""
+def _box(v: VehicleState, margin_m: float) -> Box:
+    b = box_from_front(v.x_m, v.y_m, v.heading_rad, v.length_m, v.width_m)
+    return Box(
+        b.cx, b.cy, b.heading_rad, max(0.1, b.length_m - 2 * margin_m), max(0.1, b.width_m - 2 * margin_m)
+    )
+
+
+def geometric_hits(sim: SumoSim, ego: VehicleState, margin_m: float = GEOMETRIC_MARGIN_M) -> list[str]:
+    """Vehicles whose oriented box overlaps the ego's (front bumper -> box centre), all of them.
+
+    Each box is shrunk by `margin_m` on every side first: on SUMO's junction-internal lanes two
+    vehicles on non-conflicting lanes can be drawn a few cm into each other (measured: 5-10 cm
+    between opposing left turns in a Helsinki cluster junction, where SUMO reports nothing).
+    A real crash penetrates far more within one 0.1 s step.
+    """
     ids, xy = sim.positions()
     if not ids:
         return []
     reach = ego.length_m + 20.0  # longer than any passenger car / truck half-diagonal sum
     near = np.nonzero((xy[:, 0] - ego.x_m) ** 2 + (xy[:, 1] - ego.y_m) ** 2 <= reach * reach)[0]
-    eb = box_from_front(ego.x_m, ego.y_m, ego.heading_rad, ego.length_m, ego.width_m)
+    eb = _box(ego, margin_m)
     hits = []
     for j in near:
         vid = ids[int(j)]
         if vid == EGO_ID:
             continue
-        o = sim.vehicle(vid)
-        if boxes_overlap(eb, box_from_front(o.x_m, o.y_m, o.heading_rad, o.length_m, o.width_m)):
+        if boxes_overlap(eb, _box(sim.vehicle(vid), margin_m)):
             hits.append(vid)
     return hits
 
@@ -229,7 +243,7 @@ def run_scenario(
             t_plan = -math.inf
             a_cmd = ego.a_mps2 if planner is None else 0.0
             prev_a, prev_h = a_cmd, ego.heading_rad
-            progress = observer.progress_m(ego.lane_id, ego.lane_pos_m)
+            progress = observer.progress_m(*observer.locate(ego))
             row = _row(sim, ego, a_cmd, 0.0, progress, 0.0, [], [])
             rows.append(row)
             while True:
@@ -274,7 +288,7 @@ def run_scenario(
                 ego = sim.vehicle(EGO_ID)
                 a = a_cmd if planner is not None else ego.a_mps2
                 try:
-                    progress = observer.progress_m(ego.lane_id, ego.lane_pos_m)
+                    progress = observer.progress_m(*observer.locate(ego))
                 except OffRouteError as e:
                     status, reason = "error", str(e)
                     break

@@ -71,6 +71,9 @@ class ObserverParams:
     agent_path_min_m: float = 30.0
     agent_path_margin_m: float = 30.0
     band_merge_tol_m: float = 0.5  # |d_center| change that still counts as the same band
+    # when SUMO maps the ego onto a lane off its route (overlapping junction geometry, off-road
+    # while changing lanes), the nearest route lane within this distance is used instead
+    max_off_route_m: float = 3.0
 
 
 @dataclass(frozen=True)
@@ -378,6 +381,7 @@ class Observer:
         self.desired_speed_mps = float(desired_speed_mps)
         self.params = params
         self._k = 0  # ego's route index (monotonic)
+        self._candidates: list[tuple[int, str]] | None = None
         g = self.graph
         self._edge_len = [float(g.net.getEdge(e).getLength()) for e in self.route]
         offs = [0.0]
@@ -390,20 +394,70 @@ class Observer:
 
     # ---- route bookkeeping -----------------------------------------------------------------------
     def route_index(self, lane_id: str) -> int:
-        """Index in the ego route of the lane's edge (for internal lanes: the edge before)."""
+        """Index in the ego route of the lane's edge (for internal lanes: the edge before, and
+        the connection must lead to the next route edge)."""
+        to_edge = None
         if lane_id.startswith(":"):
             c = self.graph.connection_of_internal(lane_id)
             if c is None:
                 raise OffRouteError(f"ego on internal lane {lane_id} of no known connection")
-            edge = c.getFrom().getID()
+            edge, to_edge = c.getFrom().getID(), c.getTo().getID()
         else:
             edge = lane_id.rpartition("_")[0]
-        for k in range(self._k, len(self.route)):
-            if self.route[k] == edge:
+        order = [*range(self._k, len(self.route)), *range(0, self._k)]
+        for k in order:
+            if self.route[k] == edge and (
+                to_edge is None or (k + 1 < len(self.route) and self.route[k + 1] == to_edge)
+            ):
                 return k
-        if edge in self.route:
-            return self.route.index(edge)
-        raise OffRouteError(f"ego on lane {lane_id}, whose edge is not on its route")
+        raise OffRouteError(f"ego on lane {lane_id}, which is not on its route")
+
+    def _route_lanes(self) -> list[tuple[int, str]]:
+        """(route index, lane id) of every passenger lane of the route and of the internal lanes
+        of every connection between consecutive route edges (cached)."""
+        if self._candidates is None:
+            g = self.graph
+            out: list[tuple[int, str]] = []
+            for k, e in enumerate(self.route):
+                for ln in g.passenger_lanes(e):
+                    out.append((k, ln.getID()))
+                    if k + 1 < len(self.route):
+                        for c in ln.getOutgoing():
+                            if c.getToLane().getEdge().getID() == self.route[k + 1]:
+                                out.extend((k, v) for v in g.via_chain(c))
+            self._candidates = out
+        return self._candidates
+
+    def locate(self, ev: VehicleState) -> tuple[str, float]:
+        """The ego's (lane id, lane position) on its route.
+
+        SUMO's own mapping when that lane is on the route; otherwise the geometrically nearest
+        route lane (preferring route indices near the current one), OffRouteError beyond
+        `max_off_route_m`.
+        """
+        if ev.lane_id:
+            try:
+                self.route_index(ev.lane_id)
+                return ev.lane_id, ev.lane_pos_m
+            except OffRouteError:
+                pass
+        g = self.graph
+        best: tuple[float, int, str, float] | None = None
+        for k, lane_id in self._route_lanes():
+            x, y, cum = g.shape(lane_id)
+            s, _, dist = project(x, y, cum, ev.x_m, ev.y_m)
+            key = (round(dist, 1), abs(k - self._k))
+            if best is None or key < best[:2]:
+                best = (key[0], key[1], lane_id, s)
+        if best is None or best[0] > self.params.max_off_route_m:
+            where = ev.lane_id or "no lane (off the road)"
+            raise OffRouteError(
+                f"ego on {where} at ({ev.x_m:.1f}, {ev.y_m:.1f}), not within "
+                f"{self.params.max_off_route_m} m of its route"
+            )
+        lane_id, s = best[2], best[3]
+        cum_len = float(g.shape(lane_id)[2][-1]) or 1.0
+        return lane_id, s * float(g.lane(lane_id).getLength()) / cum_len
 
     def progress_m(self, lane_id: str, lane_pos_m: float) -> float:
         """Distance along the route (SUMO lane-length units) of a lane position."""
@@ -424,15 +478,14 @@ class Observer:
         p = self.params
         g = self.graph
         ev = sim.vehicle(EGO_ID)
-        k = self.route_index(ev.lane_id)
+        lane_id, _ = self.locate(ev)
+        k = self.route_index(lane_id)
         self._k = k
-        lx, ly, lcum = g.shape(ev.lane_id)
+        lx, ly, lcum = g.shape(lane_id)
         s_lane, _, _ = project(lx, ly, lcum, ev.x_m, ev.y_m)
         ahead = max(ev.v_mps, 0.0) * p.path_horizon_s + p.path_margin_m
-        ch = g.chain(
-            ev.lane_id, self.route, k, need_m=s_lane + ahead, behind_m=p.path_behind_m, lane_s_m=s_lane
-        )
-        i_ego = ch.lanes.index(ev.lane_id)
+        ch = g.chain(lane_id, self.route, k, need_m=s_lane + ahead, behind_m=p.path_behind_m, lane_s_m=s_lane)
+        i_ego = ch.lanes.index(lane_id)
         s_ego = ch.starts[i_ego] + s_lane
         X, Y, C = ch.x, ch.y, ch.cum
         if s_ego < p.path_behind_m:  # not enough lane behind: extend the first segment backwards
@@ -455,7 +508,7 @@ class Observer:
         if ch.ends_at_route_end and float(C[-1]) <= s_ego + ahead + 1e-6:
             goal = float(C[-1]) - origin
         lanes = self._bands(ch, starts, length)
-        stop_lines, junctions, ego_junction = self._right_of_way(sim, ch, starts, s_ego - origin, ev.lane_id)
+        stop_lines, junctions, ego_junction = self._right_of_way(sim, ch, starts, s_ego - origin, lane_id)
         agents = self._agents(sim, ev, ego_junction)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
         ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, ev.v_mps, a, ev.length_m, ev.width_m)
@@ -466,7 +519,7 @@ class Observer:
             lanes=lanes,
             agents=agents,
             desired_speed_mps=self.desired_speed_mps,
-            speed_limit_mps=float(g.lane(ev.lane_id).getSpeed()),
+            speed_limit_mps=float(g.lane(lane_id).getSpeed()),
             goal_s_m=goal,
             stop_lines=stop_lines,
             junctions=junctions,

@@ -177,3 +177,26 @@ def test_roundabout_entry_yields_to_circulating_traffic(a10_net: Path) -> None:
     # entry lane 0 continues into lane 0, which SUMO's request matrix says has no foe at this node
     obs, _ = _observe(a10_net, A10_ROUNDABOUT_ROUTE, 0, entry.getLength() - 15.0, speed=3.0, others=others)
     assert not next(a for a in obs.agents if a.id == "circulating").ego_must_yield
+
+
+def test_locate_rejects_internal_lanes_of_other_connections(cross_net: Path) -> None:
+    """SUMO may map the ego onto an overlapping internal lane of a turn it does not take."""
+    from runner.observe import OffRouteError
+    from runner.sumo import VehicleState
+
+    g = lane_graph(str(cross_net.resolve()))
+    wc0 = g.lane("WC_0")
+    straight = next(c for c in wc0.getOutgoing() if c.getTo().getID() == "CE")
+    right = next(c for c in wc0.getOutgoing() if c.getTo().getID() == "CS")
+    lane_s = g.via_chain(straight)[0]
+    x, y, cum = g.shape(lane_s)
+    px, py = float(np.interp(2.0, cum, x)), float(np.interp(2.0, cum, y))
+    obs = Observer(cross_net, ("WC", "CE"), 12.0)
+    wrong = VehicleState("ego", px, py, 0.0, 5.0, 0.0, 5.0, 1.8, g.via_chain(right)[0], 0, 2.0, 0.0, "", 0)
+    with pytest.raises(OffRouteError):
+        obs.route_index(wrong.lane_id)
+    lane, pos = obs.locate(wrong)
+    assert lane == lane_s and pos == pytest.approx(2.0, abs=0.2)
+    far = VehicleState("ego", px, py + 50.0, 0.0, 5.0, 0.0, 5.0, 1.8, "", 0, 0.0, 0.0, "", 0)
+    with pytest.raises(OffRouteError):
+        obs.locate(far)

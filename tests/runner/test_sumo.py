@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from runner.loop import geometric_hits
+from runner.loop import GEOMETRIC_MARGIN_M, geometric_hits
 from runner.observe import lane_graph
 from runner.sumo import (
     EGO_ID,
@@ -129,9 +129,9 @@ def test_rear_end_into_stopped_vehicle_detected_by_both_checks(cross_net: Path, 
         assert t_geo <= t_sumo + 1e-9
         assert t_sumo - t_geo < 1.0
         assert any(c.victim == "obstacle" or c.collider == "obstacle" for c in events)
-        # the box check fired on the first step the ego's front was past the obstacle's rear
+        # the box check fired on the first step the ego's front was 2 margins past the obstacle's rear
         rear_x = obst.x_m - obst.length_m
-        steps_to_contact = math.ceil((rear_x - ego.x_m) / 1.0 - 1e-9)
+        steps_to_contact = math.ceil((rear_x - ego.x_m + 2 * GEOMETRIC_MARGIN_M) / 1.0 - 1e-9)
         assert t_geo == pytest.approx(ego_t0 + 0.1 * steps_to_contact, abs=1e-6)
 
 
