@@ -28,6 +28,7 @@ from sumo_scenarios.errors import InputError
 NET_NAME = "osm.net.xml.gz"
 OSM_SUFFIXES = (".osm", ".osm.xml", ".osm.gz", ".osm.xml.gz", ".osm.pbf", ".pbf")
 NETCONVERT_TIMEOUT_S = 600.0
+CAR_FREE = "no road that passenger cars may use (is this a car-free area?)"
 
 # Why each option: see sumo_scenarios/README.md ("Importing OpenStreetMap").
 OSM_OPTIONS: tuple[str, ...] = (
@@ -183,6 +184,8 @@ def import_osm(file: str | Path, out_dir: str | Path, extra_options: Sequence[st
             raise InputError(src, None, f"netconvert took longer than {NETCONVERT_TIMEOUT_S:.0f} s") from None
         if proc.returncode != 0 or not net_file.exists():
             net_file.unlink(missing_ok=True)
+            if "no edges loaded" in proc.stderr.lower():  # every way was filtered out
+                raise InputError(src, None, CAR_FREE)
             raise InputError(
                 src, None, f"netconvert could not build a network (exit {proc.returncode}): "
                 f"{summarise_stderr(proc.stderr)}"
@@ -190,7 +193,7 @@ def import_osm(file: str | Path, out_dir: str | Path, extra_options: Sequence[st
     n_car = passenger_edge_count(net_file) if _has_edges(net_file) else 0
     if n_car == 0:
         net_file.unlink(missing_ok=True)
-        raise InputError(src, None, "no road that passenger cars may use (is this a car-free area?)")
+        raise InputError(src, None, CAR_FREE)
     portable = _portable(
         cmd,
         {
