@@ -203,40 +203,46 @@ def _courtesy(sc: Scene, band: int, j: int, s: float, v: float, lead_gap: float,
 def _keep_child(node: Node, sc: Scene, ss, vs, as_, jerk_sq: float, label: str) -> Node | None:
     """Check and cost a lane-keeping edge given its fine samples (m = 1..n)."""
     p = sc.params
-    w = p.weights
     band = node.lane
     lists = sc.occ[band]
     L = sc.ego_length_m
     g_front, g_rear = p.gap_front_m, p.gap_rear_m
+    n = len(ss)
+    j0 = node.k * sc.n_sub
+    # the end sample first: most rejections happen there
+    s, v = ss[-1], vs[-1]
+    lst = lists[j0 + n]
+    e_end = _check(lst, s, s - L - g_rear, s + g_front, True) if lst else None
+    if e_end is _COLLIDE or not _can_stop(e_end, s, v, p):
+        return None
+    seg = sc.band_at(band, s)
+    if seg is None:
+        return None
     s0f, tau = p.follow_gap_s0_m, p.follow_headway_s
     lat_max = p.lat_accel_max_mps2
-    j = node.k * sc.n_sub
+    curvy = sc.curvy
+    vd_c = sc.vd_const
     sum_f = sum_v = sum_a = 0.0
-    e = None
-    for m in range(len(ss)):
+    j = j0
+    for m in range(n):
         s, v, a = ss[m], vs[m], as_[m]
         j += 1
-        if v * v * abs(sc.kappa_at(s)) > lat_max:
+        if curvy and v * v * abs(sc.kappa_at(s)) > lat_max:
             return None
         lst = lists[j]
         if lst:
-            e = _check(lst, s, s - L - g_rear, s + g_front, True)
+            e = e_end if m == n - 1 else _check(lst, s, s - L - g_rear, s + g_front, True)
             if e is _COLLIDE:
                 return None
             if e is not None:
                 sum_f += following_cost(e.rear_nom_m - s, v, s0f, tau)
-        else:
-            e = None
-        x = v - sc.vd_at(s)
+        x = v - (vd_c if vd_c is not None else sc.vd_at(s))
         sum_v += x * x
         sum_a += a * a
-    n = len(ss)
     s, v, a = ss[-1], vs[-1], as_[-1]
-    seg = sc.band_at(band, s)
-    if seg is None or not _can_stop(e, s, v, p):
-        return None
+    e = e_end
     jc = _courtesy(sc, band, j, s, v, *((e.rear_nom_m - s, e.v_nom_mps) if e is not None else (_INF, 0.0)))
-    terms = edge_terms(w, p.dt_s, sum_f / n, jc, sum_v / n, sum_a / n, jerk_sq, False)
+    terms = edge_terms(p.weights, p.dt_s, sum_f / n, jc, sum_v / n, sum_a / n, jerk_sq, False)
     g = node.g + terms[0] + terms[1] + terms[2] + terms[3] + terms[4] + terms[5]
     return Node(node.k + 1, s, seg[2], 0.0, sc.kappa_at(s), v, a, band, band, False, node, label, g, terms)
 
@@ -266,8 +272,22 @@ def _accel_child(node: Node, sc: Scene, a_t: float, label: str) -> Node | None:
     return _keep_child(node, sc, ss, vs, as_, jerk * jerk, label)
 
 
+def _reachable(v: float, a: float, v_t: float, dt: float, lim) -> bool:
+    """Necessary condition for a jerk-limited profile (v, a) -> (v_t, 0) within dt: the largest
+    velocity change that ends at a = 0 after time dt with |jerk| <= j_max, acceleration
+    limits ignored (so this is a superset): peak a_p = (j dt + a) / 2, dv = a_p^2 / j - a^2 / (2 j)."""
+    jm = lim.j_max_mps3
+    ap = 0.5 * (jm * dt + a)
+    up = (ap * ap / jm - a * a / (2.0 * jm)) if ap > 0.0 else -_INF
+    an = 0.5 * (jm * dt - a)
+    dn = (an * an / jm - a * a / (2.0 * jm)) if an > 0.0 else -_INF
+    return v - dn - 1e-9 <= v_t <= v + up + 1e-9
+
+
 def _profile_child(node: Node, sc: Scene, v_t: float, label: str) -> Node | None:
     p = sc.params
+    if not _reachable(node.v, node.a, v_t, p.dt_s, p.velocity):
+        return None
     prof = velocity_profile(node.v, node.a, v_t, p.velocity)
     if prof.duration_s > p.dt_s + 1e-9 or prof.jerk_limit_exceeded:
         return None

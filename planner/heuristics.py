@@ -25,9 +25,10 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   a_k < 0 the same mirrored, but 0 once v_lo(tau) = 0 (a stop may end the braking at once).
 - velocity behind the leader (single-lane roads, lane keeping): the ego cannot pass the vehicle
   E ahead of it now while E is in the band, so s(tau_M) <= rear_E(tau_M) - gap_front at every
-  sample. The right sum of sampled speeds exceeds the integral by at most a_abs h / 2 per
-  sample (|a| <= a_abs), so the mean of v_1..v_M is <= V_M = (rear_E - gap_front - s_k) / tau_M
-  + a_abs h / 2, and by Jensen (x -> max(0, vd_min - x)^2 is convex, nonincreasing)
+  sample. The right sum of sampled speeds exceeds the integral by
+  sum_m int_{tau_m-1}^{tau_m} (sigma - tau_m-1) a(sigma) dsigma <= h^2 / 2 sum_m a_up(tau_m)
+  (a <= a_up, nondecreasing), so the mean of v_1..v_M is <= V_M = (rear_E - gap_front - s_k
+  + h^2 / 2 sum_m a_up(tau_m)) / tau_M, and by Jensen (x -> max(0, vd_min - x)^2 is convex, nonincreasing)
   sum_{m<=M} (v_m - v_d)^2 >= M max(0, vd_min - V_M)^2. The velocity bound is the largest of
   this prefix bound plus the pointwise bounds of the samples after M, over the step ends M
   (and the pointwise bounds alone).
@@ -153,8 +154,8 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     else:
         n_caps = 0
         two_b = 0.0
-    a_abs = max(a_cap, -a_fl, -hb.a_lo, hb.a_hi)
-    slack = 0.5 * a_abs * h  # mean of sampled v minus mean of v over the prefix, at most
+    hh2 = 0.5 * h * h
+    aup_sum = 0.0  # sum of a_up at the samples so far (for the right-sum slack)
     # closed-form envelope pieces
     t_up = (a_cap - a_pl) / j_hi  # a_up reaches a_cap
     t_dn = (a - a_fl) / j_hi  # a_dn reaches a_fl
@@ -172,6 +173,7 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
         tau = m * h
         if use_goal and (m - 1) % n == 0 and s_up >= goal:
             break  # the path may have ended at the previous node
+        aup_sum += a_cap if tau >= t_up else a_pl + j_hi * tau
         if tau <= t_up:
             v_up = v + a_pl * tau + 0.5 * j_hi * tau * tau
         else:
@@ -233,7 +235,7 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
                 if E is None:
                     leader = None
                 else:
-                    V = (E.rear_m - g_front - node.s) / tau + slack
+                    V = (E.rear_m - g_front - node.s + hh2 * aup_sum) / tau
                     if V < vd_lo:
                         x = vd_lo - V
                         jensen.append((m, wv * m * x * x))

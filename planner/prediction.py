@@ -28,7 +28,7 @@ Right of way (`Agent.ego_must_yield`):
   (it drives in one of the ego's lanes) are always kept as obstacles.
 - ego yields (True): in addition to the physical boxes the conflict zone [s_in, s_out] (the
   part of the ego path its boxes cover where it enters the ego's lanes) is blocked in every
-  band from yield_buffer_s before its earliest predicted entry until yield_buffer_s after its
+  band it enters, from yield_buffer_s before its earliest predicted entry until yield_buffer_s after its
   latest predicted exit (or the horizon). Not applied if the ego's front is already past s_in.
 Rear traffic: an agent in a band behind the ego at t = 0 (aligned, front behind the ego's rear,
 not one the ego must yield to) is flagged `rear` in that band: it is that vehicle's duty to keep
@@ -127,6 +127,8 @@ class Scene:
     desired_speed_mps: float
     speed_limit_mps: float
     agent_ids: list[str]
+    curvy: bool = True  # some |kappa| on the grid could matter for the lateral-acceleration check
+    vd_const: float | None = None  # the desired speed where it is the same everywhere on the grid
 
     def band_at(self, offset: int, s: float) -> tuple[float, float, float, float] | None:
         for seg in self.bands.get(offset, ()):
@@ -290,6 +292,8 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         vd_suffix_max=suf_max.tolist(), vd_suffix_min=suf_min.tolist(), goal_s_m=goal,
         single_lane=single, desired_speed_mps=obs.desired_speed_mps, speed_limit_mps=obs.speed_limit_mps,
         agent_ids=ids,
+        curvy=bool(np.max(np.abs(kap)) * 60.0**2 > p.lat_accel_max_mps2),
+        vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
     )
 
 
@@ -368,11 +372,12 @@ def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, 
             lists[j].append(Entry(float(rmin[j]), float(fmax[j]), float(vlo[j]), float(vhi[j]), rear_o, VEHICLE,
                                   agent.id, float(rnom[j]), float(fnom[j]), float(vnom[j])))
     if agent.ego_must_yield and not in_at_start and any_ov.any():
-        _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine)
+        bands_hit = [o for o, m in ov_band.items() if m.any()]
+        _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine, bands_hit)
 
 
-def _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine) -> None:
-    """Block [s_in, s_out] in all bands while the (right-of-way) agent may be in it."""
+def _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine, bands_hit) -> None:
+    """Block [s_in, s_out] in the bands the (right-of-way) agent enters while it may be in it."""
     P = any_ov.shape[0]
     j_in = [int(np.argmax(any_ov[k])) if any_ov[k].any() else None for k in range(P)]
     entered = [k for k in range(P) if j_in[k] is not None]
@@ -400,6 +405,7 @@ def _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine) 
     j0 = max(0, jf - nb)
     j1 = min(n_fine - 1, j_exit + nb)
     e = Entry(z_lo, z_hi, 0.0, 0.0, False, CONFLICT, agent.id)
-    for lists in occ.values():
+    for o in bands_hit:
+        lists = occ[o]
         for j in range(j0, j1 + 1):
             lists[j].append(e)
