@@ -31,7 +31,7 @@ from typing import Any
 import pandas as pd
 
 from runner.metrics import empty_row, run_row, summarize_runs
-from runner.runs_csv import RunsCsv, key_str, read_rows, run_key
+from runner.runs_csv import RunsCsv, key_str, read_rows, run_key, upsert_row
 from sumo_scenarios.errors import InputError
 
 DEFAULT_TIMEOUT_S = 600.0
@@ -569,11 +569,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         traceback.print_exc()
         _write_traceback(job, traceback.format_exc())
         row = failure_row(job, "error", _one_line(f"{type(e).__name__}: {e}"), time.perf_counter() - t0)
-    runs_path = out_dir / "runs.csv"
-    if runs_path.exists():
-        runs_path.unlink()  # `gbmp run` owns its folder's runs.csv: exactly this run's row
-    with RunsCsv(runs_path) as out:
-        out.append(row)
+    upsert_row(out_dir / "runs.csv", row)  # other runs already in that folder are kept
     print(_summary_line(row, out_dir))
     return 1 if row["status"] == "error" else 0
 

@@ -124,6 +124,23 @@ class RunsCsv:
         self.close()
 
 
+def upsert_row(path: Path, row: Mapping[str, Any]) -> None:
+    """Put `row` into runs.csv, replacing an earlier row with its key (other rows are kept).
+
+    The file is rewritten through a temporary file and os.replace, so it is never half-written.
+    """
+    path = Path(path)
+    key = run_key(row["scenario"], row["seed"], row["variant"])
+    keep = [r for r in read_rows(path) if run_key(r["scenario"], int(r["seed"]), r["variant"]) != key]
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.unlink(missing_ok=True)
+    with RunsCsv(tmp) as out:
+        for r in keep:
+            out._write(format_row(r))
+        out.append(row)
+    os.replace(tmp, path)
+
+
 def write_rows(path: Path, rows: Iterable[Mapping[str, Any]]) -> None:
     with RunsCsv(path) as out:
         for r in rows:

@@ -21,7 +21,7 @@ from runner.metrics import (
     empty_row,
     summarize_runs,
 )
-from runner.runs_csv import RunsCsv, read_keys, read_rows
+from runner.runs_csv import RunsCsv, read_keys, read_rows, upsert_row
 
 
 def _row(scenario="s", seed=1, variant="sumo", category="lane_change", **kw):
@@ -64,6 +64,16 @@ def test_partial_last_line_is_dropped_before_appending(tmp_path):
         assert out.append(_row(seed=2))
     df = pd.read_csv(p)
     assert list(df["seed"]) == [1, 2] and list(df["status"]) == ["ok", "ok"]
+
+
+def test_upsert_replaces_only_its_key(tmp_path):
+    p = tmp_path / "runs.csv"
+    upsert_row(p, _row(seed=1, reason="first"))
+    upsert_row(p, _row(seed=2, reason="other"))
+    upsert_row(p, _row(seed=1, reason="again"))
+    df = pd.read_csv(p)
+    assert sorted(zip(df["seed"], df["reason"], strict=True)) == [(1, "again"), (2, "other")]
+    assert not (tmp_path / "runs.csv.tmp").exists()
 
 
 def test_foreign_header_is_an_input_error(tmp_path):
@@ -241,6 +251,10 @@ def test_gbmp_run_writes_row_and_trace_that_recompute(scenario_dir, tmp_path, ca
     for k, v in m.items():
         if k in runs.columns:
             assert row[k] == pytest.approx(v, nan_ok=True), k
+    # a second run into the same folder adds its row; repeating a run replaces its row
+    for seed in ("3", "2"):
+        assert gbmp(["run", str(scenario_dir), "--variant", "sumo", "--seed", seed, "--out", str(out)]) == 0
+    assert sorted(pd.read_csv(out / "runs.csv")["seed"]) == [2, 3]
 
 
 @pytest.mark.sumo
