@@ -200,3 +200,24 @@ def test_locate_rejects_internal_lanes_of_other_connections(cross_net: Path) -> 
     far = VehicleState("ego", px, py + 50.0, 0.0, 5.0, 0.0, 5.0, 1.8, "", 0, 0.0, 0.0, "", 0)
     with pytest.raises(OffRouteError):
         obs.locate(far)
+
+
+def test_traffic_light_stop_lines_and_priority(tmp_path: Path) -> None:
+    from tests.runner.conftest import NETS
+
+    net = NETS / "cross_tls.net.xml"  # phase 0 (t < 42 s): main road W-E green, minor road red
+    obs, info = _observe(net, ("SC", "CN"), 0, 150.0, speed=10.0)
+    lane_len = lane_graph(str(net.resolve())).lane("SC_0").getLength()
+    assert len(obs.stop_lines) == 1
+    sl = obs.stop_lines[0]
+    assert sl.state == "r" and sl.must_stop and sl.kind == "traffic_light"
+    assert sl.s_m == pytest.approx(20.0 + lane_len - info["lane_pos"], abs=0.5)
+    assert obs.junctions[0].kind == "traffic_light" and not obs.junctions[0].ego_has_priority
+    obs, _ = _observe(net, ("WC", "CE"), 0, 150.0, speed=10.0)
+    assert [s.state for s in obs.stop_lines] == ["G"] and obs.junctions[0].ego_has_priority
+    # left turn on a permissive green ('g') yields to oncoming traffic
+    others = (("oncoming", ("EC", "CW"), 1, 180.0, 5.0),)
+    obs, _ = _observe(net, ("WC", "CN"), 1, 200.0, speed=5.0, others=others)
+    assert [s.state for s in obs.stop_lines] == ["g"] and not obs.stop_lines[0].must_stop
+    assert not obs.junctions[0].ego_has_priority
+    assert obs.agents[0].ego_must_yield

@@ -4,3 +4,6 @@ cd "$(dirname "$0")"
 NETCONVERT="$(python -c 'import sumo; print(sumo.SUMO_HOME)')/bin/netconvert"
 "$NETCONVERT" --node-files cross.nod.xml --edge-files cross.edg.xml --no-turnarounds true \
     --output-file cross.net.xml --no-warnings true
+# the same junction with a traffic light at C
+"$NETCONVERT" --node-files cross.nod.xml --edge-files cross.edg.xml --no-turnarounds true \
+    --tls.set C --output-file cross_tls.net.xml --no-warnings true
