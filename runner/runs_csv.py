@@ -9,6 +9,7 @@ Floats are written with Python's shortest round-trip repr; NaN as an empty field
 from __future__ import annotations
 
 import csv
+import fcntl
 import io
 import math
 import os
@@ -97,6 +98,13 @@ class RunsCsv:
         else:
             self.keys = set()
         self._f = open(self.path, "a", newline="")
+        try:  # one writer per file: a second batch into the same folder would duplicate runs
+            fcntl.flock(self._f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as e:
+            self._f.close()
+            raise InputError(
+                self.path, None, "a folder no other batch is writing to (this file is locked)"
+            ) from e
         if self._f.tell() == 0:
             self._write(",".join(RUNS_COLUMNS) + "\n")
 
@@ -127,18 +135,23 @@ class RunsCsv:
 def upsert_row(path: Path, row: Mapping[str, Any]) -> None:
     """Put `row` into runs.csv, replacing an earlier row with its key (other rows are kept).
 
-    The file is rewritten through a temporary file and os.replace, so it is never half-written.
+    Holds the file's lock throughout; a replacement rewrites the file through a temporary file and
+    os.replace, so it is never half-written.
     """
     path = Path(path)
     key = run_key(row["scenario"], row["seed"], row["variant"])
-    keep = [r for r in read_rows(path) if run_key(r["scenario"], int(r["seed"]), r["variant"]) != key]
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.unlink(missing_ok=True)
-    with RunsCsv(tmp) as out:
-        for r in keep:
-            out._write(format_row(r))
-        out.append(row)
-    os.replace(tmp, path)
+    with RunsCsv(path) as cur:
+        if key not in cur.keys:
+            cur.append(row)
+            return
+        keep = [r for r in read_rows(path) if run_key(r["scenario"], int(r["seed"]), r["variant"]) != key]
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.unlink(missing_ok=True)
+        with RunsCsv(tmp) as out:
+            for r in keep:
+                out._write(format_row(r))
+            out.append(row)
+        os.replace(tmp, path)
 
 
 def write_rows(path: Path, rows: Iterable[Mapping[str, Any]]) -> None:

@@ -76,6 +76,15 @@ def test_upsert_replaces_only_its_key(tmp_path):
     assert not (tmp_path / "runs.csv.tmp").exists()
 
 
+def test_second_writer_is_refused(tmp_path):
+    from sumo_scenarios.errors import InputError
+
+    with RunsCsv(tmp_path / "runs.csv"):
+        with pytest.raises(InputError, match="locked"):
+            RunsCsv(tmp_path / "runs.csv")
+    RunsCsv(tmp_path / "runs.csv").close()  # free again once the first writer is closed
+
+
 def test_foreign_header_is_an_input_error(tmp_path):
     from sumo_scenarios.errors import InputError
 
