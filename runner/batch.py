@@ -479,7 +479,8 @@ def cmd_batch(args: argparse.Namespace) -> int:
         raise InputError(None, "--workers", "a positive integer")
     if args.timeout is not None and args.timeout <= 0:
         raise InputError(None, "--timeout", "a positive number of seconds")
-    out_dir = Path(args.out) if args.out else _default_out(suite.name, args.resume)
+    # absolute: ray workers run in another working directory
+    out_dir = (Path(args.out) if args.out else _default_out(suite.name, args.resume)).resolve()
     planning_period_s = float(getattr(args, "planning_period", None) or 0.1)
     jobs = _jobs_from_suite(suite, variants, out_dir, planning_period_s)
     if args.limit is not None:
