@@ -23,13 +23,16 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   (v - v_d)^2 >= dist([v_lo, v_up], [vd_min, vd_max])^2 ("accelerating at the limit to v_d").
 - acceleration: for a_k > 0, a(tau) >= a_k - j_hi tau, so a^2 >= max(0, a_k - j_hi tau)^2; for
   a_k < 0 the same mirrored, but 0 once v_lo(tau) = 0 (a stop may end the braking at once).
-- velocity behind the leader (single-lane roads, lane keeping): the ego cannot pass the vehicle
-  E ahead of it now while E is in the band, so s(tau_M) <= rear_E(tau_M) - gap_front at every
-  sample. The right sum of sampled speeds exceeds the integral by
+- velocity behind the obstacles (single-lane roads, lane keeping): a position bound U_m >= s
+  at every sample: U_0 = s_k, U_m = min(U_{m-1} + h v_up(tau_m), min rear - gap_front of the
+  entries X (not rear traffic) with front_X + L + gap_rear > U_{m-1} + h v_up(tau_m)): such an
+  X cannot be behind the ego (that needs s >= front_X + L + gap_rear), overlapping it is a
+  collision, so the ego is behind it. So s(tau_M) <= U_M. The right sum of sampled speeds exceeds the integral by
   sum_m int_{tau_m-1}^{tau_m} (sigma - tau_m-1) a(sigma) dsigma <= h^2 / 2 sum_m a_up(tau_m)
-  (a <= a_up, nondecreasing), so the mean of v_1..v_M is <= V_M = (rear_E - gap_front - s_k
+  (a <= a_up, nondecreasing), so the mean of v_1..v_M is <= V_M = (U_M - s_k
   + h^2 / 2 sum_m a_up(tau_m)) / tau_M, and by Jensen (x -> max(0, vd_min - x)^2 is convex, nonincreasing)
-  sum_{m<=M} (v_m - v_d)^2 >= M max(0, vd_min - V_M)^2. The velocity bound is the largest of
+  sum_{m<=M} (v_m - v_d)^2 >= M max(0, vd_min - V_M)^2, where vd_min is the minimum of v_d over
+  [s_k, max_{m<=M} U_m] (the samples' positions). The velocity bound is the largest of
   this prefix bound plus the pointwise bounds of the samples after M, over the step ends M
   (and the pointwise bounds alone).
 - stopping cap (same setting): every node k' checks that the ego can stop behind its leader's
@@ -123,8 +126,13 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     if follow:
         for e in lists[k * n]:
             if e.rear_m >= node.s:
-                leader = e.agent
+                if not e.rear:
+                    leader = e.agent
                 break
+    U = node.s  # upper bound of the ego's s at the current sample (module docstring)
+    vl_run = sc.vd_list[i0]  # min of v_d over [s_k, max U so far]
+    i_run = i0
+    Lr = sc.ego_length_m + p.gap_rear_m
     # stopping caps per remaining step (the leader E at that step's node, module docstring)
     caps: list[tuple[float, float] | None] = []
     if leader is not None:
@@ -191,6 +199,22 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
         s_up += 1.25 * h * v_up  # v_up is nondecreasing: right endpoint
         s_lo += 0.75 * h * (v_lo if v_lo < v_lo_prev else v_lo_prev)  # unimodal: min of endpoints
         v_lo_prev = v_lo
+        if follow:
+            Uc = U + h * v_up  # v_up (uncapped) is nondecreasing
+            U = Uc
+            for e in lists[k * n + m]:
+                if not e.rear and e.front_m + Lr > Uc:
+                    if e.rear_m - g_front < U:
+                        U = e.rear_m - g_front
+                    break
+            iu = int((U - sc.vd_s0) / sc.vd_ds)
+            if iu > i_run:
+                iu = iu if iu < nv else nv - 1
+                for ii in range(i_run + 1, iu + 1):
+                    x = sc.vd_list[ii]
+                    if x < vl_run:
+                        vl_run = x
+                i_run = iu
         i_step = (m - 1) // n
         if i_step < n_caps:
             C, extra = caps[i_step]
@@ -225,20 +249,11 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
                     break
             if R != math.inf and R > s_up:
                 other += wf * following_cost(R_nom - s_lo, v_lo, s0f, tau_h)
-            # velocity, prefix bound behind the leader (Jensen)
-            if leader is not None:
-                E = None
-                for e in lst:
-                    if e.agent == leader:
-                        E = e
-                        break
-                if E is None:
-                    leader = None
-                else:
-                    V = (E.rear_m - g_front - node.s + hh2 * aup_sum) / tau
-                    if V < vd_lo:
-                        x = vd_lo - V
-                        jensen.append((m, wv * m * x * x))
+            # velocity, prefix bound behind the obstacles (Jensen)
+            V = (U - node.s + hh2 * aup_sum) / tau
+            if V < vl_run:
+                x = vl_run - V
+                jensen.append((m, wv * m * x * x))
         elif not follow and acc_zero and tau >= t_zero_dn and v_up >= vd_lo and v_lo <= vd_hi:
             break  # all later bounds are 0: v_up nondecreasing, v_lo nonincreasing
     vel = sum(pv)

@@ -388,9 +388,11 @@ def _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine, 
     if bool(aligned[k_fast, jf]):  # merging into the ego's lane: the first car length after entry
         z_lo = min(float(rear[k, j_in[k]]) for k in entered)
         z_hi = max(float(front[k, j_in[k]]) for k in entered) + agent.length_m
-    else:  # crossing: what its boxes cover while crossing non-aligned
+    else:  # crossing: what its boxes cover while crossing non-aligned, up to one car length past entry
         m = any_ov & ~aligned
-        z_lo, z_hi = float(rear[m].min()), float(front[m].max())
+        z_lo = float(rear[m].min())
+        lim = max(float(front[k, j_in[k]]) for k in entered) + agent.length_m
+        z_hi = min(float(front[m].max()), lim)
     if s0 > z_lo - 0.5:
         return  # the ego is already at / in the zone: only the physical boxes count
     j_exit = 0
