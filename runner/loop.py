@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import time
+import traceback
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -327,6 +328,10 @@ def run_scenario(
             sim_time = sim.time_s()
     except (SumoError, OffRouteError) as e:
         status, reason = "error", f"{type(e).__name__}: {e}"
+        sim_time = rows[-1]["t"] if rows else 0.0
+    except Exception as e:  # a bug in observe/loop: keep the partial trace, keep the traceback
+        (work / "traceback.txt").write_text(traceback.format_exc())
+        status, reason = "error", f"{type(e).__name__}: {e} (traceback in {work / 'traceback.txt'})"
         sim_time = rows[-1]["t"] if rows else 0.0
     steps = pd.DataFrame(rows, columns=list(STEP_COLUMNS))
     for col in ("planned", "fallback", "collisions", "collisions_geometric"):

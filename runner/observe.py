@@ -666,7 +666,14 @@ class Observer:
                     np.array([av.x_m, av.x_m + need * hx]), np.array([av.y_m, av.y_m + need * hy])
                 )
             else:
-                path = Polyline(*cut(ch.x, ch.y, ch.cum, s0, s1))
+                ax, ay = cut(ch.x, ch.y, ch.cum, s0, s1)
+                short = p.agent_path_min_m - (s1 - s0)
+                if short > 0.0:  # its route ends sooner: continue straight along the last segment
+                    ux, uy = ax[-1] - ax[-2], ay[-1] - ay[-2]
+                    n = math.hypot(ux, uy) or 1.0
+                    ax = np.append(ax, ax[-1] + short * ux / n)
+                    ay = np.append(ay, ay[-1] + short * uy / n)
+                path = Polyline(ax, ay)
             must_yield = self._must_yield(sim, av, ch, ego_junction)
             out.append(
                 Agent(
