@@ -14,7 +14,7 @@ from planner.heuristics import h_all, h_zero, make_bounds
 from planner.params import PlannerParams
 from planner.prediction import build_scene
 from planner.search import astar, exhaustive_cost_to_go, is_goal
-from tests.planner.obs_factory import observation, red_light, straight_road, vehicle
+from tests.planner.obs_factory import crossing_vehicle, observation, red_light, straight_road, vehicle
 
 
 def scene(obs, p):
@@ -23,7 +23,8 @@ def scene(obs, p):
 
 @st.composite
 def problems(draw):
-    """Small random problems: 1-2 lanes, a leader, maybe a red light / a neighbour, horizon 3-4 s."""
+    """Small random problems: 1-2 lanes, a leader, maybe a neighbour / a crossing vehicle / a red
+    light, horizon 3-4 s."""
     lanes_left = draw(st.integers(0, 1))
     road = straight_road(length_m=500.0, lanes_left=lanes_left)
     v0 = draw(st.floats(0.0, 15.0))
@@ -33,6 +34,9 @@ def problems(draw):
         agents.append(vehicle(road, "L", draw(st.floats(15.0, 70.0)), 0, v_mps=draw(st.floats(0.0, 15.0))))
     if lanes_left and draw(st.booleans()):
         agents.append(vehicle(road, "N", draw(st.floats(-30.0, 40.0)), 1, v_mps=draw(st.floats(5.0, 15.0))))
+    if draw(st.booleans()):
+        agents.append(crossing_vehicle(road, "C", draw(st.floats(20.0, 70.0)), draw(st.floats(3.0, 40.0)),
+                                       draw(st.floats(2.0, 12.0)), ego_must_yield=draw(st.booleans())))
     stops = [red_light(road, draw(st.floats(25.0, 90.0)))] if draw(st.booleans()) else []
     vd = draw(st.floats(5.0, 16.0))
     horizon = draw(st.sampled_from([3.0, 4.0]))
