@@ -60,6 +60,7 @@ class Stream:
     speed_mps: float
     count: int = 3
     headway_s: float = 2.5
+    shift_s: float = 0.0  # the platoon's centre passes the conflict point this much after the ego
 
 
 @dataclass(frozen=True)
@@ -191,7 +192,8 @@ def extend_back(net: sumolib.net.Net, route: list[str], need_m: float) -> list[s
     route = list(route)
     have = net.getEdge(route[0]).getLength()
     while have < need_m:
-        cands = [p for p in _preds(net.getEdge(route[0])) if p.getID() not in route]
+        cands = [p for p in _preds(net.getEdge(route[0])) if p.getID() not in route
+                 and route_signals_ok(net, [p.getID(), route[0]])]
         if not cands:
             break
         route.insert(0, cands[0].getID())
@@ -205,7 +207,8 @@ def extend_forward(net: sumolib.net.Net, route: list[str], need_m: float, avoid:
     bad = set(avoid)
     have = net.getEdge(route[-1]).getLength()
     while have < need_m:
-        cands = [s for s in _succs(net.getEdge(route[-1])) if s.getID() not in route and s.getID() not in bad]
+        cands = [s for s in _succs(net.getEdge(route[-1])) if s.getID() not in route and s.getID() not in bad
+                 and route_signals_ok(net, [route[-1], s.getID()])]
         if not cands:
             break
         route.append(cands[0].getID())
@@ -300,6 +303,15 @@ def _first_lane(net: sumolib.net.Net, route: Sequence[str]) -> int:
 # ---------------------------------------------------------------- finders
 
 
+def _clean(net: sumolib.net.Net, locs: list[Location]) -> list[Location]:
+    """Drop streams whose route crosses a signal that never lets them through (they would stop in
+    the middle of a roundabout or junction and block the ego for good)."""
+    import dataclasses
+
+    return [dataclasses.replace(loc, streams=tuple(s for s in loc.streams if route_signals_ok(net, s.route)))
+            for loc in locs]
+
+
 def find_on_ramps(net: sumolib.net.Net, network: str = "") -> list[Location]:
     out: list[Location] = []
     for node in sorted(net.getNodes(), key=lambda n: n.getID()):
@@ -310,7 +322,7 @@ def find_on_ramps(net: sumolib.net.Net, network: str = "") -> list[Location]:
         if len(inc) != 2 or len(outs) != 1:
             continue
         merged = outs[0]
-        if len(car_lanes(merged)) < 2 or merged.getSpeed() < 13.0 or any(_is_reverse(i, merged) for i in inc):
+        if len(car_lanes(merged)) < 2 or merged.getSpeed() < 8.0 or any(_is_reverse(i, merged) for i in inc):
             continue
         ramp, main = _ramp_and_main(inc, merged)
         if ramp is None or main is None:
@@ -318,31 +330,31 @@ def find_on_ramps(net: sumolib.net.Net, network: str = "") -> list[Location]:
         motorway = "motorway" in merged.getType()
         kind_base = "motorway" if motorway else "merge"
         label = f"{'motorway on-ramp' if motorway else 'minor road merging into a multi-lane road'} at {node.getID()}"
-        # the ego merges from the ramp; main-road platoon on the rightmost lane
-        ego = _ego(net, [ramp.getID(), merged.getID()], 0)
-        if ego is not None:
+        # the ego merges from the ramp; main-road platoon on the rightmost lane, centred on the
+        # ego's arrival or 4 s later (the ego can merge ahead of it); and the ego on the main road
+        # with ramp vehicles merging in front of it (at its arrival, or 4 s earlier)
+        for ego_from, other, role, kind, v_other, count, headway in (
+            (ramp, main, "main_road", "ramp_ego", 0.85 * main.getSpeed(), 4, 2.2),
+            (main, ramp, "ramp", "main_ego", 0.9 * ramp.getSpeed(), 3, 2.0),
+        ):
+            ego = _ego(net, [ego_from.getID(), merged.getID()], 0)
+            if ego is None:
+                continue
             route, depart, poi = ego
-            foe, off = _foe_route(net, [main.getID(), merged.getID()], main.getID())
-            v = 0.85 * main.getSpeed()
-            out.append(Location(
-                "on_ramp", network, f"{label}: ego merges from {ramp.getID()} into {merged.getID()}",
-                tuple(route), depart, _first_lane(net, route), poi, total_length(net, route),
-                min(_speed(net, route), 33.0), f"{kind_base}_ramp_ego", node.getID(),
-                (Stream("main_road", tuple(foe), off, _lane_for(main, merged), v, count=4, headway_s=2.2),),
-            ))
-        # the ego on the main road; ramp vehicles merge in front of it
-        ego = _ego(net, [main.getID(), merged.getID()], 0)
-        if ego is not None:
-            route, depart, poi = ego
-            foe, off = _foe_route(net, [ramp.getID(), merged.getID()], ramp.getID())
-            v = 0.9 * ramp.getSpeed()
-            out.append(Location(
-                "on_ramp", network, f"{label}: ego on {main.getID()}, vehicles merge from {ramp.getID()}",
-                tuple(route), depart, _lane_for(net.getEdge(route[0]), None), poi, total_length(net, route),
-                min(_speed(net, route), 33.0), f"{kind_base}_main_ego", node.getID(),
-                (Stream("ramp", tuple(foe), off, _lane_for(ramp, merged), v, count=3, headway_s=2.0),),
-            ))
-    return out
+            foe, off = _foe_route(net, [other.getID(), merged.getID()], other.getID())
+            lane = _first_lane(net, route) if kind == "ramp_ego" else _lane_for(net.getEdge(route[0]), None)
+            what = (f"ego merges from {ramp.getID()} into {merged.getID()}" if kind == "ramp_ego"
+                    else f"ego on {main.getID()}, vehicles merge from {ramp.getID()}")
+            for shift, when in ((0.0, "with the ego"), (4.0 if kind == "ramp_ego" else -4.0,
+                                                          "4 s after it" if kind == "ramp_ego" else "4 s before it")):
+                out.append(Location(
+                    "on_ramp", network, f"{label}: {what}; {role.replace('_', '-')} platoon arrives {when}",
+                    tuple(route), depart, lane, poi, total_length(net, route),
+                    min(_speed(net, route), 33.0), f"{kind_base}_{kind}{'_shift' if shift else ''}", node.getID(),
+                    (Stream(role, tuple(foe), off, _lane_for(other, merged), v_other, count=count,
+                            headway_s=headway, shift_s=shift),),
+                ))
+    return _clean(net, out)
 
 
 def _ramp_and_main(inc: list, merged) -> tuple:  # type: ignore[no-untyped-def]
@@ -403,7 +415,7 @@ def find_roundabouts(net: sumolib.net.Net, network: str = "", exits_per_entry: i
                 loc = _rb_location(net, network, entry, core, rb_edges)
                 if loc is not None:
                     out.append(loc)
-    return out
+    return _clean(net, out)
 
 
 def _rb_location(net, network, entry, core, rb_edges):  # type: ignore[no-untyped-def]
@@ -454,9 +466,9 @@ def _circulating(net: sumolib.net.Net, entry_node, rb_edges: set[str]):  # type:
 
 
 def route_signals_ok(net: sumolib.net.Net, route: Sequence[str]) -> bool:
-    """False when a signalised connection along the route never turns green, or its signal has a
-    phase longer than MAX_PHASE_S (bs3d's game signal waits 1000 s for a player): SUMO's driver
-    would wait there until the run times out."""
+    """False when no connection between two route edges ever turns green. The A10KW and bs3d game
+    signals hold a phase for 1000-10000 s until a player switches; for them only the first phase
+    longer than MAX_PHASE_S counts. Otherwise SUMO's driver would wait there until the run ends."""
     for a, b in zip(route, route[1:]):
         greens = []
         for c in _conns(net.getEdge(a), net.getEdge(b)):
@@ -470,9 +482,13 @@ def route_signals_ok(net: sumolib.net.Net, route: Sequence[str]) -> bool:
             if not programs:  # network read without withPrograms=True: cannot tell
                 continue
             phases = active_program(programs).getPhases()
-            if any(ph.duration > MAX_PHASE_S for ph in phases):
-                return False
-            greens.append(any(0 <= idx < len(ph.state) and ph.state[idx] in "Gg" for ph in phases))
+
+            def green(ph) -> bool:  # type: ignore[no-untyped-def]
+                return 0 <= idx < len(ph.state) and ph.state[idx] in "Gg"
+
+            long = [ph for ph in phases if ph.duration > MAX_PHASE_S]
+            # a game signal holds its first long phase until a player switches: only that counts
+            greens.append(green(long[0]) if long else any(green(ph) for ph in phases))
         if greens and not any(greens):
             return False
     return True
@@ -522,7 +538,7 @@ def find_intersections(net: sumolib.net.Net, network: str = "", per_type: int = 
         loc = _intersection_location(net, network, node, inc)
         if loc is not None:
             by_type[jtype].append(loc)
-    return [loc for t in by_type for loc in by_type[t]]
+    return _clean(net, [loc for t in by_type for loc in by_type[t]])
 
 
 def _intersection_location(net, network, node, inc):  # type: ignore[no-untyped-def]
@@ -637,7 +653,7 @@ def find_multilane_segments(net: sumolib.net.Net, network: str = "", min_length_
                 tuple(route), round(depart, 1), lane, depart + 45.0, total, v, kind, "",
                 (slow, adj),
             ))
-    return out[: 2 * limit]
+    return _clean(net, out[: 2 * limit])
 
 
 def find_all(net: sumolib.net.Net, network: str = "") -> list[Location]:
@@ -688,7 +704,7 @@ def build_vehicles(net: sumolib.net.Net, loc: Location, seed: int, depart_speed_
             else:
                 # platoon centred on the ego's arrival: k-th vehicle meets at t_meet + shift
                 shift = (k - (st.count - 1) / 2.0) * st.headway_s * rng.uniform(0.8, 1.25) + rng.uniform(-1.0, 1.0)
-                t_at = t_meet + shift
+                t_at = t_meet + shift + st.shift_s
                 s = st.conflict_offset_m - speed * t_at
                 t_dep = 0.0
                 if s < 0.0:
