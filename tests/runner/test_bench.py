@@ -276,3 +276,25 @@ def test_gbmp_bench_real_planner_costs_match(tmp_path, capsys, problems) -> None
                 assert float(r["cost"]) == pytest.approx(float(h0["cost"]), rel=1e-9)
                 assert int(r["nodes_expanded"]) <= int(h0["nodes_expanded"])
     assert searched >= 3, text  # most of the first problems have a plan
+
+
+def test_cmd_bench_passes_the_deadline_to_every_planner(monkeypatch, capsys) -> None:
+    seen = []
+
+    def factory(name, params):
+        seen.append((name, params.deadline_ms))
+        return _FakePlanner(name)
+
+    monkeypatch.setattr(bench, "_default_factory", lambda: (factory, ("proposed", "passive")))
+    assert bench.cmd_bench(_args(limit=1)) == 0
+    assert seen == [("proposed", bench.DEFAULT_DEADLINE_MS), ("passive", bench.DEFAULT_DEADLINE_MS)]
+    seen.clear()
+    monkeypatch.setenv(bench.DEADLINE_ENV, "250")
+    assert bench.cmd_bench(_args(limit=1, variants="passive")) == 0
+    assert seen == [("passive", 250.0)]
+    seen.clear()
+    assert (
+        bench.cmd_bench(argparse.Namespace(**vars(_args(limit=1, variants="passive")), deadline_ms=40.0)) == 0
+    )
+    assert seen == [("passive", 40.0)]  # a --deadline-ms flag wins over the environment
+    assert "search deadline 40 ms" in capsys.readouterr().out
