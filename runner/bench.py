@@ -350,6 +350,13 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
                 + (" ..." if len(hit) > 10 else "")
                 + " (their runtime is the deadline, not a search)"
             )
+        other = [r for r in rows if r.variant == v and r.fallback and not r.hit_deadline and not r.error]
+        if other:
+            out.append(
+                f"note: {v} fell back on {len(other)} other problem(s): "
+                + ", ".join(f"{r.problem} ({r.reason or 'fallback'})" for r in other[:10])
+                + (" ..." if len(other) > 10 else "")
+            )
         errs = [r for r in rows if r.variant == v and r.error]
         for r in errs[:5]:
             out.append(f"ERROR: {v} raised on {r.problem}: {r.reason[7:]}")
