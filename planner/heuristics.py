@@ -83,6 +83,17 @@ def make_bounds(p: PlannerParams) -> HeuristicBounds:
     return HeuristicBounds(a_hi, a_lo, j_hi)
 
 
+def _blockers(sc: Scene, band: int) -> list[list[tuple[float, float]]]:
+    """Per fine index: (front + L + gap_rear, rear - gap_front) of the entries that are not rear
+    traffic, in rear order (cached on the scene; the U_m recursion of h_all)."""
+    cache = sc.__dict__.setdefault("_blockers", {})
+    if band not in cache:
+        lr = sc.ego_length_m + sc.params.gap_rear_m
+        gf = sc.params.gap_front_m
+        cache[band] = [[(e.front_m + lr, e.rear_m - gf) for e in lst if not e.rear] for lst in sc.occ[band]]
+    return cache[band]
+
+
 def h_zero(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     """h_0 = 0."""
     return 0.0
@@ -171,7 +182,10 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     t_acc0 = abs(a) / j_hi  # the acceleration bound is 0 from here on
     wv, wa, wf = w.w_v * p.dt_s / n, w.w_a * p.dt_s / n, w.w_f * p.dt_s / n
     other = 0.0
-    pv: list[float] = []  # pointwise velocity bound per sample (weighted)
+    pv: list[float] = []  # pointwise velocity bounds (weighted), summed per step
+    pv_acc = 0.0
+    blk = _blockers(sc, node.lane) if follow else None
+    vd_s0, vd_ds = sc.vd_s0, sc.vd_ds
     jensen: list[tuple[int, float]] = []
     s_up = s_lo = node.s
     v_lo_prev = v
@@ -202,12 +216,12 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
         if follow:
             Uc = U + h * v_up  # v_up (uncapped) is nondecreasing
             U = Uc
-            for e in lists[k * n + m]:
-                if not e.rear and e.front_m + Lr > Uc:
-                    if e.rear_m - g_front < U:
-                        U = e.rear_m - g_front
+            for fl, c in blk[k * n + m]:
+                if fl > Uc:
+                    if c < U:
+                        U = c
                     break
-            iu = int((U - sc.vd_s0) / sc.vd_ds)
+            iu = int((U - vd_s0) / vd_ds)
             if iu > i_run:
                 iu = iu if iu < nv else nv - 1
                 for ii in range(i_run + 1, iu + 1):
@@ -224,12 +238,10 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
         # velocity, pointwise
         if v_up < vd_lo:
             x = vd_lo - v_up
-            pv.append(wv * x * x)
+            pv_acc += wv * x * x
         elif v_lo > vd_hi:
             x = v_lo - vd_hi
-            pv.append(wv * x * x)
-        else:
-            pv.append(0.0)
+            pv_acc += wv * x * x
         # acceleration
         acc_zero = tau >= t_acc0
         if not acc_zero:
@@ -239,6 +251,9 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
             elif v_lo > 0.0:
                 x = -a - j_hi * tau
                 other += wa * x * x
+        if m % n == 0:
+            pv.append(pv_acc)
+            pv_acc = 0.0
         if follow and m % n == 0:
             lst = lists[k * n + m]
             # following, at the last sample of each step
@@ -253,9 +268,10 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
             V = (U - node.s + hh2 * aup_sum) / tau
             if V < vl_run:
                 x = vl_run - V
-                jensen.append((m, wv * m * x * x))
+                jensen.append((m // n, wv * m * x * x))
         elif not follow and acc_zero and tau >= t_zero_dn and v_up >= vd_lo and v_lo <= vd_hi:
             break  # all later bounds are 0: v_up nondecreasing, v_lo nonincreasing
+    pv.append(pv_acc)
     vel = sum(pv)
     if jensen:
         suffix = [0.0] * (len(pv) + 1)
