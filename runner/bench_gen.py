@@ -23,6 +23,11 @@ Problem i of category c is drawn from `numpy.random.default_rng([seed, c, i])`, 
 `n_per_category` only appends problems.
 
     python -m runner.bench_gen --seed 0 --n-per-category 30 -o runner/data/bench_problems.jsonl.gz
+
+`record_problems` (`--record SCENARIO ...`) instead keeps the observations of closed-loop SUMO
+runs (libsumo, imported only there):
+
+    python -m runner.bench_gen --record a10kw_onramp_1 helsinki_roundabout_1 -o recorded.jsonl.gz
 """
 
 from __future__ import annotations
@@ -33,6 +38,7 @@ import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -880,19 +886,94 @@ def generate_problems(
     return out
 
 
+class _Recorder:
+    """Wraps a planner and keeps the observations of planning cycles at least `every_s` apart."""
+
+    def __init__(self, planner: Any, every_s: float) -> None:
+        self.planner = planner
+        self.name = getattr(planner, "name", "recorder")
+        self.every_s = every_s
+        self.observations: list[Observation] = []
+        self._last = -math.inf
+
+    def plan(self, obs: Observation) -> Any:
+        if obs.time_s - self._last >= self.every_s - 1e-9:
+            self.observations.append(obs)
+            self._last = obs.time_s
+        return self.planner.plan(obs)
+
+
+def record_problems(
+    scenarios: Sequence[str | Path], seed: int | None = None, variant: str = "proposed", every_s: float = 2.0
+) -> list[Problem]:
+    """Planning problems recorded from closed-loop SUMO runs (the observations the runner builds).
+
+    Each scenario (folder, scenario.toml or name) runs once with `variant` driving the ego and
+    `seed` (default: the manifest's); every `every_s` seconds of simulated time the observation
+    is kept. The problem's category is the scenario's (lane_change, on_ramp, roundabout,
+    intersection); observations carry the previous plan. Needs SUMO (libsumo), imported here only.
+    """
+    import tempfile
+
+    from planner.variants import make_planner
+    from runner.loop import run_scenario
+    from sumo_scenarios.manifest import load_manifest
+    from sumo_scenarios.suite import find_scenario
+
+    out: list[Problem] = []
+    for name in scenarios:
+        sc = load_manifest(find_scenario(name))
+        sd = sc.seed if seed is None else seed
+        rec = _Recorder(make_planner(variant), every_s)
+        with tempfile.TemporaryDirectory(prefix="gbmp-record-") as tmp:
+            res = run_scenario(sc, variant, sd, Path(tmp), planner=rec)
+        for obs in rec.observations:
+            out.append(
+                Problem(
+                    id=f"{sc.name}-s{sd}-t{obs.time_s:05.1f}",
+                    category=sc.category,
+                    description=(
+                        f"recorded from {sc.name} (seed {sd}, {variant} driving, run {res.status}) at "
+                        f"t={obs.time_s:.1f} s: ego {obs.ego.v_mps:.1f} m/s, {len(obs.agents)} agent(s)"
+                    ),
+                    observation=obs,
+                )
+            )
+        print(
+            f"  {sc.name}: {len(rec.observations)} observations ({res.status}: {res.reason})", file=sys.stderr
+        )
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m runner.bench_gen", description=__doc__.split("\n")[0])
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--n-per-category", type=int, default=30)
-    p.add_argument("-o", "--out", default=str(DEFAULT_PATH))
-    a = p.parse_args(argv)
-    problems = generate_problems(a.seed, a.n_per_category)
-    dump_problems(a.out, problems)
-    size = Path(a.out).stat().st_size
-    print(
-        f"wrote {len(problems)} problems ({len(CATEGORIES)} categories x {a.n_per_category}) "
-        f"to {a.out} ({size / 1e6:.2f} MB)"
+    p.add_argument(
+        "--seed", type=int, default=None, help="generator seed (0), or the SUMO seed with --record"
     )
+    p.add_argument("--n-per-category", type=int, default=30)
+    p.add_argument(
+        "-o", "--out", default=None, help=f"default {DEFAULT_PATH} (generated) / required with --record"
+    )
+    p.add_argument(
+        "--record", nargs="+", metavar="SCENARIO", help="record observations from SUMO runs instead"
+    )
+    p.add_argument(
+        "--every", type=float, default=2.0, help="with --record: seconds between kept observations"
+    )
+    p.add_argument("--variant", default="proposed", help="with --record: the planner driving the ego")
+    a = p.parse_args(argv)
+    if a.record:
+        if a.out is None:
+            p.error("--record needs -o FILE")
+        problems = record_problems(a.record, a.seed, a.variant, a.every)
+        what = f"recorded from {len(a.record)} scenario(s)"
+    else:
+        problems = generate_problems(0 if a.seed is None else a.seed, a.n_per_category)
+        what = f"{len(CATEGORIES)} categories x {a.n_per_category}"
+    out = a.out or str(DEFAULT_PATH)
+    dump_problems(out, problems)
+    size = Path(out).stat().st_size
+    print(f"wrote {len(problems)} problems ({what}) to {out} ({size / 1e6:.2f} MB)")
     return 0
 
 
