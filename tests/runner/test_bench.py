@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import importlib.util
 import math
 from collections import Counter
@@ -298,3 +299,16 @@ def test_cmd_bench_passes_the_deadline_to_every_planner(monkeypatch, capsys) -> 
     )
     assert seen == [("passive", 40.0)]  # a --deadline-ms flag wins over the environment
     assert "search deadline 40 ms" in capsys.readouterr().out
+
+
+def test_recorder_keeps_observations_every_n_seconds(problems) -> None:
+    from runner.bench_gen import _Recorder
+
+    inner = _FakePlanner("proposed")
+    rec = _Recorder(inner, every_s=1.0)
+    base = problems[0].observation
+    times = [0.0, 0.1, 0.5, 0.9, 1.0, 1.3, 2.05, 2.1, 3.0]
+    results = [rec.plan(dataclasses.replace(base, time_s=t)) for t in times]
+    assert [o.time_s for o in rec.observations] == [0.0, 1.0, 2.05]
+    assert inner.calls == len(times) and all(isinstance(r, PlanResult) for r in results)
+    assert rec.name == "proposed"
