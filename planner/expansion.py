@@ -220,7 +220,7 @@ def _keep_child(node: Node, sc: Scene, ss, vs, as_, jerk_sq: float, label: str) 
         return None
     s0f, tau = p.follow_gap_s0_m, p.follow_headway_s
     lat_max = p.lat_accel_max_mps2
-    curvy = sc.curvy
+    curvy = max(vs) > sc.v_lat_min_mps  # else v^2 |kappa| <= lat_accel_max at every sample
     vd_c = sc.vd_const
     sum_f = sum_v = sum_a = 0.0
     j = j0

@@ -127,7 +127,7 @@ class Scene:
     desired_speed_mps: float
     speed_limit_mps: float
     agent_ids: list[str]
-    curvy: bool = True  # some |kappa| on the grid could matter for the lateral-acceleration check
+    v_lat_min_mps: float = 0.0  # below this speed v^2 |kappa| <= lat_accel_max everywhere on the grid
     vd_const: float | None = None  # the desired speed where it is the same everywhere on the grid
 
     def band_at(self, offset: int, s: float) -> tuple[float, float, float, float] | None:
@@ -292,7 +292,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         vd_suffix_max=suf_max.tolist(), vd_suffix_min=suf_min.tolist(), goal_s_m=goal,
         single_lane=single, desired_speed_mps=obs.desired_speed_mps, speed_limit_mps=obs.speed_limit_mps,
         agent_ids=ids,
-        curvy=bool(np.max(np.abs(kap)) * 60.0**2 > p.lat_accel_max_mps2),
+        v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
     )
 
