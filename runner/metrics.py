@@ -93,7 +93,10 @@ RUNS_COLUMNS: tuple[str, ...] = (
     "desired_speed_mps",
     "cost_mean",
     "nodes_generated_mean",
+    "n_steps",
 )
+# The columns DESIGN.md fixes; a runs.csv must start with them (extras may differ between versions).
+DESIGN_RUNS_COLUMNS: tuple[str, ...] = RUNS_COLUMNS[: RUNS_COLUMNS.index("wall_s") + 1]
 
 STATUSES: tuple[str, ...] = ("ok", "collision", "timeout", "error")
 
@@ -178,6 +181,7 @@ def compute_run_metrics(steps: pd.DataFrame, desired_speed_mps: float) -> dict[s
     - mean_speed_ratio: time-sample mean of v divided by desired_speed_mps.
     - collisions / collisions_geometric: collision events (see `_events`).
     - progress_m: s[last] - s[first].
+    - n_steps: trace rows (the weight of this run's sample means when runs are pooled).
     """
     t = _col(steps, "t")
     a = _col(steps, "a")
@@ -215,6 +219,7 @@ def compute_run_metrics(steps: pd.DataFrame, desired_speed_mps: float) -> dict[s
         "fallbacks": int((fallback > 0.5).sum()),
         "cost_mean": _mean(cost),
         "nodes_generated_mean": _mean(generated),
+        "n_steps": len(steps),
     }
 
 
@@ -242,6 +247,7 @@ def empty_row(
         reason=reason,
         goal_reached=False,
         plans=0,
+        n_steps=0,
         fallbacks=0,
         wall_s=wall_s,
         scenario_name=scenario_name or scenario,
@@ -328,6 +334,11 @@ def _summary_row(g: pd.DataFrame, variant: str, category: str) -> dict[str, Any]
         for c in g.columns
         if c not in ("scenario", "category", "variant", "status", "reason")
     }
+    # samples per run and jerk values per run; files without n_steps: sim_time_s, proportional to both
+    if "n_steps" in num and num["n_steps"].notna().any():
+        samples, jerks = num["n_steps"], num["n_steps"] - 1
+    else:
+        samples = jerks = num["sim_time_s"]
     status = g["status"].astype(str)
     goal = g["goal_reached"].astype(str).str.lower().isin(("true", "1", "1.0"))
     return {
@@ -346,13 +357,13 @@ def _summary_row(g: pd.DataFrame, variant: str, category: str) -> dict[str, Any]
         "nodes_expanded_max": float(num["nodes_expanded_max"].max())
         if num["nodes_expanded_max"].notna().any()
         else NAN,
-        "jerk_sq_mean": _weighted(num["jerk_sq_mean"], num["sim_time_s"]),
-        "accel_sq_mean": _weighted(num["accel_sq_mean"], num["sim_time_s"]),
+        "jerk_sq_mean": _weighted(num["jerk_sq_mean"], jerks),
+        "accel_sq_mean": _weighted(num["accel_sq_mean"], samples),
         "collisions": int(num["collisions"].fillna(0).sum()),
         "collisions_geometric": int(num["collisions_geometric"].fillna(0).sum()),
         "fallbacks": int(num["fallbacks"].fillna(0).sum()),
         "min_ttc_s": float(num["min_ttc_s"].min()) if num["min_ttc_s"].notna().any() else NAN,
-        "mean_speed_ratio": _weighted(num["mean_speed_ratio"], num["sim_time_s"]),
+        "mean_speed_ratio": _weighted(num["mean_speed_ratio"], samples),
         "sim_time_s": float(num["sim_time_s"].fillna(0).sum()),
         "wall_s": float(num["wall_s"].fillna(0).sum()),
     }
@@ -365,8 +376,9 @@ def summarize_runs(runs: pd.DataFrame) -> pd.DataFrame:
     means but count in n_runs and as "goal not reached"):
     - runtime_mean_ms, nodes_expanded_mean: mean over all planning cycles = per-run means weighted
       by `plans`; runtime_max_ms, nodes_expanded_max: max over runs.
-    - jerk_sq_mean, accel_sq_mean, mean_speed_ratio: per-run means weighted by sim_time_s, i.e.
-      (up to one sample per run) the mean over all driven samples of all runs.
+    - jerk_sq_mean, accel_sq_mean, mean_speed_ratio: per-run means weighted by the run's number of
+      jerk values (n_steps - 1) or samples (n_steps), i.e. exactly the mean over all driven
+      samples of all runs pooled (by sim_time_s for files without n_steps).
     - collisions, collisions_geometric, fallbacks, plans, sim_time_s, wall_s: sums;
       min_ttc_s: min; goal_rate: share of runs with goal_reached.
     """

@@ -17,7 +17,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from runner.metrics import RUNS_COLUMNS
+from runner.metrics import DESIGN_RUNS_COLUMNS, RUNS_COLUMNS
 from sumo_scenarios.errors import InputError
 
 RunKey = tuple[str, int, str]  # (scenario, seed, variant)
@@ -77,8 +77,8 @@ def read_rows(path: Path) -> list[dict[str, str]]:
     header = next(reader, None)
     if header is None:
         return []
-    if tuple(header[: len(RUNS_COLUMNS)]) != RUNS_COLUMNS:
-        raise InputError(path, "header", f"runs.csv columns {list(RUNS_COLUMNS)}")
+    if tuple(header[: len(DESIGN_RUNS_COLUMNS)]) != DESIGN_RUNS_COLUMNS:
+        raise InputError(path, "header", f"runs.csv columns starting {', '.join(DESIGN_RUNS_COLUMNS)}")
     return [dict(zip(header, r, strict=True)) for r in reader if len(r) == len(header)]
 
 
@@ -86,17 +86,24 @@ def read_keys(path: Path) -> set[RunKey]:
     return {run_key(r["scenario"], int(r["seed"]), r["variant"]) for r in read_rows(path)}
 
 
-class RunsCsv:
-    """Appends rows to runs.csv; refuses a second row for a key already in the file."""
+def read_header(path: Path) -> tuple[str, ...] | None:
+    if not path.exists() or path.stat().st_size == 0:
+        return None
+    with open(path, newline="") as f:
+        first = f.readline()
+    return tuple(next(csv.reader([first]))) if first.endswith("\n") else None
 
-    def __init__(self, path: Path) -> None:
+
+class RunsCsv:
+    """Appends rows to runs.csv; refuses a second row for a key already in the file.
+
+    Holds an exclusive lock on the file while open. An existing file keeps its header: rows are
+    written in its column order (a file from a version with other extra columns stays valid).
+    """
+
+    def __init__(self, path: Path, columns: Sequence[str] = RUNS_COLUMNS) -> None:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        if self.path.exists():
-            self.keys = read_keys(self.path)  # validates the header
-            _repair_tail(self.path)
-        else:
-            self.keys = set()
         self._f = open(self.path, "a", newline="")
         try:  # one writer per file: a second batch into the same folder would duplicate runs
             fcntl.flock(self._f.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -105,8 +112,16 @@ class RunsCsv:
             raise InputError(
                 self.path, None, "a folder no other batch is writing to (this file is locked)"
             ) from e
+        try:
+            self.keys = read_keys(self.path)  # validates the header
+        except BaseException:
+            self._f.close()
+            raise
+        _repair_tail(self.path)
+        self._f.seek(0, os.SEEK_END)
+        self.columns = read_header(self.path) or tuple(columns)
         if self._f.tell() == 0:
-            self._write(",".join(RUNS_COLUMNS) + "\n")
+            self._write(",".join(self.columns) + "\n")
 
     def _write(self, line: str) -> None:
         self._f.write(line)
@@ -118,7 +133,7 @@ class RunsCsv:
         key = run_key(row["scenario"], row["seed"], row["variant"])
         if key in self.keys:
             return False
-        self._write(format_row(row))
+        self._write(format_row(row, self.columns))
         self.keys.add(key)
         return True
 
@@ -147,9 +162,9 @@ def upsert_row(path: Path, row: Mapping[str, Any]) -> None:
         keep = [r for r in read_rows(path) if run_key(r["scenario"], int(r["seed"]), r["variant"]) != key]
         tmp = path.with_name(path.name + ".tmp")
         tmp.unlink(missing_ok=True)
-        with RunsCsv(tmp) as out:
+        with RunsCsv(tmp, cur.columns) as out:
             for r in keep:
-                out._write(format_row(r))
+                out._write(format_row(r, out.columns))
             out.append(row)
         os.replace(tmp, path)
 

@@ -76,6 +76,21 @@ def test_upsert_replaces_only_its_key(tmp_path):
     assert not (tmp_path / "runs.csv.tmp").exists()
 
 
+def test_older_file_keeps_its_columns(tmp_path):
+    from runner.metrics import DESIGN_RUNS_COLUMNS
+
+    p = tmp_path / "runs.csv"
+    old_cols = [*DESIGN_RUNS_COLUMNS, "old_extra"]
+    with RunsCsv(p, old_cols) as out:
+        out.append({**_row(seed=1), "old_extra": "x"})
+    with RunsCsv(p) as out:  # current columns differ; the file's header wins
+        assert out.append(_row(seed=2))
+    df = pd.read_csv(p, dtype=str, keep_default_na=False)
+    assert (
+        list(df.columns) == old_cols and list(df["old_extra"]) == ["x", ""] and list(df["seed"]) == ["1", "2"]
+    )
+
+
 def test_second_writer_is_refused(tmp_path):
     from sumo_scenarios.errors import InputError
 
@@ -109,6 +124,7 @@ def test_summary_weights_runtime_by_plans_and_jerk_by_time():
                 runtime_mean_ms=10.0,
                 runtime_max_ms=50.0,
                 sim_time_s=10.0,
+                n_steps=101,
                 jerk_sq_mean=1.0,
                 accel_sq_mean=2.0,
                 goal_reached=True,
@@ -124,6 +140,7 @@ def test_summary_weights_runtime_by_plans_and_jerk_by_time():
                 runtime_mean_ms=20.0,
                 runtime_max_ms=40.0,
                 sim_time_s=30.0,
+                n_steps=301,
                 jerk_sq_mean=3.0,
                 accel_sq_mean=4.0,
                 goal_reached=False,
@@ -141,7 +158,8 @@ def test_summary_weights_runtime_by_plans_and_jerk_by_time():
     assert allp.n_runs == 3 and allp.n_collision == 1 and allp.n_timeout == 1 and allp.n_ok == 1
     assert allp.runtime_mean_ms == pytest.approx((10 * 10 + 30 * 20) / 40)
     assert allp.runtime_max_ms == 50.0
-    assert allp.jerk_sq_mean == pytest.approx((10 * 1 + 30 * 3) / 40)
+    assert allp.jerk_sq_mean == pytest.approx((100 * 1 + 300 * 3) / 400)  # pooled jerk values
+    assert allp.accel_sq_mean == pytest.approx((101 * 2 + 301 * 4) / 402)  # pooled samples
     assert allp.goal_rate == pytest.approx(1 / 3) and allp.collisions == 1 and allp.min_ttc_s == 1.0
     rb = s[(s.variant == "proposed") & (s.category == "roundabout")].iloc[0]
     assert rb.n_runs == 2 and rb.runtime_max_ms == 40.0

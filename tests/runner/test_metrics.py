@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from runner.metrics import RUNS_COLUMNS, STEP_COLUMNS, compute_run_metrics, empty_row, run_row
+from runner.metrics import RUNS_COLUMNS, STEP_COLUMNS, compute_run_metrics, empty_row, run_row, summarize_runs
 
 DT = 0.1
 
@@ -168,3 +168,29 @@ def test_empty_row_rejects_unknown_status():
     assert empty_row("s", "c", 1, "v", "timeout", "wall clock")["status"] == "timeout"
     with pytest.raises(ValueError):
         empty_row("s", "c", 1, "v", "crashed", "x")
+
+
+def test_summary_pools_driven_samples_exactly():
+    rng = np.random.default_rng(0)
+    traces = [trace(n, a=rng.normal(size=n), v=rng.uniform(0, 20, size=n)) for n in (37, 250, 91)]
+    rows = []
+    for i, tr in enumerate(traces):
+        out = SimpleNamespace(
+            steps=tr,
+            status="ok",
+            reason="",
+            goal_reached=False,
+            sim_time_s=float(tr.t.iloc[-1]),
+            progress_m=0.0,
+            route_length_m=1.0,
+            desired_speed_mps=20.0,
+            wall_s=0.0,
+        )
+        rows.append(run_row(out, f"s{i}", "on_ramp", 1, "proposed"))
+    summary = summarize_runs(pd.DataFrame(rows)).iloc[0]
+    jerks = np.concatenate([np.diff(tr.a.to_numpy()) / DT for tr in traces])
+    accels = np.concatenate([tr.a.to_numpy() for tr in traces])
+    speeds = np.concatenate([tr.v.to_numpy() for tr in traces])
+    assert summary.jerk_sq_mean == pytest.approx(np.mean(jerks**2), rel=1e-12)
+    assert summary.accel_sq_mean == pytest.approx(np.mean(accels**2), rel=1e-12)
+    assert summary.mean_speed_ratio == pytest.approx(np.mean(speeds) / 20.0, rel=1e-12)
