@@ -7,9 +7,9 @@ projections. SUMO state comes from `runner.sumo.SumoSim` (this module does not i
 What the observation contains (planner/types.py holds the conventions):
 - reference path: centre line of the ego's lane and its continuation along the ego's route,
   through the junction-internal lanes of each connection (internal lanes can chain), starting
-  `path_behind_m` behind the ego's front bumper and reaching `v * path_horizon_s +
-  path_margin_m` ahead, or to the route end (then `goal_s_m` is set). On each next edge the path
-  takes the connection from the current path lane to the next route edge with the smallest
+  `path_behind_m` behind the ego's front bumper and reaching `max(v, v_desired) *
+  path_horizon_s + path_margin_m` ahead, or to the route end (then `goal_s_m` is set). On each
+  next edge the path takes the connection from the current path lane to the next route edge with the smallest
   lateral jump; if the path lane has no such connection (the ego must change lanes first), the
   path jumps to the nearest lane of the same edge that has one (the band with offset 0 then
   ends there with `continues_route=False`).
@@ -483,7 +483,8 @@ class Observer:
         self._k = k
         lx, ly, lcum = g.shape(lane_id)
         s_lane, _, _ = project(lx, ly, lcum, ev.x_m, ev.y_m)
-        ahead = max(ev.v_mps, 0.0) * p.path_horizon_s + p.path_margin_m
+        # as far as the ego could get at the larger of its speed and the desired speed
+        ahead = max(ev.v_mps, self.desired_speed_mps) * p.path_horizon_s + p.path_margin_m
         ch = g.chain(lane_id, self.route, k, need_m=s_lane + ahead, behind_m=p.path_behind_m, lane_s_m=s_lane)
         i_ego = ch.lanes.index(lane_id)
         s_ego = ch.starts[i_ego] + s_lane

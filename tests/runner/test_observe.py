@@ -54,7 +54,7 @@ def test_reference_path_through_ego_and_s_consistent_with_lane_position(cross_ne
     s_end, _, _ = _s_d(obs, end_x, end_y)
     assert s_end - s == pytest.approx(lane.getLength() - info["lane_pos"], abs=0.5)
     length = float(_cum(obs.reference_path.x, obs.reference_path.y)[-1])
-    assert length >= 20.0 + 10.0 * 10.0 + 50.0 - 1e-6  # v * 10 s + 50 m ahead
+    assert length >= 20.0 + 12.0 * 10.0 + 50.0 - 1e-6  # max(v, v_desired) * 10 s + 50 m ahead
     assert obs.goal_s_m is None
     assert obs.speed_limit_mps == pytest.approx(13.89)
 
