@@ -335,7 +335,8 @@ def _summary_row(g: pd.DataFrame, variant: str, category: str) -> dict[str, Any]
         if c not in ("scenario", "category", "variant", "status", "reason")
     }
     # samples per run and jerk values per run; files without n_steps: sim_time_s, proportional to both
-    if "n_steps" in num and num["n_steps"].notna().any():
+    driven = num["accel_sq_mean"].notna()
+    if "n_steps" in num and bool((num["n_steps"][driven] > 0).all()):
         samples, jerks = num["n_steps"], num["n_steps"] - 1
     else:
         samples = jerks = num["sim_time_s"]
