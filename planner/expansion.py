@@ -77,13 +77,15 @@ class Node:
     __slots__ = ("k", "s", "d", "theta", "kappa", "v", "a", "lane", "target", "lc", "parent", "action", "g", "terms")
 
     def __init__(self, k, s, d, theta, kappa, v, a, lane, target, lc, parent, action, g, terms):
+        # states are snapped to 1e-9 so that identical states compare equal exactly: the merge
+        # of duplicates (key) then depends on the state only, never on which copy came first
         self.k = k
-        self.s = s
-        self.d = d
-        self.theta = theta
-        self.kappa = kappa
-        self.v = v
-        self.a = a
+        self.s = round(s, 9)
+        self.d = round(d, 9)
+        self.theta = round(theta, 9)
+        self.kappa = round(kappa, 9)
+        self.v = round(v, 9)
+        self.a = round(a, 9)
         self.lane = lane
         self.target = target
         self.lc = lc
@@ -95,9 +97,8 @@ class Node:
     def key(self) -> tuple:
         """Identity of the state for duplicate detection (identical states only)."""
         if self.lc:
-            return (self.k, self.lane, self.target, round(self.s, 6), round(self.v, 6), round(self.a, 6),
-                    round(self.d, 5), round(self.theta, 6), round(self.kappa, 6))
-        return (self.k, self.lane, round(self.s, 6), round(self.v, 6), round(self.a, 6))
+            return (self.k, self.lane, self.target, self.s, self.v, self.a, self.d, self.theta, self.kappa)
+        return (self.k, self.lane, self.s, self.v, self.a)
 
     def __repr__(self) -> str:
         return (f"Node(k={self.k} s={self.s:.2f} d={self.d:.2f} v={self.v:.2f} a={self.a:.2f} lane={self.lane}"

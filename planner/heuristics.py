@@ -23,11 +23,14 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   (v - v_d)^2 >= dist([v_lo, v_up], [vd_min, vd_max])^2 ("accelerating at the limit to v_d").
 - acceleration: for a_k > 0, a(tau) >= a_k - j_hi tau, so a^2 >= max(0, a_k - j_hi tau)^2; for
   a_k < 0 the same mirrored, but 0 once v_lo(tau) = 0 (a stop may end the braking at once).
-- velocity behind the obstacles (single-lane roads, lane keeping): a position bound U_m >= s
-  at every sample: U_0 = s_k, U_m = min(U_{m-1} + h v_up(tau_m), min rear - gap_front of the
-  entries X (not rear traffic) with front_X + L + gap_rear > U_{m-1} + h v_up(tau_m)): such an
-  X cannot be behind the ego (that needs s >= front_X + L + gap_rear), overlapping it is a
-  collision, so the ego is behind it. So s(tau_M) <= U_M. The right sum of sampled speeds exceeds the integral by
+- velocity behind the obstacles: a position bound U_m >= s at every sample: U_0 = s_k,
+  U_m = min(U_{m-1} + h v_up(tau_m), max over bands b of B_b), B_b = min rear - gap_front of
+  the entries X of band b (not rear traffic) with front_X + L + gap_rear > U_{m-1} + h v_up:
+  such an X cannot be behind the ego (that needs s >= front_X + L + gap_rear), overlapping it
+  is a collision, so if the ego is in band b it is behind it; the ego is always checked in at
+  least one band (lane keeping: its band; lane changes: every band closer than ~2.2 m, and the
+  nearest band centre is at most half a lane away). A band without such an entry ends the bound
+  (U then only grows by h v_up). So s(tau_M) <= U_M. The right sum of sampled speeds exceeds the integral by
   sum_m int_{tau_m-1}^{tau_m} (sigma - tau_m-1) a(sigma) dsigma <= h^2 / 2 sum_m a_up(tau_m)
   (a <= a_up, nondecreasing), so the mean of v_1..v_M is <= V_M = (U_M - s_k
   + h^2 / 2 sum_m a_up(tau_m)) / tau_M, and by Jensen (x -> max(0, vd_min - x)^2 is convex, nonincreasing)
@@ -184,7 +187,8 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     other = 0.0
     pv: list[float] = []  # pointwise velocity bounds (weighted), summed per step
     pv_acc = 0.0
-    blk = _blockers(sc, node.lane) if follow else None
+    blks = [_blockers(sc, b) for b in sc.bands]
+    use_u = True  # the position bound U is finite (some band blocks the ego)
     vd_s0, vd_ds = sc.vd_s0, sc.vd_ds
     jensen: list[tuple[int, float]] = []
     s_up = s_lo = node.s
@@ -213,14 +217,24 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
         s_up += 1.25 * h * v_up  # v_up is nondecreasing: right endpoint
         s_lo += 0.75 * h * (v_lo if v_lo < v_lo_prev else v_lo_prev)  # unimodal: min of endpoints
         v_lo_prev = v_lo
-        if follow:
+        if use_u:
             Uc = U + h * v_up  # v_up (uncapped) is nondecreasing
-            U = Uc
-            for fl, c in blk[k * n + m]:
-                if fl > Uc:
-                    if c < U:
-                        U = c
-                    break
+            best = -math.inf  # the ego is in some band, behind that band's blocker
+            for blk in blks:
+                cb = math.inf
+                for fl, c in blk[k * n + m]:
+                    if fl > Uc:
+                        cb = c
+                        break
+                if cb > best:
+                    best = cb
+                    if best == math.inf:
+                        break
+            if best == math.inf:
+                use_u = False  # a free band: no bound from here on (U stays an upper bound below)
+                U = Uc
+            else:
+                U = Uc if Uc < best else best
             iu = int((U - vd_s0) / vd_ds)
             if iu > i_run:
                 iu = iu if iu < nv else nv - 1
@@ -264,12 +278,13 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
                     break
             if R != math.inf and R > s_up:
                 other += wf * following_cost(R_nom - s_lo, v_lo, s0f, tau_h)
+        if use_u and m % n == 0:
             # velocity, prefix bound behind the obstacles (Jensen)
             V = (U - node.s + hh2 * aup_sum) / tau
             if V < vl_run:
                 x = vl_run - V
                 jensen.append((m // n, wv * m * x * x))
-        elif not follow and acc_zero and tau >= t_zero_dn and v_up >= vd_lo and v_lo <= vd_hi:
+        elif not follow and not use_u and acc_zero and tau >= t_zero_dn and v_up >= vd_lo and v_lo <= vd_hi:
             break  # all later bounds are 0: v_up nondecreasing, v_lo nonincreasing
     pv.append(pv_acc)
     vel = sum(pv)
