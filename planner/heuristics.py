@@ -29,8 +29,10 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   such an X cannot be behind the ego (that needs s >= front_X + L + gap_rear), overlapping it
   is a collision, so if the ego is in band b it is behind it; the ego is always checked in at
   least one band (lane keeping: its band; lane changes: every band closer than ~2.2 m, and the
-  nearest band centre is at most half a lane away). A band without such an entry ends the bound
-  (U then only grows by h v_up). So s(tau_M) <= U_M. The right sum of sampled speeds exceeds the integral by
+  nearest band centre is at most half a lane away). A band without such an entry ends the bound.
+  So s(tau_M) <= U_M. On multi-lane roads a second bound uses the node's band only: valid if
+  the ego never changes lanes; otherwise the path pays w_lc at least, so the velocity part is
+  min(bound_own_band, w_lc + bound_all_bands). The right sum of sampled speeds exceeds the integral by
   sum_m int_{tau_m-1}^{tau_m} (sigma - tau_m-1) a(sigma) dsigma <= h^2 / 2 sum_m a_up(tau_m)
   (a <= a_up, nondecreasing), so the mean of v_1..v_M is <= V_M = (U_M - s_k
   + h^2 / 2 sum_m a_up(tau_m)) / tau_M, and by Jensen (x -> max(0, vd_min - x)^2 is convex, nonincreasing)
@@ -84,6 +86,51 @@ def make_bounds(p: PlannerParams) -> HeuristicBounds:
     a_lo = min(min(p.accel_targets_mps2), p.idm_min_accel_mps2, -p.velocity.d_max_mps2)
     j_hi = max(p.max_accel_change_mps2 / p.dt_s, p.velocity.j_max_mps3) * (1.0 + 1e-9)
     return HeuristicBounds(a_hi, a_lo, j_hi)
+
+
+class _PosBound:
+    """The recursion U_m of the module docstring over a set of bands, with the running minimum
+    of v_d over [s_k, max U] and the Jensen candidates (step index, weighted bound)."""
+
+    __slots__ = ("U", "on", "vl", "i", "blks", "jensen")
+
+    def __init__(self, s: float, i0: int, blks: list) -> None:
+        self.U = s
+        self.on = True
+        self.i = i0
+        self.vl = math.inf
+        self.blks = blks
+        self.jensen: list[tuple[int, float]] = []
+
+    def advance(self, j: int, ds: float, vd_list: list[float], vd_s0: float, vd_ds: float, nv: int) -> None:
+        Uc = self.U + ds
+        best = -math.inf  # the ego is in some band, behind that band's blocker
+        for blk in self.blks:
+            cb = math.inf
+            for fl, c in blk[j]:
+                if fl > Uc:
+                    cb = c
+                    break
+            if cb > best:
+                best = cb
+                if best == math.inf:
+                    break
+        if best == math.inf:
+            self.on = False  # a free band: no bound from here on
+            return
+        U = Uc if Uc < best else best
+        self.U = U
+        iu = int((U - vd_s0) / vd_ds)
+        if iu >= nv:
+            iu = nv - 1
+        lo = self.i if self.vl == math.inf else self.i + 1
+        if iu >= lo:
+            m = min(vd_list[lo:iu + 1])
+            if m < self.vl:
+                self.vl = m
+            self.i = iu
+        elif self.vl == math.inf:
+            self.vl = vd_list[self.i]
 
 
 def _blockers(sc: Scene, band: int) -> list[list[tuple[float, float]]]:
@@ -143,9 +190,6 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
                 if not e.rear:
                     leader = e.agent
                 break
-    U = node.s  # upper bound of the ego's s at the current sample (module docstring)
-    vl_run = sc.vd_list[i0]  # min of v_d over [s_k, max U so far]
-    i_run = i0
     Lr = sc.ego_length_m + p.gap_rear_m
     # stopping caps per remaining step (the leader E at that step's node, module docstring)
     caps: list[tuple[float, float] | None] = []
@@ -187,10 +231,13 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     other = 0.0
     pv: list[float] = []  # pointwise velocity bounds (weighted), summed per step
     pv_acc = 0.0
-    blks = [_blockers(sc, b) for b in sc.bands]
-    use_u = True  # the position bound U is finite (some band blocks the ego)
+    # position bounds: over all bands, and (multi-lane, lane keeping) in the node's band only,
+    # valid while the ego never changes lanes; a change costs at least w_lc (module docstring)
+    tracks = [_PosBound(node.s, i0, [_blockers(sc, b) for b in sc.bands])]
+    if not sc.single_lane and not node.lc and w.w_lc > 0.0:
+        tracks.append(_PosBound(node.s, i0, [_blockers(sc, node.lane)]))
+    vd_list = sc.vd_list
     vd_s0, vd_ds = sc.vd_s0, sc.vd_ds
-    jensen: list[tuple[int, float]] = []
     s_up = s_lo = node.s
     v_lo_prev = v
     stopped = False
@@ -217,32 +264,11 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
         s_up += 1.25 * h * v_up  # v_up is nondecreasing: right endpoint
         s_lo += 0.75 * h * (v_lo if v_lo < v_lo_prev else v_lo_prev)  # unimodal: min of endpoints
         v_lo_prev = v_lo
-        if use_u:
-            Uc = U + h * v_up  # v_up (uncapped) is nondecreasing
-            best = -math.inf  # the ego is in some band, behind that band's blocker
-            for blk in blks:
-                cb = math.inf
-                for fl, c in blk[k * n + m]:
-                    if fl > Uc:
-                        cb = c
-                        break
-                if cb > best:
-                    best = cb
-                    if best == math.inf:
-                        break
-            if best == math.inf:
-                use_u = False  # a free band: no bound from here on (U stays an upper bound below)
-                U = Uc
-            else:
-                U = Uc if Uc < best else best
-            iu = int((U - vd_s0) / vd_ds)
-            if iu > i_run:
-                iu = iu if iu < nv else nv - 1
-                for ii in range(i_run + 1, iu + 1):
-                    x = sc.vd_list[ii]
-                    if x < vl_run:
-                        vl_run = x
-                i_run = iu
+        any_on = False
+        for tr in tracks:
+            if tr.on:
+                tr.advance(k * n + m, h * v_up, vd_list, vd_s0, vd_ds, nv)  # v_up uncapped: nondecreasing
+                any_on = True
         i_step = (m - 1) // n
         if i_step < n_caps:
             C, extra = caps[i_step]
@@ -278,22 +304,28 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
                     break
             if R != math.inf and R > s_up:
                 other += wf * following_cost(R_nom - s_lo, v_lo, s0f, tau_h)
-        if use_u and m % n == 0:
+        if any_on and m % n == 0:
             # velocity, prefix bound behind the obstacles (Jensen)
-            V = (U - node.s + hh2 * aup_sum) / tau
-            if V < vl_run:
-                x = vl_run - V
-                jensen.append((m // n, wv * m * x * x))
-        elif not follow and not use_u and acc_zero and tau >= t_zero_dn and v_up >= vd_lo and v_lo <= vd_hi:
+            for tr in tracks:
+                if tr.on:
+                    V = (tr.U - node.s + hh2 * aup_sum) / tau
+                    if V < tr.vl:
+                        x = tr.vl - V
+                        tr.jensen.append((m // n, wv * m * x * x))
+        elif not follow and not any_on and acc_zero and tau >= t_zero_dn and v_up >= vd_lo and v_lo <= vd_hi:
             break  # all later bounds are 0: v_up nondecreasing, v_lo nonincreasing
     pv.append(pv_acc)
-    vel = sum(pv)
-    if jensen:
-        suffix = [0.0] * (len(pv) + 1)
-        for i in range(len(pv) - 1, -1, -1):
-            suffix[i] = suffix[i + 1] + pv[i]
-        for m, jv in jensen:
+    suffix = [0.0] * (len(pv) + 1)
+    for i in range(len(pv) - 1, -1, -1):
+        suffix[i] = suffix[i + 1] + pv[i]
+    vels = []
+    for tr in tracks:
+        vel = suffix[0]
+        for m, jv in tr.jensen:
             c = jv + suffix[m]
             if c > vel:
                 vel = c
-    return other + vel
+        vels.append(vel)
+    if len(vels) == 2:
+        return other + min(vels[1], w.w_lc + vels[0])
+    return other + vels[0]
