@@ -138,6 +138,8 @@ class LaneGraph:
     def __init__(self, net: Any) -> None:
         self.net = net
         self._shape: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._segs: dict[str, tuple[np.ndarray, ...]] = {}
+        self._chains: dict[tuple, _Chain] = {}
         self._steps: dict[tuple[str, str], _Step | None] = {}
         self._link_index: dict[int, int] = {}
         self._internal_conn: dict[str, Any] = {}
@@ -176,6 +178,32 @@ class LaneGraph:
             g = (x, y, _cum(x, y))
             self._shape[lane_id] = g
         return g
+
+    def project_on_lane(self, lane_id: str, px: float, py: float) -> float:
+        """s (shape metres) of a point's projection on a lane (segment arrays cached per lane)."""
+        seg = self._segs.get(lane_id)
+        if seg is None:
+            x, y, cum = self.shape(lane_id)
+            dx, dy = np.diff(x), np.diff(y)
+            seg2 = np.maximum(dx * dx + dy * dy, 1e-12)
+            seg = (x[:-1], y[:-1], dx, dy, seg2, cum[:-1], np.sqrt(seg2))
+            self._segs[lane_id] = seg
+        x0, y0, dx, dy, seg2, s0, length = seg
+        u = np.clip(((px - x0) * dx + (py - y0) * dy) / seg2, 0.0, 1.0)
+        i = int(np.argmin((x0 + u * dx - px) ** 2 + (y0 + u * dy - py) ** 2))
+        return float(s0[i] + u[i] * length[i])
+
+    def chain_cached(self, lane_id: str, route: tuple[str, ...], k: int, need_m: float) -> _Chain:
+        """`chain` without lanes behind, cached per (lane, route ahead, need rounded up to 50 m)."""
+        bucket = max(1, math.ceil(need_m / 50.0))
+        key = (lane_id, route[k : k + 12], bucket)
+        ch = self._chains.get(key)
+        if ch is None:
+            if len(self._chains) > 20000:
+                self._chains.clear()
+            ch = self.chain(lane_id, route, k, need_m=bucket * 50.0)
+            self._chains[key] = ch
+        return ch
 
     def lane(self, lane_id: str) -> Any:
         return self.net.getLane(lane_id)
@@ -481,8 +509,7 @@ class Observer:
         lane_id, _ = self.locate(ev)
         k = self.route_index(lane_id)
         self._k = k
-        lx, ly, lcum = g.shape(lane_id)
-        s_lane, _, _ = project(lx, ly, lcum, ev.x_m, ev.y_m)
+        s_lane = g.project_on_lane(lane_id, ev.x_m, ev.y_m)
         # as far as the ego could get at the larger of its speed and the desired speed
         ahead = max(ev.v_mps, self.desired_speed_mps) * p.path_horizon_s + p.path_margin_m
         ch = g.chain(lane_id, self.route, k, need_m=s_lane + ahead, behind_m=p.path_behind_m, lane_s_m=s_lane)
@@ -656,9 +683,8 @@ class Observer:
             if not av.lane_id.startswith(":") and not (0 <= k < len(route) and route[k] == av.road_id):
                 k = route.index(av.road_id) if av.road_id in route else 0
             need = max(p.agent_path_min_m, av.v_mps * p.path_horizon_s + p.agent_path_margin_m)
-            x, y, cum = g.shape(av.lane_id)
-            s_lane, _, _ = project(x, y, cum, av.x_m, av.y_m)
-            ch = g.chain(av.lane_id, route, k, need_m=s_lane + need)
+            s_lane = g.project_on_lane(av.lane_id, av.x_m, av.y_m)
+            ch = g.chain_cached(av.lane_id, route, k, need_m=s_lane + need)
             s0 = s_lane
             s1 = min(float(ch.cum[-1]), s0 + need)
             if s1 - s0 < 0.5:  # at the end of its route: a short stub along its heading
