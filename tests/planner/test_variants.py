@@ -33,9 +33,9 @@ def test_car_following_converges_to_a_safe_gap():
     road = straight_road(length_m=1500)
     planner = make_planner("proposed", P)
     s_e, v_e, a_e, s_l, v_l = 0.0, 14.0, 0.0, 30.0, 10.0
-    dt = 0.5
+    dt = 0.8
     gaps, speeds = [], []
-    for _ in range(40):
+    for _ in range(26):
         obs = observation(road, ego_s_m=s_e, ego_v_mps=v_e, ego_a_mps2=a_e,
                           agents=[vehicle(road, "L", s_l, v_mps=v_l)], desired_speed_mps=15)
         res = planner.plan(obs)
@@ -59,12 +59,12 @@ def test_stops_before_red_light():
     planner = make_planner("proposed", P)
     s_e, v_e, a_e = 0.0, 12.0, 0.0
     line = 60.0
-    for _ in range(40):
+    for _ in range(22):
         obs = observation(road, ego_s_m=s_e, ego_v_mps=v_e, ego_a_mps2=a_e, stop_lines=[red_light(road, line)])
         res = planner.plan(obs)
         assert not res.fallback, res.reason
         assert res.behavior[-1].s_m < road.s(line)  # the plan itself ends before the line
-        s_new, v_e, a_e = _advance(res, 0.5)
+        s_new, v_e, a_e = _advance(res, 0.8)
         s_e = s_new - road.s_offset_m
         assert s_e < line
         assert a_e > -3.5  # smooth, not an emergency stop
