@@ -312,3 +312,12 @@ def test_recorder_keeps_observations_every_n_seconds(problems) -> None:
     assert [o.time_s for o in rec.observations] == [0.0, 1.0, 2.05]
     assert inner.calls == len(times) and all(isinstance(r, PlanResult) for r in results)
     assert rec.name == "proposed"
+
+
+def test_recorded_set_loads_with_sumo_geometry() -> None:
+    path = DEFAULT_PATH.parent / "recorded_problems.jsonl.gz"
+    rec = load_problems(path)
+    assert len(rec) >= 200
+    assert {p.category for p in rec} == {"lane_change", "on_ramp", "roundabout", "intersection"}
+    assert sum(p.observation.previous is not None for p in rec) > len(rec) // 2  # closed loop: previous plans
+    assert any(a.ego_must_yield for p in rec for a in p.observation.agents)
