@@ -27,7 +27,11 @@ Problem i of category c is drawn from `numpy.random.default_rng([seed, c, i])`, 
 `record_problems` (`--record SCENARIO ...`) instead keeps the observations of closed-loop SUMO
 runs (libsumo, imported only there):
 
-    python -m runner.bench_gen --record a10kw_onramp_1 helsinki_roundabout_1 -o recorded.jsonl.gz
+    python -m runner.bench_gen --record a10kw_onramp_1 drt_onramp_1 a10kw_lanechange_1 drt_lanechange_1
+        a10kw_roundabout_1 helsinki_roundabout_1 a10kw_junction_1 helsinki_junction_1 --every 2
+        -o runner/data/recorded_problems.jsonl.gz
+
+(one command line; this wrote the committed recorded set, used with `gbmp bench --problems`)
 """
 
 from __future__ import annotations
