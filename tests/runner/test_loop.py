@@ -124,3 +124,30 @@ def test_sample_trajectory_interpolates_and_extrapolates() -> None:
     x, y, h, v, a = sample_trajectory(traj, 1.5)
     assert (x, y, h, v, a) == pytest.approx((15.0, 0.0, 0.0, 10.0, 0.0))
     assert math.isfinite(sample_trajectory(traj, -1.0)[0])
+
+
+def test_routes_file_and_generated_traffic_are_both_loaded(cross_net: Path, tmp_path: Path) -> None:
+    routes = write_obstacle_routes(tmp_path / "obst.rou.xml", ("WC", "CE"), 0, 150.0)
+    sc = make_scenario(
+        cross_net, ("WC", "CE"), lane=0, pos=60.0, speed=10.0, duration=20.0, routes=routes, vph=900.0
+    )
+    out = run_scenario(sc, "sumo", 1, tmp_path)
+    assert out.status == "ok" and not out.goal_reached
+    # SUMO's ego stopped behind the parked obstacle from the routes file (or changed lanes past it)
+    ttc = out.steps["ttc_s"].to_numpy()
+    assert np.isfinite(ttc).any()
+    traffic = next((tmp_path / "sumo").glob("*/traffic.rou.xml")).read_text()
+    assert traffic.count("<vehicle ") > 10
+
+
+def test_traffic_scale_is_applied_once() -> None:
+    from runner.loop import _traffic_scales
+
+    class Sc:
+        traffic_scale = 1.0
+
+    assert _traffic_scales(Sc(), 2.0) == (2.0, 2.0)
+    Sc.traffic_scale = 2.0  # sumo_scenarios.suite.scenario_with already scaled [traffic]
+    assert _traffic_scales(Sc(), 2.0) == (1.0, 2.0)
+    with pytest.raises(ValueError):
+        _traffic_scales(Sc(), 3.0)
