@@ -18,8 +18,9 @@ What the observation contains (planner/types.py holds the conventions):
   lane connects to the lane with the same offset on the next edge.
 - agents: vehicles within `agent_radius_m` of the ego's front bumper, each with the centre line
   of its own route ahead (max(agent_path_min_m, v * path_horizon_s + agent_path_margin_m)).
-- right of way, the rule implemented (`ego_must_yield`): let J be the ego's next junction with
-  conflicts and L_e the ego's link at J. An agent gets ego_must_yield = True when
+- right of way, the rule implemented (`ego_must_yield`): for every junction J with conflicts on
+  the ego's path ahead (L_e the ego's link at J) that the agent's path also passes (or that
+  it is inside), the agent gets ego_must_yield = True when
     (a) the agent is already inside J on a link that is a foe of L_e (request `foes` bit), or
     (b) the ego's link has no priority (dynamic TLS state or static link state not 'G'/'M':
         'g' minor green, 'm' minor road / roundabout entry / yielding turn, 's' stop, '=' all-way
@@ -536,8 +537,8 @@ class Observer:
         if ch.ends_at_route_end and float(C[-1]) <= s_ego + ahead + 1e-6:
             goal = float(C[-1]) - origin
         lanes = self._bands(ch, starts, length)
-        stop_lines, junctions, ego_junction = self._right_of_way(sim, ch, starts, s_ego - origin, lane_id)
-        agents = self._agents(sim, ev, ego_junction)
+        stop_lines, junctions, ego_junctions = self._right_of_way(sim, ch, starts, s_ego - origin, lane_id)
+        agents = self._agents(sim, ev, ego_junctions)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
         ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, ev.v_mps, a, ev.length_m, ev.width_m)
         return Observation(
@@ -632,7 +633,7 @@ class Observer:
         g = self.graph
         stops: list[StopLine] = []
         juncs: list[JunctionInfo] = []
-        ego_junction = None
+        ego_junctions: dict[str, tuple] = {}
         for conn, i_from in ch.conns:
             node = conn.getJunction()
             li = g.link_index(conn)
@@ -659,11 +660,10 @@ class Observer:
             else:
                 kind = node.getType()
             juncs.append(JunctionInfo(s_entry, s_exit, prio, kind))
-            if ego_junction is None:
-                ego_junction = (node, conn, li, prio)
-        return tuple(stops), tuple(juncs), ego_junction
+            ego_junctions.setdefault(node.getID(), (node, conn, li, prio))
+        return tuple(stops), tuple(juncs), ego_junctions
 
-    def _agents(self, sim: SumoSim, ev: VehicleState, ego_junction: tuple | None) -> tuple[Agent, ...]:
+    def _agents(self, sim: SumoSim, ev: VehicleState, ego_junctions: dict[str, tuple]) -> tuple[Agent, ...]:
         p = self.params
         g = self.graph
         ids, xy = sim.positions()
@@ -701,7 +701,7 @@ class Observer:
                     ax = np.append(ax, ax[-1] + short * ux / n)
                     ay = np.append(ay, ay[-1] + short * uy / n)
                 path = Polyline(ax, ay)
-            must_yield = self._must_yield(sim, av, ch, ego_junction)
+            must_yield = self._must_yield(sim, av, ch, ego_junctions)
             out.append(
                 Agent(
                     vid,
@@ -719,25 +719,30 @@ class Observer:
             )
         return tuple(out)
 
-    def _must_yield(self, sim: SumoSim, av: VehicleState, ch: _Chain, ego_junction: tuple | None) -> bool:
-        if ego_junction is None:
+    def _must_yield(
+        self, sim: SumoSim, av: VehicleState, ch: _Chain, ego_junctions: dict[str, tuple]
+    ) -> bool:
+        """The module docstring's rule, at every conflict junction the ego and the agent share."""
+        if not ego_junctions:
             return False
-        node, e_conn, e_idx, ego_prio = ego_junction
         g = self.graph
-        inside = False
-        a_conn = None
+        links: list[tuple[Any, bool]] = []
         if av.lane_id.startswith(":"):
             c = g.connection_of_internal(av.lane_id)
-            if c is not None and c.getJunction() is node:
-                a_conn, inside = c, True
-        if a_conn is None:
-            for c, _ in ch.conns:
-                if c.getJunction() is node:
-                    a_conn = c
-                    break
-        if a_conn is None or a_conn is e_conn:
+            if c is not None:
+                links.append((c, True))
+        links.extend((c, False) for c, _ in ch.conns)
+        return any(
+            self._yield_at(sim, a_conn, inside, ego_junctions[a_conn.getJunction().getID()])
+            for a_conn, inside in links
+            if a_conn.getJunction().getID() in ego_junctions
+        )
+
+    def _yield_at(self, sim: SumoSim, a_conn: Any, inside: bool, ego_junction: tuple) -> bool:
+        node, e_conn, e_idx, ego_prio = ego_junction
+        if a_conn is e_conn:
             return False
-        a_idx = g.link_index(a_conn)
+        a_idx = self.graph.link_index(a_conn)
         if a_idx < 0 or e_idx < 0:
             return False
         if inside:
