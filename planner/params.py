@@ -54,7 +54,7 @@ class PlannerParams:
     follow_time_s: float = 5.0  # [s]
     # Lateral / kinematics.
     lat_accel_comfort_mps2: float = 2.0  # curvature speed limit v_d <= sqrt(this / |kappa|)
-    lat_accel_max_mps2: float = 4.0  # hard limit v^2 |kappa| <= this on lane-keeping edges
+    lat_accel_max_mps2: float = 6.0  # hard limit v^2 |kappa| <= this on lane-keeping edges
     lane_change_done_m: float = 0.25  # |d - d_target| below this ends a lane change [m]
     lane_center_snap_m: float = 0.3  # root |d - d_center| below this counts as lane keeping [m]
     # Safety margins (collision checks against every prediction).

@@ -367,7 +367,8 @@ def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, 
         fnom = np.where(nom, front[0], fmax)
         vnom = np.where(nom, v_along[0], vlo)
         lists = occ[o]
-        rear_o = is_rear and bool(ov_band[o][:, 0].any())
+        # behind the ego in this lane at t = 0 (laterally; the band may start only ahead of it)
+        rear_o = is_rear and any(abs(float(d[0, 0]) - dc) < float(dh[0, 0]) + half_ego for (_a, _b, dc, _w) in bands[o])
         for j in np.nonzero(m.any(axis=0))[0].tolist():
             lists[j].append(Entry(float(rmin[j]), float(fmax[j]), float(vlo[j]), float(vhi[j]), rear_o, VEHICLE,
                                   agent.id, float(rnom[j]), float(fnom[j]), float(vnom[j])))
