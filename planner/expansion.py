@@ -110,10 +110,18 @@ _ZERO = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 def make_root(sc: Scene) -> Node:
     """Root node from the scene's ego state; off-centre by more than lane_center_snap_m means a
-    running lateral manoeuvre towards the centre of the band the ego is in."""
+    running lateral manoeuvre towards the centre of the band the ego is in. Sets
+    sc.terminal_check (below); call it before searching the scene."""
     seg = sc.band_at(sc.lane0, sc.s0_m)
     dc = seg[2] if seg is not None else 0.0
     lc = abs(sc.d0_m - dc) >= sc.params.lane_center_snap_m or abs(sc.theta0_rad) > 0.05
+    # An ego that already cannot stop behind its leader (a cut-in, a late light) could only be
+    # given the emergency fallback; instead the terminal check is off for this cycle and the
+    # collision checks against the predictions over the horizon remain (h_all follows the flag).
+    sc.terminal_check = True
+    lst = sc.occ[sc.lane0][0]
+    e0 = _leader(lst, sc.s0_m) if lst else None
+    sc.terminal_check = _can_stop(e0, sc.s0_m, sc.v0_mps, sc)
     return Node(0, sc.s0_m, sc.d0_m, sc.theta0_rad, sc.kappa0_1pm, sc.v0_mps, sc.a0_mps2, sc.lane0, sc.lane0, lc,
                 None, "root", 0.0, _ZERO)
 
@@ -163,11 +171,13 @@ def _check(lst: list[Entry], s: float, rear_lim: float, front_lim: float, skip_r
     return None
 
 
-def _can_stop(e: Entry | None, s: float, v: float, p) -> bool:
+def _can_stop(e: Entry | None, s: float, v: float, sc) -> bool:
     """Terminal safety at a node: the ego can stop with terminal_decel behind the worst case of
     its leader, which keeps braking at accel_uncertainty (static obstacles stand):
-    rear - s - gap_front >= v^2 / (2 b) - v_l^2 / (2 b_l)."""
-    if e is None:
+    rear - s - gap_front >= v^2 / (2 b) - v_l^2 / (2 b_l). Off for the whole cycle when the
+    root already violates it (Scene.terminal_check, see make_root)."""
+    p = sc.params
+    if e is None or not sc.terminal_check:
         return True
     room = e.rear_m - s - p.gap_front_m
     need = v * v / (2.0 * p.terminal_decel_mps2)
@@ -214,7 +224,7 @@ def _keep_child(node: Node, sc: Scene, ss, vs, as_, jerk_sq: float, label: str) 
     s, v = ss[-1], vs[-1]
     lst = lists[j0 + n]
     e_end = _check(lst, s, s - L - g_rear, s + g_front, True) if lst else None
-    if e_end is _COLLIDE or not _can_stop(e_end, s, v, p):
+    if e_end is _COLLIDE or not _can_stop(e_end, s, v, sc):
         return None
     seg = sc.band_at(band, s)
     if seg is None:
@@ -362,7 +372,7 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     jerk = (a_t - node.a) / p.dt_s
     done = abs(ro.d - seg_t[2]) < p.lane_change_done_m
     s, v, a = ro.s, ro.v, ro.a
-    if not _can_stop(e1, s, v, p) or not _can_stop(e2, s, v, p):
+    if not _can_stop(e1, s, v, sc) or not _can_stop(e2, s, v, sc):
         return None
     band_now = target if abs(ro.d - seg_t[2]) < abs(ro.d - (sc.band_at(node.lane, s) or seg_t)[2]) else node.lane
     el = _leader(sc.occ[band_now][j], s)

@@ -45,7 +45,7 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   B = max(b_t, -a_lo) and v_k'^2 >= v(tau)^2 - 2 B (s_k' - s(tau)) this gives, for every sample
   tau before k', v(tau)^2 <= 2 B (C - s_lo(tau)) + B v_l^2 / b_l (no v_l term for static
   obstacles), applied with the node ending the sample's step when E is that node's leader (no
-  other entry between the ego and E). v_up is capped by it; the cap keeps v_up's role as an
+  other entry between the ego and E; only while Scene.terminal_check). v_up is capped by it; the cap keeps v_up's role as an
   upper bound of v (the early exit below is not used in this setting).
 - jerk: j_jerk >= 0 (bound 0: no constraint of this relaxation forces a change of a).
 - following (single-lane roads, lane keeping; the leader's worst-case prediction is fixed):
@@ -193,7 +193,7 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     Lr = sc.ego_length_m + p.gap_rear_m
     # stopping caps per remaining step (the leader E at that step's node, module docstring)
     caps: list[tuple[float, float] | None] = []
-    if leader is not None:
+    if leader is not None and sc.terminal_check:
         B = max(p.terminal_decel_mps2, -hb.a_lo)
         b_l = p.accel_uncertainty_mps2
         for i in range(1, T - k + 1):

@@ -129,6 +129,7 @@ class Scene:
     agent_ids: list[str]
     v_lat_min_mps: float = 0.0  # below this speed v^2 |kappa| <= lat_accel_max everywhere on the grid
     vd_const: float | None = None  # the desired speed where it is the same everywhere on the grid
+    terminal_check: bool = True  # nodes must be able to stop behind their leader (expansion.make_root)
 
     def band_at(self, offset: int, s: float) -> tuple[float, float, float, float] | None:
         for seg in self.bands.get(offset, ()):

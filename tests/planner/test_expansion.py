@@ -123,3 +123,19 @@ def test_generated_states_never_collide(sel):
         frontier = nxt[:60]
     assert seen > 10
     assert any(e.kind == VEHICLE for e in sc.occ[0][0])
+
+
+def test_terminal_check_off_when_the_root_cannot_stop():
+    road = straight_road()
+    # a slow car cut in 8 m ahead: stopping with terminal_decel behind its worst case is
+    # impossible from the root, so this cycle's graph has no terminal check (h_all follows)
+    sc = scene(observation(road, ego_v_mps=12, agents=[vehicle(road, "L", 13, v_mps=4)]))
+    make_root(sc)
+    assert not sc.terminal_check
+    sc = scene(observation(road, ego_v_mps=12, agents=[vehicle(road, "L", 60, v_mps=10)]))
+    make_root(sc)
+    assert sc.terminal_check
+    # the check prunes: a node just behind a standing obstacle at speed has no children
+    sc = scene(observation(road, ego_v_mps=12, stop_lines=[red_light(road, 30)]))
+    kids = expand(make_root(sc), sc, PASSIVE)
+    assert sc.terminal_check and not kids
