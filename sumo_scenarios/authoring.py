@@ -27,9 +27,15 @@ MIN_AUTO_SPEED_MPS = 8.3
 
 
 def _car_succs(edge: sumolib.net.edge.Edge) -> list[sumolib.net.edge.Edge]:
-    return sorted((e for e in edge.getAllowedOutgoing(PASSENGER) if e.getFunction() == ""
-                   and not (e.getToNode() is edge.getFromNode() and e.getFromNode() is edge.getToNode())),
-                  key=lambda e: e.getID())
+    return sorted(
+        (
+            e
+            for e in edge.getAllowedOutgoing(PASSENGER)
+            if e.getFunction() == ""
+            and not (e.getToNode() is edge.getFromNode() and e.getFromNode() is edge.getToNode())
+        ),
+        key=lambda e: e.getID(),
+    )
 
 
 def auto_route(net: sumolib.net.Net, target_m: float = AUTO_ROUTE_M) -> tuple[str, ...] | None:
@@ -39,8 +45,9 @@ def auto_route(net: sumolib.net.Net, target_m: float = AUTO_ROUTE_M) -> tuple[st
     edges if there are none), from each edge without a predecessor there (all if none), at most
     40 starts; the route whose length is closest to target_m wins, ties by the smaller start id.
     """
-    edges = sorted((e for e in net.getEdges() if e.getFunction() == "" and e.allows(PASSENGER)),
-                   key=lambda e: e.getID())
+    edges = sorted(
+        (e for e in net.getEdges() if e.getFunction() == "" and e.allows(PASSENGER)), key=lambda e: e.getID()
+    )
     if not edges:
         return None
     # prefer real roads over tracks and living streets (>= 30 km/h) where the network has them
@@ -82,19 +89,30 @@ def _toml_str(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
-def template(name: str, category: str, network_rel: str, routes_rel: str | None, route: tuple[str, ...],
-             length_m: float, depart_lane: int, desired_mps: float) -> str:
+def template(
+    name: str,
+    category: str,
+    network_rel: str,
+    routes_rel: str | None,
+    route: tuple[str, ...],
+    length_m: float,
+    depart_lane: int,
+    desired_mps: float,
+) -> str:
     duration = max(30.0, 5.0 * math.ceil((length_m / max(0.5 * desired_mps, 1.0) + 10.0) / 5.0))
-    routes_line = (f"routes = {_toml_str(routes_rel)}" if routes_rel
-                   else '# routes = "traffic.rou.xml"   # add once you saved traffic from netedit\'s demand mode')
+    routes_line = (
+        f"routes = {_toml_str(routes_rel)}"
+        if routes_rel
+        else '# routes = "traffic.rou.xml"   # add once you saved traffic from netedit\'s demand mode'
+    )
     edges = ",\n    ".join(_toml_str(e) for e in route)
     return f"""# Scenario manifest, format 1 (see DESIGN.md "Scenario manifest" and sumo_scenarios/README.md).
 # Written by `gbmp scenarios new`; edit it, then check it with `gbmp scenarios validate {name}`.
 # Paths are relative to this file.
 
 format = 1                     # manifest format version; must be 1
-name = {_toml_str(name)}{' ' * max(1, 24 - len(name))}# used in file names and runs.csv: letters, digits, _ . -
-category = {_toml_str(category)}{' ' * max(1, 20 - len(category))}# lane_change | on_ramp | roundabout | intersection
+name = {_toml_str(name)}{" " * max(1, 24 - len(name))}# used in file names and runs.csv: letters, digits, _ . -
+category = {_toml_str(category)}{" " * max(1, 20 - len(category))}# lane_change | on_ramp | roundabout | intersection
 location = ""                  # free text shown by `gbmp scenarios list`, e.g. "B96 on-ramp, northbound"
 network = {_toml_str(network_rel)}   # SUMO .net.xml or .net.xml.gz (netedit: File > Save Network)
 {routes_line}
@@ -123,8 +141,13 @@ def _name_from(folder: Path) -> str:
     return name or "scenario"
 
 
-def new_scenario(folder: str | Path, net_file: str | Path, from_edge: str | None = None,
-                 to_edge: str | None = None, category: str = "lane_change") -> Path:
+def new_scenario(
+    folder: str | Path,
+    net_file: str | Path,
+    from_edge: str | None = None,
+    to_edge: str | None = None,
+    category: str = "lane_change",
+) -> Path:
     """Write `folder/scenario.toml`; returns its path. InputError for anything that cannot work."""
     folder = Path(folder)
     net_path = Path(net_file)
@@ -154,8 +177,16 @@ def new_scenario(folder: str | Path, net_file: str | Path, from_edge: str | None
     lanes = [ln.getIndex() for ln in first.getLanes() if ln.allows(PASSENGER)]
     speeds = sorted(net.getEdge(e).getSpeed() for e in route)
     desired = round(min(speeds[len(speeds) // 2], 33.0), 1)
-    text = template(_name_from(folder), category, os.path.relpath(net_path.resolve(), folder.resolve()),
-                    routes[0] if routes else None, route, route_length_m(net, route), lanes[0], desired)
+    text = template(
+        _name_from(folder),
+        category,
+        os.path.relpath(net_path.resolve(), folder.resolve()),
+        routes[0] if routes else None,
+        route,
+        route_length_m(net, route),
+        lanes[0],
+        desired,
+    )
     manifest.write_text(text, encoding="utf-8")
     problems = validate_manifest(manifest)
     if problems:  # a template we wrote must validate; say what is wrong rather than leave a bad file

@@ -192,8 +192,11 @@ def extend_back(net: sumolib.net.Net, route: list[str], need_m: float) -> list[s
     route = list(route)
     have = net.getEdge(route[0]).getLength()
     while have < need_m:
-        cands = [p for p in _preds(net.getEdge(route[0])) if p.getID() not in route
-                 and route_signals_ok(net, [p.getID(), route[0]])]
+        cands = [
+            p
+            for p in _preds(net.getEdge(route[0]))
+            if p.getID() not in route and route_signals_ok(net, [p.getID(), route[0]])
+        ]
         if not cands:
             break
         route.insert(0, cands[0].getID())
@@ -201,14 +204,21 @@ def extend_back(net: sumolib.net.Net, route: list[str], need_m: float) -> list[s
     return route
 
 
-def extend_forward(net: sumolib.net.Net, route: list[str], need_m: float, avoid: Iterable[str] = ()) -> list[str]:
+def extend_forward(
+    net: sumolib.net.Net, route: list[str], need_m: float, avoid: Iterable[str] = ()
+) -> list[str]:
     """Append successors until the appended length (after the original last edge's start) >= need_m."""
     route = list(route)
     bad = set(avoid)
     have = net.getEdge(route[-1]).getLength()
     while have < need_m:
-        cands = [s for s in _succs(net.getEdge(route[-1])) if s.getID() not in route and s.getID() not in bad
-                 and route_signals_ok(net, [route[-1], s.getID()])]
+        cands = [
+            s
+            for s in _succs(net.getEdge(route[-1]))
+            if s.getID() not in route
+            and s.getID() not in bad
+            and route_signals_ok(net, [route[-1], s.getID()])
+        ]
         if not cands:
             break
         route.append(cands[0].getID())
@@ -223,8 +233,12 @@ def _speed(net: sumolib.net.Net, route: Sequence[str]) -> float:
 
 
 def _ego(
-    net: sumolib.net.Net, core: list[str], poi_edge_index: int, poi_at_end: bool = True,
-    approach_m: float = APPROACH_M, exit_m: float = EXIT_M,
+    net: sumolib.net.Net,
+    core: list[str],
+    poi_edge_index: int,
+    poi_at_end: bool = True,
+    approach_m: float = APPROACH_M,
+    exit_m: float = EXIT_M,
 ) -> tuple[list[str], float, float] | None:
     """Ego route around `core`: (route, depart_pos_m, poi_offset_m), or None if too short.
 
@@ -233,7 +247,7 @@ def _ego(
     """
     poi_edge = core[poi_edge_index]
     before = core[: poi_edge_index + 1]
-    after = core[poi_edge_index + 1:]
+    after = core[poi_edge_index + 1 :]
     head = extend_back(net, before, approach_m + 20.0 if poi_at_end else approach_m + 20.0)
     route = head + after
     offs = offsets(net, route)
@@ -270,11 +284,17 @@ def _ego(
     return route, round(depart, 1), poi
 
 
-def _foe_route(net: sumolib.net.Net, core: list[str], conflict_edge: str, at_end: bool = True,
-               approach_m: float = FOE_APPROACH_M, exit_m: float = 80.0) -> tuple[list[str], float]:
+def _foe_route(
+    net: sumolib.net.Net,
+    core: list[str],
+    conflict_edge: str,
+    at_end: bool = True,
+    approach_m: float = FOE_APPROACH_M,
+    exit_m: float = 80.0,
+) -> tuple[list[str], float]:
     """A background route whose conflict point is the end (or start) of `conflict_edge`."""
     i = core.index(conflict_edge)
-    route = extend_back(net, core[: i + 1], approach_m) + core[i + 1:]
+    route = extend_back(net, core[: i + 1], approach_m) + core[i + 1 :]
     route = extend_forward(net, route, net.getEdge(route[-1]).getLength() + exit_m)
     offs = offsets(net, route)
     j = route.index(conflict_edge)
@@ -308,8 +328,10 @@ def _clean(net: sumolib.net.Net, locs: list[Location]) -> list[Location]:
     the middle of a roundabout or junction and block the ego for good)."""
     import dataclasses
 
-    return [dataclasses.replace(loc, streams=tuple(s for s in loc.streams if route_signals_ok(net, s.route)))
-            for loc in locs]
+    return [
+        dataclasses.replace(loc, streams=tuple(s for s in loc.streams if route_signals_ok(net, s.route)))
+        for loc in locs
+    ]
 
 
 def find_on_ramps(net: sumolib.net.Net, network: str = "") -> list[Location]:
@@ -343,27 +365,57 @@ def find_on_ramps(net: sumolib.net.Net, network: str = "") -> list[Location]:
             route, depart, poi = ego
             foe, off = _foe_route(net, [other.getID(), merged.getID()], other.getID())
             lane = _first_lane(net, route) if kind == "ramp_ego" else _lane_for(net.getEdge(route[0]), None)
-            what = (f"ego merges from {ramp.getID()} into {merged.getID()}" if kind == "ramp_ego"
-                    else f"ego on {main.getID()}, vehicles merge from {ramp.getID()}")
-            for shift, when in ((0.0, "with the ego"), (4.0 if kind == "ramp_ego" else -4.0,
-                                                          "4 s after it" if kind == "ramp_ego" else "4 s before it")):
-                out.append(Location(
-                    "on_ramp", network, f"{label}: {what}; {role.replace('_', '-')} platoon arrives {when}",
-                    tuple(route), depart, lane, poi, total_length(net, route),
-                    min(_speed(net, route), 33.0), f"{kind_base}_{kind}{'_shift' if shift else ''}", node.getID(),
-                    (Stream(role, tuple(foe), off, _lane_for(other, merged), v_other, count=count,
-                            headway_s=headway, shift_s=shift),),
-                ))
+            what = (
+                f"ego merges from {ramp.getID()} into {merged.getID()}"
+                if kind == "ramp_ego"
+                else f"ego on {main.getID()}, vehicles merge from {ramp.getID()}"
+            )
+            for shift, when in (
+                (0.0, "with the ego"),
+                (
+                    4.0 if kind == "ramp_ego" else -4.0,
+                    "4 s after it" if kind == "ramp_ego" else "4 s before it",
+                ),
+            ):
+                out.append(
+                    Location(
+                        "on_ramp",
+                        network,
+                        f"{label}: {what}; {role.replace('_', '-')} platoon arrives {when}",
+                        tuple(route),
+                        depart,
+                        lane,
+                        poi,
+                        total_length(net, route),
+                        min(_speed(net, route), 33.0),
+                        f"{kind_base}_{kind}{'_shift' if shift else ''}",
+                        node.getID(),
+                        (
+                            Stream(
+                                role,
+                                tuple(foe),
+                                off,
+                                _lane_for(other, merged),
+                                v_other,
+                                count=count,
+                                headway_s=headway,
+                                shift_s=shift,
+                            ),
+                        ),
+                    )
+                )
     return _clean(net, out)
 
 
 def _ramp_and_main(inc: list, merged) -> tuple:  # type: ignore[no-untyped-def]
     """Which incoming edge is the ramp: a *_link type, else the one whose link is minor ('m'),
     else the one with fewer car lanes."""
+
     def score(e):  # type: ignore[no-untyped-def]
         cs = _conns(e, merged)
         minor = any(c.getState() in ("m", "s", "w") for c in cs)
         return ("_link" in e.getType(), minor, -len(car_lanes(e)), e.getID())
+
     ranked = sorted(inc, key=score, reverse=True)
     ramp, main = ranked
     if not _conns(ramp, merged) or not _conns(main, merged):
@@ -390,7 +442,6 @@ def find_roundabouts(net: sumolib.net.Net, network: str = "", exits_per_entry: i
     out: list[Location] = []
     rb_nodes, rb_edges = _roundabout_sets(net)
     for rb in net.getRoundabouts():
-        ring = [net.getEdge(e) for e in rb.getEdges() if net.hasEdge(e)]
         entries, exits = [], []
         for nid in sorted(rb.getNodes()):
             node = net.getNode(nid)
@@ -427,14 +478,24 @@ def _rb_location(net, network, entry, core, rb_edges):  # type: ignore[no-untype
     circ = _circulating(net, entry.getToNode(), rb_edges)
     if circ is not None:
         foe, off, v_ring = circ
-        streams.append(Stream("circulating", tuple(foe), off, _first_lane(net, foe), v_ring, count=4, headway_s=2.5))
+        streams.append(
+            Stream("circulating", tuple(foe), off, _first_lane(net, foe), v_ring, count=4, headway_s=2.5)
+        )
     entry_node = entry.getToNode()
     n_ring = len([e for e in core[1:-1] if e in rb_edges])
     return Location(
-        "roundabout", network,
+        "roundabout",
+        network,
         f"roundabout entry {entry.getID()} at {entry_node.getID()} (through {n_ring} ring edges, exit {core[-1]})",
-        tuple(route), depart, _first_lane(net, route), poi, total_length(net, route),
-        min(_speed(net, route), 16.7), f"rb_entry_{n_ring}", entry_node.getID(), tuple(streams),
+        tuple(route),
+        depart,
+        _first_lane(net, route),
+        poi,
+        total_length(net, route),
+        min(_speed(net, route), 16.7),
+        f"rb_entry_{n_ring}",
+        entry_node.getID(),
+        tuple(streams),
     )
 
 
@@ -448,8 +509,10 @@ def _circulating(net: sumolib.net.Net, entry_node, rb_edges: set[str]):  # type:
     up = ring_in[0]
     for _ in range(len(rb_edges)):
         node = up.getFromNode()
-        feeders = sorted((e for e in node.getIncoming() if _is_car_edge(e) and e.getID() not in rb_edges),
-                         key=lambda e: e.getID())
+        feeders = sorted(
+            (e for e in node.getIncoming() if _is_car_edge(e) and e.getID() not in rb_edges),
+            key=lambda e: e.getID(),
+        )
         for feeder in feeders:
             path, _cost = net.getShortestPath(feeder, ring_out[0], vClass=PASSENGER)
             if path is None:
@@ -483,7 +546,7 @@ def route_signals_ok(net: sumolib.net.Net, route: Sequence[str]) -> bool:
                 continue
             phases = active_program(programs).getPhases()
 
-            def green(ph) -> bool:  # type: ignore[no-untyped-def]
+            def green(ph, idx: int = idx) -> bool:  # type: ignore[no-untyped-def]
                 return 0 <= idx < len(ph.state) and ph.state[idx] in "Gg"
 
             long = [ph for ph in phases if ph.duration > MAX_PHASE_S]
@@ -547,12 +610,19 @@ def _intersection_location(net, network, node, inc):  # type: ignore[no-untyped-
     for c in all_conns:
         if c.getDirection() not in ("s", "l", "r") or not _is_car_edge(c.getTo()):
             continue
-        foes = [f for f in all_conns if f.getFrom() is not c.getFrom() and node.forbids(f, c)
-                and _is_car_edge(f.getTo())]
+        foes = [
+            f
+            for f in all_conns
+            if f.getFrom() is not c.getFrom() and node.forbids(f, c) and _is_car_edge(f.getTo())
+        ]
         if not foes:
             continue
         left_minor = c.getDirection() == "l" and (c.getState() in ("m", "=") or _tls_permissive(net, c))
-        rank = (0 if left_minor else 1 if c.getDirection() == "s" else 2, c.getFrom().getID(), c.getTo().getID())
+        rank = (
+            0 if left_minor else 1 if c.getDirection() == "s" else 2,
+            c.getFrom().getID(),
+            c.getTo().getID(),
+        )
         cands.append((rank, c, foes))
     for rank, c, foes in sorted(cands, key=lambda t: t[0]):
         ego = _ego(net, [c.getFrom().getID(), c.getTo().getID()], 0)
@@ -563,28 +633,51 @@ def _intersection_location(net, network, node, inc):  # type: ignore[no-untyped-
             continue
         streams = []
         seen: set[str] = set()
-        for f in sorted(foes, key=lambda f: (f.getDirection() != "s", f.getFrom().getID(), f.getTo().getID())):
+        for f in sorted(
+            foes, key=lambda f: (f.getDirection() != "s", f.getFrom().getID(), f.getTo().getID())
+        ):
             if f.getFrom().getID() in seen or len(streams) >= 2:
                 continue
             seen.add(f.getFrom().getID())
             foe, off = _foe_route(net, [f.getFrom().getID(), f.getTo().getID()], f.getFrom().getID())
-            streams.append(Stream("crossing", tuple(foe), off, f.getFromLane().getIndex(),
-                                  0.8 * f.getFrom().getSpeed(), count=3, headway_s=3.0))
+            streams.append(
+                Stream(
+                    "crossing",
+                    tuple(foe),
+                    off,
+                    f.getFromLane().getIndex(),
+                    0.8 * f.getFrom().getSpeed(),
+                    count=3,
+                    headway_s=3.0,
+                )
+            )
         turn = {"s": "straight", "l": "left", "r": "right"}[c.getDirection()]
-        how = ("left turn without right of way" if rank[0] == 0 else f"{turn}, yielding")
+        how = "left turn without right of way" if rank[0] == 0 else f"{turn}, yielding"
         jtype = node.getType()
         return Location(
-            "intersection", network,
+            "intersection",
+            network,
             f"{jtype} junction {node.getID()}: {how} from {c.getFrom().getID()} to {c.getTo().getID()}",
-            tuple(route), depart, c.getFromLane().getIndex() if route[0] == c.getFrom().getID()
-            else _first_lane(net, route), poi, total_length(net, route),
-            min(_speed(net, route), 16.7), f"{jtype}_{turn}", node.getID(), tuple(streams),
+            tuple(route),
+            depart,
+            c.getFromLane().getIndex() if route[0] == c.getFrom().getID() else _first_lane(net, route),
+            poi,
+            total_length(net, route),
+            min(_speed(net, route), 16.7),
+            f"{jtype}_{turn}",
+            node.getID(),
+            tuple(streams),
         )
     return None
 
 
-def find_multilane_segments(net: sumolib.net.Net, network: str = "", min_length_m: float = 300.0,
-                            limit: int = 12, min_speed_mps: float = 8.0) -> list[Location]:
+def find_multilane_segments(
+    net: sumolib.net.Net,
+    network: str = "",
+    min_length_m: float = 300.0,
+    limit: int = 12,
+    min_speed_mps: float = 8.0,
+) -> list[Location]:
     """Chains of edges with >= 2 car lanes, >= min_length_m long, speed limit >= min_speed_mps.
 
     Two locations per chain: the ego on the rightmost lane that leads on (slow leaders there,
@@ -594,7 +687,12 @@ def find_multilane_segments(net: sumolib.net.Net, network: str = "", min_length_
     starts = []
     _rb_nodes, rb_edges = _roundabout_sets(net)
     for e in net.getEdges():
-        if not _is_car_edge(e) or len(car_lanes(e)) < 2 or e.getSpeed() < min_speed_mps or e.getID() in rb_edges:
+        if (
+            not _is_car_edge(e)
+            or len(car_lanes(e)) < 2
+            or e.getSpeed() < min_speed_mps
+            or e.getID() in rb_edges
+        ):
             continue
         preds = [p for p in _preds(e) if len(car_lanes(p)) >= 2]
         if not preds:  # a chain starts here
@@ -606,9 +704,15 @@ def find_multilane_segments(net: sumolib.net.Net, network: str = "", min_length_
         length = e.getLength()
         cur = e
         while length < 900.0:
-            nxt = [s for s in _succs(cur) if len(car_lanes(s)) >= 2 and s.getID() not in chain
-                   and s.getID() not in rb_edges and s.getSpeed() >= min_speed_mps
-                   and any(c.getDirection() == "s" for c in _conns(cur, s))]
+            nxt = [
+                s
+                for s in _succs(cur)
+                if len(car_lanes(s)) >= 2
+                and s.getID() not in chain
+                and s.getID() not in rb_edges
+                and s.getSpeed() >= min_speed_mps
+                and any(c.getDirection() == "s" for c in _conns(cur, s))
+            ]
             if not nxt:
                 break
             cur = nxt[0]
@@ -642,23 +746,46 @@ def find_multilane_segments(net: sumolib.net.Net, network: str = "", min_length_
         other = lanes[lanes.index(ego_lane) + 1] if lanes.index(ego_lane) + 1 < len(lanes) else lanes[0]
         v = min(_speed(net, route), 33.0)
         for kind, lane, beside in (("multilane", ego_lane, other), ("multilane_left", other, ego_lane)):
-            slow = Stream("slow_leader", tuple(route), depart + 45.0, lane, round(max(5.0, 0.55 * v), 1),
-                          count=2, headway_s=0.0)
-            adj = Stream("adjacent", tuple(route), depart - 30.0, beside, round(0.95 * v, 1), count=1, headway_s=0.0)
+            slow = Stream(
+                "slow_leader",
+                tuple(route),
+                depart + 45.0,
+                lane,
+                round(max(5.0, 0.55 * v), 1),
+                count=2,
+                headway_s=0.0,
+            )
+            adj = Stream(
+                "adjacent", tuple(route), depart - 30.0, beside, round(0.95 * v, 1), count=1, headway_s=0.0
+            )
             side = "left" if kind == "multilane_left" else "right"
-            out.append(Location(
-                "lane_change", network,
-                f"{len(lanes)}-lane road {route[0]} .. {route[-1]} ({total - depart:.0f} m): "
-                f"slow leaders on the ego's lane ({side} lane)",
-                tuple(route), round(depart, 1), lane, depart + 45.0, total, v, kind, "",
-                (slow, adj),
-            ))
+            out.append(
+                Location(
+                    "lane_change",
+                    network,
+                    f"{len(lanes)}-lane road {route[0]} .. {route[-1]} ({total - depart:.0f} m): "
+                    f"slow leaders on the ego's lane ({side} lane)",
+                    tuple(route),
+                    round(depart, 1),
+                    lane,
+                    depart + 45.0,
+                    total,
+                    v,
+                    kind,
+                    "",
+                    (slow, adj),
+                )
+            )
     return _clean(net, out[: 2 * limit])
 
 
 def find_all(net: sumolib.net.Net, network: str = "") -> list[Location]:
-    return (find_on_ramps(net, network) + find_roundabouts(net, network)
-            + find_intersections(net, network) + find_multilane_segments(net, network))
+    return (
+        find_on_ramps(net, network)
+        + find_roundabouts(net, network)
+        + find_intersections(net, network)
+        + find_multilane_segments(net, network)
+    )
 
 
 # ---------------------------------------------------------------- traffic
@@ -687,8 +814,9 @@ def _place(net: sumolib.net.Net, route: Sequence[str], s: float) -> tuple[list[s
     return list(route[i:]), max(0.0, pos)
 
 
-def build_vehicles(net: sumolib.net.Net, loc: Location, seed: int, depart_speed_mps: float,
-                   duration_s: float) -> list[dict[str, str]]:
+def build_vehicles(
+    net: sumolib.net.Net, loc: Location, seed: int, depart_speed_mps: float, duration_s: float
+) -> list[dict[str, str]]:
     """Vehicle attribute dicts (sorted by depart) for the location's streams, from `seed`."""
     rng = random.Random(f"{loc.key}:{seed}")
     t_meet = ego_time_to(loc, loc.poi_offset_m, depart_speed_mps)
@@ -703,7 +831,9 @@ def build_vehicles(net: sumolib.net.Net, loc: Location, seed: int, depart_speed_
                 t_dep = 0.0
             else:
                 # platoon centred on the ego's arrival: k-th vehicle meets at t_meet + shift
-                shift = (k - (st.count - 1) / 2.0) * st.headway_s * rng.uniform(0.8, 1.25) + rng.uniform(-1.0, 1.0)
+                shift = (k - (st.count - 1) / 2.0) * st.headway_s * rng.uniform(0.8, 1.25) + rng.uniform(
+                    -1.0, 1.0
+                )
                 t_at = t_meet + shift + st.shift_s
                 s = st.conflict_offset_m - speed * t_at
                 t_dep = 0.0
@@ -714,39 +844,89 @@ def build_vehicles(net: sumolib.net.Net, loc: Location, seed: int, depart_speed_
             route, pos = _place(net, st.route, s)
             if len(route) == 1 and net.getEdge(route[0]).getLength() - pos < 20.0:
                 continue
-            vehicles.append({
-                "id": f"{st.role}{si}_{k}", "type": vtype, "depart": f"{t_dep:.1f}",
-                # lane-change streams keep their lane (the ego's / the one next to it); the others
-                # start on the rightmost lane that leads on along their route
-                "departLane": str(st.lane if st.role in ("slow_leader", "adjacent") and route[0] == st.route[0]
-                                  else _first_lane(net, route)),
-                "departPos": f"{pos:.1f}", "departSpeed": "max",  # a numeric speed may be refused near junctions
-                "speedFactor": f"{speed / max(net.getEdge(route[0]).getSpeed(), 1.0):.3f}"
-                if st.role != "slow_leader" else "1.0",
-                "maxSpeed": f"{speed:.1f}" if st.role == "slow_leader" else "",
-                "route": " ".join(route),
-            })
+            vehicles.append(
+                {
+                    "id": f"{st.role}{si}_{k}",
+                    "type": vtype,
+                    "depart": f"{t_dep:.1f}",
+                    # lane-change streams keep their lane (the ego's / the one next to it); the others
+                    # start on the rightmost lane that leads on along their route
+                    "departLane": str(
+                        st.lane
+                        if st.role in ("slow_leader", "adjacent") and route[0] == st.route[0]
+                        else _first_lane(net, route)
+                    ),
+                    "departPos": f"{pos:.1f}",
+                    "departSpeed": "max",  # a numeric speed may be refused near junctions
+                    "speedFactor": f"{speed / max(net.getEdge(route[0]).getSpeed(), 1.0):.3f}"
+                    if st.role != "slow_leader"
+                    else "1.0",
+                    "maxSpeed": f"{speed:.1f}" if st.role == "slow_leader" else "",
+                    "route": " ".join(route),
+                }
+            )
     vehicles.sort(key=lambda v: (float(v["depart"]), v["id"]))
     return vehicles
 
 
-def write_routes(net: sumolib.net.Net, loc: Location, path: str | Path, seed: int,
-                 depart_speed_mps: float, duration_s: float) -> Path:
+def write_routes(
+    net: sumolib.net.Net,
+    loc: Location,
+    path: str | Path,
+    seed: int,
+    depart_speed_mps: float,
+    duration_s: float,
+) -> Path:
     """Write the location's background traffic as a SUMO routes file (vTypes + vehicles)."""
     root = ET.Element("routes")
     root.append(ET.Comment(f" {loc.description}; generated by sumo_scenarios/build_suite.py, seed {seed} "))
-    ET.SubElement(root, "vType", id="bg", vClass="passenger", accel="2.6", decel="4.5", sigma="0.5",
-                  length="4.5", minGap="2.5", tau="1.0", speedDev="0.05")
-    ET.SubElement(root, "vType", id="slow", vClass="passenger", accel="1.5", decel="4.5", sigma="0.2",
-                  length="4.5", minGap="2.5", tau="1.2", speedDev="0.0", color="1,0.5,0")
+    ET.SubElement(
+        root,
+        "vType",
+        id="bg",
+        vClass="passenger",
+        accel="2.6",
+        decel="4.5",
+        sigma="0.5",
+        length="4.5",
+        minGap="2.5",
+        tau="1.0",
+        speedDev="0.05",
+    )
+    ET.SubElement(
+        root,
+        "vType",
+        id="slow",
+        vClass="passenger",
+        accel="1.5",
+        decel="4.5",
+        sigma="0.2",
+        length="4.5",
+        minGap="2.5",
+        tau="1.2",
+        speedDev="0.0",
+        color="1,0.5,0",
+    )
     for v in build_vehicles(net, loc, seed, depart_speed_mps, duration_s):
         attrs = {k: v[k] for k in ("id", "type", "depart", "departLane", "departPos", "departSpeed")}
         if v["maxSpeed"]:
             # a vehicle-level max speed is not a SUMO attribute: a per-vehicle vType does it
             tid = f"slow_{v['id']}"
-            ET.SubElement(root, "vType", id=tid, vClass="passenger", accel="1.5", decel="4.5", sigma="0.2",
-                          length="4.5", minGap="2.5", tau="1.2", maxSpeed=v["maxSpeed"], speedDev="0.0",
-                          color="1,0.5,0")
+            ET.SubElement(
+                root,
+                "vType",
+                id=tid,
+                vClass="passenger",
+                accel="1.5",
+                decel="4.5",
+                sigma="0.2",
+                length="4.5",
+                minGap="2.5",
+                tau="1.2",
+                maxSpeed=v["maxSpeed"],
+                speedDev="0.0",
+                color="1,0.5,0",
+            )
             attrs["type"] = tid
         else:
             attrs["speedFactor"] = v["speedFactor"]
@@ -754,6 +934,8 @@ def write_routes(net: sumolib.net.Net, loc: Location, path: str | Path, seed: in
         ET.SubElement(veh, "route", edges=v["route"])
     ET.indent(root, space="    ")
     p = Path(path)
-    p.write_text('<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n",
-                 encoding="utf-8")
+    p.write_text(
+        '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n",
+        encoding="utf-8",
+    )
     return p

@@ -32,18 +32,20 @@ CAR_FREE = "no road that passenger cars may use (is this a car-free area?)"
 
 # Why each option: see sumo_scenarios/README.md ("Importing OpenStreetMap").
 OSM_OPTIONS: tuple[str, ...] = (
-    "--keep-edges.by-vclass", "passenger",   # the ego and the background traffic are cars
-    "--remove-edges.isolated",               # small disconnected fragments make unreachable routes
-    "--roundabouts.guess",                   # OSM roundabouts without junction=roundabout
-    "--ramps.guess",                         # acceleration lanes at motorway on-ramps
-    "--junctions.join",                      # one junction per real intersection (dual carriageways)
-    "--tls.guess-signals",                   # traffic_signals nodes around a junction -> one TLS
+    "--keep-edges.by-vclass",
+    "passenger",  # the ego and the background traffic are cars
+    "--remove-edges.isolated",  # small disconnected fragments make unreachable routes
+    "--roundabouts.guess",  # OSM roundabouts without junction=roundabout
+    "--ramps.guess",  # acceleration lanes at motorway on-ramps
+    "--junctions.join",  # one junction per real intersection (dual carriageways)
+    "--tls.guess-signals",  # traffic_signals nodes around a junction -> one TLS
     "--tls.discard-simple",
     "--tls.join",
-    "--geometry.remove",                     # fewer, longer edges (no effect on lane geometry)
+    "--geometry.remove",  # fewer, longer edges (no effect on lane geometry)
     "--edges.join",
-    "--no-turnarounds.except-deadend",       # no U-turns at intersections
-    "--junctions.corner-detail", "5",
+    "--no-turnarounds.except-deadend",  # no U-turns at intersections
+    "--junctions.corner-detail",
+    "5",
     "--output.street-names",
     "--output.original-names",
     "--proj.utm",
@@ -88,7 +90,9 @@ def _check_input(path: Path) -> None:
         with opener as fh:
             for _event, elem in ET.iterparse(fh, events=("start",)):
                 if elem.tag != "osm":
-                    raise InputError(path, None, f"not an OSM XML file: root element is <{elem.tag}>, expected <osm>")
+                    raise InputError(
+                        path, None, f"not an OSM XML file: root element is <{elem.tag}>, expected <osm>"
+                    )
                 break
     except ET.ParseError as e:
         raise InputError(path, None, f"not an OSM XML file (XML parse error: {e})") from None
@@ -117,7 +121,9 @@ def pbf_to_osm_xml(pbf: Path, out: Path) -> Path:
             for obj in osmium.FileProcessor(str(pbf)):
                 writer.add(obj)
     except Exception as e:  # libosmium raises RuntimeError for anything unreadable
-        raise InputError(pbf, None, f"not a readable OSM PBF file: {str(e).strip() or type(e).__name__}") from None
+        raise InputError(
+            pbf, None, f"not a readable OSM PBF file: {str(e).strip() or type(e).__name__}"
+        ) from None
     return out
 
 
@@ -138,11 +144,14 @@ def summarise_stderr(text: str, max_lines: int = 6) -> str:
 def netconvert_command(osm_xml: Path, out_file: Path, extra: Sequence[str] = ()) -> list[str]:
     return [
         str(netconvert_binary()),
-        "--osm-files", str(osm_xml),
-        "--type-files", str(typemap()),
+        "--osm-files",
+        str(osm_xml),
+        "--type-files",
+        str(typemap()),
         *OSM_OPTIONS,
         *extra,
-        "--output-file", str(out_file),
+        "--output-file",
+        str(out_file),
     ]
 
 
@@ -187,8 +196,10 @@ def import_osm(file: str | Path, out_dir: str | Path, extra_options: Sequence[st
             if "no edges loaded" in proc.stderr.lower():  # every way was filtered out
                 raise InputError(src, None, CAR_FREE)
             raise InputError(
-                src, None, f"netconvert could not build a network (exit {proc.returncode}): "
-                f"{summarise_stderr(proc.stderr)}"
+                src,
+                None,
+                f"netconvert could not build a network (exit {proc.returncode}): "
+                f"{summarise_stderr(proc.stderr)}",
             )
     n_car = passenger_edge_count(net_file) if _has_edges(net_file) else 0
     if n_car == 0:
@@ -235,7 +246,8 @@ def _write_source_md(path: Path, src: Path, command: str, n_car: int, log: str) 
     pbf_note = (
         f"`{src.name}` was converted to OSM XML with pyosmium (`osmium.SimpleWriter` over "
         "`osmium.FileProcessor`, all objects in file order) before netconvert.\n\n"
-        if _is_pbf(src) else ""
+        if _is_pbf(src)
+        else ""
     )
     path.write_text(
         f"# {path.parent.name}: SUMO network imported from OpenStreetMap\n\n"
@@ -253,5 +265,7 @@ def _write_source_md(path: Path, src: Path, command: str, n_car: int, log: str) 
 
 def cmd_import_osm(args: argparse.Namespace) -> int:
     net_file = import_osm(args.file, args.out)
-    print(f"wrote {net_file} ({passenger_edge_count(net_file)} passenger edges) and {Path(args.out) / 'SOURCE.md'}")
+    print(
+        f"wrote {net_file} ({passenger_edge_count(net_file)} passenger edges) and {Path(args.out) / 'SOURCE.md'}"
+    )
     return 0

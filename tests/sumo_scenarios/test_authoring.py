@@ -33,8 +33,21 @@ def test_from_to_gives_the_shortest_route_and_a_valid_manifest(tmp_path: Path) -
     assert sc.routes is None
     text = manifest.read_text(encoding="utf-8")
     # every key is explained, and the network path is relative to the folder
-    for key in ("format", "name", "category", "network", "duration_s", "seed", "route =", "depart_lane",
-                "depart_pos_m", "depart_speed_mps", "desired_speed_mps", "vehicles_per_hour", "random_accel_mps2"):
+    for key in (
+        "format",
+        "name",
+        "category",
+        "network",
+        "duration_s",
+        "seed",
+        "route =",
+        "depart_lane",
+        "depart_pos_m",
+        "depart_speed_mps",
+        "desired_speed_mps",
+        "vehicles_per_hour",
+        "random_accel_mps2",
+    ):
         line = next(ln for ln in text.splitlines() if ln.startswith(key) or ln.startswith(f"{key} "))
         assert "#" in line or key == "route =", line
     assert 'network = "../' in text
@@ -76,16 +89,20 @@ def test_cli_new_without_from_to_validates(tmp_path: Path, capsys: pytest.Captur
         ("S2C", None, "--to", "together"),
     ],
 )
-def test_bad_edges_are_input_errors(tmp_path: Path, from_edge: str, to_edge: str | None, key: str,
-                                    expected: str) -> None:
+def test_bad_edges_are_input_errors(
+    tmp_path: Path, from_edge: str, to_edge: str | None, key: str, expected: str
+) -> None:
     with pytest.raises(InputError) as e:
         new_scenario(tmp_path / "x", T_NET, from_edge, to_edge)
     assert e.value.key == key and expected in e.value.expected
     assert not (tmp_path / "x" / "scenario.toml").exists()
 
 
-@pytest.mark.parametrize("content", [None, b"", b"<net><broken", gzip.compress(b"not xml at all")],
-                         ids=["missing", "empty", "truncated-xml", "gzip-garbage"])
+@pytest.mark.parametrize(
+    "content",
+    [None, b"", b"<net><broken", gzip.compress(b"not xml at all")],
+    ids=["missing", "empty", "truncated-xml", "gzip-garbage"],
+)
 def test_bad_network_files_are_input_errors_naming_the_file(tmp_path: Path, content: bytes | None) -> None:
     net = tmp_path / "bad.net.xml.gz" if content and content[:2] == b"\x1f\x8b" else tmp_path / "bad.net.xml"
     if content is not None:
@@ -110,6 +127,12 @@ def test_netedit_example_is_a_valid_scenario_and_matches_its_plain_xml() -> None
         assert (EXAMPLE / f).is_file()
     net = load_network(T_NET)
     assert {e.getID() for e in net.getEdges() if e.getFunction() == ""} == {
-        "W2C", "C2W", "E2C", "C2E", "S2C", "C2S"}
+        "W2C",
+        "C2W",
+        "E2C",
+        "C2E",
+        "S2C",
+        "C2S",
+    }
     conn = net.getEdge("S2C").getOutgoing()[net.getEdge("C2W")][0]
     assert conn.getDirection() == "l" and conn.getState() == "m"  # a left turn that must yield

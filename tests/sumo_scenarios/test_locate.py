@@ -118,8 +118,10 @@ def test_platoons_are_timed_to_meet_the_ego(a10) -> None:  # type: ignore[no-unt
         route = v["route"].split()
         offs = locate.offsets(a10, st.route)
         s0 = offs[st.route.index(route[0])] + float(v["departPos"])
-        arrivals.append(float(v["depart"]) + (st.conflict_offset_m - s0) / (float(v["speedFactor"])
-                        * a10.getEdge(route[0]).getSpeed()))
+        arrivals.append(
+            float(v["depart"])
+            + (st.conflict_offset_m - s0) / (float(v["speedFactor"]) * a10.getEdge(route[0]).getSpeed())
+        )
     # the platoon spans the ego's arrival at the merge
     assert min(arrivals) < t_meet < max(arrivals)
     assert max(arrivals) - min(arrivals) < st.count * st.headway_s * 1.5 + 2.0

@@ -19,11 +19,19 @@ pytestmark = pytest.mark.sumo
 # road N-S, and a one-way roundabout (junction=roundabout) on the east end. Coordinates near
 # 52.5 N 13.4 E (1e-3 deg lat = 111 m, 1e-3 deg lon = 68 m).
 _NODES = {
-    1: (52.5000, 13.3950), 2: (52.5000, 13.4000), 3: (52.5000, 13.4045),
-    4: (52.5025, 13.4000), 5: (52.4975, 13.4000),
+    1: (52.5000, 13.3950),
+    2: (52.5000, 13.4000),
+    3: (52.5000, 13.4045),
+    4: (52.5025, 13.4000),
+    5: (52.4975, 13.4000),
     # roundabout ring around (52.5000, 13.4060), radius ~15 m
-    10: (52.5000, 13.40475), 11: (52.50013, 13.4060), 12: (52.5000, 13.40725), 13: (52.49987, 13.4060),
-    14: (52.5000, 13.4110), 15: (52.5030, 13.4060), 16: (52.4970, 13.4060),
+    10: (52.5000, 13.40475),
+    11: (52.50013, 13.4060),
+    12: (52.5000, 13.40725),
+    13: (52.49987, 13.4060),
+    14: (52.5000, 13.4110),
+    15: (52.5030, 13.4060),
+    16: (52.4970, 13.4060),
 }
 
 
@@ -32,8 +40,13 @@ def _osm_xml(ways: list[str], signal_node: int | None = 2) -> str:
     for nid, (lat, lon) in _NODES.items():
         tag = '<tag k="highway" v="traffic_signals"/>' if nid == signal_node else ""
         nodes.append(f'  <node id="{nid}" version="1" lat="{lat}" lon="{lon}">{tag}</node>')
-    return ('<?xml version="1.0" encoding="UTF-8"?>\n<osm version="0.6" generator="test">\n'
-            + "\n".join(nodes) + "\n" + "\n".join(ways) + "\n</osm>\n")
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n<osm version="0.6" generator="test">\n'
+        + "\n".join(nodes)
+        + "\n"
+        + "\n".join(ways)
+        + "\n</osm>\n"
+    )
 
 
 def _way(wid: int, refs: list[int], **tags: str) -> str:
@@ -42,18 +55,23 @@ def _way(wid: int, refs: list[int], **tags: str) -> str:
     return f'  <way id="{wid}" version="1">{nds}{tg}</way>'
 
 
-TOWN = _osm_xml([
-    _way(100, [1, 2, 3, 10], highway="secondary", lanes="2", maxspeed="50", name="Hauptstrasse"),
-    _way(101, [4, 2, 5], highway="residential", name="Nebenweg"),
-    _way(102, [10, 13, 12, 11, 10], highway="secondary", junction="roundabout"),
-    _way(103, [12, 14], highway="secondary", name="Ostweg"),
-    _way(104, [11, 15], highway="tertiary"),
-    _way(105, [13, 16], highway="tertiary"),
-])
-FOOTPATHS_ONLY = _osm_xml([
-    _way(200, [1, 2, 3], highway="footway"),
-    _way(201, [4, 2, 5], highway="cycleway"),
-], signal_node=None)
+TOWN = _osm_xml(
+    [
+        _way(100, [1, 2, 3, 10], highway="secondary", lanes="2", maxspeed="50", name="Hauptstrasse"),
+        _way(101, [4, 2, 5], highway="residential", name="Nebenweg"),
+        _way(102, [10, 13, 12, 11, 10], highway="secondary", junction="roundabout"),
+        _way(103, [12, 14], highway="secondary", name="Ostweg"),
+        _way(104, [11, 15], highway="tertiary"),
+        _way(105, [13, 16], highway="tertiary"),
+    ]
+)
+FOOTPATHS_ONLY = _osm_xml(
+    [
+        _way(200, [1, 2, 3], highway="footway"),
+        _way(201, [4, 2, 5], highway="cycleway"),
+    ],
+    signal_node=None,
+)
 
 
 def test_import_builds_a_car_network_with_roundabout_signal_and_source(tmp_path: Path) -> None:
@@ -83,7 +101,9 @@ def test_import_accepts_gzipped_osm(tmp_path: Path) -> None:
     assert len(net.getRoundabouts()) == 1
 
 
-def test_pbf_goes_through_pyosmium_or_says_how_to_get_it(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_pbf_goes_through_pyosmium_or_says_how_to_get_it(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     xml = tmp_path / "town.osm"
     xml.write_text(TOWN, encoding="utf-8")
     pbf = tmp_path / "town.osm.pbf"
@@ -127,7 +147,9 @@ def test_corrupt_pbf_is_an_input_error(tmp_path: Path) -> None:
     ],
     ids=["missing", "empty", "binary", "not-osm", "truncated", "car-free"],
 )
-def test_bad_input_is_an_input_error_naming_the_file(tmp_path: Path, content: bytes | None, expected: str) -> None:
+def test_bad_input_is_an_input_error_naming_the_file(
+    tmp_path: Path, content: bytes | None, expected: str
+) -> None:
     src = tmp_path / "in.osm"
     if content is not None:
         src.write_bytes(content)
@@ -159,8 +181,10 @@ def test_cli_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> N
 
 
 def test_stderr_summary_keeps_errors_and_counts_warnings() -> None:
-    text = ("Warning: Cannot find proj.db\nWarning: a\nWarning: b\nError: the input is broken\n"
-            "Quitting (on error).\n")
+    text = (
+        "Warning: Cannot find proj.db\nWarning: a\nWarning: b\nError: the input is broken\n"
+        "Quitting (on error).\n"
+    )
     s = osm.summarise_stderr(text)
     assert s.startswith("Error: the input is broken")
     assert "2 warnings" in s and "proj.db" not in s
