@@ -151,3 +151,28 @@ def test_traffic_scale_is_applied_once() -> None:
     assert _traffic_scales(Sc(), 2.0) == (1.0, 2.0)
     with pytest.raises(ValueError):
         _traffic_scales(Sc(), 3.0)
+
+
+class _StraightOn:
+    """Drives due east whatever the route says (to leave a left-turn route)."""
+
+    name = "straight-on"
+
+    def plan(self, obs):  # noqa: ANN001, ANN201 - test double of planner.types.Planner
+        from planner.types import CostTerms, PlanResult
+
+        t = np.arange(0.0, 2.0001, 0.1)
+        x = obs.ego.x_m + 8.0 * t
+        n = len(t)
+        y = np.full(n, obs.ego.y_m)
+        z = np.zeros(n)
+        traj = Trajectory(t, x, y, z, np.full(n, 8.0), z, z, z, z, np.zeros(n, dtype=int))
+        return PlanResult(traj, (), 0.0, CostTerms(), 1, 1, 0.0, False)
+
+
+def test_ego_leaving_its_route_ends_the_run_as_error(cross_net: Path, tmp_path: Path) -> None:
+    sc = make_scenario(cross_net, ("WC", "CN"), lane=1, pos=200.0, speed=8.0, duration=20.0)
+    out = run_scenario(sc, "straight", 1, tmp_path, planner=_StraightOn())
+    assert out.status == "error"
+    assert "route" in out.reason
+    assert out.steps["x"].iloc[-1] > 250.0  # it got past the junction centre first
