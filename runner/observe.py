@@ -354,7 +354,9 @@ class LaneGraph:
                 lanes.append(ln)
                 length += self.shape(ln)[2][-1]
             cur, k = st.to_lane, k + 1
-        xs, ys, starts = [], [], []
+        xs: list[np.ndarray] = []
+        ys: list[np.ndarray] = []
+        starts: list[float] = []
         s_acc = 0.0
         for ln in lanes:
             x, y, cum = self.shape(ln)
@@ -629,7 +631,7 @@ class Observer:
 
     def _right_of_way(
         self, sim: SumoSim, ch: _Chain, starts: list[float], s_ego: float, ego_lane: str
-    ) -> tuple[tuple[StopLine, ...], tuple[JunctionInfo, ...], tuple | None]:
+    ) -> tuple[tuple[StopLine, ...], tuple[JunctionInfo, ...], dict[str, tuple]]:
         g = self.graph
         stops: list[StopLine] = []
         juncs: list[JunctionInfo] = []
