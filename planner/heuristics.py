@@ -23,14 +23,15 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   (v - v_d)^2 >= dist([v_lo, v_up], [vd_min, vd_max])^2 ("accelerating at the limit to v_d").
 - acceleration: for a_k > 0, a(tau) >= a_k - j_hi tau, so a^2 >= max(0, a_k - j_hi tau)^2; for
   a_k < 0 the same mirrored, but 0 once v_lo(tau) = 0 (a stop may end the braking at once).
-- velocity behind the obstacles: a position bound U_m >= s at every sample: U_0 = s_k,
-  U_m = min(U_{m-1} + h v_up(tau_m), max over bands b of B_b), B_b = min rear - gap_front of
-  the entries X of band b (not rear traffic) with front_X + L + gap_rear > U_{m-1} + h v_up:
+- velocity behind the obstacles: a position bound U_m >= s at every sample m: U_0 = s_k,
+  U_m = min(U_{m-1} + ds_m, max over bands b of B_b), ds_m = g h v_up(tau_m) the largest
+  progress since the last sample (g = 1 on single-lane roads, Scene.s_gain otherwise), B_b = min rear - gap_front of the entries X of band b
+  (not rear traffic) at sample m with front_X + L + gap_rear > U_{m-1} + ds_m:
   such an X cannot be behind the ego (that needs s >= front_X + L + gap_rear), overlapping it
   is a collision, so if the ego is in band b it is behind it; the ego is always checked in at
   least one band (lane keeping: its band; lane changes: every band closer than ~2.2 m, and the
   nearest band centre is at most half a lane away). A band without such an entry ends the bound.
-  So s(tau_M) <= U_M. On multi-lane roads a second bound uses the node's band only: valid if
+  So s(tau_m) <= U_m. On multi-lane roads a second bound uses the node's band only: valid if
   the ego never changes lanes; otherwise the path pays w_lc at least, so the velocity part is
   min(bound_own_band, w_lc + bound_all_bands). The right sum of sampled speeds exceeds the integral by
   sum_m int_{tau_m-1}^{tau_m} (sigma - tau_m-1) a(sigma) dsigma <= h^2 / 2 sum_m a_up(tau_m)
@@ -49,8 +50,8 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   upper bound of v (the early exit below is not used in this setting).
 - jerk: j_jerk >= 0 (bound 0: no constraint of this relaxation forces a change of a).
 - following (single-lane roads, lane keeping; the leader's worst-case prediction is fixed):
-  with s in [s_lo, s_up] (integrals of v_lo, v_up, scaled by 0.75 / 1.25 for the Frenet
-  progress of lane changes on curves), if no entry's rear lies in [s_lo, s_up] the gap is at
+  with s in [s_lo, s_up] (integrals of v_lo, v_up, scaled by 0.75 / Scene.s_gain for the
+  Frenet progress ds/dsigma = cos(theta) / (1 - kappa d) of lane changes on curves), if no entry's rear lies in [s_lo, s_up] the gap is at
   most R_nom - s_lo (R: first worst-case rear >= s_lo, which is the leader of every s in the
   range; R_nom its nominal rear, which the cost uses), the desired gap at least s0 + tau v_lo,
   and j_f is decreasing in gap and increasing in v: j_f >= following_cost(R_nom - s_lo, v_lo). Evaluated
@@ -165,7 +166,8 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     a_fl = hb.a_lo if hb.a_lo < a else a
     # vd range over the reachable s-range (v_up <= v + a_cap tau)
     rem = (T - k) * p.dt_s
-    s_far = node.s + 1.25 * (v * rem + 0.5 * a_cap * rem * rem) + 1.0
+    gain = sc.s_gain
+    s_far = node.s + gain * (v * rem + 0.5 * a_cap * rem * rem) + 1.0
     i0 = int((node.s - sc.vd_s0) / sc.vd_ds)
     i1 = int((s_far - sc.vd_s0) / sc.vd_ds) + 1
     nv = len(sc.vd_list)
@@ -239,6 +241,9 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     vd_list = sc.vd_list
     vd_s0, vd_ds = sc.vd_s0, sc.vd_ds
     s_up = s_lo = node.s
+    any_on = True
+    # lane keeping only (single lane, no lateral manoeuvre): s advances by exactly the distance
+    u_gain = 1.0 if follow else gain
     v_lo_prev = v
     stopped = False
     m_total = (T - k) * n
@@ -261,14 +266,15 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
             if v_lo <= 0.0:
                 v_lo = 0.0
                 stopped = True
-        s_up += 1.25 * h * v_up  # v_up is nondecreasing: right endpoint
+        s_up += gain * h * v_up  # v_up is nondecreasing: right endpoint
         s_lo += 0.75 * h * (v_lo if v_lo < v_lo_prev else v_lo_prev)  # unimodal: min of endpoints
         v_lo_prev = v_lo
-        any_on = False
-        for tr in tracks:
-            if tr.on:
-                tr.advance(k * n + m, h * v_up, vd_list, vd_s0, vd_ds, nv)  # v_up uncapped: nondecreasing
-                any_on = True
+        if any_on:  # the position bound, every sample
+            any_on = False
+            for tr in tracks:
+                if tr.on:
+                    tr.advance(k * n + m, u_gain * h * v_up, vd_list, vd_s0, vd_ds, nv)
+                    any_on = any_on or tr.on
         i_step = (m - 1) // n
         if i_step < n_caps:
             C, extra = caps[i_step]
@@ -304,7 +310,7 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
                     break
             if R != math.inf and R > s_up:
                 other += wf * following_cost(R_nom - s_lo, v_lo, s0f, tau_h)
-        if any_on and m % n == 0:
+        if m % n == 0 and any_on:
             # velocity, prefix bound behind the obstacles (Jensen)
             for tr in tracks:
                 if tr.on:

@@ -130,6 +130,7 @@ class Scene:
     v_lat_min_mps: float = 0.0  # below this speed v^2 |kappa| <= lat_accel_max everywhere on the grid
     vd_const: float | None = None  # the desired speed where it is the same everywhere on the grid
     terminal_check: bool = True  # nodes must be able to stop behind their leader (expansion.make_root)
+    s_gain: float = 1.25  # bound of ds / (distance driven): 1 / (1 - kappa_max d_max) (Pure Pursuit in Frenet)
 
     def band_at(self, offset: int, s: float) -> tuple[float, float, float, float] | None:
         for seg in self.bands.get(offset, ()):
@@ -293,9 +294,18 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         vd_suffix_max=suf_max.tolist(), vd_suffix_min=suf_min.tolist(), goal_s_m=goal,
         single_lane=single, desired_speed_mps=obs.desired_speed_mps, speed_limit_mps=obs.speed_limit_mps,
         agent_ids=ids,
+        s_gain=_s_gain(kap, bands),
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
     )
+
+
+def _s_gain(kap: np.ndarray, bands) -> float:
+    """Upper bound of the Frenet progress per metre driven, 1 / (1 - kappa d) (cos(theta) <= 1),
+    over the grid's curvature and the bands' offsets plus 2 m (an ego between lanes)."""
+    d_max = max(abs(seg[2]) for segs in bands.values() for seg in segs) + 2.0
+    kd = min(0.9, float(np.max(np.abs(kap))) * d_max)
+    return max(1.05, 1.0 / (1.0 - kd))
 
 
 def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, ego_len) -> None:

@@ -14,19 +14,24 @@ from planner.heuristics import h_all, h_zero, make_bounds
 from planner.params import PlannerParams
 from planner.prediction import build_scene
 from planner.search import astar, exhaustive_cost_to_go, is_goal
-from tests.planner.obs_factory import crossing_vehicle, observation, red_light, straight_road, vehicle
+from tests.planner.obs_factory import crossing_vehicle, curved_road, observation, red_light, straight_road, vehicle
 
 
 def scene(obs, p):
     return build_scene(obs, FrenetFrame(obs.reference_path), p)
 
 
+_ROADS = {(curved, left): (curved_road(radius_m=40.0, arc_deg=120.0, lanes_left=left, lead_m=30.0) if curved
+                           else straight_road(length_m=500.0, lanes_left=left))
+          for curved in (False, True) for left in (0, 1)}
+
+
 @st.composite
 def problems(draw):
-    """Small random problems: 1-2 lanes, a leader, maybe a neighbour / a crossing vehicle / a red
-    light, horizon 3-4 s."""
+    """Small random problems: straight or curved, 1-2 lanes, a leader, maybe a neighbour / a
+    crossing vehicle / a red light, horizon 3-4 s."""
     lanes_left = draw(st.integers(0, 1))
-    road = straight_road(length_m=500.0, lanes_left=lanes_left)
+    road = _ROADS[(draw(st.booleans()), lanes_left)]
     v0 = draw(st.floats(0.0, 15.0))
     a0 = draw(st.sampled_from([-1.0, 0.0, 0.5, 1.0]))
     agents = []
