@@ -539,7 +539,9 @@ class Observer:
         if ch.ends_at_route_end and float(C[-1]) <= s_ego + ahead + 1e-6:
             goal = float(C[-1]) - origin
         lanes = self._bands(ch, starts, length)
-        stop_lines, junctions, ego_junctions = self._right_of_way(sim, ch, starts, s_ego - origin, lane_id)
+        stop_lines, junctions, ego_junctions = self._right_of_way(
+            sim, ch, starts, s_ego - origin, lane_id, length
+        )
         agents = self._agents(sim, ev, ego_junctions)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
         ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, ev.v_mps, a, ev.length_m, ev.width_m)
@@ -630,7 +632,7 @@ class Observer:
         return conn.getState() or "M"
 
     def _right_of_way(
-        self, sim: SumoSim, ch: _Chain, starts: list[float], s_ego: float, ego_lane: str
+        self, sim: SumoSim, ch: _Chain, starts: list[float], s_ego: float, ego_lane: str, path_len: float
     ) -> tuple[tuple[StopLine, ...], tuple[JunctionInfo, ...], dict[str, tuple]]:
         g = self.graph
         stops: list[StopLine] = []
@@ -643,6 +645,8 @@ class Observer:
             n_int = len(g.via_chain(conn))
             i_to = min(i_from + 1 + n_int, len(starts) - 1)
             s_exit = starts[i_to] if i_to > i_from else s_entry
+            if s_entry > path_len:
+                break  # beyond the reference path
             if s_exit < s_ego and not (ego_lane.startswith(":") and ego_lane in g.via_chain(conn)):
                 continue  # behind the ego
             state = self._link_state(sim, conn)
