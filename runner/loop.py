@@ -272,6 +272,9 @@ def run_scenario(
                             plan_cost=float(res.cost),
                         )
                     x, y, h, v, a_cmd = sample_trajectory(traj, now + STEP_LENGTH_S - t_plan)
+                    if not all(math.isfinite(q) for q in (x, y, h, v, a_cmd)):
+                        status, reason = "error", f"planner trajectory not finite at t={now:.1f} s"
+                        break
                     sim.move_ego(x, y, h, v)
                 sim.apply_random_acceleration(rng, accel_amp, BACKGROUND_TRACKING_GAIN_1PS)
                 sim.step()
