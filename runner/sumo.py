@@ -160,6 +160,20 @@ class TlsAhead:
     state: str
 
 
+@dataclass(frozen=True)
+class NextLink:
+    """One link ahead of a vehicle (vehicle.getNextLinks)."""
+
+    approached_lane: str
+    has_priority: bool
+    is_open: bool
+    has_foe: bool
+    approached_internal: str
+    state: str  # link state character ('G', 'g', 'm', 'r', ...)
+    direction: str  # 's', 'l', 'r', 't', ...
+    length_m: float
+
+
 class SumoSim:
     """One SUMO simulation (context manager). Only one may be open per process (libsumo)."""
 
@@ -320,6 +334,13 @@ class SumoSim:
         with self._sorted_errors(f"getNextTLS({vid})"):
             return [
                 TlsAhead(t[0], int(t[1]), float(t[2]), str(t[3])) for t in self._api.vehicle.getNextTLS(vid)
+            ]
+
+    def next_links(self, vid: str) -> list[NextLink]:
+        with self._sorted_errors(f"getNextLinks({vid})"):
+            return [
+                NextLink(str(a), bool(b), bool(c), bool(d), str(e), str(f), str(g), float(h))
+                for a, b, c, d, e, f, g, h in self._api.vehicle.getNextLinks(vid)
             ]
 
     def tls_state(self, tls_id: str) -> str:

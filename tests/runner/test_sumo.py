@@ -187,3 +187,16 @@ def test_errors_are_sorted(cross_net: Path) -> None:
             SumoSim(SumoConfig(cross_net, seed=1)).start()  # a second one in this process
     with pytest.raises(SumoFatalError):
         SumoSim(SumoConfig(cross_net.parent / "missing.net.xml")).start()
+
+
+def test_link_and_leader_getters(cross_net: Path) -> None:
+    with SumoSim(SumoConfig(cross_net, seed=1)) as sim:
+        sim.add_vehicle("lead", ("SC", "CN"), 0, 120.0, 0.0)
+        sim.add_ego(("SC", "CN"), 0, 60.0, 5.0, controlled=False, desired_speed_mps=5.0)
+        links = sim.next_links(EGO_ID)
+        assert links[0].approached_lane == "CN_0" and links[0].state == "m" and not links[0].has_priority
+        lead = sim.leader(EGO_ID, 100.0)
+        assert lead is not None and lead.id == "lead"
+        e, ld = sim.vehicle(EGO_ID), sim.vehicle("lead")
+        assert lead.gap_m == pytest.approx(ld.lane_pos_m - ld.length_m - e.lane_pos_m, abs=0.1)
+        assert sim.next_tls(EGO_ID) == []
