@@ -38,9 +38,12 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   (a <= a_up, nondecreasing), so the mean of v_1..v_M is <= V_M = (U_M - s_k
   + h^2 / 2 sum_m a_up(tau_m)) / tau_M, and by Jensen (x -> max(0, vd_min - x)^2 is convex, nonincreasing)
   sum_{m<=M} (v_m - v_d)^2 >= M max(0, vd_min - V_M)^2, where vd_min is the minimum of v_d over
-  [s_k, max_{m<=M} U_m] (the samples' positions). The velocity bound is the largest of
-  this prefix bound plus the pointwise bounds of the samples after M, over the step ends M
-  (and the pointwise bounds alone).
+  [s_k, max_{m<=M} U_m] (the samples' positions). All step ends at once: with the prefix-sum
+  bounds sum_{m<=M_i} v_m <= Q_i = M_i V_i, the minimum of sum_m max(0, vd_min - v_m)^2 (convex,
+  nonincreasing; v >= 0 dropped: a relaxation) is reached at the slopes of the greatest convex
+  minorant of (0, 0), (M_1, Q_1), ... (the speeds may only rise where a later bound allows).
+  The velocity bound is the largest, over the step ends M_i, of this bound for the prefix up
+  to M_i plus the pointwise bounds of the samples after it (and the pointwise bounds alone).
 - stopping cap (same setting): every node k' checks that the ego can stop behind its leader's
   worst case, C - s_k' >= v_k'^2 / (2 b_t) - v_l^2 / (2 b_l) (C = rear - gap_front). With
   B = max(b_t, -a_lo) and v_k'^2 >= v(tau)^2 - 2 B (s_k' - s(tau)) this gives, for every sample
@@ -101,7 +104,7 @@ class _PosBound:
         self.i = i0
         self.vl = math.inf
         self.blks = blks
-        self.jensen: list[tuple[int, float]] = []
+        self.jensen: list[tuple[int, int, float, float]] = []  # (step, M, Q_M, vd_min) per step end
 
     def advance(self, j: int, ds: float, vd_list: list[float], vd_s0: float, vd_ds: float, nv: int) -> None:
         Uc = self.U + ds
@@ -314,10 +317,7 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
             # velocity, prefix bound behind the obstacles (Jensen)
             for tr in tracks:
                 if tr.on:
-                    V = (tr.U - node.s + hh2 * aup_sum) / tau
-                    if V < tr.vl:
-                        x = tr.vl - V
-                        tr.jensen.append((m // n, wv * m * x * x))
+                    tr.jensen.append((m // n, m, (tr.U - node.s + hh2 * aup_sum) / h, tr.vl))
         elif not follow and not any_on and acc_zero and tau >= t_zero_dn and v_up >= vd_lo and v_lo <= vd_hi:
             break  # all later bounds are 0: v_up nondecreasing, v_lo nonincreasing
     pv.append(pv_acc)
@@ -327,8 +327,22 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     vels = []
     for tr in tracks:
         vel = suffix[0]
-        for m, jv in tr.jensen:
-            c = jv + suffix[m]
+        hull = [(0, 0.0)]
+        for i_step, M, Q, vdm in tr.jensen:
+            # greatest convex minorant of (0, 0), (M_i, Q_i): the prefix-sum bounds' optimum
+            while len(hull) >= 2:
+                (x1, y1), (x2, y2) = hull[-2], hull[-1]
+                if (y2 - y1) * (M - x1) >= (Q - y1) * (x2 - x1):
+                    hull.pop()
+                else:
+                    break
+            hull.append((M, Q))
+            c = 0.0
+            for (x1, y1), (x2, y2) in zip(hull, hull[1:]):
+                x = vdm - (y2 - y1) / (x2 - x1)
+                if x > 0.0:
+                    c += (x2 - x1) * x * x
+            c = wv * c + suffix[i_step]
             if c > vel:
                 vel = c
         vels.append(vel)
