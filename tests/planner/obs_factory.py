@@ -6,7 +6,7 @@ Public and kept stable for other tests:
     curved_road(radius_m=100, arc_deg=180, lanes_left=0, lanes_right=0, lane_width_m=3.5, lead_m=50)
     vehicle(road, id, s_m, lane=0, v_mps=10, a_mps2=0, length_m=5, width_m=1.8, ego_must_yield=False)
     crossing_vehicle(road, id, s_cross_m, dist_m, v_mps, from_right=True, ego_must_yield=True, ...)
-    red_light(s_m, state="r")
+    red_light(road, s_m, state="r")                  a StopLine at the factory s_m
     observation(road, ego_s_m=0, ego_v_mps=10, ego_a_mps2=0, ego_lane=0, agents=(), desired_speed_mps=15,
                 speed_limit_mps=None, stop_lines=(), goal_s_m=None, ego_length_m=5, ego_width_m=1.8)
 Positions are the FRONT bumper at path coordinate s_m (types.py convention); lane offsets
