@@ -10,8 +10,9 @@ Public and kept stable for other tests:
     observation(road, ego_s_m=0, ego_v_mps=10, ego_a_mps2=0, ego_lane=0, agents=(), desired_speed_mps=15,
                 speed_limit_mps=None, stop_lines=(), goal_s_m=None, ego_length_m=5, ego_width_m=1.8)
 Positions are the FRONT bumper at path coordinate s_m (types.py convention); lane offsets
-count from the reference lane (0), +1 to the left. s = 0 is `start_m` metres after the path's
-first vertex on straight roads (the path starts behind the ego).
+count from the reference lane (0), +1 to the left. The factory's s = 0 lies -start_m (straight)
+or lead_m (curved) metres after the path's first vertex (the path starts behind the ego);
+Road.s(s_m) converts to path coordinates.
 """
 
 from __future__ import annotations
