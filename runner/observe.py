@@ -56,6 +56,11 @@ from runner.sumo import EGO_ID, SumoSim, VehicleState
 from sumo_scenarios.network import load_network
 
 PASSENGER = "passenger"
+# Where the path has to jump to a neighbour lane's connection it joins that connection's first
+# internal lane this fraction along it, leaving its own lane JUMP_LEAVE_M before the lane end
+# (a diagonal instead of a sideways step).
+JUMP_JOIN_FRACTION = 0.7
+JUMP_LEAVE_M = 15.0
 _PRIORITY_STATES = ("G", "M", "O")
 
 
@@ -96,6 +101,7 @@ class _Chain:
     cum: np.ndarray
     conns: list[tuple[Any, int]]  # (connection, index into `lanes` of the lane it leaves)
     ends_at_route_end: bool
+    ends: list[float]  # s where each lane's piece ends (before the jump trim for a jumped lane)
 
 
 def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -342,6 +348,8 @@ class LaneGraph:
             if not cur.startswith(":"):
                 k = k + 1
         ends = False
+        skip: dict[int, float] = {}
+        trim: dict[int, float] = {}
         while length < need_m:
             if k + 1 >= len(route):
                 ends = True
@@ -350,6 +358,13 @@ class LaneGraph:
             if st is None:
                 break
             conns.append((st.conn, len(lanes) - 1))
+            if st.from_lane != cur and st.internal:
+                # the path jumps to a neighbour lane's connection: leave this lane JUMP_LEAVE_M
+                # before its end and join that connection's internal lane diagonally, instead of
+                # a sideways step (the ego has to change lanes before here)
+                cur_len = float(self.shape(cur)[2][-1])
+                trim[len(lanes) - 1] = min(JUMP_LEAVE_M, 0.5 * cur_len)
+                skip[len(lanes)] = JUMP_JOIN_FRACTION * float(self.shape(st.internal[0])[2][-1])
             for ln in (*st.internal, st.to_lane):
                 lanes.append(ln)
                 length += self.shape(ln)[2][-1]
@@ -358,20 +373,23 @@ class LaneGraph:
         ys: list[np.ndarray] = []
         starts: list[float] = []
         s_acc = 0.0
-        for ln in lanes:
+        piece_ends: list[float] = []
+        for i, ln in enumerate(lanes):
             x, y, cum = self.shape(ln)
+            cut0, cut1 = skip.get(i, 0.0), trim.get(i, 0.0)
+            if cut0 > 0.0 or cut1 > 0.0:
+                x, y = cut(x, y, cum, cut0, float(cum[-1]) - cut1)
             if xs and math.hypot(x[0] - xs[-1][-1], y[0] - ys[-1][-1]) < 1e-6:
                 x, y = x[1:], y[1:]
-                starts.append(s_acc)
-            else:
-                if xs:
-                    s_acc += math.hypot(x[0] - xs[-1][-1], y[0] - ys[-1][-1])
-                starts.append(s_acc)
+            elif xs:
+                s_acc += math.hypot(x[0] - xs[-1][-1], y[0] - ys[-1][-1])
+            starts.append(s_acc - cut0)  # s of the lane's (possibly skipped) first vertex
             xs.append(x)
             ys.append(y)
-            s_acc = starts[-1] + float(cum[-1])
+            s_acc += float(cum[-1]) - cut0 - cut1
+            piece_ends.append(s_acc)
         X, Y = np.concatenate(xs), np.concatenate(ys)
-        return _Chain(lanes, starts, X, Y, _cum(X, Y), conns, ends)
+        return _Chain(lanes, starts, X, Y, _cum(X, Y), conns, ends, piece_ends)
 
     def _backward(
         self, lane_id: str, route: tuple[str, ...], k: int
@@ -535,12 +553,13 @@ class Observer:
         px, py = cut(X, Y, C, origin, path_end)
         length = path_end - origin
         starts = [s + shift - origin for s in ch.starts]
+        ends = [s + shift - origin for s in ch.ends]
         goal = None
         if ch.ends_at_route_end and float(C[-1]) <= s_ego + ahead + 1e-6:
             goal = float(C[-1]) - origin
-        lanes = self._bands(ch, starts, length)
+        lanes = self._bands(ch, starts, ends, length)
         stop_lines, junctions, ego_junctions = self._right_of_way(
-            sim, ch, starts, s_ego - origin, lane_id, length
+            sim, ch, starts, ends, s_ego - origin, lane_id, length
         )
         agents = self._agents(sim, ev, ego_junctions)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
@@ -559,7 +578,9 @@ class Observer:
             previous=previous,
         )
 
-    def _bands(self, ch: _Chain, starts: list[float], length: float) -> tuple[LaneBand, ...]:
+    def _bands(
+        self, ch: _Chain, starts: list[float], ends: list[float], length: float
+    ) -> tuple[LaneBand, ...]:
         g = self.graph
         tol = self.params.band_merge_tol_m
         done: list[LaneBand] = []
@@ -581,7 +602,9 @@ class Observer:
                         prev_path_lane.getID(), 0
                     )
             a = 0.0 if not (open_ or done) else max(0.0, starts[i])
-            b = length if n == len(normal) - 1 else min(length, starts[i] + float(g.shape(lid)[2][-1]))
+            last = n == len(normal) - 1
+            b = length if last else min(length, ends[i])  # the path lane (left early on a jump)
+            b_side = length if last else min(length, starts[i] + float(g.shape(lid)[2][-1]))
             if b <= a:
                 prev_path_lane = lane
                 continue
@@ -601,6 +624,7 @@ class Observer:
                 else:
                     d = -(sum(widths[r : me + 1]) - 0.5 * (widths[me] + widths[r]))
                 cont = True if next_edge is None else g.connects_to_edge(ln, next_edge)
+                b_lane = b if r == me else b_side
                 seen.add(off)
                 prev = open_.get(off)
                 if prev is not None:
@@ -609,13 +633,13 @@ class Observer:
                     if linked and abs(band.d_center_m - d) <= tol:
                         open_[off] = (
                             LaneBand(
-                                off, band.s_start_m, b, band.d_center_m, band.width_m, cont, band.lane_id
+                                off, band.s_start_m, b_lane, band.d_center_m, band.width_m, cont, band.lane_id
                             ),
                             ln,
                         )
                         continue
                     done.append(band)
-                open_[off] = (LaneBand(off, a, b, d, widths[r], cont, ln.getID()), ln)
+                open_[off] = (LaneBand(off, a, b_lane, d, widths[r], cont, ln.getID()), ln)
             for off in [o for o in open_ if o not in seen]:
                 done.append(open_.pop(off)[0])
             prev_path_lane = lane
@@ -632,7 +656,14 @@ class Observer:
         return conn.getState() or "M"
 
     def _right_of_way(
-        self, sim: SumoSim, ch: _Chain, starts: list[float], s_ego: float, ego_lane: str, path_len: float
+        self,
+        sim: SumoSim,
+        ch: _Chain,
+        starts: list[float],
+        ends: list[float],
+        s_ego: float,
+        ego_lane: str,
+        path_len: float,
     ) -> tuple[tuple[StopLine, ...], tuple[JunctionInfo, ...], dict[str, tuple]]:
         g = self.graph
         stops: list[StopLine] = []
@@ -641,7 +672,7 @@ class Observer:
         for conn, i_from in ch.conns:
             node = conn.getJunction()
             li = g.link_index(conn)
-            s_entry = starts[i_from] + float(g.shape(ch.lanes[i_from])[2][-1])
+            s_entry = ends[i_from]
             n_int = len(g.via_chain(conn))
             i_to = min(i_from + 1 + n_int, len(starts) - 1)
             s_exit = starts[i_to] if i_to > i_from else s_entry

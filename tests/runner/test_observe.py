@@ -112,7 +112,19 @@ def test_lane_that_does_not_continue_the_route_ends_its_band(cross_net: Path) ->
     b1 = [b for b in obs.lanes if b.offset == 1]
     assert len(b0) == 1 and not b0[0].continues_route
     lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
-    assert b0[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"], abs=0.5)
+    # the path leaves WC_0 JUMP_LEAVE_M before its end, diagonally into WC_1's left-turn lane
+    from runner.observe import JUMP_LEAVE_M
+
+    assert b0[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"] - JUMP_LEAVE_M, abs=0.5)
+    assert b1[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"], abs=1.0)
+    x, y = obs.reference_path.x, obs.reference_path.y
+    h = np.arctan2(np.diff(y), np.diff(x))
+    seg = np.hypot(np.diff(x), np.diff(y))
+    turn = np.abs(np.angle(np.exp(1j * np.diff(h))))
+    cum = np.concatenate(([0.0], np.cumsum(seg)))
+    j = int(np.argmin(np.abs(cum - b0[0].s_end_m)))  # the vertex where the path leaves WC_0
+    assert abs(cum[j] - b0[0].s_end_m) < 0.5
+    assert np.degrees(turn[j - 1]) < 15.0  # a diagonal of ~atan(3.2 / 15+), not a sideways step
     assert b1 and b1[0].continues_route and b1[0].d_center_m == pytest.approx(3.2)
     # the path still leads to the goal edge: its end is on CN (north of the junction)
     assert obs.reference_path.y[-1] > 260.0
