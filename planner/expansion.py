@@ -62,9 +62,15 @@ class ActionSelection:
     lane_changes: bool = True
 
 
-PROPOSED = ActionSelection("proposed", use_idm=True, idm_exclusion=True, velocity_targets=True, mobil_gating=True)
-PASSIVE = ActionSelection("passive", use_idm=True, idm_exclusion=False, velocity_targets=True, mobil_gating=False)
-BASELINE = ActionSelection("baseline", use_idm=False, idm_exclusion=False, velocity_targets=False, mobil_gating=False)
+PROPOSED = ActionSelection(
+    "proposed", use_idm=True, idm_exclusion=True, velocity_targets=True, mobil_gating=True
+)
+PASSIVE = ActionSelection(
+    "passive", use_idm=True, idm_exclusion=False, velocity_targets=True, mobil_gating=False
+)
+BASELINE = ActionSelection(
+    "baseline", use_idm=False, idm_exclusion=False, velocity_targets=False, mobil_gating=False
+)
 
 
 class Node:
@@ -74,7 +80,22 @@ class Node:
     aimed at; lc: a lateral manoeuvre (Pure Pursuit) is running; terms: weighted edge terms.
     """
 
-    __slots__ = ("k", "s", "d", "theta", "kappa", "v", "a", "lane", "target", "lc", "parent", "action", "g", "terms")
+    __slots__ = (
+        "k",
+        "s",
+        "d",
+        "theta",
+        "kappa",
+        "v",
+        "a",
+        "lane",
+        "target",
+        "lc",
+        "parent",
+        "action",
+        "g",
+        "terms",
+    )
 
     def __init__(self, k, s, d, theta, kappa, v, a, lane, target, lc, parent, action, g, terms):
         # states are snapped to 1e-9 so that identical states compare equal exactly: the merge
@@ -101,8 +122,10 @@ class Node:
         return (self.k, self.lane, self.s, self.v, self.a)
 
     def __repr__(self) -> str:
-        return (f"Node(k={self.k} s={self.s:.2f} d={self.d:.2f} v={self.v:.2f} a={self.a:.2f} lane={self.lane}"
-                f"{'->' + str(self.target) if self.lc else ''} {self.action} g={self.g:.3f})")
+        return (
+            f"Node(k={self.k} s={self.s:.2f} d={self.d:.2f} v={self.v:.2f} a={self.a:.2f} lane={self.lane}"
+            f"{'->' + str(self.target) if self.lc else ''} {self.action} g={self.g:.3f})"
+        )
 
 
 _ZERO = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
@@ -122,8 +145,22 @@ def make_root(sc: Scene) -> Node:
     lst = sc.occ[sc.lane0][0]
     e0 = _leader(lst, sc.s0_m) if lst else None
     sc.terminal_check = _can_stop(e0, sc.s0_m, sc.v0_mps, sc)
-    return Node(0, sc.s0_m, sc.d0_m, sc.theta0_rad, sc.kappa0_1pm, sc.v0_mps, sc.a0_mps2, sc.lane0, sc.lane0, lc,
-                None, "root", 0.0, _ZERO)
+    return Node(
+        0,
+        sc.s0_m,
+        sc.d0_m,
+        sc.theta0_rad,
+        sc.kappa0_1pm,
+        sc.v0_mps,
+        sc.a0_mps2,
+        sc.lane0,
+        sc.lane0,
+        lc,
+        None,
+        "root",
+        0.0,
+        _ZERO,
+    )
 
 
 def _leader(lst: list[Entry], s: float) -> Entry | None:
@@ -327,8 +364,20 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     seg_t = sc.band_at(target, node.s)
     if seg_t is None:
         return None
-    ro = simulate_lateral(sc.frame, node.s, node.d, node.theta, node.kappa, node.v, node.a, a_t, seg_t[2],
-                          p.dt_s, p.pure_pursuit, p.lateral)
+    ro = simulate_lateral(
+        sc.frame,
+        node.s,
+        node.d,
+        node.theta,
+        node.kappa,
+        node.v,
+        node.a,
+        a_t,
+        seg_t[2],
+        p.dt_s,
+        p.pure_pursuit,
+        p.lateral,
+    )
     if ro is None:
         return None
     w = p.weights
@@ -374,15 +423,23 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     s, v, a = ro.s, ro.v, ro.a
     if not _can_stop(e1, s, v, sc) or not _can_stop(e2, s, v, sc):
         return None
-    band_now = target if abs(ro.d - seg_t[2]) < abs(ro.d - (sc.band_at(node.lane, s) or seg_t)[2]) else node.lane
+    band_now = (
+        target if abs(ro.d - seg_t[2]) < abs(ro.d - (sc.band_at(node.lane, s) or seg_t)[2]) else node.lane
+    )
     el = _leader(sc.occ[band_now][j], s)
-    jc = _courtesy(sc, band_now, j, s, v, *((el.rear_nom_m - s, el.v_nom_mps) if el is not None else (_INF, 0.0)))
+    jc = _courtesy(
+        sc, band_now, j, s, v, *((el.rear_nom_m - s, el.v_nom_mps) if el is not None else (_INF, 0.0))
+    )
     terms = edge_terms(w, p.dt_s, sum_f / n, jc, sum_v / n, sum_a / n, jerk * jerk, started)
     g = node.g + terms[0] + terms[1] + terms[2] + terms[3] + terms[4] + terms[5]
     if done:
         seg = sc.band_at(target, s)
-        return Node(node.k + 1, s, seg[2], 0.0, sc.kappa_at(s), v, a, target, target, False, node, label, g, terms)
-    return Node(node.k + 1, s, ro.d, ro.theta_rel, ro.kappa, v, a, node.lane, target, True, node, label, g, terms)
+        return Node(
+            node.k + 1, s, seg[2], 0.0, sc.kappa_at(s), v, a, target, target, False, node, label, g, terms
+        )
+    return Node(
+        node.k + 1, s, ro.d, ro.theta_rel, ro.kappa, v, a, node.lane, target, True, node, label, g, terms
+    )
 
 
 def _fmt(a: float) -> str:
@@ -397,8 +454,18 @@ def _mobil_ok(node: Node, sc: Scene, target: int, direction: int) -> bool:
     lead_t, fol_t, over = neighbors(sc.occ[target][j], node.s, L)
     if over:
         return False
-    dec = mobil_lane_change(node.v, sc.vd_at(node.s), lead_now, lead_t, fol_now, fol_t, p.idm, p.mobil,
-                            ego_length_m=L, direction=direction)
+    dec = mobil_lane_change(
+        node.v,
+        sc.vd_at(node.s),
+        lead_now,
+        lead_t,
+        fol_now,
+        fol_t,
+        p.idm,
+        p.mobil,
+        ego_length_m=L,
+        direction=direction,
+    )
     return dec.change and dec.safe
 
 

@@ -23,42 +23,42 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   (v - v_d)^2 >= dist([v_lo, v_up], [vd_min, vd_max])^2 ("accelerating at the limit to v_d").
 - acceleration: for a_k > 0, a(tau) >= a_k - j_hi tau, so a^2 >= max(0, a_k - j_hi tau)^2; for
   a_k < 0 the same mirrored, but 0 once v_lo(tau) = 0 (a stop may end the braking at once).
-- velocity behind the obstacles: a position bound U_m >= s at every sample m: U_0 = s_k,
-  U_m = min(U_{m-1} + ds_m, max over bands b of B_b), ds_m = g h v_up(tau_m) the largest
-  progress since the last sample (g = 1 on single-lane roads, Scene.s_gain otherwise), B_b = min rear - gap_front of the entries X of band b
-  (not rear traffic) at sample m with front_X + L + gap_rear > U_{m-1} + ds_m:
-  such an X cannot be behind the ego (that needs s >= front_X + L + gap_rear), overlapping it
-  is a collision, so if the ego is in band b it is behind it; the ego is always checked in at
-  least one band (lane keeping: its band; lane changes: every band closer than ~2.2 m, and the
-  nearest band centre is at most half a lane away). A band without such an entry ends the bound.
-  So s(tau_m) <= U_m. On multi-lane roads a second bound uses the node's band only: valid if
-  the ego never changes lanes; otherwise the path pays w_lc at least, so the velocity part is
-  min(bound_own_band, w_lc + bound_all_bands). The right sum of sampled speeds exceeds the integral by
-  sum_m int_{tau_m-1}^{tau_m} (sigma - tau_m-1) a(sigma) dsigma <= h^2 / 2 sum_m a_up(tau_m)
-  (a <= a_up, nondecreasing), so the mean of v_1..v_M is <= V_M = (U_M - s_k
-  + h^2 / 2 sum_m a_up(tau_m)) / tau_M, and by Jensen (x -> max(0, vd_min - x)^2 is convex, nonincreasing)
-  sum_{m<=M} (v_m - v_d)^2 >= M max(0, vd_min - V_M)^2, where vd_min is the minimum of v_d over
-  [s_k, max_{m<=M} U_m] (the samples' positions). All step ends at once: with the prefix-sum
-  bounds sum_{m<=M_i} v_m <= Q_i = M_i V_i, the minimum of sum_m max(0, vd_min - v_m)^2 (convex,
-  nonincreasing; v >= 0 dropped: a relaxation) is reached at the slopes of the greatest convex
-  minorant of (0, 0), (M_1, Q_1), ... (the speeds may only rise where a later bound allows).
-  The velocity bound is the largest, over the step ends M_i, of this bound for the prefix up
-  to M_i plus the pointwise bounds of the samples after it (and the pointwise bounds alone).
-- stopping cap (same setting): every node k' checks that the ego can stop behind its leader's
-  worst case, C - s_k' >= v_k'^2 / (2 b_t) - v_l^2 / (2 b_l) (C = rear - gap_front). With
-  B = max(b_t, -a_lo) and v_k'^2 >= v(tau)^2 - 2 B (s_k' - s(tau)) this gives, for every sample
-  tau before k', v(tau)^2 <= 2 B (C - s_lo(tau)) + B v_l^2 / b_l (no v_l term for static
-  obstacles), applied with the node ending the sample's step when E is that node's leader (no
-  other entry between the ego and E; only while Scene.terminal_check). v_up is capped by it; the cap keeps v_up's role as an
-  upper bound of v (the early exit below is not used in this setting).
+- velocity behind the obstacles. A position bound U_m >= s(tau_m) at every sample m:
+  U_0 = s_k, U_m = min(U_{m-1} + ds_m, max over bands b of B_b), where ds_m = g h v_up(tau_m)
+  is the largest progress since the last sample (g = 1 on single-lane roads, else
+  Scene.s_gain for the Frenet progress of lane changes on curves) and B_b is the smallest
+  rear - gap_front of the entries X of band b (not rear traffic) at sample m with
+  front_X + L + gap_rear > U_{m-1} + ds_m. Such an X cannot be behind the ego (that needs
+  s >= front_X + L + gap_rear) and overlapping it is a collision, so an ego in band b is behind
+  it; the ego is always checked in at least one band (lane keeping: its band; lane changes:
+  every band closer than ~2.2 m, and the nearest centre is at most half a lane away). A band
+  without such an entry ends the bound. On multi-lane roads a second bound uses the node's
+  band only: valid if the ego never changes lanes; otherwise the path pays w_lc at least, so
+  the velocity part is min(bound_own_band, w_lc + bound_all_bands).
+  From U to speeds: the right sum of sampled speeds exceeds the integral by
+  sum_m int (sigma - tau_{m-1}) a(sigma) dsigma <= h^2 / 2 sum_m a_up(tau_m) (a <= a_up,
+  nondecreasing), so sum_{m<=M} v_m <= Q_M = (U_M - s_k + h^2 / 2 sum_m a_up(tau_m)) / h.
+  With vd_min the minimum of v_d over [s_k, max U] (the samples' positions), the minimum of
+  sum_m max(0, vd_min - v_m)^2 (convex, nonincreasing; v >= 0 dropped: a relaxation) under the
+  prefix-sum bounds at the step ends M_1 < M_2 < ... is reached at the slopes of the greatest
+  convex minorant of (0, 0), (M_1, Q_1), ... (Jensen per segment). The velocity bound is the
+  largest, over the step ends M_i, of this bound for the prefix up to M_i plus the pointwise
+  bounds of the samples after it, and the pointwise bounds alone.
+- stopping cap (single-lane roads, lane keeping): every node k' checks that the ego can stop
+  behind its leader's worst case, C - s_k' >= v_k'^2 / (2 b_t) - v_l^2 / (2 b_l) with
+  C = rear - gap_front (only while Scene.terminal_check). With B = max(b_t, -a_lo) and
+  v_k'^2 >= v(tau)^2 - 2 B (s_k' - s(tau)) this gives, for every sample tau before k',
+  v(tau)^2 <= 2 B (C - s_lo(tau)) + B v_l^2 / b_l (no v_l term for static obstacles), used with
+  the node ending the sample's step when E is that node's leader (no other entry between the
+  ego and E). v_up is capped by it and stays an upper bound of v.
 - jerk: j_jerk >= 0 (bound 0: no constraint of this relaxation forces a change of a).
 - following (single-lane roads, lane keeping; the leader's worst-case prediction is fixed):
-  with s in [s_lo, s_up] (integrals of v_lo, v_up, scaled by 0.75 / Scene.s_gain for the
-  Frenet progress ds/dsigma = cos(theta) / (1 - kappa d) of lane changes on curves), if no entry's rear lies in [s_lo, s_up] the gap is at
-  most R_nom - s_lo (R: first worst-case rear >= s_lo, which is the leader of every s in the
-  range; R_nom its nominal rear, which the cost uses), the desired gap at least s0 + tau v_lo,
-  and j_f is decreasing in gap and increasing in v: j_f >= following_cost(R_nom - s_lo, v_lo). Evaluated
-  only at the last sample of each step (the others count 0); 0 if an entry lies in the range.
+  with s in [s_lo, s_up] (integrals of v_lo, v_up; s_lo scaled by 0.75, s_up by s_gain), if no
+  entry's rear lies in [s_lo, s_up] the gap is at most R_nom - s_lo (R: first worst-case rear
+  >= s_lo, the leader of every s in the range; R_nom its nominal rear, which the cost uses),
+  the desired gap at least s0 + tau v_lo, and j_f is decreasing in gap and increasing in v:
+  j_f >= following_cost(R_nom - s_lo, v_lo). Evaluated only at the last sample of each step
+  (the others count 0); 0 if an entry lies in the range.
 - courtesy, lane change: bound 0 (keeping the lane behind the same vehicles costs none).
 Goal: step i only counts if the goal may not have been reached at step i - 1 (s_up < goal).
 """
@@ -129,7 +129,7 @@ class _PosBound:
             iu = nv - 1
         lo = self.i if self.vl == math.inf else self.i + 1
         if iu >= lo:
-            m = min(vd_list[lo:iu + 1])
+            m = min(vd_list[lo : iu + 1])
             if m < self.vl:
                 self.vl = m
             self.i = iu
@@ -195,7 +195,7 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
                 if not e.rear:
                     leader = e.agent
                 break
-    Lr = sc.ego_length_m + p.gap_rear_m
+
     # stopping caps per remaining step (the leader E at that step's node, module docstring)
     caps: list[tuple[float, float] | None] = []
     if leader is not None and sc.terminal_check:
@@ -338,7 +338,7 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
                     break
             hull.append((M, Q))
             c = 0.0
-            for (x1, y1), (x2, y2) in zip(hull, hull[1:]):
+            for (x1, y1), (x2, y2) in zip(hull, hull[1:], strict=False):
                 x = vdm - (y2 - y1) / (x2 - x1)
                 if x > 0.0:
                     c += (x2 - x1) * x * x

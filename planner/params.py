@@ -83,7 +83,9 @@ class PlannerParams:
 
     def __post_init__(self) -> None:
         if not 0.0 < self.collision_check_step_s <= 0.2 + 1e-12:
-            raise ValueError(f"collision_check_step_s must be in (0, 0.2] s, got {self.collision_check_step_s}")
+            raise ValueError(
+                f"collision_check_step_s must be in (0, 0.2] s, got {self.collision_check_step_s}"
+            )
         if self.dt_s <= 0 or self.horizon_s < self.dt_s:
             raise ValueError(f"need 0 < dt_s <= horizon_s, got dt_s={self.dt_s}, horizon_s={self.horizon_s}")
         n = self.dt_s / self.collision_check_step_s

@@ -68,11 +68,32 @@ class Entry:
     MOBIL the nominal values.
     """
 
-    __slots__ = ("rear_m", "front_m", "v_lo_mps", "v_hi_mps", "rear_nom_m", "front_nom_m", "v_nom_mps",
-                 "rear", "kind", "agent")
+    __slots__ = (
+        "rear_m",
+        "front_m",
+        "v_lo_mps",
+        "v_hi_mps",
+        "rear_nom_m",
+        "front_nom_m",
+        "v_nom_mps",
+        "rear",
+        "kind",
+        "agent",
+    )
 
-    def __init__(self, rear_m, front_m, v_lo_mps, v_hi_mps, rear, kind, agent,
-                 rear_nom_m=None, front_nom_m=None, v_nom_mps=None):
+    def __init__(
+        self,
+        rear_m,
+        front_m,
+        v_lo_mps,
+        v_hi_mps,
+        rear,
+        kind,
+        agent,
+        rear_nom_m=None,
+        front_nom_m=None,
+        v_nom_mps=None,
+    ):
         self.rear_m = rear_m
         self.front_m = front_m
         self.v_lo_mps = v_lo_mps
@@ -85,8 +106,10 @@ class Entry:
         self.agent = agent
 
     def __repr__(self) -> str:
-        return (f"Entry({self.agent} kind={self.kind} [{self.rear_m:.2f}, {self.front_m:.2f}] "
-                f"nom [{self.rear_nom_m:.2f}, {self.front_nom_m:.2f}] v={self.v_lo_mps:.2f}..{self.v_hi_mps:.2f})")
+        return (
+            f"Entry({self.agent} kind={self.kind} [{self.rear_m:.2f}, {self.front_m:.2f}] "
+            f"nom [{self.rear_nom_m:.2f}, {self.front_nom_m:.2f}] v={self.v_lo_mps:.2f}..{self.v_hi_mps:.2f})"
+        )
 
 
 @dataclass(eq=False)
@@ -130,7 +153,9 @@ class Scene:
     v_lat_min_mps: float = 0.0  # below this speed v^2 |kappa| <= lat_accel_max everywhere on the grid
     vd_const: float | None = None  # the desired speed where it is the same everywhere on the grid
     terminal_check: bool = True  # nodes must be able to stop behind their leader (expansion.make_root)
-    s_gain: float = 1.25  # bound of ds / (distance driven): 1 / (1 - kappa_max d_max) (Pure Pursuit in Frenet)
+    s_gain: float = (
+        1.25  # bound of ds / (distance driven): 1 / (1 - kappa_max d_max) (Pure Pursuit in Frenet)
+    )
 
     def band_at(self, offset: int, s: float) -> tuple[float, float, float, float] | None:
         for seg in self.bands.get(offset, ()):
@@ -287,12 +312,32 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     goal = obs.goal_s_m if obs.goal_s_m is not None else _INF
     single = len(bands) == 1
     return Scene(
-        frame=frame, params=p, s0_m=s0, d0_m=d0, theta0_rad=theta0, kappa0_1pm=frame.curvature(s0),
-        v0_mps=max(0.0, ego.v_mps), a0_mps2=ego.a_mps2, lane0=lane0, ego_length_m=ego.length_m,
-        ego_width_m=ego.width_m, n_steps=T, n_sub=n_sub, fine_dt_s=h, bands=bands, occ=occ,
-        vd_s0=vd_s0, vd_ds=ds, vd_list=vd.tolist(), kappa_list=kap.tolist(),
-        vd_suffix_max=suf_max.tolist(), vd_suffix_min=suf_min.tolist(), goal_s_m=goal,
-        single_lane=single, desired_speed_mps=obs.desired_speed_mps, speed_limit_mps=obs.speed_limit_mps,
+        frame=frame,
+        params=p,
+        s0_m=s0,
+        d0_m=d0,
+        theta0_rad=theta0,
+        kappa0_1pm=frame.curvature(s0),
+        v0_mps=max(0.0, ego.v_mps),
+        a0_mps2=ego.a_mps2,
+        lane0=lane0,
+        ego_length_m=ego.length_m,
+        ego_width_m=ego.width_m,
+        n_steps=T,
+        n_sub=n_sub,
+        fine_dt_s=h,
+        bands=bands,
+        occ=occ,
+        vd_s0=vd_s0,
+        vd_ds=ds,
+        vd_list=vd.tolist(),
+        kappa_list=kap.tolist(),
+        vd_suffix_max=suf_max.tolist(),
+        vd_suffix_min=suf_min.tolist(),
+        goal_s_m=goal,
+        single_lane=single,
+        desired_speed_mps=obs.desired_speed_mps,
+        speed_limit_mps=obs.speed_limit_mps,
         agent_ids=ids,
         s_gain=_s_gain(kap, bands),
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
@@ -350,7 +395,7 @@ def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, 
     any_ov = np.zeros_like(s, dtype=bool)
     for o, segs in bands.items():
         m = np.zeros_like(s, dtype=bool)
-        for (a_, b_, dc, _w) in segs:
+        for a_, b_, dc, _w in segs:
             m |= (np.abs(d - dc) < dh + half_ego) & (front >= a_) & (rear <= b_)
         ov_band[o] = m
         any_ov |= m
@@ -379,10 +424,24 @@ def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, 
         vnom = np.where(nom, v_along[0], vlo)
         lists = occ[o]
         # behind the ego in this lane at t = 0 (laterally; the band may start only ahead of it)
-        rear_o = is_rear and any(abs(float(d[0, 0]) - dc) < float(dh[0, 0]) + half_ego for (_a, _b, dc, _w) in bands[o])
+        rear_o = is_rear and any(
+            abs(float(d[0, 0]) - dc) < float(dh[0, 0]) + half_ego for (_a, _b, dc, _w) in bands[o]
+        )
         for j in np.nonzero(m.any(axis=0))[0].tolist():
-            lists[j].append(Entry(float(rmin[j]), float(fmax[j]), float(vlo[j]), float(vhi[j]), rear_o, VEHICLE,
-                                  agent.id, float(rnom[j]), float(fnom[j]), float(vnom[j])))
+            lists[j].append(
+                Entry(
+                    float(rmin[j]),
+                    float(fmax[j]),
+                    float(vlo[j]),
+                    float(vhi[j]),
+                    rear_o,
+                    VEHICLE,
+                    agent.id,
+                    float(rnom[j]),
+                    float(fnom[j]),
+                    float(vnom[j]),
+                )
+            )
     if agent.ego_must_yield and not in_at_start and any_ov.any():
         bands_hit = [o for o, m in ov_band.items() if m.any()]
         _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine, bands_hit)

@@ -11,8 +11,8 @@ from __future__ import annotations
 import heapq
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 from planner.expansion import ActionSelection, Node, expand, make_root
 from planner.heuristics import HeuristicBounds, make_bounds

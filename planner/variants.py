@@ -49,10 +49,19 @@ def behavior_of(path: list[Node], sc: Scene) -> tuple[BehaviorState, ...]:
     out = []
     for n in path:
         kappa = n.kappa if n.lc or n.k == 0 else sc.frame.curvature(n.s)
-        out.append(BehaviorState(
-            t_s=n.k * dt, s_m=n.s, d_m=n.d, theta_rad=n.theta, kappa_1pm=kappa, v_mps=n.v, a_mps2=n.a,
-            lane_offset=_lane_of(sc, n.s, n.d), action=n.action,
-        ))
+        out.append(
+            BehaviorState(
+                t_s=n.k * dt,
+                s_m=n.s,
+                d_m=n.d,
+                theta_rad=n.theta,
+                kappa_1pm=kappa,
+                v_mps=n.v,
+                a_mps2=n.a,
+                lane_offset=_lane_of(sc, n.s, n.d),
+                action=n.action,
+            )
+        )
     return tuple(out)
 
 
@@ -103,9 +112,15 @@ class GraphPlanner:
             traj = plan_trajectory(frame, behavior, step_s=0.1, lane_d_center_m=centres)
             terms = sum_terms([n.terms for n in res.path[1:]])
             return PlanResult(
-                trajectory=traj, behavior=behavior, cost=res.goal.g, cost_terms=terms,
-                nodes_expanded=res.nodes_expanded, nodes_generated=res.nodes_generated,
-                runtime_ms=(time.perf_counter() - t0) * 1e3, fallback=False, reason="",
+                trajectory=traj,
+                behavior=behavior,
+                cost=res.goal.g,
+                cost_terms=terms,
+                nodes_expanded=res.nodes_expanded,
+                nodes_generated=res.nodes_generated,
+                runtime_ms=(time.perf_counter() - t0) * 1e3,
+                fallback=False,
+                reason="",
             )
         except Exception as exc:  # never raise into the runner
             reason = f"error: {type(exc).__name__}: {exc}"
@@ -120,17 +135,34 @@ class GraphPlanner:
     def _fallback(self, obs, frame, sc, reason, t0, res) -> PlanResult:
         r = fallback_trajectory(obs, frame, reason, _stop_distance(sc), self.params.fallback)
         return PlanResult(
-            trajectory=r.trajectory, behavior=r.behavior, cost=r.cost, cost_terms=r.cost_terms,
-            nodes_expanded=res.nodes_expanded if res else 0, nodes_generated=res.nodes_generated if res else 0,
-            runtime_ms=(time.perf_counter() - t0) * 1e3, fallback=True, reason=reason, extras=dict(r.extras),
+            trajectory=r.trajectory,
+            behavior=r.behavior,
+            cost=r.cost,
+            cost_terms=r.cost_terms,
+            nodes_expanded=res.nodes_expanded if res else 0,
+            nodes_generated=res.nodes_generated if res else 0,
+            runtime_ms=(time.perf_counter() - t0) * 1e3,
+            fallback=True,
+            reason=reason,
+            extras=dict(r.extras),
         )
 
 
 def _standstill(obs: Observation, reason: str, t0: float) -> PlanResult:
     e = obs.ego
     z = np.zeros(1)
-    traj = Trajectory(t_s=z, x_m=np.array([e.x_m]), y_m=np.array([e.y_m]), heading_rad=np.array([e.heading_rad]),
-                      v_mps=z, a_mps2=z, kappa_1pm=z, s_m=z, d_m=z, lane_offset=np.zeros(1, dtype=int))
+    traj = Trajectory(
+        t_s=z,
+        x_m=np.array([e.x_m]),
+        y_m=np.array([e.y_m]),
+        heading_rad=np.array([e.heading_rad]),
+        v_mps=z,
+        a_mps2=z,
+        kappa_1pm=z,
+        s_m=z,
+        d_m=z,
+        lane_offset=np.zeros(1, dtype=int),
+    )
     return PlanResult(traj, (), math.inf, CostTerms(), 0, 0, (time.perf_counter() - t0) * 1e3, True, reason)
 
 

@@ -29,12 +29,16 @@ def test_accel_change_rule_1_9():
         sc = scene(observation(road, ego_v_mps=10, ego_a_mps2=a0, desired_speed_mps=30))
         kids = expand(make_root(sc), sc, PASSIVE)
         assert accel_labels(kids) == allowed
-        assert all(abs(c.a - a0) <= 1.9 + 1e-9 for c in kids if c.action.startswith("a=") or c.action == "idm")
+        assert all(
+            abs(c.a - a0) <= 1.9 + 1e-9 for c in kids if c.action.startswith("a=") or c.action == "idm"
+        )
 
 
 def test_idm_exclusion_proposed_vs_passive():
     road = straight_road()
-    sc = scene(observation(road, ego_v_mps=10, agents=[vehicle(road, "L", 25, v_mps=10)], desired_speed_mps=15))
+    sc = scene(
+        observation(road, ego_v_mps=10, agents=[vehicle(road, "L", 25, v_mps=10)], desired_speed_mps=15)
+    )
     root = make_root(sc)
     prop = expand(root, sc, PROPOSED)
     (idm,) = [c for c in prop if c.action == "idm"]
@@ -48,7 +52,9 @@ def test_idm_exclusion_proposed_vs_passive():
 
 def test_baseline_has_no_models():
     road = straight_road()
-    sc = scene(observation(road, ego_v_mps=14.8, agents=[vehicle(road, "L", 25, v_mps=10)], desired_speed_mps=15))
+    sc = scene(
+        observation(road, ego_v_mps=14.8, agents=[vehicle(road, "L", 25, v_mps=10)], desired_speed_mps=15)
+    )
     kids = expand(make_root(sc), sc, BASELINE)
     assert kids and all(c.action.startswith("a=") for c in kids)
 
@@ -100,15 +106,24 @@ def _assert_clear(sc, node):
         for e in sc.occ[b][j]:
             if e.rear and e.rear_m < node.s:
                 continue
-            if node.lc and abs(node.d - sc.band_at(b, node.s)[2]) >= 0.5 * sc.ego_width_m + P.lat_margin_m + 1.0:
+            if (
+                node.lc
+                and abs(node.d - sc.band_at(b, node.s)[2]) >= 0.5 * sc.ego_width_m + P.lat_margin_m + 1.0
+            ):
                 continue
-            assert e.rear_m >= node.s + P.gap_front_m - 1e-9 or e.front_m <= node.s - L - P.gap_rear_m + 1e-9, (node, e)
+            assert (
+                e.rear_m >= node.s + P.gap_front_m - 1e-9 or e.front_m <= node.s - L - P.gap_rear_m + 1e-9
+            ), (node, e)
 
 
 @pytest.mark.parametrize("sel", [PROPOSED, PASSIVE, BASELINE])
 def test_generated_states_never_collide(sel):
     road = straight_road(lanes_left=1)
-    agents = [vehicle(road, "L", 22, v_mps=8), vehicle(road, "N", 8, 1, v_mps=9), vehicle(road, "F", -12, 1, v_mps=13)]
+    agents = [
+        vehicle(road, "L", 22, v_mps=8),
+        vehicle(road, "N", 8, 1, v_mps=9),
+        vehicle(road, "F", -12, 1, v_mps=13),
+    ]
     sc = scene(observation(road, ego_v_mps=11, agents=agents, stop_lines=[red_light(road, 70)]))
     frontier = [make_root(sc)]
     seen = 0

@@ -56,7 +56,11 @@ def test_velocity_bound_from_standstill_is_the_max_acceleration_profile():
 @pytest.mark.parametrize("case", ["leader", "red"])
 def test_leader_terms_raise_the_bound_but_stay_below_the_optimum(case):
     road = straight_road()
-    kw = dict(agents=[vehicle(road, "L", 30, v_mps=8)]) if case == "leader" else dict(stop_lines=[red_light(road, 60)])
+    kw = (
+        dict(agents=[vehicle(road, "L", 30, v_mps=8)])
+        if case == "leader"
+        else dict(stop_lines=[red_light(road, 60)])
+    )
     sc = scene(observation(road, ego_v_mps=12, desired_speed_mps=15, **kw))
     free = scene(observation(road, ego_v_mps=12, desired_speed_mps=15))
     hb = make_bounds(P)

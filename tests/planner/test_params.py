@@ -24,8 +24,13 @@ def test_weights_nonnegative():
 
 @pytest.mark.parametrize(
     "kw",
-    [dict(collision_check_step_s=0.25), dict(collision_check_step_s=0.0), dict(dt_s=1.0, horizon_s=0.5),
-     dict(collision_check_step_s=0.15), dict(horizon_s=10.5)],
+    [
+        dict(collision_check_step_s=0.25),
+        dict(collision_check_step_s=0.0),
+        dict(dt_s=1.0, horizon_s=0.5),
+        dict(collision_check_step_s=0.15),
+        dict(horizon_s=10.5),
+    ],
 )
 def test_invalid_values_raise_with_the_field_name(kw):
     with pytest.raises(ValueError) as e:

@@ -16,7 +16,9 @@ def scene(obs, p=P):
 
 
 def entries(sc, band, j, kind=None, agent=None):
-    return [e for e in sc.occ[band][j] if (kind is None or e.kind == kind) and (agent is None or e.agent == agent)]
+    return [
+        e for e in sc.occ[band][j] if (kind is None or e.kind == kind) and (agent is None or e.agent == agent)
+    ]
 
 
 def test_predict_along_path_bounds_and_standstill():
@@ -47,7 +49,9 @@ def test_leader_in_own_band_worst_case_and_nominal():
 
 def test_follower_flagged_rear_and_neighbour_only_in_its_band():
     road = straight_road(lanes_left=1)
-    obs = observation(road, ego_v_mps=10, agents=[vehicle(road, "F", -15, 0, v_mps=12), vehicle(road, "N", 5, 1)])
+    obs = observation(
+        road, ego_v_mps=10, agents=[vehicle(road, "F", -15, 0, v_mps=12), vehicle(road, "N", 5, 1)]
+    )
     sc = scene(obs)
     (f,) = entries(sc, 0, 0, agent="F")
     assert f.rear and f.front_m == pytest.approx(road.s(-15), abs=0.05)

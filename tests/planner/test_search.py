@@ -14,16 +14,29 @@ from planner.heuristics import h_all, h_zero, make_bounds
 from planner.params import PlannerParams
 from planner.prediction import build_scene
 from planner.search import astar, exhaustive_cost_to_go, is_goal
-from tests.planner.obs_factory import crossing_vehicle, curved_road, observation, red_light, straight_road, vehicle
+from tests.planner.obs_factory import (
+    crossing_vehicle,
+    curved_road,
+    observation,
+    red_light,
+    straight_road,
+    vehicle,
+)
 
 
 def scene(obs, p):
     return build_scene(obs, FrenetFrame(obs.reference_path), p)
 
 
-_ROADS = {(curved, left): (curved_road(radius_m=40.0, arc_deg=120.0, lanes_left=left, lead_m=30.0) if curved
-                           else straight_road(length_m=500.0, lanes_left=left))
-          for curved in (False, True) for left in (0, 1)}
+_ROADS = {
+    (curved, left): (
+        curved_road(radius_m=40.0, arc_deg=120.0, lanes_left=left, lead_m=30.0)
+        if curved
+        else straight_road(length_m=500.0, lanes_left=left)
+    )
+    for curved in (False, True)
+    for left in (0, 1)
+}
 
 
 @st.composite
@@ -40,12 +53,22 @@ def problems(draw):
     if lanes_left and draw(st.booleans()):
         agents.append(vehicle(road, "N", draw(st.floats(-30.0, 40.0)), 1, v_mps=draw(st.floats(5.0, 15.0))))
     if draw(st.booleans()):
-        agents.append(crossing_vehicle(road, "C", draw(st.floats(20.0, 70.0)), draw(st.floats(3.0, 40.0)),
-                                       draw(st.floats(2.0, 12.0)), ego_must_yield=draw(st.booleans())))
+        agents.append(
+            crossing_vehicle(
+                road,
+                "C",
+                draw(st.floats(20.0, 70.0)),
+                draw(st.floats(3.0, 40.0)),
+                draw(st.floats(2.0, 12.0)),
+                ego_must_yield=draw(st.booleans()),
+            )
+        )
     stops = [red_light(road, draw(st.floats(25.0, 90.0)))] if draw(st.booleans()) else []
     vd = draw(st.floats(5.0, 16.0))
     horizon = draw(st.sampled_from([3.0, 4.0]))
-    obs = observation(road, ego_v_mps=v0, ego_a_mps2=a0, agents=agents, stop_lines=stops, desired_speed_mps=vd)
+    obs = observation(
+        road, ego_v_mps=v0, ego_a_mps2=a0, agents=agents, stop_lines=stops, desired_speed_mps=vd
+    )
     return obs, PlannerParams(horizon_s=horizon, deadline_ms=math.inf)
 
 
@@ -93,7 +116,9 @@ def test_h_all_admissible_and_optimal(problem):
 @pytest.mark.parametrize("sel", [PROPOSED, PASSIVE, BASELINE])
 def test_astar_matches_exhaustive_for_each_variant(sel):
     road = straight_road(lanes_left=1)
-    obs = observation(road, ego_v_mps=11, agents=[vehicle(road, "L", 30, v_mps=7), vehicle(road, "N", -10, 1, v_mps=12)])
+    obs = observation(
+        road, ego_v_mps=11, agents=[vehicle(road, "L", 30, v_mps=7), vehicle(road, "N", -10, 1, v_mps=12)]
+    )
     sc = scene(obs, PlannerParams(horizon_s=3.0, deadline_ms=math.inf))
     opt = exhaustive_cost_to_go(sc, sel)[make_root(sc).key()]
     r = astar(sc, sel, h_zero)

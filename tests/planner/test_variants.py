@@ -36,8 +36,14 @@ def test_car_following_converges_to_a_safe_gap():
     dt = 0.8
     gaps, speeds = [], []
     for _ in range(26):
-        obs = observation(road, ego_s_m=s_e, ego_v_mps=v_e, ego_a_mps2=a_e,
-                          agents=[vehicle(road, "L", s_l, v_mps=v_l)], desired_speed_mps=15)
+        obs = observation(
+            road,
+            ego_s_m=s_e,
+            ego_v_mps=v_e,
+            ego_a_mps2=a_e,
+            agents=[vehicle(road, "L", s_l, v_mps=v_l)],
+            desired_speed_mps=15,
+        )
         res = planner.plan(obs)
         assert not res.fallback, res.reason
         assert res.cost == pytest.approx(res.cost_terms.total, rel=1e-9)
@@ -60,7 +66,9 @@ def test_stops_before_red_light():
     s_e, v_e, a_e = 0.0, 12.0, 0.0
     line = 60.0
     for _ in range(22):
-        obs = observation(road, ego_s_m=s_e, ego_v_mps=v_e, ego_a_mps2=a_e, stop_lines=[red_light(road, line)])
+        obs = observation(
+            road, ego_s_m=s_e, ego_v_mps=v_e, ego_a_mps2=a_e, stop_lines=[red_light(road, line)]
+        )
         res = planner.plan(obs)
         assert not res.fallback, res.reason
         assert res.behavior[-1].s_m < road.s(line)  # the plan itself ends before the line
@@ -128,7 +136,17 @@ def test_never_raises_deadline_and_broken_input_give_fallbacks():
     res = make_planner("passive", PlannerParams(deadline_ms=0.0)).plan(obs)
     assert res.fallback and res.reason == "deadline"
     assert res.trajectory.v_mps[-1] < 12.0
-    bad = Agent("X", float("nan"), 0.0, 0.0, 5.0, 0.0, 5.0, 1.8, Polyline(np.array([0.0, np.nan]), np.array([0.0, 1.0])))
+    bad = Agent(
+        "X",
+        float("nan"),
+        0.0,
+        0.0,
+        5.0,
+        0.0,
+        5.0,
+        1.8,
+        Polyline(np.array([0.0, np.nan]), np.array([0.0, 1.0])),
+    )
     obs_bad = observation(road, ego_v_mps=12, agents=[bad])
     res = make_planner("proposed", P).plan(obs_bad)
     assert isinstance(res.fallback, bool)  # returned, did not raise
