@@ -61,7 +61,7 @@ class PlannerParams:
     gap_front_m: float = 2.0  # min. bumper gap to a vehicle / virtual obstacle ahead [m]
     gap_rear_m: float = 1.0  # min. gap behind the ego's rear to a vehicle it pulls in front of [m]
     lat_margin_m: float = 0.3  # lateral margin added to the half widths [m]
-    terminal_decel_mps2: float = 3.0  # every node can stop behind its leader's worst case with this
+    terminal_decel_mps2: float = 3.0  # every node can stop behind its leader's worst case with this [m/s^2]
     stop_line_margin_m: float = 1.0  # the ego's front stays this far before a must-stop line [m]
     # Predictions.
     accel_uncertainty_mps2: float = 1.0  # agents: predictions at a = 0 and a = +-this [m/s^2]
