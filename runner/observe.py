@@ -147,7 +147,7 @@ class LaneGraph:
         self._shape: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._segs: dict[str, tuple[np.ndarray, ...]] = {}
         self._chains: dict[tuple, _Chain] = {}
-        self._steps: dict[tuple[str, str], _Step | None] = {}
+        self._steps: dict[tuple[str, str, str | None], _Step | None] = {}
         self._link_index: dict[int, int] = {}
         self._internal_conn: dict[str, Any] = {}
         self._internal_chain: dict[int, tuple[str, ...]] = {}
@@ -250,34 +250,41 @@ class LaneGraph:
         return lanes
 
     # ---- connectivity ----------------------------------------------------------------------------
-    def step(self, lane_id: str, next_edge: str) -> _Step | None:
-        """Best way from `lane_id` onto `next_edge` (cached); None if the edge is not reachable."""
-        key = (lane_id, next_edge)
+    def step(self, lane_id: str, next_edge: str, after_edge: str | None = None) -> _Step | None:
+        """Best way from `lane_id` onto `next_edge` (cached); None if the edge is not reachable.
+
+        Among the connections onto `next_edge` the one whose target lane also continues to
+        `after_edge` (the route edge after it) wins, then the smallest lateral jump: at a lane
+        split the path takes the branch that stays on the route.
+        """
+        key = (lane_id, next_edge, after_edge)
         if key in self._steps:
             return self._steps[key]
         lane = self.net.getLane(lane_id)
-        res = self._best_from(lane, next_edge)
+        res = self._best_from(lane, next_edge, after_edge)
         if res is None:  # the path lane does not continue the route: nearest lane that does
             edge_lanes = self.passenger_lanes(lane.getEdge().getID())
             me = lane.getIndex()
             for other in sorted(edge_lanes, key=lambda ln: (abs(ln.getIndex() - me), ln.getIndex())):
                 if other is not lane:
-                    res = self._best_from(other, next_edge)
+                    res = self._best_from(other, next_edge, after_edge)
                     if res is not None:
                         break
         self._steps[key] = res
         return res
 
-    def _best_from(self, lane: Any, next_edge: str) -> _Step | None:
+    def _best_from(self, lane: Any, next_edge: str, after_edge: str | None) -> _Step | None:
         best = None
         end = np.asarray(lane.getShape()[-1])
         for c in lane.getOutgoing():
             to = c.getToLane()
             if to.getEdge().getID() != next_edge or not to.allows(PASSENGER):
                 continue
+            stays = after_edge is None or self.connects_to_edge(to, after_edge)
             jump = float(np.hypot(*(np.asarray(to.getShape()[0]) - end)))
-            if best is None or jump < best[0] - 1e-6:
-                best = (jump, c)
+            rank = (0 if stays else 1, jump)
+            if best is None or rank < best[0]:
+                best = (rank, c)
         if best is None:
             return None
         c = best[1]
@@ -292,7 +299,7 @@ class LaneGraph:
 
     def predecessor(self, lane_id: str, prev_edge: str) -> _Step | None:
         """A connection from `prev_edge` into `lane_id` (the one leaving the laterally nearest lane)."""
-        key = ("<" + lane_id, prev_edge)
+        key = ("<" + lane_id, prev_edge, None)
         if key in self._steps:
             return self._steps[key]
         target = self.net.getLane(lane_id)
@@ -354,7 +361,7 @@ class LaneGraph:
             if k + 1 >= len(route):
                 ends = True
                 break
-            st = self.step(cur, route[k + 1])
+            st = self.step(cur, route[k + 1], route[k + 2] if k + 2 < len(route) else None)
             if st is None:
                 break
             conns.append((st.conn, len(lanes) - 1))
@@ -435,7 +442,8 @@ class Observer:
         self._edge_len = [float(g.net.getEdge(e).getLength()) for e in self.route]
         offs = [0.0]
         for i in range(len(self.route) - 1):
-            st = g.step(g.passenger_lanes(self.route[i])[0].getID(), self.route[i + 1])
+            after = self.route[i + 2] if i + 2 < len(self.route) else None
+            st = g.step(g.passenger_lanes(self.route[i])[0].getID(), self.route[i + 1], after)
             junction = sum(float(g.lane(ln).getLength()) for ln in st.internal) if st is not None else 0.0
             offs.append(offs[-1] + self._edge_len[i] + float(junction))
         self._offsets = offs
