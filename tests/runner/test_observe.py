@@ -233,3 +233,15 @@ def test_traffic_light_stop_lines_and_priority(tmp_path: Path) -> None:
     assert [s.state for s in obs.stop_lines] == ["g"] and not obs.stop_lines[0].must_stop
     assert not obs.junctions[0].ego_has_priority
     assert obs.agents[0].ego_must_yield
+
+
+def test_lane_split_takes_the_branch_that_stays_on_the_route() -> None:
+    from tests.runner.conftest import ROOT
+
+    net = ROOT / "sumo_scenarios" / "networks" / "ingolstadt" / "ingolstadt.net.xml.gz"
+    route = ("29119849#1", "29119850", "29119850.76", "gneE12", "54169280#0")
+    g = lane_graph(str(net.resolve()))
+    # 29119850_2 splits into 29119850.76_2 (turns off the route) and _3 (continues to gneE12)
+    ch = g.chain("29119849#1_2", route, 0, need_m=1e9)
+    assert "29119850.76_3" in ch.lanes and "29119850.76_2" not in ch.lanes
+    assert all(c.getFromLane().getID() == ch.lanes[i] for c, i in ch.conns)  # no jump needed
