@@ -10,7 +10,8 @@ Actions (planner/params.py has the numbers):
   reached within dt (and without exceeding the jerk limit);
 - lane changes to the band left / right (Pure Pursuit, simulate_lateral) combined with the
   acceleration targets (1.9 rule); a started change continues (with any acceleration target)
-  until |d - d_target| < lane_change_done_m.
+  until |d - d_target| < lane_change_done_m. A root off its lane centre (a change started in an
+  earlier cycle) may return to the centre or go on to the neighbour band on that side.
 
 Selection (`ActionSelection`): proposed = IDM while following with the 0.5 m/s^2 exclusion of
 nearby a_i, velocity targets, lane changes only where MOBIL says change (safe and incentive);
@@ -477,10 +478,19 @@ def expand(node: Node, sc: Scene, sel: ActionSelection) -> list[Node]:
     a_k = node.a
     targets = [a_i for a_i in p.accel_targets_mps2 if abs(a_i - a_k) <= da]
     if node.lc:  # a running lane change continues with any acceleration target
-        for a_i in targets:
-            c = _lc_child(node, sc, a_i, node.target, False, f"lc {_fmt(a_i)}")
-            if c is not None:
-                out.append(c)
+        lat = [node.target]
+        if node.k == 0:
+            # an off-centre root (a change started by an earlier cycle): back to the centre, or
+            # on to the neighbour band on that side (already paid for: no lane-change cost)
+            seg = sc.band_at(node.lane, node.s)
+            side = node.lane + (1 if seg is not None and node.d > seg[2] else -1)
+            if side in sc.bands and sc.band_at(side, node.s) is not None:
+                lat.append(side)
+        for tgt in lat:
+            for a_i in targets:
+                c = _lc_child(node, sc, a_i, tgt, False, f"lc {_fmt(a_i)}")
+                if c is not None:
+                    out.append(c)
         return out
     j = node.k * sc.n_sub
     lst = sc.occ[node.lane][j]

@@ -3,6 +3,7 @@
 
 import math
 import time
+from dataclasses import replace
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -42,7 +43,7 @@ _ROADS = {
 @st.composite
 def problems(draw):
     """Small random problems: straight or curved, 1-2 lanes, a leader, maybe a neighbour / a
-    crossing vehicle / a red light, horizon 3-4 s."""
+    crossing vehicle / a red light / an ego off its lane centre, horizon 3-4 s."""
     lanes_left = draw(st.integers(0, 1))
     road = _ROADS[(draw(st.booleans()), lanes_left)]
     v0 = draw(st.floats(0.0, 15.0))
@@ -69,6 +70,11 @@ def problems(draw):
     obs = observation(
         road, ego_v_mps=v0, ego_a_mps2=a0, agents=agents, stop_lines=stops, desired_speed_mps=vd
     )
+    if draw(st.booleans()):  # off the lane centre: a lane change started by an earlier cycle
+        d_off = draw(st.floats(-1.4, 1.4))
+        x, y = road.frame.to_cartesian(road.s(0.0), d_off)
+        heading = obs.ego.heading_rad + 0.04 * math.copysign(1.0, d_off)
+        obs = type(obs)(**{**obs.__dict__, "ego": replace(obs.ego, x_m=x, y_m=y, heading_rad=heading)})
     return obs, PlannerParams(horizon_s=horizon, deadline_ms=math.inf)
 
 

@@ -151,3 +151,16 @@ def test_never_raises_deadline_and_broken_input_give_fallbacks():
     res = make_planner("proposed", P).plan(obs_bad)
     assert isinstance(res.fallback, bool)  # returned, did not raise
     assert len(res.trajectory) >= 1
+
+
+def test_a_change_started_earlier_is_continued_not_aborted():
+    road = straight_road(lanes_left=1)
+    slow = vehicle(road, "L", 30, v_mps=8)
+    x, y = road.frame.to_cartesian(road.s(0.0), 1.2)  # the ego is 1.2 m into the change to the left
+    obs = observation(road, ego_v_mps=12, agents=[slow], desired_speed_mps=15)
+    ego = type(obs.ego)(x_m=x, y_m=y, heading_rad=obs.ego.heading_rad + 0.05, v_mps=12.0, a_mps2=0.0)
+    obs = type(obs)(**{**obs.__dict__, "ego": ego})
+    res = make_planner("proposed", P).plan(obs)
+    assert not res.fallback
+    assert res.behavior[-1].lane_offset == 1
+    assert res.cost_terms.lane_change == 0.0  # it was started (and paid) before
