@@ -9,7 +9,8 @@ Actions (planner/params.py has the numbers):
 - velocity targets v_d (desired speed at s) and v_0 = 0, jerk-limited profile, only where
   reached within dt (and without exceeding the jerk limit);
 - lane changes to the band left / right (Pure Pursuit, simulate_lateral) combined with the
-  acceleration targets (1.9 rule); a started change continues (with any acceleration target)
+  acceleration targets (1.9 rule), started only at v >= lane_change_min_speed (Pure Pursuit
+  makes no lateral progress when standing); a started change continues (with any acceleration target)
   until |d - d_target| < lane_change_done_m. A root off its lane centre (a change started in an
   earlier cycle) may return to the centre or go on to the neighbour band on that side.
 
@@ -520,7 +521,7 @@ def expand(node: Node, sc: Scene, sel: ActionSelection) -> list[Node]:
             c = _profile_child(node, sc, v_t, label)
             if c is not None:
                 out.append(c)
-    if sel.lane_changes:
+    if sel.lane_changes and node.v >= p.lane_change_min_speed_mps:
         for direction in (1, -1):
             tgt = node.lane + direction
             if tgt not in sc.bands or sc.band_at(tgt, node.s) is None:

@@ -56,6 +56,7 @@ class PlannerParams:
     lat_accel_comfort_mps2: float = 2.0  # curvature speed limit v_d <= sqrt(this / |kappa|)
     lat_accel_max_mps2: float = 6.0  # hard limit v^2 |kappa| <= this on lane-keeping edges
     lane_change_done_m: float = 0.25  # |d - d_target| below this ends a lane change [m]
+    lane_change_min_speed_mps: float = 1.0  # lane changes start only at least this fast [m/s]
     lane_center_snap_m: float = 0.3  # root |d - d_center| below this counts as lane keeping [m]
     # Safety margins (collision checks against every prediction).
     gap_front_m: float = 2.0  # min. bumper gap to a vehicle / virtual obstacle ahead [m]
