@@ -3,7 +3,8 @@
 Every variant plans every problem once (after one untimed warm-up call per variant); problems are
 the outer loop and variants the inner one, so paired figures share the machine's load. Runtime
 is the wall clock of `plan()` (the project's definition); the planner's own `runtime_ms` goes to
-the CSV as `planner_runtime_ms`.
+the CSV as `planner_runtime_ms`, and the CPU time of the process during `plan()` as `cpu_ms` (on a
+shared machine wall clock includes waiting for a core; CPU time does not).
 
 Printed: per variant runtime mean / p95 / max [ms], nodes expanded mean / max, nodes generated
 mean, fallbacks (and how many hit the search deadline), mean optimal cost; the same compactly per
@@ -62,6 +63,7 @@ CSV_COLUMNS = (
     "fallback",
     "reason",
     "planner_runtime_ms",
+    "cpu_ms",
 )
 RTOL, ATOL = 1e-9, 1e-12
 
@@ -83,6 +85,7 @@ class BenchRow:
     fallback: bool
     reason: str
     planner_runtime_ms: float
+    cpu_ms: float = math.nan  # CPU time of this process during plan(): robust to a shared machine
 
     @property
     def hit_deadline(self) -> bool:
@@ -110,13 +113,15 @@ def _params_with_deadline(deadline_ms: float | None) -> Any:
     return replace(PlannerParams(), deadline_ms=float(deadline_ms))
 
 
-def _plan_once(planner: Planner, obs: Observation) -> tuple[float, PlanResult | None, str]:
-    t0 = time.perf_counter()
+def _plan_once(planner: Planner, obs: Observation) -> tuple[float, float, PlanResult | None, str]:
+    """(wall ms, CPU ms of this process, result or None, error text) of one plan() call."""
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         res = planner.plan(obs)
     except Exception as e:  # noqa: BLE001 - a planner bug becomes a reported row, not a lost run
-        return (time.perf_counter() - t0) * 1e3, None, f"error: {type(e).__name__}: {e}"
-    return (time.perf_counter() - t0) * 1e3, res, ""
+        err = f"error: {type(e).__name__}: {e}"
+        return (time.perf_counter() - t0) * 1e3, (time.process_time() - c0) * 1e3, None, err
+    return (time.perf_counter() - t0) * 1e3, (time.process_time() - c0) * 1e3, res, ""
 
 
 def run_bench(
@@ -136,9 +141,11 @@ def run_bench(
     rows: list[BenchRow] = []
     for i, prob in enumerate(problems):
         for v, planner in planners.items():
-            wall, res, err = _plan_once(planner, prob.observation)
+            wall, cpu, res, err = _plan_once(planner, prob.observation)
             if res is None:
-                rows.append(BenchRow(prob.id, prob.category, v, wall, 0, 0, math.nan, True, err, math.nan))
+                rows.append(
+                    BenchRow(prob.id, prob.category, v, wall, 0, 0, math.nan, True, err, math.nan, cpu)
+                )
                 continue
             rows.append(
                 BenchRow(
@@ -152,6 +159,7 @@ def run_bench(
                     fallback=bool(res.fallback),
                     reason=str(res.reason),
                     planner_runtime_ms=float(res.runtime_ms),
+                    cpu_ms=cpu,
                 )
             )
         if progress is not None:
@@ -193,6 +201,8 @@ def _stats(rows: Sequence[BenchRow]) -> dict[str, float]:
         "runtime_mean_ms": float(rt.mean()) if len(rt) else math.nan,
         "runtime_p95_ms": float(np.percentile(rt, 95)) if len(rt) else math.nan,
         "runtime_max_ms": float(rt.max()) if len(rt) else math.nan,
+        "cpu_mean_ms": float(np.mean([r.cpu_ms for r in rows])) if rows else math.nan,
+        "cpu_max_ms": float(np.max([r.cpu_ms for r in rows])) if rows else math.nan,
         "nodes_expanded_mean": float(ne.mean()) if len(ne) else math.nan,
         "nodes_expanded_max": float(ne.max()) if len(ne) else math.nan,
         "nodes_generated_mean": float(ng.mean()) if len(ng) else math.nan,
@@ -247,6 +257,8 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
         "rt_mean",
         "rt_p95",
         "rt_max",
+        "cpu_mean",
+        "cpu_max",
         "exp_mean",
         "exp_max",
         "gen_mean",
@@ -264,6 +276,8 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
                 _f(s["runtime_mean_ms"]),
                 _f(s["runtime_p95_ms"]),
                 _f(s["runtime_max_ms"]),
+                _f(s["cpu_mean_ms"]),
+                _f(s["cpu_max_ms"]),
                 _f(s["nodes_expanded_mean"], 1),
                 _f(s["nodes_expanded_max"], 0),
                 _f(s["nodes_generated_mean"], 1),
@@ -272,7 +286,10 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
                 _f(s["cost_mean"], 3),
             ]
         )
-    out.append("per variant (runtime = wall clock of plan() [ms]; exp/gen = nodes expanded/generated)")
+    out.append(
+        "per variant (rt = wall clock of plan() [ms]; cpu = CPU time of the process during plan() [ms], "
+        "less sensitive to a shared machine; exp/gen = nodes expanded/generated)"
+    )
     out.append(_table(head, body))
     out.append("")
 
@@ -300,8 +317,10 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
     lines = [
         ("nodes expanded proposed/proposed-h0", "proposed", "proposed-h0", "nodes_expanded"),
         ("runtime proposed/proposed-h0", "proposed", "proposed-h0", "runtime_ms"),
+        ("cpu time proposed/proposed-h0", "proposed", "proposed-h0", "cpu_ms"),
         ("nodes expanded passive/proposed", "passive", "proposed", "nodes_expanded"),
         ("runtime passive/proposed", "passive", "proposed", "runtime_ms"),
+        ("cpu time passive/proposed", "passive", "proposed", "cpu_ms"),
         ("nodes expanded passive/proposed-h0", "passive", "proposed-h0", "nodes_expanded"),
         ("runtime passive/proposed-h0", "passive", "proposed-h0", "runtime_ms"),
         ("runtime baseline/proposed", "baseline", "proposed", "runtime_ms"),
@@ -384,6 +403,7 @@ def write_csv(path: str | Path, rows: Sequence[BenchRow]) -> None:
                     int(r.fallback),
                     r.reason,
                     f"{r.planner_runtime_ms:.4f}",
+                    f"{r.cpu_ms:.4f}",
                 ]
             )
 
