@@ -82,7 +82,7 @@ def astar(
     return SearchResult(None, [], expanded, generated, False)
 
 
-def exhaustive_cost_to_go(sc: Scene, sel: ActionSelection, root: Node | None = None) -> dict[int, float]:
+def exhaustive_cost_to_go(sc: Scene, sel: ActionSelection, root: Node | None = None) -> dict[tuple, float]:
     """Optimal cost-to-go of every state reachable from the root, by full enumeration
     (depth-first with memoisation on Node.key: the cost-to-go depends on the state only, so
     this equals enumerating every path). Returns {Node.key(): cost-to-go}; inf for dead ends.
