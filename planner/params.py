@@ -45,6 +45,10 @@ class PlannerParams:
     horizon_s: float = 10.0  # planning horizon t_hor [s]
     collision_check_step_s: float = 0.2  # fine step of forward simulation and checks [s] (<= 0.2)
     deadline_ms: float = 100.0  # search wall-clock budget [ms]; then the fallback is returned
+    # Deterministic search budget: at most this many node expansions, then the fallback
+    # (reason "budget"); 0 = unlimited. Closed-loop evaluation runs use it instead of the
+    # wall-clock deadline so that a run reproduces whatever the machine load (runner/loop.py).
+    max_expansions: int = 0
     # Longitudinal actions.
     accel_targets_mps2: tuple[float, ...] = (-2.0, -1.0, 0.0, 1.0, 2.0)
     max_accel_change_mps2: float = 1.9  # |a_{k+1} - a_k| bound for acceleration targets [m/s^2]

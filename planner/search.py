@@ -53,8 +53,10 @@ def astar(
     heuristic: Heuristic,
     deadline_s: float = math.inf,
     root: Node | None = None,
+    max_expansions: int = 0,
 ) -> SearchResult:
-    """A* from the root; deadline_s is an absolute time.perf_counter() value."""
+    """A* from the root; deadline_s is an absolute time.perf_counter() value; max_expansions > 0
+    caps the expansions (deterministic budget). Either limit ends the search with timed_out."""
     hb = make_bounds(sc.params)
     root = root if root is not None else make_root(sc)
     counter = 0
@@ -69,6 +71,8 @@ def astar(
         if is_goal(node, sc):
             return SearchResult(node, path_of(node), expanded, generated, False)
         if (expanded & 15) == 0 and time.perf_counter() > deadline_s:
+            return SearchResult(None, [], expanded, generated, True)
+        if max_expansions and expanded >= max_expansions:
             return SearchResult(None, [], expanded, generated, True)
         expanded += 1
         for c in expand(node, sc, sel):

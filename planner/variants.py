@@ -102,10 +102,17 @@ class GraphPlanner:
             frame = FrenetFrame(obs.reference_path)
             sc = build_scene(obs, frame, self.params)
             self.last_scene = sc
-            res = astar(sc, self.selection, self.heuristic, t0 + self.params.deadline_ms * 1e-3)
+            res = astar(
+                sc,
+                self.selection,
+                self.heuristic,
+                t0 + self.params.deadline_ms * 1e-3,
+                max_expansions=self.params.max_expansions,
+            )
             self.last_search = res
             if res.goal is None:
-                reason = "deadline" if res.timed_out else "no_solution"
+                budget_hit = bool(self.params.max_expansions) and res.nodes_expanded >= self.params.max_expansions
+                reason = ("budget" if budget_hit else "deadline") if res.timed_out else "no_solution"
                 return self._fallback(obs, frame, sc, reason, t0, res)
             behavior = behavior_of(res.path, sc)
             centres = {o: segs[0][2] for o, segs in sc.bands.items()}

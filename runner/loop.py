@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 import time
 import traceback
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -72,8 +72,19 @@ def planner_variants() -> tuple[str, ...]:
     return tuple(pv.VARIANTS)
 
 
-def load_planner(variant: str) -> Any:
-    """The planner of a variant; ValueError naming the valid ones if it cannot be had."""
+# Closed-loop runs bound the search by expansions, not by wall clock: a wall-clock deadline makes
+# the result depend on the machine load (same seed, different trajectory), which breaks the
+# project's determinism rule. The budget is far above what the proposed variant needs (bench:
+# mean ~600, max ~6400 expansions) and caps pathological passive searches. Runtime is still
+# measured per cycle; `realtime=True` restores the planner's own wall-clock deadline.
+CLOSED_LOOP_MAX_EXPANSIONS = 20000
+
+
+def load_planner(variant: str, realtime: bool = False) -> Any:
+    """The planner of a variant; ValueError naming the valid ones if it cannot be had.
+
+    Unless `realtime`, the planner runs with a deterministic expansion budget instead of its
+    wall-clock deadline (see CLOSED_LOOP_MAX_EXPANSIONS)."""
     try:
         from planner import variants as pv
     except ImportError as e:
@@ -84,7 +95,12 @@ def load_planner(variant: str) -> Any:
     valid = tuple(pv.VARIANTS)
     if variant not in valid:
         raise ValueError(f"unknown variant {variant!r}; valid: {', '.join((*valid, SUMO_VARIANT))}")
-    return pv.make_planner(variant)
+    if realtime:
+        return pv.make_planner(variant)
+    from planner.params import PlannerParams
+
+    params = replace(PlannerParams(), deadline_ms=math.inf, max_expansions=CLOSED_LOOP_MAX_EXPANSIONS)
+    return pv.make_planner(variant, params)
 
 
 def sample_trajectory(traj: Trajectory, t_s: float) -> tuple[float, float, float, float, float]:
