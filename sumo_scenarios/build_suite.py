@@ -6,22 +6,23 @@ Run once (its output is committed):
     python -m sumo_scenarios.build_suite --dry-run  # prints the table only
 
 For every network in `NETWORKS`, the finders of `sumo_scenarios.locate` list candidate locations;
-`PLAN` says how many of each category (and kind) to take from each network, in the finders'
-deterministic order. Each chosen location becomes a folder `sumo_scenarios/<name>/` with a
-format-1 `scenario.toml` and a `traffic.rou.xml` holding the timed background vehicles that meet
-the ego there (seeded by the scenario's seed). `suites/default.toml` expands the base scenarios by
-seeds and traffic scales so that every category has >= 40 runs and the suite has 240-260
-(scenario, seed, scale) runs per variant.
+`PLAN` says how many of each category to take from each network, in the finders' deterministic
+order. Each becomes a folder `sumo_scenarios/<name>/` with a format-1 `scenario.toml` and a
+`traffic.rou.xml` holding the timed background vehicles that meet the ego there.
 
-Locations that SUMO's own driver could not complete (ego not arriving, or a collision, in
-tests/sumo_scenarios/test_default_suite.py) are listed in `EXCLUDE` with the reason.
+Calibration (the slow part, ~10 min on 2 cores): every base is driven by SUMO's own driver
+(`runner.loop`, variant `sumo`) at each of CALIBRATION_SEEDS x SCALES. `choose_seeds` picks how
+many seeds each category gets so that every category has >= 40 runs and the suite 240-260
+(scenario, seed, scale) runs per variant; a base that failed (ego not at the goal within
+duration_s, or any collision) at one of its suite runs is dropped. The log is
+`suites/default.calibration.txt`. Locations left out by hand are in `EXCLUDE` with the reason.
 """
 
 from __future__ import annotations
 
 import argparse
 import functools
-import math
+import re
 import shutil
 from collections import Counter
 from dataclasses import dataclass
@@ -40,35 +41,58 @@ NETWORKS: dict[str, str] = {
     "bs3d": "networks/bs3d/bs.net.xml.gz",
     "ingolstadt": "networks/ingolstadt/ingolstadt.net.xml.gz",
 }
-SHORT = {"on_ramp": "onramp", "roundabout": "roundabout", "intersection": "junction", "lane_change": "lanechange"}
-
-# (network, category) -> how many locations; intersections are also capped per junction type.
-PLAN: dict[tuple[str, str], int] = {
-    ("a10kw", "on_ramp"): 4, ("drt", "on_ramp"): 3,
-    ("a10kw", "roundabout"): 6, ("helsinki", "roundabout"): 6,
-    ("helsinki", "intersection"): 6, ("drt", "intersection"): 5, ("bs3d", "intersection"): 5,
-    ("a10kw", "intersection"): 3, ("ingolstadt", "intersection"): 2,
-    ("a10kw", "lane_change"): 4, ("drt", "lane_change"): 6, ("helsinki", "lane_change"): 6,
-    ("bs3d", "lane_change"): 2, ("ingolstadt", "lane_change"): 2,
+SHORT = {
+    "on_ramp": "onramp",
+    "roundabout": "roundabout",
+    "intersection": "junction",
+    "lane_change": "lanechange",
 }
-INTERSECTION_PER_TYPE = 2  # at most this many junctions of one type (priority / rbl / tls) per network
+
+# (network, category) -> how many candidate locations (the calibration then drops some);
+# intersections are also capped per junction type.
+PLAN: dict[tuple[str, str], int] = {
+    ("a10kw", "on_ramp"): 8,
+    ("drt", "on_ramp"): 8,
+    ("helsinki", "on_ramp"): 4,
+    ("bs3d", "on_ramp"): 4,
+    ("ingolstadt", "on_ramp"): 4,
+    ("a10kw", "roundabout"): 8,
+    ("helsinki", "roundabout"): 8,
+    ("helsinki", "intersection"): 8,
+    ("drt", "intersection"): 9,
+    ("bs3d", "intersection"): 6,
+    ("a10kw", "intersection"): 5,
+    ("ingolstadt", "intersection"): 2,
+    ("a10kw", "lane_change"): 4,
+    ("drt", "lane_change"): 10,
+    ("helsinki", "lane_change"): 6,
+    ("bs3d", "lane_change"): 2,
+    ("ingolstadt", "lane_change"): 4,
+}
+INTERSECTION_PER_TYPE = 3  # at most this many junctions of one type (priority / rbl / tls) per network
 LANE_CHANGE_MAX_M = 420.0  # driving length of a lane-change scenario (slow leaders make it slow)
 
-# per category: (seeds, traffic scales) in the default suite
-SUITE_EXPANSION: dict[str, tuple[tuple[int, ...], tuple[float, ...]]] = {
-    "on_ramp": ((1, 2, 3, 4), (1.0, 1.5)),
-    "roundabout": ((1, 2, 3), (1.0, 1.5)),
-    "intersection": ((1, 2), (1.0, 1.5)),
-    "lane_change": ((1, 2), (1.0, 1.5)),
-}
+# The default suite crosses each base with its first k seeds of CALIBRATION_SEEDS (k per category,
+# chosen by `choose_seeds`) and with SCALES; every such run is driven by SUMO's driver first.
+CALIBRATION_SEEDS = (1, 2, 3)
+SCALES = (1.0, 1.5)
+SUITE_RUNS = (240, 260)  # (scenario, seed, scale) runs per variant
+MIN_RUNS_PER_CATEGORY = 40
 # generated background demand (veh/h) on top of the timed vehicles in traffic.rou.xml
-VEHICLES_PER_HOUR = {"on_ramp": 600, "roundabout": 300, "intersection": 300, "lane_change": 600}
+VEHICLES_PER_HOUR = {"on_ramp": 300, "roundabout": 150, "intersection": 150, "lane_change": 300}
+# runner.traffic puts some generated vehicles on bicycle-only connections of Ingolstadt's lanes
+# (SUMO then stops with "no valid route"): no [traffic] table there, timed traffic only
+NO_GENERATED_TRAFFIC = {"ingolstadt"}
 
-# scenario name -> why SUMO's own driver cannot complete it (found by the drivability check)
+# duration_s of every base, per category. The same value is the time limit of the calibration
+# runs, so a suite run at scale 1.0 is exactly a calibration run (runner.traffic draws its
+# departures over duration_s: another duration would be other traffic). Runs end at the goal;
+# the limit only bounds a stuck run. Roundabouts get more: Helsinki's roundabout is signalised
+# (57 s red phases) and it is the second network with a roundabout.
+DURATION_S = {"on_ramp": 100.0, "roundabout": 150.0, "intersection": 100.0, "lane_change": 100.0}
+# scenario name -> why it is left out without calibration (found by inspection)
 EXCLUDE: dict[str, str] = {
     "bs3d_junction_1": "SUMO's junction model lets crossing vehicles hit the ego while it waits inside junction 269964106",
-    "helsinki_lanechange_3": "SUMO delays the ego's insertion by ~45 s (depart lane blocked), goal not reached",
-    "helsinki_lanechange_4": "SUMO delays the ego's insertion by ~45 s (depart lane blocked), goal not reached",
 }
 
 
@@ -79,6 +103,7 @@ class Base:
     network_file: Path
     duration_s: float
     depart_speed_mps: float
+    seeds: tuple[int, ...] = CALIBRATION_SEEDS  # the suite's seeds for this base
 
 
 @functools.lru_cache(maxsize=8)
@@ -86,40 +111,8 @@ def _net(path: Path) -> sumolib.net.Net:
     return locate.read_net(path)
 
 
-def _red_time_s(net: sumolib.net.Net, loc: Location) -> float:
-    """Longest red (non-green) stretch of the ego's signal at its point of interest, seconds."""
-    route = list(loc.ego_route)
-    for a, b in zip(route, route[1:]):
-        for c in net.getEdge(a).getOutgoing().get(net.getEdge(b), []):
-            if not c.getTLSID():
-                continue
-            idx = c.getTLLinkIndex()
-            worst = 0.0
-            for prog in [locate.active_program(net.getTLS(c.getTLSID()).getPrograms())]:
-                phases = prog.getPhases()
-                red = [ph.duration if not (0 <= idx < len(ph.state) and ph.state[idx] in "Gg") else 0.0
-                       for ph in phases]
-                run, best = 0.0, 0.0
-                for r in red + red:  # cyclic
-                    run = run + r if r > 0 else 0.0
-                    best = max(best, run)
-                worst = max(worst, min(best, sum(ph.duration for ph in phases)))
-            return worst
-    return 0.0
-
-
 def depart_speed(loc: Location) -> float:
     return round(0.7 * loc.desired_speed_mps, 1)
-
-
-def duration_for(net: sumolib.net.Net, loc: Location, v0: float) -> float:
-    t = locate.ego_time_to(loc, loc.route_length_m, v0)
-    if loc.category == "lane_change":
-        slow = min(s.speed_mps for s in loc.streams if s.role == "slow_leader")
-        t = loc.driving_length_m / max(slow, 1.0)
-    extra = {"on_ramp": 10.0, "roundabout": 12.0, "intersection": 15.0, "lane_change": 5.0}[loc.category]
-    t = 1.2 * t + extra + _red_time_s(net, loc)
-    return float(min(100.0, max(30.0, 5.0 * math.ceil(t / 5.0))))
 
 
 def _trim_lane_change(net: sumolib.net.Net, loc: Location) -> Location:
@@ -132,15 +125,28 @@ def _trim_lane_change(net: sumolib.net.Net, loc: Location) -> Location:
     route, pos = locate._place(net, loc.ego_route, depart)
     shift = loc.route_length_m - locate.total_length(net, route)  # removed leading length
     pos = round(pos, 1)
-    streams = tuple(dataclasses.replace(s, route=tuple(route), conflict_offset_m=s.conflict_offset_m - loc.ego_depart_pos_m
-                                        + pos) for s in loc.streams)
+    streams = tuple(
+        dataclasses.replace(
+            s, route=tuple(route), conflict_offset_m=s.conflict_offset_m - loc.ego_depart_pos_m + pos
+        )
+        for s in loc.streams
+    )
     del shift
     return dataclasses.replace(
-        loc, ego_route=tuple(route), ego_depart_pos_m=pos, poi_offset_m=pos + 45.0,
-        route_length_m=locate.total_length(net, route), streams=streams,
-        ego_depart_lane=loc.ego_depart_lane if loc.ego_depart_lane in locate.car_lanes(net.getEdge(route[0]))
+        loc,
+        ego_route=tuple(route),
+        ego_depart_pos_m=pos,
+        poi_offset_m=pos + 45.0,
+        route_length_m=locate.total_length(net, route),
+        streams=streams,
+        ego_depart_lane=loc.ego_depart_lane
+        if loc.ego_depart_lane in locate.car_lanes(net.getEdge(route[0]))
         else locate._first_lane(net, route),
-        description=loc.description.rsplit("(", 1)[0] + f"({LANE_CHANGE_MAX_M:.0f} m): slow leaders on the ego's lane",
+        description=re.sub(
+            r"^(\d+-lane road) \S+ \.\. \S+ \(\d+ m\)",
+            f"\\1 {route[0]} .. {route[-1]} ({LANE_CHANGE_MAX_M:.0f} m)",
+            loc.description,
+        ),
     )
 
 
@@ -185,7 +191,7 @@ def plan_bases() -> list[Base]:
             if name in EXCLUDE:
                 continue
             v0 = depart_speed(loc)
-            bases.append(Base(name, loc, net_file, duration_for(net, loc, v0), v0))
+            bases.append(Base(name, loc, net_file, DURATION_S[loc.category], v0))
     return bases
 
 
@@ -215,9 +221,14 @@ def manifest_text(b: Base, seed: int = 1) -> str:
         f"desired_speed_mps = {loc.desired_speed_mps:.1f}\n"
         f"# {loc.approach_m:.0f} m before the point of interest, {loc.exit_m:.0f} m after it; "
         f"{loc.driving_length_m:.0f} m of driving\n\n"
-        f"[traffic]\n"
-        f"vehicles_per_hour = {VEHICLES_PER_HOUR[loc.category]}\n"
-        f"random_accel_mps2 = 1.0\n"
+        + (
+            "# no [traffic] table: runner.traffic cannot route through this network's bicycle lanes;\n"
+            "# background vehicles (traffic.rou.xml) still draw random accelerations of +-1 m/s^2\n"
+            if loc.network in NO_GENERATED_TRAFFIC
+            else f"[traffic]\n"
+            f"vehicles_per_hour = {VEHICLES_PER_HOUR[loc.category]}\n"
+            f"random_accel_mps2 = 1.0\n"
+        )
     )
 
 
@@ -226,8 +237,14 @@ def write_base(b: Base, root: Path = PACKAGE_DIR) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "scenario.toml").write_text(manifest_text(b), encoding="utf-8")
     net = _net(b.network_file)
-    locate.write_routes(net, b.loc, folder / "traffic.rou.xml", seed=1,
-                        depart_speed_mps=b.depart_speed_mps, duration_s=b.duration_s)
+    locate.write_routes(
+        net,
+        b.loc,
+        folder / "traffic.rou.xml",
+        seed=1,
+        depart_speed_mps=b.depart_speed_mps,
+        duration_s=b.duration_s,
+    )
     return folder
 
 
@@ -242,12 +259,11 @@ def suite_text(bases: list[Base]) -> str:
         "",
     ]
     for b in bases:
-        seeds, scales = SUITE_EXPANSION[b.loc.category]
         lines += [
             "[[scenarios]]",
             f'path = "../{b.name}"',
-            f"seeds = [{', '.join(str(s) for s in seeds)}]",
-            f"traffic_scales = [{', '.join(f'{x:g}' if x != int(x) else f'{x:.1f}' for x in scales)}]",
+            f"seeds = [{', '.join(str(s) for s in b.seeds)}]",
+            f"traffic_scales = [{', '.join(f'{x:.1f}' for x in SCALES)}]",
             "",
         ]
     return "\n".join(lines)
@@ -256,31 +272,153 @@ def suite_text(bases: list[Base]) -> str:
 def run_counts(bases: list[Base]) -> Counter[str]:
     c: Counter[str] = Counter()
     for b in bases:
-        seeds, scales = SUITE_EXPANSION[b.loc.category]
-        c[b.loc.category] += len(seeds) * len(scales)
+        c[b.loc.category] += len(b.seeds) * len(SCALES)
     return c
 
 
 def table(bases: list[Base]) -> list[str]:
     rows = [f"{'scenario':24} {'network':10} {'category':12} {'route m':>7} {'dur s':>5}  location"]
     for b in bases:
-        rows.append(f"{b.name:24} {b.loc.network:10} {b.loc.category:12} {b.loc.driving_length_m:7.0f} "
-                    f"{b.duration_s:5.0f}  {b.loc.description}")
+        rows.append(
+            f"{b.name:24} {b.loc.network:10} {b.loc.category:12} {b.loc.driving_length_m:7.0f} "
+            f"{b.duration_s:5.0f}  {b.loc.description}"
+        )
     return rows
+
+
+@dataclass(frozen=True)
+class Drive:
+    """One calibration run: SUMO's own driver on a base at (seed, scale)."""
+
+    seed: int
+    scale: float
+    ok: bool
+    sim_time_s: float
+    reason: str
+
+
+def _drive_base(args: tuple[str, str]) -> tuple[str, list[Drive]]:
+    """Worker: all calibration runs of one base (one libsumo simulation at a time per process)."""
+    import tempfile
+
+    from runner.loop import run_scenario
+    from sumo_scenarios.manifest import load_manifest
+
+    name, manifest = args
+    sc = load_manifest(manifest)
+    drives = []
+    for seed in CALIBRATION_SEEDS:
+        for scale in SCALES:
+            with tempfile.TemporaryDirectory() as tmp:
+                o = run_scenario(sc, "sumo", seed, Path(tmp), traffic_scale=scale)
+            ok = o.goal_reached and not o.collision_events
+            drives.append(Drive(seed, scale, ok, o.sim_time_s, "goal" if ok else f"{o.status}: {o.reason}"))
+    return name, drives
+
+
+def drive_all(bases: list[Base], root: Path, workers: int = 2) -> dict[str, list[Drive]]:
+    """Every base at every CALIBRATION_SEEDS x SCALES with runner.loop's variant `sumo`, with the
+    manifest's duration_s (DURATION_S), in `workers` processes. ok = goal reached and no
+    collision (SUMO's or the runner's box check). The runner (libsumo) is imported in the
+    workers only: the rest of this module needs only sumolib."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    jobs = [(b.name, str(root / b.name / "scenario.toml")) for b in bases]
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        return dict(pool.map(_drive_base, jobs))
+
+
+def passes(drives: list[Drive], k: int) -> bool:
+    return all(d.ok for d in drives if d.seed in CALIBRATION_SEEDS[:k])
+
+
+def choose_seeds(bases: list[Base], drives: dict[str, list[Drive]]) -> dict[str, int]:
+    """Seeds per category (k of CALIBRATION_SEEDS): every category >= MIN_RUNS_PER_CATEGORY runs,
+    the total in SUITE_RUNS, as balanced across categories as possible; a base is kept only if
+    all its runs at those seeds passed."""
+    import itertools
+
+    cats = sorted({b.loc.category for b in bases})
+    runs_at = {
+        c: {
+            k: len(SCALES) * k * sum(1 for b in bases if b.loc.category == c and passes(drives[b.name], k))
+            for k in range(1, len(CALIBRATION_SEEDS) + 1)
+        }
+        for c in cats
+    }
+    best: tuple[float, dict[str, int]] | None = None
+    for ks in itertools.product(range(1, len(CALIBRATION_SEEDS) + 1), repeat=len(cats)):
+        runs = [runs_at[c][k] for c, k in zip(cats, ks)]
+        if min(runs) < MIN_RUNS_PER_CATEGORY or not SUITE_RUNS[0] <= sum(runs) <= SUITE_RUNS[1]:
+            continue
+        spread = max(runs) - min(runs) - 0.01 * sum(runs)
+        if best is None or spread < best[0]:
+            best = (spread, dict(zip(cats, ks)))
+    if best is None:
+        raise SystemExit(
+            f"no seed choice gives {SUITE_RUNS} runs with >= {MIN_RUNS_PER_CATEGORY} per category: "
+            f"{runs_at}; add locations to PLAN"
+        )
+    return best[1]
+
+
+def calibrate(bases: list[Base], root: Path, log: list[str], workers: int = 2) -> list[Base]:
+    """Drive all calibration runs, choose the seeds, drop bases that failed at any of those seeds."""
+    import dataclasses
+
+    drives = drive_all(bases, root, workers)
+    ks = choose_seeds(bases, drives)
+    kept: list[Base] = []
+    for b in bases:
+        k = ks[b.loc.category]
+        mine = [d for d in drives[b.name] if d.seed in CALIBRATION_SEEDS[:k]]
+        bad = [d for d in mine if not d.ok]
+        if bad:
+            d = bad[0]
+            log.append(f"{b.name}: removed (seed {d.seed} x{d.scale:g}: {d.reason})")
+            continue
+        worst = max(d.sim_time_s for d in mine)
+        log.append(
+            f"{b.name}: SUMO's driver reaches the goal in all {len(mine)} runs "
+            f"(slowest {worst:.1f} s of {b.duration_s:.0f} s)"
+        )
+        kept.append(dataclasses.replace(b, seeds=CALIBRATION_SEEDS[:k]))
+    return kept
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--dry-run", action="store_true", help="print the table, write nothing")
     ap.add_argument("--out", default=str(PACKAGE_DIR), help="where the scenario folders go")
+    ap.add_argument(
+        "--no-calibrate",
+        action="store_true",
+        help="skip driving every run with SUMO's driver (faster; durations are estimates)",
+    )
+    ap.add_argument("--workers", type=int, default=2, help="processes for the calibration runs")
     args = ap.parse_args(argv)
     bases = plan_bases()
+    root = Path(args.out)
+    if not args.dry_run and not args.no_calibrate:
+        for b in bases:
+            write_base(b, root)
+        log: list[str] = []
+        bases = calibrate(bases, root, log, args.workers)
+        print("\n".join(log))
+        (root / "suites").mkdir(exist_ok=True)
+        (root / "suites" / "default.calibration.txt").write_text(
+            "# python -m sumo_scenarios.build_suite: every suite run driven by SUMO's own driver (variant sumo)\n"
+            + "\n".join(log)
+            + "\n",
+            encoding="utf-8",
+        )
     print("\n".join(table(bases)))
     counts = run_counts(bases)
     print("runs per category:", dict(counts), "total", sum(counts.values()))
     if args.dry_run:
         return 0
-    root = Path(args.out)
     for old in root.glob("*/scenario.toml"):  # regenerate: drop folders written by an earlier run
         if old.read_text(encoding="utf-8").startswith("# generated by sumo_scenarios/build_suite.py"):
             shutil.rmtree(old.parent)
