@@ -100,9 +100,19 @@ def area_edges(net: Any, ego_route: tuple[str, ...], radius_m: float) -> list[An
     return out
 
 
+def _passenger_successors(edge: Any) -> list[Any]:
+    """Edges reachable from `edge` by a connection whose both lanes allow passenger cars
+    (an edge-level successor may be reachable only over a bicycle or bus lane)."""
+    out = []
+    for to_edge, conns in edge.getOutgoing().items():
+        if any(c.getFromLane().allows(PASSENGER) and c.getToLane().allows(PASSENGER) for c in conns):
+            out.append(to_edge)
+    return out
+
+
 def _routes_through(area: list[Any], ego_route: tuple[str, ...], max_routes: int) -> list[tuple[str, ...]]:
     ids = {e.getID() for e in area}
-    succ = {e.getID(): sorted(o.getID() for o in e.getOutgoing() if o.getID() in ids) for e in area}
+    succ = {e.getID(): sorted(o.getID() for o in _passenger_successors(e) if o.getID() in ids) for e in area}
     has_pred = {o for outs in succ.values() for o in outs}
     length = {e.getID(): float(e.getLength()) for e in area}
     entries = sorted(i for i in ids if i not in has_pred)
@@ -175,7 +185,7 @@ def plan_traffic(
         int(scenario.ego.depart_lane),
         float(scenario.ego.depart_pos_m),
     )
-    for eid in sorted(on_edge):
+    for eid in sorted(on_edge if q_vph > 0 else ()):  # no demand, no initial population
         edge = net.getEdge(eid)
         suffixes = sorted(set(on_edge[eid]))
         for lane in edge.getLanes():
@@ -184,7 +194,11 @@ def plan_traffic(
             fits = [
                 r
                 for r in suffixes
-                if len(r) == 1 or any(c.getToLane().getEdge().getID() == r[1] for c in lane.getOutgoing())
+                if len(r) == 1
+                or any(
+                    c.getToLane().getEdge().getID() == r[1] and c.getToLane().allows(PASSENGER)
+                    for c in lane.getOutgoing()
+                )
             ]
             if not fits:
                 continue

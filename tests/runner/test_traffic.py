@@ -82,3 +82,33 @@ def test_generated_traffic_loads_and_meets_the_ego(cross_net: Path, tmp_path: Pa
     assert len(seen) > 40
     assert met >= 5  # vehicles within 100 m of the ego at some step
     assert "Error" not in log.read_text()
+
+
+INGOLSTADT_NET = Path(__file__).resolve().parents[2] / "sumo_scenarios/networks/ingolstadt/ingolstadt.net.xml.gz"
+INGOLSTADT_ROUTE = ("29119849#1", "29119850", "29119850.76", "gneE12", "54169280#0", "54169280#1", "54169280#2")
+
+
+@pytest.mark.sumo
+def test_routes_never_use_lanes_cars_may_not_drive(tmp_path: Path) -> None:
+    """Ingolstadt has bicycle-only lanes and connections: every generated route must be drivable
+    by a passenger car, and SUMO must insert every generated vehicle (it stops the simulation with
+    'has no valid route' otherwise)."""
+    sc = make_scenario(INGOLSTADT_NET, INGOLSTADT_ROUTE, duration=30.0, vph=1500.0)
+    from sumo_scenarios.network import load_network, route_problems
+
+    net = load_network(INGOLSTADT_NET)
+    for seed in (1, 2, 3):
+        plan = plan_traffic(sc, seed=seed)
+        assert plan.vehicles
+        for r in plan.routes:
+            assert route_problems(net, r) == [], r
+    routes = write_traffic_routes(sc, tmp_path / "bg.rou.xml", seed=2)
+    with SumoSim(SumoConfig(INGOLSTADT_NET, (routes,), seed=2)) as sim:
+        for _ in range(50):
+            sim.step()
+        assert len(sim.vehicle_ids()) > 0
+
+
+def test_no_demand_means_no_vehicles(cross_net: Path) -> None:
+    plan = plan_traffic(make_scenario(cross_net, ("WC", "CE"), duration=60.0, vph=0.0), seed=1)
+    assert plan.vehicles == ()
