@@ -147,6 +147,14 @@ def make_root(sc: Scene) -> Node:
     lst = sc.occ[sc.lane0][0]
     e0 = _leader(lst, sc.s0_m) if lst else None
     sc.terminal_check = _can_stop(e0, sc.s0_m, sc.v0_mps, sc)
+    # The root acceleration is clamped to the range of the acceleration targets: beyond it (the
+    # fallback's emergency braking at -8 m/s^2, a stop) no target passes the 1.9 rule, the
+    # search is empty and the fallback would stick; the plan then starts with the step to the
+    # range (the trajectory planner smooths it).
+    targets = sc.params.accel_targets_mps2
+    a_lo, a_hi = min(targets), max(targets)
+    a0 = 0.0 if sc.v0_mps <= 0.0 and sc.a0_mps2 < 0.0 else sc.a0_mps2  # at rest braking ends
+    a0 = a_lo if a0 < a_lo else (a_hi if a0 > a_hi else a0)
     return Node(
         0,
         sc.s0_m,
@@ -154,7 +162,7 @@ def make_root(sc: Scene) -> Node:
         sc.theta0_rad,
         sc.kappa0_1pm,
         sc.v0_mps,
-        sc.a0_mps2,
+        a0,
         sc.lane0,
         sc.lane0,
         lc,
@@ -218,7 +226,7 @@ def _can_stop(e: Entry | None, s: float, v: float, sc) -> bool:
     p = sc.params
     if e is None or not sc.terminal_check:
         return True
-    room = e.rear_m - s - p.gap_front_m
+    room = e.rear_m - s - p.gap_front_m - p.gap_front_time_s * v
     need = v * v / (2.0 * p.terminal_decel_mps2)
     if e.kind == VEHICLE and p.accel_uncertainty_mps2 > 0.0:
         vl = e.v_lo_mps if e.v_lo_mps > 0.0 else 0.0
@@ -262,7 +270,8 @@ def _keep_child(node: Node, sc: Scene, ss, vs, as_, jerk_sq: float, label: str) 
     # the end sample first: most rejections happen there
     s, v = ss[-1], vs[-1]
     lst = lists[j0 + n]
-    e_end = _check(lst, s, s - L - g_rear, s + g_front, True) if lst else None
+    g_tv = p.gap_front_time_s
+    e_end = _check(lst, s, s - L - g_rear, s + g_front + g_tv * v, True) if lst else None
     if e_end is _COLLIDE or not _can_stop(e_end, s, v, sc):
         return None
     seg = sc.band_at(band, s)
@@ -281,7 +290,7 @@ def _keep_child(node: Node, sc: Scene, ss, vs, as_, jerk_sq: float, label: str) 
             return None
         lst = lists[j]
         if lst:
-            e = e_end if m == n - 1 else _check(lst, s, s - L - g_rear, s + g_front, True)
+            e = e_end if m == n - 1 else _check(lst, s, s - L - g_rear, s + g_front + g_tv * v, True)
             if e is _COLLIDE:
                 return None
             if e is not None:
@@ -404,7 +413,7 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
         j += 1
         if sc.band_at(target, s) is None:
             return None
-        lo, hi = s - L - g_rear, s + g_front
+        lo, hi = s - L - g_rear, s + g_front + p.gap_front_time_s * v
         in_o = same or abs(d - d_o) < thr
         in_t = (not same) and abs(d - d_t) < thr
         e1 = _check(lists_o[j], s, lo, hi, True) if in_o and lists_o[j] else None

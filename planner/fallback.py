@@ -36,7 +36,9 @@ class FallbackParams:
     max_decel_mps2 [m/s^2]: emergency braking (about the tyre limit on dry asphalt);
     jerk_mps3 [m/s^3]: jerk to build up emergency braking (10: full braking within ~0.8 s,
     typical of brake-assist systems); horizon_s [s] and step_s [s]: the sampled trajectory;
-    standstill_gap_m [m]: comfortable braking must stop this far before the obstacle."""
+    standstill_gap_m [m]: comfortable braking must stop this far before the obstacle (more than
+    the planner's standstill gap PlannerParams.gap_front_m, so that the next cycle can plan from
+    the stop instead of falling back again)."""
 
     comfort_decel_mps2: float = 3.0
     max_decel_mps2: float = 8.0
@@ -44,7 +46,7 @@ class FallbackParams:
     horizon_s: float = 10.0
     step_s: float = 0.1
     comfort_jerk_mps3: float = 3.0
-    standstill_gap_m: float = 1.0
+    standstill_gap_m: float = 1.5
 
 
 def braking_phases(

@@ -63,7 +63,13 @@ class PlannerParams:
     lane_change_min_speed_mps: float = 1.0  # lane changes start only at least this fast [m/s]
     lane_center_snap_m: float = 0.3  # root |d - d_center| below this counts as lane keeping [m]
     # Safety margins (collision checks against every prediction).
-    gap_front_m: float = 2.0  # min. bumper gap to a vehicle / virtual obstacle ahead [m]
+    # Min. bumper gap to a vehicle / virtual obstacle ahead: gap_front_m + gap_front_time_s * v
+    # (v the ego's speed at the checked sample). At standstill only gap_front_m: a speed-independent
+    # 2 m made every cycle "no_solution" once the ego had come to rest (IDM, SUMO leader stopping,
+    # fallback) closer than 2 m behind a standing leader -- standing still itself was a
+    # "collision". The speed term keeps ~2 m at 10 m/s. h_all uses gap_front_m (a lower bound).
+    gap_front_m: float = 1.0  # [m]
+    gap_front_time_s: float = 0.1  # [s]
     gap_rear_m: float = 1.0  # min. gap behind the ego's rear to a vehicle it pulls in front of [m]
     lat_margin_m: float = 0.3  # lateral margin added to the half widths [m]
     terminal_decel_mps2: float = 3.0  # every node can stop behind its leader's worst case with this [m/s^2]
