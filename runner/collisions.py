@@ -4,6 +4,11 @@ SUMO's own collision report lags (a side-swipe is reported ~0.5 s after the boxe
 the runner checks the ego's box against every other vehicle's box itself each step.
 Frame and heading follow planner/types.py: x east, y north, heading in radians (0 = +x, CCW).
 A vehicle's reference point is its FRONT BUMPER centre; `box_from_front` converts.
+
+Boxes are drawn in 2-D, but roads are not: two vehicles on an overpass and the road below it
+overlap in plan view without being able to touch. `can_meet` is the topological filter the
+runner applies first: vehicles can touch only if their positions share a junction node (same
+edge, edges into / out of the same junction, or that junction's internal lanes).
 """
 
 from __future__ import annotations
@@ -43,6 +48,19 @@ def box_from_front(x: float, y: float, heading_rad: float, length_m: float, widt
     return Box(
         x - half * math.cos(heading_rad), y - half * math.sin(heading_rad), heading_rad, length_m, width_m
     )
+
+
+def can_meet(junctions_a: frozenset[str] | None, junctions_b: frozenset[str] | None) -> bool:
+    """Whether two vehicles can physically touch, from the junction nodes their positions touch.
+
+    Each argument is the set of junctions of the edge(s) under a vehicle's box ({from, to} of a
+    normal edge, {junction} of an internal lane), or None if unknown. They can meet iff the sets
+    intersect; unknown topology counts as "can meet" (the check must not miss a crash). Edges
+    crossing at different levels (overpass) share no node.
+    """
+    if junctions_a is None or junctions_b is None:
+        return True
+    return not junctions_a.isdisjoint(junctions_b)
 
 
 def boxes_overlap(a: Box, b: Box) -> bool:

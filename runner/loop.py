@@ -11,7 +11,13 @@ One run = one scenario, one variant, one seed:
 - background vehicles get the paper's random acceleration each step (runner.sumo).
 - the run ends at the goal (within `GOAL_TOLERANCE_M` of the route end, or SUMO removed the
   ego on arrival), at `duration_s` (status ok, goal not reached), or at the first collision of the
-  ego: SUMO's getCollisions OR the oriented-box check (runner.collisions) against every vehicle.
+  ego: SUMO's getCollisions OR the oriented-box check (runner.collisions) against every vehicle
+  whose position shares a junction node with the ego's (`geometric_hits`). On that step the trace
+  records the other vehicle's state (other_* columns, runner.metrics).
+- per planning cycle the trace records the plan's cost terms and fallback reason; two sidecar
+  tables feed the report's Figure 3 (`write_steps` writes them next to the trace):
+  `others` (vehicles within OTHERS_RANGE_M of the ego every OTHERS_PERIOD_S) and `plans`
+  (the planned trajectory of one cycle per PLANS_PERIOD_S, every PLAN_POINT_STRIDE-th sample).
   A planner/observer/SUMO failure ends the run with status `error` and the reason.
 """
 
@@ -28,8 +34,8 @@ import numpy as np
 import pandas as pd
 
 from planner.types import Trajectory
-from runner.collisions import Box, box_from_front, boxes_overlap
-from runner.metrics import STEP_COLUMNS
+from runner.collisions import Box, box_from_front, boxes_overlap, can_meet
+from runner.metrics import COST_TERM_COLUMNS, OTHER_COLUMNS, TRACE_COLUMNS
 from runner.observe import Observer, OffRouteError
 from runner.sumo import EGO_ID, CollisionEvent, SumoConfig, SumoError, SumoSim, VehicleState
 from runner.traffic import write_traffic_routes
@@ -43,6 +49,13 @@ LEADER_RANGE_M = 150.0
 BACKGROUND_TRACKING_GAIN_1PS = 0.5
 # The oriented-box check ignores overlaps shallower than this on each side (see geometric_hits).
 GEOMETRIC_MARGIN_M = 0.1
+# Figure-3 sidecars (runner.plots): surrounding vehicles and planned trajectories, thinned.
+OTHERS_RANGE_M = 80.0
+OTHERS_PERIOD_S = 0.5
+PLANS_PERIOD_S = 1.0
+PLAN_POINT_STRIDE = 3
+OTHERS_COLUMNS: tuple[str, ...] = ("t", "id", "x", "y", "heading", "v", "length", "width")
+PLANS_COLUMNS: tuple[str, ...] = ("t_plan", "t", "x", "y", "v")
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,7 +63,7 @@ class RunOutcome:
     scenario: str
     variant: str
     seed: int
-    steps: pd.DataFrame  # columns runner.metrics.STEP_COLUMNS, one row per simulation step
+    steps: pd.DataFrame  # columns runner.metrics.TRACE_COLUMNS, one row per simulation step
     status: str  # ok | collision | error  (timeouts are the batch's wall-clock limit)
     reason: str
     goal_reached: bool
@@ -60,7 +73,9 @@ class RunOutcome:
     desired_speed_mps: float
     wall_s: float
     collision_events: list[CollisionEvent] = field(default_factory=list)
-    background_collisions: int = 0  # SUMO collisions not involving the ego (should stay 0)
+    background_collisions: int = 0  # SUMO collisions not involving the ego (distinct pairs; should stay 0)
+    others: pd.DataFrame | None = None  # OTHERS_COLUMNS: vehicles near the ego every OTHERS_PERIOD_S
+    plans: pd.DataFrame | None = None  # PLANS_COLUMNS: t_plan = cycle start, t absolute [s]
 
 
 def planner_variants() -> tuple[str, ...]:
@@ -143,13 +158,41 @@ def _box(v: VehicleState, margin_m: float) -> Box:
     )
 
 
+def vehicle_junctions(sim: SumoSim, v: VehicleState) -> frozenset[str] | None:
+    """The junction nodes a vehicle's box touches (None if unknown: the check then counts it).
+
+    The nodes of its current edge ({from, to}, or {junction} on an internal lane) plus, when its
+    rear reaches back past the start of its lane (lane position < length), the nodes of the
+    normal route edge before (short edges inside junction clusters).
+    """
+    if not v.road_id:
+        return None
+    try:
+        nodes = sim.edge_junctions(v.road_id)
+        if v.lane_pos_m < v.length_m:
+            route = sim.route(v.id)
+            # on an internal lane the route index is still the edge just left
+            prev = v.route_index if v.road_id.startswith(":") else v.route_index - 1
+            if 0 <= prev < len(route) and route[prev] != v.road_id:
+                nodes = nodes | sim.edge_junctions(route[prev])
+    except SumoError:
+        return None
+    return nodes
+
+
 def geometric_hits(sim: SumoSim, ego: VehicleState, margin_m: float = GEOMETRIC_MARGIN_M) -> list[str]:
     """Vehicles whose oriented box overlaps the ego's (front bumper -> box centre), all of them.
 
-    Each box is shrunk by `margin_m` on every side first: on SUMO's junction-internal lanes two
-    vehicles on non-conflicting lanes can be drawn a few cm into each other (measured: 5-10 cm
-    between opposing left turns in a Helsinki cluster junction, where SUMO reports nothing).
-    A real crash penetrates far more within one 0.1 s step.
+    Two filters keep drawing artefacts out (measured on the default suite with SUMO's driver):
+    - topology (runner.collisions.can_meet): an overlap counts only if the two positions share a
+      junction node (`vehicle_junctions`). Roads crossing at different levels share none: on
+      a10kw the motorway edge 4054057 and the primary road 308396219 below it overlap by
+      0.25 m in plan view (a10kw_onramp_2 x1.5 seed 2, t=13.8 s, before this filter a "collision").
+    - margin: each box is shrunk by `margin_m` on every side first (an overlap must be about
+      2 * margin_m deep). Two vehicles side by side on adjacent lanes of one edge are drawn a few
+      cm into each other where the lane shape kinks (3.5 cm on a10kw roundabout edge 253109042,
+      three suite runs); on junction-internal lanes SUMO draws opposing left turns 5-10 cm into
+      each other. A real crash penetrates far more within one 0.1 s step.
     """
     ids, xy = sim.positions()
     if not ids:
@@ -157,12 +200,18 @@ def geometric_hits(sim: SumoSim, ego: VehicleState, margin_m: float = GEOMETRIC_
     reach = ego.length_m + 20.0  # longer than any passenger car / truck half-diagonal sum
     near = np.nonzero((xy[:, 0] - ego.x_m) ** 2 + (xy[:, 1] - ego.y_m) ** 2 <= reach * reach)[0]
     eb = _box(ego, margin_m)
+    ego_nodes: list[frozenset[str] | None] = []  # computed on the first overlap only
     hits = []
     for j in near:
         vid = ids[int(j)]
         if vid == EGO_ID:
             continue
-        if boxes_overlap(eb, _box(sim.vehicle(vid), margin_m)):
+        other = sim.vehicle(vid)
+        if not boxes_overlap(eb, _box(other, margin_m)):
+            continue
+        if not ego_nodes:
+            ego_nodes.append(vehicle_junctions(sim, ego))
+        if can_meet(ego_nodes[0], vehicle_junctions(sim, other)):
             hits.append(vid)
     return hits
 
@@ -243,7 +292,10 @@ def run_scenario(
     rows: list[dict[str, Any]] = []
     events: list[CollisionEvent] = []
     status, reason, goal = "ok", "duration reached", False
-    background = 0
+    background_pairs: set[tuple[str, str]] = set()
+    others_rows: list[tuple[Any, ...]] = []
+    plans_rows: list[tuple[float, ...]] = []
+    t_plan_recorded = -math.inf
     observer = Observer(scenario.network, tuple(ego_spec.route), ego_spec.desired_speed_mps)
     progress = 0.0
     try:
@@ -263,6 +315,7 @@ def run_scenario(
             progress = observer.progress_m(*observer.locate(ego))
             row = _row(sim, ego, a_cmd, 0.0, progress, 0.0, [], [])
             rows.append(row)
+            _record_others(sim, ego, others_rows)
             while True:
                 now = sim.time_s()
                 if now >= scenario.duration_s - 1e-9:
@@ -286,7 +339,12 @@ def run_scenario(
                             nodes_generated=res.nodes_generated,
                             fallback=int(bool(res.fallback)),
                             plan_cost=float(res.cost),
+                            fallback_reason=str(res.reason or ""),
+                            **_cost_terms(res),
                         )
+                        if now - t_plan_recorded >= PLANS_PERIOD_S - 1e-6:
+                            t_plan_recorded = now
+                            _record_plan(now, traj, plans_rows)
                     x, y, h, v, a_cmd = sample_trajectory(traj, now + STEP_LENGTH_S - t_plan)
                     if not all(math.isfinite(q) for q in (x, y, h, v, a_cmd)):
                         status, reason = "error", f"planner trajectory not finite at t={now:.1f} s"
@@ -320,11 +378,14 @@ def run_scenario(
                     if EGO_ID in (c.collider, c.victim):
                         sumo_hits.append(c)
                     else:
-                        background += 1
+                        background_pairs.add((c.collider, c.victim))
                 geo = geometric_hits(sim, ego)
                 row = _row(sim, ego, a, jerk, progress, yaw_rate, sumo_hits, geo)
                 row.update(plan_fig)
+                if sumo_hits or geo:
+                    row.update(_other_state(sim, sumo_hits, geo))
                 rows.append(row)
+                _record_others(sim, ego, others_rows)
                 if sumo_hits or geo:
                     events.extend(sumo_hits)
                     t = sim.time_s()
@@ -352,9 +413,11 @@ def run_scenario(
         (work / "traceback.txt").write_text(traceback.format_exc())
         status, reason = "error", f"{type(e).__name__}: {e} (traceback in {work / 'traceback.txt'})"
         sim_time = rows[-1]["t"] if rows else 0.0
-    steps = pd.DataFrame(rows, columns=list(STEP_COLUMNS))
+    steps = pd.DataFrame(rows, columns=list(TRACE_COLUMNS))
     for col in ("planned", "fallback", "collisions", "collisions_geometric"):
         steps[col] = steps[col].fillna(0).astype(int)
+    for col in ("fallback_reason", "other_id", "other_lane"):
+        steps[col] = steps[col].fillna("").astype(str)
     return RunOutcome(
         scenario=name,
         variant=variant,
@@ -369,7 +432,9 @@ def run_scenario(
         desired_speed_mps=float(ego_spec.desired_speed_mps),
         wall_s=time.perf_counter() - wall0,
         collision_events=events,
-        background_collisions=background,
+        background_collisions=len(background_pairs),
+        others=pd.DataFrame(others_rows, columns=list(OTHERS_COLUMNS)),
+        plans=pd.DataFrame(plans_rows, columns=list(PLANS_COLUMNS)),
     )
 
 
@@ -405,15 +470,89 @@ def _row(
         nodes_generated=math.nan,
         fallback=0,
         plan_cost=math.nan,
+        fallback_reason="",
+        **dict.fromkeys(COST_TERM_COLUMNS, math.nan),
+        **{c: ("" if c in ("other_id", "other_lane") else math.nan) for c in OTHER_COLUMNS},
     )
 
 
+def _cost_terms(res: Any) -> dict[str, float]:
+    """The plan's cost terms as trace columns cost_<term> (NaN where the result has none)."""
+    terms = getattr(res, "cost_terms", None)
+    return {c: float(getattr(terms, c[len("cost_") :], math.nan)) for c in COST_TERM_COLUMNS}
+
+
+def _other_state(sim: SumoSim, sumo_hits: list[CollisionEvent], geo: list[str]) -> dict[str, Any]:
+    """other_* columns of a collision step: SUMO's first collider/victim, else the first box partner."""
+    oid = next((c.victim if c.collider == EGO_ID else c.collider for c in sumo_hits), geo[0] if geo else "")
+    out: dict[str, Any] = {"other_id": oid}
+    if oid and sim.has_vehicle(oid):
+        o = sim.vehicle(oid)
+        out.update(
+            other_x=o.x_m,
+            other_y=o.y_m,
+            other_heading=o.heading_rad,
+            other_v=o.v_mps,
+            other_length=o.length_m,
+            other_width=o.width_m,
+            other_lane=o.lane_id,
+        )
+    return out
+
+
+def _record_others(sim: SumoSim, ego: VehicleState, out: list[tuple[Any, ...]]) -> None:
+    """Append the vehicles within OTHERS_RANGE_M of the ego, on steps at multiples of OTHERS_PERIOD_S."""
+    t = round(sim.time_s(), 6)
+    k = t / OTHERS_PERIOD_S
+    if abs(k - round(k)) > 1e-6:
+        return
+    ids, xy = sim.positions()
+    if not ids:
+        return
+    near = np.nonzero((xy[:, 0] - ego.x_m) ** 2 + (xy[:, 1] - ego.y_m) ** 2 <= OTHERS_RANGE_M**2)[0]
+    for j in near:
+        vid = ids[int(j)]
+        if vid == EGO_ID:
+            continue
+        o = sim.vehicle(vid)
+        out.append((t, vid, o.x_m, o.y_m, o.heading_rad, o.v_mps, o.length_m, o.width_m))
+
+
+def _record_plan(t_plan: float, traj: Trajectory, out: list[tuple[float, ...]]) -> None:
+    """Append every PLAN_POINT_STRIDE-th sample (and the last) of a planned trajectory, absolute t."""
+    n = len(traj.t_s)
+    for i in sorted({*range(0, n, PLAN_POINT_STRIDE), n - 1} if n else set()):
+        out.append(
+            (
+                round(t_plan, 6),
+                round(t_plan + float(traj.t_s[i]), 6),
+                float(traj.x_m[i]),
+                float(traj.y_m[i]),
+                float(traj.v_mps[i]),
+            )
+        )
+
+
 def write_steps(outcome: RunOutcome, path: Path) -> Path:
-    """Write the step trace as CSV (columns runner.metrics.STEP_COLUMNS)."""
+    """Write the step trace as CSV (columns runner.metrics.TRACE_COLUMNS) and, next to it, the
+    Figure-3 sidecars `<stem>.others.csv` and `<stem>.plans.csv` (runner.plots reads them;
+    header only when the run has none, e.g. no plans for the sumo variant)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     outcome.steps.to_csv(path, index=False)
+    for suffix, df, cols in (
+        (".others.csv", outcome.others, OTHERS_COLUMNS),
+        (".plans.csv", outcome.plans, PLANS_COLUMNS),
+    ):
+        side = df if df is not None else pd.DataFrame(columns=list(cols))
+        side.to_csv(sidecar_file(path, suffix), index=False)
     return path
+
+
+def sidecar_file(steps_path: Path, suffix: str) -> Path:
+    """`steps/<stem><suffix>` next to a trace (suffix ".others.csv" / ".plans.csv")."""
+    p = Path(steps_path)
+    return p.with_name(p.stem + suffix)
 
 
 def steps_file(out_dir: Path, run_name: str, seed: int, variant: str) -> Path:

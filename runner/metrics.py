@@ -25,6 +25,18 @@ Trace columns (`STEP_COLUMNS`, one row per simulation step of the driven ego):
     nodes_generated    A* nodes generated                 (NaN when planned == 0)
     fallback           1 if the plan was the fallback     (0 when planned == 0)
     plan_cost          optimal cost of the plan           (NaN when planned == 0)
+
+Extra trace columns (`EXTRA_STEP_COLUMNS`, after those; a run's file has `TRACE_COLUMNS`):
+    cost_following, cost_courtesy, cost_velocity, cost_acceleration, cost_jerk, cost_lane_change
+                       the plan's weighted cost terms (PlanResult.cost_terms; NaN when planned == 0)
+    fallback_reason    PlanResult.reason of the cycle: why the fallback was used ("" otherwise and
+                       when planned == 0)
+    other_id, other_x, other_y, other_heading, other_v, other_length, other_width, other_lane
+                       on a step where a collision is detected: the other vehicle (SUMO's
+                       collider/victim of the ego, else the first box partner), front bumper,
+                       heading [rad], speed, size [m], lane; ""/NaN on every other step
+                       (runner.checks reads them under its prefix "other_")
+`STEP_COLUMNS` stays the core that every trace and consumer has.
 """
 
 from __future__ import annotations
@@ -58,6 +70,27 @@ STEP_COLUMNS: tuple[str, ...] = (
     "fallback",
     "plan_cost",
 )
+
+COST_TERM_COLUMNS: tuple[str, ...] = (
+    "cost_following",
+    "cost_courtesy",
+    "cost_velocity",
+    "cost_acceleration",
+    "cost_jerk",
+    "cost_lane_change",
+)
+OTHER_COLUMNS: tuple[str, ...] = (
+    "other_id",
+    "other_x",
+    "other_y",
+    "other_heading",
+    "other_v",
+    "other_length",
+    "other_width",
+    "other_lane",
+)
+EXTRA_STEP_COLUMNS: tuple[str, ...] = (*COST_TERM_COLUMNS, "fallback_reason", *OTHER_COLUMNS)
+TRACE_COLUMNS: tuple[str, ...] = (*STEP_COLUMNS, *EXTRA_STEP_COLUMNS)
 
 # DESIGN.md "Results (CSV)", in this order; extra columns only after them.
 RUNS_COLUMNS: tuple[str, ...] = (
@@ -94,6 +127,7 @@ RUNS_COLUMNS: tuple[str, ...] = (
     "cost_mean",
     "nodes_generated_mean",
     "n_steps",
+    "background_collisions",  # SUMO collisions between background vehicles in the run
 )
 # The columns DESIGN.md fixes; a runs.csv must start with them (extras may differ between versions).
 DESIGN_RUNS_COLUMNS: tuple[str, ...] = RUNS_COLUMNS[: RUNS_COLUMNS.index("wall_s") + 1]
@@ -291,6 +325,7 @@ def run_row(
         goal_reached=bool(outcome.goal_reached),
         route_length_m=float(getattr(outcome, "route_length_m", NAN)),
         desired_speed_mps=float(outcome.desired_speed_mps),
+        background_collisions=int(getattr(outcome, "background_collisions", 0)),
     )
     return {k: row[k] for k in RUNS_COLUMNS}
 

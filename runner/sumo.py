@@ -352,6 +352,32 @@ class SumoSim:
             self._tls_cache[tls_id] = s
         return s
 
+    def edge_junctions(self, edge_id: str) -> frozenset[str]:
+        """The junctions an edge touches: {from, to} of a normal edge, {junction} of an internal
+        one (":<junction>_<i>"). Network topology, cached for the simulation's lifetime."""
+        cache = self.__dict__.setdefault("_edge_junctions", {})
+        got = cache.get(edge_id)
+        if got is None:
+            with self._sorted_errors(f"edge junctions({edge_id})"):
+                got = frozenset(
+                    (str(self._api.edge.getFromJunction(edge_id)), str(self._api.edge.getToJunction(edge_id)))
+                )
+            cache[edge_id] = got
+        return got
+
+    def internal_foes(self, lane_id: str) -> frozenset[str]:
+        """The junction-internal lanes whose paths conflict with internal lane `lane_id`
+        (lane.getInternalFoes); empty for a normal lane. Cached."""
+        cache = self.__dict__.setdefault("_internal_foes", {})
+        got = cache.get(lane_id)
+        if got is None:
+            got = frozenset()
+            if lane_id.startswith(":"):
+                with self._sorted_errors(f"getInternalFoes({lane_id})"):
+                    got = frozenset(str(x) for x in self._api.lane.getInternalFoes(lane_id))
+            cache[lane_id] = got
+        return got
+
     def collisions(self) -> list[CollisionEvent]:
         """Collisions SUMO detected in the last step."""
         with self._sorted_errors("getCollisions"):

@@ -151,3 +151,14 @@ def test_colliding_ids_min_penetration_ignores_shallow_overlaps():
     others = [("shallow", car(0, 1.97, 0)), ("deep", car(4.0, 0, 0))]
     assert colliding_ids(ego, others) == ["shallow", "deep"]
     assert colliding_ids(ego, others, min_penetration_m=0.1) == ["deep"]
+
+
+def test_can_meet_needs_a_shared_junction_node():
+    from runner.collisions import can_meet
+
+    motorway, below = frozenset({"A", "B"}), frozenset({"C", "D"})  # crossing on an overpass
+    assert not can_meet(motorway, below)
+    assert can_meet(motorway, frozenset({"B", "E"}))  # edges into / out of junction B
+    assert can_meet(frozenset({"B"}), motorway)  # an internal lane of B and an edge into B
+    assert can_meet(frozenset({"B"}), frozenset({"B"}))  # two internal lanes of B
+    assert can_meet(None, below) and can_meet(motorway, None)  # unknown topology: counted

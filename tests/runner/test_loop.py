@@ -10,8 +10,18 @@ import pandas as pd
 import pytest
 
 from planner.types import Trajectory
-from runner.loop import run_scenario, sample_trajectory, steps_file, write_steps
-from runner.metrics import STEP_COLUMNS
+from runner.loop import (
+    OTHERS_COLUMNS,
+    OTHERS_RANGE_M,
+    PLANS_COLUMNS,
+    geometric_hits,
+    run_scenario,
+    sample_trajectory,
+    sidecar_file,
+    steps_file,
+    write_steps,
+)
+from runner.metrics import COST_TERM_COLUMNS, OTHER_COLUMNS, STEP_COLUMNS, TRACE_COLUMNS, run_row
 from tests.runner.conftest import A10_ROUNDABOUT_ROUTE, PathFollower, make_scenario, write_obstacle_routes
 
 pytestmark = pytest.mark.sumo
@@ -23,7 +33,8 @@ def test_sumo_variant_reaches_the_goal_and_writes_the_trace(cross_net: Path, tmp
     sc = make_scenario(cross_net, ("WC", "CE"), pos=10.0, speed=10.0, desired=12.0, duration=60.0)
     out = run_scenario(sc, "sumo", 1, tmp_path)
     assert out.status == "ok" and out.goal_reached and out.reason == "goal"
-    assert list(out.steps.columns) == list(STEP_COLUMNS)
+    assert list(out.steps.columns) == list(TRACE_COLUMNS)
+    assert list(TRACE_COLUMNS[: len(STEP_COLUMNS)]) == list(STEP_COLUMNS)
     assert out.progress_m == pytest.approx(out.route_length_m - 10.0, abs=5.0)
     assert out.steps["v"].max() == pytest.approx(12.0, abs=0.05)  # drives at the desired speed
     assert (out.steps["planned"] == 0).all()
@@ -31,7 +42,15 @@ def test_sumo_variant_reaches_the_goal_and_writes_the_trace(cross_net: Path, tmp
     path = write_steps(out, steps_file(tmp_path, "cross", 1, "sumo"))
     assert path.name == "cross__1__sumo.csv"
     back = pd.read_csv(path)
-    assert list(back.columns) == list(STEP_COLUMNS) and len(back) == len(out.steps)
+    assert list(back.columns) == list(TRACE_COLUMNS) and len(back) == len(out.steps)
+    # no planner, no collision: cost terms and the other vehicle's state are empty
+    assert back[[*COST_TERM_COLUMNS, *OTHER_COLUMNS]].isna().all().all()
+    # Figure-3 sidecars next to the trace (runner.plots looks for <stem>.others.csv / .plans.csv)
+    plans = pd.read_csv(sidecar_file(path, ".plans.csv"))
+    assert path.with_name("cross__1__sumo.plans.csv").is_file()
+    assert list(plans.columns) == list(PLANS_COLUMNS) and plans.empty
+    others = pd.read_csv(sidecar_file(path, ".others.csv"))
+    assert list(others.columns) == list(OTHERS_COLUMNS)
 
 
 def test_unknown_variant_is_a_clear_error(cross_net: Path, tmp_path: Path) -> None:
@@ -75,6 +94,18 @@ def test_crash_into_stopped_vehicle_ends_the_run_as_collision(cross_net: Path, t
     assert last["collisions_geometric"] >= 1
     assert any(e.source == "geometric" and e.victim == "obstacle" for e in out.collision_events)
     assert out.steps["x"].iloc[-1] == pytest.approx(115.0, abs=1.1)  # front bumper at the obstacle's rear
+    # the collision step records the obstacle's state (runner.checks classifies with it) ...
+    assert last["other_id"] == "obstacle" and last["other_lane"] == "WC_0"
+    assert last["other_x"] == pytest.approx(120.0, abs=0.2) and last["other_v"] == 0.0
+    assert (last["other_length"], last["other_width"]) == (5.0, 1.8)
+    assert abs(last["other_heading"]) < 0.01
+    assert out.steps["other_x"].iloc[:-1].isna().all() and (out.steps["other_id"].iloc[:-1] == "").all()
+    # ... so the at-fault class is decided from both states: the ego rear-ended a stopped car
+    from runner.checks import collision_events
+
+    path = write_steps(out, steps_file(tmp_path, "crash", 1, "follower"))
+    (ev,) = collision_events(pd.read_csv(path))
+    assert (ev.basis, ev.at_fault, ev.other_id) == ("other_state", "ego_rear_ends", "obstacle")
 
 
 def _same_traces(a: pd.DataFrame, b: pd.DataFrame) -> bool:
