@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -131,10 +132,17 @@ def test_same_seed_reproduces_the_trace_and_other_seeds_differ(a10_net: Path, tm
 
 def test_planner_runs_are_reproducible(cross_net: Path, tmp_path: Path) -> None:
     sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=20.0, speed=10.0, duration=15.0, vph=1500.0)
-    r1 = run_scenario(sc, "follower", 3, tmp_path / "a", planner=PathFollower(speed_mps=6.0))
-    r2 = run_scenario(sc, "follower", 3, tmp_path / "b", planner=PathFollower(speed_mps=6.0))
+    r1 = run_scenario(sc, "follower", 3, tmp_path / "a", planner=_CostlyFollower(speed_mps=6.0))
+    r2 = run_scenario(sc, "follower", 3, tmp_path / "b", planner=_CostlyFollower(speed_mps=6.0))
     assert _same_traces(r1.steps, r2.steps)
     assert r1.status == r2.status and r1.reason == r2.reason
+    assert r1.others is not None and len(r1.others) > 10 and r1.others.equals(r2.others)
+    assert r1.plans is not None and len(r1.plans) > 10 and r1.plans.equals(r2.plans)
+    row1, row2 = (run_row(r, "x", "c", 3, "follower") for r in (r1, r2))
+    from runner.metrics import NONDETERMINISTIC_COLUMNS
+
+    same = [k for k in row1 if k not in NONDETERMINISTIC_COLUMNS]
+    assert pd.Series({k: row1[k] for k in same}).equals(pd.Series({k: row2[k] for k in same}))
 
 
 def test_sample_trajectory_interpolates_and_extrapolates() -> None:
@@ -207,3 +215,139 @@ def test_ego_leaving_its_route_ends_the_run_as_error(cross_net: Path, tmp_path: 
     assert out.status == "error"
     assert "route" in out.reason
     assert out.steps["x"].iloc[-1] > 250.0  # it got past the junction centre first
+
+
+@pytest.fixture(scope="module")
+def overpass_net(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Road W->E (edge "WE") crossing road S->N (edge "SN") at (100, 0) with no shared node:
+    a grade-separated crossing, as netconvert leaves two edges that share no junction."""
+    import subprocess
+
+    import sumo
+
+    d = tmp_path_factory.mktemp("overpass")
+    (d / "n.nod.xml").write_text(
+        '<nodes><node id="W" x="0" y="0"/><node id="E" x="200" y="0"/>'
+        '<node id="S" x="100" y="-100"/><node id="N" x="100" y="100"/></nodes>'
+    )
+    (d / "e.edg.xml").write_text(
+        '<edges><edge id="WE" from="W" to="E" numLanes="1" speed="13.89"/>'
+        '<edge id="SN" from="S" to="N" numLanes="1" speed="13.89"/></edges>'
+    )
+    net = d / "overpass.net.xml"
+    subprocess.run(
+        [
+            str(Path(sumo.SUMO_HOME) / "bin" / "netconvert"),
+            "--node-files",
+            str(d / "n.nod.xml"),
+            "--edge-files",
+            str(d / "e.edg.xml"),
+            "--output-file",
+            str(net),
+            "--no-warnings",
+            "true",
+        ],
+        check=True,
+        capture_output=True,
+    )
+    return net
+
+
+def test_boxes_crossing_at_different_levels_are_no_collision(overpass_net: Path, tmp_path: Path) -> None:
+    from runner.collisions import box_from_front, penetration_m
+    from runner.sumo import EGO_ID, SumoConfig, SumoSim
+
+    routes = write_obstacle_routes(tmp_path / "below.rou.xml", ("SN",), 0, 103.0)  # parked under the bridge
+    with SumoSim(SumoConfig(overpass_net, (routes,), seed=1)) as sim:
+        for _ in range(100):
+            sim.step()
+            if sim.has_vehicle("obstacle") and sim.vehicle("obstacle").v_mps == 0.0:
+                break
+        # SUMO's driver keeps the ego on its lane (moveToXY would map it onto the road below)
+        sim.add_ego(("WE",), 0, 80.0, 5.0, controlled=False, desired_speed_mps=5.0)
+        deepest = 0.0
+        for _ in range(80):  # 0.5 m per step across the other road
+            sim.step()
+            e, o = sim.vehicle(EGO_ID), sim.vehicle("obstacle")
+            pen = penetration_m(
+                box_from_front(e.x_m, e.y_m, e.heading_rad, e.length_m, e.width_m),
+                box_from_front(o.x_m, o.y_m, o.heading_rad, o.length_m, o.width_m),
+            )
+            deepest = max(deepest, pen)
+            assert geometric_hits(sim, e) == []
+            assert sim.collisions() == [] and e.road_id == "WE"
+        assert e.x_m > 115.0
+        assert deepest > 1.0  # the boxes overlapped deeply in plan view
+    # end to end: SUMO's driver takes the ego over the bridge to its goal without a collision
+    sc = make_scenario(
+        overpass_net, ("WE",), pos=20.0, speed=10.0, desired=10.0, duration=30.0, routes=routes
+    )
+    out = run_scenario(sc, "sumo", 1, tmp_path)
+    assert out.status == "ok" and out.goal_reached, out.reason
+    assert out.steps["collisions_geometric"].sum() == 0
+    others = out.others
+    near = others[others["id"] == "obstacle"]
+    assert len(near) and near["v"].iloc[-1] == 0.0  # the parked car under the bridge, every 0.5 s
+    k = others["t"].to_numpy() / 0.5
+    assert np.allclose(k, np.round(k), atol=1e-6) and len(np.unique(k)) > 20
+    ego_xy = out.steps.set_index("t")[["x", "y"]]
+    d = np.hypot(
+        others["x"].to_numpy() - ego_xy.loc[others["t"], "x"].to_numpy(),
+        others["y"].to_numpy() - ego_xy.loc[others["t"], "y"].to_numpy(),
+    )
+    assert (d <= OTHERS_RANGE_M).all()
+
+
+@dataclasses.dataclass
+class _CostlyFollower(PathFollower):
+    """A PathFollower whose plans carry cost terms, falling back every third cycle."""
+
+    def plan(self, obs):  # noqa: ANN001, ANN201 - test double of planner.types.Planner
+        from planner.types import CostTerms
+
+        res = super().plan(obs)
+        k = self.calls
+        terms = CostTerms(1.0 * k, 2.0, 3.0, 0.5, 0.25, 0.0 if k % 2 else 4.0)
+        fb = k % 3 == 0
+        return dataclasses.replace(
+            res, cost=terms.total, cost_terms=terms, fallback=fb, reason="budget" if fb else ""
+        )
+
+
+def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_path: Path) -> None:
+    sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=20.0, speed=10.0, duration=5.0)
+    out = run_scenario(
+        sc, "follower", 1, tmp_path, planning_period_s=0.5, planner=_CostlyFollower(speed_mps=10.0)
+    )
+    assert out.status == "ok", out.reason
+    cyc = out.steps[out.steps["planned"] == 1]
+    k = np.arange(1, len(cyc) + 1)
+    assert cyc["cost_following"].to_numpy() == pytest.approx(1.0 * k)
+    assert cyc["cost_lane_change"].to_numpy() == pytest.approx(np.where(k % 2, 0.0, 4.0))
+    total = cyc[list(COST_TERM_COLUMNS)].sum(axis=1).to_numpy()
+    assert total == pytest.approx(cyc["plan_cost"].to_numpy())
+    assert list(cyc["fallback_reason"]) == ["budget" if i % 3 == 0 else "" for i in k]
+    assert (cyc["fallback"] == (k % 3 == 0)).all()
+    rest = out.steps[out.steps["planned"] == 0]
+    assert rest[list(COST_TERM_COLUMNS)].isna().all().all() and (rest["fallback_reason"] == "").all()
+    # the report's per-cost-term breakdown reads these columns back from the CSV
+    from runner.report import trace_figures
+
+    path = write_steps(out, steps_file(tmp_path, "cc", 1, "follower"))
+    back = pd.read_csv(path)
+    fig = trace_figures(back, "cc", 1, "follower", "intersection")
+    assert set(fig.cost_terms) == {c[len("cost_") :] for c in COST_TERM_COLUMNS}
+    assert fig.cost_terms["following"] == pytest.approx(k.mean())
+    # plans sidecar: one cycle per second of planning, absolute times from the cycle's start
+    plans = pd.read_csv(sidecar_file(path, ".plans.csv"))
+    t_plan = np.unique(plans["t_plan"])
+    assert np.allclose(np.diff(t_plan), 1.0) and t_plan[0] == pytest.approx(cyc["t"].iloc[0] - 0.0, abs=0.11)
+    first = plans[plans["t_plan"] == t_plan[0]]
+    assert first["t"].iloc[0] == pytest.approx(t_plan[0]) and first["t"].iloc[-1] == pytest.approx(
+        t_plan[0] + 3.0
+    )
+    assert len(first) == 11  # every 3rd of 31 samples, plus the last
+    assert np.all(np.diff(first["x"]) > 0)
+    # background collisions go into runs.csv
+    row = run_row(out, "cc", "intersection", 1, "follower")
+    assert row["background_collisions"] == 0

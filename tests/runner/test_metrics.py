@@ -162,6 +162,32 @@ def test_run_row_has_exact_columns_and_outcome_fields():
     assert row["status"] == "ok" and row["goal_reached"] is True and row["seed"] == 3
     assert row["mean_speed_ratio"] == pytest.approx(0.5) and row["progress_m"] == pytest.approx(9.5)
     assert row["traffic_scale"] == 0.5 and row["scenario_name"] == "sc"
+    assert RUNS_COLUMNS[-1] == "background_collisions" and row["background_collisions"] == 0
+    outcome.background_collisions = 2
+    assert run_row(outcome, "sc", "lane_change", 3, "sumo")["background_collisions"] == 2
+    assert math.isnan(empty_row("s", "c", 1, "v", "timeout", "wall clock")["background_collisions"])
+
+
+def test_trace_columns_extend_the_core_columns():
+    from runner.metrics import COST_TERM_COLUMNS, EXTRA_STEP_COLUMNS, TRACE_COLUMNS
+
+    assert TRACE_COLUMNS == STEP_COLUMNS + EXTRA_STEP_COLUMNS and len(set(TRACE_COLUMNS)) == len(
+        TRACE_COLUMNS
+    )
+    # the names the consumers look for: runner.report (cost_<term>), runner.checks / plots (other_*)
+    from planner.types import CostTerms
+
+    assert {c[len("cost_") :] for c in COST_TERM_COLUMNS} == set(vars(CostTerms()))
+    assert {
+        "other_id",
+        "other_x",
+        "other_y",
+        "other_heading",
+        "other_v",
+        "other_length",
+        "other_width",
+    } <= set(EXTRA_STEP_COLUMNS)
+    assert "fallback_reason" in EXTRA_STEP_COLUMNS and "cost_mean" not in TRACE_COLUMNS
 
 
 def test_empty_row_rejects_unknown_status():
