@@ -16,7 +16,8 @@ One run = one scenario, one variant, one seed:
   records the other vehicle's state (other_* columns, runner.metrics).
 - per planning cycle the trace records the plan's cost terms and fallback reason; two sidecar
   tables feed the report's Figure 3 (`write_steps` writes them next to the trace):
-  `others` (vehicles within OTHERS_RANGE_M of the ego every OTHERS_PERIOD_S) and `plans`
+  `others` (vehicles within OTHERS_RANGE_M of the ego every OTHERS_PERIOD_S, and at the three
+  instants runner.plots draws, `figure3_steps`) and `plans`
   (the planned trajectory of one cycle per PLANS_PERIOD_S, every PLAN_POINT_STRIDE-th sample).
   A planner/observer/SUMO failure ends the run with status `error` and the reason.
 """
@@ -34,6 +35,7 @@ import numpy as np
 import pandas as pd
 
 from planner.types import Trajectory
+from runner import paper
 from runner.collisions import Box, box_from_front, boxes_overlap, can_meet
 from runner.metrics import COST_TERM_COLUMNS, OTHER_COLUMNS, TRACE_COLUMNS
 from runner.observe import Observer, OffRouteError
@@ -433,7 +435,7 @@ def run_scenario(
         wall_s=time.perf_counter() - wall0,
         collision_events=events,
         background_collisions=len(background_pairs),
-        others=pd.DataFrame(others_rows, columns=list(OTHERS_COLUMNS)),
+        others=_thin_others(others_rows, steps["t"].to_numpy(dtype=float)),
         plans=pd.DataFrame(plans_rows, columns=list(PLANS_COLUMNS)),
     )
 
@@ -501,11 +503,8 @@ def _other_state(sim: SumoSim, sumo_hits: list[CollisionEvent], geo: list[str]) 
 
 
 def _record_others(sim: SumoSim, ego: VehicleState, out: list[tuple[Any, ...]]) -> None:
-    """Append the vehicles within OTHERS_RANGE_M of the ego, on steps at multiples of OTHERS_PERIOD_S."""
+    """Append the vehicles within OTHERS_RANGE_M of the ego (every step; `_thin_others` thins)."""
     t = round(sim.time_s(), 6)
-    k = t / OTHERS_PERIOD_S
-    if abs(k - round(k)) > 1e-6:
-        return
     ids, xy = sim.positions()
     if not ids:
         return
@@ -516,6 +515,33 @@ def _record_others(sim: SumoSim, ego: VehicleState, out: list[tuple[Any, ...]]) 
             continue
         o = sim.vehicle(vid)
         out.append((t, vid, o.x_m, o.y_m, o.heading_rad, o.v_mps, o.length_m, o.width_m))
+
+
+def figure3_steps(t: np.ndarray) -> set[float]:
+    """The trace times runner.plots.plot_figure3 draws by default: the samples nearest to the
+    paper's instants (6, 11, 16 s of 17.95 s) scaled onto the trace (same rule as
+    runner.plots.figure3_instants; that module is not imported here: matplotlib)."""
+    t = np.asarray(t, dtype=float)
+    t = t[np.isfinite(t)]
+    if t.size == 0:
+        return set()
+    t0, t1 = float(t.min()), float(t.max())
+    out = set()
+    for f in paper.FIGURE3_INSTANTS_S:
+        ti = t0 + f / paper.FIGURE3_T_END_S * (t1 - t0)
+        out.add(round(float(t[int(np.argmin(np.abs(t - ti)))]), 6))
+    return out
+
+
+def _thin_others(rows: list[tuple[Any, ...]], trace_t: np.ndarray) -> pd.DataFrame:
+    """Rows at multiples of OTHERS_PERIOD_S and at the Figure-3 steps of the trace."""
+    keep = figure3_steps(trace_t)
+    out = []
+    for r in rows:
+        k = r[0] / OTHERS_PERIOD_S
+        if abs(k - round(k)) <= 1e-6 or r[0] in keep:
+            out.append(r)
+    return pd.DataFrame(out, columns=list(OTHERS_COLUMNS))
 
 
 def _record_plan(t_plan: float, traj: Trajectory, out: list[tuple[float, ...]]) -> None:

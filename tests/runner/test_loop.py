@@ -288,8 +288,14 @@ def test_boxes_crossing_at_different_levels_are_no_collision(overpass_net: Path,
     others = out.others
     near = others[others["id"] == "obstacle"]
     assert len(near) and near["v"].iloc[-1] == 0.0  # the parked car under the bridge, every 0.5 s
+    # every 0.5 s, plus the three steps Figure 3 draws (so runner.plots finds the others there)
+    from runner.loop import figure3_steps
+
+    fig3 = figure3_steps(out.steps["t"].to_numpy())
+    assert len(fig3) == 3 and fig3 <= set(others["t"])
     k = others["t"].to_numpy() / 0.5
-    assert np.allclose(k, np.round(k), atol=1e-6) and len(np.unique(k)) > 20
+    on_grid = np.isclose(k, np.round(k), atol=1e-6)
+    assert set(others["t"][~on_grid]) <= fig3 and len(np.unique(k[on_grid])) > 20
     ego_xy = out.steps.set_index("t")[["x", "y"]]
     d = np.hypot(
         others["x"].to_numpy() - ego_xy.loc[others["t"], "x"].to_numpy(),
@@ -315,7 +321,8 @@ class _CostlyFollower(PathFollower):
 
 
 def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_path: Path) -> None:
-    sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=20.0, speed=10.0, duration=5.0)
+    routes = write_obstacle_routes(tmp_path / "obst.rou.xml", ("WC", "CE"), 1, 60.0)  # parked, other lane
+    sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=20.0, speed=10.0, duration=5.0, routes=routes)
     out = run_scenario(
         sc, "follower", 1, tmp_path, planning_period_s=0.5, planner=_CostlyFollower(speed_mps=10.0)
     )
@@ -348,6 +355,18 @@ def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_
     )
     assert len(first) == 11  # every 3rd of 31 samples, plus the last
     assert np.all(np.diff(first["x"]) > 0)
+    # Figure 3 from the files as the report finds them: the others and the plan at each instant
+    from runner.plots import plot_figure3
+
+    others = pd.read_csv(sidecar_file(path, ".others.csv"))
+    assert len(others) and set(others["t"]) <= set(back["t"])
+    fig = plot_figure3(back, plans=plans, others=others)
+    assert all(len(ax.patches) >= 2 for ax in fig.axes[:3])  # ego + at least one other vehicle
+    assert all(len(ax.collections) == 1 for ax in fig.axes[:3])  # planned trajectory dots
+    assert "not" not in fig.texts[-1].get_text()  # caption: nothing missing
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
     # background collisions go into runs.csv
     row = run_row(out, "cc", "intersection", 1, "follower")
     assert row["background_collisions"] == 0
