@@ -38,7 +38,7 @@ except in the target band of a lane change (the ego must not cut in).
 Virtual static obstacles (kind STATIC, in their band for all j): must-stop lines (all bands,
 rear at s_stop - stop_line_margin + gap_front so the ego's front stays stop_line_margin before
 the line), and the end of every band that ends before the path does. The route goal is not an
-obstacle. All results are plain Python lists so per-node lookups cost no numpy calls.
+obstacle: bands reaching the path end continue beyond it (`_open_path_end`). All results are plain Python lists so per-node lookups cost no numpy calls.
 """
 
 from __future__ import annotations
@@ -255,6 +255,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     s0, d0 = frame.to_frenet(ego.x_m, ego.y_m)
     theta0 = math.remainder(ego.heading_rad - frame.heading(s0), 2.0 * math.pi)
     bands = _band_table(obs.lanes) if obs.lanes else {0: [(-_INF, _INF, 0.0, 3.5)]}
+    bands = _open_path_end(bands, frame.length)
     lane0 = min(
         bands,
         key=lambda o: min((abs(d0 - seg[2]) if seg[0] - 1 <= s0 <= seg[1] + 1 else _INF) for seg in bands[o]),
@@ -343,6 +344,22 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
     )
+
+
+def _open_path_end(bands, path_length_m: float):
+    """Bands that reach the end of the reference path (within 1 m) continue beyond it.
+
+    The path ends at the route goal, or where the observation stopped looking ahead; neither is
+    the end of a lane. A band ending there made every edge that crosses the goal fail the
+    'band exists' check, so the only plans left were those that stop before the goal: the ego
+    crawled to a halt a few metres short of its destination. (Lane ends before the path end
+    stay: they are static obstacles.)"""
+    out = {}
+    for o, segs in bands.items():
+        out[o] = [
+            (a, _INF if b >= path_length_m - 1.0 else b, dc, w) for (a, b, dc, w) in segs
+        ]
+    return out
 
 
 def _s_gain(kap: np.ndarray, bands) -> float:

@@ -164,3 +164,34 @@ def test_a_change_started_earlier_is_continued_not_aborted():
     assert not res.fallback
     assert res.behavior[-1].lane_offset == 1
     assert res.cost_terms.lane_change == 0.0  # it was started (and paid) before
+
+
+def test_drives_through_a_goal_at_the_end_of_the_path():
+    """The path (and its lane bands) ends at the route goal: the ego keeps its speed and
+    reaches the goal instead of stopping in front of it (bands continue past the path end)."""
+    road = straight_road(length_m=120)
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=14.0, desired_speed_mps=15.0, goal_s_m=120.0)
+    res = make_planner("proposed", P).plan(obs)
+    assert not res.fallback, res.reason
+    assert min(b.v_mps for b in res.behavior) > 13.0
+    assert res.behavior[-1].s_m >= road.s(120.0)
+
+
+def test_standing_close_behind_a_stopped_leader_is_plannable():
+    """At rest 1.2 m behind a standing car (SUMO's leader braked, the fallback stopped there) the
+    planner waits (no fallback): the front gap shrinks to gap_front_m at standstill."""
+    road = straight_road()
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=0.0, agents=[vehicle(road, "L", 6.2, v_mps=0.0)])
+    res = make_planner("proposed", P).plan(obs)
+    assert not res.fallback, res.reason
+    assert max(b.s_m for b in res.behavior) <= road.s(0.2) + 1e-6
+
+
+@pytest.mark.parametrize("a0", [-8.0, -3.5])
+def test_plans_again_after_emergency_braking(a0):
+    """A root with an acceleration below the action range (the fallback's emergency braking) still
+    has actions: the root acceleration is clamped to the range, so the fallback does not stick."""
+    road = straight_road()
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=8.0, ego_a_mps2=a0)
+    res = make_planner("proposed", P).plan(obs)
+    assert not res.fallback, res.reason
