@@ -503,7 +503,8 @@ def _other_state(sim: SumoSim, sumo_hits: list[CollisionEvent], geo: list[str]) 
 
 
 def _record_others(sim: SumoSim, ego: VehicleState, out: list[tuple[Any, ...]]) -> None:
-    """Append the vehicles within OTHERS_RANGE_M of the ego (every step; `_thin_others` thins)."""
+    """Append the vehicles within OTHERS_RANGE_M of the ego (every step; `_thin_others` thins).
+    Sidecar values are rounded (cm, 1e-4 rad): they are for plots, the trace keeps full precision."""
     t = round(sim.time_s(), 6)
     ids, xy = sim.positions()
     if not ids:
@@ -514,7 +515,18 @@ def _record_others(sim: SumoSim, ego: VehicleState, out: list[tuple[Any, ...]]) 
         if vid == EGO_ID:
             continue
         o = sim.vehicle(vid)
-        out.append((t, vid, o.x_m, o.y_m, o.heading_rad, o.v_mps, o.length_m, o.width_m))
+        out.append(
+            (
+                t,
+                vid,
+                round(o.x_m, 2),
+                round(o.y_m, 2),
+                round(o.heading_rad, 4),
+                round(o.v_mps, 2),
+                o.length_m,
+                o.width_m,
+            )
+        )
 
 
 def figure3_steps(t: np.ndarray) -> set[float]:
@@ -552,9 +564,9 @@ def _record_plan(t_plan: float, traj: Trajectory, out: list[tuple[float, ...]]) 
             (
                 round(t_plan, 6),
                 round(t_plan + float(traj.t_s[i]), 6),
-                float(traj.x_m[i]),
-                float(traj.y_m[i]),
-                float(traj.v_mps[i]),
+                round(float(traj.x_m[i]), 2),
+                round(float(traj.y_m[i]), 2),
+                round(float(traj.v_mps[i]), 2),
             )
         )
 
