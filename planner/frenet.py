@@ -144,6 +144,37 @@ class FrenetFrame:
         k = d / np.hypot(nx, ny)
         return px + k * nx, py + k * ny
 
+    def _segment_table(self) -> tuple[list[tuple[float, ...]], list[float], int, tuple, tuple]:
+        """Per segment i: (s_i, L_i, x_i, y_i, ux_i, uy_i, nx_i, ny_i, nx_i+1, ny_i+1), the vertex
+        arc lengths, the segment count and the two end normals: what `to_cartesian` reads, in
+        one tuple per segment for callers that inline it in a hot loop (Pure Pursuit). Cached."""
+        t = self.__dict__.get("_seg_table")
+        if t is None:
+            segs = [
+                (
+                    self._l_s[i],
+                    self._l_len[i],
+                    self._l_x[i],
+                    self._l_y[i],
+                    self._l_ux[i],
+                    self._l_uy[i],
+                    self._l_nx[i],
+                    self._l_ny[i],
+                    self._l_nx[i + 1],
+                    self._l_ny[i + 1],
+                )
+                for i in range(self._n_seg)
+            ]
+            t = (
+                segs,
+                self._l_s,
+                self._n_seg,
+                (self._l_nx[0], self._l_ny[0]),
+                (self._l_nx[self._n_seg], self._l_ny[self._n_seg]),
+            )
+            self._seg_table = t
+        return t
+
     # ---- Frenet from Cartesian -------------------------------------------------------------
     def _solve_on_segment(self, i: int, qx: float, qy: float) -> tuple[float, float, float] | None:
         """(tau, s, d) of the exact inverse on segment i, or None if tau is outside [0, 1]."""

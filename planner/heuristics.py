@@ -19,8 +19,11 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
     a(tau) >= a_dn(tau) = max(min(a_lo, a_k), a_k - j_hi tau)     (jumps only go up)
     v_up(tau) = v_k + int a_up,   v_lo(tau) = max(0, v_k + int a_dn)   (v >= 0)
 
-- velocity: v(tau) in [v_lo, v_up], v_d(s) in [vd_min, vd_max] over the reachable s-range, so
-  (v - v_d)^2 >= dist([v_lo, v_up], [vd_min, vd_max])^2 ("accelerating at the limit to v_d").
+- velocity: v(tau) in [v_lo, v_up], v_d(s) in [vd_min(tau), vd_max(tau)], the range of v_d over
+  the sample's own s-interval [s_lo(tau), s_up(tau)] (below; on roads with several lanes or
+  during a lateral manoeuvre, where Frenet progress is not the distance driven, [s_k, s_up(tau)]),
+  so (v - v_d)^2 >= dist([v_lo, v_up], [vd_min, vd_max])^2 ("accelerating at the limit to v_d").
+  The range is a sparse-table query (O(1) per sample) on the scene's v_d grid.
 - acceleration: for a_k > 0, a(tau) >= a_k - j_hi tau, so a^2 >= max(0, a_k - j_hi tau)^2; for
   a_k < 0 the same mirrored, but 0 once v_lo(tau) = 0 (a stop may end the braking at once).
 - velocity behind the obstacles. A position bound U_m >= s(tau_m) at every sample m:
@@ -148,6 +151,22 @@ def _blockers(sc: Scene, band: int) -> list[list[tuple[float, float]]]:
     return cache[band]
 
 
+def _vd_tables(sc: Scene) -> tuple[list[list[float]], list[list[float]]]:
+    """Sparse tables of vd_list: mn[q][i] / mx[q][i] = min / max of vd_list[i : i + 2^q]
+    (range queries in O(1) for the per-sample desired-speed range of h_all; cached)."""
+    t = sc.__dict__.get("_vd_tables")
+    if t is None:
+        mn, mx = [list(sc.vd_list)], [list(sc.vd_list)]
+        w = 1
+        while 2 * w <= len(sc.vd_list):
+            a, b = mn[-1], mx[-1]
+            mn.append([x if x < y else y for x, y in zip(a, a[w:], strict=False)])
+            mx.append([x if x > y else y for x, y in zip(b, b[w:], strict=False)])
+            w *= 2
+        t = sc._vd_tables = (mn, mx)
+    return t
+
+
 def h_zero(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     """h_0 = 0."""
     return 0.0
@@ -243,6 +262,10 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
         tracks.append(_PosBound(node.s, i0, [_blockers(sc, node.lane)]))
     vd_list = sc.vd_list
     vd_s0, vd_ds = sc.vd_s0, sc.vd_ds
+    vd_var = vd_lo != vd_hi
+    s_k = node.s
+    if vd_var:
+        vd_mn, vd_mx = _vd_tables(sc)
     s_up = s_lo = node.s
     any_on = True
     # lane keeping only (single lane, no lateral manoeuvre): s advances by exactly the distance
@@ -250,6 +273,7 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     v_lo_prev = v
     stopped = False
     m_total = (T - k) * n
+    j_base = k * n
     for m in range(1, m_total + 1):
         tau = m * h
         if use_goal and (m - 1) % n == 0 and s_up >= goal:
@@ -272,24 +296,71 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
         s_up += gain * h * v_up  # v_up is nondecreasing: right endpoint
         s_lo += 0.75 * h * (v_lo if v_lo < v_lo_prev else v_lo_prev)  # unimodal: min of endpoints
         v_lo_prev = v_lo
-        if any_on:  # the position bound, every sample
+        if any_on:  # the position bound, every sample (_PosBound.advance, inlined)
             any_on = False
+            jj = j_base + m
+            ds_u = u_gain * h * v_up
             for tr in tracks:
-                if tr.on:
-                    tr.advance(k * n + m, u_gain * h * v_up, vd_list, vd_s0, vd_ds, nv)
-                    any_on = any_on or tr.on
+                if not tr.on:
+                    continue
+                Uc = tr.U + ds_u
+                best = -math.inf  # the ego is in some band, behind that band's blocker
+                for blk in tr.blks:
+                    cb = math.inf
+                    for fl, c in blk[jj]:
+                        if fl > Uc:
+                            cb = c
+                            break
+                    if cb > best:
+                        best = cb
+                        if best == math.inf:
+                            break
+                if best == math.inf:
+                    tr.on = False  # a free band: no bound from here on
+                    continue
+                U = Uc if Uc < best else best
+                tr.U = U
+                iu = int((U - vd_s0) / vd_ds)
+                if iu >= nv:
+                    iu = nv - 1
+                ti = tr.i
+                if tr.vl == math.inf:
+                    if iu >= ti:
+                        mv = min(vd_list[ti : iu + 1])
+                        tr.vl = mv
+                        tr.i = iu
+                    else:
+                        tr.vl = vd_list[ti]
+                elif iu > ti:
+                    mv = min(vd_list[ti + 1 : iu + 1])
+                    if mv < tr.vl:
+                        tr.vl = mv
+                    tr.i = iu
+                any_on = True
         i_step = (m - 1) // n
         if i_step < n_caps:
             C, extra = caps[i_step]
             cap2 = two_b * (C - s_lo) + extra
             if cap2 < v_up * v_up:
                 v_up = math.sqrt(cap2) if cap2 > 0.0 else 0.0
-        # velocity, pointwise
-        if v_up < vd_lo:
-            x = vd_lo - v_up
+        # velocity, pointwise: v_d over the sample's own s-range [s_lo, s_up]
+        if vd_var:
+            q0 = int(((s_lo if follow else s_k) - vd_s0) / vd_ds)
+            q1 = int((s_up - vd_s0) / vd_ds)
+            q0 = 0 if q0 < 0 else (nv - 1 if q0 >= nv else q0)
+            q1 = 0 if q1 < 0 else (nv - 1 if q1 >= nv else q1)
+            lv = (q1 - q0 + 1).bit_length() - 1
+            r0, r1 = q1 - (1 << lv) + 1, vd_mn[lv]
+            lo_m = r1[q0] if r1[q0] < r1[r0] else r1[r0]
+            r1 = vd_mx[lv]
+            hi_m = r1[q0] if r1[q0] > r1[r0] else r1[r0]
+        else:
+            lo_m, hi_m = vd_lo, vd_hi
+        if v_up < lo_m:
+            x = lo_m - v_up
             pv_acc += wv * x * x
-        elif v_lo > vd_hi:
-            x = v_lo - vd_hi
+        elif v_lo > hi_m:
+            x = v_lo - hi_m
             pv_acc += wv * x * x
         # acceleration
         acc_zero = tau >= t_acc0
@@ -318,8 +389,11 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
             for tr in tracks:
                 if tr.on:
                     tr.jensen.append((m // n, m, (tr.U - node.s + hh2 * aup_sum) / h, tr.vl))
-        elif not follow and not any_on and acc_zero and tau >= t_zero_dn and v_up >= vd_lo and v_lo <= vd_hi:
-            break  # all later bounds are 0: v_up nondecreasing, v_lo nonincreasing
+        elif not follow and not any_on and acc_zero and tau >= t_zero_dn:
+            # all later bounds are 0 if v_up (nondecreasing) and v_lo (nonincreasing) lie on
+            # either side of every v_d of the reachable s-range [vd_lo, vd_hi]
+            if v_up >= vd_hi and v_lo <= vd_lo:
+                break
     pv.append(pv_acc)
     suffix = [0.0] * (len(pv) + 1)
     for i in range(len(pv) - 1, -1, -1):

@@ -22,6 +22,7 @@ while coming to rest).
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from dataclasses import dataclass
 
 from planner.frenet import FrenetFrame
@@ -129,14 +130,21 @@ def simulate_lateral(
     dk_max = lim.kappa_dot_max_1pms
     k_max = lim.kappa_max_1pm
     a2_max = lim.a_abs_max_mps2 * lim.a_abs_max_mps2
-    to_xy, head, curv = frame.to_cartesian, frame.heading, frame.curvature
+    # the frame's lookups (to_cartesian, heading, curvature) inlined with the same arithmetic
+    segs, ls, n_seg, end0, end1 = frame._segment_table()
+    ks, kh = frame._l_ks, frame._l_kh
+    cs, cv = frame._l_cs, frame._l_cv
+    ks0, ks1, kh0, kh1 = ks[0], ks[-1], kh[0], kh[-1]
+    cs0, cs1, cv0, cv1 = cs[0], cs[-1], cv[0], cv[-1]
+    last = n_seg - 1
+    cos, sin, sqrt = math.cos, math.sin, math.sqrt
     gain, l_min, l_max = p.lookahead_gain_s, p.lookahead_min_m, p.lookahead_max_m
     ts: list[float] = []
     ss: list[float] = []
     ds: list[float] = []
     vs: list[float] = []
     as_: list[float] = []
-    ks: list[float] = []
+    ks_out: list[float] = []
     ths: list[float] = []
     a2_seen = 0.0
     t = 0.0
@@ -148,12 +156,51 @@ def simulate_lateral(
         # Pure Pursuit command at the start of the step.
         L = gain * v_cur  # lookahead_m, inlined
         L = l_min if L < l_min else (l_max if L > l_max else L)
-        x, y = to_xy(s, d)
-        tx, ty = to_xy(s + L, d_target)
-        psi = head(s) + theta_rel
+        # x, y = frame.to_cartesian(s, d)
+        q = bisect_right(ls, s) - 1
+        q = 0 if q < 0 else (last if q > last else q)
+        s_i, Lq, x_i, y_i, ux_i, uy_i, nx0, ny0, nx1, ny1 = segs[q]
+        tau = (s - s_i) / Lq
+        x = x_i + tau * Lq * ux_i
+        y = y_i + tau * Lq * uy_i
+        if tau <= 0.0 and q == 0:
+            x, y = x + d * end0[0], y + d * end0[1]
+        elif tau >= 1.0 and q == last:
+            x, y = x + d * end1[0], y + d * end1[1]
+        else:
+            nx = (1.0 - tau) * nx0 + tau * nx1
+            ny = (1.0 - tau) * ny0 + tau * ny1
+            kk = d / sqrt(nx * nx + ny * ny)
+            x, y = x + kk * nx, y + kk * ny
+        # tx, ty = frame.to_cartesian(s + L, d_target)
+        st = s + L
+        q = bisect_right(ls, st) - 1
+        q = 0 if q < 0 else (last if q > last else q)
+        s_i, Lq, x_i, y_i, ux_i, uy_i, nx0, ny0, nx1, ny1 = segs[q]
+        tau = (st - s_i) / Lq
+        tx = x_i + tau * Lq * ux_i
+        ty = y_i + tau * Lq * uy_i
+        if tau <= 0.0 and q == 0:
+            tx, ty = tx + d_target * end0[0], ty + d_target * end0[1]
+        elif tau >= 1.0 and q == last:
+            tx, ty = tx + d_target * end1[0], ty + d_target * end1[1]
+        else:
+            nx = (1.0 - tau) * nx0 + tau * nx1
+            ny = (1.0 - tau) * ny0 + tau * ny1
+            kk = d_target / sqrt(nx * nx + ny * ny)
+            tx, ty = tx + kk * nx, ty + kk * ny
+        # psi = frame.heading(s) + theta_rel
+        if s <= ks0:
+            psi = kh0
+        elif s >= ks1:
+            psi = kh1
+        else:
+            q = bisect_right(ks, s) - 1
+            psi = kh[q] + (kh[q + 1] - kh[q]) * (s - ks[q]) / (ks[q + 1] - ks[q])
+        psi += theta_rel
         ex, ey = tx - x, ty - y  # pure_pursuit_curvature, inlined
         ld2 = ex * ex + ey * ey
-        k_cmd = 2.0 * (math.cos(psi) * ey - math.sin(psi) * ex) / ld2 if ld2 > 1e-18 else 0.0
+        k_cmd = 2.0 * (cos(psi) * ey - sin(psi) * ex) / ld2 if ld2 > 1e-18 else 0.0
         dk = dk_max * step
         diff = k_cmd - kappa
         k_new = kappa + (dk if diff > dk else (-dk if diff < -dk else diff))
@@ -166,16 +213,28 @@ def simulate_lateral(
             return None
         sigma = s1_lon - s_lon
         k_mid = 0.5 * (kappa + k_new)
-        # Midpoint rule in arc length.
-        kr = curv(s)
-        ds1 = math.cos(theta_rel) / (1.0 - kr * d)
+        # Midpoint rule in arc length; kr = frame.curvature(s), then at the midpoint.
+        if s <= cs0:
+            kr = cv0
+        elif s >= cs1:
+            kr = cv1
+        else:
+            q = bisect_right(cs, s) - 1
+            kr = cv[q] + (cv[q + 1] - cv[q]) * (s - cs[q]) / (cs[q + 1] - cs[q])
+        ds1 = cos(theta_rel) / (1.0 - kr * d)
         sm = s + 0.5 * sigma * ds1
-        dm = d + 0.5 * sigma * math.sin(theta_rel)
+        dm = d + 0.5 * sigma * sin(theta_rel)
         thm = theta_rel + 0.5 * sigma * (k_mid - kr * ds1)
-        kr = curv(sm)
-        ds2 = math.cos(thm) / (1.0 - kr * dm)
+        if sm <= cs0:
+            kr = cv0
+        elif sm >= cs1:
+            kr = cv1
+        else:
+            q = bisect_right(cs, sm) - 1
+            kr = cv[q] + (cv[q + 1] - cv[q]) * (sm - cs[q]) / (cs[q + 1] - cs[q])
+        ds2 = cos(thm) / (1.0 - kr * dm)
         s += sigma * ds2
-        d += sigma * math.sin(thm)
+        d += sigma * sin(thm)
         theta_rel += sigma * (k_mid - kr * ds2)
         kappa = k_new
         if abs(kappa) > k_max:
@@ -191,9 +250,9 @@ def simulate_lateral(
         ds.append(d)
         vs.append(v1)
         as_.append(a1)
-        ks.append(kappa)
+        ks_out.append(kappa)
         ths.append(theta_rel)
         t, s_lon, v_cur = t1, s1_lon, v1
     return LateralRollout(
-        s, d, theta_rel, kappa, vs[-1], as_[-1], ts, ss, ds, vs, as_, ks, ths, math.sqrt(a2_seen)
+        s, d, theta_rel, kappa, vs[-1], as_[-1], ts, ss, ds, vs, as_, ks_out, ths, sqrt(a2_seen)
     )
