@@ -191,10 +191,14 @@ def geometric_hits(sim: SumoSim, ego: VehicleState, margin_m: float = GEOMETRIC_
       a10kw the motorway edge 4054057 and the primary road 308396219 below it overlap by
       0.25 m in plan view (a10kw_onramp_2 x1.5 seed 2, t=13.8 s, before this filter a "collision").
     - margin: each box is shrunk by `margin_m` on every side first (an overlap must be about
-      2 * margin_m deep). Two vehicles side by side on adjacent lanes of one edge are drawn a few
-      cm into each other where the lane shape kinks (3.5 cm on a10kw roundabout edge 253109042,
-      three suite runs); on junction-internal lanes SUMO draws opposing left turns 5-10 cm into
-      each other. A real crash penetrates far more within one 0.1 s step.
+      2 * margin_m deep). Topology cannot remove these: two vehicles side by side on adjacent
+      lanes of one edge are drawn a few cm into each other where the lane shape kinks (3.5-3.8 cm
+      on a10kw roundabout edge 253109042: the only raw ego overlaps in the 260 sumo-variant runs
+      of the default suite, 2 runs; 3 runs of the earlier suite). A real crash penetrates far
+      more within one 0.1 s step. Opposing left turns on conflicting internal lanes of a
+      Helsinki cluster overlapped 18 cm (helsinki_junction_4 seed 1, t=28.4 s): SUMO reports
+      that one as a collision 0.1 s later, so it is a real conflict that this check (below
+      2 margins) leaves to SUMO's.
     """
     ids, xy = sim.positions()
     if not ids:
