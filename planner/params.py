@@ -57,8 +57,10 @@ class PlannerParams:
     follow_range_m: float = 60.0  # a leader closer than max(this, follow_time_s v) => car-following
     follow_time_s: float = 5.0  # [s]
     # Lateral / kinematics.
-    lat_accel_comfort_mps2: float = 2.0  # curvature speed limit v_d <= sqrt(this / |kappa|)
+    lat_accel_comfort_mps2: float = 3.0  # curvature speed limit v_d <= sqrt(this / |kappa|) (~0.3 g, comfortable)
     lat_accel_max_mps2: float = 6.0  # hard limit v^2 |kappa| <= this on lane-keeping edges
+    # kappa of both limits: heading change over this window (prediction._smooth_curvature) [m]
+    curvature_window_m: float = 15.0
     lane_change_done_m: float = 0.25  # |d - d_target| below this ends a lane change [m]
     lane_change_min_speed_mps: float = 1.0  # lane changes start only at least this fast [m/s]
     lane_center_snap_m: float = 0.3  # root |d - d_center| below this counts as lane keeping [m]

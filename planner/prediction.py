@@ -302,8 +302,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     ds = 1.0
     vd_s0 = s0 - 5.0
     s_grid = np.arange(vd_s0, max(frame.length, s0 + 1.0) + 400.0, ds)
-    kap = frame.curvature_many(np.minimum(s_grid, frame.length))
-    kap = np.where(s_grid > frame.length, 0.0, kap)
+    kap = _smooth_curvature(frame, s_grid, p.curvature_window_m)
     v_free = min(obs.desired_speed_mps, obs.speed_limit_mps)
     vd = np.minimum(v_free, np.sqrt(p.lat_accel_comfort_mps2 / np.maximum(np.abs(kap), 1e-9)))
     # speed grid depends on s only through curvature: the min over a window ahead so the ego
@@ -344,6 +343,27 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
     )
+
+
+def _smooth_curvature(frame: FrenetFrame, s: np.ndarray, window_m: float) -> np.ndarray:
+    """Path curvature for the speed limits: the heading change over a window of window_m,
+
+        kappa(s) = (theta(s + w/2) - theta(s - w/2)) / w   (window clipped to the path),
+
+    0 beyond the path end. SUMO lane shapes are polygons (junction-internal lanes with
+    10-20 cm segments, ramps with 15 m chords) whose curvature is concentrated at the joints;
+    the frame's 3 m window then reports spikes of ~0.1 1/m on a ramp of radius ~50 m, the hard
+    lateral-acceleration check v^2 |kappa| <= lat_accel_max forbade any speed above ~7 m/s
+    and the search had no solution from the first cycle. The ego (Pure Pursuit, the quintic
+    trajectory) drives the smooth line through the joints, whose curvature this estimates;
+    exact for circles longer than the window."""
+    h = 0.5 * window_m
+    lo = np.clip(s - h, 0.0, frame.length)
+    hi = np.clip(s + h, 0.0, frame.length)
+    span = hi - lo
+    th = frame.heading_many(hi) - frame.heading_many(lo)
+    kap = np.where(span > 1e-6, th / np.maximum(span, 1e-6), 0.0)
+    return np.where(s > frame.length, 0.0, kap)
 
 
 def _open_path_end(bands, path_length_m: float):
