@@ -57,6 +57,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--problems", default=None, help="problem file (default: the committed set)")
     bench.add_argument("--limit", type=int, default=None)
     bench.add_argument("--csv", default=None, help="also write per-problem figures to this CSV")
+    bench.add_argument(
+        "--deadline-ms", type=float, default=None, help="search deadline per problem (default: 10000 ms)"
+    )
     bench.set_defaults(func=_lazy("runner.bench:cmd_bench"))
 
     sc = sub.add_parser("scenarios", help="list, validate, author and import scenarios")
