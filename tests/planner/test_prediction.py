@@ -119,3 +119,33 @@ def test_desired_speed_grid_respects_curvature():
     sc = scene(observation(road, ego_v_mps=10, desired_speed_mps=20))
     assert sc.vd_at(road.s(-20)) == pytest.approx(20.0)
     assert sc.vd_at(road.s(40)) == pytest.approx((P.lat_accel_comfort_mps2 * 50) ** 0.5, rel=0.05)
+
+
+def test_curvature_of_a_polygonal_ramp_is_the_circle_not_the_joint_spikes():
+    """A ramp of radius 60 m drawn as 15 m chords with a cluster of 10 cm segments (as SUMO
+    junction lanes): the speed-limit curvature stays near 1/60 instead of spiking at the joints."""
+    from planner.types import Polyline
+
+    R = 60.0
+    ang = list(np.arange(0.0, 2.0, 15.0 / R))
+    ang = sorted(set(ang + [1.0 + 0.1 * i / R for i in range(1, 5)]))
+    x = np.concatenate(([-40.0, -20.0], R * np.sin(ang)))
+    y = np.concatenate(([0.0, 0.0], R - R * np.cos(ang)))
+    from planner.types import EgoState, LaneBand, Observation
+
+    path = Polyline(x, y)
+    obs = Observation(
+        time_s=0.0,
+        ego=EgoState(x_m=-30.0, y_m=0.0, heading_rad=0.0, v_mps=10.0, a_mps2=0.0, length_m=5.0, width_m=1.8),
+        reference_path=path,
+        lanes=(LaneBand(0, 0.0, 200.0, 0.0, 3.5),),
+        agents=(),
+        desired_speed_mps=20.0,
+        speed_limit_mps=25.0,
+    )
+    sc = scene(obs)
+    k = np.abs(np.array(sc.kappa_list))
+    s = sc.vd_s0 + sc.vd_ds * np.arange(len(k))
+    inside = (s > 50.0) & (s < 40.0 + 1.9 * R - 10.0)  # the arc starts at s = 40
+    assert k[inside].max() < 1.35 / R
+    assert k[inside].min() > 0.6 / R
