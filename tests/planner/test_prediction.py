@@ -146,6 +146,6 @@ def test_curvature_of_a_polygonal_ramp_is_the_circle_not_the_joint_spikes():
     sc = scene(obs)
     k = np.abs(np.array(sc.kappa_list))
     s = sc.vd_s0 + sc.vd_ds * np.arange(len(k))
-    inside = (s > 50.0) & (s < 40.0 + 1.9 * R - 10.0)  # the arc starts at s = 40
+    inside = (s > 50.0) & (s < 40.0 + 1.75 * R - 10.0)  # the arc: s = 40 .. 145 (path end)
     assert k[inside].max() < 1.35 / R
     assert k[inside].min() > 0.6 / R
