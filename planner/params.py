@@ -76,6 +76,7 @@ class PlannerParams:
     lat_margin_m: float = 0.3  # lateral margin added to the half widths [m]
     terminal_decel_mps2: float = 3.0  # every node can stop behind its leader's worst case with this [m/s^2]
     stop_line_margin_m: float = 1.0  # the ego's front stays this far before a must-stop line [m]
+    stop_sign_release_m: float = 1.0  # a stop sign is passed once the ego is this close to its stop point [m]
     # Predictions.
     accel_uncertainty_mps2: float = 1.0  # agents: predictions at a = 0 and a = +-this [m/s^2]
     accel_uncertainty_duration_s: float = 2.0  # ... held this long, then constant speed [s]

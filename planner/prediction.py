@@ -37,7 +37,8 @@ except in the target band of a lane change (the ego must not cut in).
 
 Virtual static obstacles (kind STATIC, in their band for all j): must-stop lines (all bands,
 rear at s_stop - stop_line_margin + gap_front so the ego's front stays stop_line_margin before
-the line), and the end of every band that ends before the path does. The route goal is not an
+the line; a stop sign only until the ego has come within stop_sign_release_m of its stop
+point at < 2 m/s: the planner has no memory, and a permanent obstacle kept it there forever), and the end of every band that ends before the path does. The route goal is not an
 obstacle: bands reaching the path end continue beyond it (`_open_path_end`). All results are plain Python lists so per-node lookups cost no numpy calls.
 """
 
@@ -277,6 +278,8 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         room = sl.s_m - p.stop_line_margin_m - s0
         if sl.state == "y" and (room <= 0 or ego.v_mps**2 / (2.0 * room) > 3.0):
             continue  # amber too late to stop comfortably: go on
+        if sl.kind == "stop_sign" and room < p.stop_sign_release_m and ego.v_mps < 2.0:
+            continue  # stopped (or crept) at the stop sign: proceed, yielding via the conflict zones
         add_static(bands.keys(), sl.s_m - p.stop_line_margin_m + p.gap_front_m, f"stop@{sl.s_m:.1f}")
     for o, segs in bands.items():
         for k, seg in enumerate(segs):

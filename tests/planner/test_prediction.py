@@ -149,3 +149,13 @@ def test_curvature_of_a_polygonal_ramp_is_the_circle_not_the_joint_spikes():
     inside = (s > 50.0) & (s < 40.0 + 1.75 * R - 10.0)  # the arc: s = 40 .. 145 (path end)
     assert k[inside].max() < 1.35 / R
     assert k[inside].min() > 0.6 / R
+
+
+def test_stop_sign_holds_until_the_ego_has_stopped_at_it():
+    road = straight_road()
+    sign = red_light(road, 30.0, state="s")
+    sign = type(sign)(sign.s_m, "s", "stop_sign")
+    far = scene(observation(road, ego_s_m=0.0, ego_v_mps=10.0, stop_lines=[sign]))
+    assert entries(far, 0, 0, kind=STATIC)
+    at = scene(observation(road, ego_s_m=30.0 - P.stop_line_margin_m - 0.3, ego_v_mps=0.0, stop_lines=[sign]))
+    assert not entries(at, 0, 0, kind=STATIC)
