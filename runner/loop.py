@@ -483,8 +483,13 @@ def _row(
 
 
 def _cost_terms(res: Any) -> dict[str, float]:
-    """The plan's cost terms as trace columns cost_<term> (NaN where the result has none)."""
+    """The plan's cost terms as trace columns cost_<term>.
+
+    NaN when the cycle has no optimal plan (non-finite cost: the fallback's CostTerms() are zeros
+    that would drag the report's per-term means down) or the result has no terms."""
     terms = getattr(res, "cost_terms", None)
+    if not math.isfinite(float(res.cost)):
+        terms = None
     return {c: float(getattr(terms, c[len("cost_") :], math.nan)) for c in COST_TERM_COLUMNS}
 
 

@@ -28,7 +28,8 @@ Trace columns (`STEP_COLUMNS`, one row per simulation step of the driven ego):
 
 Extra trace columns (`EXTRA_STEP_COLUMNS`, after those; a run's file has `TRACE_COLUMNS`):
     cost_following, cost_courtesy, cost_velocity, cost_acceleration, cost_jerk, cost_lane_change
-                       the plan's weighted cost terms (PlanResult.cost_terms; NaN when planned == 0)
+                       the plan's weighted cost terms (PlanResult.cost_terms); NaN when
+                       planned == 0 and on fallback cycles without an optimal plan (cost inf)
     fallback_reason    PlanResult.reason of the cycle: why the fallback was used ("" otherwise and
                        when planned == 0)
     other_id, other_x, other_y, other_heading, other_v, other_length, other_width, other_lane

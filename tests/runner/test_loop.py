@@ -306,18 +306,20 @@ def test_boxes_crossing_at_different_levels_are_no_collision(overpass_net: Path,
 
 @dataclasses.dataclass
 class _CostlyFollower(PathFollower):
-    """A PathFollower whose plans carry cost terms, falling back every third cycle."""
+    """A PathFollower whose plans carry cost terms; every third cycle is a fallback like
+    planner.fallback's (cost inf, zero terms, reason)."""
 
     def plan(self, obs):  # noqa: ANN001, ANN201 - test double of planner.types.Planner
         from planner.types import CostTerms
 
         res = super().plan(obs)
         k = self.calls
+        if k % 3 == 0:
+            return dataclasses.replace(
+                res, cost=math.inf, cost_terms=CostTerms(), fallback=True, reason="budget"
+            )
         terms = CostTerms(1.0 * k, 2.0, 3.0, 0.5, 0.25, 0.0 if k % 2 else 4.0)
-        fb = k % 3 == 0
-        return dataclasses.replace(
-            res, cost=terms.total, cost_terms=terms, fallback=fb, reason="budget" if fb else ""
-        )
+        return dataclasses.replace(res, cost=terms.total, cost_terms=terms)
 
 
 def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_path: Path) -> None:
@@ -329,10 +331,13 @@ def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_
     assert out.status == "ok", out.reason
     cyc = out.steps[out.steps["planned"] == 1]
     k = np.arange(1, len(cyc) + 1)
-    assert cyc["cost_following"].to_numpy() == pytest.approx(1.0 * k)
-    assert cyc["cost_lane_change"].to_numpy() == pytest.approx(np.where(k % 2, 0.0, 4.0))
+    fb = k % 3 == 0
+    assert cyc["cost_following"].to_numpy()[~fb] == pytest.approx(1.0 * k[~fb])
+    assert cyc["cost_lane_change"].to_numpy()[~fb] == pytest.approx(np.where(k % 2, 0.0, 4.0)[~fb])
     total = cyc[list(COST_TERM_COLUMNS)].sum(axis=1).to_numpy()
-    assert total == pytest.approx(cyc["plan_cost"].to_numpy())
+    assert total[~fb] == pytest.approx(cyc["plan_cost"].to_numpy()[~fb])
+    # a fallback has no optimal plan (cost inf): its terms are NaN, not the fallback's zeros
+    assert cyc[list(COST_TERM_COLUMNS)][fb].isna().all().all() and np.isinf(cyc["plan_cost"][fb]).all()
     assert list(cyc["fallback_reason"]) == ["budget" if i % 3 == 0 else "" for i in k]
     assert (cyc["fallback"] == (k % 3 == 0)).all()
     rest = out.steps[out.steps["planned"] == 0]
@@ -344,7 +349,7 @@ def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_
     back = pd.read_csv(path)
     fig = trace_figures(back, "cc", 1, "follower", "intersection")
     assert set(fig.cost_terms) == {c[len("cost_") :] for c in COST_TERM_COLUMNS}
-    assert fig.cost_terms["following"] == pytest.approx(k.mean())
+    assert fig.cost_terms["following"] == pytest.approx(k[~fb].mean())
     # plans sidecar: one cycle per second of planning, absolute times from the cycle's start
     plans = pd.read_csv(sidecar_file(path, ".plans.csv"))
     t_plan = np.unique(plans["t_plan"])
