@@ -304,6 +304,24 @@ def test_boxes_crossing_at_different_levels_are_no_collision(overpass_net: Path,
     assert (d <= OTHERS_RANGE_M).all()
 
 
+@pytest.mark.xfail(
+    reason="runner.sumo.move_ego maps the planner's ego with moveToXY keepRoute=2 (closest lane in the "
+    "network): at the crossing it lands on the road below (SN_0) and SUMO reports a collision with the "
+    "car parked there; keepRoute=1 (route edges only) keeps it on WE (measured). Request to runner.sumo.",
+    strict=False,
+)
+def test_planner_ego_stays_on_its_road_over_a_grade_separated_crossing(
+    overpass_net: Path, tmp_path: Path
+) -> None:
+    routes = write_obstacle_routes(tmp_path / "below.rou.xml", ("SN",), 0, 103.0)
+    sc = make_scenario(
+        overpass_net, ("WE",), pos=20.0, speed=10.0, desired=10.0, duration=30.0, routes=routes
+    )
+    out = run_scenario(sc, "follower", 1, tmp_path, planner=PathFollower(speed_mps=10.0))
+    assert set(out.steps["lane"]) == {"WE_0"}
+    assert out.status == "ok" and out.goal_reached, out.reason
+
+
 @dataclasses.dataclass
 class _CostlyFollower(PathFollower):
     """A PathFollower whose plans carry cost terms; every third cycle is a fallback like
