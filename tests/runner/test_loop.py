@@ -307,7 +307,9 @@ def test_boxes_crossing_at_different_levels_are_no_collision(overpass_net: Path,
 @pytest.mark.xfail(
     reason="runner.sumo.move_ego maps the planner's ego with moveToXY keepRoute=2 (closest lane in the "
     "network): at the crossing it lands on the road below (SN_0) and SUMO reports a collision with the "
-    "car parked there; keepRoute=1 (route edges only) keeps it on WE (measured). Request to runner.sumo.",
+    "car parked there. keepRoute=1 (route edges only) keeps it on WE but fails test_replay_through_a10kw_"
+    "roundabout_is_exact and test_ego_leaving_its_route_ends_the_run_as_error (measured). "
+    "Request to runner.sumo.",
     strict=False,
 )
 def test_planner_ego_stays_on_its_road_over_a_grade_separated_crossing(
