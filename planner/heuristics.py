@@ -172,8 +172,15 @@ def h_zero(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     return 0.0
 
 
-def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
-    """Lower bound of the optimal cost-to-go from `node` (module docstring)."""
+def h_all(node: Node, sc: Scene, hb: HeuristicBounds, cap: float = math.inf) -> float:
+    """Lower bound of the optimal cost-to-go from `node` (module docstring).
+
+    cap: the caller only needs to know whether the bound reaches cap (A* with an incumbent
+    goal of cost g_inc passes g_inc - g: a node with g + h >= g_inc is never needed). Once the
+    terms summed so far (acceleration, following and the pointwise velocity bounds of the steps
+    done, each part of the final value: the velocity part is at least the sum of the pointwise
+    bounds) reach cap, that partial sum is returned: still a lower bound of the cost-to-go, and
+    >= cap. Below cap the result is the full bound."""
     T, n = sc.n_steps, sc.n_sub
     k = node.k
     if k >= T:
@@ -255,6 +262,7 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
     other = 0.0
     pv: list[float] = []  # pointwise velocity bounds (weighted), summed per step
     pv_acc = 0.0
+    pv_sum = 0.0  # sum of pv
     # position bounds: over all bands, and (multi-lane, lane keeping) in the node's band only,
     # valid while the ego never changes lanes; a change costs at least w_lc (module docstring)
     tracks = [_PosBound(node.s, i0, [_blockers(sc, b) for b in sc.bands])]
@@ -373,7 +381,10 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds) -> float:
                 other += wa * x * x
         if m % n == 0:
             pv.append(pv_acc)
+            pv_sum += pv_acc
             pv_acc = 0.0
+            if other + pv_sum >= cap:
+                return other + pv_sum  # a lower bound of the full value, enough for the caller
         if follow and m % n == 0:
             lst = lists[k * n + m]
             # following, at the last sample of each step

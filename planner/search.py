@@ -4,6 +4,13 @@ reference search for tests.
 Goal: any node at the horizon (k = T) or with s >= the route goal. Duplicate detection merges
 only identical states (Node.key) and keeps the lowest g; a node popped with a g worse than the
 best known for its key is skipped. With an admissible heuristic the first goal popped is optimal.
+
+Incumbent: the cheapest goal generated so far (cost g_inc, an upper bound of the optimum; it is
+in the open list with f = g_inc, since h = 0 at a goal). A child with g >= g_inc, or with
+g + h >= g_inc, would be popped only after the incumbent (ties: the incumbent has the lower
+counter, or an equal-cost goal is returned instead), so it is neither evaluated nor pushed:
+the optimal cost is unchanged, fewer heuristic calls and heap pushes. The heuristic gets the
+room g_inc - g and may stop early once its bound reaches it (heuristics.h_all, cap).
 """
 
 from __future__ import annotations
@@ -15,12 +22,13 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from planner.expansion import ActionSelection, Node, expand, make_root
-from planner.heuristics import HeuristicBounds, make_bounds
+from planner.heuristics import h_all, make_bounds
 from planner.prediction import Scene
 
 __all__ = ["SearchResult", "astar", "exhaustive_cost_to_go", "is_goal", "path_of"]
 
-Heuristic = Callable[[Node, Scene, HeuristicBounds], float]
+Heuristic = Callable[..., float]  # (node, scene, bounds[, cap]) -> lower bound of the cost-to-go
+_CAPPED = {h_all}  # heuristics taking the cap argument
 
 
 @dataclass
@@ -59,16 +67,19 @@ def astar(
     caps the expansions (deterministic budget). Either limit ends the search with timed_out."""
     hb = make_bounds(sc.params)
     root = root if root is not None else make_root(sc)
+    capped = heuristic in _CAPPED
     counter = 0
     open_: list = [(heuristic(root, sc, hb), 0.0, counter, root)]
     best: dict[tuple, float] = {root.key(): 0.0}
     expanded = generated = 0
+    inc = math.inf  # cost of the cheapest goal generated so far (module docstring)
     push, pop = heapq.heappush, heapq.heappop
+    n_steps, goal_s = sc.n_steps, sc.goal_s_m
     while open_:
         f, g, _, node = pop(open_)
         if g > best.get(node.key(), math.inf):
             continue  # superseded by a cheaper copy of the same state
-        if is_goal(node, sc):
+        if node.k >= n_steps or node.s >= goal_s:  # is_goal
             return SearchResult(node, path_of(node), expanded, generated, False)
         if (expanded & 15) == 0 and time.perf_counter() > deadline_s:
             return SearchResult(None, [], expanded, generated, True)
@@ -77,12 +88,20 @@ def astar(
         expanded += 1
         for c in expand(node, sc, sel):
             generated += 1
+            cg = c.g
+            if cg >= inc:
+                continue  # cannot beat the incumbent goal (h >= 0)
             key = c.key()
-            if c.g >= best.get(key, math.inf):
+            if cg >= best.get(key, math.inf):
                 continue
-            best[key] = c.g
+            best[key] = cg
+            fc = cg + (heuristic(c, sc, hb, inc - cg) if capped else heuristic(c, sc, hb))
+            if fc >= inc:
+                continue  # popped only after the incumbent: never needed
+            if c.k >= n_steps or c.s >= goal_s:  # is_goal: h = 0, a new incumbent
+                inc = cg
             counter += 1
-            push(open_, (c.g + heuristic(c, sc, hb), c.g, counter, c))
+            push(open_, (fc, cg, counter, c))
     return SearchResult(None, [], expanded, generated, False)
 
 
