@@ -187,6 +187,7 @@ class SumoSim:
         self._routes: dict[str, tuple[str, ...]] = {}
         self._sub: dict[str, dict[int, Any]] = {}
         self._tls_cache: dict[str, str] = {}
+        self._edge_junctions: dict[str, frozenset[str]] = {}
         self._arrived: set[str] = set()
         self._ego_min_gap_m = 0.0
         self._ego_route: tuple[str, ...] = ()
@@ -355,27 +356,13 @@ class SumoSim:
     def edge_junctions(self, edge_id: str) -> frozenset[str]:
         """The junctions an edge touches: {from, to} of a normal edge, {junction} of an internal
         one (":<junction>_<i>"). Network topology, cached for the simulation's lifetime."""
-        cache = self.__dict__.setdefault("_edge_junctions", {})
-        got = cache.get(edge_id)
+        got = self._edge_junctions.get(edge_id)
         if got is None:
             with self._sorted_errors(f"edge junctions({edge_id})"):
                 got = frozenset(
                     (str(self._api.edge.getFromJunction(edge_id)), str(self._api.edge.getToJunction(edge_id)))
                 )
-            cache[edge_id] = got
-        return got
-
-    def internal_foes(self, lane_id: str) -> frozenset[str]:
-        """The junction-internal lanes whose paths conflict with internal lane `lane_id`
-        (lane.getInternalFoes); empty for a normal lane. Cached."""
-        cache = self.__dict__.setdefault("_internal_foes", {})
-        got = cache.get(lane_id)
-        if got is None:
-            got = frozenset()
-            if lane_id.startswith(":"):
-                with self._sorted_errors(f"getInternalFoes({lane_id})"):
-                    got = frozenset(str(x) for x in self._api.lane.getInternalFoes(lane_id))
-            cache[lane_id] = got
+            self._edge_junctions[edge_id] = got
         return got
 
     def collisions(self) -> list[CollisionEvent]:

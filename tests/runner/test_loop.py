@@ -263,6 +263,7 @@ def test_boxes_crossing_at_different_levels_are_no_collision(overpass_net: Path,
             sim.step()
             if sim.has_vehicle("obstacle") and sim.vehicle("obstacle").v_mps == 0.0:
                 break
+        assert sim.edge_junctions("WE") == {"W", "E"} and sim.edge_junctions("SN") == {"S", "N"}
         # SUMO's driver keeps the ego on its lane (moveToXY would map it onto the road below)
         sim.add_ego(("WE",), 0, 80.0, 5.0, controlled=False, desired_speed_mps=5.0)
         deepest = 0.0
