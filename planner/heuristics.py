@@ -265,7 +265,10 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds, cap: float = math.inf) -> 
     pv_sum = 0.0  # sum of pv
     # position bounds: over all bands, and (multi-lane, lane keeping) in the node's band only,
     # valid while the ego never changes lanes; a change costs at least w_lc (module docstring)
-    tracks = [_PosBound(node.s, i0, [_blockers(sc, b) for b in sc.bands])]
+    blk_all = sc.__dict__.get("_blockers_all")
+    if blk_all is None:
+        blk_all = sc._blockers_all = [_blockers(sc, b) for b in sc.bands]
+    tracks = [_PosBound(node.s, i0, blk_all)]
     if not sc.single_lane and not node.lc and w.w_lc > 0.0:
         tracks.append(_PosBound(node.s, i0, [_blockers(sc, node.lane)]))
     vd_list = sc.vd_list

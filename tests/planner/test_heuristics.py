@@ -67,3 +67,24 @@ def test_leader_terms_raise_the_bound_but_stay_below_the_optimum(case):
     h = h_all(make_root(sc), sc, hb)
     assert h > h_all(make_root(free), free, hb) + 1.0
     assert h <= astar(sc, PROPOSED, h_all).goal.g
+
+
+def test_cap_gives_the_full_bound_or_a_lower_bound_reaching_the_cap():
+    road = straight_road()
+    obs = observation(
+        road,
+        ego_v_mps=12,
+        agents=[vehicle(road, "L", 30, v_mps=6)],
+        stop_lines=[red_light(road, 80.0)],
+        desired_speed_mps=15,
+    )
+    sc = scene(obs)
+    hb = make_bounds(P)
+    r = astar(sc, PROPOSED, h_all)
+    assert r.goal is not None
+    for n in r.path:
+        full = h_all(n, sc, hb)
+        for cap in (0.0, 0.25 * full, 0.5 * full, full, 2.0 * full + 1.0, math.inf):
+            h = h_all(n, sc, hb, cap)
+            assert h <= full + 1e-12
+            assert h == full or h >= cap
