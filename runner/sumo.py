@@ -191,6 +191,7 @@ class SumoSim:
         self._arrived: set[str] = set()
         self._ego_min_gap_m = 0.0
         self._ego_route: tuple[str, ...] = ()
+        self._overpass_points: np.ndarray | None = None
 
     # ---- process -------------------------------------------------------------------------------
     def start(self) -> SumoSim:
@@ -394,6 +395,8 @@ class SumoSim:
         """
         api = self._api
         self._ego_route = tuple(route)
+        if controlled:
+            self._overpass_points = self._grade_separated_crossings(self._ego_route)
         with self._sorted_errors("add ego"):
             api.vehicletype.copy("DEFAULT_VEHTYPE", EGO_TYPE_ID)
             api.vehicletype.setLength(EGO_TYPE_ID, EGO_LENGTH_M)
@@ -433,10 +436,49 @@ class SumoSim:
         return self.vehicle(EGO_ID)
 
     def move_ego(self, x_m: float, y_m: float, heading_rad: float, v_mps: float) -> None:
-        """Command the ego's front bumper pose and speed for the NEXT step (moveToXY keepRoute=2)."""
+        """Command the ego's front bumper pose and speed for the NEXT step.
+
+        moveToXY with keepRoute=2 (closest lane anywhere: exact pose, lateral offsets and lane
+        changes kept). Near a grade-separated crossing of the ego's route (an edge crossing it at
+        another level, sharing no junction), "closest lane anywhere" can be the road below; there
+        keepRoute=1 (route edges only) is used instead, within OVERPASS_RADIUS_M of the crossing.
+        """
+        keep_route = 2
+        if self._overpass_points is not None and len(self._overpass_points):
+            d2 = ((self._overpass_points - (x_m, y_m)) ** 2).sum(axis=1)
+            if float(d2.min()) <= OVERPASS_RADIUS_M**2:
+                keep_route = 1
         with self._sorted_errors("moveToXY(ego)"):
-            self._api.vehicle.moveToXY(EGO_ID, "", -1, x_m, y_m, nav_deg_from_enu_rad(heading_rad), 2)
+            self._api.vehicle.moveToXY(
+                EGO_ID, "", -1, x_m, y_m, nav_deg_from_enu_rad(heading_rad), keep_route
+            )
             self._api.vehicle.setSpeed(EGO_ID, max(0.0, v_mps))
+
+    def _grade_separated_crossings(self, route: Sequence[str]) -> np.ndarray:
+        """(n, 2) points where a lane of another normal edge crosses a route edge's lane without
+        the two edges sharing a junction (bridges, tunnels). Computed once per ego insertion."""
+        api = self._api
+        route_edges = [e for e in route if not e.startswith(":")]
+        with self._sorted_errors("grade-separated crossings"):
+            shapes = {}
+            for eid in api.edge.getIDList():
+                if eid.startswith(":"):
+                    continue
+                shapes[eid] = np.asarray(api.lane.getShape(f"{eid}_0"), dtype=float)
+        boxes = {e: (sh.min(axis=0), sh.max(axis=0)) for e, sh in shapes.items() if len(sh) >= 2}
+        points: list[tuple[float, float]] = []
+        for r in route_edges:
+            if r not in boxes:
+                continue
+            rlo, rhi = boxes[r]
+            rnodes = self.edge_junctions(r)
+            for e, (lo, hi) in boxes.items():
+                if e == r or (lo > rhi + 5.0).any() or (hi < rlo - 5.0).any():
+                    continue
+                if self.edge_junctions(e) & rnodes:
+                    continue
+                points.extend(_polyline_intersections(shapes[r], shapes[e]))
+        return np.asarray(points, dtype=float).reshape(-1, 2)
 
     def keep_ego_route(self) -> None:
         """Keep the ego's SUMO route equal to the planned edges (foes yield only along it).
@@ -526,3 +568,24 @@ class SumoSim:
                     a += min(self._max_accel.get(vid, 2.6), track)
                 self._api.vehicle.setAcceleration(vid, a, dt)
         return len(ids)
+
+
+OVERPASS_RADIUS_M = 20.0  # around a grade-separated crossing the ego is mapped to route edges only
+
+
+def _polyline_intersections(a: np.ndarray, b: np.ndarray) -> list[tuple[float, float]]:
+    """Intersection points of the segments of polylines a and b ((n, 2) arrays)."""
+    out = []
+    for i in range(len(a) - 1):
+        p, r = a[i], a[i + 1] - a[i]
+        for j in range(len(b) - 1):
+            q, s = b[j], b[j + 1] - b[j]
+            den = r[0] * s[1] - r[1] * s[0]
+            if abs(den) < 1e-12:
+                continue
+            qp = q - p
+            t = (qp[0] * s[1] - qp[1] * s[0]) / den
+            u = (qp[0] * r[1] - qp[1] * r[0]) / den
+            if 0.0 <= t <= 1.0 and 0.0 <= u <= 1.0:
+                out.append((float(p[0] + t * r[0]), float(p[1] + t * r[1])))
+    return out

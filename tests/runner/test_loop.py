@@ -305,17 +305,12 @@ def test_boxes_crossing_at_different_levels_are_no_collision(overpass_net: Path,
     assert (d <= OTHERS_RANGE_M).all()
 
 
-@pytest.mark.xfail(
-    reason="runner.sumo.move_ego maps the planner's ego with moveToXY keepRoute=2 (closest lane in the "
-    "network): at the crossing it lands on the road below (SN_0) and SUMO reports a collision with the "
-    "car parked there. keepRoute=1 (route edges only) keeps it on WE but fails test_replay_through_a10kw_"
-    "roundabout_is_exact and test_ego_leaving_its_route_ends_the_run_as_error (measured). "
-    "Request to runner.sumo.",
-    strict=False,
-)
 def test_planner_ego_stays_on_its_road_over_a_grade_separated_crossing(
     overpass_net: Path, tmp_path: Path
 ) -> None:
+    """moveToXY keepRoute=2 alone maps the ego onto the road below (SN_0), where SUMO reports a
+    collision with the car parked there; near grade-separated crossings the adapter maps the ego
+    to its route edges only."""
     routes = write_obstacle_routes(tmp_path / "below.rou.xml", ("SN",), 0, 103.0)
     sc = make_scenario(
         overpass_net, ("WE",), pos=20.0, speed=10.0, desired=10.0, duration=30.0, routes=routes
