@@ -26,7 +26,11 @@ What the observation contains (planner/types.py holds the conventions):
         'g' minor green, 'm' minor road / roundabout entry / yielding turn, 's' stop, '=' all-way
         stop, 'w' zipper, ...) and the agent's path reaches J on a link that prohibits L_e in
         J's request matrix (SUMO's `response` bit: covers minor roads, roundabout entries and
-        left turns yielding to oncoming traffic), unless the agent's own light is red.
+        left turns yielding to oncoming traffic), unless the agent's own light is red,
+    and (c) not when the ego's front is already inside J and the agent, not yet inside, waits
+        (slower than waiting_speed_mps): SUMO's drivers let a foe that is in the junction
+        clear it, and an ego waiting for them in turn was a deadlock (runs stalled in the
+        middle of intersections and roundabout entries).
 - stop lines: every traffic-light link (state char of this step) and stop-sign link ('s') ahead
   on the path, at the end of the incoming lane; junctions: each junction with conflicts on the
   path ahead (and the one the ego is in), s of its internal lanes, ego_has_priority, kind.
@@ -77,6 +81,9 @@ class ObserverParams:
     agent_path_min_m: float = 30.0
     agent_path_margin_m: float = 30.0
     band_merge_tol_m: float = 0.5  # |d_center| change that still counts as the same band
+    # an agent slower than this before a junction the ego is already in waits for the ego
+    # (right-of-way rule (c) in the module docstring) [m/s]
+    waiting_speed_mps: float = 1.0
     # when SUMO maps the ego onto a lane off its route (overlapping junction geometry, off-road
     # while changing lanes), the nearest route lane within this distance is used instead
     max_off_route_m: float = 3.0
@@ -705,7 +712,8 @@ class Observer:
             else:
                 kind = node.getType()
             juncs.append(JunctionInfo(s_entry, s_exit, prio, kind))
-            ego_junctions.setdefault(node.getID(), (node, conn, li, prio))
+            inside = s_entry < s_ego or (ego_lane.startswith(":") and ego_lane in g.via_chain(conn))
+            ego_junctions.setdefault(node.getID(), (node, conn, li, prio, inside))
         return tuple(stops), tuple(juncs), ego_junctions
 
     def _agents(self, sim: SumoSim, ev: VehicleState, ego_junctions: dict[str, tuple]) -> tuple[Agent, ...]:
@@ -778,13 +786,19 @@ class Observer:
                 links.append((c, True))
         links.extend((c, False) for c, _ in ch.conns)
         return any(
-            self._yield_at(sim, a_conn, inside, ego_junctions[a_conn.getJunction().getID()])
+            self._yield_at(sim, a_conn, inside, ego_junctions[a_conn.getJunction().getID()], av.v_mps)
             for a_conn, inside in links
             if a_conn.getJunction().getID() in ego_junctions
         )
 
-    def _yield_at(self, sim: SumoSim, a_conn: Any, inside: bool, ego_junction: tuple) -> bool:
-        node, e_conn, e_idx, ego_prio = ego_junction
+    def _yield_at(
+        self, sim: SumoSim, a_conn: Any, inside: bool, ego_junction: tuple, agent_v_mps: float = math.inf
+    ) -> bool:
+        node, e_conn, e_idx, ego_prio, ego_inside = ego_junction
+        if ego_inside and not inside and agent_v_mps < self.params.waiting_speed_mps:
+            # (c) the ego is already inside J and the agent waits before J: SUMO's drivers do not
+            # enter a junction a foe is in, so without this both waited for each other forever
+            return False
         if a_conn is e_conn:
             return False
         a_idx = self.graph.link_index(a_conn)
