@@ -30,8 +30,9 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   U_0 = s_k, U_m = min(U_{m-1} + ds_m, max over bands b of B_b), where ds_m = g h v_up(tau_m)
   is the largest progress since the last sample (g = 1 on single-lane roads, else
   Scene.s_gain for the Frenet progress of lane changes on curves) and B_b is the smallest
-  rear - gap_front of the entries X of band b (not rear traffic) at sample m with
-  front_X + L + gap_rear > U_{m-1} + ds_m. Such an X cannot be behind the ego (that needs
+  rear - gap_front - gap_front_time v_lo(tau_m) of the entries X of band b (not rear traffic)
+  at sample m with front_X + L + gap_rear > U_{m-1} + ds_m (the checked front gap is
+  gap_front + gap_front_time v, and v >= v_lo). Such an X cannot be behind the ego (that needs
   s >= front_X + L + gap_rear) and overlapping it is a collision, so an ego in band b is behind
   it; the ego is always checked in at least one band (lane keeping: its band; lane changes:
   every band closer than ~2.2 m, and the nearest centre is at most half a lane away). A band
@@ -96,8 +97,9 @@ def make_bounds(p: PlannerParams) -> HeuristicBounds:
 
 
 class _PosBound:
-    """The recursion U_m of the module docstring over a set of bands, with the running minimum
-    of v_d over [s_k, max U] and the Jensen candidates (step index, weighted bound)."""
+    """The state of the recursion U_m of the module docstring over a set of bands (advanced
+    inline in h_all), with the running minimum of v_d over [s_k, max U] and the Jensen
+    candidates (step index, weighted bound)."""
 
     __slots__ = ("U", "on", "vl", "i", "blks", "jensen")
 
@@ -108,36 +110,6 @@ class _PosBound:
         self.vl = math.inf
         self.blks = blks
         self.jensen: list[tuple[int, int, float, float]] = []  # (step, M, Q_M, vd_min) per step end
-
-    def advance(self, j: int, ds: float, vd_list: list[float], vd_s0: float, vd_ds: float, nv: int) -> None:
-        Uc = self.U + ds
-        best = -math.inf  # the ego is in some band, behind that band's blocker
-        for blk in self.blks:
-            cb = math.inf
-            for fl, c in blk[j]:
-                if fl > Uc:
-                    cb = c
-                    break
-            if cb > best:
-                best = cb
-                if best == math.inf:
-                    break
-        if best == math.inf:
-            self.on = False  # a free band: no bound from here on
-            return
-        U = Uc if Uc < best else best
-        self.U = U
-        iu = int((U - vd_s0) / vd_ds)
-        if iu >= nv:
-            iu = nv - 1
-        lo = self.i if self.vl == math.inf else self.i + 1
-        if iu >= lo:
-            m = min(vd_list[lo : iu + 1])
-            if m < self.vl:
-                self.vl = m
-            self.i = iu
-        elif self.vl == math.inf:
-            self.vl = vd_list[self.i]
 
 
 def _blockers(sc: Scene, band: int) -> list[list[tuple[float, float]]]:
@@ -213,6 +185,7 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds, cap: float = math.inf) -> 
     lists = sc.occ[node.lane]
     s0f, tau_h = p.follow_gap_s0_m, p.follow_headway_s
     g_front = p.gap_front_m
+    g_tv = getattr(p, "gap_front_time_s", 0.0)  # front gap gap_front + g_tv v (expansion._check)
     # the leader now: on a single-lane road it stays ahead while it is in the band
     leader = None
     if follow:
@@ -329,6 +302,7 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds, cap: float = math.inf) -> 
                 if best == math.inf:
                     tr.on = False  # a free band: no bound from here on
                     continue
+                best -= g_tv * v_lo  # the front gap grows with the speed (>= v_lo)
                 U = Uc if Uc < best else best
                 tr.U = U
                 iu = int((U - vd_s0) / vd_ds)
