@@ -80,6 +80,7 @@ class PlannerParams:
     # Predictions.
     accel_uncertainty_mps2: float = 1.0  # agents: predictions at a = 0 and a = +-this [m/s^2]
     accel_uncertainty_duration_s: float = 2.0  # ... held this long, then constant speed [s]
+    waiting_speed_mps: float = 1.0  # a yielding agent slower than this stays out of the ego's lanes [m/s]
     yield_buffer_s: float = 1.0  # conflict zone blocked this long before / after the agent [s]
     aligned_heading_rad: float = 0.6  # |heading difference| below this: driving along a band
     relevance_radius_m: float = 250.0  # agents farther from the ego than this are ignored [m]

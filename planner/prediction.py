@@ -25,7 +25,10 @@ ego ahead of it: front_m, v_hi_mps).
 Right of way (`Agent.ego_must_yield`):
 - agent yields (False): samples that cross the ego's lanes non-aligned, and that the agent was
   not already in at t = 0, are dropped (the agent waits before the conflict); aligned samples
-  (it drives in one of the ego's lanes) are always kept as obstacles.
+  (it drives in one of the ego's lanes) are kept as obstacles, except for an agent that waits
+  (v < waiting_speed_mps, not in the ego's lanes at t = 0): its a = +accel_uncertainty
+  prediction merging into the lane ahead of the ego made the ego wait "a few seconds" in every
+  cycle for a car that itself waited for the ego (stalls inside junctions).
 - ego yields (True): in addition to the physical boxes the conflict zone [s_in, s_out] (the
   part of the ego path its boxes cover where it enters the ego's lanes) is blocked in every
   band it enters, from yield_buffer_s before its earliest predicted entry until yield_buffer_s after its
@@ -442,7 +445,10 @@ def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, 
     in_at_start = bool(any_ov[:, 0].any())
     keep = np.ones_like(s, dtype=bool)
     if not agent.ego_must_yield and not in_at_start:
-        keep = aligned  # it yields: crossing samples dropped (it waits before the conflict)
+        if agent.v_mps < p.waiting_speed_mps:
+            keep = np.zeros_like(s, dtype=bool)  # it yields and waits: it stays out of our lanes
+        else:
+            keep = aligned  # it yields: crossing samples dropped (it waits before the conflict)
     is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
     n_fine = s.shape[1]
     for o, m in ov_band.items():

@@ -27,8 +27,8 @@ What the observation contains (planner/types.py holds the conventions):
         stop, 'w' zipper, ...) and the agent's path reaches J on a link that prohibits L_e in
         J's request matrix (SUMO's `response` bit: covers minor roads, roundabout entries and
         left turns yielding to oncoming traffic), unless the agent's own light is red,
-    and (c) not when the ego's front is already inside J and the agent, not yet inside, waits
-        (slower than waiting_speed_mps): SUMO's drivers let a foe that is in the junction
+    and (c) not when the ego's front is already inside J and the agent waits (slower than
+        waiting_speed_mps, before J or at an internal stop in J): SUMO's drivers let a foe that is in the junction
         clear it, and an ego waiting for them in turn was a deadlock (runs stalled in the
         middle of intersections and roundabout entries).
 - stop lines: every traffic-light link (state char of this step) and stop-sign link ('s') ahead
@@ -795,9 +795,11 @@ class Observer:
         self, sim: SumoSim, a_conn: Any, inside: bool, ego_junction: tuple, agent_v_mps: float = math.inf
     ) -> bool:
         node, e_conn, e_idx, ego_prio, ego_inside = ego_junction
-        if ego_inside and not inside and agent_v_mps < self.params.waiting_speed_mps:
-            # (c) the ego is already inside J and the agent waits before J: SUMO's drivers do not
-            # enter a junction a foe is in, so without this both waited for each other forever
+        if ego_inside and agent_v_mps < self.params.waiting_speed_mps:
+            # (c) the ego is already inside J and the agent waits (before J, or at an internal
+            # stop inside J): SUMO's drivers let a foe in the junction clear it, so without this
+            # both waited for each other forever. Its box, where it stands on the ego's lanes,
+            # stays an obstacle (planner.prediction keeps the samples of agents in at t = 0).
             return False
         if a_conn is e_conn:
             return False
