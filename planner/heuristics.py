@@ -50,7 +50,8 @@ a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
   bounds of the samples after it, and the pointwise bounds alone.
 - stopping cap (single-lane roads, lane keeping): every node k' checks that the ego can stop
   behind its leader's worst case, C - s_k' >= v_k'^2 / (2 b_t) - v_l^2 / (2 b_l) with
-  C = rear - gap_front (only while Scene.terminal_check). With B = max(b_t, -a_lo) and
+  C = rear - gap_front - gap_front_time v_lo(t_k') (only while Scene.terminal_check; the node's
+  front gap is gap_front + gap_front_time v_k', and v_k' >= v_lo(t_k')). With B = max(b_t, -a_lo) and
   v_k'^2 >= v(tau)^2 - 2 B (s_k' - s(tau)) this gives, for every sample tau before k',
   v(tau)^2 <= 2 B (C - s_lo(tau)) + B v_l^2 / b_l (no v_l term for static obstacles), used with
   the node ending the sample's step when E is that node's leader (no other entry between the
@@ -218,7 +219,14 @@ def h_all(node: Node, sc: Scene, hb: HeuristicBounds, cap: float = math.inf) -> 
                     break
                 vl = E.v_lo_mps if E.v_lo_mps > 0.0 else 0.0
                 extra = B * vl * vl / b_l
-            caps.append((E.rear_m - g_front, extra))
+            # the node's front gap includes g_tv v_k' >= g_tv v_lo(t_k') (v_lo closed form)
+            tt = i * p.dt_s
+            t_d = (a - a_fl) / j_hi
+            if tt <= t_d:
+                vl_n = v + a * tt - 0.5 * j_hi * tt * tt
+            else:
+                vl_n = v + a * t_d - 0.5 * j_hi * t_d * t_d + a_fl * (tt - t_d)
+            caps.append((E.rear_m - g_front - (g_tv * vl_n if vl_n > 0.0 else 0.0), extra))
         n_caps = len(caps)
         two_b = 2.0 * B
     else:
