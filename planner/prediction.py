@@ -283,7 +283,9 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
             continue  # amber too late to stop comfortably: go on
         if sl.kind == "stop_sign" and room < p.stop_sign_release_m and ego.v_mps < 2.0:
             continue  # stopped (or crept) at the stop sign: proceed, yielding via the conflict zones
-        add_static(bands.keys(), sl.s_m - p.stop_line_margin_m + p.gap_front_m, f"stop@{sl.s_m:.1f}")
+        # never within the ego's standstill gap (an ego that stopped past its stop point holds)
+        rear = max(sl.s_m - p.stop_line_margin_m + p.gap_front_m, s0 + p.gap_front_m + 0.05)
+        add_static(bands.keys(), rear, f"stop@{sl.s_m:.1f}")
     for o, segs in bands.items():
         for k, seg in enumerate(segs):
             nxt = segs[k + 1][0] if k + 1 < len(segs) else _INF
@@ -512,6 +514,12 @@ def _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine, 
         z_hi = min(float(front[m].max()), lim)
     if s0 > z_lo - 0.5:
         return  # the ego is already at / in the zone: only the physical boxes count
+    # the zone starts beyond the ego's standstill gap: an ego that has stopped close to it may
+    # always keep standing (a zone within gap_front_m made standing still a "collision",
+    # no_solution at rest, fallbacks in every cycle at roundabout entries)
+    z_lo = max(z_lo, s0 + p.gap_front_m + 0.05)
+    if z_hi <= z_lo:
+        return
     j_exit = 0
     for k in entered:
         inside = any_ov[k] & (rear[k] <= z_hi) & (front[k] >= z_lo)

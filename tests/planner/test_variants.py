@@ -195,3 +195,12 @@ def test_plans_again_after_emergency_braking(a0):
     obs = observation(road, ego_s_m=0.0, ego_v_mps=8.0, ego_a_mps2=a0)
     res = make_planner("proposed", P).plan(obs)
     assert not res.fallback, res.reason
+
+
+def test_standing_just_before_a_conflict_zone_is_plannable():
+    """Stopped with the zone of a right-of-way vehicle starting within the standstill gap (a
+    roundabout entry): the ego waits (no no_solution fallback at rest)."""
+    road = straight_road()
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=0.0, agents=[crossing_vehicle(road, "X", 2.0, 15.0, 8.0)])
+    res = make_planner("proposed", P).plan(obs)
+    assert not res.fallback, res.reason
