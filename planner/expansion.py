@@ -147,12 +147,14 @@ def make_root(sc: Scene) -> Node:
     lst = sc.occ[sc.lane0][0]
     e0 = _leader(lst, sc.s0_m) if lst else None
     sc.terminal_check = _can_stop(e0, sc.s0_m, sc.v0_mps, sc)
-    # The root acceleration is clamped to the range of the acceleration targets: beyond it (the
-    # fallback's emergency braking at -8 m/s^2, a stop) no target passes the 1.9 rule, the
-    # search is empty and the fallback would stick; the plan then starts with the step to the
-    # range (the trajectory planner smooths it).
+    # The root acceleration is clamped to where the extreme acceleration targets still pass the
+    # 1.9 rule ([min a_i - 1.9, max a_i + 1.9]): beyond it (the fallback's emergency braking at
+    # -8 m/s^2) no target does, the search is empty and the fallback would stick; the plan then
+    # starts with the step into that range. Within it (comfortable fallback braking at -3) the
+    # root is kept as is: clamping to [min a_i, max a_i] made jerk spikes of ~10 m/s^3.
     targets = sc.params.accel_targets_mps2
-    a_lo, a_hi = min(targets), max(targets)
+    da = sc.params.max_accel_change_mps2 - 1e-6
+    a_lo, a_hi = min(targets) - da, max(targets) + da
     a0 = 0.0 if sc.v0_mps <= 0.0 and sc.a0_mps2 < 0.0 else sc.a0_mps2  # at rest braking ends
     a0 = a_lo if a0 < a_lo else (a_hi if a0 > a_hi else a0)
     return Node(
