@@ -471,10 +471,12 @@ def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, 
         fnom = np.where(nom, front[0], fmax)
         vnom = np.where(nom, v_along[0], vlo)
         lists = occ[o]
-        # behind the ego in this lane at t = 0 (laterally; the band may start only ahead of it)
-        rear_o = is_rear and any(
-            abs(float(d[0, 0]) - dc) < float(dh[0, 0]) + half_ego for (_a, _b, dc, _w) in bands[o]
-        )
+        # behind the ego at t = 0 (aligned): rear traffic in every band, also one it merges
+        # into behind the ego (its duty to keep the distance; a lane change into that band
+        # still checks it). Only in the band it drove in at t = 0 made a car approaching in
+        # the next lane, predicted at constant speed through the ego waiting at a red light,
+        # a "collision" at rest: no_solution from 40 m before the light.
+        rear_o = is_rear
         for j in np.nonzero(m.any(axis=0))[0].tolist():
             lists[j].append(
                 Entry(
