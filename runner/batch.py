@@ -5,7 +5,12 @@ the step trace into `<out>/steps/<scenario>__<seed>__<variant>.csv` and returns 
 The local backend gives every run a fresh worker process (multiprocessing "forkserver", so each
 process holds exactly one libsumo simulation) with a wall-clock limit; a worker that dies, hangs
 or raises becomes an `error` / `timeout` row and the batch goes on. Rows are appended to runs.csv
-as runs finish (runner.runs_csv); `--resume` skips keys already in the file.
+as runs finish (runner.runs_csv). `--resume` continues a folder: keys whose row has a result
+(`ok`, `collision`) are skipped, keys of the suite whose row is `error` or `timeout` (an exception,
+a killed worker, the wall-clock limit) are run again and their row is replaced in place when the
+new one arrives (RunsCsv.replace), keys without a row are run and appended. runs.csv keeps one
+row per key throughout; an interrupted resume leaves the old error rows of the keys it did not
+redo.
 
 Test hook: if the environment variable GBMP_TEST_KILL_RUN (read by the batch process) equals a
 run's key (`<scenario>__<seed>__<variant>`), that run's worker SIGKILLs itself right after it starts.
@@ -37,6 +42,7 @@ from sumo_scenarios.errors import InputError
 DEFAULT_TIMEOUT_S = 600.0
 KILL_HOOK_ENV = "GBMP_TEST_KILL_RUN"
 SUMO_VARIANT = "sumo"
+RETRY_STATUSES = frozenset({"error", "timeout"})  # rows `--resume` runs again
 
 
 @dataclass(frozen=True)
@@ -497,11 +503,15 @@ def cmd_batch(args: argparse.Namespace) -> int:
     timeout_s = float(args.timeout or DEFAULT_TIMEOUT_S)
     counts: dict[str, int] = {}
     with RunsCsv(runs_path) as out:
-        todo = [j for j in jobs if run_key(j.scenario, j.seed, j.variant) not in out.keys]
+        # without --resume the file has no rows here; with it, error/timeout rows are run again
         seen: set[str] = set()
-        todo = [j for j in todo if not (j.key in seen or seen.add(j.key))]  # type: ignore[func-returns-value]
+        unique = [j for j in jobs if not (j.key in seen or seen.add(j.key))]  # type: ignore[func-returns-value]
+        status = {j.key: out.statuses.get(run_key(j.scenario, j.seed, j.variant)) for j in unique}
+        retry = {k for k, st in status.items() if st in RETRY_STATUSES}
+        todo = [j for j in unique if status[j.key] is None or j.key in retry]
         print(
-            f"{suite.name}: {len(jobs)} runs, {len(jobs) - len(todo)} already done, {len(todo)} to go, "
+            f"{suite.name}: {len(jobs)} runs, {len(unique) - len(todo)} already done, "
+            f"{len(todo)} to go ({len(retry)} of them retried: error/timeout rows), "
             f"{workers} workers -> {out_dir}",
             file=sys.stderr,
         )
@@ -510,7 +520,13 @@ def cmd_batch(args: argparse.Namespace) -> int:
         bar = tqdm(total=len(todo), unit="run", file=sys.stderr, dynamic_ncols=True, mininterval=1.0)
 
         def on_row(row: dict[str, Any]) -> None:
-            out.append(row)
+            key = key_str(run_key(row["scenario"], row["seed"], row["variant"]))
+            if key in retry:
+                out.replace(row)  # the old error/timeout row, in place
+                if row["status"] != "error":  # the old traceback no longer describes the row
+                    (out_dir / "errors" / f"{key}.txt").unlink(missing_ok=True)
+            else:
+                out.append(row)
             counts[row["status"]] = counts.get(row["status"], 0) + 1
             bar.set_postfix_str(" ".join(f"{k}={v}" for k, v in sorted(counts.items())), refresh=False)
             bar.update(1)

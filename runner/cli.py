@@ -43,7 +43,14 @@ def build_parser() -> argparse.ArgumentParser:
     batch.add_argument("--workers", type=int, default=None, help="default: the CPU count")
     batch.add_argument("--backend", choices=("local", "ray"), default="local")
     batch.add_argument("--out", default=None)
-    batch.add_argument("--resume", action="store_true", help="skip runs already in OUT/runs.csv")
+    batch.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue OUT (default: the newest results/<suite>-*): runs with a result (ok, collision) "
+        "in OUT/runs.csv are skipped; runs of the suite whose row is error or timeout (an exception, a "
+        "killed worker, the wall-clock limit) are run again and their row is replaced; missing runs "
+        "are run. runs.csv keeps one row per run",
+    )
     batch.add_argument("--timeout", type=float, default=None, help="wall-clock limit per run, seconds")
     batch.add_argument("--limit", type=int, default=None, help="only the first N runs of the suite")
     batch.set_defaults(func=_lazy("runner.batch:cmd_batch"))

@@ -91,6 +91,28 @@ def test_older_file_keeps_its_columns(tmp_path):
     )
 
 
+def test_replace_keeps_other_rows_byte_for_byte_and_the_lock(tmp_path):
+    from sumo_scenarios.errors import InputError
+
+    p = tmp_path / "runs.csv"
+    with RunsCsv(p) as out:
+        for seed in (1, 2, 3):
+            out.append(_row(seed=seed, status="error" if seed == 2 else "ok", reason=f"r{seed}, x"))
+    before = p.read_text().splitlines()
+    with RunsCsv(p) as out:
+        assert out.statuses[("s", 2, "sumo")] == "error"
+        out.replace(_row(seed=2, reason="goal"))
+        with pytest.raises(InputError, match="locked"):  # the replacing file is locked too
+            RunsCsv(p)
+        assert not out.append(_row(seed=2)) and out.statuses[("s", 2, "sumo")] == "ok"
+        assert out.append(_row(seed=4))  # appending goes on into the new file
+    after = p.read_text().splitlines()
+    assert after[:2] == before[:2] and after[3] == before[3] and after[2] != before[2]
+    df = pd.read_csv(p)
+    assert list(df["seed"]) == [1, 2, 3, 4] and df.loc[1, "status"] == "ok" and df.loc[1, "reason"] == "goal"
+    assert not (tmp_path / "runs.csv.tmp").exists()
+
+
 def test_second_writer_is_refused(tmp_path):
     from sumo_scenarios.errors import InputError
 
@@ -361,6 +383,40 @@ def test_killed_worker_becomes_error_row_and_batch_goes_on(scenario_dir, tmp_pat
     )
     s = pd.read_csv(out / "summary.csv")
     assert s.loc[0, "n_error"] == 1 and s.loc[0, "n_ok"] == 2
+
+
+@pytest.mark.sumo
+def test_resume_retries_error_rows_and_keeps_completed_ones(scenario_dir, tmp_path, monkeypatch):
+    suite, out = _suite(tmp_path, scenario_dir, [1, 2, 3]), tmp_path / "e"
+    monkeypatch.setenv("GBMP_TEST_KILL_RUN", "tiny_road__2__sumo")
+    assert gbmp(["batch", str(suite), "--out", str(out), "--workers", "1"]) == 0
+    before = (out / "runs.csv").read_text().splitlines()
+    assert list(_runs(out)["status"]) == ["ok", "error", "ok"]
+    traces = {s: (out / "steps" / f"tiny_road__{s}__sumo.csv").stat().st_mtime_ns for s in (1, 3)}
+    monkeypatch.delenv("GBMP_TEST_KILL_RUN")
+    assert gbmp(["batch", str(suite), "--out", str(out), "--workers", "1", "--resume"]) == 0
+    after = (out / "runs.csv").read_text().splitlines()
+    df = _runs(out)
+    assert _keys(df) == [("tiny_road", str(s), "sumo") for s in (1, 2, 3)]  # one row per key, in place
+    assert list(df["status"]) == ["ok", "ok", "ok"] and df.loc[1, "reason"] == "goal"
+    # the completed runs were not run again: their rows (wall_s included) and traces are untouched
+    assert [after[0], after[1], after[3]] == [before[0], before[1], before[3]]
+    assert {s: (out / "steps" / f"tiny_road__{s}__sumo.csv").stat().st_mtime_ns for s in (1, 3)} == traces
+    assert (out / "steps" / "tiny_road__2__sumo.csv").exists()
+    s = pd.read_csv(out / "summary.csv")
+    assert s.loc[0, "n_ok"] == 3 and s.loc[0, "n_error"] == 0
+    assert gbmp(["batch", str(suite), "--out", str(out), "--resume"]) == 0  # nothing left: no change
+    assert (out / "runs.csv").read_text().splitlines() == after
+
+
+@pytest.mark.sumo
+def test_resume_retries_timeout_rows(scenario_dir, tmp_path):
+    suite, out = _suite(tmp_path, scenario_dir, [1]), tmp_path / "rt"
+    assert gbmp(["batch", str(suite), "--out", str(out), "--timeout", "0.05"]) == 0
+    assert list(_runs(out)["status"]) == ["timeout"]
+    assert gbmp(["batch", str(suite), "--out", str(out), "--resume"]) == 0
+    df = _runs(out)
+    assert _keys(df) == [("tiny_road", "1", "sumo")] and list(df["status"]) == ["ok"]
 
 
 @pytest.mark.sumo
