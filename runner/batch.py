@@ -12,9 +12,14 @@ new one arrives (RunsCsv.replace), keys without a row are run and appended. runs
 row per key throughout; an interrupted resume leaves the old error rows of the keys it did not
 redo.
 
-Test hook: if the environment variable GBMP_TEST_KILL_RUN (read by the batch process) equals a
-run's key (`<scenario>__<seed>__<variant>`), that run's worker SIGKILLs itself right after it starts.
-It exists only so the tests can exercise the crash path with a real worker.
+Test hook: the environment variable GBMP_TEST_KILL_RUN (read by the batch process) names one
+run whose worker SIGKILLs itself, so the tests can exercise the crash path with a real worker:
+- `<scenario>__<seed>__<variant>` (the run's key): right after the worker starts;
+- `<key>@<N>` (N >= 1): right after simulation step N (N x 0.1 s into the run), i.e. in the middle
+  of the simulation with libsumo open. The worker first logs one line
+  `GBMP_TEST_KILL_RUN: SIGKILL after simulation step N (t = ... s)`, which the error row's
+  reason quotes as the log's last line. A run that ends before step N is not killed.
+`<key>@0` is the same as `<key>`.
 """
 
 from __future__ import annotations
@@ -158,10 +163,60 @@ def _write_traceback(job: RunJob, text: str) -> Path:
     return p
 
 
-def execute_safely(job: RunJob, kill_self: bool = False) -> dict[str, Any]:
-    """`execute` for a worker: every failure becomes an `error` row (traceback in errors/<key>.txt)."""
-    if kill_self:  # test hook, see module docstring
+def parse_kill_hook(value: str | None) -> tuple[str, int] | None:
+    """GBMP_TEST_KILL_RUN -> (run key, kill after this many simulation steps; 0: at start)."""
+    if not value or not value.strip():
+        return None
+    key, at, steps = value.strip().rpartition("@")
+    if not at:
+        return steps, 0
+    try:
+        n = int(steps)
+    except ValueError:
+        n = -1
+    if n < 0 or not key:
+        raise InputError(
+            None, KILL_HOOK_ENV, f"<scenario>__<seed>__<variant>[@<simulation steps>] (got {value!r})"
+        )
+    return key, n
+
+
+def kill_steps_for(job: RunJob, hook: tuple[str, int] | None) -> int | None:
+    """The hook's step count if it names `job`, else None (no kill)."""
+    return hook[1] if hook is not None and hook[0] == job.key else None
+
+
+def _kill_after_steps(n: int) -> None:
+    """Test hook: this worker SIGKILLs itself right after its n-th SUMO simulation step."""
+    from runner.sumo import SumoSim
+
+    step = SumoSim.step
+    done = 0
+
+    def step_then_maybe_die(self: SumoSim) -> None:
+        nonlocal done
+        step(self)
+        done += 1
+        if done >= n:
+            print(
+                f"{KILL_HOOK_ENV}: SIGKILL after simulation step {done} (t = {self.time_s():.1f} s)",
+                file=sys.stderr,
+                flush=True,
+            )
+            os.kill(os.getpid(), signal.SIGKILL)
+
+    SumoSim.step = step_then_maybe_die  # type: ignore[method-assign]  # this worker process only
+
+
+def execute_safely(job: RunJob, kill_after_steps: int | None = None) -> dict[str, Any]:
+    """`execute` for a worker: every failure becomes an `error` row (traceback in errors/<key>.txt).
+
+    `kill_after_steps` is the test hook (module docstring): None no kill, 0 at once, N after step N.
+    """
+    if kill_after_steps == 0:
         os.kill(os.getpid(), signal.SIGKILL)
+    elif kill_after_steps is not None:
+        _kill_after_steps(kill_after_steps)
     t0 = time.perf_counter()
     try:
         return execute(job)
@@ -175,7 +230,7 @@ def log_path(job: RunJob) -> Path:
     return Path(job.out_dir) / "logs" / f"{job.key}.log"
 
 
-def _worker_main(job: RunJob, conn: Connection, kill_self: bool = False) -> None:
+def _worker_main(job: RunJob, conn: Connection, kill_after_steps: int | None = None) -> None:
     """Worker process entry: run, send the row, exit. The parent handles Ctrl-C.
 
     The worker's stdout/stderr (SUMO's messages included) go to logs/<key>.log, with a Python
@@ -192,7 +247,7 @@ def _worker_main(job: RunJob, conn: Connection, kill_self: bool = False) -> None
         os.dup2(f.fileno(), 1)
         os.dup2(f.fileno(), 2)
     faulthandler.enable(file=sys.stderr, all_threads=True)
-    conn.send(execute_safely(job, kill_self))
+    conn.send(execute_safely(job, kill_after_steps))
     conn.close()
 
 
@@ -274,7 +329,7 @@ def run_local(
     produce no row.
     """
     ctx = _context()
-    kill_key = os.environ.get(KILL_HOOK_ENV)  # read here: forkserver children keep the server's env
+    hook = parse_kill_hook(os.environ.get(KILL_HOOK_ENV))  # here: forkserver children keep the server's env
     pending = list(jobs)[::-1]
     running: list[_Running] = []
     workers = max(1, int(workers))
@@ -291,7 +346,7 @@ def run_local(
                 parent, child = ctx.Pipe(duplex=False)
                 proc = ctx.Process(
                     target=_worker_main,
-                    args=(job, child, job.key == kill_key),
+                    args=(job, child, kill_steps_for(job, hook)),
                     name=f"gbmp-{job.key}",
                     daemon=True,
                 )
@@ -341,10 +396,10 @@ def run_local(
         raise
 
 
-def _ray_task(job: RunJob, kill_self: bool) -> tuple[dict[str, Any], bytes | None]:
+def _ray_task(job: RunJob, kill_after_steps: int | None) -> tuple[dict[str, Any], bytes | None]:
     """One run in a ray worker (max_calls=1: a fresh process per run); returns the row and the
     step trace's bytes so the driver can write them where the worker's filesystem is not shared."""
-    row = execute_safely(job, kill_self)
+    row = execute_safely(job, kill_after_steps)
     p = steps_path(Path(job.out_dir), job.scenario, job.seed, job.variant)
     return row, (p.read_bytes() if p.exists() else None)
 
@@ -371,14 +426,14 @@ def run_ray(
         kw: dict[str, Any] = dict(include_dashboard=False, log_to_driver=False, logging_level="ERROR")
         ray.init(address=address, **kw) if address else ray.init(num_cpus=max(1, int(workers)), **kw)
     task = ray.remote(num_cpus=1, max_calls=1, max_retries=0)(_ray_task)
-    kill_key = os.environ.get(KILL_HOOK_ENV)
+    hook = parse_kill_hook(os.environ.get(KILL_HOOK_ENV))
     pending = list(jobs)[::-1]
     running: dict[Any, tuple[RunJob, float]] = {}
     try:
         while pending or running:
             while pending and len(running) < max(1, int(workers)):
                 job = pending.pop()
-                running[task.remote(job, job.key == kill_key)] = (job, time.monotonic())
+                running[task.remote(job, kill_steps_for(job, hook))] = (job, time.monotonic())
             now = time.monotonic()
             wait_s = min([0.5] + [max(0.0, t0 + timeout_s - now) for _, t0 in running.values()])
             done, _ = ray.wait(list(running), num_returns=1, timeout=wait_s)

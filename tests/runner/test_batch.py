@@ -113,6 +113,19 @@ def test_replace_keeps_other_rows_byte_for_byte_and_the_lock(tmp_path):
     assert not (tmp_path / "runs.csv.tmp").exists()
 
 
+def test_kill_hook_values():
+    from runner.batch import parse_kill_hook
+    from sumo_scenarios.errors import InputError
+
+    assert parse_kill_hook(None) is None and parse_kill_hook("") is None
+    assert parse_kill_hook("tiny_road__2__sumo") == ("tiny_road__2__sumo", 0)  # at worker start
+    assert parse_kill_hook("tiny_road__2__sumo@0") == ("tiny_road__2__sumo", 0)
+    assert parse_kill_hook("tiny_road__2__sumo@50") == ("tiny_road__2__sumo", 50)  # after step 50
+    for bad in ("tiny_road__2__sumo@", "tiny_road__2__sumo@-3", "tiny_road__2__sumo@5s", "@5"):
+        with pytest.raises(InputError, match="GBMP_TEST_KILL_RUN"):
+            parse_kill_hook(bad)
+
+
 def test_second_writer_is_refused(tmp_path):
     from sumo_scenarios.errors import InputError
 
@@ -366,7 +379,8 @@ def test_same_seed_same_row_and_trace(scenario_dir, tmp_path):
 
 @pytest.mark.sumo
 def test_killed_worker_becomes_error_row_and_batch_goes_on(scenario_dir, tmp_path, monkeypatch):
-    monkeypatch.setenv("GBMP_TEST_KILL_RUN", "tiny_road__2__sumo")
+    # killed in the middle of the simulation (libsumo open), 5 s into a run of about 25 s
+    monkeypatch.setenv("GBMP_TEST_KILL_RUN", "tiny_road__2__sumo@50")
     out = tmp_path / "k"
     assert (
         gbmp(["batch", str(_suite(tmp_path, scenario_dir, [1, 2, 3])), "--out", str(out), "--workers", "2"])
@@ -375,6 +389,9 @@ def test_killed_worker_becomes_error_row_and_batch_goes_on(scenario_dir, tmp_pat
     df = _runs(out).set_index("seed")
     assert sorted(df.index) == ["1", "2", "3"]
     assert df.loc["2", "status"] == "error" and "SIGKILL" in df.loc["2", "reason"]
+    # the log's last line, written by the hook just before the kill, is quoted in the reason
+    assert "SIGKILL after simulation step 50 (t = " in df.loc["2", "reason"]
+    assert float(df.loc["2", "wall_s"]) > 0
     assert df.loc["1", "status"] == "ok" and df.loc["3", "status"] == "ok"
     assert not (out / "steps" / "tiny_road__2__sumo.csv").exists()
     assert (
@@ -388,7 +405,7 @@ def test_killed_worker_becomes_error_row_and_batch_goes_on(scenario_dir, tmp_pat
 @pytest.mark.sumo
 def test_resume_retries_error_rows_and_keeps_completed_ones(scenario_dir, tmp_path, monkeypatch):
     suite, out = _suite(tmp_path, scenario_dir, [1, 2, 3]), tmp_path / "e"
-    monkeypatch.setenv("GBMP_TEST_KILL_RUN", "tiny_road__2__sumo")
+    monkeypatch.setenv("GBMP_TEST_KILL_RUN", "tiny_road__2__sumo@50")
     assert gbmp(["batch", str(suite), "--out", str(out), "--workers", "1"]) == 0
     before = (out / "runs.csv").read_text().splitlines()
     assert list(_runs(out)["status"]) == ["ok", "error", "ok"]
