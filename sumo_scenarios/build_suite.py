@@ -78,11 +78,10 @@ CALIBRATION_SEEDS = (1, 2, 3)
 SCALES = (1.0, 1.5)
 SUITE_RUNS = (240, 260)  # (scenario, seed, scale) runs per variant
 MIN_RUNS_PER_CATEGORY = 40
-# generated background demand (veh/h) on top of the timed vehicles in traffic.rou.xml
+# generated background demand (veh/h) on top of the timed vehicles in traffic.rou.xml, every
+# network alike (runner.traffic routes only over connections cars may drive since 0e6c481, so
+# Ingolstadt's bicycle lanes no longer need an exception)
 VEHICLES_PER_HOUR = {"on_ramp": 300, "roundabout": 150, "intersection": 150, "lane_change": 300}
-# runner.traffic puts some generated vehicles on bicycle-only connections of Ingolstadt's lanes
-# (SUMO then stops with "no valid route"): no [traffic] table there, timed traffic only
-NO_GENERATED_TRAFFIC = {"ingolstadt"}
 
 # duration_s of every base, per category. The same value is the time limit of the calibration
 # runs, so a suite run at scale 1.0 is exactly a calibration run (runner.traffic draws its
@@ -221,14 +220,9 @@ def manifest_text(b: Base, seed: int = 1) -> str:
         f"desired_speed_mps = {loc.desired_speed_mps:.1f}\n"
         f"# {loc.approach_m:.0f} m before the point of interest, {loc.exit_m:.0f} m after it; "
         f"{loc.driving_length_m:.0f} m of driving\n\n"
-        + (
-            "# no [traffic] table: runner.traffic cannot route through this network's bicycle lanes;\n"
-            "# background vehicles (traffic.rou.xml) still draw random accelerations of +-1 m/s^2\n"
-            if loc.network in NO_GENERATED_TRAFFIC
-            else f"[traffic]\n"
-            f"vehicles_per_hour = {VEHICLES_PER_HOUR[loc.category]}\n"
-            f"random_accel_mps2 = 1.0\n"
-        )
+        f"[traffic]\n"
+        f"vehicles_per_hour = {VEHICLES_PER_HOUR[loc.category]}\n"
+        f"random_accel_mps2 = 1.0\n"
     )
 
 
