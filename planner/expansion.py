@@ -75,6 +75,11 @@ BASELINE = ActionSelection(
 )
 
 
+def _snap(x: float) -> float:
+    """x rounded to a multiple of 1e-9 (half up); the same arithmetic as planner.kernel._snap."""
+    return math.floor(x * 1e9 + 0.5) / 1e9
+
+
 class Node:
     """x_k = [s, d, theta, kappa, v, a] at step k, plus lane bookkeeping and search data.
 
@@ -103,12 +108,12 @@ class Node:
         # states are snapped to 1e-9 so that identical states compare equal exactly: the merge
         # of duplicates (key) then depends on the state only, never on which copy came first
         self.k = k
-        self.s = round(s, 9)
-        self.d = round(d, 9)
-        self.theta = round(theta, 9)
-        self.kappa = round(kappa, 9)
-        self.v = round(v, 9)
-        self.a = round(a, 9)
+        self.s = _snap(s)
+        self.d = _snap(d)
+        self.theta = _snap(theta)
+        self.kappa = _snap(kappa)
+        self.v = _snap(v)
+        self.a = _snap(a)
         self.lane = lane
         self.target = target
         self.lc = lc

@@ -17,12 +17,14 @@ from __future__ import annotations
 
 import heapq
 import math
+import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from planner import kernel
 from planner.expansion import ActionSelection, Node, expand, make_root
-from planner.heuristics import h_all, make_bounds
+from planner.heuristics import h_all, h_zero, make_bounds
 from planner.prediction import Scene
 
 __all__ = ["SearchResult", "astar", "exhaustive_cost_to_go", "is_goal", "path_of"]
@@ -62,11 +64,24 @@ def astar(
     deadline_s: float = math.inf,
     root: Node | None = None,
     max_expansions: int = 0,
+    engine: str = "auto",
 ) -> SearchResult:
     """A* from the root; deadline_s is an absolute time.perf_counter() value; max_expansions > 0
-    caps the expansions (deterministic budget). Either limit ends the search with timed_out."""
-    hb = make_bounds(sc.params)
+    caps the expansions (deterministic budget). Either limit ends the search with timed_out.
+
+    engine: "python" runs the code of this module (the reference); "kernel" the compiled copy in
+    planner/kernel.py (same results, ~50x faster); "auto" the kernel for h_0 / h_all when numba
+    is installed, unless the environment sets GBMP_ENGINE=python."""
     root = root if root is not None else make_root(sc)
+    if engine == "auto":
+        engine = os.environ.get("GBMP_ENGINE", "kernel")
+        if engine == "kernel" and not (kernel.HAVE_NUMBA and heuristic in (h_all, h_zero)):
+            engine = "python"
+    if engine == "kernel":
+        return _astar_kernel(sc, sel, heuristic, deadline_s, root, max_expansions)
+    if engine != "python":
+        raise ValueError(f"engine must be 'auto', 'python' or 'kernel', got {engine!r}")
+    hb = make_bounds(sc.params)
     capped = heuristic in _CAPPED
     counter = 0
     open_: list = [(heuristic(root, sc, hb), 0.0, counter, root)]
@@ -103,6 +118,42 @@ def astar(
             counter += 1
             push(open_, (fc, cg, counter, c))
     return SearchResult(None, [], expanded, generated, False)
+
+
+def _label(code: int, targets) -> str:
+    kind, i = divmod(code, 16)
+    name = kernel.ACTION_KINDS[kind]
+    if name in ("idm", "v_d", "v_0", "root"):
+        return name
+    a = f"a={targets[i]:+g}"
+    return a if name == "accel" else f"{name} {a}"
+
+
+def _astar_kernel(sc, sel, heuristic, deadline_s, root, max_expansions) -> SearchResult:
+    """astar on planner/kernel.py; the goal's node chain is rebuilt as Node objects."""
+    r = kernel.run_search(sc, sel, heuristic is h_all, root, deadline_s, max_expansions)
+    if r.goal < 0:
+        timed_out = r.status in (kernel.S_DEADLINE, kernel.S_BUDGET)
+        return SearchResult(None, [], r.expanded, r.generated, timed_out)
+    offs = sc._kernel_pack[0]["offs"]
+    targets = sc.params.accel_targets_mps2
+    chain = []
+    i = r.goal
+    while i > 0:
+        chain.append(i)
+        i = int(r.ints[i, 4])
+    node = root
+    path = [root]
+    for i in reversed(chain):
+        k, lane, target, lc, _, action = (int(x) for x in r.ints[i])
+        st = r.state[i]
+        node = Node(
+            k, float(st[0]), float(st[1]), float(st[2]), float(st[3]), float(st[4]), float(st[5]),
+            int(offs[lane]), int(offs[target]), bool(lc), node, _label(action, targets), float(r.g[i]),
+            tuple(float(x) for x in r.terms[i]),
+        )
+        path.append(node)
+    return SearchResult(node, path, r.expanded, r.generated, False)
 
 
 def exhaustive_cost_to_go(sc: Scene, sel: ActionSelection, root: Node | None = None) -> dict[tuple, float]:
