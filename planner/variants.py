@@ -84,10 +84,38 @@ def _stop_distance(sc: Scene | None) -> float | None:
     return None
 
 
+_WARM = False
+
+
+def warm_up() -> None:
+    """Load (or compile) the search kernel once per process on a tiny two-lane scene, so the
+    first planning cycle of a run is not charged with it (~0.4 s from numba's cache, ~30 s
+    without one). A no-op on the Python engine."""
+    global _WARM
+    if _WARM:
+        return
+    _WARM = True
+    from planner import kernel
+    from planner.types import Agent, EgoState, LaneBand, Polyline
+
+    if not kernel.HAVE_NUMBA:
+        return
+    x = np.linspace(-50.0, 500.0, 56)
+    path = Polyline(x, np.zeros_like(x))
+    lanes = (LaneBand(0, -50.0, 500.0, 0.0, 3.5), LaneBand(1, -50.0, 500.0, 3.5, 3.5))
+    lead = Agent("warm", 30.0, 0.0, 0.0, 5.0, 0.0, 5.0, 1.8, path)
+    obs = Observation(0.0, EgoState(0.0, 0.0, 0.0, 10.0, 0.0), path, lanes, (lead,), 15.0, 15.0)
+    p = PlannerParams()
+    frame = FrenetFrame(path)
+    for sel, heur in ((PROPOSED, h_all), (PASSIVE, h_zero)):
+        astar(build_scene(obs, frame, p), sel, heur, max_expansions=50)
+
+
 class GraphPlanner:
     """A graph-search behavior planner with one variant's action selection and heuristic."""
 
     def __init__(self, name: str, selection: ActionSelection, heuristic: Heuristic, params: PlannerParams):
+        warm_up()
         self.name = name
         self.selection = selection
         self.heuristic = heuristic
