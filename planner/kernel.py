@@ -729,10 +729,29 @@ def _profile_samples(P, I, s0, v0, a0, v_t, ss, vs, as_, ph, segbuf):
 
 
 @njit(cache=True)
-def _to_xy(fseg, fls, fend, s, d):
+def _walk(arr, x, q):
+    """bisect_right(arr, x) - 1 (clamped at 0), walking from the index q of a nearby x: the
+    rollouts query increasing s, so this is O(1) where a bisection costs log(n) on the long
+    vertex tables of junction-internal lanes."""
+    n = arr.shape[0]
+    if q < 0:
+        q = 0
+    elif q > n - 1:
+        q = n - 1
+    while q + 1 < n and arr[q + 1] <= x:
+        q += 1
+    while q > 0 and arr[q] > x:
+        q -= 1
+    return q
+
+
+@njit(cache=True)
+def _to_xy(fseg, fls, fend, s, d, q):
+    """FrenetFrame.to_cartesian (inlined in models.pure_pursuit); q: index hint; returns
+    (x, y, segment index)."""
     last = fseg.shape[0] - 1
-    q = _bisect_right(fls, s) - 1
-    q = 0 if q < 0 else (last if q > last else q)
+    q = _walk(fls, s, q)
+    q = last if q > last else q
     s_i, Lq, x_i, y_i, ux_i, uy_i = fseg[q, 0], fseg[q, 1], fseg[q, 2], fseg[q, 3], fseg[q, 4], fseg[q, 5]
     tau = (s - s_i) / Lq
     x = x_i + tau * Lq * ux_i
@@ -746,17 +765,19 @@ def _to_xy(fseg, fls, fend, s, d):
         ny = (1.0 - tau) * fseg[q, 7] + tau * fseg[q, 9]
         kk = d / math.sqrt(nx * nx + ny * ny)
         x, y = x + kk * nx, y + kk * ny
-    return x, y
+    return x, y, q
 
 
 @njit(cache=True)
-def _interp_tab(xs, ys, s):
+def _interp_tab(xs, ys, s, q):
+    """Piecewise-linear table lookup (FrenetFrame.heading / curvature); q: index hint;
+    returns (value, index)."""
     if s <= xs[0]:
-        return ys[0]
+        return ys[0], q
     if s >= xs[xs.shape[0] - 1]:
-        return ys[ys.shape[0] - 1]
-    q = _bisect_right(xs, s) - 1
-    return ys[q] + (ys[q + 1] - ys[q]) * (s - xs[q]) / (xs[q + 1] - xs[q])
+        return ys[ys.shape[0] - 1], q
+    q = _walk(xs, s, q)
+    return ys[q] + (ys[q + 1] - ys[q]) * (s - xs[q]) / (xs[q + 1] - xs[q]), q
 
 
 @njit(cache=True)
@@ -777,14 +798,20 @@ def _simulate_lateral(P, fseg, fls, fend, fks, fkh, fcs, fcv,
     v_cur = v
     v1 = v
     a1 = a
+    q0 = _bisect_right(fls, s) - 1  # index hints of the five table lookups per step
+    q1 = _bisect_right(fls, s + l_min) - 1
+    q2 = _bisect_right(fks, s) - 1
+    q3 = _bisect_right(fcs, s) - 1
+    q4 = q3
     for i in range(1, n + 1):
         t1 = dt if i == n else i * h
         step = t1 - t
         L = gain * v_cur
         L = l_min if L < l_min else (l_max if L > l_max else L)
-        x, y = _to_xy(fseg, fls, fend, s, d)
-        tx, ty = _to_xy(fseg, fls, fend, s + L, d_target)
-        psi = _interp_tab(fks, fkh, s) + theta_rel
+        x, y, q0 = _to_xy(fseg, fls, fend, s, d, q0)
+        tx, ty, q1 = _to_xy(fseg, fls, fend, s + L, d_target, q1)
+        psi, q2 = _interp_tab(fks, fkh, s, q2)
+        psi += theta_rel
         ex, ey = tx - x, ty - y
         ld2 = ex * ex + ey * ey
         k_cmd = 2.0 * (math.cos(psi) * ey - math.sin(psi) * ex) / ld2 if ld2 > 1e-18 else 0.0
@@ -799,12 +826,12 @@ def _simulate_lateral(P, fseg, fls, fend, fks, fkh, fcs, fcv,
             return 0
         sigma = s1_lon - s_lon
         k_mid = 0.5 * (kappa + k_new)
-        kr = _interp_tab(fcs, fcv, s)
+        kr, q3 = _interp_tab(fcs, fcv, s, q3)
         ds1 = math.cos(theta_rel) / (1.0 - kr * d)
         sm = s + 0.5 * sigma * ds1
         dm = d + 0.5 * sigma * math.sin(theta_rel)
         thm = theta_rel + 0.5 * sigma * (k_mid - kr * ds1)
-        kr = _interp_tab(fcs, fcv, sm)
+        kr, q4 = _interp_tab(fcs, fcv, sm, q4)
         ds2 = math.cos(thm) / (1.0 - kr * dm)
         s += sigma * ds2
         d += sigma * math.sin(thm)
