@@ -52,6 +52,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from planner.fallback import previous_index
 from planner.frenet import FrenetFrame
 from planner.params import PlannerParams
 from planner.types import Agent, LaneBand, Observation
@@ -325,7 +326,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         s0_m=s0,
         d0_m=d0,
         theta0_rad=theta0,
-        kappa0_1pm=frame.curvature(s0),
+        kappa0_1pm=_root_curvature(obs, frame, s0, d0, theta0, p),
         v0_mps=max(0.0, ego.v_mps),
         a0_mps2=ego.a_mps2,
         lane0=lane0,
@@ -351,6 +352,25 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
     )
+
+
+def _root_curvature(obs: Observation, frame: FrenetFrame, s0: float, d0: float, theta0: float, p) -> float:
+    """The ego's own path curvature now [1/m]: the root state of the graph.
+
+    The curvature the ego is steering with: that of the previous cycle's planned trajectory at
+    the sample nearest to the ego (within 0.5 m, heading within 0.1 rad), clipped to the Pure
+    Pursuit limit; the path's curvature without a previous plan or away from it. (In lane
+    keeping the two agree; Pure Pursuit starts from it.) With the path curvature during a lane
+    change (Pure Pursuit has a curvature-rate limit) every cycle restarted Pure Pursuit from zero steering while the ego was
+    turned towards the target lane, the rate limit kept it drifting on, each plan finished the
+    change later than the one before and a change planned to pass just behind a car became
+    infeasible mid-way (no_solution and emergency braking at 21 m/s in a10kw_lanechange_4)."""
+    i = previous_index(obs)
+    if i is None:
+        return frame.curvature(s0)
+    k_max = p.lateral.kappa_max_1pm
+    k = float(obs.previous.kappa_1pm[i])
+    return max(-k_max, min(k_max, k))
 
 
 def _smooth_curvature(frame: FrenetFrame, s: np.ndarray, window_m: float) -> np.ndarray:

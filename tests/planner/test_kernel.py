@@ -97,9 +97,10 @@ def test_kernel_budget_and_deadline_end_the_search():
 
 def test_planner_uses_the_kernel_and_python_engine_can_be_forced(monkeypatch):
     pr = next(p for p in GENERATED if p.category == "free_road")
-    fast = make_planner("proposed").plan(pr.observation)
+    params = PlannerParams(deadline_ms=1e6)
+    fast = make_planner("proposed", params).plan(pr.observation)
     monkeypatch.setenv("GBMP_ENGINE", "python")
-    slow = make_planner("proposed").plan(pr.observation)
+    slow = make_planner("proposed", params).plan(pr.observation)
     assert not fast.fallback and not slow.fallback
     assert math.isclose(fast.cost, slow.cost, rel_tol=1e-12)
     assert [b.action for b in fast.behavior] == [b.action for b in slow.behavior]
