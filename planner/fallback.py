@@ -224,9 +224,12 @@ def keep_previous_plan(obs: Observation, sc, p: FallbackParams, gap_front_m: flo
     n_fine = sc.n_steps * sc.n_sub + 1
     s0 = float(s[0])
     for m in range(len(t_rel)):
-        j = int(round(t_rel[m] / sc.fine_dt_s))
+        q = t_rel[m] / sc.fine_dt_s
+        j = int(round(q))
         if j >= n_fine:
             break
+        if abs(q - j) > 1e-6:
+            continue  # the predictions exist at the fine times j * fine_dt_s only
         sm, dm = float(s[m]), float(d[m])
         for o, segs in sc.bands.items():
             seg = next((g for g in segs if g[0] <= sm <= g[1]), None)

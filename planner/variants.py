@@ -123,8 +123,17 @@ class GraphPlanner:
         self.params = params
         self.last_search: SearchResult | None = None
         self.last_scene: Scene | None = None
+        self._keepable: Trajectory | None = None  # the last plan returned that may be kept
 
     def plan(self, obs: Observation) -> PlanResult:
+        res = self._plan(obs)
+        # a plan the next cycles may keep when their search fails: a search result of this
+        # planner, never a braking fallback (keeping one brakes on at -8 m/s^2 with no reason)
+        keepable = not res.fallback or res.reason.endswith(("kept previous plan", "nominal predictions"))
+        self._keepable = res.trajectory if keepable else None
+        return res
+
+    def _plan(self, obs: Observation) -> PlanResult:
         t0 = time.perf_counter()
         frame = sc = None
         try:
@@ -139,7 +148,9 @@ class GraphPlanner:
             reason = ("budget" if budget_hit else "deadline") if res.timed_out else "no_solution"
             done = (res.nodes_expanded, res.nodes_generated)
             # 1. the rest of the previous plan, if nothing has come in its way
-            kept = keep_previous_plan(obs, sc, self.params.fallback, self.params.gap_front_m)
+            kept = None
+            if obs.previous is not None and obs.previous is self._keepable:
+                kept = keep_previous_plan(obs, sc, self.params.fallback, self.params.gap_front_m)
             if kept is not None:
                 return PlanResult(
                     trajectory=kept,

@@ -1,6 +1,5 @@
 """What the planner does when the search finds no plan: keep the previous plan, else plan against
-the nominal predictions, else brake in the lane (planner/variants.py, planner/fallback.py); and
-the root curvature taken from the previous plan (planner/prediction.py)."""
+the nominal predictions, else brake in the lane (planner/variants.py, planner/fallback.py)."""
 
 from dataclasses import replace
 
@@ -81,10 +80,30 @@ def test_previous_plan_is_dropped_when_blocked_far_from_the_ego_or_too_short():
     assert keep_previous_plan(late, _scene(late), FallbackParams(), P.gap_front_m) is None
 
 
-def test_root_curvature_is_the_previous_plans_near_it_else_the_paths():
+def test_a_braking_fallback_is_never_kept_as_the_previous_plan():
+    planner = _planner()
+    first = planner.plan(_tailgating(2.0))
+    assert first.reason == "no_solution"  # emergency braking
+    nxt = _moved(_tailgating(2.0), first.trajectory, 1)
+    second = planner.plan(nxt)
+    assert "kept previous plan" not in second.reason
+    # an optimal plan of the same planner is kept when the next search fails
+    planner = _planner()
+    ok = planner.plan(observation(ROAD, ego_s_m=0.0, ego_v_mps=15.0))
+    assert not ok.fallback
+    blocked = _moved(
+        observation(ROAD, ego_s_m=0.0, ego_v_mps=15.0), ok.trajectory, 1,
+        agents=(vehicle(ROAD, "cut_in", s_m=float(ok.trajectory.x_m[1]) + 7.0, v_mps=15.0),),
+    )
+    again = planner.plan(blocked)
+    assert again.fallback and again.reason in ("no_solution; nominal predictions", "no_solution; kept previous plan")
+
+
+def test_root_curvature_is_the_previous_plans_only_during_a_lane_change():
     obs0 = observation(ROAD, ego_s_m=0.0, ego_v_mps=12.0)
     traj = _planner().plan(obs0).trajectory
     bent = replace(traj, kappa_1pm=np.full(len(traj), 0.01))
-    assert _scene(_moved(obs0, bent, 1)).kappa0_1pm == 0.01
-    assert _scene(_moved(obs0, bent, 1, dy=1.0)).kappa0_1pm == 0.0  # away from it: the straight path
-    assert _scene(obs0).kappa0_1pm == 0.0  # no previous plan
+    assert _scene(_moved(obs0, bent, 1)).kappa0_1pm == 0.0  # lane keeping: the path's
+    off = replace(bent, y_m=bent.y_m + 1.0)  # the ego 1 m off its lane centre, on the previous plan
+    assert _scene(_moved(obs0, off, 1)).kappa0_1pm == 0.01
+    assert _scene(_moved(obs0, off, 1, dy=1.0)).kappa0_1pm == 0.0  # 1 m away from that plan
