@@ -241,50 +241,12 @@ def _agent_path_arrays(agent: Agent) -> tuple[np.ndarray, np.ndarray, np.ndarray
     return x, y, u, h
 
 
-JUNCTION_GAP_M = 30.0  # longest junction crossing bridged between two segments of one band [m]
-JUNCTION_MAX_TURN_RAD = 0.3  # ... if the path turns by at most this across it [rad]
-
-
-def _band_table(
-    lanes: tuple[LaneBand, ...], frame: FrenetFrame | None = None
-) -> dict[int, list[tuple[float, float, float, float]]]:
-    """Band offset -> sorted segments (s_start, s_end, d_center, width), from the observation's
-    lanes, with two repairs of what the band geometry says about connectivity:
-
-    - the offset of a segment is its lateral position, round(d_center / width): where the
-      reference path jumps lanes inside a junction (the ego's lane does not continue the route,
-      the path joins the right connection diagonally), the observer's offsets after the jump
-      stay counted from the lane the path left, so the lane the path then runs on (d = 0) was
-      band +1 and band 0 "ended" at the junction;
-    - consecutive segments of the path's own band (both within 1 m of d = 0) with a gap of at
-      most JUNCTION_GAP_M, across which the path turns by at most JUNCTION_MAX_TURN_RAD, are
-      one lane across a junction: the reference path is drivable there (the bands leave out
-      the junction-internal lanes); the first is extended to the second, so the gap is no lane
-      end. Not bridged: side bands (at d = +-3 m off a path that turns through a junction the
-      ego would leave the road) and turning crossings (in the a10kw roundabouts, whose ring
-      edges are 2-3 m long, following the jumping path left the route: SUMO errors and box
-      collisions; there the lane end stays, and the ego stops before it). Without these, every band ended at such junctions (lane-end
-      obstacles), the ego stopped before them and stood there for the rest of the run
-      (a10kw_roundabout_2/4/6, a10kw_onramp_7/8).
-    """
-    rows = sorted(
-        (int(round(b.d_center_m / b.width_m)) if b.width_m > 0 else b.offset, b.s_start_m, b.s_end_m, b.d_center_m, b.width_m)
-        for b in lanes
-    )
+def _band_table(lanes: tuple[LaneBand, ...]) -> dict[int, list[tuple[float, float, float, float]]]:
     bands: dict[int, list[tuple[float, float, float, float]]] = {}
-    for off, a, e, dc, w in rows:
-        segs = bands.setdefault(off, [])
-        if segs:
-            pa, pe, pd, pw = segs[-1]
-            if (
-                pe <= a <= pe + JUNCTION_GAP_M
-                and abs(dc) <= 1.0
-                and abs(pd) <= 1.0
-                and frame is not None
-                and abs(frame.heading(a) - frame.heading(pe)) <= JUNCTION_MAX_TURN_RAD
-            ):
-                segs[-1] = (pa, a, pd, pw)
-        segs.append((a, e, dc, w))
+    for b in lanes:
+        bands.setdefault(b.offset, []).append((b.s_start_m, b.s_end_m, b.d_center_m, b.width_m))
+    for v in bands.values():
+        v.sort()
     return bands
 
 
@@ -297,7 +259,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     t = np.arange(n_fine) * h
     s0, d0 = frame.to_frenet(ego.x_m, ego.y_m)
     theta0 = math.remainder(ego.heading_rad - frame.heading(s0), 2.0 * math.pi)
-    bands = _band_table(obs.lanes, frame) if obs.lanes else {0: [(-_INF, _INF, 0.0, 3.5)]}
+    bands = _band_table(obs.lanes) if obs.lanes else {0: [(-_INF, _INF, 0.0, 3.5)]}
     bands = _open_path_end(bands, frame.length)
     lane0 = min(
         bands,

@@ -1,22 +1,12 @@
 """Predictions mapped into the ego's lanes: leaders, followers, neighbours, crossings, virtual obstacles."""
 
-import math
-from dataclasses import replace
-
 import numpy as np
 import pytest
 
 from planner.frenet import FrenetFrame
 from planner.params import PlannerParams
 from planner.prediction import CONFLICT, STATIC, VEHICLE, build_scene, predict_along_path
-from tests.planner.obs_factory import (
-    crossing_vehicle,
-    curved_road,
-    observation,
-    red_light,
-    straight_road,
-    vehicle,
-)
+from tests.planner.obs_factory import crossing_vehicle, observation, red_light, straight_road, vehicle
 
 P = PlannerParams()
 
@@ -169,31 +159,3 @@ def test_stop_sign_holds_until_the_ego_has_stopped_at_it():
     assert entries(far, 0, 0, kind=STATIC)
     at = scene(observation(road, ego_s_m=30.0 - P.stop_line_margin_m - 0.3, ego_v_mps=0.0, stop_lines=[sign]))
     assert not entries(at, 0, 0, kind=STATIC)
-
-
-def test_path_jump_at_a_junction_bridges_the_path_band_and_relabels_offsets():
-    """The observer's bands where the path jumps lanes in a straight junction (a10kw_onramp_7):
-    the ego lane ends 22 m ahead, the route continues from 41 m on the lane the path now runs on
-    (d = 0) but labelled offset +1. The planner sees one band 0 across the junction."""
-    from planner.types import LaneBand
-
-    def lanes(s0):
-        return (
-            LaneBand(0, s0, s0 + 22.0, 0.0, 3.2, False),
-            LaneBand(1, s0, s0 + 37.0, 3.2, 3.2, True),
-            LaneBand(1, s0 + 41.0, s0 + 600.0, 0.0, 3.2, True),
-            LaneBand(2, s0, s0 + 37.0, 6.4, 3.2, True),
-        )
-
-    road = straight_road(length_m=500.0)
-    s0 = road.s(0.0)
-    obs = replace(observation(road, ego_s_m=0.0, ego_v_mps=10.0), lanes=lanes(s0))
-    sc = scene(obs)
-    assert [seg[:3] for seg in sc.bands[0]] == [(s0, s0 + 41.0, 0.0), (s0 + 41.0, math.inf, 0.0)]
-    assert not any(e.kind == STATIC for lst in sc.occ[0] for e in lst)  # no lane end in band 0
-    assert any(e.kind == STATIC and abs(e.rear_m - (s0 + 37.0)) < 1e-9 for e in sc.occ[1][0])  # band 1 ends
-    # a turning crossing (the path turns by ~1 rad between 22 and 41 m) is not bridged
-    curved = curved_road(radius_m=20.0, arc_deg=90.0, lead_m=22.0)
-    s0c = curved.s(0.0)
-    obs_c = replace(observation(curved, ego_s_m=0.0, ego_v_mps=5.0), lanes=lanes(s0c))
-    assert any(e.kind == STATIC and abs(e.rear_m - (s0c + 22.0)) < 1e-9 for e in scene(obs_c).occ[0][0])
