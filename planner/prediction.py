@@ -52,7 +52,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner.fallback import previous_index
 from planner.frenet import FrenetFrame
 from planner.params import PlannerParams
 from planner.types import Agent, LaneBand, Observation
@@ -326,7 +325,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         s0_m=s0,
         d0_m=d0,
         theta0_rad=theta0,
-        kappa0_1pm=_root_curvature(obs, frame, s0, d0, theta0, bands, p),
+        kappa0_1pm=frame.curvature(s0),
         v0_mps=max(0.0, ego.v_mps),
         a0_mps2=ego.a_mps2,
         lane0=lane0,
@@ -352,30 +351,6 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
     )
-
-
-def _root_curvature(obs: Observation, frame: FrenetFrame, s0, d0, theta0, bands, p: PlannerParams) -> float:
-    """The curvature of the root state [1/m]: the path's, except during a lateral manoeuvre (the
-    ego off its band centre by lane_center_snap_m or at more than 0.05 rad to the path, the
-    condition of expansion.make_root), where Pure Pursuit continues from the curvature the ego
-    is steering with: the previous plan's at the ego's sample (fallback.previous_index), clipped
-    to kappa_max. With the path curvature there, every cycle restarted Pure Pursuit from straight
-    wheels while the ego was turned towards the target lane; under the curvature-rate limit
-    each plan finished the change later than the one before, and a change planned to pass just
-    behind a car became infeasible mid-way (a10kw_lanechange_4: emergency braking at 21 m/s,
-    squared jerk 4.7; 0.29 with this). In lane keeping the previous plan's curvature (from the
-    quintic's second derivatives) only adds noise: a10kw_roundabout_1 seed 2 had 15.8 with it."""
-    k = frame.curvature(s0)
-    i = previous_index(obs)
-    if i is None:
-        return k
-    dc = min(
-        (abs(d0 - seg[2]) for segs in bands.values() for seg in segs if seg[0] <= s0 <= seg[1]), default=0.0
-    )
-    if dc < p.lane_center_snap_m and abs(theta0) <= 0.05:
-        return k
-    k_max = p.lateral.kappa_max_1pm
-    return max(-k_max, min(k_max, float(obs.previous.kappa_1pm[i])))
 
 
 def _smooth_curvature(frame: FrenetFrame, s: np.ndarray, window_m: float) -> np.ndarray:

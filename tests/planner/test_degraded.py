@@ -97,13 +97,3 @@ def test_a_braking_fallback_is_never_kept_as_the_previous_plan():
     )
     again = planner.plan(blocked)
     assert again.fallback and again.reason in ("no_solution; nominal predictions", "no_solution; kept previous plan")
-
-
-def test_root_curvature_is_the_previous_plans_only_during_a_lane_change():
-    obs0 = observation(ROAD, ego_s_m=0.0, ego_v_mps=12.0)
-    traj = _planner().plan(obs0).trajectory
-    bent = replace(traj, kappa_1pm=np.full(len(traj), 0.01))
-    assert _scene(_moved(obs0, bent, 1)).kappa0_1pm == 0.0  # lane keeping: the path's
-    off = replace(bent, y_m=bent.y_m + 1.0)  # the ego 1 m off its lane centre, on the previous plan
-    assert _scene(_moved(obs0, off, 1)).kappa0_1pm == 0.01
-    assert _scene(_moved(obs0, off, 1, dy=1.0)).kappa0_1pm == 0.0  # 1 m away from that plan
