@@ -27,14 +27,7 @@ from planner.frenet import FrenetFrame
 from planner.models.transitions import VelocityLimits, const_jerk_sample, stops_within, velocity_profile
 from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory
 
-__all__ = [
-    "FallbackParams",
-    "braking_phases",
-    "fallback_trajectory",
-    "keep_previous_plan",
-    "previous_index",
-    "stopping_distance_m",
-]
+__all__ = ["FallbackParams", "braking_phases", "fallback_trajectory", "stopping_distance_m"]
 
 
 @dataclass(frozen=True)
@@ -45,8 +38,7 @@ class FallbackParams:
     typical of brake-assist systems); horizon_s [s] and step_s [s]: the sampled trajectory;
     standstill_gap_m [m]: comfortable braking must stop this far before the obstacle (more than
     the planner's standstill gap PlannerParams.gap_front_m, so that the next cycle can plan from
-    the stop instead of falling back again); keep_previous_min_s [s]: the previous cycle's plan
-    is kept instead of braking (`keep_previous_plan`) while at least this much of it remains."""
+    the stop instead of falling back again)."""
 
     comfort_decel_mps2: float = 3.0
     max_decel_mps2: float = 8.0
@@ -55,7 +47,6 @@ class FallbackParams:
     step_s: float = 0.1
     comfort_jerk_mps3: float = 3.0
     standstill_gap_m: float = 1.5
-    keep_previous_min_s: float = 3.0
 
 
 def braking_phases(
@@ -178,77 +169,4 @@ def fallback_trajectory(
             "fallback_stop_distance_m": float(dist),
             "fallback_max_braking": float(mode == "fallback_max"),
         },
-    )
-
-
-def previous_index(obs: Observation) -> int | None:
-    """Index of the sample of obs.previous (the last cycle's planned trajectory) where the ego
-    is now: the nearest one, if within 0.5 m and 0.1 rad of heading; else None."""
-    prev = obs.previous
-    if prev is None or len(prev) < 2:
-        return None
-    ego = obs.ego
-    dist2 = (prev.x_m - ego.x_m) ** 2 + (prev.y_m - ego.y_m) ** 2
-    i = int(np.argmin(dist2))
-    dh = math.remainder(float(prev.heading_rad[i]) - ego.heading_rad, 2.0 * math.pi)
-    if dist2[i] > 0.25 or abs(dh) > 0.1:
-        return None
-    return i
-
-
-def keep_previous_plan(obs: Observation, sc, p: FallbackParams, gap_front_m: float) -> Trajectory | None:
-    """The rest of the previous cycle's plan, if the search found none now (no_solution, budget,
-    deadline) and the rest is still usable: at least keep_previous_min_s long and free of every
-    obstacle's nominal prediction of this cycle's scene `sc` (prediction.Scene).
-
-    Why: every cycle the worst-case predictions start again from now (a leader may brake for
-    the next 2 s), so a manoeuvre planned 0.1 s ago against the worst case of then can lack a
-    few centimetres against the worst case of now, although nothing unexpected happened. The
-    emergency brake (fallback_trajectory) then hit the ego with -8 m/s^2 mid-way through a lane
-    change or a merge at 20-28 m/s. The kept plan was optimal and safe one cycle ago; it is
-    dropped as soon as the nominal prediction of any vehicle, conflict zone or stop line
-    overlaps it ([s - L, s + gap_front] in every band within W/2 + 1.3 m of its d; rear traffic
-    only once ahead of the ego, as in the search), or when less than keep_previous_min_s is left.
-    Returns the trajectory from the ego's sample on, with t relative to now."""
-    i = previous_index(obs)
-    if i is None:
-        return None
-    prev = obs.previous
-    t_rel = prev.t_s[i:] - prev.t_s[i]
-    if t_rel[-1] < p.keep_previous_min_s - 1e-9:
-        return None
-    x, y = prev.x_m[i:], prev.y_m[i:]
-    s, d = sc.frame.to_frenet_many(x, y)
-    L = obs.ego.length_m
-    thr = 0.5 * obs.ego.width_m + 1.3
-    n_fine = sc.n_steps * sc.n_sub + 1
-    s0 = float(s[0])
-    for m in range(len(t_rel)):
-        q = t_rel[m] / sc.fine_dt_s
-        j = int(round(q))
-        if j >= n_fine:
-            break
-        if abs(q - j) > 1e-6:
-            continue  # the predictions exist at the fine times j * fine_dt_s only
-        sm, dm = float(s[m]), float(d[m])
-        for o, segs in sc.bands.items():
-            seg = next((g for g in segs if g[0] <= sm <= g[1]), None)
-            if seg is None or abs(dm - seg[2]) >= thr:
-                continue
-            for e in sc.occ[o][j]:
-                if e.rear and e.rear_nom_m < s0:
-                    continue  # behind the ego at the start: its duty to keep the distance
-                if e.rear_nom_m < sm + gap_front_m and e.front_nom_m > sm - L:
-                    return None
-    return Trajectory(
-        t_s=t_rel,
-        x_m=x,
-        y_m=y,
-        heading_rad=prev.heading_rad[i:],
-        v_mps=prev.v_mps[i:],
-        a_mps2=prev.a_mps2[i:],
-        kappa_1pm=prev.kappa_1pm[i:],
-        s_m=s,
-        d_m=d,
-        lane_offset=prev.lane_offset[i:],
     )

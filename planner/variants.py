@@ -16,13 +16,12 @@ from __future__ import annotations
 import math
 import time
 import traceback
-from dataclasses import replace
 
 import numpy as np
 
 from planner.costs import sum_terms
 from planner.expansion import BASELINE, PASSIVE, PROPOSED, ActionSelection, Node
-from planner.fallback import fallback_trajectory, keep_previous_plan
+from planner.fallback import fallback_trajectory
 from planner.frenet import FrenetFrame
 from planner.heuristics import h_all, h_zero
 from planner.params import PlannerParams
@@ -123,56 +122,41 @@ class GraphPlanner:
         self.params = params
         self.last_search: SearchResult | None = None
         self.last_scene: Scene | None = None
-        self._keepable: Trajectory | None = None  # the last plan returned that may be kept
 
     def plan(self, obs: Observation) -> PlanResult:
-        res = self._plan(obs)
-        # a plan the next cycles may keep when their search fails: a search result of this
-        # planner, never a braking fallback (keeping one brakes on at -8 m/s^2 with no reason)
-        keepable = not res.fallback or res.reason.endswith(("kept previous plan", "nominal predictions"))
-        self._keepable = res.trajectory if keepable else None
-        return res
-
-    def _plan(self, obs: Observation) -> PlanResult:
         t0 = time.perf_counter()
         frame = sc = None
         try:
             frame = FrenetFrame(obs.reference_path)
             sc = build_scene(obs, frame, self.params)
             self.last_scene = sc
-            res = self._search(sc, t0)
+            res = astar(
+                sc,
+                self.selection,
+                self.heuristic,
+                t0 + self.params.deadline_ms * 1e-3,
+                max_expansions=self.params.max_expansions,
+            )
             self.last_search = res
-            if res.goal is not None:
-                return self._result(frame, sc, res, t0, (0, 0), "")
-            budget_hit = bool(self.params.max_expansions) and res.nodes_expanded >= self.params.max_expansions
-            reason = ("budget" if budget_hit else "deadline") if res.timed_out else "no_solution"
-            done = (res.nodes_expanded, res.nodes_generated)
-            # 1. the rest of the previous plan, if nothing has come in its way
-            kept = None
-            if obs.previous is not None and obs.previous is self._keepable:
-                kept = keep_previous_plan(obs, sc, self.params.fallback, self.params.gap_front_m)
-            if kept is not None:
-                return PlanResult(
-                    trajectory=kept,
-                    behavior=(),
-                    cost=math.inf,
-                    cost_terms=CostTerms(),
-                    nodes_expanded=done[0],
-                    nodes_generated=done[1],
-                    runtime_ms=(time.perf_counter() - t0) * 1e3,
-                    fallback=True,
-                    reason=f"{reason}; kept previous plan",
-                )
-            # 2. a plan against the nominal (constant-velocity) predictions only
-            nominal = replace(self.params, accel_uncertainty_duration_s=0.0)
-            sc_nom = build_scene(obs, frame, nominal)
-            res_nom = self._search(sc_nom, t0)
-            if res_nom.goal is not None:
-                return self._result(frame, sc_nom, res_nom, t0, done, f"{reason}; nominal predictions")
-            done = (done[0] + res_nom.nodes_expanded, done[1] + res_nom.nodes_generated)
-            # 3. braking in the lane
-            res.nodes_expanded, res.nodes_generated = done
-            return self._fallback(obs, frame, sc, reason, t0, res)
+            if res.goal is None:
+                budget_hit = bool(self.params.max_expansions) and res.nodes_expanded >= self.params.max_expansions
+                reason = ("budget" if budget_hit else "deadline") if res.timed_out else "no_solution"
+                return self._fallback(obs, frame, sc, reason, t0, res)
+            behavior = behavior_of(res.path, sc)
+            centres = {o: segs[0][2] for o, segs in sc.bands.items()}
+            traj = plan_trajectory(frame, behavior, step_s=0.1, lane_d_center_m=centres)
+            terms = sum_terms([n.terms for n in res.path[1:]])
+            return PlanResult(
+                trajectory=traj,
+                behavior=behavior,
+                cost=res.goal.g,
+                cost_terms=terms,
+                nodes_expanded=res.nodes_expanded,
+                nodes_generated=res.nodes_generated,
+                runtime_ms=(time.perf_counter() - t0) * 1e3,
+                fallback=False,
+                reason="",
+            )
         except Exception as exc:  # never raise into the runner
             reason = f"error: {type(exc).__name__}: {exc}"
             self.last_error = traceback.format_exc()
@@ -182,34 +166,6 @@ class GraphPlanner:
                 return self._fallback(obs, frame, sc, reason, t0, None)
             except Exception as exc2:  # the fallback itself failed: stand where the ego is
                 return _standstill(obs, f"{reason}; fallback failed: {type(exc2).__name__}: {exc2}", t0)
-
-    def _search(self, sc: Scene, t0: float) -> SearchResult:
-        return astar(
-            sc,
-            self.selection,
-            self.heuristic,
-            t0 + self.params.deadline_ms * 1e-3,
-            max_expansions=self.params.max_expansions,
-        )
-
-    def _result(self, frame, sc, res, t0, done: tuple[int, int], reason: str) -> PlanResult:
-        """The PlanResult of a successful search; `done`: nodes of earlier searches this cycle;
-        a reason marks a degraded plan (fallback=True)."""
-        behavior = behavior_of(res.path, sc)
-        centres = {o: segs[0][2] for o, segs in sc.bands.items()}
-        traj = plan_trajectory(frame, behavior, step_s=0.1, lane_d_center_m=centres)
-        terms = sum_terms([n.terms for n in res.path[1:]])
-        return PlanResult(
-            trajectory=traj,
-            behavior=behavior,
-            cost=res.goal.g,
-            cost_terms=terms,
-            nodes_expanded=done[0] + res.nodes_expanded,
-            nodes_generated=done[1] + res.nodes_generated,
-            runtime_ms=(time.perf_counter() - t0) * 1e3,
-            fallback=bool(reason),
-            reason=reason,
-        )
 
     def _fallback(self, obs, frame, sc, reason, t0, res) -> PlanResult:
         r = fallback_trajectory(obs, frame, reason, _stop_distance(sc), self.params.fallback)
