@@ -874,18 +874,12 @@ def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
     j = k * nsub
     sum_f = sum_v = sum_a = 0.0
     e1 = e2 = _NONE
-    cnt = 0
-    prev_i = -1
-    i = ratio - 1
-    while cnt < nsub:
-        if i >= nro:
-            if cnt > 0 and prev_i == nro - 1:
-                break
-            i = nro - 1
-        prev_i = i
+    # the samples of expansion._lc_child: every ratio-th rollout step, and the last one
+    n = min(nsub, (nro + ratio - 1) // ratio)
+    for q in range(n):
+        i = min((q + 1) * ratio - 1, nro - 1)
         s, d, v, a = ro[i, 0], ro[i, 1], ro[i, 2], ro[i, 3]
         j += 1
-        cnt += 1
         if _band_at(seg_ptr, segs, target, s) < 0:
             return -1.0, False
         lo, hi = s - L - g_rear, s + g_front + g_tv * v
@@ -909,10 +903,6 @@ def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
         x = v - _grid(vd_arr, P, s)
         sum_v += x * x
         sum_a += a * a
-        if i == nro - 1:
-            break
-        i += ratio
-    n = cnt
     jerk = (a_t - st[5]) / P[P_DT]
     d_end = end[1]
     done = abs(d_end - segs[qt, 2]) < P[P_LC_DONE]
@@ -1270,6 +1260,39 @@ def _h_all(P, I, ptr, E, Ei, bptr, B, n_fine, vd_arr, suf_min, suf_max, vd_mn, v
     return other + vel0
 
 
+@njit(cache=True)
+def _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
+                 fseg, fls, fend, fks, fkh, fcs, fcv, targets, da,
+                 k, lane, st, g0, tgt, started, kind, ro, end, cst, cterm, cg, cint, nc):
+    """The Pure-Pursuit children towards band tgt, one per acceleration target within the 1.9
+    rule, appended to the child buffers from index nc; returns the new count."""
+    for ti in range(targets.shape[0]):
+        a_i = targets[ti]
+        if abs(a_i - st[5]) > da:
+            continue
+        gc, done = _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
+                             fseg, fls, fend, fks, fkh, fcs, fcv,
+                             k, lane, st, g0, a_i, tgt, started, ro, end, cst[nc], cterm[nc])
+        if gc >= 0.0:
+            cg[nc] = gc
+            if done:
+                cint[nc, 0], cint[nc, 1], cint[nc, 2] = tgt, tgt, 0
+            else:
+                cint[nc, 0], cint[nc, 1], cint[nc, 2] = lane, tgt, 1
+            cint[nc, 3] = kind * 16 + ti
+            nc += 1
+    return nc
+
+
+@njit(cache=True)
+def _key(k, lane, target, lc, s, v, a, d, theta, kappa):
+    """expansion.Node.key as one tuple type: (k, lane, target, lc, s, v, a, d, theta, kappa), with
+    target -1 and d = theta = kappa = 0 in lane keeping (where Node.key leaves them out)."""
+    if lc == 1:
+        return (k, lane, target, lc, s, v, a, d, theta, kappa)
+    return (k, lane, -1, lc, s, v, a, 0.0, 0.0, 0.0)
+
+
 # =============================================================================================
 # the search
 # =============================================================================================
@@ -1345,11 +1368,8 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
     da = P[P_DA] + 1e-9
 
     best = Dict.empty(key_type=_KEY_T, value_type=types.float64)
-    lc0 = root_ints[2]
-    r0 = (0, root_ints[0], root_ints[1] if lc0 == 1 else -1, lc0, root_state[0], root_state[4], root_state[5],
-          root_state[1] if lc0 == 1 else 0.0, root_state[2] if lc0 == 1 else 0.0,
-          root_state[3] if lc0 == 1 else 0.0)
-    best[r0] = 0.0
+    best[_key(0, root_ints[0], root_ints[1], root_ints[2], root_state[0], root_state[4], root_state[5],
+              root_state[1], root_state[2], root_state[3])] = 0.0
     if use_h:
         h0 = _h_all(P, I, ptr, E, Ei, bptr, B, n_fine, vd_arr, suf_min, suf_max, vd_mn, vd_mx,
                     0, root_ints[0], root_ints[2] == 1, root_state[0], root_state[4], root_state[5],
@@ -1367,9 +1387,8 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
         ni = item[3]
         kq = ints[ni, 0]
         lcq = ints[ni, 3]
-        key = (kq, ints[ni, 1], ints[ni, 2] if lcq == 1 else -1, lcq, state[ni, 0], state[ni, 4], state[ni, 5],
-               state[ni, 1] if lcq == 1 else 0.0, state[ni, 2] if lcq == 1 else 0.0,
-               state[ni, 3] if lcq == 1 else 0.0)
+        key = _key(kq, ints[ni, 1], ints[ni, 2], lcq, state[ni, 0], state[ni, 4], state[ni, 5],
+                   state[ni, 1], state[ni, 2], state[ni, 3])
         if gq > best.get(key, _INF):
             continue
         if kq >= T or state[ni, 0] >= goal_s:
@@ -1398,21 +1417,9 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
                     n_lat = 2
             for li in range(n_lat):
                 tgt = lat0 if li == 0 else lat1
-                for ti in range(ntg):
-                    a_i = targets[ti]
-                    if abs(a_i - a_k) > da:
-                        continue
-                    gc, done = _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
-                                         fseg, fls, fend, fks, fkh, fcs, fcv,
-                                         kq, lane, st, g0, a_i, tgt, False, ro, end, cst[nc], cterm[nc])
-                    if gc >= 0.0:
-                        cg[nc] = gc
-                        if done:
-                            cint[nc, 0], cint[nc, 1], cint[nc, 2] = tgt, tgt, 0
-                        else:
-                            cint[nc, 0], cint[nc, 1], cint[nc, 2] = lane, tgt, 1
-                        cint[nc, 3] = A_LC * 16 + ti
-                        nc += 1
+                nc = _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
+                                  fseg, fls, fend, fks, fkh, fcs, fcv, targets, da,
+                                  kq, lane, st, g0, tgt, False, A_LC, ro, end, cst, cterm, cg, cint, nc)
         else:
             j = kq * nsub
             vd = _grid(vd_arr, P, st[0])
@@ -1471,21 +1478,10 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
                     if I[I_MOBIL] == 1 and not _mobil_ok(P, I, ptr, E, Ei, n_fine, vd_arr, kq, lane,
                                                          st[0], st[4], tgt, direction, nb_buf):
                         continue
-                    for ti in range(ntg):
-                        a_i = targets[ti]
-                        if abs(a_i - a_k) > da:
-                            continue
-                        gc, done = _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
-                                             fseg, fls, fend, fks, fkh, fcs, fcv,
-                                             kq, lane, st, g0, a_i, tgt, True, ro, end, cst[nc], cterm[nc])
-                        if gc >= 0.0:
-                            cg[nc] = gc
-                            if done:
-                                cint[nc, 0], cint[nc, 1], cint[nc, 2] = tgt, tgt, 0
-                            else:
-                                cint[nc, 0], cint[nc, 1], cint[nc, 2] = lane, tgt, 1
-                            cint[nc, 3] = (A_LCL if r == 0 else A_LCR) * 16 + ti
-                            nc += 1
+                    kind = A_LCL if r == 0 else A_LCR
+                    nc = _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
+                                      fseg, fls, fend, fks, fkh, fcs, fcv, targets, da,
+                                      kq, lane, st, g0, tgt, True, kind, ro, end, cst, cterm, cg, cint, nc)
         # ---- children into the open list (search.astar) ----
         for c in range(nc):
             generated += 1
@@ -1499,8 +1495,7 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
             ka_c = _snap(cst[c, 3])
             v_c = _snap(cst[c, 4])
             a_c = _snap(cst[c, 5])
-            key = (kq + 1, cint[c, 0], cint[c, 1] if lcc == 1 else -1, lcc, s_c, v_c, a_c,
-                   d_c if lcc == 1 else 0.0, th_c if lcc == 1 else 0.0, ka_c if lcc == 1 else 0.0)
+            key = _key(kq + 1, cint[c, 0], cint[c, 1], lcc, s_c, v_c, a_c, d_c, th_c, ka_c)
             if gc >= best.get(key, _INF):
                 continue
             best[key] = gc
