@@ -415,11 +415,18 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     j = node.k * sc.n_sub
     sum_f = sum_v = sum_a = 0.0
     e1 = e2 = None
+    corr = p.lane_change_corridor_m
+    d_lo = min(d_o, d_t, node.d) - corr
+    d_hi = max(d_o, d_t, node.d) + corr
+    s_prev = node.s
     for i in idx:
         s, v, a, d = ro.s_samples[i], ro.v_samples[i], ro.a_samples[i], ro.d_samples[i]
         j += 1
         if sc.band_at(target, s) is None:
             return None
+        if (d < d_lo or d > d_hi or s < s_prev) and corr < _INF:
+            return None
+        s_prev = s
         lo, hi = s - L - g_rear, s + g_front + p.gap_front_time_s * v
         in_o = same or abs(d - d_o) < thr
         in_t = (not same) and abs(d - d_t) < thr

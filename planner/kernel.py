@@ -73,7 +73,8 @@ P_MOB_POL, P_MOB_THR, P_MOB_BSAFE, P_MOB_BIAS = 45, 46, 47, 48
 P_VD_S0, P_VD_DS = 49, 50
 P_GOAL, P_SGAIN = 51, 52
 P_HB_AHI, P_HB_ALO, P_HB_JHI = 53, 54, 55
-N_P = 56
+P_LC_CORR = 56
+N_P = 57
 
 # ---- flags (I) ------------------------------------------------------------------------------
 I_NSTEPS, I_NSUB, I_LANE0, I_SINGLE, I_TERM, I_NB = 0, 1, 2, 3, 4, 5
@@ -235,6 +236,7 @@ def _pack_static(sc):
         w_.w_f, w_.w_c, w_.w_v, w_.w_a, w_.w_jerk, w_.w_lc
     )
     P[P_TERM_DECEL], P[P_AUNC] = p.terminal_decel_mps2, p.accel_uncertainty_mps2
+    P[P_LC_CORR] = p.lane_change_corridor_m
     P[P_DA] = p.max_accel_change_mps2
     i = p.idm
     P[P_IDM_AMAX], P[P_IDM_B], P[P_IDM_T], P[P_IDM_S0], P[P_IDM_DELTA], P[P_IDM_FLOOR] = (
@@ -874,6 +876,10 @@ def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
     j = k * nsub
     sum_f = sum_v = sum_a = 0.0
     e1 = e2 = _NONE
+    corr = P[P_LC_CORR]
+    d_lo = min(d_o, d_t, st[1]) - corr
+    d_hi = max(d_o, d_t, st[1]) + corr
+    s_prev = st[0]
     # the samples of expansion._lc_child: every ratio-th rollout step, and the last one
     n = min(nsub, (nro + ratio - 1) // ratio)
     for q in range(n):
@@ -882,6 +888,9 @@ def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
         j += 1
         if _band_at(seg_ptr, segs, target, s) < 0:
             return -1.0, False
+        if (d < d_lo or d > d_hi or s < s_prev) and corr < _INF:
+            return -1.0, False
+        s_prev = s
         lo, hi = s - L - g_rear, s + g_front + g_tv * v
         in_o = same or abs(d - d_o) < thr
         in_t = (not same) and abs(d - d_t) < thr

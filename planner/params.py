@@ -64,6 +64,12 @@ class PlannerParams:
     lane_change_done_m: float = 0.25  # |d - d_target| below this ends a lane change [m]
     lane_change_min_speed_mps: float = 1.0  # lane changes start only at least this fast [m/s]
     lane_center_snap_m: float = 0.3  # root |d - d_center| below this counts as lane keeping [m]
+    # A lane-change edge stays between the origin and target centres (and its start d), this much
+    # beyond, and never runs backwards along the path. Without it a Pure Pursuit rollout in a
+    # roundabout left both bands (18 m off the path, where no band checks it) and went backwards:
+    # a "cheaper" plan off the road, which h_all rightly does not foresee (it assumes progress
+    # along the bands); math.inf switches the corridor (both parts) off [m]
+    lane_change_corridor_m: float = 1.0
     # Safety margins (collision checks against every prediction).
     # Min. bumper gap to a vehicle / virtual obstacle ahead: gap_front_m + gap_front_time_s * v
     # (v the ego's speed at the checked sample). At standstill only gap_front_m: a speed-independent
