@@ -35,6 +35,10 @@ from planner.types import BehaviorState, Trajectory
 __all__ = ["plan_trajectory", "quintic_coefficients"]
 
 
+# below this speed along the path the trajectory keeps its last heading instead of taking the
+# direction of motion [m/s]
+HEADING_MIN_SPEED_MPS = 0.3
+
 def quintic_coefficients(
     p0: np.ndarray,
     v0: np.ndarray,
@@ -138,8 +142,16 @@ def plan_trajectory(
     moving = v > 1e-6
     vs = np.where(moving, v, 1.0)
     a = np.where(moving, (u * du + dd * ddd) / vs, sdd)
+    # heading from the direction of motion only where the ego moves along the path
+    # (u >= HEADING_MIN_SPEED_MPS); slower, it keeps the last such heading (the root's theta
+    # before any): a vehicle cannot turn on the spot, and atan2 of the rates of a standing ego
+    # whose d still settles by a few cm swung the heading by 90 deg (its box then rotated into
+    # the next lane: box-check "collisions" while standing still)
     th_rel = np.arctan2(dd, u)
-    th_rel = np.where(moving, th_rel, 0.0)
+    fast = u >= HEADING_MIN_SPEED_MPS
+    if not fast.all():
+        last = np.maximum.accumulate(np.where(fast, np.arange(len(v)), -1))
+        th_rel = np.where(last >= 0, th_rel[np.maximum(last, 0)], behavior[0].theta_rad)
     dth_rel = np.where(moving, (u * ddd - dd * du) / (vs * vs), 0.0)
     kappa = np.where(v > 0.3, (kr * sd + dth_rel) / vs, kr)
     heading = frame.heading_many(s) + th_rel

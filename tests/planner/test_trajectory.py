@@ -116,3 +116,17 @@ def test_invalid_inputs():
         plan_trajectory(f, [_bs(0.0, 0.0, 1.0, 0.0), _bs(0.0, 1.0, 1.0, 0.0)])
     one = plan_trajectory(f, [_bs(0.0, 5.0, 3.0, 0.0)])
     assert len(one) == 1 and one.x_m[0] == pytest.approx(-5.0)
+
+
+def test_heading_holds_at_standstill():
+    """A standing ego whose behavior states still differ slightly in d (the rest of a lane change
+    at v = 0) keeps its heading: atan2 of two near-zero rates swung it by 90 deg in closed loop
+    (the ego's box then reached into the next lane)."""
+    f = _straight()
+    for d0 in (0.002, 0.3):  # a few mm of settling, and the lane-centre snap (0.3 m)
+        b = [_bs(0.0, 50.0, 0.0, 0.0, d=d0, th=0.05), _bs(1.0, 50.0, 0.0, 0.0, d=0.0), _bs(2.0, 50.0, 0.0, 0.0)]
+        tr = plan_trajectory(f, b, step_s=0.1)
+        assert np.allclose(tr.heading_rad, 0.05, atol=1e-12)
+    # moving, the heading follows the direction of motion as before
+    mv = plan_trajectory(f, [_bs(0.0, 0.0, 10.0, 0.0, d=0.0), _bs(1.0, 10.0, 10.0, 0.0, d=0.5)], step_s=0.1)
+    assert np.max(np.abs(mv.heading_rad)) > 0.02
