@@ -74,7 +74,8 @@ P_VD_S0, P_VD_DS = 49, 50
 P_GOAL, P_SGAIN = 51, 52
 P_HB_AHI, P_HB_ALO, P_HB_JHI = 53, 54, 55
 P_LC_CORR = 56
-N_P = 57
+P_AABS_OVER = 57
+N_P = 58
 
 # ---- flags (I) ------------------------------------------------------------------------------
 I_NSTEPS, I_NSUB, I_LANE0, I_SINGLE, I_TERM, I_NB = 0, 1, 2, 3, 4, 5
@@ -237,6 +238,7 @@ def _pack_static(sc):
     )
     P[P_TERM_DECEL], P[P_AUNC] = p.terminal_decel_mps2, p.accel_uncertainty_mps2
     P[P_LC_CORR] = p.lane_change_corridor_m
+    P[P_AABS_OVER] = p.lateral.a_abs_over_start_mps2
     P[P_DA] = p.max_accel_change_mps2
     i = p.idm
     P[P_IDM_AMAX], P[P_IDM_B], P[P_IDM_T], P[P_IDM_S0], P[P_IDM_DELTA], P[P_IDM_FLOOR] = (
@@ -793,7 +795,8 @@ def _simulate_lateral(P, fseg, fls, fend, fks, fkh, fcs, fcv,
     j = (a_target - a) / dt
     dk_max = P[P_KDOTMAX]
     k_max = P[P_KMAX]
-    a2_max = P[P_AABS] * P[P_AABS]
+    a_lim = max(P[P_AABS], abs(a) + P[P_AABS_OVER])
+    a2_max = a_lim * a_lim
     gain, l_min, l_max = P[P_PP_GAIN], P[P_PP_LMIN], P[P_PP_LMAX]
     t = 0.0
     s_lon = 0.0

@@ -15,7 +15,7 @@ variable (midpoint rule per internal step):
     dtheta_rel/dsigma = kappa - kappa_ref ds/dsigma
 Longitudinal: constant jerk from (v, a) to a_target over dt (transitions.const_jerk_step).
 Infeasible (None): |kappa| > kappa_max, total acceleration sqrt(a_lon^2 + (v^2 kappa)^2) >
-a_abs_max at any internal step, or the vehicle would stop during the step (no lane changes
+max(a_abs_max, |a| + a_abs_over_start) at any internal step (a: at the start of the step), or the vehicle would stop during the step (no lane changes
 while coming to rest).
 """
 
@@ -59,11 +59,16 @@ class PurePursuitParams:
 class LateralLimits:
     """kappa_max_1pm [1/m]: largest path curvature (0.2: radius 5 m, about a car's minimal
     turning radius); kappa_dot_max_1pms [1/(m s)]: largest curvature rate (0.1: full lock in 2 s);
-    a_abs_max_mps2 [m/s^2]: largest total acceleration sqrt(a_lon^2 + a_lat^2)."""
+    a_abs_max_mps2 [m/s^2]: largest total acceleration sqrt(a_lon^2 + a_lat^2), but at least
+    |a| + a_abs_over_start_mps2 with a the acceleration at the start of the step: a manoeuvre
+    under way goes on while the ego brakes harder than the comfort limit. (Without it an
+    off-centre root braking at 3.9 m/s^2 had no child at all, so the fallback braked the ego
+    to a stop across two lanes, where traffic from behind hit it.)"""
 
     kappa_max_1pm: float = 0.2
     kappa_dot_max_1pms: float = 0.1
     a_abs_max_mps2: float = 3.0
+    a_abs_over_start_mps2: float = 1.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -129,7 +134,8 @@ def simulate_lateral(
     j = (a_target - a) / dt
     dk_max = lim.kappa_dot_max_1pms
     k_max = lim.kappa_max_1pm
-    a2_max = lim.a_abs_max_mps2 * lim.a_abs_max_mps2
+    a_lim = max(lim.a_abs_max_mps2, abs(a) + lim.a_abs_over_start_mps2)
+    a2_max = a_lim * a_lim
     # the frame's lookups (to_cartesian, heading, curvature) inlined with the same arithmetic
     segs, ls, n_seg, end0, end1 = frame._segment_table()
     ks, kh = frame._l_ks, frame._l_kh

@@ -96,3 +96,19 @@ def test_lane_keeping_on_circle_stays_on_centre_line():
     # Starting 1 m off-centre it converges back without leaving +-1.05 m.
     r2 = simulate_lateral(f, 5.0, 1.0, 0.0, 1.0 / R, 12.0, 0.0, 0.0, 0.0, 10.0, P, LIM)
     assert r2 is not None and abs(r2.d) < 0.1 and np.abs(r2.d_samples).max() < 1.05
+
+
+def test_lane_change_under_way_goes_on_while_braking_harder_than_the_comfort_limit():
+    """An off-centre ego braking at 3.9 m/s^2 (beyond a_abs_max = 3) may finish its lateral
+    manoeuvre: the limit is at least |a| + a_abs_over_start. Without that the search had no
+    child at all for such a root and the fallback braked the ego to a stop across two lanes."""
+    import dataclasses
+
+    f = _straight()
+    state = (10.0, -1.5, 0.05, 0.002, 21.0, -3.9)  # half way into the lane at d = 0
+    r = simulate_lateral(f, *state, -2.0, 0.0, 1.0, P, LIM)
+    assert r is not None and r.d > -1.5 and r.v < 21.0
+    comfort_only = dataclasses.replace(LIM, a_abs_over_start_mps2=-math.inf)  # the old rule
+    assert simulate_lateral(f, *state, -2.0, 0.0, 1.0, P, comfort_only) is None
+    # where the ego does not brake hard the comfort limit binds as before
+    assert max(LIM.a_abs_max_mps2, abs(0.0) + LIM.a_abs_over_start_mps2) == LIM.a_abs_max_mps2
