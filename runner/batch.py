@@ -25,6 +25,7 @@ run whose worker SIGKILLs itself, so the tests can exercise the crash path with 
 from __future__ import annotations
 
 import argparse
+import math
 import multiprocessing as mp
 import os
 import signal
@@ -611,23 +612,27 @@ def _resolve_scenario(name_or_path: str) -> Path:
 
 def cmd_run(args: argparse.Namespace) -> int:
     from sumo_scenarios.manifest import load_manifest
+    from sumo_scenarios.suite import run_name
 
     variant = check_variants([args.variant], where="--variant")[0]
     path = _resolve_scenario(args.scenario)
     scenario = load_manifest(path)
     seed = scenario.seed if args.seed is None else int(args.seed)
+    scale = float(getattr(args, "traffic_scale", 1.0))
+    if not (math.isfinite(scale) and scale > 0.0):
+        raise InputError(None, "--traffic-scale", f"a positive number, got {scale}")
     out_dir = (
         Path(args.out) if args.out else Path("results") / f"run-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
     )
     out_dir.mkdir(parents=True, exist_ok=True)
     job = RunJob(
         scenario_path=str(path),
-        scenario=scenario.name,
+        scenario=run_name(scenario.name, scale),
         scenario_name=scenario.name,
         category=scenario.category,
         seed=seed,
         variant=variant,
-        traffic_scale=float(scenario.traffic_scale),
+        traffic_scale=scale,
         out_dir=str(out_dir),
         planning_period_s=float(args.planning_period),
         gui=bool(args.gui),

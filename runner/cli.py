@@ -35,6 +35,13 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--gui", action="store_true", help="run sumo-gui instead of libsumo")
     run.add_argument("--out", default=None, help="output folder (default results/run-<timestamp>)")
     run.add_argument("--planning-period", type=float, default=0.1, help="seconds between planning cycles")
+    run.add_argument(
+        "--traffic-scale",
+        type=float,
+        default=1.0,
+        help="demand factor as in suites (traffic_scales); the run is named <scenario>@x<scale> as "
+        "in a suite's runs.csv (default 1)",
+    )
     run.set_defaults(func=_lazy("runner.batch:cmd_run"))
 
     batch = sub.add_parser("batch", help="run a suite of scenarios x seeds x variants")

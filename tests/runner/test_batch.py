@@ -510,3 +510,16 @@ def test_ray_backend_gives_the_local_rows(scenario_dir, tmp_path, monkeypatch):
     for seed in (1, 3):
         f = f"steps/tiny_road__{seed}__sumo.csv"
         assert (tmp_path / "l" / f).read_bytes() == (tmp_path / "r" / f).read_bytes()
+
+
+@pytest.mark.sumo
+def test_gbmp_run_traffic_scale_names_the_run_as_a_suite_does(scenario_dir, tmp_path, capsys):
+    out = tmp_path / "scaled"
+    args = ["run", str(scenario_dir), "--variant", "sumo", "--seed", "2", "--out", str(out)]
+    assert gbmp([*args, "--traffic-scale", "1.5"]) == 0
+    runs = pd.read_csv(out / "runs.csv")
+    assert list(runs["scenario"]) == ["tiny_road@x1.5"] and runs["traffic_scale"].iloc[0] == 1.5
+    assert (out / "steps" / "tiny_road@x1.5__2__sumo.csv").exists()
+    capsys.readouterr()
+    assert gbmp([*args, "--traffic-scale", "-1"]) == 2
+    assert "--traffic-scale" in capsys.readouterr().err
