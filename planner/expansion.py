@@ -416,6 +416,7 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     sum_f = sum_v = sum_a = 0.0
     e1 = e2 = None
     corr = p.lane_change_corridor_m
+    bounded = corr < _INF
     d_lo = min(d_o, d_t, node.d) - corr
     d_hi = max(d_o, d_t, node.d) + corr
     s_prev = node.s
@@ -424,7 +425,7 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
         j += 1
         if sc.band_at(target, s) is None:
             return None
-        if (d < d_lo or d > d_hi or s < s_prev) and corr < _INF:
+        if bounded and (d < d_lo or d > d_hi or s < s_prev):
             return None
         s_prev = s
         lo, hi = s - L - g_rear, s + g_front + p.gap_front_time_s * v

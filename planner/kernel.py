@@ -155,7 +155,6 @@ def _pack_static(sc):
         for seg in sc.bands[o]:
             segs.append((seg[0], seg[1], seg[2]))
         seg_ptr.append(len(segs))
-    n_fine = sc.n_steps * sc.n_sub + 1
     ids: dict = {}
     cols: list[list] = [[] for _ in range(9)]
     ptr = [0]
@@ -880,6 +879,7 @@ def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
     sum_f = sum_v = sum_a = 0.0
     e1 = e2 = _NONE
     corr = P[P_LC_CORR]
+    bounded = corr < _INF
     d_lo = min(d_o, d_t, st[1]) - corr
     d_hi = max(d_o, d_t, st[1]) + corr
     s_prev = st[0]
@@ -891,7 +891,7 @@ def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
         j += 1
         if _band_at(seg_ptr, segs, target, s) < 0:
             return -1.0, False
-        if (d < d_lo or d > d_hi or s < s_prev) and corr < _INF:
+        if bounded and (d < d_lo or d > d_hi or s < s_prev):
             return -1.0, False
         s_prev = s
         lo, hi = s - L - g_rear, s + g_front + g_tv * v

@@ -39,6 +39,7 @@ __all__ = ["plan_trajectory", "quintic_coefficients"]
 # direction of motion [m/s]
 HEADING_MIN_SPEED_MPS = 0.3
 
+
 def quintic_coefficients(
     p0: np.ndarray,
     v0: np.ndarray,

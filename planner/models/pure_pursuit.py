@@ -15,8 +15,8 @@ variable (midpoint rule per internal step):
     dtheta_rel/dsigma = kappa - kappa_ref ds/dsigma
 Longitudinal: constant jerk from (v, a) to a_target over dt (transitions.const_jerk_step).
 Infeasible (None): |kappa| > kappa_max, total acceleration sqrt(a_lon^2 + (v^2 kappa)^2) >
-max(a_abs_max, |a| + a_abs_over_start) at any internal step (a: at the start of the step), or the vehicle would stop during the step (no lane changes
-while coming to rest).
+max(a_abs_max, |a| + a_abs_over_start) at any internal step (a: at the start of the step), or
+the vehicle would stop during the step (no lane changes while coming to rest).
 """
 
 from __future__ import annotations

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -102,13 +103,11 @@ def test_lane_change_under_way_goes_on_while_braking_harder_than_the_comfort_lim
     """An off-centre ego braking at 3.9 m/s^2 (beyond a_abs_max = 3) may finish its lateral
     manoeuvre: the limit is at least |a| + a_abs_over_start. Without that the search had no
     child at all for such a root and the fallback braked the ego to a stop across two lanes."""
-    import dataclasses
-
     f = _straight()
     state = (10.0, -1.5, 0.05, 0.002, 21.0, -3.9)  # half way into the lane at d = 0
     r = simulate_lateral(f, *state, -2.0, 0.0, 1.0, P, LIM)
     assert r is not None and r.d > -1.5 and r.v < 21.0
     comfort_only = dataclasses.replace(LIM, a_abs_over_start_mps2=-math.inf)  # the old rule
     assert simulate_lateral(f, *state, -2.0, 0.0, 1.0, P, comfort_only) is None
-    # where the ego does not brake hard the comfort limit binds as before
-    assert max(LIM.a_abs_max_mps2, abs(0.0) + LIM.a_abs_over_start_mps2) == LIM.a_abs_max_mps2
+    # the raised limit still binds: the rollout stays within |a| + a_abs_over_start
+    assert r.a_abs_max_mps2 <= 3.9 + LIM.a_abs_over_start_mps2

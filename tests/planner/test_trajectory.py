@@ -124,7 +124,11 @@ def test_heading_holds_at_standstill():
     (the ego's box then reached into the next lane)."""
     f = _straight()
     for d0 in (0.002, 0.3):  # a few mm of settling, and the lane-centre snap (0.3 m)
-        b = [_bs(0.0, 50.0, 0.0, 0.0, d=d0, th=0.05), _bs(1.0, 50.0, 0.0, 0.0, d=0.0), _bs(2.0, 50.0, 0.0, 0.0)]
+        b = [
+            _bs(0.0, 50.0, 0.0, 0.0, d=d0, th=0.05),
+            _bs(1.0, 50.0, 0.0, 0.0, d=0.0),
+            _bs(2.0, 50.0, 0.0, 0.0),
+        ]
         tr = plan_trajectory(f, b, step_s=0.1)
         assert np.allclose(tr.heading_rad, 0.05, atol=1e-12)
     # moving, the heading follows the direction of motion as before
