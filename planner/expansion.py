@@ -2,7 +2,9 @@
 simulation with kinematic and collision checks at the fine step.
 
 Actions (planner/params.py has the numbers):
-- acceleration targets a_i, constant jerk (a_i - a_k)/dt, only where |a_i - a_k| <= 1.9 m/s^2;
+- acceleration targets a_i, constant jerk (a_i - a_k)/dt, only where |a_i - a_k| <= 1.9 m/s^2
+  (a root beyond [min a_i - 1.9, max a_i + 1.9], after emergency braking, selects from the
+  nearest end of that range; its edges still start from its own a_k);
   a step that would drive v below 0 stops there and stands (const_jerk_step_clamped);
 - IDM target a_idm (leader in the node's band closer than max(follow_range, follow_time v)),
   clipped to [max(idm_min, a_k - 1.9), a_k + 1.9];
@@ -152,16 +154,12 @@ def make_root(sc: Scene) -> Node:
     lst = sc.occ[sc.lane0][0]
     e0 = _leader(lst, sc.s0_m) if lst else None
     sc.terminal_check = _can_stop(e0, sc.s0_m, sc.v0_mps, sc)
-    # The root acceleration is clamped to where the extreme acceleration targets still pass the
-    # 1.9 rule ([min a_i - 1.9, max a_i + 1.9]): beyond it (the fallback's emergency braking at
-    # -8 m/s^2) no target does, the search is empty and the fallback would stick; the plan then
-    # starts with the step into that range. Within it (comfortable fallback braking at -3) the
-    # root is kept as is: clamping to [min a_i, max a_i] made jerk spikes of ~10 m/s^3.
-    targets = sc.params.accel_targets_mps2
-    da = sc.params.max_accel_change_mps2 - 1e-6
-    a_lo, a_hi = min(targets) - da, max(targets) + da
+    # The root keeps the ego's acceleration even beyond the range where the acceleration targets
+    # pass the 1.9 rule (after the fallback's emergency braking at -8 m/s^2): its children are
+    # selected as from the nearest acceleration inside it (`_selection_accel`), but every edge
+    # starts from the true value. Clamping the root instead (the plan starting with a jump into
+    # the range) gave jerk spikes of 25-29 m/s^3 when a plan took over from emergency braking.
     a0 = 0.0 if sc.v0_mps <= 0.0 and sc.a0_mps2 < 0.0 else sc.a0_mps2  # at rest braking ends
-    a0 = a_lo if a0 < a_lo else (a_hi if a0 > a_hi else a0)
     return Node(
         0,
         sc.s0_m,
@@ -468,6 +466,15 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     )
 
 
+def _selection_accel(a: float, p) -> float:
+    """The acceleration the 1.9 rule selects targets from: a itself, or for a root outside
+    [min a_i - 1.9, max a_i + 1.9] the nearest end of that range (make_root)."""
+    targets = p.accel_targets_mps2
+    da = p.max_accel_change_mps2 - 1e-6
+    a_lo, a_hi = min(targets) - da, max(targets) + da
+    return a_lo if a < a_lo else (a_hi if a > a_hi else a)
+
+
 def _fmt(a: float) -> str:
     return f"a={a:+g}"
 
@@ -500,7 +507,7 @@ def expand(node: Node, sc: Scene, sel: ActionSelection) -> list[Node]:
     p = sc.params
     out: list[Node] = []
     da = p.max_accel_change_mps2 + 1e-9
-    a_k = node.a
+    a_k = _selection_accel(node.a, p)
     targets = [a_i for a_i in p.accel_targets_mps2 if abs(a_i - a_k) <= da]
     if node.lc:  # a running lane change continues with any acceleration target
         lat = [node.target]

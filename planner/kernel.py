@@ -1274,13 +1274,14 @@ def _h_all(P, I, ptr, E, Ei, bptr, B, n_fine, vd_arr, suf_min, suf_max, vd_mn, v
 
 @njit(cache=True)
 def _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
-                 fseg, fls, fend, fks, fkh, fcs, fcv, targets, da,
+                 fseg, fls, fend, fks, fkh, fcs, fcv, targets, da, a_sel,
                  k, lane, st, g0, tgt, started, kind, ro, end, cst, cterm, cg, cint, nc):
     """The Pure-Pursuit children towards band tgt, one per acceleration target within the 1.9
-    rule, appended to the child buffers from index nc; returns the new count."""
+    rule of a_sel (expansion._selection_accel), appended to the child buffers from index nc;
+    returns the new count."""
     for ti in range(targets.shape[0]):
         a_i = targets[ti]
-        if abs(a_i - st[5]) > da:
+        if abs(a_i - a_sel) > da:
             continue
         gc, done = _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
                              fseg, fls, fend, fks, fkh, fcs, fcv,
@@ -1378,6 +1379,11 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
     st = np.empty(6)
     ntg = I[I_NTARGETS]
     da = P[P_DA] + 1e-9
+    a_lo_sel = targets[0] - (P[P_DA] - 1e-6)
+    a_hi_sel = targets[0] + (P[P_DA] - 1e-6)
+    for ti in range(ntg):
+        a_lo_sel = min(a_lo_sel, targets[ti] - (P[P_DA] - 1e-6))
+        a_hi_sel = max(a_hi_sel, targets[ti] + (P[P_DA] - 1e-6))
 
     best = Dict.empty(key_type=_KEY_T, value_type=types.float64)
     best[_key(0, root_ints[0], root_ints[1], root_ints[2], root_state[0], root_state[4], root_state[5],
@@ -1416,6 +1422,8 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
         for q in range(6):
             st[q] = state[ni, q]
         a_k = st[5]
+        # the 1.9 rule selects from a_sel; edges start from a_k (expansion._selection_accel)
+        a_sel = a_lo_sel if a_k < a_lo_sel else (a_hi_sel if a_k > a_hi_sel else a_k)
         g0 = g[ni]
         if lcq == 1:
             n_lat = 1
@@ -1430,7 +1438,7 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
             for li in range(n_lat):
                 tgt = lat0 if li == 0 else lat1
                 nc = _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
-                                  fseg, fls, fend, fks, fkh, fcs, fcv, targets, da,
+                                  fseg, fls, fend, fks, fkh, fcs, fcv, targets, da, a_sel,
                                   kq, lane, st, g0, tgt, False, A_LC, ro, end, cst, cterm, cg, cint, nc)
         else:
             j = kq * nsub
@@ -1444,14 +1452,14 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
                     gap = E[3, e] - st[0]
                     if gap < max(P[P_FOLLOW_RANGE], P[P_FOLLOW_TIME] * st[4]):
                         a_idm = _idm(P, st[4], vd, gap, True, E[5, e])
-                        lo = max(P[P_IDM_MIN], a_k - P[P_DA])
-                        hi = a_k + P[P_DA]
+                        lo = max(P[P_IDM_MIN], a_sel - P[P_DA])
+                        hi = a_sel + P[P_DA]
                         a_idm = lo if a_idm < lo else (hi if a_idm > hi else a_idm)
                         has_idm = True
             for ti in range(ntg + 1):
                 if ti < ntg:
                     a_i = targets[ti]
-                    if abs(a_i - a_k) > da:
+                    if abs(a_i - a_sel) > da:
                         continue
                     if I[I_IDM_EXCL] == 1 and has_idm and abs(a_i - a_idm) <= P[P_IDM_EXCL]:
                         continue
@@ -1492,7 +1500,7 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
                         continue
                     kind = A_LCL if r == 0 else A_LCR
                     nc = _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
-                                      fseg, fls, fend, fks, fkh, fcs, fcv, targets, da,
+                                      fseg, fls, fend, fks, fkh, fcs, fcv, targets, da, a_sel,
                                       kq, lane, st, g0, tgt, True, kind, ro, end, cst, cterm, cg, cint, nc)
         # ---- children into the open list (search.astar) ----
         for c in range(nc):

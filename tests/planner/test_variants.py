@@ -187,14 +187,25 @@ def test_standing_close_behind_a_stopped_leader_is_plannable():
     assert max(b.s_m for b in res.behavior) <= road.s(0.2) + 1e-6
 
 
-@pytest.mark.parametrize("a0", [-8.0, -3.5])
-def test_plans_again_after_emergency_braking(a0):
-    """A root with an acceleration below the action range (the fallback's emergency braking) still
-    has actions: the root acceleration is clamped to the range, so the fallback does not stick."""
+@pytest.mark.parametrize("engine", ["kernel", "python"])
+@pytest.mark.parametrize("variant", ["proposed", "baseline"])
+@pytest.mark.parametrize("a0", [-8.0, -6.6, -3.5])
+def test_plans_again_after_emergency_braking(a0, variant, engine, monkeypatch):
+    """A root with an acceleration below the action range (the fallback's emergency braking)
+    still has actions (targets selected as from the range's end, so the fallback does not
+    stick), and the plan starts from the ego's own acceleration: no jump at the hand-over.
+    Clamping the root to the range made the first 0.1 s step jump by 2.5-3 m/s^2 (jerk 25-29
+    m/s^3, a10kw_lanechange_4 seed 1 at t = 7.1 s after braking to -6.6 m/s^2)."""
+    monkeypatch.setenv("GBMP_ENGINE", engine)
     road = straight_road()
     obs = observation(road, ego_s_m=0.0, ego_v_mps=8.0, ego_a_mps2=a0)
-    res = make_planner("proposed", P).plan(obs)
+    res = make_planner(variant, P).plan(obs)
     assert not res.fallback, res.reason
+    a = res.trajectory.a_mps2
+    assert a[0] == pytest.approx(a0, abs=1e-6)
+    jerk = np.abs(np.diff(a)) / np.diff(res.trajectory.t_s)
+    # from -8 to the lowest target -2 within the 1 s edge: 6 m/s^3 (the quintic adds a little)
+    assert jerk.max() <= 9.0, jerk.max()
 
 
 def test_standing_just_before_a_conflict_zone_is_plannable():
