@@ -5,6 +5,15 @@ One run = one scenario, one variant, one seed:
   (runner.observe), calls `planner.plan(obs)` (wall clock measured here) and then executes that
   trajectory, sampled by time and linearly interpolated, until the next cycle: each step the ego
   is moved to the trajectory's pose at the end of the step (moveToXY keepRoute=2 + setSpeed).
+  The trajectory is that of the front bumper; its heading is the bumper's direction of motion.
+  The ego's body is posed as SUMO poses its own vehicles: front bumper there, angle from the
+  back position to the front, the back position being the point of the bumper's own driven
+  trace one vehicle length behind (`BodyTrace`). With the bumper's tangent as the body angle
+  the rear swung out of the lane on short, sharp internal lanes (a right turn of ~3 m radius,
+  an S-jog of 3 m in 8 m): 1-2 m into the neighbour lane, the box check's three DRT junction
+  contacts of the reference run. The planner's state (theta of the front point relative to
+  its path) keeps the trajectory's heading: the observer gets it with the commanded
+  acceleration, not SUMO's body angle.
   A lane change needs no special handling: once the executed trajectory puts the ego on the
   neighbour lane, SUMO maps it there and the next observation is built from that lane.
 - variant `sumo`: SUMO's own models drive the ego; the same trace is recorded.
@@ -151,6 +160,53 @@ def sample_trajectory(traj: Trajectory, t_s: float) -> tuple[float, float, float
 
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class BodyTrace:
+    """The ego's body angle as SUMO computes it for its own vehicles (module docstring).
+
+    SUMO draws a vehicle from its front position to its back position along the lanes it
+    drove, so on a curved lane its angle is the chord's, not the lane's tangent at the front
+    (on the DRT S-jog :1677246221_4_1, whose last segment points at 0.09 rad, SUMO's own
+    vehicle adjacent1_0 stood at 0.458 rad, the chord from its back to its front).
+    For the ego the back position is the point one vehicle length behind the front along the
+    front bumper's own trace; before the ego has driven that far, the trace starts one length
+    behind the insertion point along the insertion heading (SUMO inserts on the lane).
+    """
+
+    def __init__(self, x_m: float, y_m: float, heading_rad: float, length_m: float) -> None:
+        self.length_m = float(length_m)
+        c, s = math.cos(heading_rad), math.sin(heading_rad)
+        self._pts: list[tuple[float, float]] = [(x_m - self.length_m * c, y_m - self.length_m * s), (x_m, y_m)]
+        self._heading = float(heading_rad)
+
+    def heading_to(self, x_m: float, y_m: float) -> float:
+        """Record the front bumper at (x, y); the body angle there [rad, ENU]."""
+        lx, ly = self._pts[-1]
+        if math.hypot(x_m - lx, y_m - ly) > 1e-6:
+            self._pts.append((x_m, y_m))
+        # walk back along the trace to one vehicle length behind the front
+        acc = 0.0
+        px, py = self._pts[-1]
+        back = None
+        cut = 0
+        for i in range(len(self._pts) - 2, -1, -1):
+            qx, qy = self._pts[i]
+            seg = math.hypot(px - qx, py - qy)
+            if acc + seg >= self.length_m:
+                u = (self.length_m - acc) / seg if seg > 0.0 else 0.0
+                back = (px + u * (qx - px), py + u * (qy - py))
+                cut = i
+                break
+            acc += seg
+            px, py = qx, qy
+        if back is None:  # cannot happen (the trace starts one length back); keep the last angle
+            return self._heading
+        del self._pts[:cut]  # points behind the back position are no longer needed
+        fx, fy = self._pts[-1]
+        if math.hypot(fx - back[0], fy - back[1]) > 1e-6:
+            self._heading = math.atan2(fy - back[1], fx - back[0])
+        return self._heading
 
 
 def _box(v: VehicleState, margin_m: float) -> Box:
@@ -317,6 +373,8 @@ def run_scenario(
             traj: Trajectory | None = None
             t_plan = -math.inf
             a_cmd = ego.a_mps2 if planner is None else 0.0
+            h_cmd: float | None = None  # the trajectory's heading at the ego's pose (planner state)
+            body = BodyTrace(ego.x_m, ego.y_m, ego.heading_rad, ego.length_m)
             prev_a, prev_h = a_cmd, ego.heading_rad
             progress = observer.progress_m(*observer.locate(ego))
             row = _row(sim, ego, a_cmd, 0.0, progress, 0.0, [], [])
@@ -329,7 +387,9 @@ def run_scenario(
                 plan_fig: dict[str, Any] = {}
                 if planner is not None:
                     if traj is None or now - t_plan >= planning_period_s - 1e-6:
-                        obs = observer.observe(sim, ego_accel_mps2=a_cmd, previous=traj)
+                        obs = observer.observe(
+                            sim, ego_accel_mps2=a_cmd, ego_heading_rad=h_cmd, previous=traj
+                        )
                         t0 = time.perf_counter()
                         try:
                             res = planner.plan(obs)
@@ -355,7 +415,8 @@ def run_scenario(
                     if not all(math.isfinite(q) for q in (x, y, h, v, a_cmd)):
                         status, reason = "error", f"planner trajectory not finite at t={now:.1f} s"
                         break
-                    sim.move_ego(x, y, h, v)
+                    h_cmd = h
+                    sim.move_ego(x, y, body.heading_to(x, y), v)
                 sim.apply_random_acceleration(rng, accel_amp, BACKGROUND_TRACKING_GAIN_1PS)
                 sim.step()
                 if not sim.has_vehicle(EGO_ID):
