@@ -155,30 +155,17 @@ def _pack_static(sc):
         for seg in sc.bands[o]:
             segs.append((seg[0], seg[1], seg[2]))
         seg_ptr.append(len(segs))
-    ids: dict = {}
-    cols: list[list] = [[] for _ in range(9)]
-    ptr = [0]
-    bcols: list[list] = [[], []]
-    bptr = [0]
+    # entries: the columns of sc.occupancy (rows already in Scene.occ order); agent ids
+    # numbered in order of first appearance
+    occ = sc.occupancy
+    first = np.unique(occ.name, return_index=True)
+    lut = np.full(len(occ.names), -1, dtype=np.int64)
+    lut[first[0][np.argsort(first[1])]] = np.arange(len(first[0]), dtype=np.int64)
+    blk = ~occ.rear  # blockers: the non-rear entries
+    bptr = np.zeros(len(occ.ptr), dtype=np.int64)
+    np.cumsum(np.bincount(occ.cell[blk], minlength=len(occ.ptr) - 1), out=bptr[1:])
     lr = sc.ego_length_m + p.gap_rear_m
     gf = p.gap_front_m
-    for o in offs:
-        for lst in sc.occ[o]:
-            for e in lst:
-                cols[0].append(e.rear_m)
-                cols[1].append(e.front_m)
-                cols[2].append(e.v_lo_mps)
-                cols[3].append(e.rear_nom_m)
-                cols[4].append(e.front_nom_m)
-                cols[5].append(e.v_nom_mps)
-                cols[6].append(1 if e.rear else 0)
-                cols[7].append(e.kind)
-                cols[8].append(ids.setdefault(e.agent, len(ids)))
-                if not e.rear:
-                    bcols[0].append(e.front_m + lr)
-                    bcols[1].append(e.rear_m - gf)
-            ptr.append(len(cols[0]))
-            bptr.append(len(bcols[0]))
     f64 = np.float64
     vd = np.asarray(sc.vd_list, dtype=f64)
     nv = len(vd)
@@ -194,7 +181,6 @@ def _pack_static(sc):
         mx.append(mb)
         w *= 2
     fr = sc.frame
-    seg_tab, ls, n_seg, end0, end1 = fr._segment_table()
     arrays = {
         "band_index": band_index,
         "offs": np.array(offs, dtype=np.int64),
@@ -202,11 +188,11 @@ def _pack_static(sc):
         "right": right,
         "seg_ptr": np.array(seg_ptr, dtype=np.int64),
         "segs": np.array(segs, dtype=f64).reshape(-1, 3),
-        "ptr": np.array(ptr, dtype=np.int64),
-        "E": np.array(cols[:6], dtype=f64).reshape(6, -1),
-        "Ei": np.array(cols[6:], dtype=np.int64).reshape(3, -1),
-        "bptr": np.array(bptr, dtype=np.int64),
-        "B": np.array(bcols, dtype=f64).reshape(2, -1),
+        "ptr": occ.ptr,
+        "E": np.ascontiguousarray(occ.vals[[0, 1, 2, 4, 5, 6]]),
+        "Ei": np.vstack((occ.rear.astype(np.int64), occ.kind, lut[occ.name])),
+        "bptr": bptr,
+        "B": np.vstack((occ.vals[1, blk] + lr, occ.vals[0, blk] - gf)),
         "vd": vd,
         "kap": np.asarray(sc.kappa_list, dtype=f64),
         "suf_min": np.asarray(sc.vd_suffix_min, dtype=f64),
@@ -214,13 +200,17 @@ def _pack_static(sc):
         "vd_mn": np.vstack(mn),
         "vd_mx": np.vstack(mx),
         "targets": np.asarray(p.accel_targets_mps2, dtype=f64),
-        "fseg": np.array(seg_tab, dtype=f64).reshape(-1, 10),
-        "fls": np.asarray(ls, dtype=f64),
-        "fend": np.array([end0[0], end0[1], end1[0], end1[1]], dtype=f64),
-        "fks": np.asarray(fr._l_ks, dtype=f64),
-        "fkh": np.asarray(fr._l_kh, dtype=f64),
-        "fcs": np.asarray(fr._l_cs, dtype=f64),
-        "fcv": np.asarray(fr._l_cv, dtype=f64),
+        # FrenetFrame._segment_table as one row per segment
+        "fseg": np.column_stack(
+            (fr.s_vertices[:-1], fr._seg_len, fr.x[:-1], fr.y[:-1], fr._ux, fr._uy,
+             fr._nx[:-1], fr._ny[:-1], fr._nx[1:], fr._ny[1:])
+        ),
+        "fls": fr.s_vertices,
+        "fend": np.array([fr._nx[0], fr._ny[0], fr._nx[-1], fr._ny[-1]], dtype=f64),
+        "fks": fr._ks,
+        "fkh": fr._kh,
+        "fcs": fr._cs,
+        "fcv": fr._cv,
         "nb": nb,
     }
     hb = make_bounds(p)

@@ -42,21 +42,29 @@ Virtual static obstacles (kind STATIC, in their band for all j): must-stop lines
 rear at s_stop - stop_line_margin + gap_front so the ego's front stays stop_line_margin before
 the line; a stop sign only until the ego has come within stop_sign_release_m of its stop
 point at < 2 m/s: the planner has no memory, and a permanent obstacle kept it there forever), and the end of every band that ends before the path does. The route goal is not an
-obstacle: bands reaching the path end continue beyond it (`_open_path_end`). All results are plain Python lists so per-node lookups cost no numpy calls.
+obstacle: bands reaching the path end continue beyond it (`_open_path_end`).
+
+Layout: all Entries are rows of one columnar table (`Occupancy`), which the compiled search
+packs without a Python loop; Scene.occ lists them as plain Python lists of Entry per band and
+fine time (built on first access) for the Python engine. The per-agent geometry
+(`_agent_bands_numpy`, the reference) runs compiled when numba is installed
+(planner/scene_kernel.py, bit for bit the same values).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
+from planner import scene_kernel as _sk
 from planner.frenet import FrenetFrame
 from planner.params import PlannerParams
 from planner.types import Agent, LaneBand, Observation
 
-__all__ = ["VEHICLE", "STATIC", "CONFLICT", "Entry", "Scene", "build_scene", "predict_along_path"]
+__all__ = ["VEHICLE", "STATIC", "CONFLICT", "Entry", "Occupancy", "Scene", "build_scene", "predict_along_path"]
 
 VEHICLE, STATIC, CONFLICT = 0, 1, 2
 _INF = math.inf
@@ -116,11 +124,132 @@ class Entry:
         )
 
 
+class Occupancy:
+    """All Entries of a scene as columns, one row per (band, fine time, entry), rows sorted by
+    (band index, j, rear_m, insertion order): the order of Scene.occ (a stable sort by rear_m of
+    each list in insertion order). Band index bi = position of the band in Scene.bands; the rows
+    of (bi, j) are ptr[bi * n_fine + j] : ptr[bi * n_fine + j + 1].
+
+    vals[0..6]: rear_m, front_m, v_lo_mps, v_hi_mps, rear_nom_m, front_nom_m, v_nom_mps;
+    rear (bool), kind, name (index into names, the Entry.agent strings, deduplicated);
+    uid: the Entry a row belongs to (a static obstacle or conflict zone is one Entry in many
+    lists; uids increase in insertion order, which is the tie-break of equal rear_m).
+    """
+
+    __slots__ = ("n_bands", "n_fine", "ptr", "cell", "vals", "rear", "kind", "name", "names", "uid")
+
+    def __init__(self, n_bands, n_fine, ptr, cell, vals, rear, kind, name, names, uid):
+        self.n_bands, self.n_fine = n_bands, n_fine
+        self.ptr, self.cell, self.vals = ptr, cell, vals
+        self.rear, self.kind, self.name, self.names, self.uid = rear, kind, name, names, uid
+
+    def band_lists(self, bi: int, entry_of) -> list[list[Entry]]:
+        """The n_fine Entry lists of band index bi; entry_of(row) gives the (shared) Entry."""
+        n, ptr = self.n_fine, self.ptr
+        base = bi * n
+        return [[entry_of(r) for r in range(ptr[base + j], ptr[base + j + 1])] for j in range(n)]
+
+
+class _OccBuilder:
+    """Collects the rows of an Occupancy in insertion order (build_scene)."""
+
+    def __init__(self, n_bands: int, n_fine: int) -> None:
+        self.n_bands, self.n_fine = n_bands, n_fine
+        self.chunks: list[tuple] = []  # (bi, j, vals (7, k), rear, kind, name, uid) arrays
+        self.names: dict[str, int] = {}
+        self.n_uid = 0
+
+    def add(self, bis, js, vals, rear: bool, kind: int, name: str, shared: bool) -> None:
+        """Rows at band indices bis x fine indices js (every combination). vals: 7 numbers (one
+        shared Entry, `shared`) or a (7, len(js)) array (one Entry per j and band)."""
+        bis = np.asarray(bis, dtype=np.int64)
+        js = np.asarray(js, dtype=np.int64)
+        nj = len(js)
+        if len(bis) == 0 or nj == 0:
+            return
+        bb = np.repeat(bis, nj)
+        jj = np.tile(js, len(bis))
+        k = len(bb)
+        if shared:
+            uid = np.full(k, self.n_uid, dtype=np.int64)
+            self.n_uid += 1
+            v = np.repeat(np.asarray(vals, dtype=np.float64)[:, None], k, axis=1)
+        else:
+            uid = self.n_uid + np.arange(k, dtype=np.int64)
+            self.n_uid += k
+            v = np.tile(np.asarray(vals, dtype=np.float64), (1, len(bis)))
+        nm = self.names.setdefault(name, len(self.names))
+        self.chunks.append((bb, jj, v, rear, kind, nm, uid))
+
+    def finish(self) -> Occupancy:
+        nb, n = self.n_bands, self.n_fine
+        if self.chunks:
+            bb = np.concatenate([c[0] for c in self.chunks])
+            jj = np.concatenate([c[1] for c in self.chunks])
+            vals = np.concatenate([c[2] for c in self.chunks], axis=1)
+            uid = np.concatenate([c[6] for c in self.chunks])
+            lens = [len(c[0]) for c in self.chunks]
+            rear = np.repeat(np.array([c[3] for c in self.chunks], dtype=bool), lens)
+            kind = np.repeat(np.array([c[4] for c in self.chunks], dtype=np.int64), lens)
+            name = np.repeat(np.array([c[5] for c in self.chunks], dtype=np.int64), lens)
+        else:
+            bb = jj = uid = kind = name = np.zeros(0, dtype=np.int64)
+            vals = np.zeros((7, 0))
+            rear = np.zeros(0, dtype=bool)
+        cell = bb * n + jj
+        order = np.lexsort((uid, vals[0], cell))
+        cell = cell[order]
+        ptr = np.zeros(nb * n + 1, dtype=np.int64)
+        np.cumsum(np.bincount(cell, minlength=nb * n), out=ptr[1:])
+        return Occupancy(
+            nb, n, ptr, cell, np.ascontiguousarray(vals[:, order]), rear[order], kind[order],
+            name[order], list(self.names), uid[order],
+        )
+
+
+class _OccView(Mapping):
+    """Scene.occ: {offset: [Entry list per fine index]} built per band on first access; rows of
+    one uid share one Entry object (as the lists of the reference code did)."""
+
+    def __init__(self, occ: Occupancy, bands) -> None:
+        self._o = occ
+        self._index = {o: i for i, o in enumerate(bands)}
+        self._lists: dict[int, list[list[Entry]]] = {}
+        self._entries: dict[int, Entry] = {}
+        self._vals = None
+
+    def _entry(self, r: int) -> Entry:
+        o = self._o
+        u = int(o.uid[r])
+        e = self._entries.get(u)
+        if e is None:
+            if self._vals is None:
+                self._vals = o.vals.T.tolist(), o.rear.tolist(), o.kind.tolist(), o.name.tolist()
+            v, rear, kind, name = self._vals
+            rr, ff, vlo, vhi, rn, fn, vn = v[r]
+            e = Entry(rr, ff, vlo, vhi, rear[r], kind[r], o.names[name[r]], rn, fn, vn)
+            self._entries[u] = e
+        return e
+
+    def __getitem__(self, offset: int) -> list[list[Entry]]:
+        lists = self._lists.get(offset)
+        if lists is None:
+            lists = self._lists[offset] = self._o.band_lists(self._index[offset], self._entry)
+        return lists
+
+    def __iter__(self):
+        return iter(self._index)
+
+    def __len__(self) -> int:
+        return len(self._index)
+
+
 @dataclass(eq=False)
 class Scene:
     """Everything the search needs for one plan() call, precomputed.
 
-    occ[offset][j]: Entries in band `offset` at fine time j * fine_dt_s, sorted by rear_m.
+    occ[offset][j]: Entries in band `offset` at fine time j * fine_dt_s, sorted by rear_m
+    (materialised from `occupancy` on first access; the compiled search reads `occupancy`).
     bands[offset]: (s_start, s_end, d_center, width) segments of that band.
     vd_list[i]: desired speed at s = vd_s0 + i * vd_ds (min of desired, speed limit and the
     curvature limit sqrt(lat_accel_comfort / |kappa|)); kappa_list on the same grid;
@@ -142,7 +271,7 @@ class Scene:
     n_sub: int
     fine_dt_s: float
     bands: dict[int, list[tuple[float, float, float, float]]]
-    occ: dict[int, list[list[Entry]]]
+    occupancy: Occupancy  # all Entries as columns (read by the kernel); `occ` lists them
     vd_s0: float
     vd_ds: float
     vd_list: list[float]
@@ -160,6 +289,15 @@ class Scene:
     s_gain: float = (
         1.25  # bound of ds / (distance driven): 1 / (1 - kappa_max d_max) (Pure Pursuit in Frenet)
     )
+
+    @property
+    def occ(self) -> Mapping[int, list[list[Entry]]]:
+        """occ[offset][j]: the Entries of band `offset` at fine time j, sorted by rear_m (a
+        read-only view of `occupancy`, built per band on first access)."""
+        view = self.__dict__.get("_occ_view")
+        if view is None:
+            view = self._occ_view = _OccView(self.occupancy, self.bands)
+        return view
 
     def band_at(self, offset: int, s: float) -> tuple[float, float, float, float] | None:
         for seg in self.bands.get(offset, ()):
@@ -264,16 +402,16 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         bands,
         key=lambda o: min((abs(d0 - seg[2]) if seg[0] - 1 <= s0 <= seg[1] + 1 else _INF) for seg in bands[o]),
     )
-    occ: dict[int, list[list[Entry]]] = {o: [[] for _ in range(n_fine)] for o in bands}
+    band_index = {o: i for i, o in enumerate(bands)}
+    table = _OccBuilder(len(bands), n_fine)
+    all_j = np.arange(n_fine)
     half_ego = 0.5 * ego.width_m + p.lat_margin_m
     ego_rear0 = s0 - ego.length_m
 
     # --- virtual static obstacles -----------------------------------------------------------
     def add_static(offsets, rear_m: float, name: str) -> None:
-        e = Entry(rear_m, rear_m + 1.0, 0.0, 0.0, False, STATIC, name)
-        for o in offsets:
-            for lst in occ[o]:
-                lst.append(e)
+        vals = (rear_m, rear_m + 1.0, 0.0, 0.0, rear_m, rear_m + 1.0, 0.0)
+        table.add([band_index[o] for o in offsets], all_j, vals, False, STATIC, name, shared=True)
 
     for sl in obs.stop_lines:
         if not sl.must_stop or sl.s_m < s0 - 0.5:
@@ -299,12 +437,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         if math.hypot(agent.x_m - ego.x_m, agent.y_m - ego.y_m) > p.relevance_radius_m:
             continue
         ids.append(agent.id)
-        _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, ego.length_m)
-
-    for lists in occ.values():
-        for lst in lists:
-            if len(lst) > 1:
-                lst.sort(key=lambda e: e.rear_m)
+        _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego)
 
     # --- desired speed grid -----------------------------------------------------------------
     ds = 1.0
@@ -335,7 +468,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         n_sub=n_sub,
         fine_dt_s=h,
         bands=bands,
-        occ=occ,
+        occupancy=table.finish(),
         vd_s0=vd_s0,
         vd_ds=ds,
         vd_list=vd.tolist(),
@@ -398,7 +531,74 @@ def _s_gain(kap: np.ndarray, bands) -> float:
     return max(1.05, 1.0 / (1.0 - kd))
 
 
-def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, ego_len) -> None:
+def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego) -> None:
+    """The rows of one agent: per band one VEHICLE Entry per fine index it occupies, and its
+    conflict zone (module docstring). The geometry is `_agent_bands_numpy` (the reference) or
+    its compiled copy planner/scene_kernel.agent_bands (same values bit for bit)."""
+    if _use_compiled(agent):
+        M, V, any_ov, hit, aligned, rear, front, in_at_start = _agent_bands_compiled(
+            agent, frame, p, accels, t, bands, half_ego
+        )
+    else:
+        M, V, any_ov, hit, aligned, rear, front, in_at_start = _agent_bands_numpy(
+            agent, frame, p, accels, t, bands, half_ego
+        )
+    # behind the ego at t = 0 (aligned): rear traffic in every band, also one it merges
+    # into behind the ego (its duty to keep the distance; a lane change into that band
+    # still checks it). Only in the band it drove in at t = 0 made a car approaching in
+    # the next lane, predicted at constant speed through the ego waiting at a red light,
+    # a "collision" at rest: no_solution from 40 m before the light.
+    is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
+    for bi in range(len(M)):
+        js = np.flatnonzero(M[bi])
+        if len(js):
+            table.add([bi], js, V[bi][:, js], is_rear, VEHICLE, agent.id, shared=False)
+    if agent.ego_must_yield and not in_at_start and any_ov.any():
+        zone = _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, len(t))
+        if zone is not None:
+            z_lo, z_hi, j0, j1 = zone
+            bands_hit = np.flatnonzero(hit)
+            vals = (z_lo, z_hi, 0.0, 0.0, z_lo, z_hi, 0.0)
+            table.add(bands_hit, np.arange(j0, j1 + 1), vals, False, CONFLICT, agent.id, shared=True)
+
+
+def _use_compiled(agent) -> bool:
+    # fewer than 2 distinct path vertices: the reference raises (as it always did)
+    return _sk.HAVE_NUMBA and len(agent.path.x) >= 2
+
+
+def _band_arrays(bands):
+    """seg_ptr, segs (a, b, d_center) of the band table, in band order (for the compiled code)."""
+    seg_ptr, segs = [0], []
+    for o_segs in bands.values():
+        segs.extend((a_, b_, dc) for a_, b_, dc, _w in o_segs)
+        seg_ptr.append(len(segs))
+    return np.array(seg_ptr, dtype=np.int64), np.array(segs, dtype=np.float64).reshape(-1, 3)
+
+
+def _agent_bands_compiled(agent, frame, p, accels, t, bands, half_ego):
+    x, y, u, dx, dy = _sk.path_prep(
+        np.ascontiguousarray(agent.path.x, dtype=np.float64), np.ascontiguousarray(agent.path.y, dtype=np.float64)
+    )
+    if len(x) < 2:
+        return _agent_bands_numpy(agent, frame, p, accels, t, bands, half_ego)
+    seg_ptr, segs = _band_arrays(bands)
+    return _sk.agent_bands(
+        x, y, u, dx, dy, np.arctan2(dy, dx), float(agent.x_m), float(agent.y_m), float(max(agent.v_mps, 0.0)),
+        float(agent.length_m), float(agent.width_m), np.asarray(accels, dtype=np.float64), t,
+        float(p.accel_uncertainty_duration_s), frame.x, frame.y, frame._seg_len, frame._ux, frame._uy,
+        frame.s_vertices, frame._ks, frame._kh, seg_ptr, segs, float(half_ego), float(p.aligned_heading_rad),
+        bool(agent.ego_must_yield), bool(agent.v_mps < p.waiting_speed_mps),
+    )
+
+
+def _agent_bands_numpy(agent, frame, p, accels, t, bands, half_ego):
+    """The reference geometry of one agent (numpy). Returns, with P predictions and n fine times:
+    M (bands, n): the agent is in the band at j (after the right-of-way filter of the module
+    docstring); V (bands, 7, n): rear_m, front_m, v_lo_mps, v_hi_mps, rear_nom_m, front_nom_m,
+    v_nom_mps of its Entry there (meaningful where M); any_ov (P, n): a sample overlaps some band
+    (before the filter); hit (bands,): the band is overlapped by some sample (before the
+    filter); aligned, rear, front (P, n) per sample; in_at_start: it overlaps a band at t = 0."""
     x, y, u, hseg = _agent_path_arrays(agent)
     # the agent's front on its path
     rx, ry = agent.x_m - x[:-1], agent.y_m - y[:-1]
@@ -436,13 +636,13 @@ def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, 
     v_along = vv * np.cos(phi)
     aligned = np.abs(phi) < p.aligned_heading_rad
     # overlap with each band's ego corridor
-    ov_band = {}
+    ov_band = []
     any_ov = np.zeros_like(s, dtype=bool)
-    for o, segs in bands.items():
+    for segs in bands.values():
         m = np.zeros_like(s, dtype=bool)
         for a_, b_, dc, _w in segs:
             m |= (np.abs(d - dc) < dh + half_ego) & (front >= a_) & (rear <= b_)
-        ov_band[o] = m
+        ov_band.append(m)
         any_ov |= m
     in_at_start = bool(any_ov[:, 0].any())
     keep = np.ones_like(s, dtype=bool)
@@ -451,9 +651,12 @@ def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, 
             keep = np.zeros_like(s, dtype=bool)  # it yields and waits: it stays out of our lanes
         else:
             keep = aligned  # it yields: crossing samples dropped (it waits before the conflict)
-    is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
     n_fine = s.shape[1]
-    for o, m in ov_band.items():
+    nb = len(ov_band)
+    M = np.zeros((nb, n_fine), dtype=bool)
+    V = np.zeros((nb, 7, n_fine))
+    cols = np.arange(n_fine)
+    for bi, m in enumerate(ov_band):
         m = m & keep
         if not m.any():
             continue
@@ -461,49 +664,32 @@ def _add_agent(agent, frame, p, accels, t, bands, occ, s0, ego_rear0, half_ego, 
         ff = np.where(m, front, -np.inf)
         ir = np.argmin(rr, axis=0)
         jf = np.argmax(ff, axis=0)
-        cols = np.arange(n_fine)
         rmin = rr[ir, cols]
         fmax = ff[jf, cols]
         vlo = v_along[ir, cols]
-        vhi = v_along[jf, cols]
         nom = m[0]  # prediction 0 is the nominal (constant velocity) one
-        rnom = np.where(nom, rear[0], rmin)
-        fnom = np.where(nom, front[0], fmax)
-        vnom = np.where(nom, v_along[0], vlo)
-        lists = occ[o]
-        # behind the ego at t = 0 (aligned): rear traffic in every band, also one it merges
-        # into behind the ego (its duty to keep the distance; a lane change into that band
-        # still checks it). Only in the band it drove in at t = 0 made a car approaching in
-        # the next lane, predicted at constant speed through the ego waiting at a red light,
-        # a "collision" at rest: no_solution from 40 m before the light.
-        rear_o = is_rear
-        for j in np.nonzero(m.any(axis=0))[0].tolist():
-            lists[j].append(
-                Entry(
-                    float(rmin[j]),
-                    float(fmax[j]),
-                    float(vlo[j]),
-                    float(vhi[j]),
-                    rear_o,
-                    VEHICLE,
-                    agent.id,
-                    float(rnom[j]),
-                    float(fnom[j]),
-                    float(vnom[j]),
-                )
-            )
-    if agent.ego_must_yield and not in_at_start and any_ov.any():
-        bands_hit = [o for o, m in ov_band.items() if m.any()]
-        _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine, bands_hit)
+        M[bi] = m.any(axis=0)
+        V[bi] = (
+            rmin,
+            fmax,
+            vlo,
+            v_along[jf, cols],
+            np.where(nom, rear[0], rmin),
+            np.where(nom, front[0], fmax),
+            np.where(nom, v_along[0], vlo),
+        )
+    hit = np.array([m.any() for m in ov_band], dtype=bool)
+    return M, V, any_ov, hit, aligned, rear, front, in_at_start
 
 
-def _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine, bands_hit) -> None:
-    """Block [s_in, s_out] in the bands the (right-of-way) agent enters while it may be in it."""
+def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine):
+    """(z_lo, z_hi, j0, j1): the zone [z_lo, z_hi] the (right-of-way) agent enters, blocked from
+    fine index j0 to j1 in the bands it enters (module docstring), or None."""
     P = any_ov.shape[0]
     j_in = [int(np.argmax(any_ov[k])) if any_ov[k].any() else None for k in range(P)]
     entered = [k for k in range(P) if j_in[k] is not None]
     if not entered:
-        return
+        return None
     k_fast = min(entered, key=lambda k: j_in[k])
     jf = j_in[k_fast]
     if bool(aligned[k_fast, jf]):  # merging into the ego's lane: the first car length after entry
@@ -515,13 +701,13 @@ def _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine, 
         lim = max(float(front[k, j_in[k]]) for k in entered) + agent.length_m
         z_hi = min(float(front[m].max()), lim)
     if s0 > z_lo - 0.5:
-        return  # the ego is already at / in the zone: only the physical boxes count
+        return None  # the ego is already at / in the zone: only the physical boxes count
     # the zone starts beyond the ego's standstill gap: an ego that has stopped close to it may
     # always keep standing (a zone within gap_front_m made standing still a "collision",
     # no_solution at rest, fallbacks in every cycle at roundabout entries)
     z_lo = max(z_lo, s0 + p.gap_front_m + 0.05)
     if z_hi <= z_lo:
-        return
+        return None
     j_exit = 0
     for k in entered:
         inside = any_ov[k] & (rear[k] <= z_hi) & (front[k] >= z_lo)
@@ -533,8 +719,4 @@ def _add_conflict_zone(agent, p, any_ov, aligned, rear, front, s0, occ, n_fine, 
     nb = int(round(p.yield_buffer_s / p.collision_check_step_s))
     j0 = max(0, jf - nb)
     j1 = min(n_fine - 1, j_exit + nb)
-    e = Entry(z_lo, z_hi, 0.0, 0.0, False, CONFLICT, agent.id)
-    for o in bands_hit:
-        lists = occ[o]
-        for j in range(j0, j1 + 1):
-            lists[j].append(e)
+    return z_lo, z_hi, j0, j1

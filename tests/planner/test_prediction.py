@@ -159,3 +159,66 @@ def test_stop_sign_holds_until_the_ego_has_stopped_at_it():
     assert entries(far, 0, 0, kind=STATIC)
     at = scene(observation(road, ego_s_m=30.0 - P.stop_line_margin_m - 0.3, ego_v_mps=0.0, stop_lines=[sign]))
     assert not entries(at, 0, 0, kind=STATIC)
+
+
+# ---- the compiled agent mapping (planner/scene_kernel.py) against its numpy reference ----------
+
+
+def _problems():
+    from pathlib import Path
+
+    from planner.serialize import load_problems
+    from runner.bench_gen import DEFAULT_PATH
+
+    recorded = Path(DEFAULT_PATH).with_name("recorded_problems.jsonl.gz")
+    return load_problems(DEFAULT_PATH) + load_problems(recorded)[::4]
+
+
+def test_scene_kernel_mirrors_numpy_bit_for_bit():
+    from planner import prediction, scene_kernel
+
+    if not scene_kernel.HAVE_NUMBA:
+        pytest.skip("numba not installed: the numpy reference is the only path")
+    rng = np.random.default_rng(0)
+    for _ in range(300):  # the mirrored numpy calls
+        m, n = int(rng.integers(1, 40)), int(rng.integers(1, 80))
+        xp = np.cumsum(rng.uniform(0.01, 5.0, m)) - 20.0
+        fp = rng.normal(size=m) * 30.0
+        x = rng.uniform(-30.0, xp[-1] + 10.0, n)
+        out = np.empty(n)
+        scene_kernel._interp(x, xp, fp, fp[0], fp[-1], out)
+        assert np.array_equal(out, np.interp(x, xp, fp))
+        lo = float(rng.normal() * 100.0)
+        hi = lo + float(rng.uniform(4.0, 100.0))
+        assert np.array_equal(scene_kernel._arange(lo, hi + 2.5, 2.5), np.arange(lo, hi + 2.5, 2.5))
+        ph = np.cumsum(rng.normal(size=n) * 3.0)
+        assert np.array_equal(scene_kernel._unwrap(ph), np.unwrap(ph))
+    compiled = prediction._use_compiled
+    try:
+        for prob in _problems():
+            obs = prob.observation
+            frame = FrenetFrame(obs.reference_path)
+            a = build_scene(obs, frame, P).occupancy
+            prediction._use_compiled = lambda agent: False
+            b = build_scene(obs, frame, P).occupancy
+            prediction._use_compiled = compiled
+            assert a.names == b.names, prob.id
+            for f in ("ptr", "cell", "vals", "rear", "kind", "name", "uid"):
+                assert np.array_equal(getattr(a, f), getattr(b, f)), (prob.id, f)
+    finally:
+        prediction._use_compiled = compiled
+
+
+def test_occ_view_lists_the_table_in_rear_order():
+    road = straight_road(lanes_left=1)
+    agents = [vehicle(road, "F", -15, 0, v_mps=12), vehicle(road, "N", 5, 1), vehicle(road, "L", 30, 0, v_mps=5)]
+    sc = scene(observation(road, ego_v_mps=10, agents=agents, stop_lines=[red_light(road, 80)]))
+    occ = sc.occupancy
+    assert list(sc.occ) == list(sc.bands)
+    for bi, o in enumerate(sc.bands):
+        lists = sc.occ[o]
+        assert len(lists) == occ.n_fine
+        for j, lst in enumerate(lists):
+            rows = range(occ.ptr[bi * occ.n_fine + j], occ.ptr[bi * occ.n_fine + j + 1])
+            assert [e.rear_m for e in lst] == [float(occ.vals[0, r]) for r in rows]
+            assert [e.rear_m for e in lst] == sorted(e.rear_m for e in lst)

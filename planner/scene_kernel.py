@@ -1,0 +1,287 @@
+"""Compiled copy (numba) of the per-agent prediction mapping of planner/prediction.py.
+
+The readable reference is `prediction._agent_bands_numpy` (numpy); `agent_bands` here computes
+the same arrays statement by statement, bit for bit (tests/planner/test_prediction.py compares
+both on the committed benchmark problems). Every rule is documented in prediction.py; here only
+how the numpy calls are mirrored:
+
+- np.interp: numpy's C loop (compiled_base.c, arr_interp): on [xp[j], xp[j+1])
+  slope * (x - xp[j]) + fp[j], slope = (fp[j+1] - fp[j]) / (xp[j+1] - xp[j]) (if NaN, from the
+  right end); x == xp[j] gives fp[j]; below / above the table `left` / `right`.
+- np.arange(start, stop, step) (floats): length ceil((stop - start) / step), a[0] = start,
+  a[1] = start + step, a[i] = start + i * (a[1] - a[0]) (numpy's DOUBLE_fill).
+- np.unwrap (period 2 pi): ddmod = (dd + pi) % (2 pi) - pi, pi where ddmod == -pi and dd > 0,
+  no correction where |dd| < pi, corrections summed sequentially (cumsum).
+- argmin / argmax: the first extreme index.
+- np.arctan2 is not mirrored (numpy's SIMD version differs from libm in the last bit): the
+  agent path's segment headings come in already computed by numpy. cos, sin, hypot and the
+  float modulo of numba and numpy agree bit for bit (checked by the test above).
+
+Without numba (planner.kernel.HAVE_NUMBA false) prediction.py uses its numpy reference.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from planner.kernel import HAVE_NUMBA, njit
+
+__all__ = ["HAVE_NUMBA", "agent_bands", "path_prep"]
+
+_TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True)
+def _interp(x, xp, fp, left, right, out):
+    """np.interp(x, xp, fp, left, right) into out (xp strictly increasing)."""
+    n, m = len(x), len(xp)
+    if m == 1:
+        for i in range(n):
+            xv = x[i]
+            out[i] = left if xv < xp[0] else (right if xv > xp[0] else fp[0])
+        return
+    for i in range(n):
+        xv = x[i]
+        if math.isnan(xv):
+            out[i] = xv
+            continue
+        if xv < xp[0]:
+            out[i] = left
+            continue
+        if xv > xp[m - 1]:
+            out[i] = right
+            continue
+        # largest j with xp[j] <= xv
+        lo, hi = 0, m
+        while hi - lo > 1:
+            mid = (lo + hi) >> 1
+            if xp[mid] <= xv:
+                lo = mid
+            else:
+                hi = mid
+        j = lo
+        if j == m - 1:
+            out[i] = fp[j]
+        elif xp[j] == xv:
+            out[i] = fp[j]
+        else:
+            slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+            r = slope * (xv - xp[j]) + fp[j]
+            if math.isnan(r):
+                r = slope * (xv - xp[j + 1]) + fp[j + 1]
+                if math.isnan(r) and fp[j] == fp[j + 1]:
+                    r = fp[j]
+            out[i] = r
+
+
+@njit(cache=True)
+def _unwrap(p):
+    out = p.copy()
+    acc = 0.0
+    for i in range(1, len(p)):
+        dd = p[i] - p[i - 1]
+        ddmod = (dd + math.pi) % _TWO_PI - math.pi
+        if ddmod == -math.pi and dd > 0.0:
+            ddmod = math.pi
+        corr = ddmod - dd
+        if abs(dd) < math.pi:
+            corr = 0.0
+        acc += corr
+        out[i] = p[i] + acc
+    return out
+
+
+@njit(cache=True)
+def _wrap(a):
+    return (a + math.pi) % _TWO_PI - math.pi
+
+
+@njit(cache=True)
+def _arange(start, stop, step):
+    n = int(math.ceil((stop - start) / step))
+    out = np.empty(max(n, 0))
+    if n >= 1:
+        out[0] = start
+    if n >= 2:
+        out[1] = start + step
+        delta = out[1] - out[0]
+        for i in range(2, n):
+            out[i] = start + i * delta
+    return out
+
+
+@njit(cache=True)
+def path_prep(xr, yr):
+    """prediction._agent_path_arrays without the headings: (x, y, u, dx, dy) of the agent path
+    with repeated vertices dropped; the caller takes np.arctan2(dy, dx)."""
+    n = len(xr)
+    keep = np.empty(n, dtype=np.bool_)
+    keep[0] = True
+    for i in range(1, n):
+        keep[i] = math.hypot(xr[i] - xr[i - 1], yr[i] - yr[i - 1]) > 1e-6
+    x = xr[keep]
+    y = yr[keep]
+    m = len(x)
+    dx = np.empty(m - 1)
+    dy = np.empty(m - 1)
+    u = np.empty(m)
+    u[0] = 0.0
+    acc = 0.0
+    for i in range(m - 1):
+        dx[i] = x[i + 1] - x[i]
+        dy[i] = y[i + 1] - y[i]
+        seg = math.hypot(dx[i], dy[i])
+        acc = seg if i == 0 else acc + seg
+        u[i + 1] = acc
+    return x, y, u, dx, dy
+
+
+@njit(cache=True)
+def agent_bands(
+    x, y, u, dx, dy, hraw, ax, ay, v0, length, width, accels, t, duration,
+    fx, fy, fseg, fux, fuy, fsv, fks, fkh, seg_ptr, segs,
+    half_ego, aligned_rad, must_yield, waiting,
+):
+    """prediction._agent_bands_numpy, compiled (same arguments unpacked, same outputs)."""
+    nseg_a = len(x) - 1
+    hseg = _unwrap(hraw)
+    # the agent's front on its path
+    best, i0, t0 = np.inf, 0, 0.0
+    for k in range(nseg_a):
+        segl = u[k + 1] - u[k]
+        ux, uy = dx[k] / segl, dy[k] / segl
+        rx, ry = ax - x[k], ay - y[k]
+        tt = rx * ux + ry * uy
+        tt = min(max(tt, 0.0), segl)
+        ex, ey = rx - tt * ux, ry - tt * uy
+        d2 = ex * ex + ey * ey
+        if d2 < best:
+            best, i0, t0 = d2, k, tt
+    u0 = u[i0] + t0
+    # predict_along_path
+    P, n = len(accels), len(t)
+    uc = np.empty((P, n))
+    vv = np.empty((P, n))
+    for k in range(P):
+        a = accels[k]
+        t_stop = v0 / max(-a, 1e-12) if a < 0 else np.inf
+        for j in range(n):
+            ta = min(min(t[j], t_stop), duration)
+            v_end = v0 + a * ta
+            ve = max(v_end, 0.0)
+            uu = u0 + v0 * ta + 0.5 * a * ta * ta + ve * (t[j] - ta)
+            uc[k, j] = uu - 0.5 * length
+            vv[k, j] = ve
+    ucf = uc.ravel()
+    lo, hi = ucf.min() - 2.0, ucf.max() + 2.0
+    ug = _arange(lo, hi + 2.5, 2.5)
+    ng = len(ug)
+    xg, yg, hg = np.empty(ng), np.empty(ng), np.empty(ng)
+    _interp(ug, u, x, np.nan, np.nan, xg)
+    _interp(ug, u, y, np.nan, np.nan, yg)
+    mid = 0.5 * (u[:-1] + u[1:])
+    _interp(ug, mid, hseg, hseg[0], hseg[-1], hg)
+    c0, s0_ = math.cos(hseg[0]), math.sin(hseg[0])
+    c1, s1_ = math.cos(hseg[-1]), math.sin(hseg[-1])
+    for i in range(ng):
+        if ug[i] < 0.0:
+            xg[i] = x[0] + (ug[i] - u[0]) * c0
+            yg[i] = y[0] + (ug[i] - u[0]) * s0_
+    for i in range(ng):
+        if ug[i] > u[-1]:
+            xg[i] = x[-1] + (ug[i] - u[-1]) * c1
+            yg[i] = y[-1] + (ug[i] - u[-1]) * s1_
+    # _project onto the ego path
+    nf = len(fseg)
+    sg, dg = np.empty(ng), np.empty(ng)
+    for i in range(ng):
+        bd, bi, bt = np.inf, 0, 0.0
+        for k in range(nf):
+            rx, ry = xg[i] - fx[k], yg[i] - fy[k]
+            tk = rx * fux[k] + ry * fuy[k]
+            tc = min(max(tk, 0.0), fseg[k])
+            ex, ey = rx - tc * fux[k], ry - tc * fuy[k]
+            d2 = ex * ex + ey * ey
+            if d2 < bd:
+                bd, bi, bt = d2, k, tk
+        if bi > 0 and bt < 0.0:
+            bt = max(bt, 0.0)
+        if bi < nf - 1 and bt > fseg[bi]:
+            bt = min(bt, fseg[bi])
+        sg[i] = fsv[bi] + bt
+        rx, ry = xg[i] - fx[bi], yg[i] - fy[bi]
+        dg[i] = -rx * fuy[bi] + ry * fux[bi]
+    hf = np.empty(ng)
+    _interp(sg, fks, fkh, fkh[0], fkh[-1], hf)
+    phig = np.empty(ng)
+    for i in range(ng):
+        phig[i] = _wrap(hg[i] - hf[i])
+    phig = _unwrap(phig)
+    N = P * n
+    s, d, phi = np.empty(N), np.empty(N), np.empty(N)
+    _interp(ucf, ug, sg, sg[0], sg[-1], s)
+    _interp(ucf, ug, dg, dg[0], dg[-1], d)
+    _interp(ucf, ug, phig, phig[0], phig[-1], phi)
+    L2, W2 = 0.5 * length, 0.5 * width
+    rear = np.empty((P, n))
+    front = np.empty((P, n))
+    v_al = np.empty((P, n))
+    aligned = np.empty((P, n), dtype=np.bool_)
+    dh = np.empty(N)
+    for q in range(N):
+        k, j = q // n, q % n
+        ph = _wrap(phi[q])
+        c, sn = abs(math.cos(ph)), abs(math.sin(ph))
+        sh = L2 * c + W2 * sn
+        dh[q] = L2 * sn + W2 * c
+        rear[k, j] = s[q] - sh
+        front[k, j] = s[q] + sh
+        v_al[k, j] = vv[k, j] * math.cos(ph)
+        aligned[k, j] = abs(ph) < aligned_rad
+    # overlap with each band's ego corridor
+    nb = len(seg_ptr) - 1
+    ov = np.zeros((nb, P, n), dtype=np.bool_)
+    any_ov = np.zeros((P, n), dtype=np.bool_)
+    for b in range(nb):
+        for g in range(seg_ptr[b], seg_ptr[b + 1]):
+            a_, b_, dc = segs[g, 0], segs[g, 1], segs[g, 2]
+            for k in range(P):
+                for j in range(n):
+                    q = k * n + j
+                    if abs(d[q] - dc) < dh[q] + half_ego and front[k, j] >= a_ and rear[k, j] <= b_:
+                        ov[b, k, j] = True
+                        any_ov[k, j] = True
+    in_at_start = False
+    for k in range(P):
+        if any_ov[k, 0]:
+            in_at_start = True
+    mode = 0  # keep all samples
+    if not must_yield and not in_at_start:
+        mode = 2 if waiting else 1  # 2: none, 1: aligned ones
+    M = np.zeros((nb, n), dtype=np.bool_)
+    V = np.zeros((nb, 7, n))
+    for b in range(nb):
+        for j in range(n):
+            ir, jf = -1, -1
+            for k in range(P):
+                if ov[b, k, j] and (mode == 0 or (mode == 1 and aligned[k, j])):
+                    if ir < 0 or rear[k, j] < rear[ir, j]:
+                        ir = k
+                    if jf < 0 or front[k, j] > front[jf, j]:
+                        jf = k
+                    if k == 0:
+                        M[b, j] = True
+            if ir < 0:
+                continue
+            nom = M[b, j]  # prediction 0 (the nominal one) is in the band
+            M[b, j] = True
+            V[b, 0, j] = rear[ir, j]
+            V[b, 1, j] = front[jf, j]
+            V[b, 2, j] = v_al[ir, j]
+            V[b, 3, j] = v_al[jf, j]
+            V[b, 4, j] = rear[0, j] if nom else rear[ir, j]
+            V[b, 5, j] = front[0, j] if nom else front[jf, j]
+            V[b, 6, j] = v_al[0, j] if nom else v_al[ir, j]
+    return M, V, any_ov, ov.reshape(nb, N).sum(axis=1) > 0, aligned, rear, front, in_at_start
