@@ -167,7 +167,11 @@ def _pack_static(sc):
     lr = sc.ego_length_m + p.gap_rear_m
     gf = p.gap_front_m
     f64 = np.float64
-    vd = np.asarray(sc.vd_list, dtype=f64)
+    grids = sc.__dict__.get("_grid_arrays")  # build_scene's arrays of vd_list, kappa_list, ...
+    if grids is None:
+        grids = (sc.vd_list, sc.kappa_list, sc.vd_suffix_min, sc.vd_suffix_max)
+    grids = tuple(np.ascontiguousarray(x, dtype=f64) for x in grids)
+    vd = grids[0]
     nv = len(vd)
     mn, mx = [vd.copy()], [vd.copy()]
     w = 1
@@ -194,9 +198,9 @@ def _pack_static(sc):
         "bptr": bptr,
         "B": np.vstack((occ.vals[1, blk] + lr, occ.vals[0, blk] - gf)),
         "vd": vd,
-        "kap": np.asarray(sc.kappa_list, dtype=f64),
-        "suf_min": np.asarray(sc.vd_suffix_min, dtype=f64),
-        "suf_max": np.asarray(sc.vd_suffix_max, dtype=f64),
+        "kap": grids[1],
+        "suf_min": grids[2],
+        "suf_max": grids[3],
         "vd_mn": np.vstack(mn),
         "vd_mx": np.vstack(mx),
         "targets": np.asarray(p.accel_targets_mps2, dtype=f64),

@@ -452,7 +452,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     suf_min = np.minimum.accumulate(vd[::-1])[::-1]
     goal = obs.goal_s_m if obs.goal_s_m is not None else _INF
     single = len(bands) == 1
-    return Scene(
+    sc = Scene(
         frame=frame,
         params=p,
         s0_m=s0,
@@ -484,6 +484,9 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
     )
+    # the grids as arrays too (the same values as the lists), for the kernel's packing
+    sc._grid_arrays = (vd, kap, suf_min, suf_max)
+    return sc
 
 
 def _smooth_curvature(frame: FrenetFrame, s: np.ndarray, window_m: float) -> np.ndarray:
