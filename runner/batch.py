@@ -313,6 +313,7 @@ def _context() -> Any:
                 "sumo_scenarios.manifest",
                 "runner.loop",
                 "planner.variants",
+                "runner.preload",
             ]
         )
     return ctx
