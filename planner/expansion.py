@@ -151,7 +151,7 @@ def make_root(sc: Scene) -> Node:
     # given the emergency fallback; instead the terminal check is off for this cycle and the
     # collision checks against the predictions over the horizon remain (h_all follows the flag).
     sc.terminal_check = True
-    lst = sc.occ[sc.lane0][0]
+    lst = sc.occ.now(sc.lane0)
     e0 = _leader(lst, sc.s0_m) if lst else None
     sc.terminal_check = _can_stop(e0, sc.s0_m, sc.v0_mps, sc)
     # The root keeps the ego's acceleration even beyond the range where the acceleration targets

@@ -145,9 +145,12 @@ class Occupancy:
 
     def band_lists(self, bi: int, entry_of) -> list[list[Entry]]:
         """The n_fine Entry lists of band index bi; entry_of(row) gives the (shared) Entry."""
-        n, ptr = self.n_fine, self.ptr
-        base = bi * n
-        return [[entry_of(r) for r in range(ptr[base + j], ptr[base + j + 1])] for j in range(n)]
+        return [self.cell_list(bi, j, entry_of) for j in range(self.n_fine)]
+
+    def cell_list(self, bi: int, j: int, entry_of) -> list[Entry]:
+        """The Entry list of band index bi at fine index j."""
+        base = bi * self.n_fine + j
+        return [entry_of(r) for r in range(self.ptr[base], self.ptr[base + 1])]
 
 
 class _OccBuilder:
@@ -236,6 +239,14 @@ class _OccView(Mapping):
         if lists is None:
             lists = self._lists[offset] = self._o.band_lists(self._index[offset], self._entry)
         return lists
+
+    def now(self, offset: int) -> list[Entry]:
+        """self[offset][0] without building the band's other lists (make_root, the fallback:
+        all the compiled search's callers read)."""
+        lists = self._lists.get(offset)
+        if lists is not None:
+            return lists[0]
+        return self._o.cell_list(self._index[offset], 0, self._entry)
 
     def __iter__(self):
         return iter(self._index)

@@ -78,7 +78,7 @@ def _stop_distance(sc: Scene | None) -> float | None:
     """Distance from the ego front to the nearest obstacle ahead in its band now, for the fallback."""
     if sc is None:
         return None
-    for e in sc.occ[sc.lane0][0]:
+    for e in sc.occ.now(sc.lane0):
         if e.rear_m >= sc.s0_m:
             return e.rear_m - sc.s0_m
     return None
