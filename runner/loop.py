@@ -5,15 +5,15 @@ One run = one scenario, one variant, one seed:
   (runner.observe), calls `planner.plan(obs)` (wall clock measured here) and then executes that
   trajectory, sampled by time and linearly interpolated, until the next cycle: each step the ego
   is moved to the trajectory's pose at the end of the step (moveToXY keepRoute=2 + setSpeed).
-  The trajectory is that of the front bumper; its heading is the bumper's direction of motion.
-  The ego's body is posed as SUMO poses its own vehicles: front bumper there, angle from the
-  back position to the front, the back position being the point of the bumper's own driven
-  trace one vehicle length behind (`BodyTrace`). With the bumper's tangent as the body angle
-  the rear swung out of the lane on short, sharp internal lanes (a right turn of ~3 m radius,
-  an S-jog of 3 m in 8 m): 1-2 m into the neighbour lane, the box check's three DRT junction
-  contacts of the reference run. The planner's state (theta of the front point relative to
-  its path) keeps the trajectory's heading: the observer gets it with the commanded
-  acceleration, not SUMO's body angle.
+  The trajectory is that of the front bumper; its heading is the bumper's direction of motion,
+  and that is the angle SUMO gets (moveToXY weighs the angle when it maps the ego onto a lane:
+  the body angle below mapped it onto another lane of a fanning junction, ingolstadt_lanechange_4
+  seed 1 at gneJ30, off its route). The box check poses the ego's body as SUMO poses its own
+  vehicles: front bumper there, angle from the back position to the front, the back position
+  being the point of the bumper's own driven trace one vehicle length behind (`BodyTrace`).
+  With the bumper's tangent as the body angle the rear swung out of the lane on short, sharp
+  internal lanes (a right turn of ~3 m radius, an S-jog of 3 m in 8 m): 1-2 m into the
+  neighbour lane, the box check's three DRT junction contacts of the session-3 reference run.
   A lane change needs no special handling: once the executed trajectory puts the ego on the
   neighbour lane, SUMO maps it there and the next observation is built from that lane.
 - variant `sumo`: SUMO's own models drive the ego; the same trace is recorded.
@@ -373,8 +373,8 @@ def run_scenario(
             traj: Trajectory | None = None
             t_plan = -math.inf
             a_cmd = ego.a_mps2 if planner is None else 0.0
-            h_cmd: float | None = None  # the trajectory's heading at the ego's pose (planner state)
             body = BodyTrace(ego.x_m, ego.y_m, ego.heading_rad, ego.length_m)
+            h_body = ego.heading_rad  # the body angle of the planner-driven ego (box check)
             prev_a, prev_h = a_cmd, ego.heading_rad
             progress = observer.progress_m(*observer.locate(ego))
             row = _row(sim, ego, a_cmd, 0.0, progress, 0.0, [], [])
@@ -387,9 +387,7 @@ def run_scenario(
                 plan_fig: dict[str, Any] = {}
                 if planner is not None:
                     if traj is None or now - t_plan >= planning_period_s - 1e-6:
-                        obs = observer.observe(
-                            sim, ego_accel_mps2=a_cmd, ego_heading_rad=h_cmd, previous=traj
-                        )
+                        obs = observer.observe(sim, ego_accel_mps2=a_cmd, previous=traj)
                         t0 = time.perf_counter()
                         try:
                             res = planner.plan(obs)
@@ -415,8 +413,8 @@ def run_scenario(
                     if not all(math.isfinite(q) for q in (x, y, h, v, a_cmd)):
                         status, reason = "error", f"planner trajectory not finite at t={now:.1f} s"
                         break
-                    h_cmd = h
-                    sim.move_ego(x, y, body.heading_to(x, y), v)
+                    sim.move_ego(x, y, h, v)
+                    h_body = body.heading_to(x, y)
                 sim.apply_random_acceleration(rng, accel_amp, BACKGROUND_TRACKING_GAIN_1PS)
                 sim.step()
                 if not sim.has_vehicle(EGO_ID):
@@ -446,7 +444,7 @@ def run_scenario(
                         sumo_hits.append(c)
                     else:
                         background_pairs.add((c.collider, c.victim))
-                geo = geometric_hits(sim, ego)
+                geo = geometric_hits(sim, ego if planner is None else replace(ego, heading_rad=h_body))
                 row = _row(sim, ego, a, jerk, progress, yaw_rate, sumo_hits, geo)
                 row.update(plan_fig)
                 if sumo_hits or geo:

@@ -537,17 +537,8 @@ class Observer:
 
     # ---- the observation -------------------------------------------------------------------------
     def observe(
-        self,
-        sim: SumoSim,
-        *,
-        ego_accel_mps2: float | None = None,
-        ego_heading_rad: float | None = None,
-        previous: Trajectory | None = None,
+        self, sim: SumoSim, *, ego_accel_mps2: float | None = None, previous: Trajectory | None = None
     ) -> Observation:
-        """The observation of this step. `ego_accel_mps2` / `ego_heading_rad` replace SUMO's
-        values when given: the commanded acceleration, and the heading of the executed trajectory
-        (the front bumper's direction of motion, the planner's state) where SUMO holds the
-        body angle (runner.loop.BodyTrace)."""
         p = self.params
         g = self.graph
         ev = sim.vehicle(EGO_ID)
@@ -587,8 +578,7 @@ class Observer:
         )
         agents = self._agents(sim, ev, ego_junctions)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
-        h = ev.heading_rad if ego_heading_rad is None else ego_heading_rad
-        ego = EgoState(ev.x_m, ev.y_m, h, ev.v_mps, a, ev.length_m, ev.width_m)
+        ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, ev.v_mps, a, ev.length_m, ev.width_m)
         return Observation(
             time_s=sim.time_s(),
             ego=ego,

@@ -1,6 +1,6 @@
-"""The ego's body pose in SUMO (runner.loop.BodyTrace): angle from the back position on the front
-bumper's own trace to the front, as SUMO poses its own vehicles; the planner keeps the
-trajectory's heading."""
+"""The ego's body pose in the box check (runner.loop.BodyTrace): angle from the back position on
+the front bumper's own trace to the front, as SUMO poses its own vehicles; SUMO itself (and so
+the planner) keeps the trajectory's heading."""
 
 from __future__ import annotations
 
@@ -50,7 +50,7 @@ def test_tight_right_turn_keeps_the_neighbour_lane_clear(tmp_path: Path) -> None
         prev = None
 
         def plan(self, obs):
-            if self.prev is not None:  # the planner sees the trajectory's heading, not SUMO's body
+            if self.prev is not None:  # the planner sees the trajectory's heading
                 self.seen.append((obs.ego.heading_rad, sample_trajectory(self.prev, 0.1)[2]))
             res = super().plan(obs)
             self.prev = res.trajectory
@@ -62,11 +62,21 @@ def test_tight_right_turn_keeps_the_neighbour_lane_clear(tmp_path: Path) -> None
     lanes = list(dict.fromkeys(out.steps["lane"]))
     assert ":cluster_261705708_987195315_2_0" in lanes and "-23925119#1_1" in lanes, lanes
     assert all(a == pytest.approx(b, abs=1e-9) for a, b in follower.seen) and len(follower.seen) > 50
-    room = math.inf  # closest approach of an ego box corner to _3_1's centre line, along _3_1
-    for x, y, h in out.steps[["x", "y", "heading"]].to_numpy():
-        for cx, cy in box_from_front(x, y, h, 5.0, 1.8).corners():
-            u = (cx - x0) * ux + (cy - y0) * uy
-            if 0.0 <= u <= seg:
-                room = min(room, abs(-(cx - x0) * uy + (cy - y0) * ux))
-    # a car (half width 0.9 m) on _3_1's centre line keeps more than the box check's 2 x 0.1 m
-    assert room > 0.9 + 0.2, room
+    xyh = out.steps[["x", "y", "heading"]].to_numpy()
+    body = BodyTrace(*xyh[0], 5.0)
+    body_h = [body.heading_to(x, y) for x, y, _ in xyh]
+
+    def room(headings) -> float:
+        """Closest approach of an ego box corner to _3_1's centre line, along _3_1."""
+        r = math.inf
+        for (x, y, _), h in zip(xyh, headings):
+            for cx, cy in box_from_front(x, y, h, 5.0, 1.8).corners():
+                u = (cx - x0) * ux + (cy - y0) * uy
+                if 0.0 <= u <= seg:
+                    r = min(r, abs(-(cx - x0) * uy + (cy - y0) * ux))
+        return r
+
+    # the body along the chord: a car (half width 0.9 m) on _3_1's centre line keeps more than
+    # the box check's 2 x 0.1 m; the tangent pose (what SUMO gets) reached into its room
+    assert room(body_h) > 0.9 + 0.2, room(body_h)
+    assert room(xyh[:, 2]) < 0.9, room(xyh[:, 2])
