@@ -37,13 +37,59 @@ from planner.types import Polyline
 
 __all__ = ["FrenetFrame"]
 
+# Python-list copies of the arrays for the scalar hot loops that index them per vertex
+# (`_nearest_segment`, `_seg_of`, Pure Pursuit via `_segment_table`): built on first access
+# (`FrenetFrame.__getattr__`), as most frames of a planning cycle never read them.
+_LISTS = {
+    "_l_s": "s_vertices",
+    "_l_x": "x",
+    "_l_y": "y",
+    "_l_len": "_seg_len",
+    "_l_ux": "_ux",
+    "_l_uy": "_uy",
+    "_l_nx": "_nx",
+    "_l_ny": "_ny",
+    "_l_ks": "_ks",
+    "_l_kh": "_kh",
+    "_l_cs": "_cs",
+    "_l_cv": "_cv",
+}
+
 
 def _cross(ax: float, ay: float, bx: float, by: float) -> float:
     return ax * by - ay * bx
 
 
+def _unwrap(p: np.ndarray) -> np.ndarray:
+    """np.unwrap(p) (period 2 pi) of a 1-D float array, the same operations without numpy's
+    generic axis / dtype handling."""
+    dd = p[1:] - p[:-1]
+    ddmod = np.mod(dd + math.pi, 2.0 * math.pi) - math.pi
+    np.copyto(ddmod, math.pi, where=(ddmod == -math.pi) & (dd > 0))
+    ph_correct = ddmod - dd
+    np.copyto(ph_correct, 0.0, where=np.abs(dd) < math.pi)
+    up = p.copy()
+    up[1:] = p[1:] + ph_correct.cumsum()
+    return up
+
+
+def _lerp_sorted(xs: np.ndarray, ys: np.ndarray, s: float) -> float:
+    """Piecewise-linear ys(xs) at s, xs strictly increasing, the end values kept beyond the ends
+    (ys[i] + (ys[i+1] - ys[i]) (s - xs[i]) / (xs[i+1] - xs[i]) in Python floats)."""
+    if s <= xs[0]:
+        return float(ys[0])
+    if s >= xs[-1]:
+        return float(ys[-1])
+    i = int(np.searchsorted(xs, s, side="right")) - 1
+    x0, x1, y0, y1 = float(xs[i]), float(xs[i + 1]), float(ys[i]), float(ys[i + 1])
+    return y0 + (y1 - y0) * (s - x0) / (x1 - x0)
+
+
 class FrenetFrame:
-    """Precomputed Frenet frame of a polyline. Scalar methods use math/bisect; `_many` numpy."""
+    """Precomputed Frenet frame of a polyline. Scalar methods use math/bisect; `_many` numpy.
+
+    The arrays are built in __init__; their Python-list copies (`_l_*`, for the scalar loops
+    over vertices) only when first read."""
 
     def __init__(
         self,
@@ -59,13 +105,16 @@ class FrenetFrame:
         if x is None or y is None:
             raise ValueError("FrenetFrame needs a Polyline or x and y arrays")
         xa, ya = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-        keep = np.ones(len(xa), dtype=bool)
-        keep[1:] = np.hypot(np.diff(xa), np.diff(ya)) > 1e-6  # drop repeated vertices
-        xa, ya = xa[keep], ya[keep]
+        dx, dy = xa[1:] - xa[:-1], ya[1:] - ya[:-1]
+        seg_len = np.hypot(dx, dy)
+        distinct = seg_len > 1e-6
+        if not distinct.all():  # drop repeated vertices
+            keep = np.concatenate(([True], distinct))
+            xa, ya = xa[keep], ya[keep]
+            dx, dy = xa[1:] - xa[:-1], ya[1:] - ya[:-1]
+            seg_len = np.hypot(dx, dy)
         if len(xa) < 2:
             raise ValueError("FrenetFrame needs at least 2 distinct vertices")
-        dx, dy = np.diff(xa), np.diff(ya)
-        seg_len = np.hypot(dx, dy)
         ux, uy = dx / seg_len, dy / seg_len
         s_v = np.concatenate(([0.0], np.cumsum(seg_len)))
         # Vertex normals: bisector of adjacent left normals (-uy, ux).
@@ -82,11 +131,11 @@ class FrenetFrame:
         nn = np.hypot(nx, ny)
         nx, ny = nx / nn, ny / nn
         # Heading knots.
-        h = np.unwrap(np.arctan2(dy, dx))
+        h = _unwrap(np.arctan2(dy, dx))
         off = np.minimum(seg_len / 2.0, heading_blend_m)
         k_s = np.stack((s_v[:-1] + off, s_v[1:] - off), axis=1).ravel()
         k_h = np.repeat(h, 2)
-        uniq = np.concatenate(([True], np.diff(k_s) > 1e-9))
+        uniq = np.concatenate(([True], k_s[1:] - k_s[:-1] > 1e-9))
         self._ks, self._kh = k_s[uniq], k_h[uniq]
 
         self.x, self.y = xa, ya
@@ -96,19 +145,22 @@ class FrenetFrame:
         self._search_radius = float(search_radius_m)
         self._n_seg = len(seg_len)
         self._tree: tuple | None = None
-        # Python lists for the scalar paths (faster element access than numpy scalars).
-        self._l_s = s_v.tolist()
-        self._l_x, self._l_y = xa.tolist(), ya.tolist()
-        self._l_len = seg_len.tolist()
-        self._l_ux, self._l_uy = ux.tolist(), uy.tolist()
-        self._l_nx, self._l_ny = nx.tolist(), ny.tolist()
-        self._l_ks, self._l_kh = self._ks.tolist(), self._kh.tolist()
+        self._length = float(s_v[-1])
         self._build_curvature_table()
+
+    def __getattr__(self, name: str) -> list[float]:
+        """The lazily built Python-list copies `_l_*` of the arrays (module-level _LISTS)."""
+        src = _LISTS.get(name)
+        if src is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        out = getattr(self, src).tolist()
+        setattr(self, name, out)
+        return out
 
     @property
     def length(self) -> float:
         """Arc length of the polyline [m]."""
-        return self._l_s[-1]
+        return self._length
 
     # ---- Cartesian from Frenet -------------------------------------------------------------
     def _seg_of(self, s: float) -> int:
@@ -175,14 +227,32 @@ class FrenetFrame:
             self._seg_table = t
         return t
 
+    def _row(self, i: int) -> tuple[float, ...]:
+        """Segment i's `_segment_table` row (s_i, L_i, x_i, y_i, ux_i, uy_i, nx_i, ny_i, nx_i+1,
+        ny_i+1) as Python floats, read from the arrays (a scalar inverse reads up to 5 rows)."""
+        t = self.__dict__.get("_seg_table")
+        if t is not None:
+            return t[0][i]
+        return (
+            float(self.s_vertices[i]),
+            float(self._seg_len[i]),
+            float(self.x[i]),
+            float(self.y[i]),
+            float(self._ux[i]),
+            float(self._uy[i]),
+            float(self._nx[i]),
+            float(self._ny[i]),
+            float(self._nx[i + 1]),
+            float(self._ny[i + 1]),
+        )
+
     # ---- Frenet from Cartesian -------------------------------------------------------------
     def _solve_on_segment(self, i: int, qx: float, qy: float) -> tuple[float, float, float] | None:
         """(tau, s, d) of the exact inverse on segment i, or None if tau is outside [0, 1]."""
-        L = self._l_len[i]
-        ex, ey = L * self._l_ux[i], L * self._l_uy[i]
-        rx, ry = qx - self._l_x[i], qy - self._l_y[i]
-        n0x, n0y = self._l_nx[i], self._l_ny[i]
-        dnx, dny = self._l_nx[i + 1] - n0x, self._l_ny[i + 1] - n0y
+        s_i, L, x_i, y_i, ux, uy, n0x, n0y, n1x, n1y = self._row(i)
+        ex, ey = L * ux, L * uy
+        rx, ry = qx - x_i, qy - y_i
+        dnx, dny = n1x - n0x, n1y - n0y
         c0 = _cross(rx, ry, n0x, n0y)
         c1 = _cross(rx, ry, dnx, dny) - _cross(ex, ey, n0x, n0y)
         c2 = -_cross(ex, ey, dnx, dny)
@@ -204,15 +274,16 @@ class FrenetFrame:
                 nx, ny = n0x + tau * dnx, n0y + tau * dny
                 d = ((rx - tau * ex) * nx + (ry - tau * ey) * ny) / math.sqrt(nx * nx + ny * ny)
                 if best is None or abs(d) < abs(best[2]):
-                    best = (tau, self._l_s[i] + tau * L, d)
+                    best = (tau, s_i + tau * L, d)
         return best
 
     def _extrapolate(self, end: int, qx: float, qy: float) -> tuple[float, float]:
         i = 0 if end == 0 else self._n_seg - 1
         v = 0 if end == 0 else self._n_seg
-        rx, ry = qx - self._l_x[v], qy - self._l_y[v]
-        s0 = self._l_s[v]
-        return s0 + rx * self._l_ux[i] + ry * self._l_uy[i], rx * self._l_nx[v] + ry * self._l_ny[v]
+        rx, ry = qx - float(self.x[v]), qy - float(self.y[v])
+        s0 = float(self.s_vertices[v])
+        ux, uy = float(self._ux[i]), float(self._uy[i])
+        return s0 + rx * ux + ry * uy, rx * float(self._nx[v]) + ry * float(self._ny[v])
 
     def _nearest_segment(self, qx: float, qy: float, lo: int, hi: int) -> int:
         best_i, best_d2 = lo, math.inf
@@ -255,9 +326,10 @@ class FrenetFrame:
             if se > self.length and (best is None or abs(de) <= abs(best[2]) + 1e-9):
                 return se, de
         if best is None:  # degenerate geometry: plain projection on the nearest segment
-            rx, ry = x - self._l_x[i0], y - self._l_y[i0]
-            t = rx * self._l_ux[i0] + ry * self._l_uy[i0]
-            return self._l_s[i0] + t, -rx * self._l_uy[i0] + ry * self._l_ux[i0]
+            s_i, _, x_i, y_i, ux, uy = self._row(i0)[:6]
+            rx, ry = x - x_i, y - y_i
+            t = rx * ux + ry * uy
+            return s_i + t, -rx * uy + ry * ux
         return best[1], best[2]
 
     def _nearest_global(self, x: float, y: float) -> int:
@@ -343,17 +415,11 @@ class FrenetFrame:
 
     # ---- heading and curvature -------------------------------------------------------------
     def _theta(self, s: float) -> float:
-        ks, kh = self._l_ks, self._l_kh
-        if s <= ks[0]:
-            return kh[0]
-        if s >= ks[-1]:
-            return kh[-1]
-        i = bisect_right(ks, s) - 1
-        return kh[i] + (kh[i + 1] - kh[i]) * (s - ks[i]) / (ks[i + 1] - ks[i])
+        return _lerp_sorted(self._ks, self._kh, s)
 
     def heading(self, s: float) -> float:
         """Path heading at s [rad] (unwrapped along the path, not wrapped to (-pi, pi])."""
-        return self._theta(s)
+        return _lerp_sorted(self._ks, self._kh, s)
 
     def heading_many(self, s: np.ndarray) -> np.ndarray:
         return np.interp(np.asarray(s, dtype=float), self._ks, self._kh)
@@ -362,8 +428,10 @@ class FrenetFrame:
         lo = np.maximum(s - self._w, self._ks[0])
         hi = np.minimum(s + self._w, self._ks[-1])
         span = hi - lo
-        out = np.zeros_like(s)
         ok = span > 1e-9
+        if ok.all():  # the same elementwise values as below, without the masking
+            return (np.interp(hi, self._ks, self._kh) - np.interp(lo, self._ks, self._kh)) / span
+        out = np.zeros_like(s)
         out[ok] = (np.interp(hi[ok], self._ks, self._kh) - np.interp(lo[ok], self._ks, self._kh)) / span[ok]
         return out
 
@@ -375,19 +443,15 @@ class FrenetFrame:
         ends = np.concatenate(
             (np.linspace(ks[0], min(ks[0] + w, ks[-1]), 9), np.linspace(max(ks[-1] - w, ks[0]), ks[-1], 9))
         )
-        b = np.unique(np.clip(np.concatenate((ks - w, ks + w, ks, ends)), ks[0], ks[-1]))
+        # = np.unique of the clipped breakpoints; a stable sort of these five sorted runs is a
+        # merge (several times faster than unique's default sort)
+        b = np.sort(np.clip(np.concatenate((ks - w, ks + w, ks, ends)), ks[0], ks[-1]), kind="stable")
+        b = b[np.concatenate(([True], b[1:] != b[:-1]))]
         self._cs, self._cv = b, self._curvature_exact(b)
-        self._l_cs, self._l_cv = self._cs.tolist(), self._cv.tolist()
 
     def curvature(self, s: float) -> float:
         """Smoothed path curvature at s [1/m] (module docstring)."""
-        cs, cv = self._l_cs, self._l_cv
-        if s <= cs[0]:
-            return cv[0]
-        if s >= cs[-1]:
-            return cv[-1]
-        i = bisect_right(cs, s) - 1
-        return cv[i] + (cv[i + 1] - cv[i]) * (s - cs[i]) / (cs[i + 1] - cs[i])
+        return _lerp_sorted(self._cs, self._cv, s)
 
     def curvature_many(self, s: np.ndarray) -> np.ndarray:
         return np.interp(np.asarray(s, dtype=float), self._cs, self._cv)
