@@ -20,6 +20,10 @@ Samples: x, y = frame.to_cartesian(s, d); with u = s' (1 - kappa_r d) (tangentia
 Standstill: if the s-quintic dips below s' = 0 near a stop, s' is clamped to 0 and s is held
 at its running maximum (the vehicle never drives backwards; v >= 0 always; the clamped samples
 are then not exactly the quintic).
+
+With numba (planner.kernel.HAVE_NUMBA) the quintic fit and the samples of s, d and their rates
+(`_samples`, numpy) are computed by `_samples_compiled`, the same operations in the same order
+in one loop (bit for bit; tests/planner/test_trajectory.py compares both).
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from planner.frenet import FrenetFrame
+from planner.kernel import HAVE_NUMBA, njit
 from planner.types import BehaviorState, Trajectory
 
 __all__ = ["plan_trajectory", "quintic_coefficients"]
@@ -66,6 +71,101 @@ def _eval(c: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.nd
     ddp = 2.0 * c2 + tau * (6.0 * c3 + tau * (12.0 * c4 + tau * 20.0 * c5))
     dddp = 6.0 * c3 + tau * (24.0 * c4 + tau * 60.0 * c5)
     return p, dp, ddp, dddp
+
+
+def _samples(
+    t_k: np.ndarray,
+    s_k: np.ndarray,
+    sd_k: np.ndarray,
+    sdd_k: np.ndarray,
+    d_k: np.ndarray,
+    dd_k: np.ndarray,
+    ddd_k: np.ndarray,
+    step_s: float,
+) -> tuple[np.ndarray, ...]:
+    """(t, s, s', s'', d, d', d'') every step_s through >= 2 behavior states (times strictly
+    increasing), s' clamped at 0 and s held at its running maximum (module docstring)."""
+    T = np.diff(t_k)
+    cs = quintic_coefficients(s_k[:-1], sd_k[:-1], sdd_k[:-1], s_k[1:], sd_k[1:], sdd_k[1:], T)
+    cd = quintic_coefficients(d_k[:-1], dd_k[:-1], ddd_k[:-1], d_k[1:], dd_k[1:], ddd_k[1:], T)
+    n = int(math.floor((t_k[-1] - t_k[0]) / step_s + 1e-9))
+    t = t_k[0] + step_s * np.arange(n + 1)
+    if t_k[-1] - t[-1] > 1e-9:
+        t = np.append(t, t_k[-1])
+    seg = np.clip(np.searchsorted(t_k, t, side="right") - 1, 0, len(T) - 1)
+    tau = t - t_k[seg]
+    s, sd, sdd, _ = _eval(cs[seg], tau)
+    d, dd, ddd, _ = _eval(cd[seg], tau)
+    back = sd < 0.0
+    if back.any():  # standstill: never drive backwards
+        sd = np.where(back, 0.0, sd)
+        sdd = np.where(back, 0.0, sdd)
+    s = np.maximum.accumulate(s)
+    return t, s, sd, sdd, d, dd, ddd
+
+
+@njit(cache=True)
+def _quintic_row(p0, v0, a0, p1, v1, a1, T, out):
+    """One row of `quintic_coefficients` into out[0:6]."""
+    dp = p1 - p0
+    T2 = T * T
+    out[0] = p0
+    out[1] = v0
+    out[2] = 0.5 * a0
+    out[3] = (20.0 * dp - (8.0 * v1 + 12.0 * v0) * T - (3.0 * a0 - a1) * T2) / (2.0 * T2 * T)
+    out[4] = (-30.0 * dp + (14.0 * v1 + 16.0 * v0) * T + (3.0 * a0 - 2.0 * a1) * T2) / (2.0 * T2 * T2)
+    out[5] = (12.0 * dp - 6.0 * (v1 + v0) * T - (a0 - a1) * T2) / (2.0 * T2 * T2 * T)
+
+
+@njit(cache=True)
+def _eval_row(c, tau, out, r, i):
+    """p, p', p'' of `_eval` for one sample into out[r:r + 3, i]."""
+    c0, c1, c2, c3, c4, c5 = c[0], c[1], c[2], c[3], c[4], c[5]
+    out[r, i] = c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))))
+    out[r + 1, i] = c1 + tau * (2.0 * c2 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))
+    out[r + 2, i] = 2.0 * c2 + tau * (6.0 * c3 + tau * (12.0 * c4 + tau * 20.0 * c5))
+
+
+@njit(cache=True)
+def _samples_compiled(t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k, step_s):
+    """`_samples`, statement by statement in one loop (np.searchsorted(side="right") - 1 as
+    the count of knots <= t minus one; np.maximum.accumulate as a running max)."""
+    m = len(t_k) - 1
+    cs = np.empty((m, 6))
+    cd = np.empty((m, 6))
+    for j in range(m):
+        T = t_k[j + 1] - t_k[j]
+        _quintic_row(s_k[j], sd_k[j], sdd_k[j], s_k[j + 1], sd_k[j + 1], sdd_k[j + 1], T, cs[j])
+        _quintic_row(d_k[j], dd_k[j], ddd_k[j], d_k[j + 1], dd_k[j + 1], ddd_k[j + 1], T, cd[j])
+    n = int(math.floor((t_k[m] - t_k[0]) / step_s + 1e-9))
+    last = t_k[0] + step_s * n
+    N = n + 2 if t_k[m] - last > 1e-9 else n + 1
+    t = np.empty(N)
+    for i in range(n + 1):
+        t[i] = t_k[0] + step_s * i
+    if N == n + 2:
+        t[n + 1] = t_k[m]
+    out = np.empty((7, N))
+    out[0] = t
+    acc = 0.0
+    for i in range(N):
+        ti = t[i]
+        j = -1
+        for q in range(m + 1):
+            if t_k[q] <= ti:
+                j = q
+        j = 0 if j < 0 else (m - 1 if j > m - 1 else j)
+        tau = ti - t_k[j]
+        _eval_row(cs[j], tau, out, 1, i)
+        _eval_row(cd[j], tau, out, 4, i)
+        if out[2, i] < 0.0:  # standstill: never drive backwards
+            out[2, i] = 0.0
+            out[3, i] = 0.0
+        v = out[1, i]
+        if i == 0 or not (acc >= v or math.isnan(acc)):
+            acc = v
+        out[1, i] = acc
+    return out
 
 
 def _boundary(frame: FrenetFrame, b: Sequence[BehaviorState]) -> tuple[np.ndarray, ...]:
@@ -116,25 +216,20 @@ def plan_trajectory(
         tau = np.zeros(1)
         cs = np.array([[s_k[0], sd_k[0], 0.5 * sdd_k[0], 0.0, 0.0, 0.0]])
         cd = np.array([[d_k[0], dd_k[0], 0.5 * ddd_k[0], 0.0, 0.0, 0.0]])
+        s, sd, sdd, _ = _eval(cs[seg], tau)
+        d, dd, ddd, _ = _eval(cd[seg], tau)
+        back = sd < 0.0
+        if back.any():  # standstill: never drive backwards
+            sd = np.where(back, 0.0, sd)
+            sdd = np.where(back, 0.0, sdd)
     else:
         if np.any(np.diff(t_k) <= 0.0):
             raise ValueError(f"behavior state times must increase strictly, got {t_k.tolist()}")
-        T = np.diff(t_k)
-        cs = quintic_coefficients(s_k[:-1], sd_k[:-1], sdd_k[:-1], s_k[1:], sd_k[1:], sdd_k[1:], T)
-        cd = quintic_coefficients(d_k[:-1], dd_k[:-1], ddd_k[:-1], d_k[1:], dd_k[1:], ddd_k[1:], T)
-        n = int(math.floor((t_k[-1] - t_k[0]) / step_s + 1e-9))
-        t = t_k[0] + step_s * np.arange(n + 1)
-        if t_k[-1] - t[-1] > 1e-9:
-            t = np.append(t, t_k[-1])
-        seg = np.clip(np.searchsorted(t_k, t, side="right") - 1, 0, len(T) - 1)
-        tau = t - t_k[seg]
-    s, sd, sdd, _ = _eval(cs[seg], tau)
-    d, dd, ddd, _ = _eval(cd[seg], tau)
-    back = sd < 0.0
-    if back.any():  # standstill: never drive backwards
-        sd = np.where(back, 0.0, sd)
-        sdd = np.where(back, 0.0, sdd)
-    s = np.maximum.accumulate(s)
+        args = (t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k, float(step_s))
+        if HAVE_NUMBA:
+            t, s, sd, sdd, d, dd, ddd = _samples_compiled(*args)
+        else:
+            t, s, sd, sdd, d, dd, ddd = _samples(*args)
     kr = frame.curvature_many(s)
     f = 1.0 - kr * d
     u = sd * f

@@ -88,9 +88,9 @@ _WARM = False
 
 
 def warm_up() -> None:
-    """Load (or compile) the search kernel once per process on a tiny two-lane scene, so the
-    first planning cycle of a run is not charged with it (~0.4 s from numba's cache, ~30 s
-    without one). A no-op on the Python engine."""
+    """Load (or compile) the search kernel and the trajectory sampler once per process on a tiny
+    two-lane scene, so the first planning cycle of a run is not charged with it (~0.4 s from
+    numba's cache, ~30 s without one). A no-op on the Python engine."""
     global _WARM
     if _WARM:
         return
@@ -109,6 +109,9 @@ def warm_up() -> None:
     frame = FrenetFrame(path)
     for sel, heur in ((PROPOSED, h_all), (PASSIVE, h_zero)):
         astar(build_scene(obs, frame, p), sel, heur, max_expansions=50)
+    # the compiled trajectory sampler (planner.trajectory._samples_compiled)
+    b0 = BehaviorState(0.0, 0.0, 0.0, 0.0, 0.0, 10.0, 0.0, 0, "")
+    plan_trajectory(frame, (b0, BehaviorState(1.0, 10.0, 0.0, 0.0, 0.0, 10.0, 0.0, 0, "")))
 
 
 class GraphPlanner:

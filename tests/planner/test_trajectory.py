@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
+from planner import trajectory
 from planner.frenet import FrenetFrame
 from planner.models.pure_pursuit import LateralLimits, PurePursuitParams, simulate_lateral
 from planner.models.transitions import const_jerk_step, velocity_profile
@@ -134,3 +136,39 @@ def test_heading_holds_at_standstill():
     # moving, the heading follows the direction of motion as before
     mv = plan_trajectory(f, [_bs(0.0, 0.0, 10.0, 0.0, d=0.0), _bs(1.0, 10.0, 10.0, 0.0, d=0.5)], step_s=0.1)
     assert np.max(np.abs(mv.heading_rad)) > 0.02
+
+
+@pytest.mark.skipif(not trajectory.HAVE_NUMBA, reason="numba not installed")
+def test_compiled_samples_equal_numpy_bit_for_bit():
+    """`_samples_compiled` is `_samples` bit for bit: the behavior chains of the committed
+    benchmark problems, also slowed down towards standstill (the clamp and the running max)."""
+    from pathlib import Path
+
+    from planner.params import PlannerParams
+    from planner.prediction import build_scene
+    from planner.search import astar
+    from planner.serialize import load_problems
+    from planner.variants import _SPEC, behavior_of
+    from runner.bench_gen import DEFAULT_PATH
+
+    params = PlannerParams()
+    sel, heur = _SPEC["proposed"]
+    n = 0
+    for prob in load_problems(Path(DEFAULT_PATH))[::3]:
+        fr = FrenetFrame(prob.observation.reference_path)
+        sc = build_scene(prob.observation, fr, params)
+        res = astar(sc, sel, heur, max_expansions=params.max_expansions)
+        if res.goal is None or len(res.path) < 2:
+            continue
+        beh = behavior_of(res.path, sc)
+        slow = tuple(dataclasses.replace(b, v_mps=0.02 * b.v_mps, a_mps2=-abs(b.a_mps2)) for b in beh)
+        for bb in (beh, beh[:2], slow):
+            k = trajectory._boundary(fr, bb)
+            for step in (0.1, 0.07):
+                a = trajectory._samples(*k, step)
+                b = trajectory._samples_compiled(*k, step)
+                assert len(a) == len(b) == 7
+                for x, y in zip(a, b, strict=True):
+                    assert x.shape == y.shape and x.tobytes() == y.tobytes(), prob.id
+                n += 1
+    assert n > 100
