@@ -46,6 +46,7 @@ from typing import Any
 
 import numpy as np
 
+from planner.kernel import HAVE_NUMBA, njit
 from planner.types import (
     Agent,
     EgoState,
@@ -138,12 +139,35 @@ def project(
 
 
 def cut(x: np.ndarray, y: np.ndarray, cum: np.ndarray, s0: float, s1: float) -> tuple[np.ndarray, np.ndarray]:
-    """The part of a polyline between s0 and s1 (clamped), with interpolated end points."""
+    """The part of a polyline between s0 and s1 (clamped), with interpolated end points.
+
+    The inner vertices are those with s0 < cum < s1: cum is non-decreasing, so a slice."""
     s0, s1 = max(0.0, s0), min(float(cum[-1]), s1)
-    inner = (cum > s0) & (cum < s1)
-    xs = np.concatenate(([np.interp(s0, cum, x)], x[inner], [np.interp(s1, cum, x)]))
-    ys = np.concatenate(([np.interp(s0, cum, y)], y[inner], [np.interp(s1, cum, y)]))
-    return xs, ys
+    ends = np.array((s0, s1))
+    ex, ey = np.interp(ends, cum, x), np.interp(ends, cum, y)
+    i0, i1 = int(cum.searchsorted(s0, "right")), int(cum.searchsorted(s1, "left"))
+    return np.concatenate((ex[:1], x[i0:i1], ex[1:])), np.concatenate((ey[:1], y[i0:i1], ey[1:]))
+
+
+@njit(cache=True)
+def _project_s_compiled(x0, y0, dx, dy, seg2, s0, length, px, py):
+    """`LaneGraph.project_on_lane`'s numpy expressions per segment in one loop (np.clip keeps
+    NaN and -0.0; np.argmin takes the first minimum, or the first NaN)."""
+    bi, best, bu = -1, 0.0, 0.0
+    for i in range(len(x0)):
+        u = ((px - x0[i]) * dx[i] + (py - y0[i]) * dy[i]) / seg2[i]
+        if u < 0.0:
+            u = 0.0
+        elif u > 1.0:
+            u = 1.0
+        ex = x0[i] + u * dx[i] - px
+        ey = y0[i] + u * dy[i] - py
+        d2 = ex * ex + ey * ey
+        if math.isnan(d2):
+            return s0[i] + u * length[i]
+        if bi < 0 or d2 < best:
+            bi, best, bu = i, d2, u
+    return s0[bi] + bu * length[bi]
 
 
 class LaneGraph:
@@ -202,6 +226,8 @@ class LaneGraph:
             seg2 = np.maximum(dx * dx + dy * dy, 1e-12)
             seg = (x[:-1], y[:-1], dx, dy, seg2, cum[:-1], np.sqrt(seg2))
             self._segs[lane_id] = seg
+        if HAVE_NUMBA:
+            return float(_project_s_compiled(*seg, float(px), float(py)))
         x0, y0, dx, dy, seg2, s0, length = seg
         u = np.clip(((px - x0) * dx + (py - y0) * dy) / seg2, 0.0, 1.0)
         i = int(np.argmin((x0 + u * dx - px) ** 2 + (y0 + u * dy - py) ** 2))
