@@ -47,6 +47,7 @@ from typing import Any
 import numpy as np
 
 from planner.kernel import HAVE_NUMBA, njit
+from planner.scene_kernel import _interp as _interp_compiled
 from planner.types import (
     Agent,
     EgoState,
@@ -110,6 +111,7 @@ class _Chain:
     conns: list[tuple[Any, int]]  # (connection, index into `lanes` of the lane it leaves)
     ends_at_route_end: bool
     ends: list[float]  # s where each lane's piece ends (before the jump trim for a jumped lane)
+    junction_ids: tuple[str, ...] | None = None  # of each of `conns` (filled on first use)
 
 
 def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -141,12 +143,35 @@ def project(
 def cut(x: np.ndarray, y: np.ndarray, cum: np.ndarray, s0: float, s1: float) -> tuple[np.ndarray, np.ndarray]:
     """The part of a polyline between s0 and s1 (clamped), with interpolated end points.
 
-    The inner vertices are those with s0 < cum < s1: cum is non-decreasing, so a slice."""
+    The inner vertices are those with s0 < cum < s1: cum is non-decreasing, so a slice. With
+    numba one compiled call (`_cut_compiled`, the same values)."""
     s0, s1 = max(0.0, s0), min(float(cum[-1]), s1)
+    if HAVE_NUMBA:
+        return _cut_compiled(x, y, cum, float(s0), float(s1))
     ends = np.array((s0, s1))
     ex, ey = np.interp(ends, cum, x), np.interp(ends, cum, y)
     i0, i1 = int(cum.searchsorted(s0, "right")), int(cum.searchsorted(s1, "left"))
     return np.concatenate((ex[:1], x[i0:i1], ex[1:])), np.concatenate((ey[:1], y[i0:i1], ey[1:]))
+
+
+@njit(cache=True)
+def _cut_compiled(x, y, cum, s0, s1):
+    """`cut` after the clamp: the end points by np.interp (planner.scene_kernel's copy of its C
+    loop), the inner vertices the slice between searchsorted(s0, right) and searchsorted(s1, left)."""
+    ends = np.empty(2)
+    ends[0], ends[1] = s0, s1
+    ex, ey = np.empty(2), np.empty(2)
+    _interp_compiled(ends, cum, x, x[0], x[-1], ex)
+    _interp_compiled(ends, cum, y, y[0], y[-1], ey)
+    i0 = np.searchsorted(cum, s0, side="right")
+    i1 = np.searchsorted(cum, s1, side="left")
+    n = max(0, i1 - i0)
+    xs, ys = np.empty(n + 2), np.empty(n + 2)
+    xs[0], ys[0] = ex[0], ey[0]
+    for k in range(n):
+        xs[k + 1], ys[k + 1] = x[i0 + k], y[i0 + k]
+    xs[n + 1], ys[n + 1] = ex[1], ey[1]
+    return xs, ys
 
 
 @njit(cache=True)
@@ -183,6 +208,7 @@ class LaneGraph:
         self._internal_conn: dict[str, Any] = {}
         self._internal_chain: dict[int, tuple[str, ...]] = {}
         self._allowed_lanes: dict[str, list[Any]] = {}
+        self._connects: dict[tuple[str, str], bool] = {}
         self.roundabout_nodes: set[str] = set()
         for r in net.getRoundabouts():
             self.roundabout_nodes.update(r.getNodes())
@@ -354,7 +380,14 @@ class LaneGraph:
         return res
 
     def connects_to_edge(self, lane: Any, edge_id: str) -> bool:
-        return any(c.getToLane().getEdge().getID() == edge_id for c in lane.getOutgoing())
+        """Whether a connection leads from the lane onto the edge (cached)."""
+        key = (lane.getID(), edge_id)
+        r = self._connects.get(key)
+        if r is None:
+            r = self._connects[key] = any(
+                c.getToLane().getEdge().getID() == edge_id for c in lane.getOutgoing()
+            )
+        return r
 
     # ---- chains ----------------------------------------------------------------------------------
     def chain(
@@ -804,18 +837,18 @@ class Observer:
         """The module docstring's rule, at every conflict junction the ego and the agent share."""
         if not ego_junctions:
             return False
-        g = self.graph
-        links: list[tuple[Any, bool]] = []
-        if av.lane_id.startswith(":"):
-            c = g.connection_of_internal(av.lane_id)
+        if ch.junction_ids is None:  # the chain is cached: its junctions once
+            ch.junction_ids = tuple(c.getJunction().getID() for c, _ in ch.conns)
+        if av.lane_id.startswith(":"):  # inside a junction: its own link first
+            c = self.graph.connection_of_internal(av.lane_id)
             if c is not None:
-                links.append((c, True))
-        links.extend((c, False) for c, _ in ch.conns)
-        return any(
-            self._yield_at(sim, a_conn, inside, ego_junctions[a_conn.getJunction().getID()], av.v_mps)
-            for a_conn, inside in links
-            if a_conn.getJunction().getID() in ego_junctions
-        )
+                j = c.getJunction().getID()
+                if j in ego_junctions and self._yield_at(sim, c, True, ego_junctions[j], av.v_mps):
+                    return True
+        for (c, _), j in zip(ch.conns, ch.junction_ids, strict=True):
+            if j in ego_junctions and self._yield_at(sim, c, False, ego_junctions[j], av.v_mps):
+                return True
+        return False
 
     def _yield_at(
         self, sim: SumoSim, a_conn: Any, inside: bool, ego_junction: tuple, agent_v_mps: float = math.inf
