@@ -300,6 +300,10 @@ class _Running:
     started: float
 
 
+# the batch's network files, for the forkserver (runner.preload reads it)
+PRELOAD_NETWORKS_ENV = "GBMP_PRELOAD_NETWORKS"
+
+
 def _context() -> Any:
     method = "forkserver" if "forkserver" in mp.get_all_start_methods() else "spawn"
     ctx = mp.get_context(method)
@@ -319,6 +323,21 @@ def _context() -> Any:
     return ctx
 
 
+def _job_networks(jobs: Sequence[RunJob]) -> list[str]:
+    """The SUMO network files named by the jobs' manifests (for runner.preload); a manifest
+    that cannot be read is skipped here (its run reports it)."""
+    from sumo_scenarios.manifest import manifest_file, read_toml
+
+    nets: set[str] = set()
+    for path in {j.scenario_path for j in jobs}:
+        file = manifest_file(path)
+        data, _ = read_toml(file)
+        net = data.get("network") if isinstance(data, dict) else None
+        if isinstance(net, str):
+            nets.add(str((file.resolve().parent / net).resolve()))
+    return sorted(nets)
+
+
 def run_local(
     jobs: Sequence[RunJob],
     workers: int,
@@ -330,6 +349,8 @@ def run_local(
     On KeyboardInterrupt all workers are killed and the interrupt propagates; runs in flight
     produce no row.
     """
+    # read by runner.preload in the forkserver, which starts with the first run below
+    os.environ[PRELOAD_NETWORKS_ENV] = os.pathsep.join(_job_networks(jobs))
     ctx = _context()
     hook = parse_kill_hook(os.environ.get(KILL_HOOK_ENV))  # here: forkserver children keep the server's env
     pending = list(jobs)[::-1]

@@ -523,3 +523,39 @@ def test_gbmp_run_traffic_scale_names_the_run_as_a_suite_does(scenario_dir, tmp_
     capsys.readouterr()
     assert gbmp([*args, "--traffic-scale", "-1"]) == 2
     assert "--traffic-scale" in capsys.readouterr().err
+
+
+def test_forked_runs_find_the_batch_networks_already_read(tmp_path: Path) -> None:
+    """The forkserver reads the networks the parent names (runner.preload), so a run forked
+    from it does not parse its SUMO network again (0.2-0.5 s per run). In a fresh interpreter:
+    a forkserver already running in this one may have started with other networks."""
+    import multiprocessing as mp
+
+    from runner.batch import RunJob, _job_networks
+
+    if "forkserver" not in mp.get_all_start_methods():
+        pytest.skip("no forkserver on this platform")
+    scen = Path(__file__).resolve().parents[2] / "sumo_scenarios" / "a10kw_lanechange_4"
+    job = RunJob(str(scen), "a10kw_lanechange_4", "a10kw_lanechange_4", "lane_change", 1, "proposed", 1.0, str(tmp_path))
+    nets = _job_networks([job, job])
+    assert nets == [str((scen / "../networks/a10kw/osm.net.xml.gz").resolve())]
+    script = f"""
+import os
+from runner.batch import PRELOAD_NETWORKS_ENV, _context
+os.environ[PRELOAD_NETWORKS_ENV] = {nets[0]!r}
+def child(q):
+    from sumo_scenarios.network import _read_net
+    q.put(_read_net.cache_info().currsize)
+if __name__ == "__main__":
+    ctx = _context()
+    q = ctx.Queue()
+    p = ctx.Process(target=child, args=(q,))
+    p.start()
+    print(q.get(timeout=120))
+    p.join()
+"""
+    f = tmp_path / "probe.py"
+    f.write_text(script)
+    out = subprocess.run([sys.executable, str(f)], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert int(out.stdout.strip().splitlines()[-1]) == 1  # the network, read before the fork
