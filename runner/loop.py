@@ -177,7 +177,8 @@ class BodyTrace:
     def __init__(self, x_m: float, y_m: float, heading_rad: float, length_m: float) -> None:
         self.length_m = float(length_m)
         c, s = math.cos(heading_rad), math.sin(heading_rad)
-        self._pts: list[tuple[float, float]] = [(x_m - self.length_m * c, y_m - self.length_m * s), (x_m, y_m)]
+        back = (x_m - self.length_m * c, y_m - self.length_m * s)
+        self._pts: list[tuple[float, float]] = [back, (x_m, y_m)]
         self._heading = float(heading_rad)
 
     def heading_to(self, x_m: float, y_m: float) -> float:

@@ -536,7 +536,8 @@ def test_forked_runs_find_the_batch_networks_already_read(tmp_path: Path) -> Non
     if "forkserver" not in mp.get_all_start_methods():
         pytest.skip("no forkserver on this platform")
     scen = Path(__file__).resolve().parents[2] / "sumo_scenarios" / "a10kw_lanechange_4"
-    job = RunJob(str(scen), "a10kw_lanechange_4", "a10kw_lanechange_4", "lane_change", 1, "proposed", 1.0, str(tmp_path))
+    name = "a10kw_lanechange_4"
+    job = RunJob(str(scen), name, name, "lane_change", 1, "proposed", 1.0, str(tmp_path))
     nets = _job_networks([job, job])
     assert nets == [str((scen / "../networks/a10kw/osm.net.xml.gz").resolve())]
     script = f"""

@@ -56,7 +56,8 @@ def test_tight_right_turn_keeps_the_neighbour_lane_clear(tmp_path: Path) -> None
             self.prev = res.trajectory
             return res
 
-    sc = make_scenario(DRT, ("40191606#0", "-23925119#1", "23925122"), lane=1, pos=40.0, speed=4.0, duration=10.0)
+    route = ("40191606#0", "-23925119#1", "23925122")
+    sc = make_scenario(DRT, route, lane=1, pos=40.0, speed=4.0, duration=10.0)
     follower = Follower(speed_mps=4.0)
     out = run_scenario(sc, "follower", 1, tmp_path, planner=follower)
     lanes = list(dict.fromkeys(out.steps["lane"]))
@@ -69,7 +70,7 @@ def test_tight_right_turn_keeps_the_neighbour_lane_clear(tmp_path: Path) -> None
     def room(headings) -> float:
         """Closest approach of an ego box corner to _3_1's centre line, along _3_1."""
         r = math.inf
-        for (x, y, _), h in zip(xyh, headings):
+        for (x, y, _), h in zip(xyh, headings, strict=True):
             for cx, cy in box_from_front(x, y, h, 5.0, 1.8).corners():
                 u = (cx - x0) * ux + (cy - y0) * uy
                 if 0.0 <= u <= seg:
