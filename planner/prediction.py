@@ -64,7 +64,9 @@ from planner.frenet import FrenetFrame
 from planner.params import PlannerParams
 from planner.types import Agent, LaneBand, Observation
 
-__all__ = ["VEHICLE", "STATIC", "CONFLICT", "Entry", "Occupancy", "Scene", "build_scene", "predict_along_path"]
+__all__ = [
+    "VEHICLE", "STATIC", "CONFLICT", "Entry", "Occupancy", "Scene", "build_scene", "predict_along_path",
+]
 
 VEHICLE, STATIC, CONFLICT = 0, 1, 2
 _INF = math.inf
@@ -592,7 +594,8 @@ def _band_arrays(bands):
 
 def _agent_bands_compiled(agent, frame, p, accels, t, bands, half_ego):
     x, y, u, dx, dy = _sk.path_prep(
-        np.ascontiguousarray(agent.path.x, dtype=np.float64), np.ascontiguousarray(agent.path.y, dtype=np.float64)
+        np.ascontiguousarray(agent.path.x, dtype=np.float64),
+        np.ascontiguousarray(agent.path.y, dtype=np.float64),
     )
     if len(x) < 2:
         return _agent_bands_numpy(agent, frame, p, accels, t, bands, half_ego)
