@@ -210,18 +210,10 @@ def plan_trajectory(
         raise ValueError("plan_trajectory needs at least one behavior state")
     t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k = _boundary(frame, behavior)
     off_k = np.array([b.lane_offset for b in behavior], dtype=int)
-    if len(behavior) == 1:
-        t = t_k.copy()
-        seg = np.zeros(1, dtype=int)
-        tau = np.zeros(1)
-        cs = np.array([[s_k[0], sd_k[0], 0.5 * sdd_k[0], 0.0, 0.0, 0.0]])
-        cd = np.array([[d_k[0], dd_k[0], 0.5 * ddd_k[0], 0.0, 0.0, 0.0]])
-        s, sd, sdd, _ = _eval(cs[seg], tau)
-        d, dd, ddd, _ = _eval(cd[seg], tau)
-        back = sd < 0.0
-        if back.any():  # standstill: never drive backwards
-            sd = np.where(back, 0.0, sd)
-            sdd = np.where(back, 0.0, sdd)
+    if len(behavior) == 1:  # the one sample is the state itself
+        t, s, sd, sdd, d, dd, ddd = (x.copy() for x in (t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k))
+        if sd[0] < 0.0:  # standstill: never drive backwards
+            sd[0] = sdd[0] = 0.0
     else:
         if np.any(np.diff(t_k) <= 0.0):
             raise ValueError(f"behavior state times must increase strictly, got {t_k.tolist()}")
