@@ -159,7 +159,13 @@ def make_root(sc: Scene) -> Node:
     # selected as from the nearest acceleration inside it (`_selection_accel`), but every edge
     # starts from the true value. Clamping the root instead (the plan starting with a jump into
     # the range) gave jerk spikes of 25-29 m/s^3 when a plan took over from emergency braking.
-    a0 = 0.0 if sc.v0_mps <= 0.0 and sc.a0_mps2 < 0.0 else sc.a0_mps2  # at rest braking ends
+    # It is clamped to what the ego can physically do: from the fallback's emergency braking
+    # (-max_decel) to the largest acceleration the 1.9 rule can reach. A root beyond it is a
+    # glitch of the measured state (an acceleration of 216 m/s^2 after a reference-lane switch,
+    # drt_onramp_5 x1.5 seed 2), and keeping it made the plan's trajectory explode.
+    a0 = _physical_accel(sc.a0_mps2, sc.params)
+    if sc.v0_mps <= 0.0 and a0 < 0.0:  # at rest braking ends
+        a0 = 0.0
     return Node(
         0,
         sc.s0_m,
@@ -464,6 +470,13 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     return Node(
         node.k + 1, s, ro.d, ro.theta_rel, ro.kappa, v, a, node.lane, target, True, node, label, g, terms
     )
+
+
+def _physical_accel(a: float, p) -> float:
+    """a clamped to [-fallback.max_decel, max a_i + 1.9] (make_root)."""
+    a_lo = -p.fallback.max_decel_mps2
+    a_hi = max(p.accel_targets_mps2) + p.max_accel_change_mps2
+    return a_lo if a < a_lo else (a_hi if a > a_hi else a)
 
 
 def _selection_accel(a: float, p) -> float:

@@ -208,6 +208,21 @@ def test_plans_again_after_emergency_braking(a0, variant, engine, monkeypatch):
     assert jerk.max() <= 9.0, jerk.max()
 
 
+@pytest.mark.parametrize("engine", ["kernel", "python"])
+@pytest.mark.parametrize(("a0", "a_root"), [(216.0, 3.9), (-12.0, -8.0)])
+def test_root_acceleration_is_clamped_to_the_physical_range(a0, a_root, engine, monkeypatch):
+    """A measured acceleration beyond [-max_decel, max a_i + 1.9] is a glitch (216 m/s^2 after a
+    reference-lane switch, drt_onramp_5 x1.5 seed 2): the plan starts from the range's end
+    instead, and its speeds stay plausible (the unclamped plan went from 11.6 to 67 m/s)."""
+    monkeypatch.setenv("GBMP_ENGINE", engine)
+    road = straight_road()
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=11.6, ego_a_mps2=a0)
+    res = make_planner("proposed", P).plan(obs)
+    assert not res.fallback, res.reason
+    assert res.trajectory.a_mps2[0] == pytest.approx(a_root, abs=1e-6)
+    assert res.trajectory.v_mps.max() <= 11.6 + 3.9 * P.horizon_s
+
+
 def test_standing_just_before_a_conflict_zone_is_plannable():
     """Stopped with the zone of a right-of-way vehicle starting within the standstill gap (a
     roundabout entry): the ego waits (no no_solution fallback at rest)."""
