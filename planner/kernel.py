@@ -38,7 +38,7 @@ try:  # numba is a dependency; without it (or with GBMP_NO_JIT=1) the Python eng
     from numba import njit, types
     from numba.typed import Dict
 
-    _KEY_T = types.Tuple((types.int64,) * 4 + (types.float64,) * 6)
+    _KEY_T = types.Tuple((types.int64,) * 7)
     HAVE_NUMBA = True
 except ImportError:  # pragma: no cover - exercised only without numba
     numba = None
@@ -1292,12 +1292,22 @@ def _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
 
 
 @njit(cache=True)
+def _q(x):
+    """The integer n of a state value snapped to n * 1e-9 (`_snap`): two values snap alike iff
+    their n are equal (|n| < 2**53), and integers hash several times faster than floats."""
+    return np.int64(math.floor(x * 1e9 + 0.5))
+
+
+@njit(cache=True)
 def _key(k, lane, target, lc, s, v, a, d, theta, kappa):
-    """expansion.Node.key as one tuple type: (k, lane, target, lc, s, v, a, d, theta, kappa), with
-    target -1 and d = theta = kappa = 0 in lane keeping (where Node.key leaves them out)."""
+    """expansion.Node.key as one tuple type: (k, lane, target and lc packed into one integer;
+    s, v, a, d, theta, kappa as `_q` integers), with target -1 and d = theta = kappa = 0 in lane
+    keeping (where Node.key leaves them out). Equal keys <=> equal Node.keys."""
     if lc == 1:
-        return (k, lane, target, lc, s, v, a, d, theta, kappa)
-    return (k, lane, -1, lc, s, v, a, 0.0, 0.0, 0.0)
+        head = ((k * 4096 + lane + 1) * 4096 + target + 1) * 2 + 1
+        return (head, _q(s), _q(v), _q(a), _q(d), _q(theta), _q(kappa))
+    head = (k * 4096 + lane + 1) * 4096 * 2
+    return (head, _q(s), _q(v), _q(a), np.int64(0), np.int64(0), np.int64(0))
 
 
 # =============================================================================================
