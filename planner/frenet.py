@@ -24,6 +24,27 @@ heading. Curvature [1/m] is the window average of d theta / ds:
 robust at sharp polyline joints. Being the window average of a piecewise-constant function it
 is piecewise linear with breakpoints at the knots +- w: it is tabulated there once, so a
 scalar lookup is one bisection (beyond the knots the end value is kept).
+
+Metric curvature (`metric_curvature`, what converts between Cartesian speed and Frenet rates):
+the smoothed curvature above does not match the offset mapping, which spreads a joint's turn
+over both adjacent segments (at d != 0 the speed of the mapped positions differed from
+s' (1 - kappa d) by up to ~20 % at sharp joints). The mapping's own stretch is exact: on segment
+i, with t_i its unit tangent and N(s) the interpolated unit normal,
+
+    dX/ds = t_i + d dN/ds,   t_i . dX/ds = 1 - kappa_m(s) d,   kappa_m(s) = -t_i . dN/ds
+    dN/ds = (dM - N (N . dM)) / (|M| L_i),   M = (1 - tau) N_i + tau N_{i+1},  dM = N_{i+1} - N_i
+
+independent of d. kappa_m integrates to the segment's share of the turn of both its vertices
+and jumps at vertices; beyond the ends (constant end normal) it is 0. It is tabulated at
+tau = 0, 1/4, 1/2, 3/4 and just before 1 of every segment (the left value of a vertex 1e-6 m
+before it, breakpoints strictly increasing), linear in between (within 2 % of the exact
+kappa_m for joints up to 30 deg, 4 % at 45 deg: a speed error of that times kappa_m d).
+The frame is not orthogonal (N(tau) is not perpendicular to t_i): with phi the angle between
+N and the segment normal (up to about half a joint's turn), the speed has two more terms that
+the conversions neglect, -d' sin(phi) along t_i (lateral motion across a joint, ~1-3 % of the
+speed for d' ~ 1 m/s at 20 deg joints) and s' d |dN/ds| sin(phi) across it (second order in
+the speed; only at joints of 45 deg and more on segments of a few metres, where 1 - kappa_m d
+is small, does it reach ~15 %).
 """
 
 from __future__ import annotations
@@ -53,7 +74,12 @@ _LISTS = {
     "_l_kh": "_kh",
     "_l_cs": "_cs",
     "_l_cv": "_cv",
+    "_l_ms": "_ms",
+    "_l_mv": "_mv",
 }
+
+# interior sample points per segment of the metric-curvature table (plus both ends)
+_METRIC_TAU = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
 
 
 def _cross(ax: float, ay: float, bx: float, by: float) -> float:
@@ -147,6 +173,7 @@ class FrenetFrame:
         self._tree: tuple | None = None
         self._length = float(s_v[-1])
         self._build_curvature_table()
+        self._build_metric_table()
 
     def __getattr__(self, name: str) -> list[float]:
         """The lazily built Python-list copies `_l_*` of the arrays (module-level _LISTS)."""
@@ -448,6 +475,40 @@ class FrenetFrame:
         b = np.sort(np.clip(np.concatenate((ks - w, ks + w, ks, ends)), ks[0], ks[-1]), kind="stable")
         b = b[np.concatenate(([True], b[1:] != b[:-1]))]
         self._cs, self._cv = b, self._curvature_exact(b)
+
+    def _build_metric_table(self) -> None:
+        """kappa_m = -t_i . dN/ds (module docstring) at tau in _METRIC_TAU of every segment,
+        the value at tau = 1 placed just before the vertex, 0 beyond both ends."""
+        L = self._seg_len
+        n0x, n0y, n1x, n1y = self._nx[:-1], self._ny[:-1], self._nx[1:], self._ny[1:]
+        dmx, dmy = n1x - n0x, n1y - n0y
+        tau = _METRIC_TAU[None, :]
+        mx, my = n0x[:, None] + tau * dmx[:, None], n0y[:, None] + tau * dmy[:, None]
+        mm = np.hypot(mx, my)
+        nx, ny = mx / mm, my / mm
+        ux, uy = self._ux[:, None], self._uy[:, None]
+        ndm = nx * dmx[:, None] + ny * dmy[:, None]
+        t_dm = ux * dmx[:, None] + uy * dmy[:, None]
+        t_n = ux * nx + uy * ny
+        kap = -(t_dm - t_n * ndm) / (mm * L[:, None])
+        eps = np.minimum(1e-6, 1e-3 * L)
+        pos = self.s_vertices[:-1, None] + tau * L[:, None]
+        pos[:, -1] = self.s_vertices[1:] - eps
+        e0 = min(1e-6, 1e-3 * float(L[0]))
+        b = np.concatenate(([-e0], pos.ravel(), [self._length + min(1e-6, 1e-3 * float(L[-1]))]))
+        v = np.concatenate(([0.0], kap.ravel(), [0.0]))
+        keep = np.concatenate(([True], b[1:] > b[:-1]))  # strictly increasing (float ties)
+        if not keep.all():
+            b, v = b[keep], v[keep]
+        self._ms, self._mv = b, v
+
+    def metric_curvature(self, s: float) -> float:
+        """Curvature of the frame's offset mapping at s [1/m] (module docstring): the factor
+        1 - kappa d of the conversions between Cartesian speed and Frenet rates."""
+        return _lerp_sorted(self._ms, self._mv, s)
+
+    def metric_curvature_many(self, s: np.ndarray) -> np.ndarray:
+        return np.interp(np.asarray(s, dtype=float), self._ms, self._mv)
 
     def curvature(self, s: float) -> float:
         """Smoothed path curvature at s [1/m] (module docstring)."""
