@@ -213,8 +213,9 @@ def _pack_static(sc):
         "fend": np.array([fr._nx[0], fr._ny[0], fr._nx[-1], fr._ny[-1]], dtype=f64),
         "fks": fr._ks,
         "fkh": fr._kh,
-        "fcs": fr._cs,
-        "fcv": fr._cv,
+        # the metric curvature (FrenetFrame.metric_curvature) of the Frenet rates
+        "fcs": fr._ms,
+        "fcv": fr._mv,
         "nb": nb,
     }
     hb = make_bounds(p)

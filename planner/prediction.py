@@ -471,7 +471,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         s0_m=s0,
         d0_m=d0,
         theta0_rad=theta0,
-        kappa0_1pm=frame.curvature(s0),
+        kappa0_1pm=_offset_curvature(frame, s0, d0),
         v0_mps=max(0.0, ego.v_mps),
         a0_mps2=ego.a_mps2,
         lane0=lane0,
@@ -500,6 +500,14 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     # the grids as arrays too (the same values as the lists), for the kernel's packing
     sc._grid_arrays = (vd, kap, suf_min, suf_max)
     return sc
+
+
+def _offset_curvature(frame: FrenetFrame, s: float, d: float) -> float:
+    """Curvature of the frame's offset curve at (s, d) [1/m]: kappa_m / (1 - kappa_m d) with the
+    metric curvature kappa_m (FrenetFrame.metric_curvature): the ego's curvature when it keeps d,
+    consistent with the Frenet rates of the trajectory and Pure Pursuit."""
+    km = frame.metric_curvature(s)
+    return km / (1.0 - km * d)
 
 
 def _smooth_curvature(frame: FrenetFrame, s: np.ndarray, window_m: float) -> np.ndarray:

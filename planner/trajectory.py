@@ -10,7 +10,9 @@ and one in d(t), each matching position, first and second time derivative at bot
 
 Boundary derivatives from a behavior state (theta = heading relative to the path [rad],
 kappa = the vehicle's own path curvature [1/m], as `simulate_lateral` returns them; a
-lane-keeping state should carry kappa = frame.curvature(s)), with kappa_r = kappa_ref(s):
+lane-keeping state should carry kappa = kappa_r / (1 - kappa_r d)), with kappa_r the frame's
+metric curvature `frame.metric_curvature(s)` (the stretch 1 - kappa_r d of its own offset
+mapping, so that v below is the speed of the positions x, y; planner/frenet.py):
     s' = v cos(theta) / (1 - kappa_r d),   s'' = a cos(theta) / (1 - kappa_r d)
     d' = v sin(theta),                     d'' = a sin(theta) + v cos(theta) (v kappa - kappa_r s')
 (s'' neglects the theta-rate term: exact on straight lanes and in lane keeping).
@@ -182,7 +184,7 @@ def _boundary(frame: FrenetFrame, b: Sequence[BehaviorState]) -> tuple[np.ndarra
             x.v_mps,
             x.a_mps2,
         )
-    kr = frame.curvature_many(s)
+    kr = frame.metric_curvature_many(s)
     scale = 1.0 / (1.0 - kr * d)
     c, sn = np.cos(th), np.sin(th)
     sd = v * c * scale
@@ -222,7 +224,7 @@ def plan_trajectory(
             t, s, sd, sdd, d, dd, ddd = _samples_compiled(*args)
         else:
             t, s, sd, sdd, d, dd, ddd = _samples(*args)
-    kr = frame.curvature_many(s)
+    kr = frame.metric_curvature_many(s)
     f = 1.0 - kr * d
     u = sd * f
     du = sdd * f - sd * kr * dd

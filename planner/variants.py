@@ -43,12 +43,18 @@ _SPEC: dict[str, tuple[ActionSelection, Heuristic]] = {
 
 
 def behavior_of(path: list[Node], sc: Scene) -> tuple[BehaviorState, ...]:
-    """BehaviorStates of a node chain (theta relative to the path, kappa the ego's curvature,
-    lane_offset the band whose centre is nearest to d)."""
+    """BehaviorStates of a node chain (theta relative to the path, kappa the ego's curvature:
+    a lane-keeping state's is that of the frame's offset curve at its d, kappa_m / (1 - kappa_m d)
+    with kappa_m = frame.metric_curvature(s), so its d'' in plan_trajectory is 0; lane_offset
+    the band whose centre is nearest to d)."""
     dt = sc.params.dt_s
     out = []
     for n in path:
-        kappa = n.kappa if n.lc or n.k == 0 else sc.frame.curvature(n.s)
+        if n.lc or n.k == 0:
+            kappa = n.kappa
+        else:  # lane keeping at constant d: the curvature of the frame's offset curve
+            km = sc.frame.metric_curvature(n.s)
+            kappa = km / (1.0 - km * n.d)
         out.append(
             BehaviorState(
                 t_s=n.k * dt,

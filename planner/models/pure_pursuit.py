@@ -9,8 +9,9 @@ The commanded curvature is rate limited: |d kappa / dt| <= kappa_dot_max (steeri
 saturation, so kappa-dot never exceeds its limit).
 
 Vehicle: kinematic bicycle with path curvature kappa, integrated in Frenet coordinates along
-the reference path (curvature kappa_ref(s)), arc length sigma travelled as the independent
-variable (midpoint rule per internal step):
+the reference path (curvature kappa_ref(s): the frame's metric curvature
+`FrenetFrame.metric_curvature`, the stretch of its offset mapping), arc length sigma travelled
+as the independent variable (midpoint rule per internal step):
     ds/dsigma = cos(theta_rel) / (1 - kappa_ref d),  dd/dsigma = sin(theta_rel),
     dtheta_rel/dsigma = kappa - kappa_ref ds/dsigma
 Longitudinal: constant jerk from (v, a) to a_target over dt (transitions.const_jerk_step).
@@ -139,7 +140,7 @@ def simulate_lateral(
     # the frame's lookups (to_cartesian, heading, curvature) inlined with the same arithmetic
     segs, ls, n_seg, end0, end1 = frame._segment_table()
     ks, kh = frame._l_ks, frame._l_kh
-    cs, cv = frame._l_cs, frame._l_cv
+    cs, cv = frame._l_ms, frame._l_mv  # frame.metric_curvature's table
     ks0, ks1, kh0, kh1 = ks[0], ks[-1], kh[0], kh[-1]
     cs0, cs1, cv0, cv1 = cs[0], cs[-1], cv[0], cv[-1]
     last = n_seg - 1
@@ -219,7 +220,7 @@ def simulate_lateral(
             return None
         sigma = s1_lon - s_lon
         k_mid = 0.5 * (kappa + k_new)
-        # Midpoint rule in arc length; kr = frame.curvature(s), then at the midpoint.
+        # Midpoint rule in arc length; kr = frame.metric_curvature(s), then at the midpoint.
         if s <= cs0:
             kr = cv0
         elif s >= cs1:
