@@ -1,6 +1,7 @@
 """Fallback when the search finds no plan: in-lane braking to standstill (never an exception).
 
-The ego keeps its current lateral offset d (lane keeping along the reference path) and brakes:
+The ego keeps its current lateral offset d (lane keeping along the reference path; the braking
+distance is measured along the offset curve at d, through the frame's metric curvature) and brakes:
 - comfortable: the jerk-limited velocity profile to v = 0 (transitions.velocity_profile with
   d_max = comfort_decel, j_max = comfort_jerk; it ends with a = 0 at standstill), used when
   there is no obstacle (stop_distance_m None) or when it stops within
@@ -93,6 +94,27 @@ def _sample_phases(phases: list[tuple[float, float, float, float, float]], t: np
     return s, np.maximum(v, 0.0), a
 
 
+def _s_along_offset(frame: FrenetFrame, s0: float, d0: float, dist: np.ndarray) -> np.ndarray:
+    """Arc length s along the reference path at which the offset curve at d0, from s0, has the
+    length dist (non-decreasing) [m]: s0 + dist scaled by the frame's metric 1 - kappa_m d0
+    (FrenetFrame.metric_curvature), so that the braking profile's speed is the speed of the
+    positions. The metric is piecewise linear between its table's breakpoints: the length is
+    integrated exactly on a grid containing them (and every 0.25 m), then inverted linearly."""
+    top = float(dist[-1]) if dist.size else 0.0
+    if d0 == 0.0 or top <= 0.0:
+        return s0 + dist
+    span = 1.25 * top + 5.0
+    while True:
+        g = np.arange(s0, s0 + span + 0.25, 0.25)
+        tab = frame._ms
+        g = np.sort(np.concatenate((g, tab[(tab > s0) & (tab < g[-1])])))
+        f = np.maximum(1.0 - frame.metric_curvature_many(g) * d0, 0.05)  # never backwards
+        sig = np.concatenate(([0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(g))))
+        if sig[-1] >= top:
+            return np.interp(dist, sig, g)
+        span *= 2.0
+
+
 def _lane_offset(obs: Observation, s: float, d: float) -> int:
     bands = [b for b in obs.lanes if b.s_start_m - 1e-6 <= s <= b.s_end_m + 1e-6] or list(obs.lanes)
     if not bands:
@@ -130,9 +152,9 @@ def fallback_trajectory(
         dist = ph[-1][1]
     ds, v, a = _sample_phases(ph, t)
     ds = np.maximum.accumulate(ds)
-    s = s0 + ds
+    s = _s_along_offset(frame, s0, d0, ds)
     x, y = frame.to_cartesian_many(s, d0)
-    kr = frame.curvature_many(s)
+    kr = frame.metric_curvature_many(s)
     kappa = kr / (1.0 - kr * d0)
     heading = (frame.heading_many(s) + math.pi) % (2.0 * math.pi) - math.pi
     lane = _lane_offset(obs, s0, d0)
