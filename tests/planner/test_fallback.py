@@ -95,3 +95,24 @@ def test_standing_ego_stays():
         _obs(path, 20.0, 0.0, 0.0, 0.0, -1.0), FrenetFrame(path), "x", stop_distance_m=0.5
     )
     assert np.all(r.trajectory.v_mps == 0.0) and np.allclose(r.trajectory.x_m, 20.0)
+
+
+def test_speed_is_the_speed_of_the_positions_off_centre():
+    """At d0 = 3.2 on a polygonal curve (15 deg joints every 6 m) the braking profile's v is the
+    speed of the positions (the distance is measured along the offset curve)."""
+    a = np.cumsum(np.full(30, math.radians(15.0))) * np.where(np.arange(30) < 15, 1.0, -1.0)
+    x = np.concatenate(([-50.0, 0.0], np.cumsum(6.0 * np.cos(a))))
+    y = np.concatenate(([0.0, 0.0], np.cumsum(6.0 * np.sin(a))))
+    path = Polyline(x, y)
+    f = FrenetFrame(path)
+    d0 = 3.2
+    ex, ey = f.to_cartesian(45.0, d0)
+    obs = _obs(path, ex, ey, f.heading(45.0), 14.0)
+    tr = fallback_trajectory(obs, f, "x", p=FallbackParams(step_s=0.01)).trajectory
+    moving = tr.v_mps[1:-1] > 1.0
+    vp = np.hypot(tr.x_m[2:] - tr.x_m[:-2], tr.y_m[2:] - tr.y_m[:-2]) / 0.02
+    seg = np.searchsorted(f.s_vertices, tr.s_m, side="right")
+    ok = moving & (seg[2:] == seg[:-2])
+    assert ok.sum() > 100
+    assert np.abs(tr.v_mps[1:-1][ok] / vp[ok] - 1.0).max() < 2e-3
+    assert np.allclose(tr.d_m, d0)

@@ -161,3 +161,41 @@ def test_random_polylines_round_trip(seed):
                 assert f.to_frenet(float(qx[k]), float(qy[k]), hint) == pytest.approx(
                     (qs[k], qd[k]), abs=1e-6
                 )
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_metric_curvature_is_the_tangential_stretch_of_the_mapping(seed):
+    """t_i . dX/ds = 1 - kappa_m(s) d for every d (the frame's own offset mapping), kappa_m
+    tabulated within 1e-3 of its exact value; 0 beyond the ends; scalar = array lookup."""
+    rng = np.random.default_rng(seed)
+    n = 25
+    h = np.cumsum(rng.uniform(-0.35, 0.35, n))  # joints up to 20 deg, segments 1.5-12 m
+    L = rng.uniform(1.5, 12.0, n)
+    x = np.concatenate(([0.0], np.cumsum(L * np.cos(h))))
+    f = FrenetFrame(x=x, y=np.concatenate(([0.0], np.cumsum(L * np.sin(h)))))
+    sv = f.s_vertices
+    s = rng.uniform(0.0, f.length, 400)
+    seg = np.clip(np.searchsorted(sv, s, side="right") - 1, 0, len(L) - 1)
+    eps = 1e-5
+    s = np.clip(s, sv[seg] + 2 * eps, sv[seg + 1] - 2 * eps)  # the difference within one segment
+    km = f.metric_curvature_many(s)
+    for d in (-3.2, 1.6, 3.2):
+        x1, y1 = f.to_cartesian_many(s + eps, d)
+        x0, y0 = f.to_cartesian_many(s - eps, d)
+        stretch = ((x1 - x0) * f._ux[seg] + (y1 - y0) * f._uy[seg]) / (2 * eps)
+        assert np.abs(stretch - (1.0 - km * d)).max() < 2e-3 * max(1.0, np.abs(km).max() * 3.2)
+    assert f.metric_curvature(-5.0) == 0.0 and f.metric_curvature(f.length + 5.0) == 0.0
+    for si in s[:50]:
+        assert f.metric_curvature(float(si)) == pytest.approx(float(f.metric_curvature_many(si)), abs=1e-12)
+    # the turn of the path: kappa_m integrates over each segment to the change of sin(phi),
+    # phi the angle between the interpolated normal and the segment normal; in total about the
+    # path's heading change for small joints
+    sg = np.sort(np.concatenate((np.linspace(0.0, f.length, 200001), f._ms)))
+    assert np.trapezoid(f.metric_curvature_many(sg), sg) == pytest.approx(h[-1] - h[0], abs=0.05)
+
+
+def test_metric_curvature_of_a_circle():
+    x, y = _circle(50.0, 150.0, np.ones(150))
+    f = FrenetFrame(x=x, y=y)
+    s = np.linspace(5.0, 140.0, 500)
+    assert np.allclose(f.metric_curvature_many(s), 1.0 / 50.0, rtol=1e-3)

@@ -48,10 +48,13 @@ def test_h_all_and_h0_agree_on_the_recorded_roundabout_lane_change(engine):
     assert _max_off_band(sc, r0.path) < 2.0  # on the road: within a lane-change's reach of a centre
 
 
-def test_without_the_corridor_the_optimum_leaves_the_road():
-    """The recorded bug, kept visible: an unbounded corridor lets the rollout leave the bands."""
+def test_without_the_corridor_the_recorded_optimum_stays_on_the_road():
+    """The recorded bug needed the smoothed curvature as the Frenet metric: with it the rollout
+    left the bands (|d| up to 18 m) and ran backwards, 31 % cheaper than anything on the road.
+    With the frame's metric curvature (FrenetFrame.metric_curvature) the unbounded corridor gives
+    the same on-road optimum as the bounded one (the corridor stays as the guard)."""
     loose = dataclasses.replace(PlannerParams(), lane_change_corridor_m=math.inf)
     sc, r = _solve("proposed-h0", "python", loose)
     _, tight = _solve("proposed-h0", "python", PlannerParams())
-    assert r.goal.g < 0.8 * tight.goal.g
-    assert _max_off_band(sc, r.path) > 10.0
+    assert math.isclose(r.goal.g, tight.goal.g, rel_tol=1e-9)
+    assert _max_off_band(sc, r.path) < 2.0

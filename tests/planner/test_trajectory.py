@@ -172,3 +172,53 @@ def test_compiled_samples_equal_numpy_bit_for_bit():
                     assert x.shape == y.shape and x.tobytes() == y.tobytes(), prob.id
                 n += 1
     assert n > 100
+
+
+def _joint_frame(deg: float = 20.0, seg_m: float = 30.0) -> FrenetFrame:
+    """Straight, one joint of deg degrees, straight (segments of seg_m)."""
+    a = math.radians(deg)
+    c = seg_m * math.cos(a)
+    x = np.array([0.0, seg_m, 2 * seg_m, 2 * seg_m + c, 2 * seg_m + 2 * c])
+    y = np.array([0.0, 0.0, 0.0, seg_m * math.sin(a), 2 * seg_m * math.sin(a)])
+    return FrenetFrame(x=x, y=y)
+
+
+def _position_speed(f: FrenetFrame, tr) -> tuple[np.ndarray, np.ndarray]:
+    """Central-difference speed of the trajectory's positions and its v_mps at the same samples,
+    without the samples whose difference spans a vertex (the position's corner there)."""
+    dt = np.diff(tr.t_s)
+    assert np.allclose(dt, dt[0])
+    vp = np.hypot(tr.x_m[2:] - tr.x_m[:-2], tr.y_m[2:] - tr.y_m[:-2]) / (2.0 * dt[0])
+    seg = np.searchsorted(f.s_vertices, tr.s_m, side="right")
+    ok = seg[2:] == seg[:-2]
+    return vp[ok], tr.v_mps[1:-1][ok]
+
+
+@pytest.mark.parametrize("d", [3.2, -3.2, 1.6])
+def test_speed_is_the_speed_of_the_positions_off_centre(d):
+    """Lane keeping at d != 0 across a 20 deg joint: v_mps is the speed of the positions x, y
+    (with the smoothed curvature as the metric it was off by ~20 % near the joint)."""
+    f = _joint_frame()
+    b = []
+    for k in range(7):
+        s = 35.0 + 14.0 * k
+        km = f.metric_curvature(s)
+        b.append(_bs(float(k), s, 14.0 * (1.0 - km * d), 0.0, d=d, k=km / (1.0 - km * d)))
+    tr = plan_trajectory(f, b, step_s=0.01)
+    vp, v = _position_speed(f, tr)
+    assert np.abs(v / vp - 1.0).max() < 1e-3
+    assert np.allclose(tr.d_m, d)
+
+
+def test_speed_is_the_speed_of_the_positions_in_a_lane_change():
+    """A lane change 0 -> 3.2 m across a 20 deg joint with short segments: v_mps matches the
+    positions' speed up to the frame's non-orthogonality (-d' sin(phi), about 1-2 % here;
+    with the smoothed curvature as the metric ~15-20 %)."""
+    f = _joint_frame(seg_m=8.0)
+    v0, T = 12.0, 4.0
+    b = [_bs(0.0, 2.0, v0, 0.0), _bs(T, 2.0 + v0 * T, v0, 0.0, d=3.2, k=0.0)]
+    km = f.metric_curvature(b[1].s_m)
+    b[1] = _bs(T, 2.0 + v0 * T, v0 * (1.0 - km * 3.2), 0.0, d=3.2, k=km / (1.0 - km * 3.2))
+    tr = plan_trajectory(f, b, step_s=0.01)
+    vp, v = _position_speed(f, tr)
+    assert np.abs(v / vp - 1.0).max() < 0.025
