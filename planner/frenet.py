@@ -172,11 +172,15 @@ class FrenetFrame:
         self._n_seg = len(seg_len)
         self._tree: tuple | None = None
         self._length = float(s_v[-1])
-        self._build_curvature_table()
-        self._build_metric_table()
+        self._build_metric_table()  # the smoothed curvature's table (_cs, _cv): on first read
 
     def __getattr__(self, name: str) -> list[float]:
-        """The lazily built Python-list copies `_l_*` of the arrays (module-level _LISTS)."""
+        """The lazily built Python-list copies `_l_*` of the arrays (module-level _LISTS) and the
+        smoothed curvature's table `_cs`, `_cv` (the planner's conversions read the metric
+        curvature; `curvature` is for other users)."""
+        if name in ("_cs", "_cv"):
+            self._build_curvature_table()
+            return self.__dict__[name]
         src = _LISTS.get(name)
         if src is None:
             raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
@@ -478,29 +482,37 @@ class FrenetFrame:
 
     def _build_metric_table(self) -> None:
         """kappa_m = -t_i . dN/ds (module docstring) at tau in _METRIC_TAU of every segment,
-        the value at tau = 1 placed just before the vertex, 0 beyond both ends."""
-        L = self._seg_len
-        n0x, n0y, n1x, n1y = self._nx[:-1], self._ny[:-1], self._nx[1:], self._ny[1:]
-        dmx, dmy = n1x - n0x, n1y - n0y
-        tau = _METRIC_TAU[None, :]
-        mx, my = n0x[:, None] + tau * dmx[:, None], n0y[:, None] + tau * dmy[:, None]
-        mm = np.hypot(mx, my)
-        nx, ny = mx / mm, my / mm
-        ux, uy = self._ux[:, None], self._uy[:, None]
-        ndm = nx * dmx[:, None] + ny * dmy[:, None]
-        t_dm = ux * dmx[:, None] + uy * dmy[:, None]
-        t_n = ux * nx + uy * ny
-        kap = -(t_dm - t_n * ndm) / (mm * L[:, None])
-        eps = np.minimum(1e-6, 1e-3 * L)
-        pos = self.s_vertices[:-1, None] + tau * L[:, None]
-        pos[:, -1] = self.s_vertices[1:] - eps
-        e0 = min(1e-6, 1e-3 * float(L[0]))
-        b = np.concatenate(([-e0], pos.ravel(), [self._length + min(1e-6, 1e-3 * float(L[-1]))]))
-        v = np.concatenate(([0.0], kap.ravel(), [0.0]))
-        keep = np.concatenate(([True], b[1:] > b[:-1]))  # strictly increasing (float ties)
+        the value at tau = 1 placed just before the vertex, 0 beyond both ends.
+
+        With N = M / |M|, M = N_i + tau dM and the per-segment dot products a = t.N_i,
+        b = t.dM, c = N_i.dM, e = dM.dM (|N_i| = 1) the numerator is linear in tau:
+            kappa_m = -((b - a c) + tau (b c - a e)) / (L_i |M|^3),  |M|^2 = 1 + 2 c tau + e tau^2
+        """
+        L, ux, uy = self._seg_len, self._ux, self._uy
+        n0x, n0y = self._nx[:-1], self._ny[:-1]
+        dmx, dmy = self._nx[1:] - n0x, self._ny[1:] - n0y
+        a = ux * n0x + uy * n0y
+        b = ux * dmx + uy * dmy
+        c = n0x * dmx + n0y * dmy
+        e = dmx * dmx + dmy * dmy
+        tau = _METRIC_TAU
+        m2 = 1.0 + np.outer(2.0 * c, tau) + np.outer(e, tau * tau)
+        kap = -((b - a * c)[:, None] + np.outer(b * c - a * e, tau)) / (L[:, None] * m2 * np.sqrt(m2))
+        pos = self.s_vertices[:-1, None] + np.outer(L, tau)
+        pos[:, -1] = self.s_vertices[1:] - np.minimum(1e-6, 1e-3 * L)
+        n = pos.size
+        bs = np.empty(n + 2)
+        bv = np.empty(n + 2)
+        bs[0] = -min(1e-6, 1e-3 * float(L[0]))
+        bs[1:-1] = pos.ravel()
+        bs[-1] = self._length + min(1e-6, 1e-3 * float(L[-1]))
+        bv[0] = bv[-1] = 0.0
+        bv[1:-1] = kap.ravel()
+        keep = bs[1:] > bs[:-1]  # strictly increasing (float ties)
         if not keep.all():
-            b, v = b[keep], v[keep]
-        self._ms, self._mv = b, v
+            keep = np.concatenate(([True], keep))
+            bs, bv = bs[keep], bv[keep]
+        self._ms, self._mv = bs, bv
 
     def metric_curvature(self, s: float) -> float:
         """Curvature of the frame's offset mapping at s [1/m] (module docstring): the factor
