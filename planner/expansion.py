@@ -339,7 +339,32 @@ def _accel_child(node: Node, sc: Scene, a_t: float, label: str) -> Node | None:
             ss.append(s + v * t + 0.5 * a * t2 + jerk * t2 * t / 6.0)
             vs.append(v + a * t + 0.5 * jerk * t2)
             as_.append(a + jerk * t)
-    return _keep_child(node, sc, ss, vs, as_, jerk * jerk, label)
+    return _keep_child(node, sc, _to_reference_s(sc, s, node.d, ss), vs, as_, jerk * jerk, label)
+
+
+# 1 - kappa_m d is kept >= this in `_to_reference_s` (Scene.s_gain caps 1 / (1 - kappa d) at 10)
+_MIN_STRETCH = 0.1
+
+
+def _to_reference_s(sc: Scene, s0: float, d: float, us: list[float]) -> list[float]:
+    """Reference-path s of lane-keeping samples at offset d whose distance driven along the
+    lane is us[m] - s0: ds = du / (1 - kappa_m(s) d) with the frame's metric curvature at the
+    previous sample (FrenetFrame.metric_curvature; the stretch of its offset mapping), so that
+    the edge's speeds are the speeds of the positions, as in the trajectory's Frenet rates.
+    Unchanged at d = 0. (Counting s as the distance driven at any d made the trajectory's
+    boundary rates s' = v / (1 - kappa d) disagree with the states' s: on a 60 m circle at
+    d = 3.2 the acceleration oscillated by +-3.7 m/s^2 within every step.)"""
+    if d == 0.0:
+        return us
+    km = sc.frame.metric_curvature
+    out = []
+    s = u_prev = s0
+    for u in us:
+        f = 1.0 - km(s) * d
+        s = s + (u - u_prev) / (f if f > _MIN_STRETCH else _MIN_STRETCH)
+        u_prev = u
+        out.append(s)
+    return out
 
 
 def _reachable(v: float, a: float, v_t: float, dt: float, lim) -> bool:
@@ -377,7 +402,7 @@ def _profile_child(node: Node, sc: Scene, v_t: float, label: str) -> Node | None
         x = (a - a_prev) / h
         jsq += x * x
         a_prev = a
-    return _keep_child(node, sc, ss, vs, as_, jsq / n, label)
+    return _keep_child(node, sc, _to_reference_s(sc, node.s, node.d, ss), vs, as_, jsq / n, label)
 
 
 def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, label: str) -> Node | None:

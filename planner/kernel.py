@@ -92,6 +92,8 @@ S_FOUND, S_EXHAUSTED, S_DEADLINE, S_BUDGET = 0, 1, 2, 3
 
 _COLLIDE = -2
 _NONE = -1
+# 1 - kappa_m d is kept >= this in _to_reference_s (expansion._MIN_STRETCH)
+_MIN_STRETCH = 0.1
 
 
 class KernelResult:
@@ -673,6 +675,23 @@ def _accel_samples(P, I, s, v, a, a_t, ss, vs, as_):
             vs[m - 1] = v + a * t + 0.5 * jerk * t2
             as_[m - 1] = a + jerk * t
     return jerk
+
+
+@njit(cache=True)
+def _to_reference_s(fcs, fcv, s0, d, ss, n):
+    """expansion._to_reference_s in place on ss[:n] (fcs, fcv: the metric curvature's table)."""
+    if d == 0.0:
+        return
+    q = _walk(fcs, s0, 0)
+    s = s0
+    u_prev = s0
+    for m in range(n):
+        k, q = _interp_tab(fcs, fcv, s, q)
+        f = 1.0 - k * d
+        u = ss[m]
+        s = s + (u - u_prev) / (f if f > _MIN_STRETCH else _MIN_STRETCH)
+        u_prev = u
+        ss[m] = s
 
 
 @njit(cache=True)
@@ -1475,6 +1494,7 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
                     a_i = a_idm
                     code = A_IDM * 16
                 jerk = _accel_samples(P, I, st[0], st[4], a_k, a_i, ss, vs, as_)
+                _to_reference_s(fcs, fcv, st[0], st[1], ss, nsub)
                 gc = _keep_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
                                  kq, lane, g0, ss, vs, as_, nsub, jerk * jerk, False, cst[nc], cterm[nc])
                 if gc >= 0.0:
@@ -1487,6 +1507,7 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
                     jm = _profile_samples(P, I, st[0], st[4], a_k, v_t, ss, vs, as_, ph, segbuf)
                     if jm < 0.0:
                         continue
+                    _to_reference_s(fcs, fcv, st[0], st[1], ss, nsub)
                     gc = _keep_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
                                      kq, lane, g0, ss, vs, as_, nsub, jm, False, cst[nc], cterm[nc])
                     if gc >= 0.0:

@@ -464,7 +464,9 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     suf_max = np.maximum.accumulate(vd[::-1])[::-1]
     suf_min = np.minimum.accumulate(vd[::-1])[::-1]
     goal = obs.goal_s_m if obs.goal_s_m is not None else _INF
-    single = len(bands) == 1
+    # one band, the reference lane itself (lane keeping then drives s at the speed: h_all's
+    # single-lane bounds use progress = distance driven)
+    single = len(bands) == 1 and all(seg[2] == 0.0 for seg in next(iter(bands.values())))
     sc = Scene(
         frame=frame,
         params=p,
@@ -493,7 +495,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         desired_speed_mps=obs.desired_speed_mps,
         speed_limit_mps=obs.speed_limit_mps,
         agent_ids=ids,
-        s_gain=_s_gain(kap, bands),
+        s_gain=_s_gain(kap, frame, bands),
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
     )
@@ -547,11 +549,14 @@ def _open_path_end(bands, path_length_m: float):
     return out
 
 
-def _s_gain(kap: np.ndarray, bands) -> float:
+def _s_gain(kap: np.ndarray, frame: FrenetFrame, bands) -> float:
     """Upper bound of the Frenet progress per metre driven, 1 / (1 - kappa d) (cos(theta) <= 1),
-    over the grid's curvature and the bands' offsets plus 2 m (an ego between lanes)."""
+    over the grid's curvature, the frame's metric curvature (the conversions of Pure Pursuit and
+    of lane keeping off the reference lane use it) and the bands' offsets plus 2 m (an ego
+    between lanes); kappa d is capped at 0.9 as the conversions cap the stretch 1 - kappa d."""
     d_max = max(abs(seg[2]) for segs in bands.values() for seg in segs) + 2.0
-    kd = min(0.9, float(np.max(np.abs(kap))) * d_max)
+    k_max = max(float(np.max(np.abs(kap))), float(np.max(np.abs(frame._mv))))
+    kd = min(0.9, k_max * d_max)
     return max(1.05, 1.0 / (1.0 - kd))
 
 

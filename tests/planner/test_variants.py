@@ -1,5 +1,6 @@
 """The planner variants end to end on constructed observations, some in closed loop."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -8,7 +9,14 @@ import pytest
 from planner.params import PlannerParams
 from planner.types import Agent, Polyline
 from planner.variants import VARIANTS, make_planner
-from tests.planner.obs_factory import crossing_vehicle, observation, red_light, straight_road, vehicle
+from tests.planner.obs_factory import (
+    crossing_vehicle,
+    curved_road,
+    observation,
+    red_light,
+    straight_road,
+    vehicle,
+)
 
 P = PlannerParams(deadline_ms=math.inf)  # outcome tests must not depend on the machine's speed
 
@@ -230,3 +238,21 @@ def test_standing_just_before_a_conflict_zone_is_plannable():
     obs = observation(road, ego_s_m=0.0, ego_v_mps=0.0, agents=[crossing_vehicle(road, "X", 2.0, 15.0, 8.0)])
     res = make_planner("proposed", P).plan(obs)
     assert not res.fallback, res.reason
+
+
+@pytest.mark.parametrize("engine", ["kernel", "python"])
+@pytest.mark.parametrize("lane", [1, 0])
+def test_cruising_in_a_curve_off_the_reference_lane_is_at_constant_speed(lane, engine, monkeypatch):
+    """At its desired speed in the lane next to the reference lane on a 60 m circle (d = 3.5),
+    the ego's planned speed stays constant: lane-keeping edges advance the reference s through
+    the frame's metric (ds = v dt / (1 - kappa_m d)), as the trajectory's Frenet rates do.
+    When they counted s as the distance driven, the trajectory's acceleration swung by
+    +-4.0 m/s^2 within every 1 s step (lane 1; 0 on the reference lane itself)."""
+    monkeypatch.setenv("GBMP_ENGINE", engine)
+    road = curved_road(radius_m=60.0, arc_deg=270.0, lanes_left=1)
+    obs = observation(road, ego_s_m=20.0, ego_v_mps=12.0, ego_lane=lane, desired_speed_mps=12.0)
+    obs = dataclasses.replace(obs, lanes=tuple(b for b in obs.lanes if b.offset == lane))
+    res = make_planner("proposed", P).plan(obs)
+    assert not res.fallback, res.reason
+    assert np.abs(res.trajectory.a_mps2).max() <= 0.05
+    assert res.trajectory.v_mps.min() >= 12.0 - 0.05
