@@ -339,7 +339,8 @@ def _accel_child(node: Node, sc: Scene, a_t: float, label: str) -> Node | None:
             ss.append(s + v * t + 0.5 * a * t2 + jerk * t2 * t / 6.0)
             vs.append(v + a * t + 0.5 * jerk * t2)
             as_.append(a + jerk * t)
-    return _keep_child(node, sc, _to_reference_s(sc, s, node.d, ss), vs, as_, jerk * jerk, label)
+    jsq = _stop_jerk_sq(a, as_, h) if t_stop is not None else jerk * jerk
+    return _keep_child(node, sc, _to_reference_s(sc, s, node.d, ss), vs, as_, jsq, label)
 
 
 # 1 - kappa_m d is kept >= this in `_to_reference_s` (Scene.s_gain caps 1 / (1 - kappa d) at 10)
@@ -365,6 +366,20 @@ def _to_reference_s(sc: Scene, s0: float, d: float, us: list[float]) -> list[flo
         u_prev = u
         out.append(s)
     return out
+
+
+def _stop_jerk_sq(a0: float, as_: list[float], h: float) -> float:
+    """j_jerk of an edge that comes to rest within the step: the mean squared finite-difference
+    jerk over its fine samples (as for the velocity profiles), which counts the step of the
+    acceleration to 0 at standstill. The constant jerk alone left that step free, so stopping
+    at -2.8 m/s^2 and jumping to 0 looked as cheap as ramping the braking out."""
+    jsq = 0.0
+    prev = a0
+    for x in as_:
+        d = (x - prev) / h
+        jsq += d * d
+        prev = x
+    return jsq / len(as_)
 
 
 def _reachable(v: float, a: float, v_t: float, dt: float, lim) -> bool:

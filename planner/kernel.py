@@ -653,7 +653,8 @@ def _terms(P, out, mean_f, jc, mean_v, mean_a, mean_jerk, started, g0):
 
 @njit(cache=True)
 def _accel_samples(P, I, s, v, a, a_t, ss, vs, as_):
-    """The fine samples of expansion._accel_child; returns the jerk."""
+    """The fine samples of expansion._accel_child; returns its j_jerk (the squared jerk, or
+    for an edge that comes to rest the mean squared finite-difference jerk, expansion._stop_jerk_sq)."""
     dt = P[P_DT]
     h = P[P_H]
     n = I[I_NSUB]
@@ -674,7 +675,15 @@ def _accel_samples(P, I, s, v, a, a_t, ss, vs, as_):
             ss[m - 1] = s + v * t + 0.5 * a * t2 + jerk * t2 * t / 6.0
             vs[m - 1] = v + a * t + 0.5 * jerk * t2
             as_[m - 1] = a + jerk * t
-    return jerk
+    if t_stop < 0.0:
+        return jerk * jerk
+    jsq = 0.0
+    prev = a
+    for m in range(n):
+        x = (as_[m] - prev) / h
+        jsq += x * x
+        prev = as_[m]
+    return jsq / n
 
 
 @njit(cache=True)
@@ -1493,10 +1502,10 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
                         continue
                     a_i = a_idm
                     code = A_IDM * 16
-                jerk = _accel_samples(P, I, st[0], st[4], a_k, a_i, ss, vs, as_)
+                jsq = _accel_samples(P, I, st[0], st[4], a_k, a_i, ss, vs, as_)
                 _to_reference_s(fcs, fcv, st[0], st[1], ss, nsub)
                 gc = _keep_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
-                                 kq, lane, g0, ss, vs, as_, nsub, jerk * jerk, False, cst[nc], cterm[nc])
+                                 kq, lane, g0, ss, vs, as_, nsub, jsq, False, cst[nc], cterm[nc])
                 if gc >= 0.0:
                     cg[nc] = gc
                     cint[nc, 0], cint[nc, 1], cint[nc, 2], cint[nc, 3] = lane, lane, 0, code
