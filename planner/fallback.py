@@ -6,11 +6,16 @@ distance is measured along the offset curve at d, through the frame's metric cur
   d_max = comfort_decel, j_max = comfort_jerk; it ends with a = 0 at standstill), used when
   there is no obstacle (stop_distance_m None) or when it stops within
   stop_distance_m - standstill_gap_m;
-- otherwise maximal: the acceleration goes from a0 to -max_decel with jerk -jerk_mps3, then
-  stays at -max_decel until v = 0 (no ramp-out: shortest stop). Stopping distance from
-  (v0, a0 = 0) with b = max_decel, J = jerk:
-      s = v0 t_j - J t_j^3 / 6 + v_j^2 / (2 b),  t_j = b / J,  v_j = v0 - b^2 / (2 J)
-  (if v0 > b^2 / (2 J); else the stop lies within the ramp).
+- otherwise maximal: the time-optimal jerk-limited stop with the emergency limits
+  (transitions.velocity_profile with d_max = max_decel, j_max = jerk_mps3): the acceleration
+  goes from a0 to -max_decel with jerk -jerk_mps3, stays there, and is released to 0 with
+  +jerk_mps3 exactly as v reaches 0. Stopping distance from (v0, a0 = 0) with b = max_decel,
+  J = jerk, t_j = b / J, if v0 >= b^2 / J:
+      s = v0 t_j - J t_j^3 / 6 + (v_1^2 - v_2^2) / (2 b) + v_2 t_j - b t_j^2 / 2 + J t_j^3 / 6,
+      v_1 = v0 - b^2 / (2 J),  v_2 = b^2 / (2 J)
+  The release makes the stop about 0.2 m longer than holding -8 m/s^2 until v = 0 (J = 10) and
+  removes the step of the acceleration to 0 at standstill (a jerk of 50-80 m/s^3 in one 0.1 s
+  step: the largest single jerk events of the session-4 reference runs).
 After the stop the ego stays at rest (v = a = 0). The speed is never below 0.
 PlanResult: fallback=True, cost = inf (no optimal plan exists), nodes 0, behavior states every
 1 s with action "fallback_comfort" or "fallback_max".
@@ -25,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from planner.frenet import FrenetFrame
-from planner.models.transitions import VelocityLimits, const_jerk_sample, stops_within, velocity_profile
+from planner.models.transitions import VelocityLimits, velocity_profile
 from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory
 
 __all__ = ["FallbackParams", "braking_phases", "fallback_trajectory", "stopping_distance_m"]
@@ -53,29 +58,13 @@ class FallbackParams:
 def braking_phases(
     v0: float, a0: float, decel: float, jerk: float
 ) -> list[tuple[float, float, float, float, float]]:
-    """Phases (t_start [s], s [m], v [m/s], a [m/s^2], jerk [m/s^3]) of emergency braking:
-    ramp a0 -> -decel at |jerk|, hold -decel, stop at v = 0 (last phase: rest, all zero rates)."""
-    phases = []
-    t = s = 0.0
-    v, a = max(v0, 0.0), a0
-    if v <= 0.0:
+    """Phases (t_start [s], s [m], v [m/s], a [m/s^2], jerk [m/s^3]) of emergency braking (the
+    module docstring: ramp a0 -> -decel, hold, release to 0 at v = 0; last phase: rest, all
+    zero rates)."""
+    if v0 <= 0.0:
         return [(0.0, 0.0, 0.0, 0.0, 0.0)]
-    j = -jerk if a > -decel else jerk
-    t_ramp = abs(a + decel) / jerk
-    for dur, jj in ((t_ramp, j), (math.inf, 0.0)):
-        if dur <= 0.0:
-            continue
-        t_stop = stops_within(v, a, jj, dur if dur < math.inf else 1e9)
-        phases.append((t, s, v, a, jj))
-        if t_stop is not None:
-            s, _, _ = const_jerk_sample(s, v, a, jj, t_stop)
-            t += t_stop
-            break
-        s, v, a = const_jerk_sample(s, v, a, jj, dur)
-        t += dur
-        a = -decel
-    phases.append((t, s, 0.0, 0.0, 0.0))
-    return phases
+    prof = velocity_profile(v0, a0, 0.0, VelocityLimits(max(a0, 0.0) + 1.0, decel, jerk))
+    return list(prof.phases) + [(prof.duration_s, prof.sample(prof.duration_s)[0], 0.0, 0.0, 0.0)]
 
 
 def stopping_distance_m(v0: float, a0: float, decel: float, jerk: float) -> float:

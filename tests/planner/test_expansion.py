@@ -154,3 +154,17 @@ def test_terminal_check_off_when_the_root_cannot_stop():
     sc = scene(observation(road, ego_v_mps=12, stop_lines=[red_light(road, 30)]))
     kids = expand(make_root(sc), sc, PASSIVE)
     assert sc.terminal_check and not kids
+
+
+def test_an_edge_that_stops_pays_for_the_step_of_its_acceleration_to_zero():
+    """Braking at -2 m/s^2 from 1 m/s comes to rest within the step: its jerk term is the mean
+    squared finite-difference jerk of its fine samples (the step -2 -> 0 at standstill counts),
+    not the constant jerk of the target (0 here, which left stopping abruptly free)."""
+    road = straight_road()
+    sc = scene(observation(road, ego_v_mps=1.0, ego_a_mps2=-2.0, desired_speed_mps=15))
+    kid = next(c for c in expand(make_root(sc), sc, BASELINE) if c.action == "a=-2")
+    assert kid.v == 0.0 and kid.a == 0.0
+    h, n = sc.fine_dt_s, sc.n_sub
+    # at rest from t = 0.5 s: samples -2 (0.2 s), -2 (0.4 s), 0, 0, 0 -> one step of 2 / h
+    expected = ((2.0 / h) ** 2) / n
+    assert kid.terms[4] == pytest.approx(P.dt_s * P.weights.w_jerk * expected)

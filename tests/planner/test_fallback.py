@@ -49,11 +49,11 @@ def test_comfortable_braking_without_obstacle():
 @pytest.mark.parametrize("v0,a0", [(8.0, 0.0), (20.0, 0.0), (30.0, 1.5), (15.0, -2.0)])
 def test_stops_within_distance_when_physically_possible(v0, a0):
     path = _straight_path()
-    # Analytic lower bound on the stop distance for a0 = 0: jerk ramp then full braking.
+    # The stop distance for a0 = 0: jerk ramp, full braking, release at the jerk limit.
     b, J = P.max_decel_mps2, P.jerk_mps3
     tj = b / J
-    vj = v0 - b * b / (2 * J)
-    analytic = v0 * tj - J * tj**3 / 6 + vj**2 / (2 * b)
+    v1, v2 = v0 - b * b / (2 * J), b * b / (2 * J)
+    analytic = v0 * tj - J * tj**3 / 6 + (v1**2 - v2**2) / (2 * b) + v2 * tj - b * tj**2 / 2 + J * tj**3 / 6
     if a0 == 0.0:
         assert stopping_distance_m(v0, 0.0, b, J) == pytest.approx(analytic)
     need = stopping_distance_m(v0, a0, b, J)
@@ -64,7 +64,9 @@ def test_stops_within_distance_when_physically_possible(v0, a0):
     assert tr.s_m[-1] - tr.s_m[0] <= need + 0.5
     assert tr.v_mps.min() >= 0.0 and tr.v_mps[-1] == 0.0
     assert tr.a_mps2.min() >= -b - 1e-9
-    assert np.abs(np.diff(tr.a_mps2)).max() <= J * P.step_s + b + 1e-9  # ramp, then the stop itself
+    # jerk-limited throughout, also where it comes to rest (no step of a to 0 at standstill)
+    assert np.abs(np.diff(tr.a_mps2)).max() <= J * P.step_s + 1e-9
+    assert tr.a_mps2[tr.v_mps == 0.0].tolist() == [0.0] * int((tr.v_mps == 0.0).sum())
     # With plenty of room the same situation brakes comfortably.
     far = fallback_trajectory(obs, FrenetFrame(path), "blocked", stop_distance_m=1e3)
     assert far.extras["fallback_max_braking"] == 0.0
