@@ -43,6 +43,7 @@ from planner.costs import (
     follower_deceleration,
     following_cost,
 )
+from planner.frenet import MIN_STRETCH
 from planner.models.idm import idm_acceleration
 from planner.models.mobil import mobil_lane_change
 from planner.models.pure_pursuit import simulate_lateral
@@ -343,10 +344,6 @@ def _accel_child(node: Node, sc: Scene, a_t: float, label: str) -> Node | None:
     return _keep_child(node, sc, _to_reference_s(sc, s, node.d, ss), vs, as_, jsq, label)
 
 
-# 1 - kappa_m d is kept >= this in `_to_reference_s` (Scene.s_gain caps 1 / (1 - kappa d) at 10)
-_MIN_STRETCH = 0.1
-
-
 def _to_reference_s(sc: Scene, s0: float, d: float, us: list[float]) -> list[float]:
     """Reference-path s of lane-keeping samples at offset d whose distance driven along the
     lane is us[m] - s0: ds = du / (1 - kappa_m(s) d) with the frame's metric curvature at the
@@ -362,7 +359,7 @@ def _to_reference_s(sc: Scene, s0: float, d: float, us: list[float]) -> list[flo
     s = u_prev = s0
     for u in us:
         f = 1.0 - km(s) * d
-        s = s + (u - u_prev) / (f if f > _MIN_STRETCH else _MIN_STRETCH)
+        s = s + (u - u_prev) / (f if f > MIN_STRETCH else MIN_STRETCH)
         u_prev = u
         out.append(s)
     return out

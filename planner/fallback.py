@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner.frenet import FrenetFrame
+from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.models.transitions import VelocityLimits, velocity_profile
 from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory
 
@@ -97,7 +97,7 @@ def _s_along_offset(frame: FrenetFrame, s0: float, d0: float, dist: np.ndarray) 
         g = np.arange(s0, s0 + span + 0.25, 0.25)
         tab = frame._ms
         g = np.sort(np.concatenate((g, tab[(tab > s0) & (tab < g[-1])])))
-        f = np.maximum(1.0 - frame.metric_curvature_many(g) * d0, 0.05)  # never backwards
+        f = np.maximum(1.0 - frame.metric_curvature_many(g) * d0, MIN_STRETCH)
         sig = np.concatenate(([0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(g))))
         if sig[-1] >= top:
             return np.interp(dist, sig, g)
@@ -144,7 +144,7 @@ def fallback_trajectory(
     s = _s_along_offset(frame, s0, d0, ds)
     x, y = frame.to_cartesian_many(s, d0)
     kr = frame.metric_curvature_many(s)
-    kappa = kr / (1.0 - kr * d0)
+    kappa = kr / np.maximum(1.0 - kr * d0, MIN_STRETCH)
     heading = (frame.heading_many(s) + math.pi) % (2.0 * math.pi) - math.pi
     lane = _lane_offset(obs, s0, d0)
     traj = Trajectory(

@@ -56,7 +56,7 @@ import numpy as np
 
 from planner.types import Polyline
 
-__all__ = ["FrenetFrame"]
+__all__ = ["MIN_STRETCH", "FrenetFrame"]
 
 # Python-list copies of the arrays for the scalar hot loops that index them per vertex
 # (`_nearest_segment`, `_seg_of`, Pure Pursuit via `_segment_table`): built on first access
@@ -77,6 +77,13 @@ _LISTS = {
     "_l_ms": "_ms",
     "_l_mv": "_mv",
 }
+
+# The stretch 1 - kappa_m d of every conversion between Cartesian speed and Frenet rates is kept
+# >= this. The frame is singular where d reaches the radius 1 / kappa_m (an ego 1.5 m off the
+# reference right after a reference-lane switch at a sharp joint: 1 - kappa_m d = 0.08 made
+# s' = 12 v, and the trajectory's quintic sent the ego at 171 m/s; drt_onramp_5 x1.5 s2).
+# planner/kernel.py repeats the value (_MIN_STRETCH; tests/planner/test_kernel.py checks it).
+MIN_STRETCH = 0.5
 
 # interior sample points per segment of the metric-curvature table (plus both ends)
 _METRIC_TAU = np.array([0.0, 0.25, 0.5, 0.75, 1.0])

@@ -92,8 +92,9 @@ S_FOUND, S_EXHAUSTED, S_DEADLINE, S_BUDGET = 0, 1, 2, 3
 
 _COLLIDE = -2
 _NONE = -1
-# 1 - kappa_m d is kept >= this in _to_reference_s (expansion._MIN_STRETCH)
-_MIN_STRETCH = 0.1
+# the stretch 1 - kappa_m d is kept >= this (planner.frenet.MIN_STRETCH, repeated here as a
+# compile-time constant of the cached kernels)
+_MIN_STRETCH = 0.5
 
 
 class KernelResult:
@@ -854,12 +855,14 @@ def _simulate_lateral(P, fseg, fls, fend, fks, fkh, fcs, fcv,
         sigma = s1_lon - s_lon
         k_mid = 0.5 * (kappa + k_new)
         kr, q3 = _interp_tab(fcs, fcv, s, q3)
-        ds1 = math.cos(theta_rel) / (1.0 - kr * d)
+        f = 1.0 - kr * d
+        ds1 = math.cos(theta_rel) / (f if f > _MIN_STRETCH else _MIN_STRETCH)
         sm = s + 0.5 * sigma * ds1
         dm = d + 0.5 * sigma * math.sin(theta_rel)
         thm = theta_rel + 0.5 * sigma * (k_mid - kr * ds1)
         kr, q4 = _interp_tab(fcs, fcv, sm, q4)
-        ds2 = math.cos(thm) / (1.0 - kr * dm)
+        f = 1.0 - kr * dm
+        ds2 = math.cos(thm) / (f if f > _MIN_STRETCH else _MIN_STRETCH)
         s += sigma * ds2
         d += sigma * math.sin(thm)
         theta_rel += sigma * (k_mid - kr * ds2)

@@ -60,7 +60,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from planner import scene_kernel as _sk
-from planner.frenet import FrenetFrame
+from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.params import PlannerParams
 from planner.types import Agent, LaneBand, Observation
 
@@ -509,7 +509,7 @@ def _offset_curvature(frame: FrenetFrame, s: float, d: float) -> float:
     metric curvature kappa_m (FrenetFrame.metric_curvature): the ego's curvature when it keeps d,
     consistent with the Frenet rates of the trajectory and Pure Pursuit."""
     km = frame.metric_curvature(s)
-    return km / (1.0 - km * d)
+    return km / max(1.0 - km * d, MIN_STRETCH)
 
 
 def _smooth_curvature(frame: FrenetFrame, s: np.ndarray, window_m: float) -> np.ndarray:
@@ -553,10 +553,10 @@ def _s_gain(kap: np.ndarray, frame: FrenetFrame, bands) -> float:
     """Upper bound of the Frenet progress per metre driven, 1 / (1 - kappa d) (cos(theta) <= 1),
     over the grid's curvature, the frame's metric curvature (the conversions of Pure Pursuit and
     of lane keeping off the reference lane use it) and the bands' offsets plus 2 m (an ego
-    between lanes); kappa d is capped at 0.9 as the conversions cap the stretch 1 - kappa d."""
+    between lanes); kappa d is capped at 1 - MIN_STRETCH as the conversions cap the stretch 1 - kappa d."""
     d_max = max(abs(seg[2]) for segs in bands.values() for seg in segs) + 2.0
     k_max = max(float(np.max(np.abs(kap))), float(np.max(np.abs(frame._mv))))
-    kd = min(0.9, k_max * d_max)
+    kd = min(1.0 - MIN_STRETCH, k_max * d_max)
     return max(1.05, 1.0 / (1.0 - kd))
 
 

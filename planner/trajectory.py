@@ -35,7 +35,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from planner.frenet import FrenetFrame
+from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.kernel import HAVE_NUMBA, njit
 from planner.types import BehaviorState, Trajectory
 
@@ -185,7 +185,7 @@ def _boundary(frame: FrenetFrame, b: Sequence[BehaviorState]) -> tuple[np.ndarra
             x.a_mps2,
         )
     kr = frame.metric_curvature_many(s)
-    scale = 1.0 / (1.0 - kr * d)
+    scale = 1.0 / np.maximum(1.0 - kr * d, MIN_STRETCH)
     c, sn = np.cos(th), np.sin(th)
     sd = v * c * scale
     sdd = a * c * scale
@@ -226,8 +226,10 @@ def plan_trajectory(
             t, s, sd, sdd, d, dd, ddd = _samples(*args)
     kr = frame.metric_curvature_many(s)
     f = 1.0 - kr * d
+    free = f > MIN_STRETCH  # where the stretch is clamped, it is constant
+    f = np.where(free, f, MIN_STRETCH)
     u = sd * f
-    du = sdd * f - sd * kr * dd
+    du = sdd * f - np.where(free, sd * kr * dd, 0.0)
     v = np.hypot(u, dd)
     moving = v > 1e-6
     vs = np.where(moving, v, 1.0)

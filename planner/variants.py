@@ -22,7 +22,7 @@ import numpy as np
 from planner.costs import sum_terms
 from planner.expansion import BASELINE, PASSIVE, PROPOSED, ActionSelection, Node
 from planner.fallback import fallback_trajectory
-from planner.frenet import FrenetFrame
+from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.heuristics import h_all, h_zero
 from planner.params import PlannerParams
 from planner.prediction import Scene, build_scene
@@ -54,7 +54,7 @@ def behavior_of(path: list[Node], sc: Scene) -> tuple[BehaviorState, ...]:
             kappa = n.kappa
         else:  # lane keeping at constant d: the curvature of the frame's offset curve
             km = sc.frame.metric_curvature(n.s)
-            kappa = km / (1.0 - km * n.d)
+            kappa = km / max(1.0 - km * n.d, MIN_STRETCH)
         out.append(
             BehaviorState(
                 t_s=n.k * dt,

@@ -26,7 +26,7 @@ import math
 from bisect import bisect_right
 from dataclasses import dataclass
 
-from planner.frenet import FrenetFrame
+from planner.frenet import MIN_STRETCH, FrenetFrame
 
 __all__ = [
     "LateralLimits",
@@ -228,7 +228,8 @@ def simulate_lateral(
         else:
             q = bisect_right(cs, s) - 1
             kr = cv[q] + (cv[q + 1] - cv[q]) * (s - cs[q]) / (cs[q + 1] - cs[q])
-        ds1 = cos(theta_rel) / (1.0 - kr * d)
+        f = 1.0 - kr * d
+        ds1 = cos(theta_rel) / (f if f > MIN_STRETCH else MIN_STRETCH)
         sm = s + 0.5 * sigma * ds1
         dm = d + 0.5 * sigma * sin(theta_rel)
         thm = theta_rel + 0.5 * sigma * (k_mid - kr * ds1)
@@ -239,7 +240,8 @@ def simulate_lateral(
         else:
             q = bisect_right(cs, sm) - 1
             kr = cv[q] + (cv[q + 1] - cv[q]) * (sm - cs[q]) / (cs[q + 1] - cs[q])
-        ds2 = cos(thm) / (1.0 - kr * dm)
+        f = 1.0 - kr * dm
+        ds2 = cos(thm) / (f if f > MIN_STRETCH else MIN_STRETCH)
         s += sigma * ds2
         d += sigma * sin(thm)
         theta_rel += sigma * (k_mid - kr * ds2)

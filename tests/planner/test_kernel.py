@@ -104,3 +104,11 @@ def test_planner_uses_the_kernel_and_python_engine_can_be_forced(monkeypatch):
     assert not fast.fallback and not slow.fallback
     assert math.isclose(fast.cost, slow.cost, rel_tol=1e-12)
     assert [b.action for b in fast.behavior] == [b.action for b in slow.behavior]
+
+
+def test_the_kernel_repeats_the_frames_minimum_stretch():
+    """kernel._MIN_STRETCH is a compile-time constant of the cached kernels; it must equal the
+    value every Python conversion uses."""
+    from planner import frenet, kernel
+
+    assert kernel._MIN_STRETCH == frenet.MIN_STRETCH

@@ -13,7 +13,7 @@ from planner.frenet import FrenetFrame
 from planner.models.pure_pursuit import LateralLimits, PurePursuitParams, simulate_lateral
 from planner.models.transitions import const_jerk_step, velocity_profile
 from planner.trajectory import plan_trajectory
-from planner.types import BehaviorState
+from planner.types import BehaviorState, Polyline
 
 
 def _straight() -> FrenetFrame:
@@ -222,3 +222,30 @@ def test_speed_is_the_speed_of_the_positions_in_a_lane_change():
     tr = plan_trajectory(f, b, step_s=0.01)
     vp, v = _position_speed(f, tr)
     assert np.abs(v / vp - 1.0).max() < 0.025
+
+
+def test_a_state_where_the_frame_is_singular_gives_a_bounded_trajectory():
+    """1.5 m inside a 75 deg joint made of three 0.6 m segments the frame's stretch
+    1 - kappa_m d is -0.11 (d beyond the local radius): s' = v / stretch exploded (679 m/s,
+    4033 m/s^2 from 11.6 m/s, as in drt_onramp_5 x1.5 s2 after a reference-lane switch). With
+    the stretch kept >= MIN_STRETCH the samples stay bounded."""
+    pts = [(-40.0, 0.0), (0.0, 0.0)]
+    h = 0.0
+    for _ in range(3):
+        h -= math.radians(25.0)
+        pts.append((pts[-1][0] + 0.6 * math.cos(h), pts[-1][1] + 0.6 * math.sin(h)))
+    for _ in range(4):
+        pts.append((pts[-1][0] + 10.0 * math.cos(h), pts[-1][1] + 10.0 * math.sin(h)))
+    x, y = (np.array(c) for c in zip(*pts))
+    fr = FrenetFrame(Polyline(x, y))
+    s = np.linspace(39.0, 43.0, 4001)
+    stretch = 1.0 - fr.metric_curvature_many(s) * -1.5
+    s0 = float(s[np.argmin(stretch)])
+    assert stretch.min() < 0.0
+    b = [
+        BehaviorState(0.0, s0, -1.5, 0.0, 0.0, 11.6, 0.0, 0, ""),
+        BehaviorState(1.0, s0 + 11.6, -1.5, 0.0, 0.0, 11.6, 0.0, 0, ""),
+    ]
+    tr = plan_trajectory(fr, b)
+    assert np.all(np.isfinite(tr.v_mps)) and tr.v_mps.max() <= 3.0 * 11.6
+    assert np.abs(tr.a_mps2).max() <= 100.0
