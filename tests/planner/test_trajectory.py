@@ -236,7 +236,7 @@ def test_a_state_where_the_frame_is_singular_gives_a_bounded_trajectory():
         pts.append((pts[-1][0] + 0.6 * math.cos(h), pts[-1][1] + 0.6 * math.sin(h)))
     for _ in range(4):
         pts.append((pts[-1][0] + 10.0 * math.cos(h), pts[-1][1] + 10.0 * math.sin(h)))
-    x, y = (np.array(c) for c in zip(*pts))
+    x, y = (np.array(c) for c in zip(*pts, strict=True))
     fr = FrenetFrame(Polyline(x, y))
     s = np.linspace(39.0, 43.0, 4001)
     stretch = 1.0 - fr.metric_curvature_many(s) * -1.5
