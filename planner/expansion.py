@@ -340,7 +340,10 @@ def _accel_child(node: Node, sc: Scene, a_t: float, label: str) -> Node | None:
             ss.append(s + v * t + 0.5 * a * t2 + jerk * t2 * t / 6.0)
             vs.append(v + a * t + 0.5 * jerk * t2)
             as_.append(a + jerk * t)
-    jsq = _stop_jerk_sq(a, as_, h) if t_stop is not None else jerk * jerk
+    # an edge that comes to rest: the step of its acceleration to 0 at standstill counts (the
+    # constant jerk alone left it free, so stopping at -2.8 m/s^2 and jumping to 0 looked as
+    # cheap as ramping the braking out)
+    jsq = _mean_sq_jerk(a, as_, h) if t_stop is not None else jerk * jerk
     return _keep_child(node, sc, _to_reference_s(sc, s, node.d, ss), vs, as_, jsq, label)
 
 
@@ -365,11 +368,9 @@ def _to_reference_s(sc: Scene, s0: float, d: float, us: list[float]) -> list[flo
     return out
 
 
-def _stop_jerk_sq(a0: float, as_: list[float], h: float) -> float:
-    """j_jerk of an edge that comes to rest within the step: the mean squared finite-difference
-    jerk over its fine samples (as for the velocity profiles), which counts the step of the
-    acceleration to 0 at standstill. The constant jerk alone left that step free, so stopping
-    at -2.8 m/s^2 and jumping to 0 looked as cheap as ramping the braking out."""
+def _mean_sq_jerk(a0: float, as_: list[float], h: float) -> float:
+    """j_jerk of an edge from its fine samples: the mean squared finite-difference jerk of the
+    accelerations as_ (every h from a0); the velocity profiles' edges and edges that come to rest."""
     jsq = 0.0
     prev = a0
     for x in as_:
@@ -401,8 +402,6 @@ def _profile_child(node: Node, sc: Scene, v_t: float, label: str) -> Node | None
     h = sc.fine_dt_s
     n = sc.n_sub
     ss, vs, as_ = [], [], []
-    jsq = 0.0
-    a_prev = node.a
     for m in range(1, n + 1):
         t = m * h if m < n else p.dt_s
         so, v, a = prof.sample(t)
@@ -411,10 +410,8 @@ def _profile_child(node: Node, sc: Scene, v_t: float, label: str) -> Node | None
         ss.append(node.s + so)
         vs.append(v if v > 0.0 else 0.0)
         as_.append(a)
-        x = (a - a_prev) / h
-        jsq += x * x
-        a_prev = a
-    return _keep_child(node, sc, _to_reference_s(sc, node.s, node.d, ss), vs, as_, jsq / n, label)
+    jsq = _mean_sq_jerk(node.a, as_, h)
+    return _keep_child(node, sc, _to_reference_s(sc, node.s, node.d, ss), vs, as_, jsq, label)
 
 
 def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, label: str) -> Node | None:

@@ -655,7 +655,7 @@ def _terms(P, out, mean_f, jc, mean_v, mean_a, mean_jerk, started, g0):
 @njit(cache=True)
 def _accel_samples(P, I, s, v, a, a_t, ss, vs, as_):
     """The fine samples of expansion._accel_child; returns its j_jerk (the squared jerk, or
-    for an edge that comes to rest the mean squared finite-difference jerk, expansion._stop_jerk_sq)."""
+    for an edge that comes to rest the mean squared finite-difference jerk, expansion._mean_sq_jerk)."""
     dt = P[P_DT]
     h = P[P_H]
     n = I[I_NSUB]
@@ -678,8 +678,14 @@ def _accel_samples(P, I, s, v, a, a_t, ss, vs, as_):
             as_[m - 1] = a + jerk * t
     if t_stop < 0.0:
         return jerk * jerk
+    return _mean_sq_jerk(a, as_, n, h)
+
+
+@njit(cache=True)
+def _mean_sq_jerk(a0, as_, n, h):
+    """expansion._mean_sq_jerk over as_[:n]."""
     jsq = 0.0
-    prev = a
+    prev = a0
     for m in range(n):
         x = (as_[m] - prev) / h
         jsq += x * x
@@ -692,7 +698,7 @@ def _to_reference_s(fcs, fcv, s0, d, ss, n):
     """expansion._to_reference_s in place on ss[:n] (fcs, fcv: the metric curvature's table)."""
     if d == 0.0:
         return
-    q = _walk(fcs, s0, 0)
+    q = _bisect_right(fcs, s0) - 1
     s = s0
     u_prev = s0
     for m in range(n):
@@ -725,8 +731,6 @@ def _profile_samples(P, I, s0, v0, a0, v_t, ss, vs, as_, ph, segbuf):
         return -1.0
     h = P[P_H]
     n = I[I_NSUB]
-    jsq = 0.0
-    a_prev = a0
     for m in range(1, n + 1):
         t = m * h if m < n else dt
         if t >= dur:
@@ -749,10 +753,7 @@ def _profile_samples(P, I, s0, v0, a0, v_t, ss, vs, as_, ph, segbuf):
         ss[m - 1] = s0 + so
         vs[m - 1] = v if v > 0.0 else 0.0
         as_[m - 1] = a
-        x = (a - a_prev) / h
-        jsq += x * x
-        a_prev = a
-    return jsq / n
+    return _mean_sq_jerk(a0, as_, n, h)
 
 
 @njit(cache=True)
