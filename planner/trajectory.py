@@ -8,6 +8,16 @@ and one in d(t), each matching position, first and second time derivative at bot
     c4 = (-30 dp + (14 p1' + 16 p0') T + (3 p0'' - 2 p1'') T^2) / (2 T^4)
     c5 = (12 dp - 6 (p1' + p0') T - (p0'' - p1'') T^2) / (2 T^5),  dp = p1 - p0
 
+Knot accelerations (`min_jerk=True`, the default): the positions and velocities of the
+behavior states are kept, and so is the first state's acceleration (the ego's: continuity from
+cycle to cycle) and a standing state's (0); the other states' s'' are replaced by the values that
+minimise the integral of the squared jerk of the whole s-spline (`min_jerk_knot_accelerations`).
+The paper's trajectory planning has acceleration and jerk in its cost; here the behavior's
+constant-jerk edges end in the discrete targets a_i, and replanning every 0.1 s flips the first
+edge between neighbouring targets where their order is nearly cost-neutral (0, -1, 0 vs -1, 0,
+0): the executed jerk was (a_1 - a_0) / 1 s of whichever won. Through the same (s, v) the
+minimum-jerk spline spreads the change over the horizon. The lateral d-spline is unchanged.
+
 Boundary derivatives from a behavior state (theta = heading relative to the path [rad],
 kappa = the vehicle's own path curvature [1/m], as `simulate_lateral` returns them; a
 lane-keeping state should carry kappa = kappa_r / (1 - kappa_r d)), with kappa_r the frame's
@@ -39,12 +49,14 @@ from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.kernel import HAVE_NUMBA, njit
 from planner.types import BehaviorState, Trajectory
 
-__all__ = ["plan_trajectory", "quintic_coefficients"]
+__all__ = ["min_jerk_knot_accelerations", "plan_trajectory", "quintic_coefficients"]
 
 
 # below this speed along the path the trajectory keeps its last heading instead of taking the
 # direction of motion [m/s]
 HEADING_MIN_SPEED_MPS = 0.3
+# a behavior state whose s' is at most this stands; its acceleration stays 0 [m/s]
+STANDING_RATE = 1e-3
 
 
 def quintic_coefficients(
@@ -63,6 +75,76 @@ def quintic_coefficients(
     c4 = (-30.0 * dp + (14.0 * v1 + 16.0 * v0) * T + (3.0 * a0 - 2.0 * a1) * T2) / (2.0 * T2 * T2)
     c5 = (12.0 * dp - 6.0 * (v1 + v0) * T - (a0 - a1) * T2) / (2.0 * T2 * T2 * T)
     return np.stack((p0, v0, 0.5 * a0, c3, c4, c5), axis=1)
+
+
+@njit(cache=True)
+def min_jerk_knot_accelerations(
+    t: np.ndarray, p: np.ndarray, v: np.ndarray, a: np.ndarray, fixed: np.ndarray
+) -> np.ndarray:
+    """Accelerations at the knots that minimise the integral of the squared jerk of the quintic
+    spline through the knots' positions p and velocities v (times t strictly increasing); a[i]
+    is kept where fixed[i].
+
+    Per segment (T, dp = p1 - p0) the jerk is 6 c3 + 24 c4 tau + 60 c5 tau^2 with
+    (c3, c4, c5) = b + M (a0, a1) (`quintic_coefficients`), and its squared integral is
+    (b + M x)^T G (b + M x), G the Gram matrix of (6, 24 tau, 60 tau^2) over [0, T]. The sum over
+    segments is a quadratic form in the knot accelerations with a tridiagonal Hessian; the free
+    ones solve it (Thomas algorithm; a fixed knot's row is the identity). Leaving the knot
+    velocities free as well changed the result by a few percent only: the positions decide."""
+    n = len(t)
+    lo = np.zeros(n)  # H[i, i - 1]
+    di = np.zeros(n)  # H[i, i]
+    up = np.zeros(n)  # H[i, i + 1]
+    g = np.zeros(n)
+    M = np.empty((3, 2))
+    G = np.empty((3, 3))
+    b = np.empty(3)
+    for k in range(n - 1):
+        T = t[k + 1] - t[k]
+        T2 = T * T
+        T3 = T2 * T
+        dp = p[k + 1] - p[k]
+        b[0] = (20.0 * dp - (8.0 * v[k + 1] + 12.0 * v[k]) * T) / (2.0 * T3)
+        b[1] = (-30.0 * dp + (14.0 * v[k + 1] + 16.0 * v[k]) * T) / (2.0 * T2 * T2)
+        b[2] = (12.0 * dp - 6.0 * (v[k + 1] + v[k]) * T) / (2.0 * T3 * T2)
+        M[0, 0], M[0, 1] = -1.5 / T, 0.5 / T
+        M[1, 0], M[1, 1] = 1.5 / T2, -1.0 / T2
+        M[2, 0], M[2, 1] = -0.5 / T3, 0.5 / T3
+        G[0, 0], G[0, 1], G[0, 2] = 36.0 * T, 72.0 * T2, 120.0 * T3
+        G[1, 1], G[1, 2], G[2, 2] = 192.0 * T3, 360.0 * T2 * T2, 720.0 * T3 * T2
+        G[1, 0], G[2, 0], G[2, 1] = G[0, 1], G[0, 2], G[1, 2]
+        for i in range(2):
+            for q in range(3):
+                mg = 0.0  # (M^T G)[i, q]
+                for r in range(3):
+                    mg += M[r, i] * G[r, q]
+                g[k + i] += mg * b[q]
+                for j in range(2):
+                    h = mg * M[q, j]
+                    if i == j:
+                        di[k + i] += h
+                    elif i == 0:
+                        up[k] += h
+                    else:
+                        lo[k + 1] += h
+    rhs = np.empty(n)
+    for i in range(n):
+        if fixed[i]:
+            lo[i] = 0.0
+            up[i] = 0.0
+            di[i] = 1.0
+            rhs[i] = a[i]
+        else:
+            rhs[i] = -g[i]
+    for i in range(1, n):  # forward elimination
+        w = lo[i] / di[i - 1]
+        di[i] -= w * up[i - 1]
+        rhs[i] -= w * rhs[i - 1]
+    out = np.empty(n)
+    out[n - 1] = rhs[n - 1] / di[n - 1]
+    for i in range(n - 2, -1, -1):
+        out[i] = (rhs[i] - up[i] * out[i + 1]) / di[i]
+    return out
 
 
 def _eval(c: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -200,6 +282,7 @@ def plan_trajectory(
     step_s: float = 0.1,
     lane_width_m: float = 3.2,
     lane_d_center_m: Mapping[int, float] | None = None,
+    min_jerk: bool = True,
 ) -> Trajectory:
     """Sampled trajectory through the behavior states, every step_s [s] from the first state's
     time to the last one's (the last state is always a sample).
@@ -207,18 +290,25 @@ def plan_trajectory(
     lane_offset per sample: with lane_d_center_m (lane offset -> d of its centre [m]) the lane
     among the behavior states' lanes whose centre is nearest to d; otherwise
     round(d / lane_width_m) clipped to the range of the behavior states' lanes.
+    min_jerk: the knot accelerations of minimal squared jerk (module docstring); False keeps
+    the behavior states' own accelerations (the quintics then reproduce constant-jerk edges).
     """
     if len(behavior) == 0:
         raise ValueError("plan_trajectory needs at least one behavior state")
     t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k = _boundary(frame, behavior)
+    if np.any(np.diff(t_k) <= 0.0):
+        raise ValueError(f"behavior state times must increase strictly, got {t_k.tolist()}")
+    if min_jerk and len(behavior) > 1:
+        # the first state's rates are the ego's (continuity) and a standing state's are 0
+        fixed = sd_k <= STANDING_RATE
+        fixed[0] = True
+        sdd_k = min_jerk_knot_accelerations(t_k, s_k, sd_k, sdd_k, fixed)
     off_k = np.array([b.lane_offset for b in behavior], dtype=int)
     if len(behavior) == 1:  # the one sample is the state itself
         t, s, sd, sdd, d, dd, ddd = (x.copy() for x in (t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k))
         if sd[0] < 0.0:  # standstill: never drive backwards
             sd[0] = sdd[0] = 0.0
     else:
-        if np.any(np.diff(t_k) <= 0.0):
-            raise ValueError(f"behavior state times must increase strictly, got {t_k.tolist()}")
         args = (t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k, float(step_s))
         if HAVE_NUMBA:
             t, s, sd, sdd, d, dd, ddd = _samples_compiled(*args)

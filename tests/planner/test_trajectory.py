@@ -47,7 +47,7 @@ def test_joints_are_continuous_on_a_curve():
     for i, a_t in enumerate([1.0, 2.0, 0.0, -1.0, -2.0, 0.0, 1.0]):
         s, v, a, _ = const_jerk_step(s, v, a, a_t, 1.0)
         b.append(_bs(i + 1.0, s, v, a, k=1 / R))
-    tr = plan_trajectory(f, b, step_s=0.01)
+    tr = plan_trajectory(f, b, step_s=0.01, min_jerk=False)
     t = tr.t_s
     # The trajectory passes through the states with their v and a.
     for x in b:
@@ -62,6 +62,96 @@ def test_joints_are_continuous_on_a_curve():
     assert np.abs(np.diff(tr.a_mps2)).max() < 0.05  # jerk bounded, no steps
     assert np.allclose(tr.d_m, 0.0, atol=1e-6)
     assert np.allclose(tr.kappa_1pm, 1.0 / R, rtol=0.02)
+
+
+def _dither_states(first: float) -> list[BehaviorState]:
+    """Behavior states of constant-jerk edges from a = -0.3 at 10 m/s: first target `first`,
+    then -1 / 0 so that both plans lose the same speed (the flip between cycles)."""
+    s, v, a = 0.0, 10.0, -0.3
+    b = [_bs(0.0, s, v, a)]
+    for i, a_t in enumerate([first, -1.0 - first, 0.0, 0.0, 0.0]):
+        s, v, a, _ = const_jerk_step(s, v, a, a_t, 1.0)
+        b.append(_bs(i + 1.0, s, v, a))
+    return b
+
+
+def _sq_jerk(tr) -> float:
+    j = np.diff(tr.a_mps2) / np.diff(tr.t_s)
+    return float(np.sum(j * j) * (tr.t_s[1] - tr.t_s[0]))
+
+
+def test_min_jerk_keeps_positions_speeds_and_the_first_acceleration():
+    f = _straight()
+    for first in (0.0, -1.0):
+        b = _dither_states(first)
+        tr = plan_trajectory(f, b, step_s=0.01)
+        plain = plan_trajectory(f, b, step_s=0.01, min_jerk=False)
+        for x in b:
+            i = int(round(x.t_s / 0.01))
+            assert tr.s_m[i] - tr.s_m[0] == pytest.approx(x.s_m, abs=1e-9)
+            assert tr.v_mps[i] == pytest.approx(x.v_mps, abs=1e-9)
+        assert tr.a_mps2[0] == pytest.approx(-0.3, abs=1e-12)
+        assert np.abs(np.diff(tr.a_mps2)).max() < 0.02  # C2: no steps of a
+        assert _sq_jerk(tr) < 0.9 * _sq_jerk(plain)  # 1.79 vs 2.09 and 1.30 vs 1.49
+    # the two orders of the same speed loss start more alike: a smaller jerk step when the plan flips
+    j0 = [(plan_trajectory(f, _dither_states(x), step_s=0.1).a_mps2[1] + 0.3) / 0.1 for x in (0.0, -1.0)]
+    jp = [
+        (plan_trajectory(f, _dither_states(x), step_s=0.1, min_jerk=False).a_mps2[1] + 0.3) / 0.1
+        for x in (0.0, -1.0)
+    ]
+    assert abs(jp[0] - jp[1]) > 0.9  # interpolating the targets: +0.3 vs -0.7 m/s^3
+    assert abs(j0[0] - j0[1]) < 0.8 * abs(jp[0] - jp[1])  # 0.19 vs -0.53 m/s^3
+
+
+def test_min_jerk_knot_accelerations_are_the_minimum():
+    """Against a numerical minimisation of the sampled squared jerk over the free knots."""
+    from scipy.optimize import minimize
+
+    rng = np.random.default_rng(3)
+    t = np.array([0.0, 1.0, 2.0, 3.0, 4.0, 4.6])
+    v = rng.uniform(4.0, 12.0, len(t))
+    p = np.concatenate(
+        ([0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t) + rng.normal(0, 0.3, len(t) - 1)))
+    )
+    a = rng.uniform(-1.0, 1.0, len(t))
+    fixed = np.array([True, False, False, True, False, False])
+    got = trajectory.min_jerk_knot_accelerations(t, p, v, a, fixed)
+    assert np.all(got[fixed] == a[fixed])
+
+    xg, wg = np.polynomial.legendre.leggauss(4)  # exact for the quartic jerk^2
+    tau, w = 0.5 * (xg + 1.0), 0.5 * wg
+
+    def cost(x):
+        aa = a.copy()
+        aa[~fixed] = x
+        c = trajectory.quintic_coefficients(p[:-1], v[:-1], aa[:-1], p[1:], v[1:], aa[1:], np.diff(t))
+        total = 0.0
+        for k, T in enumerate(np.diff(t)):
+            jk = trajectory._eval(np.repeat(c[k : k + 1], len(tau), axis=0), tau * T)[3]
+            total += T * float(np.sum(w * jk * jk))
+        return total
+
+    best = minimize(cost, a[~fixed], method="BFGS", options={"gtol": 1e-10})
+    assert got[~fixed] == pytest.approx(best.x, abs=1e-5)
+    assert cost(got[~fixed]) <= best.fun * (1.0 + 1e-9)
+
+
+def test_min_jerk_reproduces_constant_acceleration_and_keeps_a_stop_at_rest():
+    f = _straight()
+    b = [_bs(float(t), 5.0 + 8.0 * t + 0.25 * t * t, 8.0 + 0.5 * t, 0.5) for t in range(6)]
+    tr = plan_trajectory(f, b, step_s=0.1)
+    assert np.allclose(tr.a_mps2, 0.5, atol=1e-9)  # the only zero-jerk spline through them
+    # braking to rest at t = 2 and standing: the standing states keep a = 0, never backwards
+    s, v, a = 0.0, 4.0, -2.0
+    b = [_bs(0.0, s, v, a)]
+    for i in range(4):
+        if v > 0.0:
+            s, v, a = s + 0.5 * v, max(v - 2.0, 0.0), (-2.0 if v > 2.0 else 0.0)
+        b.append(_bs(i + 1.0, s, v, a))
+    tr = plan_trajectory(f, b, step_s=0.1)
+    rest = tr.t_s >= 2.0 - 1e-9
+    assert np.all(tr.v_mps >= 0.0) and np.all(np.diff(tr.s_m) >= -1e-12)
+    assert np.allclose(tr.v_mps[rest], 0.0, atol=1e-9) and np.allclose(tr.a_mps2[rest], 0.0, atol=1e-9)
 
 
 def test_lane_change_lateral_acceleration_within_bounds():
