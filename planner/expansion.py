@@ -17,7 +17,8 @@ Actions (planner/params.py has the numbers):
   earlier cycle) may return to the centre or go on to the neighbour band on that side.
 
 Selection (`ActionSelection`): proposed = IDM while following with the 0.5 m/s^2 exclusion of
-nearby a_i, velocity targets, lane changes only where MOBIL says change (safe and incentive);
+nearby a_i, velocity targets, lane changes only where MOBIL says change (safe and incentive, on
+the scene predicted PlannerParams.mobil_anticipation_s ahead);
 passive (Lenz 2016) = every applicable action, no exclusion, no MOBIL; baseline (Hubmann 2016 /
 Speidel 2019) = acceleration targets and lane changes only.
 
@@ -527,16 +528,20 @@ def _fmt(a: float) -> str:
 
 
 def _mobil_ok(node: Node, sc: Scene, target: int, direction: int) -> bool:
+    """MOBIL on the scene mobil_anticipation_s ahead (PlannerParams): the others at their nominal
+    predictions, the ego at constant speed (clamped to the last fine index)."""
     p = sc.params
-    j = node.k * sc.n_sub
+    j0 = node.k * sc.n_sub
+    j = min(j0 + _anticipation_steps(sc), len(sc.occ[node.lane]) - 1)
+    s = node.s + node.v * (j - j0) * sc.fine_dt_s
     L = sc.ego_length_m
-    lead_now, fol_now, _ = neighbors(sc.occ[node.lane][j], node.s, L)
-    lead_t, fol_t, over = neighbors(sc.occ[target][j], node.s, L)
+    lead_now, fol_now, _ = neighbors(sc.occ[node.lane][j], s, L)
+    lead_t, fol_t, over = neighbors(sc.occ[target][j], s, L)
     if over:
         return False
     dec = mobil_lane_change(
         node.v,
-        sc.vd_at(node.s),
+        sc.vd_at(s),
         lead_now,
         lead_t,
         fol_now,
@@ -547,6 +552,10 @@ def _mobil_ok(node: Node, sc: Scene, target: int, direction: int) -> bool:
         direction=direction,
     )
     return dec.change and dec.safe
+
+
+def _anticipation_steps(sc: Scene) -> int:
+    return int(round(sc.params.mobil_anticipation_s / sc.fine_dt_s))
 
 
 def expand(node: Node, sc: Scene, sel: ActionSelection) -> list[Node]:

@@ -75,7 +75,8 @@ P_GOAL, P_SGAIN = 51, 52
 P_HB_AHI, P_HB_ALO, P_HB_JHI = 53, 54, 55
 P_LC_CORR = 56
 P_AABS_OVER = 57
-N_P = 58
+P_MOB_AHEAD = 58  # mobil_anticipation_s in fine steps
+N_P = 59
 
 # ---- flags (I) ------------------------------------------------------------------------------
 I_NSTEPS, I_NSUB, I_LANE0, I_SINGLE, I_TERM, I_NB = 0, 1, 2, 3, 4, 5
@@ -236,6 +237,7 @@ def _pack_static(sc):
     P[P_TERM_DECEL], P[P_AUNC] = p.terminal_decel_mps2, p.accel_uncertainty_mps2
     P[P_LC_CORR] = p.lane_change_corridor_m
     P[P_AABS_OVER] = p.lateral.a_abs_over_start_mps2
+    P[P_MOB_AHEAD] = float(int(round(p.mobil_anticipation_s / sc.fine_dt_s)))
     P[P_DA] = p.max_accel_change_mps2
     i = p.idm
     P[P_IDM_AMAX], P[P_IDM_B], P[P_IDM_T], P[P_IDM_S0], P[P_IDM_DELTA], P[P_IDM_FLOOR] = (
@@ -536,7 +538,9 @@ def _neighbors(ptr, E, Ei, idx, s, length, out):
 
 @njit(cache=True)
 def _mobil_ok(P, I, ptr, E, Ei, n_fine, vd_arr, k, lane, s, v, target, direction, nb_buf):
-    j = k * I[I_NSUB]
+    j0 = k * I[I_NSUB]
+    j = min(j0 + int(P[P_MOB_AHEAD]), n_fine - 1)
+    s = s + v * (j - j0) * P[P_H]
     L = P[P_L]
     now = nb_buf[0]
     tgt = nb_buf[1]

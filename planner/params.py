@@ -96,6 +96,14 @@ class PlannerParams:
     # Models.
     idm: IDMParams = field(default_factory=IDMParams)
     mobil: MOBILParams = field(default_factory=MOBILParams)
+    # MOBIL judges a lane change on the scene predicted this far ahead (ego at constant speed, the
+    # others' nominal predictions), about when the ego enters the target lane: Pure Pursuit needs
+    # ~2 s to reach the lane boundary. Judged on the present scene, a change behind a vehicle
+    # passing in the target lane was vetoed until it had passed ("overlap"), and on a motorway the
+    # ego then started its overtaking so late that it met the slow leader mid-change with no
+    # plan left (a10kw_lanechange_3/4: emergency braking between two lanes). The search's collision
+    # checks of every lane-change edge still decide whether the change is safe [s]
+    mobil_anticipation_s: float = 1.0
     pure_pursuit: PurePursuitParams = field(default_factory=PurePursuitParams)
     lateral: LateralLimits = field(default_factory=LateralLimits)
     velocity: VelocityLimits = field(default_factory=VelocityLimits)

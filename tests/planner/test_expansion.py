@@ -1,5 +1,7 @@
 """Node expansion: the paper's action rules per variant, and that no generated state collides."""
 
+import dataclasses
+
 import pytest
 
 from planner.expansion import BASELINE, PASSIVE, PROPOSED, expand, make_root
@@ -95,6 +97,19 @@ def test_lane_changes_only_where_a_lane_exists_and_mobil_agrees():
     assert [c for c in expand(make_root(sc), sc, PASSIVE) if c.lc]
     # a car alongside in the left lane: unsafe for MOBIL
     sc = scene(observation(two, ego_v_mps=12, agents=[slow, vehicle(two, "F", -2, 1, v_mps=14)]))
+    assert not [c for c in expand(make_root(sc), sc, PROPOSED) if c.lc]
+
+
+def test_mobil_judges_the_change_when_the_ego_would_enter_the_target_lane():
+    """A car passing in the target lane is alongside now but ahead 1 s later (mobil_anticipation_s):
+    the change is expanded behind it. Judged on the present scene it was vetoed until the car had
+    passed, and on a motorway the ego then met its slow leader mid-change (a10kw_lanechange_3)."""
+    two = straight_road(lanes_left=1)
+    agents = [vehicle(two, "L", 30, v_mps=8), vehicle(two, "F", -2, 1, v_mps=22)]
+    sc = scene(observation(two, ego_v_mps=12, agents=agents))
+    assert [c for c in expand(make_root(sc), sc, PROPOSED) if c.action.startswith("lc_left")]
+    now = dataclasses.replace(P, mobil_anticipation_s=0.0)
+    sc = scene(observation(two, ego_v_mps=12, agents=agents), now)
     assert not [c for c in expand(make_root(sc), sc, PROPOSED) if c.lc]
 
 
