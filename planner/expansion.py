@@ -446,6 +446,16 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     seg_o = sc.band_at(node.lane, node.s) or seg_t
     d_o, d_t = seg_o[2], seg_t[2]
     thr = 0.5 * sc.ego_width_m + p.lat_margin_m + 1.0  # ego overlaps a band's vehicles (~0.9 m half width)
+    # Settling on the centre of the band it is in (an off-centre root and its continuation), the
+    # ego may still overlap the neighbour band on the side of d, the one it came from: checked
+    # as an origin band. Without it the car being overtaken was not checked once the reference
+    # lane had switched to the target lane mid-change (a box collision, a10kw_lanechange_3 x1.5).
+    lists_s = None
+    if same:
+        side = node.lane + (1 if node.d > d_o else -1)
+        seg_s = sc.band_at(side, node.s) if side in sc.bands else None
+        if seg_s is not None:
+            lists_s, d_s = sc.occ[side], seg_s[2]
     ratio = max(1, int(round(sc.fine_dt_s / p.pure_pursuit.step_s)))
     idx = list(range(ratio - 1, len(ro.t_samples), ratio))
     if idx[-1] != len(ro.t_samples) - 1:
@@ -473,6 +483,9 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
         e1 = _check(lists_o[j], s, lo, hi, True) if in_o and lists_o[j] else None
         if e1 is _COLLIDE:
             return None
+        if lists_s is not None and abs(d - d_s) < thr and lists_s[j]:
+            if _check(lists_s[j], s, lo, hi, True) is _COLLIDE:
+                return None
         e2 = _check(lists_t[j], s, lo, hi, False) if in_t and lists_t[j] else None
         if e2 is _COLLIDE:
             return None

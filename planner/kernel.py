@@ -886,7 +886,7 @@ def _simulate_lateral(P, fseg, fls, fend, fks, fkh, fcs, fcv,
 
 @njit(cache=True)
 def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
-              fseg, fls, fend, fks, fkh, fcs, fcv,
+              fseg, fls, fend, fks, fkh, fcs, fcv, left, right,
               k, lane, st, g0, a_t, target, started, ro, end, out_state, out_terms):
     """expansion._lc_child; returns (g or -1.0, done)."""
     qt = _band_at(seg_ptr, segs, target, st[0])
@@ -904,6 +904,17 @@ def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
     d_o = segs[qo, 2] if qo >= 0 else segs[qt, 2]
     d_t = segs[qt, 2]
     thr = 0.5 * P[P_W] + P[P_LAT_MARGIN] + 1.0
+    # the neighbour band on the side of d while settling on the own band's centre
+    sb = -1
+    d_s = 0.0
+    if same:
+        sb = left[lane] if st[1] > d_o else right[lane]
+        if sb >= 0:
+            qs = _band_at(seg_ptr, segs, sb, st[0])
+            if qs >= 0:
+                d_s = segs[qs, 2]
+            else:
+                sb = -1
     ratio = max(1, int(np.rint(P[P_H] / P[P_PP_STEP])))
     nsub = I[I_NSUB]
     j = k * nsub
@@ -934,6 +945,10 @@ def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
             e1 = _check(ptr, E, Ei, io, s, lo, hi, True)
         if e1 == _COLLIDE:
             return -1.0, False
+        if sb >= 0 and abs(d - d_s) < thr:
+            isd = sb * n_fine + j
+            if ptr[isd + 1] > ptr[isd] and _check(ptr, E, Ei, isd, s, lo, hi, True) == _COLLIDE:
+                return -1.0, False
         e2 = _NONE
         it = target * n_fine + j
         if in_t and ptr[it + 1] > ptr[it]:
@@ -1305,7 +1320,7 @@ def _h_all(P, I, ptr, E, Ei, bptr, B, n_fine, vd_arr, suf_min, suf_max, vd_mn, v
 
 @njit(cache=True)
 def _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
-                 fseg, fls, fend, fks, fkh, fcs, fcv, targets, da, a_sel,
+                 fseg, fls, fend, fks, fkh, fcs, fcv, left, right, targets, da, a_sel,
                  k, lane, st, g0, tgt, started, kind, ro, end, cst, cterm, cg, cint, nc):
     """The Pure-Pursuit children towards band tgt, one per acceleration target within the 1.9
     rule of a_sel (expansion._selection_accel), appended to the child buffers from index nc;
@@ -1315,7 +1330,7 @@ def _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
         if abs(a_i - a_sel) > da:
             continue
         gc, done = _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
-                             fseg, fls, fend, fks, fkh, fcs, fcv,
+                             fseg, fls, fend, fks, fkh, fcs, fcv, left, right,
                              k, lane, st, g0, a_i, tgt, started, ro, end, cst[nc], cterm[nc])
         if gc >= 0.0:
             cg[nc] = gc
@@ -1479,7 +1494,7 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
             for li in range(n_lat):
                 tgt = lat0 if li == 0 else lat1
                 nc = _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
-                                  fseg, fls, fend, fks, fkh, fcs, fcv, targets, da, a_sel,
+                                  fseg, fls, fend, fks, fkh, fcs, fcv, left, right, targets, da, a_sel,
                                   kq, lane, st, g0, tgt, False, A_LC, ro, end, cst, cterm, cg, cint, nc)
         else:
             j = kq * nsub
@@ -1543,7 +1558,7 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
                         continue
                     kind = A_LCL if r == 0 else A_LCR
                     nc = _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
-                                      fseg, fls, fend, fks, fkh, fcs, fcv, targets, da, a_sel,
+                                      fseg, fls, fend, fks, fkh, fcs, fcv, left, right, targets, da, a_sel,
                                       kq, lane, st, g0, tgt, True, kind, ro, end, cst, cterm, cg, cint, nc)
         # ---- children into the open list (search.astar) ----
         for c in range(nc):

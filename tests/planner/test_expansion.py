@@ -113,6 +113,26 @@ def test_mobil_judges_the_change_when_the_ego_would_enter_the_target_lane():
     assert not [c for c in expand(make_root(sc), sc, PROPOSED) if c.lc]
 
 
+def test_settling_on_the_own_centre_checks_the_band_the_ego_came_from():
+    """An off-centre root (a lane change the reference lane has already switched to: lane 0 is
+    the target, the ego 1.4 m right of its centre) still overlaps the band on the side of d: a
+    car alongside there blocks the continuation; without that band's check it was ignored."""
+    road = straight_road(lanes_right=1, lane_width_m=3.2)
+    base = observation(road, ego_v_mps=15, desired_speed_mps=15)
+    x, y = road.frame.to_cartesian(road.s(0.0), -1.4)
+    obs = dataclasses.replace(base, ego=dataclasses.replace(base.ego, x_m=x, y_m=y))
+    free = scene(obs)
+    root = make_root(free)
+    assert root.lc and root.lane == 0
+    assert [c for c in expand(root, free, PROPOSED) if c.target == 0]
+    car = vehicle(road, "R", 2.0, -1, v_mps=15)  # alongside in the band the ego came from
+    sc = scene(dataclasses.replace(obs, agents=(car,)))
+    kids = expand(make_root(sc), sc, PROPOSED)
+    assert not [c for c in kids if c.target == 0]
+    for sel in (BASELINE, PASSIVE):
+        assert not [c for c in expand(make_root(sc), sc, sel) if c.target == 0]
+
+
 def _assert_clear(sc, node):
     j = node.k * sc.n_sub
     L = sc.ego_length_m
