@@ -25,6 +25,12 @@ import sumo as _sumo_pkg
 import traci.constants as tc
 
 EGO_ID = "ego"
+# A vehicle SUMO could not insert within this long after its depart time is dropped: one
+# blocked at its depart position was otherwise inserted there seconds later, wherever the ego
+# then was. SUMO places it against the lane's vehicles only, and a planner-driven ego mid-lane-
+# change counts on one lane: a background car of the initial population appeared beside the
+# ego, overlapping its body (a10kw_lanechange_3 x1.5 seed 1, 6 s after its depart) [s]
+MAX_DEPART_DELAY_S = 3.0
 EGO_TYPE_ID = "gbmp_ego"
 EGO_ROUTE_ID = "gbmp_ego_route"
 EGO_LENGTH_M = 5.0
@@ -99,6 +105,8 @@ class SumoConfig:
             "0",
             "--time-to-teleport",
             "-1",
+            "--max-depart-delay",
+            f"{MAX_DEPART_DELAY_S:g}",
             "--no-step-log",
             "true",
             "--no-warnings",
@@ -385,7 +393,7 @@ class SumoSim:
         *,
         controlled: bool,
         desired_speed_mps: float,
-        max_wait_s: float = 5.0,
+        max_wait_s: float = MAX_DEPART_DELAY_S,
     ) -> VehicleState:
         """Insert the ego ("ego", 5 m x 1.8 m) and step until SUMO has placed it.
 

@@ -12,6 +12,7 @@ from runner.loop import GEOMETRIC_MARGIN_M, geometric_hits
 from runner.observe import lane_graph
 from runner.sumo import (
     EGO_ID,
+    MAX_DEPART_DELAY_S,
     SumoConfig,
     SumoFatalError,
     SumoRecoverableError,
@@ -200,3 +201,29 @@ def test_link_and_leader_getters(cross_net: Path) -> None:
         e, ld = sim.vehicle(EGO_ID), sim.vehicle("lead")
         assert lead.gap_m == pytest.approx(ld.lane_pos_m - ld.length_m - e.lane_pos_m, abs=0.1)
         assert sim.next_tls(EGO_ID) == []
+
+
+def test_a_vehicle_blocked_at_its_depart_position_is_dropped_not_inserted_later(
+    cross_net: Path, tmp_path: Path
+) -> None:
+    """MAX_DEPART_DELAY_S: a background car that cannot enter at its depart time is dropped. SUMO
+    used to insert it there whenever the spot cleared, seconds later, beside a planner-driven
+    ego whose body SUMO's lane bookkeeping did not see (a10kw_lanechange_3 x1.5 seed 1)."""
+    routes = write_obstacle_routes(tmp_path / "obstacle.rou.xml", ("WC", "CE"), 0, 150.0)
+    blocked = tmp_path / "blocked.rou.xml"
+    blocked.write_text(
+        "<routes>\n"
+        '  <route id="b_r" edges="WC CE"/>\n'
+        '  <vehicle id="blocked" route="b_r" depart="1" departLane="0" departPos="146" departSpeed="0"/>\n'
+        "</routes>\n"
+    )
+    with SumoSim(SumoConfig(cross_net, (routes, blocked), seed=1)) as sim:
+        seen_pending = seen = False
+        while sim.time_s() < MAX_DEPART_DELAY_S + 3.0:
+            sim.step()
+            seen = seen or sim.has_vehicle("blocked")
+            if 1.5 <= sim.time_s() <= MAX_DEPART_DELAY_S:
+                seen_pending = seen_pending or "blocked" in sim._api.simulation.getPendingVehicles()
+        assert sim.has_vehicle("obstacle")
+        assert seen_pending  # it did wait for its place ...
+        assert not seen and "blocked" not in sim._api.simulation.getPendingVehicles()  # ... then was dropped
