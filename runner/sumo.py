@@ -29,8 +29,9 @@ EGO_ID = "ego"
 # blocked at its depart position was otherwise inserted there seconds later, wherever the ego
 # then was. SUMO places it against the lane's vehicles only, and a planner-driven ego mid-lane-
 # change counts on one lane: a background car of the initial population appeared beside the
-# ego, overlapping its body (a10kw_lanechange_3 x1.5 seed 1, 6 s after its depart) [s]
-MAX_DEPART_DELAY_S = 3.0
+# ego, overlapping its body (a10kw_lanechange_3 x1.5 seed 1, 6 s after its depart). The ego
+# waits as long (SumoSim.add_ego): 3 s left a10kw_lanechange_2 x1.5 seed 2 without its ego [s]
+MAX_DEPART_DELAY_S = 5.0
 EGO_TYPE_ID = "gbmp_ego"
 EGO_ROUTE_ID = "gbmp_ego_route"
 EGO_LENGTH_M = 5.0
