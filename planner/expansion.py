@@ -545,7 +545,7 @@ def _mobil_ok(node: Node, sc: Scene, target: int, direction: int) -> bool:
     predictions, the ego at constant speed (clamped to the last fine index)."""
     p = sc.params
     j0 = node.k * sc.n_sub
-    j = min(j0 + _anticipation_steps(sc), len(sc.occ[node.lane]) - 1)
+    j = min(j0 + mobil_anticipation_steps(sc), len(sc.occ[node.lane]) - 1)
     s = node.s + node.v * (j - j0) * sc.fine_dt_s
     L = sc.ego_length_m
     lead_now, fol_now, _ = neighbors(sc.occ[node.lane][j], s, L)
@@ -567,7 +567,8 @@ def _mobil_ok(node: Node, sc: Scene, target: int, direction: int) -> bool:
     return dec.change and dec.safe
 
 
-def _anticipation_steps(sc: Scene) -> int:
+def mobil_anticipation_steps(sc: Scene) -> int:
+    """PlannerParams.mobil_anticipation_s in fine steps (both engines use this count)."""
     return int(round(sc.params.mobil_anticipation_s / sc.fine_dt_s))
 
 

@@ -146,6 +146,7 @@ def pack_scene(sc, sel, use_h_all: bool):
 
 def _pack_static(sc):
     from planner.heuristics import make_bounds
+    from planner.expansion import mobil_anticipation_steps
 
     p = sc.params
     offs = list(sc.bands)
@@ -237,7 +238,7 @@ def _pack_static(sc):
     P[P_TERM_DECEL], P[P_AUNC] = p.terminal_decel_mps2, p.accel_uncertainty_mps2
     P[P_LC_CORR] = p.lane_change_corridor_m
     P[P_AABS_OVER] = p.lateral.a_abs_over_start_mps2
-    P[P_MOB_AHEAD] = float(int(round(p.mobil_anticipation_s / sc.fine_dt_s)))
+    P[P_MOB_AHEAD] = float(mobil_anticipation_steps(sc))
     P[P_DA] = p.max_accel_change_mps2
     i = p.idm
     P[P_IDM_AMAX], P[P_IDM_B], P[P_IDM_T], P[P_IDM_S0], P[P_IDM_DELTA], P[P_IDM_FLOOR] = (

@@ -299,7 +299,7 @@ def plan_trajectory(
     if np.any(np.diff(t_k) <= 0.0):
         raise ValueError(f"behavior state times must increase strictly, got {t_k.tolist()}")
     if min_jerk and len(behavior) > 1:
-        # the first state's rates are the ego's (continuity) and a standing state's are 0
+        # the first state's acceleration is the ego's (continuity), a standing state's is 0
         fixed = sd_k <= STANDING_RATE
         fixed[0] = True
         sdd_k = min_jerk_knot_accelerations(t_k, s_k, sd_k, sdd_k, fixed)
