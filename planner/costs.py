@@ -8,7 +8,9 @@ belongs to the previous edge), and the edge cost is
              + dt * w_c j_c(t_{k+1}) + w_lc j_lc
 
 (courtesy is evaluated at the edge's end node; the lane-change term once per started change).
-Every term is >= 0, so the cost-to-go is >= 0 and h_0 = 0 is admissible.
+The root's edges also pay w_consistency j_cons (`consistency_cost`), booked in the jerk term.
+Every term is >= 0, so the cost-to-go is >= 0 and h_0 = 0 is admissible; j_cons belongs to the
+root's edges only, so no node's cost-to-go contains it and every heuristic stays admissible.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from planner.types import CostTerms
 
 __all__ = [
     "acceleration_cost",
+    "consistency_cost",
     "courtesy_cost",
     "edge_terms",
     "following_cost",
@@ -89,6 +92,23 @@ def jerk_cost(jerk_mps3: float) -> float:
     squared finite-difference jerk over the fine samples, which is >= ((a_{k+1} - a_k) / dt)^2
     (Jensen), the bound the heuristic uses."""
     return jerk_mps3 * jerk_mps3
+
+
+def consistency_cost(a_end_mps2: float, a_previous_mps2: float | None) -> float:
+    """j_cons = (a_1 - a_prev)^2  [(m/s^2)^2] for an edge from the root: a_1 its end
+    acceleration, a_prev the previous cycle's planned acceleration at the same time (None: no
+    previous plan, 0).
+
+    Why: the ego executes only the first 0.1 s of each plan, moving towards the new first edge's
+    end acceleration. Where several first edges cost nearly the same, the optimum flips between
+    them from one cycle to the next, and each flip is a jerk the cost function never saw
+    (results/experiments/README.md, session 6). This term prices a change of plan like the
+    jerk it causes; a plan that was right stays the cheaper one. Safety is untouched: it is a
+    cost, never a constraint."""
+    if a_previous_mps2 is None:
+        return 0.0
+    x = a_end_mps2 - a_previous_mps2
+    return x * x
 
 
 def lane_change_cost(started: bool) -> float:

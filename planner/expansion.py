@@ -39,6 +39,7 @@ import math
 from dataclasses import dataclass
 
 from planner.costs import (
+    consistency_cost,
     courtesy_cost,
     edge_terms,
     follower_deceleration,
@@ -573,7 +574,21 @@ def mobil_anticipation_steps(sc: Scene) -> int:
 
 
 def expand(node: Node, sc: Scene, sel: ActionSelection) -> list[Node]:
-    """Children of `node` under the variant's action selection (module docstring)."""
+    """Children of `node` under the variant's action selection (module docstring). The root's
+    children also pay the consistency cost against the previous plan (costs.consistency_cost),
+    booked in their jerk term."""
+    out = _expand(node, sc, sel)
+    w = sc.params.weights.w_consistency
+    if node.k == 0 and sc.a_previous_mps2 is not None and w > 0.0:
+        for c in out:
+            x = w * consistency_cost(c.a, sc.a_previous_mps2)
+            c.g += x
+            t = c.terms
+            c.terms = (t[0], t[1], t[2], t[3], t[4] + x, t[5])
+    return out
+
+
+def _expand(node: Node, sc: Scene, sel: ActionSelection) -> list[Node]:
     p = sc.params
     out: list[Node] = []
     da = p.max_accel_change_mps2 + 1e-9

@@ -76,7 +76,8 @@ P_HB_AHI, P_HB_ALO, P_HB_JHI = 53, 54, 55
 P_LC_CORR = 56
 P_AABS_OVER = 57
 P_MOB_AHEAD = 58  # mobil_anticipation_s in fine steps
-N_P = 59
+P_WCONS, P_APREV = 59, 60  # w_consistency (0: off or no previous plan), a_previous_mps2
+N_P = 61
 
 # ---- flags (I) ------------------------------------------------------------------------------
 I_NSTEPS, I_NSUB, I_LANE0, I_SINGLE, I_TERM, I_NB = 0, 1, 2, 3, 4, 5
@@ -239,6 +240,8 @@ def _pack_static(sc):
     P[P_LC_CORR] = p.lane_change_corridor_m
     P[P_AABS_OVER] = p.lateral.a_abs_over_start_mps2
     P[P_MOB_AHEAD] = float(mobil_anticipation_steps(sc))
+    if sc.a_previous_mps2 is not None:
+        P[P_WCONS], P[P_APREV] = p.weights.w_consistency, sc.a_previous_mps2
     P[P_DA] = p.max_accel_change_mps2
     i = p.idm
     P[P_IDM_AMAX], P[P_IDM_B], P[P_IDM_T], P[P_IDM_S0], P[P_IDM_DELTA], P[P_IDM_FLOOR] = (
@@ -1562,6 +1565,12 @@ def _search(P, I, root_state, root_ints, deadline, max_exp,
                                       fseg, fls, fend, fks, fkh, fcs, fcv, left, right, targets, da, a_sel,
                                       kq, lane, st, g0, tgt, True, kind, ro, end, cst, cterm, cg, cint, nc)
         # ---- children into the open list (search.astar) ----
+        if kq == 0 and P[P_WCONS] > 0.0:  # the root's children: costs.consistency_cost
+            for c in range(nc):
+                x = _snap(cst[c, 5]) - P[P_APREV]  # the snapped state, as expansion.Node
+                x = P[P_WCONS] * (x * x)
+                cg[c] += x
+                cterm[c, 4] += x
         for c in range(nc):
             generated += 1
             gc = cg[c]

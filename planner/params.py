@@ -26,6 +26,10 @@ class CostWeights:
     noted there: j_f [-] in [0, 1], j_c [(m/s^2)^2], j_v [(m/s)^2], j_a [(m/s^2)^2],
     j_jerk [(m/s^3)^2], j_lc [-] (1 per started lane change). Each edge lasts dt, so the
     weights are "per second of driving".
+
+    w_consistency weighs the replanning jerk of the first edge (costs.consistency_cost): the
+    change of its end acceleration against the previous cycle's plan at the same time. It is
+    booked in the jerk term (CostTerms has the paper's six terms); 0 switches it off.
     """
 
     w_f: float = 4.0
@@ -34,6 +38,7 @@ class CostWeights:
     w_a: float = 0.5
     w_jerk: float = 0.5
     w_lc: float = 3.0
+    w_consistency: float = 3.0
 
 
 @dataclass(frozen=True)

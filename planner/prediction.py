@@ -62,7 +62,7 @@ import numpy as np
 from planner import scene_kernel as _sk
 from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.params import PlannerParams
-from planner.types import Agent, LaneBand, Observation
+from planner.types import Agent, LaneBand, Observation, Trajectory
 
 __all__ = [
     "VEHICLE", "STATIC", "CONFLICT", "Entry", "Occupancy", "Scene", "build_scene", "predict_along_path",
@@ -298,6 +298,8 @@ class Scene:
     agent_ids: list[str]
     v_lat_min_mps: float = 0.0  # below this speed v^2 |kappa| <= lat_accel_max everywhere on the grid
     vd_const: float | None = None  # the desired speed where it is the same everywhere on the grid
+    # the previous cycle's planned acceleration at t = dt (costs.consistency_cost); None: none
+    a_previous_mps2: float | None = None
     terminal_check: bool = True  # nodes must be able to stop behind their leader (expansion.make_root)
     s_gain: float = (
         1.25  # bound of ds / (distance driven): 1 / (1 - kappa_max d_max) (Pure Pursuit in Frenet)
@@ -498,10 +500,23 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         s_gain=_s_gain(kap, frame, bands),
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
+        a_previous_mps2=previous_acceleration(obs.previous, p.dt_s),
     )
     # the grids as arrays too (the same values as the lists), for the kernel's packing
     sc._grid_arrays = (vd, kap, suf_min, suf_max)
     return sc
+
+
+def previous_acceleration(previous: Trajectory | None, t_s: float) -> float | None:
+    """The previous plan's acceleration at t_s (relative to this observation; Observation.previous
+    is timed like every Trajectory), or None without a previous plan or if it does not cover t_s."""
+    if previous is None or len(previous) < 2:
+        return None
+    t = np.asarray(previous.t_s, dtype=float)
+    if not t[0] - 1e-9 <= t_s <= t[-1] + 1e-9:
+        return None
+    a = float(np.interp(t_s, t, np.asarray(previous.a_mps2, dtype=float)))
+    return a if math.isfinite(a) else None
 
 
 def _offset_curvature(frame: FrenetFrame, s: float, d: float) -> float:

@@ -129,7 +129,9 @@ class Observation:
     goal_s_m: float | None = None
     stop_lines: tuple[StopLine, ...] = ()
     junctions: tuple[JunctionInfo, ...] = ()
-    # The planned trajectory of the previous cycle, to keep consistency (optional).
+    # The planned trajectory of the previous cycle (optional), timed like every Trajectory from
+    # this observation: t = 0 is now, its start lies in the past. The planner prices a change of
+    # its first step against it (costs.consistency_cost).
     previous: Trajectory | None = None
 
 

@@ -388,7 +388,9 @@ def run_scenario(
                 plan_fig: dict[str, Any] = {}
                 if planner is not None:
                     if traj is None or now - t_plan >= planning_period_s - 1e-6:
-                        obs = observer.observe(sim, ego_accel_mps2=a_cmd, previous=traj)
+                        # the previous plan, timed from this observation like every Trajectory
+                        prev = None if traj is None else replace(traj, t_s=traj.t_s - (now - t_plan))
+                        obs = observer.observe(sim, ego_accel_mps2=a_cmd, previous=prev)
                         t0 = time.perf_counter()
                         try:
                             res = planner.plan(obs)

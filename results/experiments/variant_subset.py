@@ -9,7 +9,8 @@ CONFIG: proposed | baseline (as in the batch, closed-loop expansion budget), noi
 without IDM edges), noexcl (proposed without the IDM exclusion), novt (without velocity
 targets), nomobil (without MOBIL gating); any name starting with "proposed" is proposed.
 Parameter overrides from the environment: EXP_VEL_J (velocity-target jerk limit),
-EXP_FOLLOW_RANGE (follow_range_m), EXP_IDM_AMAX (IDM a_max). Rows go to OUT_DIR/rows.jsonl
+EXP_FOLLOW_RANGE (follow_range_m), EXP_IDM_AMAX (IDM a_max), EXP_WCONS (session 7:
+weights.w_consistency). Rows go to OUT_DIR/rows.jsonl
 (appended, resumable), traces to OUT_DIR/steps/<scenario>__1__<CONFIG>.csv; at the end it prints
 per configuration: runs, goals, collision runs, squared jerk (sample-weighted, without
 ingolstadt_lanechange_1, whose start is infeasible) and fallback cycles. Two worker processes.
@@ -41,6 +42,8 @@ def _params():
         p = replace(p, velocity=replace(p.velocity, j_max_mps3=float(os.environ["EXP_VEL_J"])))
     if os.environ.get("EXP_FOLLOW_RANGE"):
         p = replace(p, follow_range_m=float(os.environ["EXP_FOLLOW_RANGE"]))
+    if os.environ.get("EXP_WCONS"):
+        p = replace(p, weights=replace(p.weights, w_consistency=float(os.environ["EXP_WCONS"])))
     if os.environ.get("EXP_IDM_AMAX"):
         p = replace(p, idm=replace(p.idm, a_max_mps2=float(os.environ["EXP_IDM_AMAX"])))
     return p

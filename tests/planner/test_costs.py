@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 from planner.costs import (
     acceleration_cost,
+    consistency_cost,
     courtesy_cost,
     edge_terms,
     follower_deceleration,
@@ -44,6 +45,8 @@ def test_simple_terms():
     assert lane_change_cost(True) == 1.0 and lane_change_cost(False) == 0.0
     assert courtesy_cost(0.0, -2.0) == 4.0
     assert courtesy_cost(-1.0, 0.5) == 0.0
+    assert consistency_cost(0.5, -1.0) == 2.25
+    assert consistency_cost(0.5, None) == 0.0  # no previous plan
 
 
 def test_courtesy_cut_in_close_costs_far_does_not():

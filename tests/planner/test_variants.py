@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from planner.params import PlannerParams
-from planner.types import Agent, Polyline
+from planner.types import Agent, Polyline, Trajectory
 from planner.variants import VARIANTS, make_planner
 from tests.planner.obs_factory import (
     crossing_vehicle,
@@ -136,6 +136,39 @@ def test_h_all_same_cost_as_h0():
     b = make_planner("proposed-h0", P).plan(obs)
     assert a.cost == pytest.approx(b.cost, rel=1e-9)
     assert a.nodes_expanded <= 0.6 * b.nodes_expanded
+
+
+def _previous_plan(a_mps2: float) -> Trajectory:
+    """A previous cycle's plan at a constant acceleration (only its t and a are read)."""
+    t = np.arange(0.0, 10.05, 0.1)
+    z = np.zeros_like(t)
+    return Trajectory(t, z, z, z, z, np.full_like(t, a_mps2), z, z, z, np.zeros(len(t), dtype=int))
+
+
+@pytest.mark.parametrize("engine", ["kernel", "python"])
+@pytest.mark.parametrize("variant", ["proposed", "baseline"])
+def test_a_previous_plan_keeps_its_first_step_when_changing_it_costs_more(variant, engine, monkeypatch):
+    """Free road, 2 m/s below the desired speed: alone, the optimum starts with a = +1. After a
+    cycle that planned -1 m/s^2 for t = 1 s, starting with +1 would change the plan by 2 m/s^2
+    (w_consistency * 4); starting with 0 and accelerating a second later is cheaper now. A
+    previous plan that agrees with the optimum costs nothing, and h_all keeps the optimum."""
+    monkeypatch.setenv("GBMP_ENGINE", engine)
+    road = straight_road()
+    obs = observation(road, ego_v_mps=10.0, desired_speed_mps=12.0)
+    alone = make_planner(variant, P).plan(obs)
+    assert [b.action for b in alone.behavior[1:3]] == ["a=+1", "a=+1"]
+    agrees = make_planner(variant, P).plan(dataclasses.replace(obs, previous=_previous_plan(1.0)))
+    assert agrees.cost == pytest.approx(alone.cost, rel=1e-12)
+    braked = make_planner(variant, P).plan(dataclasses.replace(obs, previous=_previous_plan(-1.0)))
+    assert braked.behavior[1].action == "a=+0"
+    assert braked.behavior[2].action == "a=+1"
+    w = P.weights.w_consistency
+    assert braked.cost == pytest.approx(braked.cost_terms.total, rel=1e-12)
+    assert braked.cost_terms.jerk >= w * 1.0 - 1e-9  # (0 - (-1))^2 booked in the jerk term
+    assert alone.cost < braked.cost < alone.cost + w * 4.0
+    if variant == "proposed":
+        h0 = make_planner("proposed-h0", P).plan(dataclasses.replace(obs, previous=_previous_plan(-1.0)))
+        assert h0.cost == pytest.approx(braked.cost, rel=1e-9)
 
 
 def test_never_raises_deadline_and_broken_input_give_fallbacks():
