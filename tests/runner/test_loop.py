@@ -338,6 +338,34 @@ class _CostlyFollower(PathFollower):
         return dataclasses.replace(res, cost=terms.total, cost_terms=terms)
 
 
+class _PreviousRecorder(PathFollower):
+    """A PathFollower that keeps (time, Observation.previous, its own trajectory) of each cycle."""
+
+    def __init__(self, speed_mps: float) -> None:
+        super().__init__(speed_mps=speed_mps)
+        self.seen: list = []
+
+    def plan(self, obs):  # noqa: ANN001, ANN201 - test double of planner.types.Planner
+        res = super().plan(obs)
+        self.seen.append((obs.time_s, obs.previous, res.trajectory))
+        return res
+
+
+def test_the_previous_plan_is_passed_timed_from_the_new_observation(cross_net: Path, tmp_path: Path) -> None:
+    """Observation.previous is the last cycle's trajectory with t = 0 at the new observation
+    (the planner's consistency cost reads its acceleration at t = dt); before, it kept the old
+    cycle's times, one planning period off."""
+    sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=20.0, speed=10.0, duration=3.0)
+    rec = _PreviousRecorder(speed_mps=10.0)
+    out = run_scenario(sc, "follower", 1, tmp_path, planning_period_s=0.5, planner=rec)
+    assert out.status == "ok", out.reason
+    assert len(rec.seen) >= 5 and rec.seen[0][1] is None
+    for (t0, _, traj0), (t1, prev, _) in zip(rec.seen, rec.seen[1:]):
+        assert t1 - t0 == pytest.approx(0.5)
+        assert prev.t_s == pytest.approx(traj0.t_s - 0.5)
+        assert np.array_equal(prev.x_m, traj0.x_m) and np.array_equal(prev.a_mps2, traj0.a_mps2)
+
+
 def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_path: Path) -> None:
     routes = write_obstacle_routes(tmp_path / "obst.rou.xml", ("WC", "CE"), 1, 60.0)  # parked, other lane
     sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=20.0, speed=10.0, duration=5.0, routes=routes)
