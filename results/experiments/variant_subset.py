@@ -10,8 +10,8 @@ without IDM edges), noexcl (proposed without the IDM exclusion), novt (without v
 targets), nomobil (without MOBIL gating); any name starting with "proposed" is proposed.
 Parameter overrides from the environment: EXP_VEL_J (velocity-target jerk limit),
 EXP_FOLLOW_RANGE (follow_range_m), EXP_IDM_AMAX (IDM a_max), EXP_WCONS (session 7:
-weights.w_consistency). Rows go to OUT_DIR/rows.jsonl
-(appended, resumable), traces to OUT_DIR/steps/<scenario>__1__<CONFIG>.csv; at the end it prints
+weights.w_consistency). Rows go to OUT_DIR/rows.jsonl (appended, resumable), traces to
+OUT_DIR/steps/<scenario>__1__<CONFIG>.csv; at the end it prints
 per configuration: runs, goals, collision runs, squared jerk (sample-weighted, without
 ingolstadt_lanechange_1, whose start is infeasible) and fallback cycles. Two worker processes.
 """
