@@ -50,6 +50,27 @@ except ImportError:  # pragma: no cover - exercised only without numba
         return lambda f: f
 
 
+def _leaf(f):
+    """njit for the search's helpers, without numba's reference counting (its `_nrt=False`).
+
+    A compiled function increfs and decrefs every array argument it binds, with atomic
+    instructions; numba's refcount pruning removes few of those pairs in functions with early
+    returns, so the search spent ~16 % of its time in NRT_incref / NRT_decref (perf, session 8)
+    and h_all ~30 % of its own. The helpers only read and write arrays their caller owns and
+    allocate nothing, so they need no counts; only `_search` and `_grow`, which allocate, keep
+    them. Without the option (a numba that drops it) this is plain njit."""
+    return _njit_leaf(f)
+
+
+if HAVE_NUMBA:
+    try:
+        njit(_nrt=False)(lambda: 0)()
+        _njit_leaf = njit(cache=True, _nrt=False)
+    except Exception:  # pragma: no cover - a numba without the private option
+        _njit_leaf = njit(cache=True)
+else:  # pragma: no cover
+    _njit_leaf = njit
+
 __all__ = ["HAVE_NUMBA", "KernelResult", "pack_scene", "run_search", "ACTION_KINDS"]
 
 _INF = math.inf
@@ -291,13 +312,13 @@ def run_search(sc, sel, use_h_all: bool, root, deadline_s: float, max_expansions
 # =============================================================================================
 
 
-@njit(cache=True)
+@_leaf
 def _snap(x):
     """States snapped to 1e-9 (expansion.Node): identical states compare equal exactly."""
     return math.floor(x * 1e9 + 0.5) / 1e9
 
 
-@njit(cache=True)
+@_leaf
 def _idm(P, v, v_desired, gap, has_leader, v_leader):
     if gap <= 0.0:
         return P[P_IDM_FLOOR]
@@ -319,14 +340,14 @@ def _idm(P, v, v_desired, gap, has_leader, v_leader):
     return acc if acc > P[P_IDM_FLOOR] else P[P_IDM_FLOOR]
 
 
-@njit(cache=True)
+@_leaf
 def _following_cost(gap, v, s0, headway):
     des = s0 + headway * (v if v > 0.0 else 0.0)
     x = 1.0 - gap / des
     return x * x if x > 0.0 else 0.0
 
 
-@njit(cache=True)
+@_leaf
 def _stops_within(v, a, jerk, dt):
     """transitions.stops_within; -1.0 for None."""
     eps = 1e-12
@@ -354,7 +375,7 @@ def _stops_within(v, a, jerk, dt):
     return best
 
 
-@njit(cache=True)
+@_leaf
 def _up_segments(dv, a0, a_lim, j, out, sign):
     """transitions._up_segments into out[:, (dur, jerk)] with the jerk times sign; returns count."""
     x = (2.0 * j * dv + a0 * a0) * 0.5
@@ -375,7 +396,7 @@ def _up_segments(dv, a0, a_lim, j, out, sign):
     return 3
 
 
-@njit(cache=True)
+@_leaf
 def _velocity_profile(P, v0, a0, v_target, ph, segbuf):
     """transitions.velocity_profile: phases into ph[i] = (t0, s, v, a, jerk); returns
     (n_phases, duration, s_end, v_target, jerk_limit_exceeded)."""
@@ -420,7 +441,7 @@ def _velocity_profile(P, v0, a0, v_target, ph, segbuf):
     return n, t, s, v_target, exceeded
 
 
-@njit(cache=True)
+@_leaf
 def _bisect_right(arr, x):
     lo, hi = 0, arr.shape[0]
     while lo < hi:
@@ -437,7 +458,7 @@ def _bisect_right(arr, x):
 # =============================================================================================
 
 
-@njit(cache=True)
+@_leaf
 def _band_at(seg_ptr, segs, b, s):
     """Index of the segment of band b containing s, -1 if none (Scene.band_at)."""
     if b < 0:
@@ -448,14 +469,14 @@ def _band_at(seg_ptr, segs, b, s):
     return -1
 
 
-@njit(cache=True)
+@_leaf
 def _grid(arr, P, s):
     i = int((s - P[P_VD_S0]) / P[P_VD_DS])
     n = arr.shape[0]
     return arr[0 if i < 0 else (n - 1 if i >= n else i)]
 
 
-@njit(cache=True)
+@_leaf
 def _check(ptr, E, Ei, idx, s, rear_lim, front_lim, skip_rear):
     """expansion._check on the list `idx` = b * n_fine + j: entry index, _NONE or _COLLIDE."""
     for q in range(ptr[idx], ptr[idx + 1]):
@@ -468,7 +489,7 @@ def _check(ptr, E, Ei, idx, s, rear_lim, front_lim, skip_rear):
     return _NONE
 
 
-@njit(cache=True)
+@_leaf
 def _leader(ptr, E, idx, s):
     for q in range(ptr[idx], ptr[idx + 1]):
         if E[0, q] >= s:
@@ -476,7 +497,7 @@ def _leader(ptr, E, idx, s):
     return _NONE
 
 
-@njit(cache=True)
+@_leaf
 def _can_stop(P, I, E, Ei, q, s, v):
     if q < 0 or I[I_TERM] == 0:
         return True
@@ -489,7 +510,7 @@ def _can_stop(P, I, E, Ei, q, s, v):
     return room >= need
 
 
-@njit(cache=True)
+@_leaf
 def _courtesy(P, I, ptr, E, Ei, n_fine, band, j, s, v, lead_gap, lead_v):
     L = P[P_L]
     rear = s - L
@@ -518,7 +539,7 @@ def _courtesy(P, I, ptr, E, Ei, n_fine, band, j, s, v, lead_gap, lead_v):
     return x * x if x > 0.0 else 0.0
 
 
-@njit(cache=True)
+@_leaf
 def _neighbors(ptr, E, Ei, idx, s, length, out):
     """expansion.neighbors into out = (has_lead, lead_gap, lead_v, has_fol, fol_gap, fol_v);
     returns overlap."""
@@ -540,7 +561,7 @@ def _neighbors(ptr, E, Ei, idx, s, length, out):
     return over
 
 
-@njit(cache=True)
+@_leaf
 def _mobil_ok(P, I, ptr, E, Ei, n_fine, vd_arr, k, lane, s, v, target, direction, nb_buf):
     j0 = k * I[I_NSUB]
     j = min(j0 + int(P[P_MOB_AHEAD]), n_fine - 1)
@@ -585,7 +606,7 @@ def _mobil_ok(P, I, ptr, E, Ei, n_fine, vd_arr, k, lane, s, v, target, direction
 # =============================================================================================
 
 
-@njit(cache=True)
+@_leaf
 def _keep_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
                 k, band, g0, ss, vs, as_, n, jerk_sq, started, out_state, out_terms):
     """expansion._keep_child; fills out_state (s, d, theta, kappa, v, a), out_terms; returns g
@@ -648,7 +669,7 @@ def _keep_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
     return g
 
 
-@njit(cache=True)
+@_leaf
 def _terms(P, out, mean_f, jc, mean_v, mean_a, mean_jerk, started, g0):
     dt = P[P_DT]
     out[0] = dt * P[P_WF] * mean_f
@@ -660,7 +681,7 @@ def _terms(P, out, mean_f, jc, mean_v, mean_a, mean_jerk, started, g0):
     return g0 + out[0] + out[1] + out[2] + out[3] + out[4] + out[5]
 
 
-@njit(cache=True)
+@_leaf
 def _accel_samples(P, I, s, v, a, a_t, ss, vs, as_):
     """The fine samples of expansion._accel_child; returns its j_jerk (the squared jerk, or
     for an edge that comes to rest the mean squared finite-difference jerk, expansion._mean_sq_jerk)."""
@@ -689,7 +710,7 @@ def _accel_samples(P, I, s, v, a, a_t, ss, vs, as_):
     return _mean_sq_jerk(a, as_, n, h)
 
 
-@njit(cache=True)
+@_leaf
 def _mean_sq_jerk(a0, as_, n, h):
     """expansion._mean_sq_jerk over as_[:n]."""
     jsq = 0.0
@@ -701,7 +722,7 @@ def _mean_sq_jerk(a0, as_, n, h):
     return jsq / n
 
 
-@njit(cache=True)
+@_leaf
 def _to_reference_s(fcs, fcv, s0, d, ss, n):
     """expansion._to_reference_s in place on ss[:n] (fcs, fcv: the metric curvature's table)."""
     if d == 0.0:
@@ -718,7 +739,7 @@ def _to_reference_s(fcs, fcv, s0, d, ss, n):
         ss[m] = s
 
 
-@njit(cache=True)
+@_leaf
 def _reachable(P, v, a, v_t, dt):
     jm = P[P_VL_JMAX]
     ap = 0.5 * (jm * dt + a)
@@ -728,7 +749,7 @@ def _reachable(P, v, a, v_t, dt):
     return v - dn - 1e-9 <= v_t <= v + up + 1e-9
 
 
-@njit(cache=True)
+@_leaf
 def _profile_samples(P, I, s0, v0, a0, v_t, ss, vs, as_, ph, segbuf):
     """The fine samples of expansion._profile_child; returns mean squared jerk or -1.0."""
     dt = P[P_DT]
@@ -764,7 +785,7 @@ def _profile_samples(P, I, s0, v0, a0, v_t, ss, vs, as_, ph, segbuf):
     return _mean_sq_jerk(a0, as_, n, h)
 
 
-@njit(cache=True)
+@_leaf
 def _walk(arr, x, q):
     """bisect_right(arr, x) - 1 (clamped at 0), walking from the index q of a nearby x: the
     rollouts query increasing s, so this is O(1) where a bisection costs log(n) on the long
@@ -781,7 +802,7 @@ def _walk(arr, x, q):
     return q
 
 
-@njit(cache=True)
+@_leaf
 def _to_xy(fseg, fls, fend, s, d, q):
     """FrenetFrame.to_cartesian (inlined in models.pure_pursuit); q: index hint; returns
     (x, y, segment index)."""
@@ -804,7 +825,7 @@ def _to_xy(fseg, fls, fend, s, d, q):
     return x, y, q
 
 
-@njit(cache=True)
+@_leaf
 def _interp_tab(xs, ys, s, q):
     """Piecewise-linear table lookup (FrenetFrame.heading / curvature); q: index hint;
     returns (value, index)."""
@@ -816,7 +837,7 @@ def _interp_tab(xs, ys, s, q):
     return ys[q] + (ys[q + 1] - ys[q]) * (s - xs[q]) / (xs[q + 1] - xs[q]), q
 
 
-@njit(cache=True)
+@_leaf
 def _simulate_lateral(P, fseg, fls, fend, fks, fkh, fcs, fcv,
                       s, d, theta_rel, kappa, v, a, a_target, d_target, ro, end):
     """models.pure_pursuit.simulate_lateral; samples into ro[i] = (s, d, v, a), end state into
@@ -888,7 +909,7 @@ def _simulate_lateral(P, fseg, fls, fend, fks, fkh, fcs, fcv,
     return n
 
 
-@njit(cache=True)
+@_leaf
 def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
               fseg, fls, fend, fks, fkh, fcs, fcv, left, right,
               k, lane, st, g0, a_t, target, started, ro, end, out_state, out_terms):
@@ -995,7 +1016,7 @@ def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
 # =============================================================================================
 
 
-@njit(cache=True)
+@_leaf
 def _h_all(P, I, ptr, E, Ei, bptr, B, n_fine, vd_arr, suf_min, suf_max, vd_mn, vd_mx,
            k, lane, lc, s_node, v, a, cap, caps_buf, pv_buf, suf_buf, jen, hull):
     """heuristics.h_all (its docstring has the bounds)."""
@@ -1322,7 +1343,7 @@ def _h_all(P, I, ptr, E, Ei, bptr, B, n_fine, vd_arr, suf_min, suf_max, vd_mn, v
     return other + vel0
 
 
-@njit(cache=True)
+@_leaf
 def _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
                  fseg, fls, fend, fks, fkh, fcs, fcv, left, right, targets, da, a_sel,
                  k, lane, st, g0, tgt, started, kind, ro, end, cst, cterm, cg, cint, nc):
@@ -1347,14 +1368,14 @@ def _lc_children(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
     return nc
 
 
-@njit(cache=True)
+@_leaf
 def _q(x):
     """The integer n of a state value snapped to n * 1e-9 (`_snap`): two values snap alike iff
     their n are equal (|n| < 2**53), and integers hash several times faster than floats."""
     return np.int64(math.floor(x * 1e9 + 0.5))
 
 
-@njit(cache=True)
+@_leaf
 def _key(k, lane, target, lc, s, v, a, d, theta, kappa):
     """expansion.Node.key as one tuple type: (k, lane, target and lc packed into one integer;
     s, v, a, d, theta, kappa as `_q` integers), with target -1 and d = theta = kappa = 0 in lane

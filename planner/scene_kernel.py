@@ -26,14 +26,14 @@ import math
 
 import numpy as np
 
-from planner.kernel import HAVE_NUMBA, njit
+from planner.kernel import HAVE_NUMBA, _leaf, njit
 
 __all__ = ["HAVE_NUMBA", "agent_bands", "path_prep"]
 
 _TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True)
+@_leaf
 def _interp(x, xp, fp, left, right, out):
     """np.interp(x, xp, fp, left, right) into out (xp strictly increasing)."""
     n, m = len(x), len(xp)
@@ -93,7 +93,7 @@ def _unwrap(p):
     return out
 
 
-@njit(cache=True)
+@_leaf
 def _wrap(a):
     return (a + math.pi) % _TWO_PI - math.pi
 
