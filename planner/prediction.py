@@ -186,6 +186,17 @@ class _OccBuilder:
         nm = self.names.setdefault(name, len(self.names))
         self.chunks.append((bb, jj, v, rear, kind, nm, uid))
 
+    def add_rows(self, bb, jj, vals, rear: bool, kind: int, name: str) -> None:
+        """One Entry per row: band index bb[i], fine index jj[i], values vals[:, i] (int64
+        arrays and a (7, len(bb)) array). The same rows and uids as `add` per band in order."""
+        k = len(bb)
+        if k == 0:
+            return
+        uid = self.n_uid + np.arange(k, dtype=np.int64)
+        self.n_uid += k
+        nm = self.names.setdefault(name, len(self.names))
+        self.chunks.append((bb, jj, vals, rear, kind, nm, uid))
+
     def finish(self) -> Occupancy:
         nb, n = self.n_bands, self.n_fine
         if self.chunks:
@@ -448,11 +459,12 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     # --- agents -----------------------------------------------------------------------------
     accels = (0.0, p.accel_uncertainty_mps2, -p.accel_uncertainty_mps2)
     ids = []
+    compiled_args = _compiled_scene_args(frame, bands, accels, p)
     for agent in obs.agents:
         if math.hypot(agent.x_m - ego.x_m, agent.y_m - ego.y_m) > p.relevance_radius_m:
             continue
         ids.append(agent.id)
-        _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego)
+        _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args)
 
     # --- desired speed grid -----------------------------------------------------------------
     ds = 1.0
@@ -575,13 +587,13 @@ def _s_gain(kap: np.ndarray, frame: FrenetFrame, bands) -> float:
     return max(1.05, 1.0 / (1.0 - kd))
 
 
-def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego) -> None:
+def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args=None) -> None:
     """The rows of one agent: per band one VEHICLE Entry per fine index it occupies, and its
     conflict zone (module docstring). The geometry is `_agent_bands_numpy` (the reference) or
     its compiled copy planner/scene_kernel.agent_bands (same values bit for bit)."""
     if _use_compiled(agent):
         M, V, any_ov, hit, aligned, rear, front, in_at_start = _agent_bands_compiled(
-            agent, frame, p, accels, t, bands, half_ego
+            agent, frame, p, accels, t, bands, half_ego, compiled_args
         )
     else:
         M, V, any_ov, hit, aligned, rear, front, in_at_start = _agent_bands_numpy(
@@ -593,10 +605,8 @@ def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego
     # the next lane, predicted at constant speed through the ego waiting at a red light,
     # a "collision" at rest: no_solution from 40 m before the light.
     is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
-    for bi in range(len(M)):
-        js = np.flatnonzero(M[bi])
-        if len(js):
-            table.add([bi], js, V[bi][:, js], is_rear, VEHICLE, agent.id, shared=False)
+    bb, jj = np.nonzero(M)  # band-major, as one `add` per band would number them
+    table.add_rows(bb, jj, V[bb, :, jj].T, is_rear, VEHICLE, agent.id)
     if agent.ego_must_yield and not in_at_start and any_ov.any():
         zone = _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, len(t))
         if zone is not None:
@@ -620,20 +630,31 @@ def _band_arrays(bands):
     return np.array(seg_ptr, dtype=np.int64), np.array(segs, dtype=np.float64).reshape(-1, 3)
 
 
-def _agent_bands_compiled(agent, frame, p, accels, t, bands, half_ego):
+def _compiled_scene_args(frame, bands, accels, p):
+    """What every agent's compiled mapping of one scene shares (built once per scene): the
+    prediction accelerations, the ego frame's tables and the band table."""
+    if not _sk.HAVE_NUMBA:
+        return None
+    seg_ptr, segs = _band_arrays(bands)
+    return (
+        np.asarray(accels, dtype=np.float64),
+        float(p.accel_uncertainty_duration_s),
+        (frame.x, frame.y, frame._seg_len, frame._ux, frame._uy, frame.s_vertices, frame._ks, frame._kh, seg_ptr, segs),
+    )
+
+
+def _agent_bands_compiled(agent, frame, p, accels, t, bands, half_ego, compiled_args=None):
     x, y, u, dx, dy = _sk.path_prep(
         np.ascontiguousarray(agent.path.x, dtype=np.float64),
         np.ascontiguousarray(agent.path.y, dtype=np.float64),
     )
     if len(x) < 2:
         return _agent_bands_numpy(agent, frame, p, accels, t, bands, half_ego)
-    seg_ptr, segs = _band_arrays(bands)
+    acc, duration, tables = compiled_args or _compiled_scene_args(frame, bands, accels, p)
     return _sk.agent_bands(
         x, y, u, dx, dy, np.arctan2(dy, dx), float(agent.x_m), float(agent.y_m), float(max(agent.v_mps, 0.0)),
-        float(agent.length_m), float(agent.width_m), np.asarray(accels, dtype=np.float64), t,
-        float(p.accel_uncertainty_duration_s), frame.x, frame.y, frame._seg_len, frame._ux, frame._uy,
-        frame.s_vertices, frame._ks, frame._kh, seg_ptr, segs, float(half_ego), float(p.aligned_heading_rad),
-        bool(agent.ego_must_yield), bool(agent.v_mps < p.waiting_speed_mps),
+        float(agent.length_m), float(agent.width_m), acc, t, duration, *tables,
+        float(half_ego), float(p.aligned_heading_rad), bool(agent.ego_must_yield), bool(agent.v_mps < p.waiting_speed_mps),
     )
 
 
