@@ -164,9 +164,9 @@ class _OccBuilder:
         self.names: dict[str, int] = {}
         self.n_uid = 0
 
-    def add(self, bis, js, vals, rear: bool, kind: int, name: str, shared: bool) -> None:
-        """Rows at band indices bis x fine indices js (every combination). vals: 7 numbers (one
-        shared Entry, `shared`) or a (7, len(js)) array (one Entry per j and band)."""
+    def add_shared(self, bis, js, vals, rear: bool, kind: int, name: str) -> None:
+        """Rows at band indices bis x fine indices js (every combination), all one Entry (one
+        uid) with the 7 numbers vals (static obstacles, conflict zones)."""
         bis = np.asarray(bis, dtype=np.int64)
         js = np.asarray(js, dtype=np.int64)
         nj = len(js)
@@ -175,20 +175,15 @@ class _OccBuilder:
         bb = np.repeat(bis, nj)
         jj = np.tile(js, len(bis))
         k = len(bb)
-        if shared:
-            uid = np.full(k, self.n_uid, dtype=np.int64)
-            self.n_uid += 1
-            v = np.repeat(np.asarray(vals, dtype=np.float64)[:, None], k, axis=1)
-        else:
-            uid = self.n_uid + np.arange(k, dtype=np.int64)
-            self.n_uid += k
-            v = np.tile(np.asarray(vals, dtype=np.float64), (1, len(bis)))
+        uid = np.full(k, self.n_uid, dtype=np.int64)
+        self.n_uid += 1
+        v = np.repeat(np.asarray(vals, dtype=np.float64)[:, None], k, axis=1)
         nm = self.names.setdefault(name, len(self.names))
         self.chunks.append((bb, jj, v, rear, kind, nm, uid))
 
     def add_rows(self, bb, jj, vals, rear: bool, kind: int, name: str) -> None:
-        """One Entry per row: band index bb[i], fine index jj[i], values vals[:, i] (int64
-        arrays and a (7, len(bb)) array). The same rows and uids as `add` per band in order."""
+        """One Entry (uid) per row: band index bb[i], fine index jj[i], the values vals[:, i]
+        (int64 arrays and a (7, len(bb)) array; an agent's boxes)."""
         k = len(bb)
         if k == 0:
             return
@@ -437,7 +432,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     # --- virtual static obstacles -----------------------------------------------------------
     def add_static(offsets, rear_m: float, name: str) -> None:
         vals = (rear_m, rear_m + 1.0, 0.0, 0.0, rear_m, rear_m + 1.0, 0.0)
-        table.add([band_index[o] for o in offsets], all_j, vals, False, STATIC, name, shared=True)
+        table.add_shared([band_index[o] for o in offsets], all_j, vals, False, STATIC, name)
 
     for sl in obs.stop_lines:
         if not sl.must_stop or sl.s_m < s0 - 0.5:
@@ -613,7 +608,7 @@ def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego
             z_lo, z_hi, j0, j1 = zone
             bands_hit = np.flatnonzero(hit)
             vals = (z_lo, z_hi, 0.0, 0.0, z_lo, z_hi, 0.0)
-            table.add(bands_hit, np.arange(j0, j1 + 1), vals, False, CONFLICT, agent.id, shared=True)
+            table.add_shared(bands_hit, np.arange(j0, j1 + 1), vals, False, CONFLICT, agent.id)
 
 
 def _use_compiled(agent) -> bool:
