@@ -582,7 +582,7 @@ def _s_gain(kap: np.ndarray, frame: FrenetFrame, bands) -> float:
     return max(1.05, 1.0 / (1.0 - kd))
 
 
-def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args=None) -> None:
+def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args) -> None:
     """The rows of one agent: per band one VEHICLE Entry per fine index it occupies, and its
     conflict zone (module docstring). The geometry is `_agent_bands_numpy` (the reference) or
     its compiled copy planner/scene_kernel.agent_bands (same values bit for bit)."""
@@ -600,7 +600,7 @@ def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego
     # the next lane, predicted at constant speed through the ego waiting at a red light,
     # a "collision" at rest: no_solution from 40 m before the light.
     is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
-    bb, jj = np.nonzero(M)  # band-major, as one `add` per band would number them
+    bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
     table.add_rows(bb, jj, V[bb, :, jj].T, is_rear, VEHICLE, agent.id)
     if agent.ego_must_yield and not in_at_start and any_ov.any():
         zone = _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, len(t))
@@ -638,14 +638,14 @@ def _compiled_scene_args(frame, bands, accels, p):
     )
 
 
-def _agent_bands_compiled(agent, frame, p, accels, t, bands, half_ego, compiled_args=None):
+def _agent_bands_compiled(agent, frame, p, accels, t, bands, half_ego, compiled_args):
     x, y, u, dx, dy = _sk.path_prep(
         np.ascontiguousarray(agent.path.x, dtype=np.float64),
         np.ascontiguousarray(agent.path.y, dtype=np.float64),
     )
     if len(x) < 2:
         return _agent_bands_numpy(agent, frame, p, accels, t, bands, half_ego)
-    acc, duration, tables = compiled_args or _compiled_scene_args(frame, bands, accels, p)
+    acc, duration, tables = compiled_args  # _compiled_scene_args, once per scene
     return _sk.agent_bands(
         x, y, u, dx, dy, np.arctan2(dy, dx), float(agent.x_m), float(agent.y_m), float(max(agent.v_mps, 0.0)),
         float(agent.length_m), float(agent.width_m), acc, t, duration, *tables,
