@@ -364,7 +364,10 @@ def find_on_ramps(net: sumolib.net.Net, network: str = "") -> list[Location]:
                 continue
             route, depart, poi = ego
             foe, off = _foe_route(net, [other.getID(), merged.getID()], other.getID())
-            lane = _first_lane(net, route) if kind == "ramp_ego" else _lane_for(net.getEdge(route[0]), None)
+            # the rightmost lane of route[0] that leads into route[1]: for the main-road ego that
+            # is the lane the ramp merges into, not an exit lane (a10kw_onramp_7/8 departed on
+            # one, 71 m before it turned off the route, and every variant stopped there)
+            lane = _first_lane(net, route)
             what = (
                 f"ego merges from {ramp.getID()} into {merged.getID()}"
                 if kind == "ramp_ego"

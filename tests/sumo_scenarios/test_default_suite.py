@@ -51,6 +51,10 @@ def test_base_scenario_validates_and_is_short(manifest: Path) -> None:
     net = load_network(sc.network)
     driving = route_length_m(net, sc.ego.route) - sc.ego.depart_pos_m
     assert 250.0 <= driving <= 850.0, driving
+    # the ego departs on a lane that leads on along its route (not an exit lane it must leave)
+    if len(sc.ego.route) > 1:
+        lane = net.getEdge(sc.ego.route[0]).getLanes()[sc.ego.depart_lane]
+        assert sc.ego.route[1] in {c.getTo().getID() for c in lane.getOutgoing()}, lane.getID()
     assert 30.0 <= sc.duration_s <= 150.0
     assert sc.random_accel_mps2 == 1.0
 
