@@ -21,7 +21,9 @@ duration_s, or any collision) at one of its suite runs is dropped. The log is
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import functools
+import math
 import re
 import shutil
 from collections import Counter
@@ -114,10 +116,27 @@ def depart_speed(loc: Location) -> float:
     return round(0.7 * loc.desired_speed_mps, 1)
 
 
+# The first traffic light of the ego's route may be red at t = 0: from its depart speed the ego
+# must be able to stop before it at START_DECEL_MPS2 with START_MARGIN_M to spare. Four bases
+# departed 14-48 m before a red light (ingolstadt_lanechange_1/2, a10kw_onramp_5/6), and every
+# variant, SUMO's driver too, began its run with an emergency stop.
+START_DECEL_MPS2 = 2.0
+START_MARGIN_M = 10.0
+
+
+def start_before_signal(net: sumolib.net.Net, loc: Location, v0: float) -> Location:
+    """loc with its depart position moved back along route[0] (not below 0) until the ego,
+    departing at v0, can stop before the first traffic light of its route (START_DECEL_MPS2,
+    START_MARGIN_M)."""
+    dist = locate.first_signal_m(net, loc.ego_route, loc.ego_depart_pos_m)
+    need = v0 * v0 / (2.0 * START_DECEL_MPS2) + START_MARGIN_M
+    if dist is None or dist >= need:
+        return loc
+    return dataclasses.replace(loc, ego_depart_pos_m=max(0.0, math.floor(10.0 * (loc.ego_depart_pos_m - (need - dist))) / 10.0))
+
+
 def _trim_lane_change(net: sumolib.net.Net, loc: Location) -> Location:
     """Shorten a lane-change route from the front to at most LANE_CHANGE_MAX_M of driving."""
-    import dataclasses
-
     if loc.driving_length_m <= LANE_CHANGE_MAX_M:
         return loc
     depart = loc.route_length_m - LANE_CHANGE_MAX_M
@@ -190,6 +209,7 @@ def plan_bases() -> list[Base]:
             if name in EXCLUDE:
                 continue
             v0 = depart_speed(loc)
+            loc = start_before_signal(net, loc, v0)
             bases.append(Base(name, loc, net_file, DURATION_S[loc.category], v0))
     return bases
 
@@ -360,8 +380,6 @@ def choose_seeds(bases: list[Base], drives: dict[str, list[Drive]]) -> dict[str,
 
 def calibrate(bases: list[Base], root: Path, log: list[str], workers: int = 2) -> list[Base]:
     """Drive all calibration runs, choose the seeds, drop bases that failed at any of those seeds."""
-    import dataclasses
-
     drives = drive_all(bases, root, workers)
     ks = choose_seeds(bases, drives)
     kept: list[Base] = []

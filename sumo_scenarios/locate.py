@@ -184,6 +184,19 @@ def total_length(net: sumolib.net.Net, route: Sequence[str]) -> float:
     return offsets(net, route)[-1] + net.getEdge(route[-1]).getLength()
 
 
+SIGNAL_NODE_TYPES = ("traffic_light", "traffic_light_right_on_red", "traffic_light_unregulated")
+
+
+def first_signal_m(net: sumolib.net.Net, route: Sequence[str], depart_pos_m: float) -> float | None:
+    """Distance [m] from depart_pos_m on route[0] to the end of the first route edge that ends at
+    a traffic light (None if the route passes none)."""
+    for eid, off in zip(route, offsets(net, route), strict=True):
+        edge = net.getEdge(eid)
+        if edge.getToNode().getType() in SIGNAL_NODE_TYPES:
+            return off + edge.getLength() - depart_pos_m
+    return None
+
+
 def extend_back(net: sumolib.net.Net, route: list[str], need_m: float) -> list[str]:
     """Prepend predecessors until the first edge's start is >= need_m before route[0]'s end...
 

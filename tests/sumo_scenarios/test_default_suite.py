@@ -9,6 +9,8 @@ from pathlib import Path
 
 import pytest
 
+from sumo_scenarios.build_suite import START_DECEL_MPS2, START_MARGIN_M
+from sumo_scenarios.locate import first_signal_m
 from sumo_scenarios.manifest import load_manifest, validate_manifest
 from sumo_scenarios.network import load_network, route_length_m
 from sumo_scenarios.suite import default_suite_path, load_suite
@@ -55,6 +57,10 @@ def test_base_scenario_validates_and_is_short(manifest: Path) -> None:
     if len(sc.ego.route) > 1:
         lane = net.getEdge(sc.ego.route[0]).getLanes()[sc.ego.depart_lane]
         assert sc.ego.route[1] in {c.getTo().getID() for c in lane.getOutgoing()}, lane.getID()
+    # ... and can stop before the first traffic light of its route (it may be red at t = 0)
+    signal = first_signal_m(net, sc.ego.route, sc.ego.depart_pos_m)
+    need = sc.ego.depart_speed_mps**2 / (2.0 * START_DECEL_MPS2) + START_MARGIN_M
+    assert signal is None or signal >= need or sc.ego.depart_pos_m == 0.0, (signal, need)
     assert 30.0 <= sc.duration_s <= 150.0
     assert sc.random_accel_mps2 == 1.0
 
