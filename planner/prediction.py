@@ -33,6 +33,14 @@ Right of way (`Agent.ego_must_yield`):
   part of the ego path its boxes cover where it enters the ego's lanes) is blocked in every
   band it enters, from yield_buffer_s before its earliest predicted entry until yield_buffer_s after its
   latest predicted exit (or the horizon). Not applied if the ego's front is already past s_in.
+- agent yields (False) and merges into the ego's band (lane0; it overlaps it later, not at t = 0,
+  and is not rear traffic): it changes lanes only into a gap MOBIL calls safe for its new
+  follower, the ego (the IDM deceleration of the ego behind it at t = 0, from the agent's rear,
+  within mobil.b_safe; `_merge_unsafe`); otherwise its samples in that band are dropped (it waits
+  for the ego to pass). The ego's own lane changes pass the same test. Without it a car at the
+  end of an on-ramp's acceleration lane, braking to wait there, was predicted (at +1 m/s^2) to
+  cut in 7 m ahead of the ego at 27 m/s: no plan, emergency braking on the main road
+  (a10kw_onramp_3/4); one beside the ego, standing, blocked it for good.
 Rear traffic: an agent in a band behind the ego at t = 0 (aligned, front behind the ego's rear,
 not one the ego must yield to) is flagged `rear` in that band: it is that vehicle's duty to keep
 its distance, so it only counts as an obstacle once it is ahead of the ego (see expansion),
@@ -61,6 +69,7 @@ import numpy as np
 
 from planner import scene_kernel as _sk
 from planner.frenet import MIN_STRETCH, FrenetFrame
+from planner.models.idm import idm_acceleration
 from planner.params import PlannerParams
 from planner.types import Agent, LaneBand, Observation, Trajectory
 
@@ -453,13 +462,14 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
 
     # --- agents -----------------------------------------------------------------------------
     accels = (0.0, p.accel_uncertainty_mps2, -p.accel_uncertainty_mps2)
+    merge_ref = (band_index[lane0], max(ego.v_mps, 0.0), min(obs.desired_speed_mps, obs.speed_limit_mps))
     ids = []
     compiled_args = _compiled_scene_args(frame, bands, accels, p)
     for agent in obs.agents:
         if math.hypot(agent.x_m - ego.x_m, agent.y_m - ego.y_m) > p.relevance_radius_m:
             continue
         ids.append(agent.id)
-        _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args)
+        _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args, merge_ref)
 
     # --- desired speed grid -----------------------------------------------------------------
     ds = 1.0
@@ -582,10 +592,11 @@ def _s_gain(kap: np.ndarray, frame: FrenetFrame, bands) -> float:
     return max(1.05, 1.0 / (1.0 - kd))
 
 
-def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args) -> None:
+def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args, merge_ref) -> None:
     """The rows of one agent: per band one VEHICLE Entry per fine index it occupies, and its
     conflict zone (module docstring). The geometry is `_agent_bands_numpy` (the reference) or
-    its compiled copy planner/scene_kernel.agent_bands (same values bit for bit)."""
+    its compiled copy planner/scene_kernel.agent_bands (same values bit for bit). merge_ref:
+    (index of the ego's band, ego speed, desired speed) for `_merge_unsafe`."""
     if _use_compiled(agent):
         M, V, any_ov, hit, aligned, rear, front, in_at_start = _agent_bands_compiled(
             agent, frame, p, accels, t, bands, half_ego, compiled_args
@@ -600,6 +611,8 @@ def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego
     # the next lane, predicted at constant speed through the ego waiting at a red light,
     # a "collision" at rest: no_solution from 40 m before the light.
     is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
+    if not agent.ego_must_yield and in_at_start and not is_rear and _merge_unsafe(agent, M, rear, s0, merge_ref, p):
+        M[merge_ref[0]] = False  # it waits for the ego to pass (module docstring)
     bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
     table.add_rows(bb, jj, V[bb, :, jj].T, is_rear, VEHICLE, agent.id)
     if agent.ego_must_yield and not in_at_start and any_ov.any():
@@ -609,6 +622,17 @@ def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego
             bands_hit = np.flatnonzero(hit)
             vals = (z_lo, z_hi, 0.0, 0.0, z_lo, z_hi, 0.0)
             table.add_shared(bands_hit, np.arange(j0, j1 + 1), vals, False, CONFLICT, agent.id)
+
+
+def _merge_unsafe(agent, M, rear, s0, merge_ref, p) -> bool:
+    """The agent enters the ego's band later (not at t = 0) into a gap MOBIL's safety criterion
+    rejects for the ego as its new follower: IDM deceleration of the ego behind the agent's rear
+    at t = 0 (nominal prediction) beyond mobil.b_safe_mps2 (module docstring)."""
+    b0, v_ego, v_des = merge_ref
+    if M[b0, 0] or not M[b0].any():
+        return False
+    gap = float(rear[0, 0]) - s0
+    return idm_acceleration(v_ego, v_des, gap, max(agent.v_mps, 0.0), p.idm) < -p.mobil.b_safe_mps2
 
 
 def _use_compiled(agent) -> bool:

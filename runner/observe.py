@@ -18,6 +18,13 @@ What the observation contains (planner/types.py holds the conventions):
   lane connects to the lane with the same offset on the next edge.
 - agents: vehicles within `agent_radius_m` of the ego's front bumper, each with the centre line
   of its own route ahead (max(agent_path_min_m, v * path_horizon_s + agent_path_margin_m)).
+  The path starts at the agent's front bumper: where its lane's centre line leaves the lane
+  before the agent (the last JUMP_LEAVE_M of a lane that ends, the path joining the next lane
+  diagonally), it is the agent's position, then the path from JUMP_LEAVE_M / 2 ahead of it
+  (`_from_position`). Cut at the agent's lane position instead, that path began up to a lane
+  width to the side of the agent: a car waiting at the end of an on-ramp's acceleration lane
+  was predicted standing in the ego's lane beside it (a10kw_onramp_7/8 x1.5: both waited for
+  80 s, 4 m before the ego's goal).
 - right of way, the rule implemented (`ego_must_yield`): for every junction J with conflicts on
   the ego's path ahead (L_e the ego's link at J) that the agent's path also passes (or that
   it is inside), the agent gets ego_must_yield = True when
@@ -68,6 +75,19 @@ PASSENGER = "passenger"
 JUMP_JOIN_FRACTION = 0.7
 JUMP_LEAVE_M = 15.0
 _PRIORITY_STATES = ("G", "M", "O")
+# An agent whose path (cut at its lane position) starts farther than this from its front bumper
+# gets a path from its own position (`_from_position`) [m]
+OFF_PATH_M = 1.0
+
+
+def _from_position(path: Polyline, x0: float, y0: float, heading: float, ahead_m: float) -> Polyline:
+    """`path` from (x0, y0): that point, then the path's vertices from the first one at least
+    ahead_m ahead of it along `heading` (its last vertex if none is)."""
+    px, py = np.asarray(path.x, dtype=float), np.asarray(path.y, dtype=float)
+    ahead = (px - x0) * math.cos(heading) + (py - y0) * math.sin(heading)
+    far = np.flatnonzero(ahead >= ahead_m)
+    i = int(far[0]) if far.size else len(px) - 1
+    return Polyline(np.concatenate(([x0], px[i:])), np.concatenate(([y0], py[i:])))
 
 
 class OffRouteError(Exception):
@@ -813,6 +833,8 @@ class Observer:
                     ax = np.append(ax, ax[-1] + short * ux / n)
                     ay = np.append(ay, ay[-1] + short * uy / n)
                 path = Polyline(ax, ay)
+            if math.hypot(float(path.x[0]) - av.x_m, float(path.y[0]) - av.y_m) > OFF_PATH_M:
+                path = _from_position(path, av.x_m, av.y_m, av.heading_rad, 0.5 * JUMP_LEAVE_M)
             must_yield = self._must_yield(sim, av, ch, ego_junctions)
             out.append(
                 Agent(

@@ -1,11 +1,15 @@
 """Predictions mapped into the ego's lanes: leaders, followers, neighbours, crossings, virtual obstacles."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from planner.frenet import FrenetFrame
+from planner.models.idm import idm_acceleration
 from planner.params import PlannerParams
 from planner.prediction import CONFLICT, STATIC, VEHICLE, build_scene, predict_along_path
+from planner.types import Polyline
 from tests.planner.obs_factory import crossing_vehicle, observation, red_light, straight_road, vehicle
 
 P = PlannerParams()
@@ -222,3 +226,37 @@ def test_occ_view_lists_the_table_in_rear_order():
             rows = range(occ.ptr[bi * occ.n_fine + j], occ.ptr[bi * occ.n_fine + j + 1])
             assert [e.rear_m for e in lst] == [float(occ.vals[0, r]) for r in rows]
             assert [e.rear_m for e in lst] == sorted(e.rear_m for e in lst)
+
+
+def _merging(road, id, s_m, v_mps, diagonal_from_m=3.0, diagonal_m=15.0):
+    """A vehicle in lane -1 whose path changes into lane 0 diagonally, diagonal_from_m ahead."""
+    a = vehicle(road, id, s_m, -1, v_mps=v_mps)
+    s = road.s(s_m)
+    w = road.lane_width_m
+    ss = np.arange(s, s + 300.0, 1.0)
+    dd = np.interp(ss, [s + diagonal_from_m, s + diagonal_from_m + diagonal_m], [-w, 0.0])
+    x, y = road.frame.to_cartesian_many(ss, dd)
+    return dataclasses.replace(a, path=Polyline(np.asarray(x), np.asarray(y)))
+
+
+@pytest.mark.parametrize(
+    "s_m,v_mps,merges",
+    [
+        (2.0, 0.0, False),  # beside the ego, waiting at its lane end: it lets the ego pass
+        (25.0, 14.0, False),  # 20 m ahead, slower than the ego at 25 m/s: an unsafe cut-in
+        (90.0, 25.0, True),  # 85 m ahead at the ego's speed: a safe gap, it may merge
+    ],
+)
+def test_a_yielding_vehicle_merges_into_the_egos_lane_only_into_a_safe_gap(s_m, v_mps, merges):
+    road = straight_road(lanes_right=1)
+    m = _merging(road, "M", s_m, v_mps)
+    sc = scene(observation(road, ego_v_mps=25.0, desired_speed_mps=25.0, agents=[m]))
+    assert sc.lane0 == 0
+    in_own = [j for j in range(len(sc.occ[-1])) if entries(sc, -1, j, VEHICLE, "M")]
+    in_ego = [j for j in range(len(sc.occ[0])) if entries(sc, 0, j, VEHICLE, "M")]
+    assert in_own and in_own[0] == 0  # always where it is
+    assert bool(in_ego) == merges
+    # the rule uses MOBIL's safety criterion for the ego as its new follower
+    gap = road.s(s_m) - 5.0 - sc.s0_m
+    safe = idm_acceleration(25.0, 25.0, gap, v_mps, P.idm) >= -P.mobil.b_safe_mps2
+    assert safe == merges

@@ -245,3 +245,20 @@ def test_lane_split_takes_the_branch_that_stays_on_the_route() -> None:
     ch = g.chain("29119849#1_2", route, 0, need_m=1e9)
     assert "29119850.76_3" in ch.lanes and "29119850.76_2" not in ch.lanes
     assert all(c.getFromLane().getID() == ch.lanes[i] for c, i in ch.conns)  # no jump needed
+
+
+def test_agent_at_the_end_of_an_ending_lane_has_its_path_from_its_position(a10_net: Path) -> None:
+    """264308374_0 (an on-ramp's acceleration lane) has no successor: a car 5 m before its end
+    must merge left. Its path starts at its front bumper beside the ego's lane, not on the lane it
+    joins (where cutting the centre-line chain at its lane position put it: 2.7 m to the side)."""
+    route = ("264308374", "399250313")
+    g = lane_graph(str(a10_net.resolve()))
+    end = g.net.getEdge("264308374").getLanes()[0].getLength()
+    obs, _ = _observe(a10_net, route, 1, end - 8.0, speed=5.0, others=(("m", route, 0, end - 5.0, 0.0),))
+    (m,) = [a for a in obs.agents if a.id == "m"]
+    assert math.hypot(m.path.x[0] - m.x_m, m.path.y[0] - m.y_m) < 1e-9
+    s_m, d_m, _ = _s_d(obs, m.x_m, m.y_m)
+    assert d_m == pytest.approx(-3.2, abs=0.3)  # it stands in the lane to the ego's right
+    # the path then joins the ego's lane ahead of the agent, not beside it
+    s1, d1, _ = _s_d(obs, float(m.path.x[1]), float(m.path.y[1]))
+    assert s1 >= s_m + 7.0 and abs(d1) < 0.5
