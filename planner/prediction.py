@@ -462,7 +462,8 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
 
     # --- agents -----------------------------------------------------------------------------
     accels = (0.0, p.accel_uncertainty_mps2, -p.accel_uncertainty_mps2)
-    merge_ref = (band_index[lane0], max(ego.v_mps, 0.0), min(obs.desired_speed_mps, obs.speed_limit_mps))
+    v_free = min(obs.desired_speed_mps, obs.speed_limit_mps)
+    merge_ref = (band_index[lane0], max(ego.v_mps, 0.0), v_free)
     ids = []
     compiled_args = _compiled_scene_args(frame, bands, accels, p)
     for agent in obs.agents:
@@ -476,7 +477,6 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     vd_s0 = s0 - 5.0
     s_grid = np.arange(vd_s0, max(frame.length, s0 + 1.0) + 400.0, ds)
     kap = _smooth_curvature(frame, s_grid, p.curvature_window_m)
-    v_free = min(obs.desired_speed_mps, obs.speed_limit_mps)
     vd = np.minimum(v_free, np.sqrt(p.lat_accel_comfort_mps2 / np.maximum(np.abs(kap), 1e-9)))
     # speed grid depends on s only through curvature: the min over a window ahead so the ego
     # may still reach the limit comfortably is left to the cost; here the pointwise value.
