@@ -47,7 +47,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -78,6 +78,12 @@ _PRIORITY_STATES = ("G", "M", "O")
 # An agent whose path (cut at its lane position) starts farther than this from its front bumper
 # gets a path from its own position (`_from_position`) [m]
 OFF_PATH_M = 1.0
+# The reference path keeps no segment shorter than this (`drop_short_segments`) [m]. Where lane
+# shapes meet, SUMO leaves segments of a few cm with a joint's turn; the Frenet frame spreads a
+# vertex's turn over its adjacent segments, so on a 0.1 m segment a 3 degree joint was a metric
+# curvature of ~0.3 1/m: at d = 1 m the speed of the mapped positions jumped by 30 % there, and
+# the trajectory's acceleration with it (drt_onramp_5 x1.5 s2: +-10 m/s^3 during a lane change)
+MIN_SEGMENT_M = 0.5
 
 
 def _from_position(path: Polyline, x0: float, y0: float, heading: float, ahead_m: float) -> Polyline:
@@ -132,6 +138,42 @@ class _Chain:
     ends_at_route_end: bool
     ends: list[float]  # s where each lane's piece ends (before the jump trim for a jumped lane)
     junction_ids: tuple[str, ...] | None = None  # of each of `conns` (filled on first use)
+
+
+@njit(cache=True)
+def drop_short_segments(x: np.ndarray, y: np.ndarray, min_len: float) -> np.ndarray:
+    """Indices of the vertices to keep so that no segment is shorter than min_len: a vertex
+    closer than that to the last kept one is dropped (the first and the last vertex stay; the
+    kept vertex before the last one goes instead if it is too close to the end)."""
+    n = len(x)
+    keep = np.empty(n, dtype=np.int64)
+    keep[0] = 0
+    m = 1
+    for i in range(1, n - 1):
+        if math.hypot(x[i] - x[keep[m - 1]], y[i] - y[keep[m - 1]]) >= min_len:
+            keep[m] = i
+            m += 1
+    if n > 1:
+        if m > 1 and math.hypot(x[n - 1] - x[keep[m - 1]], y[n - 1] - y[keep[m - 1]]) < min_len:
+            m -= 1
+        keep[m] = n - 1
+        m += 1
+    return keep[:m]
+
+
+def _remap_s(s_old: np.ndarray, s_new: np.ndarray):
+    """Path s before -> after dropping vertices: linear between the kept vertices, shifted by
+    the change of length beyond the end, unchanged before the start."""
+    end_old, end_new = float(s_old[-1]), float(s_new[-1])
+
+    def f(s: float) -> float:
+        if s >= end_old:
+            return s - end_old + end_new
+        if s <= 0.0:
+            return s
+        return float(np.interp(s, s_old, s_new))
+
+    return f
 
 
 def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -655,6 +697,19 @@ class Observer:
         stop_lines, junctions, ego_junctions = self._right_of_way(
             sim, ch, starts, ends, s_ego - origin, lane_id, length
         )
+        keep = drop_short_segments(px, py, MIN_SEGMENT_M)
+        if len(keep) < len(px):  # every path s above was measured along the full path
+            s_full = _cum(px, py)
+            px, py = px[keep], py[keep]
+            f = _remap_s(s_full[keep], _cum(px, py))
+            lanes = tuple(
+                replace(b, s_start_m=f(b.s_start_m), s_end_m=f(b.s_end_m)) for b in lanes
+            )
+            stop_lines = tuple(replace(sl, s_m=f(sl.s_m)) for sl in stop_lines)
+            junctions = tuple(
+                replace(j, s_entry_m=f(j.s_entry_m), s_exit_m=f(j.s_exit_m)) for j in junctions
+            )
+            goal = None if goal is None else f(goal)
         agents = self._agents(sim, ev, ego_junctions)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
         ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, ev.v_mps, a, ev.length_m, ev.width_m)

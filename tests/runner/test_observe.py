@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from planner.types import Observation
-from runner.observe import Observer, lane_graph, project
+from runner.observe import MIN_SEGMENT_M, Observer, _remap_s, drop_short_segments, lane_graph, project
 from runner.sumo import EGO_ID, SumoConfig, SumoSim
 from tests.runner.conftest import A10_ROUNDABOUT_ROUTE
 
@@ -65,7 +65,10 @@ def test_reference_path_on_a10kw_follows_the_route_to_its_end(a10_net: Path) -> 
     assert dist < 0.5
     assert s == pytest.approx(20.0, abs=0.5)
     length = float(_cum(obs.reference_path.x, obs.reference_path.y)[-1])
-    assert length >= 20.0 + 12.0 * 10.0 + 50.0 - 1e-6 or obs.goal_s_m is not None
+    # dropping the vertices of short segments (MIN_SEGMENT_M) cuts a few cm off joints
+    assert length >= 20.0 + 12.0 * 10.0 + 50.0 - 0.05 or obs.goal_s_m is not None
+    segments = np.hypot(np.diff(obs.reference_path.x), np.diff(obs.reference_path.y))
+    assert segments.min() >= MIN_SEGMENT_M
     # every vertex of the path lies on a lane of the route (or a junction-internal lane)
     net = lane_graph(str(a10_net.resolve())).net
     for x, y in zip(obs.reference_path.x[::3], obs.reference_path.y[::3], strict=False):
@@ -262,3 +265,22 @@ def test_agent_at_the_end_of_an_ending_lane_has_its_path_from_its_position(a10_n
     # the path then joins the ego's lane ahead of the agent, not beside it
     s1, d1, _ = _s_d(obs, float(m.path.x[1]), float(m.path.y[1]))
     assert s1 >= s_m + 7.0 and abs(d1) < 0.5
+
+
+def test_short_segments_are_dropped_and_path_s_follows() -> None:
+    # a 3 degree joint on a 0.1 m segment between two longer ones, then a short last segment
+    x = np.array([0.0, 6.0, 6.1, 10.0, 14.0, 14.3])
+    y = np.array([0.0, 0.0, 0.005, 0.2, 0.4, 0.41])
+    keep = drop_short_segments(x, y, MIN_SEGMENT_M)
+    assert keep.tolist() == [0, 1, 3, 5]  # the vertex 0.1 m after 1 goes; 14.3 replaces 14.0
+    kx, ky = x[keep], y[keep]
+    assert np.hypot(np.diff(kx), np.diff(ky)).min() >= MIN_SEGMENT_M
+    s_full = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
+    s_kept = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(kx), np.diff(ky)))))
+    f = _remap_s(s_full[keep], s_kept)
+    # a kept vertex keeps its place on the path; before the start and past the end: shifted
+    assert f(float(s_full[3])) == pytest.approx(float(s_kept[2]))
+    assert f(-1.0) == -1.0
+    assert f(float(s_full[-1]) + 5.0) == pytest.approx(float(s_kept[-1]) + 5.0)
+    assert s_kept[-1] < s_full[-1]  # the cut corners are shorter
+    assert drop_short_segments(np.array([0.0, 0.2]), np.array([0.0, 0.0]), MIN_SEGMENT_M).tolist() == [0, 1]
