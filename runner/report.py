@@ -72,7 +72,11 @@ SAME_COST_RTOL = 1e-6
 PLANNED_STATUSES = ("ok", "collision")
 MAX_LISTED_EVENTS = 30  # collision events listed one by one in report.md
 OPTIMUM_VARIANTS = ("proposed", "proposed-h0")  # h_all vs h0: same optimal cost expected
-STATE_ATOL = 1e-6  # ego x, y [m], v [m/s] equal within this: the two runs have not diverged yet
+# ego x, y [m], heading [rad], v [m/s], a [m/s^2] equal within this: the two runs have not diverged
+# yet. The acceleration is part of the state the next cycle plans from (the trajectory carries it
+# over); where a tie between equal-cost plans was broken differently, it differs first
+STATE_ATOL = 1e-6
+STATE_COLUMNS = ("x", "y", "heading", "v", "a")
 
 
 # ---------------------------------------------------------------- loading
@@ -182,9 +186,9 @@ def trace_figures(steps: pd.DataFrame, scenario: str, seed: int, variant: str, c
     if variant in OPTIMUM_VARIANTS:
         cols = [
             pd.to_numeric(steps.get(k, pd.Series(np.nan, index=steps.index)), errors="coerce")
-            for k in ("x", "y", "v", "plan_cost")
+            for k in (*STATE_COLUMNS, "plan_cost")
         ]
-        cols[3] = cols[3].where(planned)
+        cols[-1] = cols[-1].where(planned)
         states = np.column_stack([c.to_numpy(dtype=float) for c in cols])
     return TraceFigures(
         scenario,
@@ -309,13 +313,14 @@ def _reduction_claim(c: paper.Claim, t: PaperTable, col: str, new: str, old: str
 def common_prefix_costs(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Plan costs of the cycles two runs planned from identical ego states.
 
-    `a`, `b`: rows x (x, y, v, plan_cost). Row k's cycle planned from the state recorded at row
-    k - 1, so cycles are compared up to and including the first row whose state differs.
+    `a`, `b`: rows x (*STATE_COLUMNS, plan_cost). Row k's cycle planned from the state recorded
+    at row k - 1, so cycles are compared up to and including the first row whose state differs.
     """
     n = min(len(a), len(b))
-    same = np.all(np.abs(a[:n, :3] - b[:n, :3]) <= STATE_ATOL, axis=1)
+    k = len(STATE_COLUMNS)
+    same = np.all(np.abs(a[:n, :k] - b[:n, :k]) <= STATE_ATOL, axis=1)
     first_diff = int(np.argmin(same)) if not same.all() else n - 1
-    ca, cb = a[: first_diff + 1, 3], b[: first_diff + 1, 3]
+    ca, cb = a[: first_diff + 1, k], b[: first_diff + 1, k]
     ok = np.isfinite(ca) & np.isfinite(cb)
     return ca[ok], cb[ok]
 

@@ -349,6 +349,21 @@ def test_same_optimum_compares_only_cycles_before_the_runs_diverge(tmp_path):
     assert c.verdict == "does not hold" and c.ours == pytest.approx(100 / 31)
 
 
+def test_same_optimum_ends_where_only_the_acceleration_differs(tmp_path):
+    # helsinki_roundabout_6 s2 (session 10): a tie between plans of equal cost was broken
+    # differently at one cycle; positions and speeds agreed within 1e-6, the executed
+    # acceleration by 1e-5 only, and the next cycle planned from it at a cost 1.3e-5 apart
+    rows = [run_row("A", 1, "proposed"), run_row("A", 1, "proposed-h0")]
+    h_all, h0 = make_trace(plan_cost=12.5), make_trace(plan_cost=12.5)
+    h_all.loc[30:, "a"] += 1e-5
+    h_all.loc[31:, "plan_cost"] = 12.5002
+    rep = build_report(
+        write_run_dir(tmp_path / "a", rows, {("A", 1, "proposed"): h_all, ("A", 1, "proposed-h0"): h0})
+    )
+    c = rep.claim("heuristic_same_optimum")
+    assert c.verdict == "holds" and "31 of 31 cycles" in c.why
+
+
 def test_summary_extra_columns_from_traces(tmp_path):
     rows = [
         run_row("A", 1, "proposed", category="intersection", fallbacks=30),
