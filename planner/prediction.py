@@ -243,17 +243,23 @@ class _OccView(Mapping):
         u = int(o.uid[r])
         e = self._entries.get(u)
         if e is None:
-            if self._vals is None:
-                self._vals = o.vals.T.tolist(), o.rear.tolist(), o.kind.tolist(), o.name.tolist()
-            v, rear, kind, name = self._vals
-            rr, ff, vlo, vhi, rn, fn, vn = v[r]
-            e = Entry(rr, ff, vlo, vhi, rear[r], kind[r], o.names[name[r]], rn, fn, vn)
+            if self._vals is None:  # one row (now(): the few entries at t = 0)
+                rr, ff, vlo, vhi, rn, fn, vn = o.vals[:, r].tolist()
+                rear, kind, name = bool(o.rear[r]), int(o.kind[r]), int(o.name[r])
+            else:
+                v, rears, kinds, names = self._vals
+                rr, ff, vlo, vhi, rn, fn, vn = v[r]
+                rear, kind, name = rears[r], kinds[r], names[r]
+            e = Entry(rr, ff, vlo, vhi, rear, kind, o.names[name], rn, fn, vn)
             self._entries[u] = e
         return e
 
     def __getitem__(self, offset: int) -> list[list[Entry]]:
         lists = self._lists.get(offset)
         if lists is None:
+            if self._vals is None:  # whole bands (the Python engine): convert all rows at once
+                o = self._o
+                self._vals = o.vals.T.tolist(), o.rear.tolist(), o.kind.tolist(), o.name.tolist()
             lists = self._lists[offset] = self._o.band_lists(self._index[offset], self._entry)
         return lists
 
