@@ -476,7 +476,9 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         if math.hypot(agent.x_m - ego.x_m, agent.y_m - ego.y_m) > p.relevance_radius_m:
             continue
         ids.append(agent.id)
-        _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args, merge_ref)
+        _add_agent(
+            agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args, merge_ref
+        )
 
     # --- desired speed grid -----------------------------------------------------------------
     ds = 1.0
@@ -598,7 +600,9 @@ def _s_gain(kap: np.ndarray, frame: FrenetFrame, bands) -> float:
     return max(1.05, 1.0 / (1.0 - kd))
 
 
-def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args, merge_ref) -> None:
+def _add_agent(
+    agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args, merge_ref
+) -> None:
     """The rows of one agent: per band one VEHICLE Entry per fine index it occupies, and its
     conflict zone (module docstring). The geometry is `_agent_bands_numpy` (the reference) or
     its compiled copy planner/scene_kernel.agent_bands (same values bit for bit). merge_ref:
@@ -617,7 +621,8 @@ def _add_agent(agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego
     # the next lane, predicted at constant speed through the ego waiting at a red light,
     # a "collision" at rest: no_solution from 40 m before the light.
     is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
-    if not agent.ego_must_yield and in_at_start and not is_rear and _merge_unsafe(agent, M, rear, s0, merge_ref, p):
+    merging = not agent.ego_must_yield and in_at_start and not is_rear
+    if merging and _merge_unsafe(agent, M, rear, s0, merge_ref, p):
         M[merge_ref[0]] = False  # it waits for the ego to pass (module docstring)
     bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
     table.add_rows(bb, jj, V[bb, :, jj].T, is_rear, VEHICLE, agent.id)

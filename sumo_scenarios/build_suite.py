@@ -132,7 +132,8 @@ def start_before_signal(net: sumolib.net.Net, loc: Location, v0: float) -> Locat
     need = v0 * v0 / (2.0 * START_DECEL_MPS2) + START_MARGIN_M
     if dist is None or dist >= need:
         return loc
-    return dataclasses.replace(loc, ego_depart_pos_m=max(0.0, math.floor(10.0 * (loc.ego_depart_pos_m - (need - dist))) / 10.0))
+    pos = max(0.0, math.floor(10.0 * (loc.ego_depart_pos_m - (need - dist))) / 10.0)
+    return dataclasses.replace(loc, ego_depart_pos_m=pos)
 
 
 def _trim_lane_change(net: sumolib.net.Net, loc: Location) -> Location:
