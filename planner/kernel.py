@@ -167,7 +167,6 @@ def pack_scene(sc, sel, use_h_all: bool):
 
 
 def _pack_static(sc):
-    from planner.heuristics import make_bounds
     from planner.expansion import mobil_anticipation_steps
 
     p = sc.params
@@ -182,35 +181,19 @@ def _pack_static(sc):
         for seg in sc.bands[o]:
             segs.append((seg[0], seg[1], seg[2]))
         seg_ptr.append(len(segs))
-    # entries: the columns of sc.occupancy (rows already in Scene.occ order); agent ids
-    # numbered in order of first appearance
-    occ = sc.occupancy
-    first = np.unique(occ.name, return_index=True)
-    lut = np.full(len(occ.names), -1, dtype=np.int64)
-    lut[first[0][np.argsort(first[1])]] = np.arange(len(first[0]), dtype=np.int64)
-    blk = ~occ.rear  # blockers: the non-rear entries
-    bptr = np.zeros(len(occ.ptr), dtype=np.int64)
-    np.cumsum(np.bincount(occ.cell[blk], minlength=len(occ.ptr) - 1), out=bptr[1:])
-    lr = sc.ego_length_m + p.gap_rear_m
-    gf = p.gap_front_m
     f64 = np.float64
     grids = sc.__dict__.get("_grid_arrays")  # build_scene's arrays of vd_list, kappa_list, ...
     if grids is None:
         grids = (sc.vd_list, sc.kappa_list, sc.vd_suffix_min, sc.vd_suffix_max)
     grids = tuple(np.ascontiguousarray(x, dtype=f64) for x in grids)
     vd = grids[0]
-    nv = len(vd)
-    mn, mx = [vd.copy()], [vd.copy()]
-    w = 1
-    while 2 * w <= nv:
-        a, b = mn[-1], mx[-1]
-        ma = np.full(nv, np.inf)
-        mb = np.full(nv, -np.inf)
-        ma[: nv - w] = np.minimum(a[: nv - w], a[w:])
-        mb[: nv - w] = np.maximum(b[: nv - w], b[w:])
-        mn.append(ma)
-        mx.append(mb)
-        w *= 2
+    # the columns of sc.occupancy (rows already in Scene.occ order), agent ids numbered in order
+    # of first appearance, the blockers (non-rear entries) and vd's sparse min / max tables
+    occ = sc.occupancy
+    E, Ei, bptr, B, vd_mn, vd_mx = _pack_columns(
+        occ.vals, occ.rear, occ.kind, occ.name, len(occ.names), occ.cell, len(occ.ptr) - 1,
+        sc.ego_length_m + p.gap_rear_m, p.gap_front_m, vd,
+    )
     fr = sc.frame
     arrays = {
         "band_index": band_index,
@@ -220,16 +203,16 @@ def _pack_static(sc):
         "seg_ptr": np.array(seg_ptr, dtype=np.int64),
         "segs": np.array(segs, dtype=f64).reshape(-1, 3),
         "ptr": occ.ptr,
-        "E": np.ascontiguousarray(occ.vals[[0, 1, 2, 4, 5, 6]]),
-        "Ei": np.vstack((occ.rear.astype(np.int64), occ.kind, lut[occ.name])),
+        "E": E,
+        "Ei": Ei,
         "bptr": bptr,
-        "B": np.vstack((occ.vals[1, blk] + lr, occ.vals[0, blk] - gf)),
+        "B": B,
         "vd": vd,
         "kap": grids[1],
         "suf_min": grids[2],
         "suf_max": grids[3],
-        "vd_mn": np.vstack(mn),
-        "vd_mx": np.vstack(mx),
+        "vd_mn": vd_mn,
+        "vd_mx": vd_mx,
         "targets": np.asarray(p.accel_targets_mps2, dtype=f64),
         # FrenetFrame._segment_table as one row per segment
         "fseg": np.column_stack(
@@ -245,24 +228,44 @@ def _pack_static(sc):
         "fcv": fr._mv,
         "nb": nb,
     }
-    hb = make_bounds(p)
-    w_ = p.weights
-    P = np.zeros(N_P, dtype=f64)
-    P[P_DT], P[P_H], P[P_L], P[P_W] = p.dt_s, sc.fine_dt_s, sc.ego_length_m, sc.ego_width_m
-    P[P_GFRONT], P[P_GREAR], P[P_GTV] = p.gap_front_m, p.gap_rear_m, p.gap_front_time_s
-    P[P_S0F], P[P_TAU] = p.follow_gap_s0_m, p.follow_headway_s
-    P[P_LATMAX], P[P_VLATMIN] = p.lat_accel_max_mps2, sc.v_lat_min_mps
+    P = _params_vector(p).copy()
+    P[P_H], P[P_L], P[P_W] = sc.fine_dt_s, sc.ego_length_m, sc.ego_width_m
+    P[P_VLATMIN] = sc.v_lat_min_mps
     P[P_VDC] = sc.vd_const if sc.vd_const is not None else 0.0
     P[P_HAS_VDC] = 1.0 if sc.vd_const is not None else 0.0
+    P[P_MOB_AHEAD] = float(mobil_anticipation_steps(sc))
+    if sc.a_previous_mps2 is not None:
+        P[P_WCONS], P[P_APREV] = p.weights.w_consistency, sc.a_previous_mps2
+    P[P_VD_S0], P[P_VD_DS] = sc.vd_s0, sc.vd_ds
+    P[P_GOAL], P[P_SGAIN] = sc.goal_s_m, sc.s_gain
+    return arrays, P
+
+
+# the parameter-only part of P per PlannerParams object: {id(params): (params, P)} (a planner
+# keeps one params object for all its cycles; the object is kept so that its id stays unique)
+_P_CACHE: dict[int, tuple] = {}
+
+
+def _params_vector(p) -> np.ndarray:
+    """P with every entry that depends on the PlannerParams only (the scene's are zero)."""
+    hit = _P_CACHE.get(id(p))
+    if hit is not None and hit[0] is p:
+        return hit[1]
+    from planner.heuristics import make_bounds
+
+    hb = make_bounds(p)
+    w_ = p.weights
+    P = np.zeros(N_P, dtype=np.float64)
+    P[P_DT] = p.dt_s
+    P[P_GFRONT], P[P_GREAR], P[P_GTV] = p.gap_front_m, p.gap_rear_m, p.gap_front_time_s
+    P[P_S0F], P[P_TAU] = p.follow_gap_s0_m, p.follow_headway_s
+    P[P_LATMAX] = p.lat_accel_max_mps2
     P[P_WF], P[P_WC], P[P_WV], P[P_WA], P[P_WJ], P[P_WLC] = (
         w_.w_f, w_.w_c, w_.w_v, w_.w_a, w_.w_jerk, w_.w_lc
     )
     P[P_TERM_DECEL], P[P_AUNC] = p.terminal_decel_mps2, p.accel_uncertainty_mps2
     P[P_LC_CORR] = p.lane_change_corridor_m
     P[P_AABS_OVER] = p.lateral.a_abs_over_start_mps2
-    P[P_MOB_AHEAD] = float(mobil_anticipation_steps(sc))
-    if sc.a_previous_mps2 is not None:
-        P[P_WCONS], P[P_APREV] = p.weights.w_consistency, sc.a_previous_mps2
     P[P_DA] = p.max_accel_change_mps2
     i = p.idm
     P[P_IDM_AMAX], P[P_IDM_B], P[P_IDM_T], P[P_IDM_S0], P[P_IDM_DELTA], P[P_IDM_FLOOR] = (
@@ -281,10 +284,73 @@ def _pack_static(sc):
     P[P_MOB_POL], P[P_MOB_THR], P[P_MOB_BSAFE], P[P_MOB_BIAS] = (
         m.politeness, m.threshold_mps2, m.b_safe_mps2, m.keep_right_bias_mps2
     )
-    P[P_VD_S0], P[P_VD_DS] = sc.vd_s0, sc.vd_ds
-    P[P_GOAL], P[P_SGAIN] = sc.goal_s_m, sc.s_gain
     P[P_HB_AHI], P[P_HB_ALO], P[P_HB_JHI] = hb.a_hi, hb.a_lo, hb.j_hi
-    return arrays, P
+    P.flags.writeable = False
+    if len(_P_CACHE) > 64:  # many short-lived params objects (tests, sweeps): start over
+        _P_CACHE.clear()
+    _P_CACHE[id(p)] = (p, P)
+    return P
+
+
+@njit(cache=True)
+def _pack_columns(vals, rear, kind, name, n_names, cell, n_cells, lr, gf, vd):
+    """The kernel's entry columns of an Occupancy (pack_scene): E (rear, front, v_lo, rear_nom,
+    front_nom, v_nom), Ei (rear flag, kind, agent id numbered in order of first appearance),
+    the blockers' pointers bptr and values B (front + L + gap_rear, rear - gap_front) of the
+    non-rear rows, and the sparse tables vd_mn / vd_mx: row q holds the min / max of
+    vd[i : i + 2^q] (inf / -inf where the window passes the end) while 2^q <= len(vd)."""
+    n = vals.shape[1]
+    E = np.empty((6, n))
+    Ei = np.empty((3, n), dtype=np.int64)
+    lut = np.full(n_names, -1, dtype=np.int64)
+    n_ids = 0
+    n_blk = 0
+    bptr = np.zeros(n_cells + 1, dtype=np.int64)
+    for r in range(n):
+        for q, row in enumerate((0, 1, 2, 4, 5, 6)):
+            E[q, r] = vals[row, r]
+        nm = name[r]
+        if lut[nm] < 0:
+            lut[nm] = n_ids
+            n_ids += 1
+        Ei[0, r] = 1 if rear[r] else 0
+        Ei[1, r] = kind[r]
+        Ei[2, r] = lut[nm]
+        if not rear[r]:
+            n_blk += 1
+            bptr[cell[r] + 1] += 1
+    for c in range(n_cells):
+        bptr[c + 1] += bptr[c]
+    B = np.empty((2, n_blk))
+    q = 0
+    for r in range(n):  # rows are sorted by cell: the blockers of a cell stay contiguous
+        if not rear[r]:
+            B[0, q] = vals[1, r] + lr
+            B[1, q] = vals[0, r] - gf
+            q += 1
+    nv = vd.shape[0]
+    levels = 1
+    w = 1
+    while 2 * w <= nv:
+        levels += 1
+        w *= 2
+    mn = np.empty((levels, nv))
+    mx = np.empty((levels, nv))
+    mn[0, :] = vd
+    mx[0, :] = vd
+    w = 1
+    for lv in range(1, levels):
+        for i in range(nv):
+            if i < nv - w:
+                a, b = mn[lv - 1, i], mn[lv - 1, i + w]
+                mn[lv, i] = a if a <= b else b  # np.minimum (no NaN in vd)
+                a, b = mx[lv - 1, i], mx[lv - 1, i + w]
+                mx[lv, i] = a if a >= b else b
+            else:
+                mn[lv, i] = np.inf
+                mx[lv, i] = -np.inf
+        w *= 2
+    return E, Ei, bptr, B, mn, mx
 
 
 def run_search(sc, sel, use_h_all: bool, root, deadline_s: float, max_expansions: int) -> KernelResult:

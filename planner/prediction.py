@@ -217,14 +217,23 @@ class _OccBuilder:
             vals = np.zeros((7, 0))
             rear = np.zeros(0, dtype=bool)
         cell = bb * n + jj
-        order = np.lexsort((uid, vals[0], cell))
+        order, ptr = occupancy_order(cell, vals[0], uid, nb * n)
         cell = cell[order]
-        ptr = np.zeros(nb * n + 1, dtype=np.int64)
-        np.cumsum(np.bincount(cell, minlength=nb * n), out=ptr[1:])
         return Occupancy(
             nb, n, ptr, cell, np.ascontiguousarray(vals[:, order]), rear[order], kind[order],
             name[order], list(self.names), uid[order],
         )
+
+
+def occupancy_order(cell, rear_m, uid, n_cells: int) -> tuple[np.ndarray, np.ndarray]:
+    """The rows' order np.lexsort((uid, rear_m, cell)) and the pointers ptr of the sorted cells
+    (Occupancy); compiled as scene_kernel.occupancy_order (the same order)."""
+    if _sk.HAVE_NUMBA:
+        return _sk.occupancy_order(cell, np.ascontiguousarray(rear_m, dtype=np.float64), uid, n_cells)
+    order = np.lexsort((uid, rear_m, cell))
+    ptr = np.zeros(n_cells + 1, dtype=np.int64)
+    np.cumsum(np.bincount(cell, minlength=n_cells), out=ptr[1:])
+    return order, ptr
 
 
 class _OccView(Mapping):

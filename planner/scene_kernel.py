@@ -28,7 +28,7 @@ import numpy as np
 
 from planner.kernel import HAVE_NUMBA, _leaf, njit
 
-__all__ = ["HAVE_NUMBA", "agent_bands", "path_prep"]
+__all__ = ["HAVE_NUMBA", "agent_bands", "occupancy_order", "path_prep"]
 
 _TWO_PI = 2.0 * math.pi
 
@@ -285,3 +285,44 @@ def agent_bands(
             V[b, 5, j] = front[0, j] if nom else front[jf, j]
             V[b, 6, j] = v_al[0, j] if nom else v_al[ir, j]
     return M, V, any_ov, ov.reshape(nb, N).sum(axis=1) > 0, aligned, rear, front, in_at_start
+
+
+@_leaf
+def _row_after(vals0, uid, a, b):
+    """Row a sorts after row b by (rear_m, uid), NaN rear_m last (np.lexsort's order)."""
+    x, y = vals0[a], vals0[b]
+    if x != y:
+        if math.isnan(x):
+            return not math.isnan(y)
+        if math.isnan(y):
+            return False
+        return x > y
+    return uid[a] > uid[b]
+
+
+@njit(cache=True)
+def occupancy_order(cell, vals0, uid, n_cells):
+    """np.lexsort((uid, vals0, cell)) and the row pointers of the sorted cells (Occupancy.ptr):
+    a counting sort by cell, then an insertion sort of each cell's few rows by (rear_m, uid).
+    (cell, uid) is unique per row, so the order is the same as lexsort's."""
+    n = cell.shape[0]
+    ptr = np.zeros(n_cells + 1, dtype=np.int64)
+    for r in range(n):
+        ptr[cell[r] + 1] += 1
+    for c in range(n_cells):
+        ptr[c + 1] += ptr[c]
+    pos = ptr[:-1].copy()
+    order = np.empty(n, dtype=np.int64)
+    for r in range(n):
+        order[pos[cell[r]]] = r
+        pos[cell[r]] += 1
+    for c in range(n_cells):
+        lo, hi = ptr[c], ptr[c + 1]
+        for i in range(lo + 1, hi):
+            x = order[i]
+            j = i - 1
+            while j >= lo and _row_after(vals0, uid, order[j], x):
+                order[j + 1] = order[j]
+                j -= 1
+            order[j + 1] = x
+    return order, ptr

@@ -213,6 +213,28 @@ def test_scene_kernel_mirrors_numpy_bit_for_bit():
         prediction._use_compiled = compiled
 
 
+def test_compiled_occupancy_order_is_lexsorts():
+    """The counting / insertion sort of the Occupancy rows gives np.lexsort's order, also with
+    tied and NaN rear values and shared uids (one static obstacle in many cells)."""
+    from planner import scene_kernel
+
+    if not scene_kernel.HAVE_NUMBA:
+        pytest.skip("numba not installed: np.lexsort is the only path")
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        n_cells = int(rng.integers(1, 30))
+        k = int(rng.integers(0, 400))
+        cell = rng.integers(0, n_cells, k)
+        rear = np.round(rng.normal(size=k) * 5.0)  # many ties
+        rear[rng.random(k) < 0.05] = np.nan
+        uid = rng.permutation(k) // 3  # shared by up to 3 rows ...
+        _, first = np.unique(np.stack((cell, uid)), axis=1, return_index=True)
+        cell, rear, uid = cell[first], rear[first], uid[first]  # ... in different cells
+        order, ptr = scene_kernel.occupancy_order(cell, rear, uid, n_cells)
+        assert np.array_equal(order, np.lexsort((uid, rear, cell)))
+        assert np.array_equal(ptr, np.concatenate(([0], np.cumsum(np.bincount(cell, minlength=n_cells)))))
+
+
 def test_occ_view_lists_the_table_in_rear_order():
     road = straight_road(lanes_left=1)
     agents = [vehicle(road, "F", -15, 0, v_mps=12), vehicle(road, "N", 5, 1), vehicle(road, "L", 30, 0, v_mps=5)]
