@@ -54,6 +54,7 @@ from bisect import bisect_right
 
 import numpy as np
 
+from planner.kernel import HAVE_NUMBA, njit
 from planner.types import Polyline
 
 __all__ = ["MIN_STRETCH", "FrenetFrame"]
@@ -118,6 +119,186 @@ def _lerp_sorted(xs: np.ndarray, ys: np.ndarray, s: float) -> float:
     return y0 + (y1 - y0) * (s - x0) / (x1 - x0)
 
 
+
+def _frame_arrays_numpy(xa: np.ndarray, ya: np.ndarray, heading_blend_m: float) -> tuple:
+    """The frame's arrays of the vertices xa, ya (FrenetFrame.__init__; the readable reference):
+    (x, y, seg_len, ux, uy, s_vertices, nx, ny, heading knots k_s, k_h, metric table ms, mv)."""
+    dx, dy = xa[1:] - xa[:-1], ya[1:] - ya[:-1]
+    seg_len = np.hypot(dx, dy)
+    distinct = seg_len > 1e-6
+    if not distinct.all():  # drop repeated vertices
+        keep = np.concatenate(([True], distinct))
+        xa, ya = xa[keep], ya[keep]
+        dx, dy = xa[1:] - xa[:-1], ya[1:] - ya[:-1]
+        seg_len = np.hypot(dx, dy)
+    if len(xa) < 2:
+        raise ValueError("FrenetFrame needs at least 2 distinct vertices")
+    ux, uy = dx / seg_len, dy / seg_len
+    s_v = np.concatenate(([0.0], np.cumsum(seg_len)))
+    # Vertex normals: bisector of adjacent left normals (-uy, ux).
+    nxs, nys = -uy, ux
+    # Weighted by the other segment's length: radial for vertices on a circle, also with
+    # irregular spacing (the plain bisector is off by (L_i - L_{i-1}) / (4 R)).
+    w_in, w_out = seg_len[1:], seg_len[:-1]
+    nx = np.concatenate(([nxs[0]], w_in * nxs[:-1] + w_out * nxs[1:], [nxs[-1]]))
+    ny = np.concatenate(([nys[0]], w_in * nys[:-1] + w_out * nys[1:], [nys[-1]]))
+    nn = np.hypot(nx, ny)
+    bad = nn < 1e-9  # a full reversal: fall back to the incoming segment normal
+    nx[bad] = np.concatenate(([nxs[0]], nxs))[bad]
+    ny[bad] = np.concatenate(([nys[0]], nys))[bad]
+    nn = np.hypot(nx, ny)
+    nx, ny = nx / nn, ny / nn
+    # Heading knots.
+    h = _unwrap(np.arctan2(dy, dx))
+    off = np.minimum(seg_len / 2.0, heading_blend_m)
+    k_s = np.stack((s_v[:-1] + off, s_v[1:] - off), axis=1).ravel()
+    k_h = np.repeat(h, 2)
+    uniq = np.concatenate(([True], k_s[1:] - k_s[:-1] > 1e-9))
+    ms, mv = _metric_table_numpy(seg_len, ux, uy, nx, ny, s_v)
+    return xa, ya, seg_len, ux, uy, s_v, nx, ny, k_s[uniq], k_h[uniq], ms, mv
+
+
+def _metric_table_numpy(L, ux, uy, nx, ny, s_v) -> tuple[np.ndarray, np.ndarray]:
+    """kappa_m = -t_i . dN/ds (module docstring) at tau in _METRIC_TAU of every segment,
+    the value at tau = 1 placed just before the vertex, 0 beyond both ends.
+
+    With N = M / |M|, M = N_i + tau dM and the per-segment dot products a = t.N_i,
+    b = t.dM, c = N_i.dM, e = dM.dM (|N_i| = 1) the numerator is linear in tau:
+        kappa_m = -((b - a c) + tau (b c - a e)) / (L_i |M|^3),  |M|^2 = 1 + 2 c tau + e tau^2
+    """
+    n0x, n0y = nx[:-1], ny[:-1]
+    dmx, dmy = nx[1:] - n0x, ny[1:] - n0y
+    a = ux * n0x + uy * n0y
+    b = ux * dmx + uy * dmy
+    c = n0x * dmx + n0y * dmy
+    e = dmx * dmx + dmy * dmy
+    tau = _METRIC_TAU
+    m2 = 1.0 + np.outer(2.0 * c, tau) + np.outer(e, tau * tau)
+    kap = -((b - a * c)[:, None] + np.outer(b * c - a * e, tau)) / (L[:, None] * m2 * np.sqrt(m2))
+    pos = s_v[:-1, None] + np.outer(L, tau)
+    pos[:, -1] = s_v[1:] - np.minimum(1e-6, 1e-3 * L)
+    n = pos.size
+    bs = np.empty(n + 2)
+    bv = np.empty(n + 2)
+    bs[0] = -min(1e-6, 1e-3 * float(L[0]))
+    bs[1:-1] = pos.ravel()
+    bs[-1] = float(s_v[-1]) + min(1e-6, 1e-3 * float(L[-1]))
+    bv[0] = bv[-1] = 0.0
+    bv[1:-1] = kap.ravel()
+    keep = bs[1:] > bs[:-1]  # strictly increasing (float ties)
+    if not keep.all():
+        keep = np.concatenate(([True], keep))
+        bs, bv = bs[keep], bv[keep]
+    return bs, bv
+
+
+def _frame_arrays_compiled(xa: np.ndarray, ya: np.ndarray, heading_blend_m: float) -> tuple:
+    """_frame_arrays_numpy with its arithmetic compiled (the same values bit for bit; the test
+    in tests/planner/test_frenet.py compares them). np.arctan2 stays numpy's: numba's libm
+    atan2 differs from numpy's in the last bit."""
+    if len(xa) < 2 or xa.ndim != 1 or ya.shape != xa.shape:
+        return _frame_arrays_numpy(xa, ya, heading_blend_m)  # its errors
+    xa, ya, dx, dy, seg_len = _jit_segments(np.ascontiguousarray(xa), np.ascontiguousarray(ya))
+    if len(xa) < 2:
+        raise ValueError("FrenetFrame needs at least 2 distinct vertices")
+    h = _unwrap(np.arctan2(dy, dx))
+    return _jit_frame_rest(xa, ya, dx, dy, seg_len, h, heading_blend_m, _METRIC_TAU)
+
+
+def _segments(xa, ya):
+    """Repeated vertices (segments of length <= 1e-6) dropped; (x, y, dx, dy, seg_len)."""
+    n = len(xa)
+    keep = np.empty(n, dtype=np.bool_)
+    m = 0
+    for i in range(n):
+        keep[i] = i == 0 or math.hypot(xa[i] - xa[i - 1], ya[i] - ya[i - 1]) > 1e-6
+        m += keep[i]
+    if m < n:
+        xa, ya = xa[keep], ya[keep]
+    dx = xa[1:] - xa[:-1]
+    dy = ya[1:] - ya[:-1]
+    seg_len = np.empty(len(dx))
+    for i in range(len(dx)):
+        seg_len[i] = math.hypot(dx[i], dy[i])
+    return xa, ya, dx, dy, seg_len
+
+
+def _frame_rest(xa, ya, dx, dy, seg_len, h, blend, tau):
+    """_frame_arrays_numpy after the headings h (statement by statement, same order of the
+    floating-point operations)."""
+    ns = len(seg_len)
+    ux = dx / seg_len
+    uy = dy / seg_len
+    s_v = np.empty(ns + 1)
+    s_v[0] = 0.0
+    acc = 0.0
+    for i in range(ns):
+        acc = seg_len[i] if i == 0 else acc + seg_len[i]
+        s_v[i + 1] = acc
+    nx = np.empty(ns + 1)
+    ny = np.empty(ns + 1)
+    nx[0], ny[0] = -uy[0], ux[0]
+    nx[ns], ny[ns] = -uy[ns - 1], ux[ns - 1]
+    for i in range(1, ns):
+        nx[i] = seg_len[i] * -uy[i - 1] + seg_len[i - 1] * -uy[i]
+        ny[i] = seg_len[i] * ux[i - 1] + seg_len[i - 1] * ux[i]
+    for i in range(ns + 1):
+        if math.hypot(nx[i], ny[i]) < 1e-9:  # a full reversal: the incoming segment normal
+            j = 0 if i == 0 else i - 1
+            nx[i], ny[i] = -uy[j], ux[j]
+        nn = math.hypot(nx[i], ny[i])
+        nx[i] = nx[i] / nn
+        ny[i] = ny[i] / nn
+    k_s = np.empty(2 * ns)
+    k_h = np.empty(2 * ns)
+    for i in range(ns):
+        off = seg_len[i] / 2.0
+        off = off if off <= blend else blend
+        k_s[2 * i] = s_v[i] + off
+        k_s[2 * i + 1] = s_v[i + 1] - off
+        k_h[2 * i] = k_h[2 * i + 1] = h[i]
+    uniq = np.empty(2 * ns, dtype=np.bool_)
+    uniq[0] = True
+    for i in range(1, 2 * ns):
+        uniq[i] = k_s[i] - k_s[i - 1] > 1e-9
+    # _metric_table_numpy
+    nt = len(tau)
+    bs = np.empty(ns * nt + 2)
+    bv = np.empty(ns * nt + 2)
+    for i in range(ns):
+        n0x, n0y = nx[i], ny[i]
+        dmx, dmy = nx[i + 1] - n0x, ny[i + 1] - n0y
+        a = ux[i] * n0x + uy[i] * n0y
+        b = ux[i] * dmx + uy[i] * dmy
+        c = n0x * dmx + n0y * dmy
+        e = dmx * dmx + dmy * dmy
+        L = seg_len[i]
+        for j in range(nt):
+            t = tau[j]
+            m2 = 1.0 + (2.0 * c) * t + e * (t * t)
+            bv[1 + i * nt + j] = -((b - a * c) + (b * c - a * e) * t) / (L * m2 * math.sqrt(m2))
+            bs[1 + i * nt + j] = s_v[i] + L * t
+        eps = 1e-3 * L
+        bs[1 + i * nt + nt - 1] = s_v[i + 1] - (1e-6 if 1e-6 <= eps else eps)
+    eps = 1e-3 * seg_len[0]
+    bs[0] = -(1e-6 if 1e-6 <= eps else eps)
+    eps = 1e-3 * seg_len[ns - 1]
+    bs[ns * nt + 1] = s_v[ns] + (1e-6 if 1e-6 <= eps else eps)
+    bv[0] = bv[ns * nt + 1] = 0.0
+    keep = np.empty(ns * nt + 2, dtype=np.bool_)
+    keep[0] = True
+    for i in range(1, ns * nt + 2):
+        keep[i] = bs[i] > bs[i - 1]  # strictly increasing (float ties)
+    return xa, ya, seg_len, ux, uy, s_v, nx, ny, k_s[uniq], k_h[uniq], bs[keep], bv[keep]
+
+
+if HAVE_NUMBA:
+    _jit_segments = njit(cache=True)(_segments)
+    _jit_frame_rest = njit(cache=True)(_frame_rest)
+    _frame_arrays = _frame_arrays_compiled
+else:  # pragma: no cover - without numba the numpy reference is the only path
+    _frame_arrays = _frame_arrays_numpy
+
 class FrenetFrame:
     """Precomputed Frenet frame of a polyline. Scalar methods use math/bisect; `_many` numpy.
 
@@ -137,40 +318,10 @@ class FrenetFrame:
             x, y = path.x, path.y
         if x is None or y is None:
             raise ValueError("FrenetFrame needs a Polyline or x and y arrays")
-        xa, ya = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-        dx, dy = xa[1:] - xa[:-1], ya[1:] - ya[:-1]
-        seg_len = np.hypot(dx, dy)
-        distinct = seg_len > 1e-6
-        if not distinct.all():  # drop repeated vertices
-            keep = np.concatenate(([True], distinct))
-            xa, ya = xa[keep], ya[keep]
-            dx, dy = xa[1:] - xa[:-1], ya[1:] - ya[:-1]
-            seg_len = np.hypot(dx, dy)
-        if len(xa) < 2:
-            raise ValueError("FrenetFrame needs at least 2 distinct vertices")
-        ux, uy = dx / seg_len, dy / seg_len
-        s_v = np.concatenate(([0.0], np.cumsum(seg_len)))
-        # Vertex normals: bisector of adjacent left normals (-uy, ux).
-        nxs, nys = -uy, ux
-        # Weighted by the other segment's length: radial for vertices on a circle, also with
-        # irregular spacing (the plain bisector is off by (L_i - L_{i-1}) / (4 R)).
-        w_in, w_out = seg_len[1:], seg_len[:-1]
-        nx = np.concatenate(([nxs[0]], w_in * nxs[:-1] + w_out * nxs[1:], [nxs[-1]]))
-        ny = np.concatenate(([nys[0]], w_in * nys[:-1] + w_out * nys[1:], [nys[-1]]))
-        nn = np.hypot(nx, ny)
-        bad = nn < 1e-9  # a full reversal: fall back to the incoming segment normal
-        nx[bad] = np.concatenate(([nxs[0]], nxs))[bad]
-        ny[bad] = np.concatenate(([nys[0]], nys))[bad]
-        nn = np.hypot(nx, ny)
-        nx, ny = nx / nn, ny / nn
-        # Heading knots.
-        h = _unwrap(np.arctan2(dy, dx))
-        off = np.minimum(seg_len / 2.0, heading_blend_m)
-        k_s = np.stack((s_v[:-1] + off, s_v[1:] - off), axis=1).ravel()
-        k_h = np.repeat(h, 2)
-        uniq = np.concatenate(([True], k_s[1:] - k_s[:-1] > 1e-9))
-        self._ks, self._kh = k_s[uniq], k_h[uniq]
-
+        xa, ya, seg_len, ux, uy, s_v, nx, ny, k_s, k_h, ms, mv = _frame_arrays(
+            np.asarray(x, dtype=float), np.asarray(y, dtype=float), float(heading_blend_m)
+        )
+        self._ks, self._kh = k_s, k_h
         self.x, self.y = xa, ya
         self.s_vertices = s_v
         self._seg_len, self._ux, self._uy, self._nx, self._ny = seg_len, ux, uy, nx, ny
@@ -179,7 +330,8 @@ class FrenetFrame:
         self._n_seg = len(seg_len)
         self._tree: tuple | None = None
         self._length = float(s_v[-1])
-        self._build_metric_table()  # the smoothed curvature's table (_cs, _cv): on first read
+        self._ms, self._mv = ms, mv  # the metric curvature's table (_metric_table_numpy)
+        # the smoothed curvature's table (_cs, _cv): on first read
 
     def __getattr__(self, name: str) -> list[float]:
         """The lazily built Python-list copies `_l_*` of the arrays (module-level _LISTS) and the
@@ -486,40 +638,6 @@ class FrenetFrame:
         b = np.sort(np.clip(np.concatenate((ks - w, ks + w, ks, ends)), ks[0], ks[-1]), kind="stable")
         b = b[np.concatenate(([True], b[1:] != b[:-1]))]
         self._cs, self._cv = b, self._curvature_exact(b)
-
-    def _build_metric_table(self) -> None:
-        """kappa_m = -t_i . dN/ds (module docstring) at tau in _METRIC_TAU of every segment,
-        the value at tau = 1 placed just before the vertex, 0 beyond both ends.
-
-        With N = M / |M|, M = N_i + tau dM and the per-segment dot products a = t.N_i,
-        b = t.dM, c = N_i.dM, e = dM.dM (|N_i| = 1) the numerator is linear in tau:
-            kappa_m = -((b - a c) + tau (b c - a e)) / (L_i |M|^3),  |M|^2 = 1 + 2 c tau + e tau^2
-        """
-        L, ux, uy = self._seg_len, self._ux, self._uy
-        n0x, n0y = self._nx[:-1], self._ny[:-1]
-        dmx, dmy = self._nx[1:] - n0x, self._ny[1:] - n0y
-        a = ux * n0x + uy * n0y
-        b = ux * dmx + uy * dmy
-        c = n0x * dmx + n0y * dmy
-        e = dmx * dmx + dmy * dmy
-        tau = _METRIC_TAU
-        m2 = 1.0 + np.outer(2.0 * c, tau) + np.outer(e, tau * tau)
-        kap = -((b - a * c)[:, None] + np.outer(b * c - a * e, tau)) / (L[:, None] * m2 * np.sqrt(m2))
-        pos = self.s_vertices[:-1, None] + np.outer(L, tau)
-        pos[:, -1] = self.s_vertices[1:] - np.minimum(1e-6, 1e-3 * L)
-        n = pos.size
-        bs = np.empty(n + 2)
-        bv = np.empty(n + 2)
-        bs[0] = -min(1e-6, 1e-3 * float(L[0]))
-        bs[1:-1] = pos.ravel()
-        bs[-1] = self._length + min(1e-6, 1e-3 * float(L[-1]))
-        bv[0] = bv[-1] = 0.0
-        bv[1:-1] = kap.ravel()
-        keep = bs[1:] > bs[:-1]  # strictly increasing (float ties)
-        if not keep.all():
-            keep = np.concatenate(([True], keep))
-            bs, bv = bs[keep], bv[keep]
-        self._ms, self._mv = bs, bv
 
     def metric_curvature(self, s: float) -> float:
         """Curvature of the frame's offset mapping at s [1/m] (module docstring): the factor

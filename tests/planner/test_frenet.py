@@ -199,3 +199,34 @@ def test_metric_curvature_of_a_circle():
     f = FrenetFrame(x=x, y=y)
     s = np.linspace(5.0, 140.0, 500)
     assert np.allclose(f.metric_curvature_many(s), 1.0 / 50.0, rtol=1e-3)
+
+
+def test_compiled_frame_arrays_are_the_numpy_reference_bit_for_bit():
+    """FrenetFrame's compiled construction against its numpy reference on random polylines
+    with repeated vertices and full reversals (the fallback normal)."""
+    from planner import frenet
+
+    if not frenet.HAVE_NUMBA:
+        pytest.skip("numba not installed: the numpy reference is the only path")
+    rng = np.random.default_rng(3)
+    reversals = 0
+    for _ in range(300):
+        n = int(rng.integers(2, 60))
+        x = np.cumsum(rng.normal(size=n) * rng.uniform(0.01, 5.0))
+        y = np.cumsum(rng.normal(size=n) * 3.0)
+        if rng.random() < 0.3:
+            k = int(rng.integers(0, n))
+            x[k : k + 2], y[k : k + 2] = x[k], y[k]
+        if rng.random() < 0.2 and n >= 4:  # back along the last segments
+            x, y = np.concatenate((x, x[::-1][1:4])), np.concatenate((y, y[::-1][1:4]))
+            reversals += 1
+        try:
+            ref = frenet._frame_arrays_numpy(x, y, 2.5)
+        except ValueError:
+            with pytest.raises(ValueError):
+                frenet._frame_arrays_compiled(x, y, 2.5)
+            continue
+        got = frenet._frame_arrays_compiled(x, y, 2.5)
+        for a, b in zip(ref, got, strict=True):
+            assert a.shape == b.shape and np.array_equal(a, b)
+    assert reversals > 20
