@@ -292,7 +292,38 @@ def _frame_rest(xa, ya, dx, dy, seg_len, h, blend, tau):
     return xa, ya, seg_len, ux, uy, s_v, nx, ny, k_s[uniq], k_h[uniq], bs[keep], bv[keep]
 
 
+def _to_cartesian(s, d, s_v, x, y, seg_len, ux, uy, nx, ny):
+    """FrenetFrame.to_cartesian_many's operations per sample, for 1-D s (np.searchsorted side
+    right, np.clip and np.hypot as scalar code: the same values; NaN s maps to the last segment)."""
+    n = len(s)
+    m = len(seg_len)
+    px = np.empty(n)
+    py = np.empty(n)
+    for q in range(n):
+        sq = s[q]
+        lo, hi = 0, len(s_v)
+        while lo < hi:
+            mid = (lo + hi) >> 1
+            if sq < s_v[mid]:
+                hi = mid
+            else:
+                lo = mid + 1
+        i = lo - 1
+        i = 0 if i < 0 else (m - 1 if i > m - 1 else i)
+        tau = (sq - s_v[i]) / seg_len[i]
+        bx = x[i] + (sq - s_v[i]) * ux[i]
+        by = y[i] + (sq - s_v[i]) * uy[i]
+        tc = 0.0 if tau < 0.0 else (1.0 if tau > 1.0 else tau)  # beyond the ends the end normal is kept
+        ax = (1.0 - tc) * nx[i] + tc * nx[i + 1]
+        ay = (1.0 - tc) * ny[i] + tc * ny[i + 1]
+        k = d[q] / math.hypot(ax, ay)
+        px[q] = bx + k * ax
+        py[q] = by + k * ay
+    return px, py
+
+
 if HAVE_NUMBA:
+    _jit_to_cartesian = njit(cache=True)(_to_cartesian)
     _jit_segments = njit(cache=True)(_segments)
     _jit_frame_rest = njit(cache=True)(_frame_rest)
     _frame_arrays = _frame_arrays_compiled
@@ -376,6 +407,10 @@ class FrenetFrame:
         """Vectorised `to_cartesian`; s and d broadcast."""
         s = np.asarray(s, dtype=float)
         d = np.broadcast_to(np.asarray(d, dtype=float), s.shape)
+        if HAVE_NUMBA and s.ndim == 1:  # the same operations compiled (one call, no temporaries)
+            return _jit_to_cartesian(
+                s, d, self.s_vertices, self.x, self.y, self._seg_len, self._ux, self._uy, self._nx, self._ny
+            )
         i = np.clip(np.searchsorted(self.s_vertices, s, side="right") - 1, 0, self._n_seg - 1)
         tau = (s - self.s_vertices[i]) / self._seg_len[i]
         px = self.x[i] + (s - self.s_vertices[i]) * self._ux[i]

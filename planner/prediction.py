@@ -181,12 +181,16 @@ class _OccBuilder:
         nj = len(js)
         if len(bis) == 0 or nj == 0:
             return
+        k = len(bis) * nj
         bb = np.repeat(bis, nj)
-        jj = np.tile(js, len(bis))
-        k = len(bb)
-        uid = np.full(k, self.n_uid, dtype=np.int64)
+        jj = np.empty((len(bis), nj), dtype=np.int64)  # np.tile(js, len(bis)), without its overhead
+        jj[:] = js
+        jj = jj.reshape(k)
+        uid = np.empty(k, dtype=np.int64)
+        uid.fill(self.n_uid)
         self.n_uid += 1
-        v = np.repeat(np.asarray(vals, dtype=np.float64)[:, None], k, axis=1)
+        v = np.empty((7, k))
+        v[:] = np.asarray(vals, dtype=np.float64)[:, None]
         nm = self.names.setdefault(name, len(self.names))
         self.chunks.append((bb, jj, v, rear, kind, nm, uid))
 

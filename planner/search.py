@@ -144,13 +144,15 @@ def _astar_kernel(sc, sel, heuristic, deadline_s, root, max_expansions) -> Searc
         i = int(r.ints[i, 4])
     node = root
     path = [root]
-    for i in reversed(chain):
-        k, lane, target, lc, _, action = (int(x) for x in r.ints[i])
-        st = r.state[i]
+    chain.reverse()
+    offs = offs.tolist()
+    # the rows as Python numbers at once (tolist), not element by element
+    for (k, lane, target, lc, _, action), st, g, terms in zip(
+        r.ints[chain].tolist(), r.state[chain].tolist(), r.g[chain].tolist(), r.terms[chain].tolist()
+    ):
         node = Node(
-            k, float(st[0]), float(st[1]), float(st[2]), float(st[3]), float(st[4]), float(st[5]),
-            int(offs[lane]), int(offs[target]), bool(lc), node, _label(action, targets), float(r.g[i]),
-            tuple(float(x) for x in r.terms[i]),
+            k, st[0], st[1], st[2], st[3], st[4], st[5], offs[lane], offs[target], bool(lc), node,
+            _label(action, targets), g, tuple(terms),
         )
         path.append(node)
     return SearchResult(node, path, r.expanded, r.generated, False)

@@ -230,3 +230,19 @@ def test_compiled_frame_arrays_are_the_numpy_reference_bit_for_bit():
         for a, b in zip(ref, got, strict=True):
             assert a.shape == b.shape and np.array_equal(a, b)
     assert reversals > 20
+
+
+def test_compiled_to_cartesian_many_is_the_numpy_path_bit_for_bit():
+    """1-D s takes the compiled loop; the same samples as a 2-D array take the numpy code."""
+    rng = np.random.default_rng(4)
+    for _ in range(100):
+        n = int(rng.integers(2, 40))
+        x, y = np.cumsum(rng.uniform(0.1, 4.0, n)), np.cumsum(rng.normal(size=n))
+        fr = FrenetFrame(Polyline(x, y))
+        s = rng.uniform(-10.0, fr.length + 10.0, int(rng.integers(1, 120)))
+        s[0] = np.nan if rng.random() < 0.2 else s[0]
+        for d in (float(rng.normal()), rng.normal(size=len(s)) * 3.0):
+            got = fr.to_cartesian_many(s, d)
+            ref = fr.to_cartesian_many(s[None, :], np.asarray(d)[None, ...] if np.ndim(d) else d)
+            for a, b in zip(got, ref, strict=True):
+                assert np.array_equal(a, b.ravel(), equal_nan=True)
