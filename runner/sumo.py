@@ -195,6 +195,13 @@ class SumoSim:
         self._max_accel: dict[str, float] = {}
         self._routes: dict[str, tuple[str, ...]] = {}
         self._sub: dict[str, dict[int, Any]] = {}
+        # per-step caches of values derived from `_sub` and the clock, dropped by every step
+        # (`_refresh_subscriptions`): the loop, the observer and the box check read the same
+        # vehicles and the time several times per step
+        self._ids: list[str] | None = None  # sorted(self._sub)
+        self._xy: np.ndarray | None = None  # positions() of `_ids` (read-only)
+        self._states: dict[str, VehicleState] = {}
+        self._time: float | None = None
         self._tls_cache: dict[str, str] = {}
         self._edge_junctions: dict[str, frozenset[str]] = {}
         self._arrived: set[str] = set()
@@ -251,8 +258,11 @@ class SumoSim:
         return self.config.step_length_s
 
     def time_s(self) -> float:
-        with self._sorted_errors("time"):
-            return float(self._api.simulation.getTime())
+        """SUMO's simulation time, read once per step (it changes only in `step`)."""
+        if self._time is None or self._api is None:
+            with self._sorted_errors("time"):
+                self._time = float(self._api.simulation.getTime())
+        return self._time
 
     def step(self) -> None:
         """Advance one step, then refresh the subscribed state of every vehicle."""
@@ -276,6 +286,14 @@ class SumoSim:
         present = v.getIDList()
         res = v.getAllSubscriptionResults()
         self._sub = {vid: res[vid] for vid in present if vid in res and vid in self._static}
+        self._ids = self._xy = self._time = None
+        self._states = {}
+
+    def _sorted_ids(self) -> list[str]:
+        """sorted(self._sub), cached for the step (callers get copies)."""
+        if self._ids is None:
+            self._ids = sorted(self._sub)
+        return self._ids
 
     def arrived_ids(self) -> frozenset[str]:
         """Vehicles SUMO removed in the last step (arrival at the route end)."""
@@ -284,18 +302,22 @@ class SumoSim:
     # ---- reading ---------------------------------------------------------------------------------
     def vehicle_ids(self) -> list[str]:
         """Ids in the network after the last step, sorted (the order random draws use)."""
-        return sorted(self._sub)
+        return list(self._sorted_ids())
 
     def has_vehicle(self, vid: str) -> bool:
         return vid in self._sub
 
     def vehicle(self, vid: str) -> VehicleState:
+        """A vehicle's state after the last step (built once per step and vehicle: frozen)."""
+        st = self._states.get(vid)
+        if st is not None:
+            return st
         r = self._sub.get(vid)
         if r is None:
             raise SumoRecoverableError(f"vehicle {vid!r} is not in the simulation")
         length, width = self._static[vid]
         x, y = r[tc.VAR_POSITION]
-        return VehicleState(
+        st = self._states[vid] = VehicleState(
             vid,
             float(x),
             float(y),
@@ -311,15 +333,22 @@ class SumoSim:
             r[tc.VAR_ROAD_ID],
             int(r[tc.VAR_ROUTE_INDEX]),
         )
+        return st
 
     def vehicles(self) -> list[VehicleState]:
-        return [self.vehicle(vid) for vid in sorted(self._sub)]
+        return [self.vehicle(vid) for vid in self._sorted_ids()]
 
     def positions(self) -> tuple[list[str], np.ndarray]:
-        """All vehicle ids (sorted) and their front-bumper positions as an (n, 2) array."""
-        ids = sorted(self._sub)
-        xy = np.array([self._sub[i][tc.VAR_POSITION] for i in ids], dtype=float).reshape(-1, 2)
-        return ids, xy
+        """All vehicle ids (sorted) and their front-bumper positions as an (n, 2) array.
+
+        The array is built once per step and shared: it is read-only."""
+        ids = self._sorted_ids()
+        if self._xy is None:
+            pos = tc.VAR_POSITION
+            xy = np.array([self._sub[i][pos] for i in ids], dtype=float).reshape(-1, 2)
+            xy.flags.writeable = False
+            self._xy = xy
+        return list(ids), self._xy
 
     def route(self, vid: str) -> tuple[str, ...]:
         """A vehicle's route edges (cached for background vehicles: they are not rerouted)."""
@@ -563,19 +592,22 @@ class SumoSim:
         """
         if amplitude_mps2 <= 0.0 and tracking_gain_1ps <= 0.0:
             return 0
-        ids = [vid for vid in sorted(self._sub) if vid not in exclude]
+        ids = [vid for vid in self._sorted_ids() if vid not in exclude]
         if not ids:
             return 0
         acc = rng.uniform(-amplitude_mps2, amplitude_mps2, size=len(ids))
         dt = self.step_length_s
+        # the loop runs for every vehicle every step: the lookups are bound once
+        sub, max_accel = self._sub, self._max_accel
+        allowed, speed = tc.VAR_ALLOWED_SPEED, tc.VAR_SPEED
         with self._sorted_errors("setAcceleration"):
-            for vid, e in zip(ids, acc, strict=False):
-                a = float(e)
+            set_acceleration = self._api.vehicle.setAcceleration
+            for vid, a in zip(ids, acc.tolist(), strict=False):  # tolist: the same Python floats
                 if tracking_gain_1ps > 0.0:
-                    r = self._sub[vid]
-                    track = tracking_gain_1ps * (float(r[tc.VAR_ALLOWED_SPEED]) - float(r[tc.VAR_SPEED]))
-                    a += min(self._max_accel.get(vid, 2.6), track)
-                self._api.vehicle.setAcceleration(vid, a, dt)
+                    r = sub[vid]
+                    track = tracking_gain_1ps * (float(r[allowed]) - float(r[speed]))
+                    a += min(max_accel.get(vid, 2.6), track)
+                set_acceleration(vid, a, dt)
         return len(ids)
 
 
