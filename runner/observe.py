@@ -138,6 +138,10 @@ class _Chain:
     ends_at_route_end: bool
     ends: list[float]  # s where each lane's piece ends (before the jump trim for a jumped lane)
     junction_ids: tuple[str, ...] | None = None  # of each of `conns` (filled on first use)
+    # LaneGraph.chain returns this same chain for every need_m in (need_lo, need_hi]
+    need_lo: float = -math.inf
+    need_hi: float = math.inf
+    bands_plan: tuple | None = None  # (route, Observer._bands_plan of it) (filled on first use)
 
 
 @njit(cache=True)
@@ -271,6 +275,7 @@ class LaneGraph:
         self._internal_chain: dict[int, tuple[str, ...]] = {}
         self._allowed_lanes: dict[str, list[Any]] = {}
         self._connects: dict[tuple[str, str], bool] = {}
+        self._linked: dict[tuple[int, int], bool] = {}
         self.roundabout_nodes: set[str] = set()
         for r in net.getRoundabouts():
             self.roundabout_nodes.update(r.getNodes())
@@ -451,6 +456,14 @@ class LaneGraph:
             )
         return r
 
+    def lanes_linked(self, a: Any, b: Any) -> bool:
+        """Whether lane `a` is lane `b` or has a connection onto it (cached)."""
+        key = (id(a), id(b))  # sumolib lanes live as long as the network (as in _link_index)
+        r = self._linked.get(key)
+        if r is None:
+            r = self._linked[key] = any(c.getToLane() is b for c in a.getOutgoing()) or a is b
+        return r
+
     # ---- chains ----------------------------------------------------------------------------------
     def chain(
         self,
@@ -485,13 +498,19 @@ class LaneGraph:
         ends = False
         skip: dict[int, float] = {}
         trim: dict[int, float] = {}
+        # the loop stops at the first length >= need_m, or at the route's end: the same lanes for
+        # every need_m in (need_lo, need_hi] (Observer._ego_chain reuses the chain within that)
+        need_lo, need_hi = -math.inf, math.inf
         while length < need_m:
             if k + 1 >= len(route):
                 ends = True
+                need_lo = float(length)
                 break
             st = self.step(cur, route[k + 1], route[k + 2] if k + 2 < len(route) else None)
             if st is None:
+                need_lo = float(length)
                 break
+            need_lo = float(length)
             conns.append((st.conn, len(lanes) - 1))
             if st.from_lane != cur and st.internal:
                 # the path jumps to a neighbour lane's connection: leave this lane JUMP_LEAVE_M
@@ -504,6 +523,8 @@ class LaneGraph:
                 lanes.append(ln)
                 length += self.shape(ln)[2][-1]
             cur, k = st.to_lane, k + 1
+        else:
+            need_hi = float(length)
         xs: list[np.ndarray] = []
         ys: list[np.ndarray] = []
         starts: list[float] = []
@@ -524,7 +545,7 @@ class LaneGraph:
             s_acc += float(cum[-1]) - cut0 - cut1
             piece_ends.append(s_acc)
         X, Y = np.concatenate(xs), np.concatenate(ys)
-        return _Chain(lanes, starts, X, Y, _cum(X, Y), conns, ends, piece_ends)
+        return _Chain(lanes, starts, X, Y, _cum(X, Y), conns, ends, piece_ends, None, need_lo, need_hi)
 
     def _backward(
         self, lane_id: str, route: tuple[str, ...], k: int
@@ -565,6 +586,7 @@ class Observer:
         self.desired_speed_mps = float(desired_speed_mps)
         self.params = params
         self._k = 0  # ego's route index (monotonic)
+        self._ego_chains: dict[tuple[str, int, bool], _Chain] = {}  # see _ego_chain
         self._candidates: list[tuple[int, str]] | None = None
         g = self.graph
         self._edge_len = [float(g.net.getEdge(e).getLength()) for e in self.route]
@@ -669,7 +691,7 @@ class Observer:
         s_lane = g.project_on_lane(lane_id, ev.x_m, ev.y_m)
         # as far as the ego could get at the larger of its speed and the desired speed
         ahead = max(ev.v_mps, self.desired_speed_mps) * p.path_horizon_s + p.path_margin_m
-        ch = g.chain(lane_id, self.route, k, need_m=s_lane + ahead, behind_m=p.path_behind_m, lane_s_m=s_lane)
+        ch = self._ego_chain(lane_id, k, s_lane + ahead, s_lane)
         i_ego = ch.lanes.index(lane_id)
         s_ego = ch.starts[i_ego] + s_lane
         X, Y, C = ch.x, ch.y, ch.cum
@@ -727,13 +749,27 @@ class Observer:
             previous=previous,
         )
 
-    def _bands(
-        self, ch: _Chain, starts: list[float], ends: list[float], length: float
-    ) -> tuple[LaneBand, ...]:
+    def _ego_chain(self, lane_id: str, k: int, need_m: float, lane_s_m: float) -> _Chain:
+        """`LaneGraph.chain` of the ego's path (with the lanes behind it when path_behind_m >
+        lane_s_m), the previous step's chain while it is the same one: while need_m stays within
+        its (need_lo, need_hi] (a chain is rebuilt only when the path reaches another lane)."""
+        behind_m = self.params.path_behind_m
+        key = (lane_id, k, behind_m > lane_s_m)
+        ch = self._ego_chains.get(key)
+        if ch is None or not ch.need_lo < need_m <= ch.need_hi:
+            ch = self.graph.chain(lane_id, self.route, k, need_m=need_m, behind_m=behind_m, lane_s_m=lane_s_m)
+            self._ego_chains[key] = ch
+        return ch
+
+    def _bands_plan(self, ch: _Chain) -> list[tuple]:
+        """The part of `_bands` that depends on the chain and the route only (cached on the chain):
+        per normal lane of the chain (index in ch.lanes, whether it is the last, its shape length,
+        the offsets of its edge's passenger lanes, and per such lane (whether it is the path
+        lane, offset, d_center, width, continues_route, lane id, lane))."""
+        if ch.bands_plan is not None and ch.bands_plan[0] is self.route:
+            return ch.bands_plan[1]
         g = self.graph
-        tol = self.params.band_merge_tol_m
-        done: list[LaneBand] = []
-        open_: dict[int, tuple[LaneBand, Any]] = {}  # offset -> (band so far, its current lane)
+        plan: list[tuple] = []
         shift = 0
         prev_path_lane: Any = None
         normal = [(i, ln) for i, ln in enumerate(ch.lanes) if not ln.startswith(":")]
@@ -750,13 +786,7 @@ class Observer:
                     shift += rank.get(jumped[0].getFromLane().getID(), 0) - rank.get(
                         prev_path_lane.getID(), 0
                     )
-            a = 0.0 if not (open_ or done) else max(0.0, starts[i])
-            last = n == len(normal) - 1
-            b = length if last else min(length, ends[i])  # the path lane (left early on a jump)
-            b_side = length if last else min(length, starts[i] + float(g.shape(lid)[2][-1]))
-            if b <= a:
-                prev_path_lane = lane
-                continue
+            prev_path_lane = lane
             try:
                 k = self.route.index(edge_id)
                 next_edge = self.route[k + 1] if k + 1 < len(self.route) else None
@@ -765,7 +795,7 @@ class Observer:
             lanes = g.passenger_lanes(edge_id)
             me = next((r for r, ln in enumerate(lanes) if ln is lane), 0)
             widths = [float(ln.getWidth()) for ln in lanes]
-            seen: set[int] = set()
+            entries = []
             for r, ln in enumerate(lanes):
                 off = r - me + shift
                 if r >= me:
@@ -773,13 +803,31 @@ class Observer:
                 else:
                     d = -(sum(widths[r : me + 1]) - 0.5 * (widths[me] + widths[r]))
                 cont = True if next_edge is None else g.connects_to_edge(ln, next_edge)
-                b_lane = b if r == me else b_side
-                seen.add(off)
+                entries.append((r == me, off, d, widths[r], cont, ln.getID(), ln))
+            offs = frozenset(e[1] for e in entries)
+            plan.append((i, n == len(normal) - 1, float(g.shape(lid)[2][-1]), tuple(entries), offs))
+        ch.bands_plan = (self.route, plan)
+        return plan
+
+    def _bands(
+        self, ch: _Chain, starts: list[float], ends: list[float], length: float
+    ) -> tuple[LaneBand, ...]:
+        g = self.graph
+        tol = self.params.band_merge_tol_m
+        done: list[LaneBand] = []
+        open_: dict[int, tuple[LaneBand, Any]] = {}  # offset -> (band so far, its current lane)
+        for i, last, lane_len, entries, offs in self._bands_plan(ch):
+            a = 0.0 if not (open_ or done) else max(0.0, starts[i])
+            b = length if last else min(length, ends[i])  # the path lane (left early on a jump)
+            b_side = length if last else min(length, starts[i] + lane_len)
+            if b <= a:
+                continue
+            for is_path_lane, off, d, width, cont, lane_id, ln in entries:
+                b_lane = b if is_path_lane else b_side
                 prev = open_.get(off)
                 if prev is not None:
                     band, prev_ln = prev
-                    linked = any(c.getToLane() is ln for c in prev_ln.getOutgoing()) or prev_ln is ln
-                    if linked and abs(band.d_center_m - d) <= tol:
+                    if g.lanes_linked(prev_ln, ln) and abs(band.d_center_m - d) <= tol:
                         open_[off] = (
                             LaneBand(
                                 off, band.s_start_m, b_lane, band.d_center_m, band.width_m, cont, band.lane_id
@@ -788,10 +836,9 @@ class Observer:
                         )
                         continue
                     done.append(band)
-                open_[off] = (LaneBand(off, a, b_lane, d, widths[r], cont, ln.getID()), ln)
-            for off in [o for o in open_ if o not in seen]:
+                open_[off] = (LaneBand(off, a, b_lane, d, width, cont, lane_id), ln)
+            for off in [o for o in open_ if o not in offs]:
                 done.append(open_.pop(off)[0])
-            prev_path_lane = lane
         done.extend(band for band, _ in open_.values())
         return tuple(sorted(done, key=lambda bd: (bd.offset, bd.s_start_m)))
 
