@@ -137,7 +137,7 @@ def sample_trajectory(traj: Trajectory, t_s: float) -> tuple[float, float, float
     t = np.asarray(traj.t_s, dtype=float)
     if len(t) == 0:
         raise ValueError("empty trajectory")
-    h = np.unwrap(np.asarray(traj.heading_rad, dtype=float))
+    h = _unwrap(np.asarray(traj.heading_rad, dtype=float))
     if t_s <= t[-1] or len(t) == 1:
         tt = min(max(t_s, t[0]), t[-1])
         return (
@@ -156,6 +156,18 @@ def sample_trajectory(traj: Trajectory, t_s: float) -> tuple[float, float, float
         v,
         0.0,
     )
+
+
+def _unwrap(p: np.ndarray) -> np.ndarray:
+    """np.unwrap(p) for a 1-D array, without its ~20 us of overhead when it would correct nothing.
+
+    np.unwrap zeroes the correction of every step with |diff| < pi; if that is every step, its
+    result is p[0], then p[1:] + 0.0 (the cumulative sum of zero corrections): built here."""
+    if len(p) > 1 and bool((np.abs(p[1:] - p[:-1]) < math.pi).all()):
+        out = p + 0.0
+        out[0] = p[0]
+        return out
+    return np.unwrap(p)
 
 
 def _wrap(a: float) -> float:
@@ -179,31 +191,35 @@ class BodyTrace:
         c, s = math.cos(heading_rad), math.sin(heading_rad)
         back = (x_m - self.length_m * c, y_m - self.length_m * s)
         self._pts: list[tuple[float, float]] = [back, (x_m, y_m)]
+        # _seg[i] = |_pts[i + 1] - _pts[i]|, computed once when a point is recorded
+        self._seg: list[float] = [math.hypot(x_m - back[0], y_m - back[1])]
         self._heading = float(heading_rad)
 
     def heading_to(self, x_m: float, y_m: float) -> float:
         """Record the front bumper at (x, y); the body angle there [rad, ENU]."""
         lx, ly = self._pts[-1]
-        if math.hypot(x_m - lx, y_m - ly) > 1e-6:
+        step = math.hypot(x_m - lx, y_m - ly)
+        if step > 1e-6:
             self._pts.append((x_m, y_m))
+            self._seg.append(step)
         # walk back along the trace to one vehicle length behind the front
         acc = 0.0
-        px, py = self._pts[-1]
         back = None
         cut = 0
-        for i in range(len(self._pts) - 2, -1, -1):
-            qx, qy = self._pts[i]
-            seg = math.hypot(px - qx, py - qy)
+        segs = self._seg
+        for i in range(len(segs) - 1, -1, -1):
+            seg = segs[i]
             if acc + seg >= self.length_m:
+                (qx, qy), (px, py) = self._pts[i], self._pts[i + 1]
                 u = (self.length_m - acc) / seg if seg > 0.0 else 0.0
                 back = (px + u * (qx - px), py + u * (qy - py))
                 cut = i
                 break
             acc += seg
-            px, py = qx, qy
         if back is None:  # cannot happen (the trace starts one length back); keep the last angle
             return self._heading
         del self._pts[:cut]  # points behind the back position are no longer needed
+        del self._seg[:cut]
         fx, fy = self._pts[-1]
         if math.hypot(fx - back[0], fy - back[1]) > 1e-6:
             self._heading = math.atan2(fy - back[1], fx - back[0])
@@ -516,7 +532,7 @@ def _row(
     sumo_hits: list[CollisionEvent],
     geo: list[str],
 ) -> dict[str, Any]:
-    return dict(
+    row = dict(
         t=round(sim.time_s(), 6),
         x=ego.x_m,
         y=ego.y_m,
@@ -532,16 +548,23 @@ def _row(
         ttc_s=ttc_to_leader(sim, ego),
         collisions=len(sumo_hits),
         collisions_geometric=len(geo),
-        planned=0,
-        plan_runtime_ms=math.nan,
-        nodes_expanded=math.nan,
-        nodes_generated=math.nan,
-        fallback=0,
-        plan_cost=math.nan,
-        fallback_reason="",
-        **dict.fromkeys(COST_TERM_COLUMNS, math.nan),
-        **{c: ("" if c in ("other_id", "other_lane") else math.nan) for c in OTHER_COLUMNS},
     )
+    row.update(_ROW_DEFAULTS)
+    return row
+
+
+# The columns of a step row that planning cycles and collision steps fill in (built once)
+_ROW_DEFAULTS: dict[str, Any] = dict(
+    planned=0,
+    plan_runtime_ms=math.nan,
+    nodes_expanded=math.nan,
+    nodes_generated=math.nan,
+    fallback=0,
+    plan_cost=math.nan,
+    fallback_reason="",
+    **dict.fromkeys(COST_TERM_COLUMNS, math.nan),
+    **{c: ("" if c in ("other_id", "other_lane") else math.nan) for c in OTHER_COLUMNS},
+)
 
 
 def _cost_terms(res: Any) -> dict[str, float]:
