@@ -33,9 +33,12 @@ One run = one scenario, one variant, one seed:
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import math
 import time
 import traceback
+from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -319,6 +322,26 @@ def _traffic_scales(scenario: Any, traffic_scale: float) -> tuple[float, float]:
     return float(traffic_scale), float(traffic_scale)
 
 
+@contextlib.contextmanager
+def _gc_frozen() -> Iterator[None]:
+    """Keep the objects that exist before the closed loop out of the cyclic GC's full collections.
+
+    The sumolib networks (load_network's cache, the LaneGraph) are some 10^5 objects or more, and
+    every full collection traversed all of them: ~0.2 s each, about one per 1000 steps (0.19 ms
+    per step in 4 helsinki/a10kw/drt runs). gc.freeze() moves them to the permanent generation
+    for the run, gc.unfreeze() hands them back. Skipped when the caller froze objects itself
+    (unfreeze would release those too). Results do not change: only when garbage is collected.
+    """
+    if gc.get_freeze_count():
+        yield
+        return
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
 def run_scenario(
     scenario: Any,
     variant: str,
@@ -378,7 +401,7 @@ def run_scenario(
     observer = Observer(scenario.network, tuple(ego_spec.route), ego_spec.desired_speed_mps)
     progress = 0.0
     try:
-        with SumoSim(cfg) as sim:
+        with _gc_frozen(), SumoSim(cfg) as sim:
             ego = sim.add_ego(
                 ego_spec.route,
                 ego_spec.depart_lane,
