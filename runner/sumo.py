@@ -504,14 +504,20 @@ class SumoSim:
                     continue
                 shapes[eid] = np.asarray(api.lane.getShape(f"{eid}_0"), dtype=float)
         boxes = {e: (sh.min(axis=0), sh.max(axis=0)) for e, sh in shapes.items() if len(sh) >= 2}
+        # the bounding boxes as arrays: one comparison per route edge instead of one per edge pair
+        names = list(boxes)
+        los = np.array([lo for lo, _ in boxes.values()], dtype=float).reshape(len(names), 2)
+        his = np.array([hi for _, hi in boxes.values()], dtype=float).reshape(len(names), 2)
         points: list[tuple[float, float]] = []
         for r in route_edges:
             if r not in boxes:
                 continue
             rlo, rhi = boxes[r]
             rnodes = self.edge_junctions(r)
-            for e, (lo, hi) in boxes.items():
-                if e == r or (lo > rhi + 5.0).any() or (hi < rlo - 5.0).any():
+            far = (los > rhi + 5.0).any(axis=1) | (his < rlo - 5.0).any(axis=1)
+            for i in np.flatnonzero(~far).tolist():
+                e = names[i]
+                if e == r:
                     continue
                 if self.edge_junctions(e) & rnodes:
                     continue
@@ -615,18 +621,24 @@ OVERPASS_RADIUS_M = 20.0  # around a grade-separated crossing the ego is mapped 
 
 
 def _polyline_intersections(a: np.ndarray, b: np.ndarray) -> list[tuple[float, float]]:
-    """Intersection points of the segments of polylines a and b ((n, 2) arrays)."""
+    """Intersection points of the segments of polylines a and b ((n, 2) arrays).
+
+    On Python floats (tolist): the same double arithmetic as on numpy scalars, without their
+    per-operation overhead."""
     out = []
-    for i in range(len(a) - 1):
-        p, r = a[i], a[i + 1] - a[i]
-        for j in range(len(b) - 1):
-            q, s = b[j], b[j + 1] - b[j]
-            den = r[0] * s[1] - r[1] * s[0]
+    al, bl = np.asarray(a, dtype=float).tolist(), np.asarray(b, dtype=float).tolist()
+    for i in range(len(al) - 1):
+        p0, p1 = al[i][0], al[i][1]
+        r0, r1 = al[i + 1][0] - p0, al[i + 1][1] - p1
+        for j in range(len(bl) - 1):
+            q0, q1 = bl[j][0], bl[j][1]
+            s0, s1 = bl[j + 1][0] - q0, bl[j + 1][1] - q1
+            den = r0 * s1 - r1 * s0
             if abs(den) < 1e-12:
                 continue
-            qp = q - p
-            t = (qp[0] * s[1] - qp[1] * s[0]) / den
-            u = (qp[0] * r[1] - qp[1] * r[0]) / den
+            qp0, qp1 = q0 - p0, q1 - p1
+            t = (qp0 * s1 - qp1 * s0) / den
+            u = (qp0 * r1 - qp1 * r0) / den
             if 0.0 <= t <= 1.0 and 0.0 <= u <= 1.0:
-                out.append((float(p[0] + t * r[0]), float(p[1] + t * r[1])))
+                out.append((p0 + t * r0, p1 + t * r1))
     return out

@@ -89,7 +89,13 @@ def area_edges(net: Any, ego_route: tuple[str, ...], radius_m: float) -> list[An
     lo, hi = ego_pts.min(axis=0) - radius_m, ego_pts.max(axis=0) + radius_m
     out = []
     for e in _passenger_edges(net):
-        pts = _sample(e.getShape(), 20.0)
+        shape = e.getShape()
+        # the samples lie between the shape's points: an edge whose shape's bounding box is more
+        # than 1 m (far above rounding) outside the box has none in it (skips most of a network)
+        xy = np.asarray(shape, dtype=float)[:, :2]
+        if (xy.min(axis=0) > hi + 1.0).any() or (xy.max(axis=0) < lo - 1.0).any():
+            continue
+        pts = _sample(shape, 20.0)
         box = (pts >= lo).all(axis=1) & (pts <= hi).all(axis=1)
         if not box.any():
             continue
