@@ -45,9 +45,10 @@ What the observation contains (planner/types.py holds the conventions):
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -167,17 +168,32 @@ def drop_short_segments(x: np.ndarray, y: np.ndarray, min_len: float) -> np.ndar
 
 def _remap_s(s_old: np.ndarray, s_new: np.ndarray):
     """Path s before -> after dropping vertices: linear between the kept vertices, shifted by
-    the change of length beyond the end, unchanged before the start."""
+    the change of length beyond the end, unchanged before the start. The returned function maps
+    a list of s at once (one np.interp call gives each element the value a call per s gives)."""
     end_old, end_new = float(s_old[-1]), float(s_new[-1])
 
-    def f(s: float) -> float:
-        if s >= end_old:
-            return s - end_old + end_new
-        if s <= 0.0:
-            return s
-        return float(np.interp(s, s_old, s_new))
+    def f(ss: list[float]) -> list[float]:
+        mid = np.interp(ss, s_old, s_new).tolist() if ss else []
+        return [
+            s - end_old + end_new if s >= end_old else (s if s <= 0.0 else m)
+            for s, m in zip(ss, mid, strict=True)
+        ]
 
     return f
+
+
+@functools.cache
+def _init_fields(cls: type) -> tuple[str, ...]:
+    return tuple(f.name for f in dataclasses.fields(cls) if f.init)
+
+
+def _replace(obj: Any, **changes: Any) -> Any:
+    """dataclasses.replace(obj, **changes), with the field names looked up once per class: the
+    observation remaps ~15 bands, stop lines and junctions per cycle, and replace's per-call
+    introspection cost about as much as the rest of that remap."""
+    kwargs = {n: getattr(obj, n) for n in _init_fields(type(obj)) if n not in changes}
+    kwargs.update(changes)
+    return type(obj)(**kwargs)
 
 
 def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
@@ -724,14 +740,26 @@ class Observer:
             s_full = _cum(px, py)
             px, py = px[keep], py[keep]
             f = _remap_s(s_full[keep], _cum(px, py))
+            # every s in one call: band starts and ends, stop lines, junction entries and exits, goal
+            nb, ns, nj = len(lanes), len(stop_lines), len(junctions)
+            s_all = f(
+                [b.s_start_m for b in lanes]
+                + [b.s_end_m for b in lanes]
+                + [sl.s_m for sl in stop_lines]
+                + [j.s_entry_m for j in junctions]
+                + [j.s_exit_m for j in junctions]
+                + ([] if goal is None else [goal])
+            )
+            b0, b1, s0 = s_all[:nb], s_all[nb : 2 * nb], s_all[2 * nb : 2 * nb + ns]
+            j0, j1 = s_all[2 * nb + ns : 2 * nb + ns + nj], s_all[2 * nb + ns + nj : 2 * nb + ns + 2 * nj]
             lanes = tuple(
-                replace(b, s_start_m=f(b.s_start_m), s_end_m=f(b.s_end_m)) for b in lanes
+                _replace(b, s_start_m=u, s_end_m=w) for b, u, w in zip(lanes, b0, b1, strict=True)
             )
-            stop_lines = tuple(replace(sl, s_m=f(sl.s_m)) for sl in stop_lines)
+            stop_lines = tuple(_replace(sl, s_m=u) for sl, u in zip(stop_lines, s0, strict=True))
             junctions = tuple(
-                replace(j, s_entry_m=f(j.s_entry_m), s_exit_m=f(j.s_exit_m)) for j in junctions
+                _replace(j, s_entry_m=u, s_exit_m=w) for j, u, w in zip(junctions, j0, j1, strict=True)
             )
-            goal = None if goal is None else f(goal)
+            goal = None if goal is None else s_all[-1]
         agents = self._agents(sim, ev, ego_junctions)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
         ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, ev.v_mps, a, ev.length_m, ev.width_m)
@@ -905,8 +933,8 @@ class Observer:
             return ()
         d2 = (xy[:, 0] - ev.x_m) ** 2 + (xy[:, 1] - ev.y_m) ** 2
         out: list[Agent] = []
-        for j in np.nonzero(d2 <= p.agent_radius_m**2)[0]:
-            vid = ids[int(j)]
+        for j in np.flatnonzero(d2 <= p.agent_radius_m**2).tolist():
+            vid = ids[j]
             if vid == EGO_ID:
                 continue
             av = sim.vehicle(vid)

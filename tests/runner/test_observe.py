@@ -279,8 +279,13 @@ def test_short_segments_are_dropped_and_path_s_follows() -> None:
     s_kept = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(kx), np.diff(ky)))))
     f = _remap_s(s_full[keep], s_kept)
     # a kept vertex keeps its place on the path; before the start and past the end: shifted
-    assert f(float(s_full[3])) == pytest.approx(float(s_kept[2]))
-    assert f(-1.0) == -1.0
-    assert f(float(s_full[-1]) + 5.0) == pytest.approx(float(s_kept[-1]) + 5.0)
+    at_vertex, before, after = f([float(s_full[3]), -1.0, float(s_full[-1]) + 5.0])
+    assert at_vertex == pytest.approx(float(s_kept[2]))
+    assert before == -1.0
+    assert after == pytest.approx(float(s_kept[-1]) + 5.0)
+    # one call for many s gives each the value of np.interp on that s alone (bit for bit)
+    ss = np.random.default_rng(0).uniform(0.01, float(s_full[-1]) - 0.01, 50).tolist()
+    assert f(ss) == [float(np.interp(s, s_full[keep], s_kept)) for s in ss]
+    assert f([]) == []
     assert s_kept[-1] < s_full[-1]  # the cut corners are shorter
     assert drop_short_segments(np.array([0.0, 0.2]), np.array([0.0, 0.0]), MIN_SEGMENT_M).tolist() == [0, 1]
