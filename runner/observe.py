@@ -740,26 +740,16 @@ class Observer:
             s_full = _cum(px, py)
             px, py = px[keep], py[keep]
             f = _remap_s(s_full[keep], _cum(px, py))
-            # every s in one call: band starts and ends, stop lines, junction entries and exits, goal
-            nb, ns, nj = len(lanes), len(stop_lines), len(junctions)
-            s_all = f(
-                [b.s_start_m for b in lanes]
-                + [b.s_end_m for b in lanes]
-                + [sl.s_m for sl in stop_lines]
-                + [j.s_entry_m for j in junctions]
-                + [j.s_exit_m for j in junctions]
-                + ([] if goal is None else [goal])
-            )
-            b0, b1, s0 = s_all[:nb], s_all[nb : 2 * nb], s_all[2 * nb : 2 * nb + ns]
-            j0, j1 = s_all[2 * nb + ns : 2 * nb + ns + nj], s_all[2 * nb + ns + nj : 2 * nb + ns + 2 * nj]
-            lanes = tuple(
-                _replace(b, s_start_m=u, s_end_m=w) for b, u, w in zip(lanes, b0, b1, strict=True)
-            )
-            stop_lines = tuple(_replace(sl, s_m=u) for sl, u in zip(stop_lines, s0, strict=True))
-            junctions = tuple(
-                _replace(j, s_entry_m=u, s_exit_m=w) for j, u, w in zip(junctions, j0, j1, strict=True)
-            )
-            goal = None if goal is None else s_all[-1]
+            # every s in one call, read back in the same order: band starts and ends, stop lines,
+            # junction entries and exits, the goal
+            s_in = [s for b in lanes for s in (b.s_start_m, b.s_end_m)] + [sl.s_m for sl in stop_lines]
+            s_in += [s for j in junctions for s in (j.s_entry_m, j.s_exit_m)]
+            s_in += [] if goal is None else [goal]
+            s_out = iter(f(s_in))
+            lanes = tuple(_replace(b, s_start_m=next(s_out), s_end_m=next(s_out)) for b in lanes)
+            stop_lines = tuple(_replace(sl, s_m=next(s_out)) for sl in stop_lines)
+            junctions = tuple(_replace(j, s_entry_m=next(s_out), s_exit_m=next(s_out)) for j in junctions)
+            goal = None if goal is None else next(s_out)
         agents = self._agents(sim, ev, ego_junctions)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
         ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, ev.v_mps, a, ev.length_m, ev.width_m)
