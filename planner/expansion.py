@@ -50,7 +50,7 @@ from planner.models.idm import idm_acceleration
 from planner.models.mobil import mobil_lane_change
 from planner.models.pure_pursuit import simulate_lateral
 from planner.models.transitions import const_jerk_sample, stops_within, velocity_profile
-from planner.prediction import VEHICLE, Entry, Scene
+from planner.prediction import VEHICLE, Entry, Scene, lateral_manoeuvre_running
 
 __all__ = ["ActionSelection", "BASELINE", "PASSIVE", "PROPOSED", "Node", "expand", "make_root", "neighbors"]
 
@@ -149,7 +149,7 @@ def make_root(sc: Scene) -> Node:
     sc.terminal_check (below); call it before searching the scene."""
     seg = sc.band_at(sc.lane0, sc.s0_m)
     dc = seg[2] if seg is not None else 0.0
-    lc = abs(sc.d0_m - dc) >= sc.params.lane_center_snap_m or abs(sc.theta0_rad) > 0.05
+    lc = lateral_manoeuvre_running(sc.d0_m, dc, sc.theta0_rad, sc.params)
     # An ego that already cannot stop behind its leader (a cut-in, a late light) could only be
     # given the emergency fallback; instead the terminal check is off for this cycle and the
     # collision checks against the predictions over the horizon remain (h_all follows the flag).
@@ -447,10 +447,12 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
     seg_o = sc.band_at(node.lane, node.s) or seg_t
     d_o, d_t = seg_o[2], seg_t[2]
     thr = 0.5 * sc.ego_width_m + p.lat_margin_m + 1.0  # ego overlaps a band's vehicles (~0.9 m half width)
+    half = 0.5 * abs(d_t - d_o)  # the ego's centre is in the origin lane while within this
     # Settling on the centre of the band it is in (an off-centre root and its continuation), the
-    # ego may still overlap the neighbour band on the side of d, the one it came from: checked
-    # as an origin band. Without it the car being overtaken was not checked once the reference
-    # lane had switched to the target lane mid-change (a box collision, a10kw_lanechange_3 x1.5).
+    # ego may still overlap the neighbour band on the side of d, the one it came from: checked,
+    # its vehicles behind the ego included (for them the ego is in another lane). Without it the
+    # car being overtaken was not checked once the reference lane had switched to the target
+    # lane mid-change (a box collision, a10kw_lanechange_3 x1.5).
     lists_s = None
     if same:
         side = node.lane + (1 if node.d > d_o else -1)
@@ -481,11 +483,15 @@ def _lc_child(node: Node, sc: Scene, a_t: float, target: int, started: bool, lab
         lo, hi = s - L - g_rear, s + g_front + p.gap_front_time_s * v
         in_o = same or abs(d - d_o) < thr
         in_t = (not same) and abs(d - d_t) < thr
-        e1 = _check(lists_o[j], s, lo, hi, True) if in_o and lists_o[j] else None
+        # a vehicle behind the ego in the origin band follows it while the ego's centre is in
+        # that lane; once past the lane boundary (and in a neighbour band while settling) the
+        # ego is in another lane for that vehicle, which drives on (results/experiments, s. 12)
+        skip = same or abs(d - d_o) < half
+        e1 = _check(lists_o[j], s, lo, hi, skip) if in_o and lists_o[j] else None
         if e1 is _COLLIDE:
             return None
         if lists_s is not None and abs(d - d_s) < thr and lists_s[j]:
-            if _check(lists_s[j], s, lo, hi, True) is _COLLIDE:
+            if _check(lists_s[j], s, lo, hi, False) is _COLLIDE:
                 return None
         e2 = _check(lists_t[j], s, lo, hi, False) if in_t and lists_t[j] else None
         if e2 is _COLLIDE:

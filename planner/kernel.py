@@ -995,6 +995,7 @@ def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
     d_o = segs[qo, 2] if qo >= 0 else segs[qt, 2]
     d_t = segs[qt, 2]
     thr = 0.5 * P[P_W] + P[P_LAT_MARGIN] + 1.0
+    half = 0.5 * abs(d_t - d_o)  # the ego's centre is in the origin lane while within this
     # the neighbour band on the side of d while settling on the own band's centre
     sb = -1
     d_s = 0.0
@@ -1033,12 +1034,12 @@ def _lc_child(P, I, ptr, E, Ei, n_fine, seg_ptr, segs, vd_arr, kap_arr,
         e1 = _NONE
         io = lane * n_fine + j
         if in_o and ptr[io + 1] > ptr[io]:
-            e1 = _check(ptr, E, Ei, io, s, lo, hi, True)
+            e1 = _check(ptr, E, Ei, io, s, lo, hi, same or abs(d - d_o) < half)
         if e1 == _COLLIDE:
             return -1.0, False
         if sb >= 0 and abs(d - d_s) < thr:
             isd = sb * n_fine + j
-            if ptr[isd + 1] > ptr[isd] and _check(ptr, E, Ei, isd, s, lo, hi, True) == _COLLIDE:
+            if ptr[isd + 1] > ptr[isd] and _check(ptr, E, Ei, isd, s, lo, hi, False) == _COLLIDE:
                 return -1.0, False
         e2 = _NONE
         it = target * n_fine + j

@@ -513,7 +513,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         s0_m=s0,
         d0_m=d0,
         theta0_rad=theta0,
-        kappa0_1pm=_offset_curvature(frame, s0, d0),
+        kappa0_1pm=_root_curvature(obs.previous, frame, s0, d0, theta0, bands.get(lane0, ()), p),
         v0_mps=max(0.0, ego.v_mps),
         a0_mps2=ego.a_mps2,
         lane0=lane0,
@@ -555,6 +555,63 @@ def previous_acceleration(previous: Trajectory | None, t_s: float) -> float | No
         return None
     a = float(np.interp(t_s, t, np.asarray(previous.a_mps2, dtype=float)))
     return a if math.isfinite(a) else None
+
+
+# a previous plan whose d moves more than this over its first graph step was steering [m]
+_LATERAL_PLAN_M = 0.05
+# below this speed the previous plan's curvature is not carried over [m/s]: the quintic's
+# curvature grows as 1 / v^2 for the same lateral acceleration; carried over down to 1 m/s, an
+# ego settling at 1.5 m/s swung from 1.2 m left of its lane centre to 1.7 m right of it
+# (helsinki_roundabout_1 s2, session 12)
+_STEERING_MIN_SPEED_MPS = 3.0
+
+
+def lateral_manoeuvre_running(d0: float, d_centre: float, theta0: float, p: PlannerParams) -> bool:
+    """Whether the ego is in a lateral manoeuvre at planning time: more than lane_center_snap_m
+    off the centre of the band it is in, or heading more than 0.05 rad off the path
+    (expansion.make_root: such a root only has Pure Pursuit children)."""
+    return abs(d0 - d_centre) >= p.lane_center_snap_m or abs(theta0) > 0.05
+
+
+def _root_curvature(previous: Trajectory | None, frame: FrenetFrame, s0: float, d0: float,
+                    theta0: float, segs, p: PlannerParams) -> float:
+    """The ego's curvature at planning time [1/m]: during a lateral manoeuvre (the previous plan
+    moves d by more than _LATERAL_PLAN_M over its first graph step, or the ego is off its band's
+    centre or heading, `lateral_manoeuvre_running`) the previous plan's at t = 0 (the curvature
+    the ego is driving: its steering state); otherwise, and without a previous plan, that of the
+    offset curve at d0 (lane keeping).
+
+    Why: with the offset curve's curvature every cycle restarted a running lane change from
+    lane-keeping curvature. The trajectory's d'' at the root (v cos(theta) (v kappa - kappa_r s'))
+    was then ~0, the ego executed 0.1 s of a plan whose lateral motion had not built up yet,
+    and the next cycle began again from there: in closed loop a lane change crossed the lane
+    boundary 1.6x later than planned and overshot the target centre by 1 m
+    (tests/planner/test_closed_loop_lateral.py); in SUMO it crept across the boundary for
+    seconds and often ended standing across two lanes (results/experiments, session 12). In
+    lane keeping the offset curve's curvature stays: the previous plan's includes the joints of
+    the lane polygons that a quintic smooths differently each cycle (jerk spikes of 25 m/s^3 in
+    junction turns when it was used there too). The previous plan's value is used only while
+    that plan moves at least _STEERING_MIN_SPEED_MPS at t = 0 (a quintic's curvature at low
+    speed is not a steering state) and is clipped to Pure Pursuit's kappa_max."""
+    lane_keeping = _offset_curvature(frame, s0, d0)
+    if previous is None or len(previous) < 2:
+        return lane_keeping
+    t = np.asarray(previous.t_s, dtype=float)
+    if not t[0] - 1e-9 <= 0.0 <= t[-1] + 1e-9:
+        return lane_keeping
+    dp = np.asarray(previous.d_m, dtype=float)
+    steering = abs(float(np.interp(p.dt_s, t, dp)) - float(np.interp(0.0, t, dp))) > _LATERAL_PLAN_M
+    if not steering:
+        seg = next((g for g in segs if g[0] <= s0 <= g[1]), None)
+        steering = lateral_manoeuvre_running(d0, seg[2] if seg is not None else 0.0, theta0, p)
+    if not steering:
+        return lane_keeping
+    v = float(np.interp(0.0, t, np.asarray(previous.v_mps, dtype=float)))
+    k = float(np.interp(0.0, t, np.asarray(previous.kappa_1pm, dtype=float)))
+    if v < _STEERING_MIN_SPEED_MPS or not math.isfinite(k):
+        return lane_keeping
+    k_max = p.lateral.kappa_max_1pm
+    return k_max if k > k_max else (-k_max if k < -k_max else k)
 
 
 def _offset_curvature(frame: FrenetFrame, s: float, d: float) -> float:
