@@ -838,10 +838,15 @@ class Observer:
             a = 0.0 if not (open_ or done) else max(0.0, starts[i])
             b = length if last else min(length, ends[i])  # the path lane (left early on a jump)
             b_side = length if last else min(length, starts[i] + lane_len)
+            # a side lane that does not lead on along the route ends where the path would leave
+            # it if it were the path lane (JUMP_LEAVE_M before its end): the same lane ends at
+            # the same s whichever lane the path follows
+            leave = min(JUMP_LEAVE_M, 0.5 * lane_len)
+            b_off_route = length if last else min(length, starts[i] + lane_len - leave)
             if b <= a:
                 continue
             for is_path_lane, off, d, width, cont, lane_id, ln in entries:
-                b_lane = b if is_path_lane else b_side
+                b_lane = b if is_path_lane else (b_side if cont else b_off_route)
                 prev = open_.get(off)
                 if prev is not None:
                     band, prev_ln = prev

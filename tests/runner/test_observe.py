@@ -133,6 +133,28 @@ def test_lane_that_does_not_continue_the_route_ends_its_band(cross_net: Path) ->
     assert obs.reference_path.y[-1] > 260.0
 
 
+def test_a_lane_off_the_route_ends_at_the_same_s_whichever_lane_the_path_follows(cross_net: Path) -> None:
+    """WC_0 does not lead to CN. Followed by the path (the ego in WC_0) its band ends where the
+    path leaves it, JUMP_LEAVE_M before the lane end; seen from WC_1 it is a side band and must
+    end there too. Otherwise an ego that changed from WC_0 into WC_1 of a three-lane road with
+    the route two lanes over (helsinki_roundabout_3) saw the lane it entered end 15 m sooner
+    as soon as the path switched to it, found no plan and stopped across the two lanes."""
+    from runner.observe import JUMP_LEAVE_M
+
+    lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
+    ends = []
+    for lane in (0, 1):
+        obs, info = _observe(cross_net, ("WC", "CN"), lane, 150.0, speed=10.0)
+        off = 0 if lane == 0 else -1
+        band = [b for b in obs.lanes if b.offset == off]
+        assert len(band) == 1 and band[0].lane_id == "WC_0" and not band[0].continues_route
+        ends.append(band[0].s_end_m - 20.0 + info["lane_pos"])  # from the lane's start
+        route_band = [b for b in obs.lanes if b.offset == off + 1]
+        assert route_band and route_band[0].continues_route
+    assert ends[0] == pytest.approx(lane_len - JUMP_LEAVE_M, abs=0.5)
+    assert ends[1] == pytest.approx(ends[0], abs=0.5)
+
+
 def test_right_of_way_at_a_priority_junction(cross_net: Path) -> None:
     others = (
         ("main", ("WC", "CE"), 1, 180.0, 5.0),  # on the main road towards C: priority over the ego
