@@ -208,6 +208,7 @@ class SumoSim:
         self._ego_min_gap_m = 0.0
         self._ego_route: tuple[str, ...] = ()
         self._overpass_points: np.ndarray | None = None
+        self.route_resets_refused = 0  # keep_ego_route: setRoute calls SUMO refused (see there)
 
     # ---- process -------------------------------------------------------------------------------
     def start(self) -> SumoSim:
@@ -537,10 +538,20 @@ class SumoSim:
         if road.startswith(":") or road not in self._ego_route:
             return
         want = self._ego_route[self._ego_route.index(road) :]
-        with self._sorted_errors("setRoute(ego)"):
+        with self._sorted_errors("getRoute(ego)"):
             have = tuple(self._api.vehicle.getRoute(EGO_ID))[int(st[tc.VAR_ROUTE_INDEX]) :]
-            if have != want:
-                self._api.vehicle.setRoute(EGO_ID, list(want))
+        if have != want:
+            try:
+                with self._sorted_errors("setRoute(ego)"):
+                    self._api.vehicle.setRoute(EGO_ID, list(want))
+            except SumoRecoverableError:
+                # SUMO refuses a route that does not contain the edge it has just mapped the
+                # ego onto ("current edge ... not found in new route": moveToXY put an ego a
+                # metre or two beside its lane onto a neighbouring edge, e.g. helsinki_roundabout_1
+                # s2 and _2 s2, session 12); the route is set again at the next step on a planned
+                # edge, and an ego that really leaves its route ends the run in the observer
+                # (OffRouteError beyond max_off_route_m)
+                self.route_resets_refused += 1
 
     def remove_vehicle(self, vid: str) -> None:
         with self._sorted_errors(f"remove({vid})"):
