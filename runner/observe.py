@@ -75,6 +75,12 @@ PASSENGER = "passenger"
 # (a diagonal instead of a sideways step).
 JUMP_JOIN_FRACTION = 0.7
 JUMP_LEAVE_M = 15.0
+
+
+def jump_leave_m(lane_length_m: float) -> float:
+    """How far before its end the path leaves a lane it has to jump from (JUMP_LEAVE_M, at most
+    half the lane); a side lane off the route ends there too (`Observer._bands`)."""
+    return min(JUMP_LEAVE_M, 0.5 * lane_length_m)
 _PRIORITY_STATES = ("G", "M", "O")
 # An agent whose path (cut at its lane position) starts farther than this from its front bumper
 # gets a path from its own position (`_from_position`) [m]
@@ -533,7 +539,7 @@ class LaneGraph:
                 # before its end and join that connection's internal lane diagonally, instead of
                 # a sideways step (the ego has to change lanes before here)
                 cur_len = float(self.shape(cur)[2][-1])
-                trim[len(lanes) - 1] = min(JUMP_LEAVE_M, 0.5 * cur_len)
+                trim[len(lanes) - 1] = jump_leave_m(cur_len)
                 skip[len(lanes)] = JUMP_JOIN_FRACTION * float(self.shape(st.internal[0])[2][-1])
             for ln in (*st.internal, st.to_lane):
                 lanes.append(ln)
@@ -839,10 +845,9 @@ class Observer:
             b = length if last else min(length, ends[i])  # the path lane (left early on a jump)
             b_side = length if last else min(length, starts[i] + lane_len)
             # a side lane that does not lead on along the route ends where the path would leave
-            # it if it were the path lane (JUMP_LEAVE_M before its end): the same lane ends at
-            # the same s whichever lane the path follows
-            leave = min(JUMP_LEAVE_M, 0.5 * lane_len)
-            b_off_route = length if last else min(length, starts[i] + lane_len - leave)
+            # it if it were the path lane: the same lane ends at the same s whichever lane the
+            # path follows
+            b_off_route = length if last else min(length, starts[i] + lane_len - jump_leave_m(lane_len))
             if b <= a:
                 continue
             for is_path_lane, off, d, width, cont, lane_id, ln in entries:

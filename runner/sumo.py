@@ -208,7 +208,6 @@ class SumoSim:
         self._ego_min_gap_m = 0.0
         self._ego_route: tuple[str, ...] = ()
         self._overpass_points: np.ndarray | None = None
-        self.route_resets_refused = 0  # keep_ego_route: setRoute calls SUMO refused (see there)
 
     # ---- process -------------------------------------------------------------------------------
     def start(self) -> SumoSim:
@@ -551,7 +550,7 @@ class SumoSim:
                 # s2 and _2 s2, session 12); the route is set again at the next step on a planned
                 # edge, and an ego that really leaves its route ends the run in the observer
                 # (OffRouteError beyond max_off_route_m)
-                self.route_resets_refused += 1
+                pass
 
     def remove_vehicle(self, vid: str) -> None:
         with self._sorted_errors(f"remove({vid})"):
