@@ -52,7 +52,7 @@ class PlannerParams:
     deadline_ms: float = 100.0  # search wall-clock budget [ms]; then the fallback is returned
     # Deterministic search budget: at most this many node expansions, then the fallback
     # (reason "budget"); 0 = unlimited. Closed-loop evaluation runs use it instead of the
-    # wall-clock deadline so that a run reproduces whatever the machine load (runner/loop.py).
+    # wall-clock deadline so that a run reproduces whatever the machine load (runner/sim/loop.py).
     max_expansions: int = 0
     # Longitudinal actions.
     accel_targets_mps2: tuple[float, ...] = (-2.0, -1.0, 0.0, 1.0, 2.0)

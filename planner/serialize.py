@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from planner.errors import InputError
 from planner.types import (
     Agent,
     EgoState,
@@ -36,7 +37,6 @@ from planner.types import (
     StopLine,
     Trajectory,
 )
-from sumo_scenarios.errors import InputError
 
 __all__ = [
     "FORMAT",

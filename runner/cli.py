@@ -42,7 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="demand factor as in suites (traffic_scales); the run is named <scenario>@x<scale> as "
         "in a suite's runs.csv (default 1)",
     )
-    run.set_defaults(func=_lazy("runner.batch:cmd_run"))
+    run.set_defaults(func=_lazy("runner.batch.workers:cmd_run"))
 
     batch = sub.add_parser("batch", help="run a suite of scenarios x seeds x variants")
     batch.add_argument("suite", nargs="?", default=None, help="suite file (default: the default suite)")
@@ -60,11 +60,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     batch.add_argument("--timeout", type=float, default=None, help="wall-clock limit per run, seconds")
     batch.add_argument("--limit", type=int, default=None, help="only the first N runs of the suite")
-    batch.set_defaults(func=_lazy("runner.batch:cmd_batch"))
+    batch.set_defaults(func=_lazy("runner.batch.workers:cmd_batch"))
 
     report = sub.add_parser("report", help="tables and plots of a batch run folder")
     report.add_argument("run_dir")
-    report.set_defaults(func=_lazy("runner.report:cmd_report"))
+    report.set_defaults(func=_lazy("runner.eval.commands:cmd_report"))
 
     bench = sub.add_parser("bench", help="planner-only benchmark on recorded planning problems")
     bench.add_argument("--variants", default=None, help="comma-separated (default: all planner variants)")
@@ -74,7 +74,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument(
         "--deadline-ms", type=float, default=None, help="search deadline per problem (default: 10000 ms)"
     )
-    bench.set_defaults(func=_lazy("runner.bench:cmd_bench"))
+    bench.set_defaults(func=_lazy("runner.bench.bench:cmd_bench"))
 
     sc = sub.add_parser("scenarios", help="list, validate, author and import scenarios")
     scs = sc.add_subparsers(dest="scenarios_command", required=True)

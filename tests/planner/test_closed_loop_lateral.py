@@ -1,6 +1,6 @@
 """A lane change driven in closed loop by the planner itself (no SUMO): every 0.1 s the ego
 is moved exactly along the last plan and the next observation carries that plan as
-Observation.previous, as runner.loop does. The ego must move laterally about as fast as its
+Observation.previous, as runner.sim.loop does. The ego must move laterally about as fast as its
 plans say: a plan is executed for 0.1 s only, so a root state that forgets the steering the
 previous plan had built up restarts the manoeuvre every cycle."""
 

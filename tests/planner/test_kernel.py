@@ -16,7 +16,7 @@ from planner.prediction import build_scene
 from planner.search import astar
 from planner.serialize import load_problems
 from planner.variants import _SPEC, make_planner
-from runner.bench_gen import DEFAULT_PATH
+from runner.bench.generate import DEFAULT_PATH
 
 RECORDED = Path(DEFAULT_PATH).with_name("recorded_problems.jsonl.gz")
 PARAMS = PlannerParams()

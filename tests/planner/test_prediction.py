@@ -172,7 +172,7 @@ def _problems():
     from pathlib import Path
 
     from planner.serialize import load_problems
-    from runner.bench_gen import DEFAULT_PATH
+    from runner.bench.generate import DEFAULT_PATH
 
     recorded = Path(DEFAULT_PATH).with_name("recorded_problems.jsonl.gz")
     return load_problems(DEFAULT_PATH) + load_problems(recorded)[::4]

@@ -239,7 +239,7 @@ def test_compiled_samples_equal_numpy_bit_for_bit():
     from planner.search import astar
     from planner.serialize import load_problems
     from planner.variants import _SPEC, behavior_of
-    from runner.bench_gen import DEFAULT_PATH
+    from runner.bench.generate import DEFAULT_PATH
 
     params = PlannerParams()
     sel, heur = _SPEC["proposed"]

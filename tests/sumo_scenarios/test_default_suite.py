@@ -1,5 +1,5 @@
 """The committed default suite: shape, validity, provenance, and every base scenario drivable by
-SUMO's own driver (runner.loop variant `sumo`: goal reached, no collision)."""
+SUMO's own driver (runner.sim.loop variant `sumo`: goal reached, no collision)."""
 
 from __future__ import annotations
 
@@ -78,7 +78,7 @@ def test_networks_are_documented_and_small() -> None:
 
 @pytest.mark.parametrize("manifest", BASES, ids=[p.parent.name for p in BASES])
 def test_sumo_driver_reaches_the_goal_without_collision(manifest: Path) -> None:
-    from runner.loop import run_scenario
+    from runner.sim.loop import run_scenario
 
     sc = load_manifest(manifest)
     with tempfile.TemporaryDirectory() as tmp:
@@ -91,7 +91,7 @@ def test_sumo_driver_reaches_the_goal_without_collision(manifest: Path) -> None:
 
 
 def test_netedit_example_is_drivable() -> None:
-    from runner.loop import run_scenario
+    from runner.sim.loop import run_scenario
 
     sc = load_manifest(PKG / "examples" / "netedit_example" / "scenario.toml")
     with tempfile.TemporaryDirectory() as tmp:

@@ -1,0 +1,1 @@
+"""The planner-only benchmark on recorded and generated planning problems (no SUMO)."""

@@ -1,0 +1,711 @@
+"""`gbmp report RUN_DIR`: the paper's tables, closed-loop checks, claims and plots of a batch run.
+
+Reads `RUN_DIR/runs.csv` and, where present, `RUN_DIR/steps/<scenario>__<seed>__<variant>.csv`.
+Writes `RUN_DIR/summary.csv` (runner.eval.metrics.summarize_runs plus the columns of
+`EXTRA_SUMMARY_COLUMNS`), `RUN_DIR/report.md` and `RUN_DIR/plots/*.png`; prints the tables.
+
+How the figures are formed:
+- Tables 1 and 2 are computed over the (scenario, seed) pairs for which every variant of the
+  table has a run with planning cycles (status ok or collision, plans > 0), so each variant is
+  averaged over the same situations; aggregation is summarize_runs' (runtime mean over all
+  planning cycles, max over runs, squared jerk/acceleration weighted by sim_time_s).
+- runtime_p95_ms in summary.csv is the 95th percentile of all planning cycles of the group
+  pooled from the traces; without traces, the plans-weighted mean of the per-run p95.
+- Checks (runner.eval.checks) run on each trace; pass_<check> is the share of traces passing.
+- Claims: see `evaluate_claims`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+
+import numpy as np
+import pandas as pd
+
+from runner.eval import paper
+from runner.eval.checks import (
+    AT_FAULT_CLASSES,
+    MIN_PROGRESS_RATIO,
+    CollisionEvent,
+    TraceChecks,
+    check_trace,
+    collision_events,
+    progress_ratios,
+    summarize_checks,
+)
+from runner.eval.metrics import RUNS_COLUMNS, summarize_runs
+from runner.eval.store import key_str, run_key
+from sumo_scenarios.errors import InputError
+
+NAN = float("nan")
+
+REQUIRED_RUNS_COLUMNS: tuple[str, ...] = RUNS_COLUMNS[: RUNS_COLUMNS.index("wall_s") + 1]
+_TEXT_COLUMNS = ("scenario", "category", "variant", "status", "reason", "scenario_name")
+_BOOL_COLUMNS = ("goal_reached",)
+
+EXTRA_SUMMARY_COLUMNS: tuple[str, ...] = (
+    "runtime_p95_ms",
+    "n_traces",
+    "fallback_share",
+    "pass_accel_lon",
+    "pass_accel_lat",
+    "pass_jerk_lon",
+    "pass_yaw_rate",
+    "pass_ttc",
+    "pass_comfort",
+    *(f"fault_{c}" for c in AT_FAULT_CLASSES),
+    "progress_ratio_vs_sumo",
+    "pass_progress",
+)
+
+# A claimed reduction of X % "holds" if ours is at least X - CLAIM_TOLERANCE_PP percentage points.
+CLAIM_TOLERANCE_PP = 10.0
+# "Equal comfort": relative difference of squared jerk and of squared acceleration at most this [%].
+EQUAL_COMFORT_TOLERANCE_PCT = 10.0
+# Plans of proposed and proposed-h0 "have the same optimum" if costs agree to this relative tolerance.
+SAME_COST_RTOL = 1e-6
+PLANNED_STATUSES = ("ok", "collision")
+MAX_LISTED_EVENTS = 30  # collision events listed one by one in report.md
+OPTIMUM_VARIANTS = ("proposed", "proposed-h0")  # h_all vs h0: same optimal cost expected
+# ego x, y [m], heading [rad], v [m/s], a [m/s^2] equal within this: the two runs have not diverged
+# yet. The acceleration is part of the state the next cycle plans from (the trajectory carries it
+# over); where a tie between equal-cost plans was broken differently, it differs first
+STATE_ATOL = 1e-6
+STATE_COLUMNS = ("x", "y", "heading", "v", "a")
+
+
+# ---------------------------------------------------------------- loading
+
+
+def load_runs(run_dir: Path) -> pd.DataFrame:
+    """runs.csv as a DataFrame (numbers as float, goal_reached as bool); InputError if unusable."""
+    path = Path(run_dir) / "runs.csv"
+    if not path.is_file():
+        raise InputError(path, None, "a runs.csv written by `gbmp batch` or `gbmp run` (file not found)")
+    try:
+        df = pd.read_csv(path, dtype=str, keep_default_na=False)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as e:
+        raise InputError(path, None, f"a CSV file with the runs.csv header ({type(e).__name__}: {e})") from e
+    for col in REQUIRED_RUNS_COLUMNS:
+        if col not in df.columns:
+            raise InputError(path, col, f"column {col!r} (runs.csv needs {', '.join(REQUIRED_RUNS_COLUMNS)})")
+    for col in df.columns:
+        if col in _TEXT_COLUMNS:
+            continue
+        raw = df[col].str.strip()
+        if col in _BOOL_COLUMNS:
+            low = raw.str.lower()
+            bad = ~low.isin(("true", "false", "1", "0", "1.0", "0.0", ""))
+            if bad.any():
+                raise InputError(
+                    path, col, f"True/False, got {raw[bad].iloc[0]!r} in data row {int(bad.idxmax()) + 1}"
+                )
+            df[col] = low.isin(("true", "1", "1.0"))
+            continue
+        num = pd.to_numeric(raw.replace("", np.nan), errors="coerce")
+        bad = num.isna() & (raw != "") & ~raw.str.lower().isin(("nan", "inf", "-inf"))
+        if bad.any():
+            if col in REQUIRED_RUNS_COLUMNS:
+                raise InputError(
+                    path, col, f"a number, got {raw[bad].iloc[0]!r} in data row {int(bad.idxmax()) + 1}"
+                )
+            continue  # an unknown extra text column: keep as text
+        df[col] = num.astype(float)
+    if df["seed"].isna().any():
+        raise InputError(path, "seed", "an integer seed in every row")
+    df["seed"] = df["seed"].astype(int)
+    return df
+
+
+def trace_path(run_dir: Path, scenario: str, seed: int, variant: str) -> Path:
+    return Path(run_dir) / "steps" / f"{key_str(run_key(scenario, seed, variant))}.csv"
+
+
+def load_trace(path: Path) -> pd.DataFrame | None:
+    """A steps CSV, or None if missing/unreadable (a report never fails on one bad trace)."""
+    if not path.is_file() or path.stat().st_size == 0:
+        return None
+    try:
+        return pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError):
+        return None
+
+
+# ---------------------------------------------------------------- per-trace figures
+
+
+@dataclass(frozen=True)
+class TraceFigures:
+    """What the report needs from one trace."""
+
+    scenario: str
+    seed: int
+    variant: str
+    category: str
+    checks: TraceChecks
+    fault_counts: Mapping[str, int]
+    cycle_runtimes_ms: np.ndarray = field(repr=False)
+    first_plan_cost: float
+    cost_terms: Mapping[str, float]  # mean over planning cycles of each cost-term column
+    # rows x (x, y, v, plan_cost; cost NaN where no cycle ran): only for OPTIMUM_VARIANTS, else None
+    states: np.ndarray | None = field(default=None, repr=False)
+    events: tuple[CollisionEvent, ...] = ()
+
+
+def cost_term_columns(steps: pd.DataFrame) -> tuple[str, ...]:
+    """Per-cycle cost-term columns: `cost_<term>` (besides the optimal total `plan_cost`)."""
+    return tuple(c for c in steps.columns if c.startswith("cost_") and c not in ("cost_mean",))
+
+
+def trace_figures(steps: pd.DataFrame, scenario: str, seed: int, variant: str, category: str) -> TraceFigures:
+    planned = (
+        pd.to_numeric(steps.get("planned", pd.Series(0, index=steps.index)), errors="coerce").fillna(0) > 0.5
+    )
+    rt = pd.to_numeric(steps.get("plan_runtime_ms", pd.Series(np.nan, index=steps.index)), errors="coerce")
+    rt = rt[planned].to_numpy(dtype=float)
+    cost = pd.to_numeric(steps.get("plan_cost", pd.Series(np.nan, index=steps.index)), errors="coerce")[
+        planned
+    ]
+    cost = cost[np.isfinite(cost)]
+    terms = {}
+    for c in cost_term_columns(steps):
+        x = pd.to_numeric(steps[c], errors="coerce")[planned]
+        x = x[np.isfinite(x)]
+        if len(x):
+            terms[c[len("cost_") :]] = float(x.mean())
+    faults = dict.fromkeys(AT_FAULT_CLASSES, 0)
+    events = collision_events(steps)
+    for ev in events:
+        faults[ev.at_fault] += 1
+    states = None
+    if variant in OPTIMUM_VARIANTS:
+        cols = [
+            pd.to_numeric(steps.get(k, pd.Series(np.nan, index=steps.index)), errors="coerce")
+            for k in (*STATE_COLUMNS, "plan_cost")
+        ]
+        cols[-1] = cols[-1].where(planned)
+        states = np.column_stack([c.to_numpy(dtype=float) for c in cols])
+    return TraceFigures(
+        scenario,
+        int(seed),
+        variant,
+        category,
+        check_trace(steps),
+        MappingProxyType(faults),
+        rt[np.isfinite(rt)],
+        float(cost.iloc[0]) if len(cost) else NAN,
+        MappingProxyType(terms),
+        states,
+        events,
+    )
+
+
+# ---------------------------------------------------------------- tables
+
+
+@dataclass(frozen=True)
+class TableRow:
+    column: str
+    label: str
+    unit: str
+    ours: Mapping[str, float]
+    paper: Mapping[str, float]
+
+
+@dataclass(frozen=True)
+class PaperTable:
+    title: str
+    variants: tuple[str, ...]
+    n_pairs: int  # (scenario, seed) pairs every variant of the table ran with plans
+    rows: tuple[TableRow, ...]
+    missing: tuple[str, ...]  # table variants absent from the run
+
+    def ours(self, column: str, variant: str) -> float:
+        return next(r.ours[variant] for r in self.rows if r.column == column)
+
+
+def _usable(runs: pd.DataFrame) -> pd.DataFrame:
+    ok = runs["status"].isin(PLANNED_STATUSES) & (runs["plans"].fillna(0) > 0)
+    return runs[ok]
+
+
+def paired_runs(runs: pd.DataFrame, variants: Sequence[str]) -> pd.DataFrame:
+    """Rows of `variants` restricted to (scenario, seed) pairs where all of them have planning runs."""
+    use = _usable(runs)
+    use = use[use["variant"].isin(variants)]
+    if use.empty:
+        return use
+    n = use.groupby(["scenario", "seed"])["variant"].nunique()
+    keys = set(n[n == len(set(variants))].index)
+    mask = [(s, sd) in keys for s, sd in zip(use["scenario"], use["seed"], strict=True)]
+    return use[mask]
+
+
+def compute_table(
+    runs: pd.DataFrame,
+    title: str,
+    variants: Sequence[str],
+    reference: Mapping[str, Mapping[str, paper.PaperValue]],
+) -> PaperTable:
+    present = set(runs["variant"])
+    missing = tuple(v for v in variants if v not in present)
+    pr = paired_runs(runs, variants)
+    summ = summarize_runs(pr) if len(pr) else pd.DataFrame(columns=["variant", "category"])
+    summ = summ[summ["category"] == "all"].set_index("variant") if len(summ) else summ
+    rows = []
+    for col, label, unit in paper.TABLE_METRICS:
+        ours = {v: float(summ.at[v, col]) if v in summ.index else NAN for v in variants}
+        ref = {v: reference[v][col].value for v in variants}
+        rows.append(TableRow(col, label, unit, MappingProxyType(ours), MappingProxyType(ref)))
+    n_pairs = int(pr.groupby(["scenario", "seed"]).ngroups) if len(pr) else 0
+    return PaperTable(title, tuple(variants), n_pairs, tuple(rows), missing)
+
+
+# ---------------------------------------------------------------- claims
+
+
+@dataclass(frozen=True)
+class ClaimResult:
+    key: str
+    text: str
+    source: str
+    claimed: str  # as the paper states it
+    ours: float  # our figure, in `unit`
+    unit: str
+    verdict: str  # "holds" | "does not hold" | "not measured"
+    why: str  # how it was measured, and why it does not hold where it does not
+
+
+def _verdict(
+    c: paper.Claim, claimed: str, unit: str, ours: float, ok: bool, why: str, why_not: str
+) -> ClaimResult:
+    """holds / does not hold (with `why_not` appended to `why`), or not measured if `ours` is NaN."""
+    if not math.isfinite(ours):
+        return ClaimResult(c.key, c.text, c.source, claimed, NAN, unit, "not measured", why)
+    if ok:
+        return ClaimResult(c.key, c.text, c.source, claimed, ours, unit, "holds", why)
+    return ClaimResult(c.key, c.text, c.source, claimed, ours, unit, "does not hold", f"{why}: {why_not}")
+
+
+def _reduction_pct(new: float, old: float) -> float:
+    if not (math.isfinite(new) and math.isfinite(old)) or old <= 0:
+        return NAN
+    return 100.0 * (1.0 - new / old)
+
+
+def _reduction_claim(c: paper.Claim, t: PaperTable, col: str, new: str, old: str, what: str) -> ClaimResult:
+    a, b = t.ours(col, new), t.ours(col, old)
+    red = _reduction_pct(a, b) if t.n_pairs else NAN
+    need = c.claimed - CLAIM_TOLERANCE_PP
+    if not math.isfinite(red):
+        why = f"needs runs of {new} and {old} with planning cycles on the same scenario/seed"
+    else:
+        why = f"{what}: {new} {a:.4g} vs {old} {b:.4g} over {t.n_pairs} paired runs"
+    why_not = f"{red:.1f} % < {need:g} % (claimed {c.claimed:g} % less {CLAIM_TOLERANCE_PP:g} pp)"
+    return _verdict(c, f"~{c.claimed:g} %", "%", red, red >= need, why, why_not)
+
+
+def common_prefix_costs(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Plan costs of the cycles two runs planned from identical ego states.
+
+    `a`, `b`: rows x (*STATE_COLUMNS, plan_cost). Row k's cycle planned from the state recorded
+    at row k - 1, so cycles are compared up to and including the first row whose state differs.
+    """
+    n = min(len(a), len(b))
+    k = len(STATE_COLUMNS)
+    same = np.all(np.abs(a[:n, :k] - b[:n, :k]) <= STATE_ATOL, axis=1)
+    first_diff = int(np.argmin(same)) if not same.all() else n - 1
+    ca, cb = a[: first_diff + 1, k], b[: first_diff + 1, k]
+    ok = np.isfinite(ca) & np.isfinite(cb)
+    return ca[ok], cb[ok]
+
+
+def _same_optimum(c: paper.Claim, figures: Sequence[TraceFigures]) -> ClaimResult:
+    by = {(f.scenario, f.seed, f.variant): f.states for f in figures if f.states is not None}
+    n_pairs, n_cycles, n_differ, worst, bad_pairs = 0, 0, 0, 0.0, 0
+    for s, sd, v in list(by):
+        if v != "proposed" or (s, sd, "proposed-h0") not in by:
+            continue
+        ca, cb = common_prefix_costs(by[(s, sd, "proposed")], by[(s, sd, "proposed-h0")])  # type: ignore[arg-type]
+        if not ca.size:
+            continue
+        rel = np.abs(ca - cb) / np.maximum(1.0, np.maximum(np.abs(ca), np.abs(cb)))
+        n_pairs += 1
+        n_cycles += int(ca.size)
+        n_differ += int((rel > SAME_COST_RTOL).sum())
+        bad_pairs += int((rel > SAME_COST_RTOL).any())
+        worst = max(worst, float(rel.max()))
+    if n_cycles == 0:
+        why = "needs proposed and proposed-h0 traces with plan_cost on the same scenario/seed"
+    else:
+        why = (f"optimal plan cost equal within rtol {SAME_COST_RTOL:g} in {n_cycles - n_differ} of "
+               f"{n_cycles} cycles planned from identical ego states ({n_pairs} scenario/seed pairs)")
+    pct = 100.0 * n_differ / n_cycles if n_cycles else NAN
+    why_not = (f"{bad_pairs} pairs differ, largest relative difference {worst:.3g}: h_all is not admissible "
+               "there (or the search is not exhaustive)")
+    return _verdict(c, "0 % differing", "% of cycles", pct, n_differ == 0, why, why_not)
+
+
+def _fewer_nodes(c: paper.Claim, runs: pd.DataFrame) -> ClaimResult:
+    pr = paired_runs(runs, ("proposed", "proposed-h0"))
+    empty = pd.DataFrame(columns=["variant", "category", "nodes_expanded_mean"])
+    summ = summarize_runs(pr) if len(pr) else empty
+    nodes = summ[summ["category"] == "all"].set_index("variant")["nodes_expanded_mean"]
+    n_all, n_h0 = float(nodes.get("proposed", NAN)), float(nodes.get("proposed-h0", NAN))
+    red = _reduction_pct(n_all, n_h0)
+    n = int(pr.groupby(["scenario", "seed"]).ngroups) if len(pr) else 0
+    why = (f"mean nodes expanded per cycle: proposed {n_all:.4g} vs proposed-h0 {n_h0:.4g} "
+           f"over {n} paired runs" if math.isfinite(red)
+           else "needs paired proposed and proposed-h0 runs with nodes_expanded")
+    return _verdict(c, "fewer", "%", red, red > 0, why, f"h_all expands {-red:.1f} % more")
+
+
+def evaluate_claims(
+    runs: pd.DataFrame, table1: PaperTable, table2: PaperTable, figures: Sequence[TraceFigures]
+) -> tuple[ClaimResult, ...]:
+    """Each claim of `runner.eval.paper.CLAIMS` against our figures of the same run folder.
+
+    Reductions hold if ours >= claimed - CLAIM_TOLERANCE_PP (exceeding the claim counts as holding);
+    equal comfort if both relative differences <= EQUAL_COMFORT_TOLERANCE_PCT; "slightly reduced
+    acceleration" if ours is not above the baseline's; no collisions if the proposed runs have
+    zero SUMO and zero geometric collision events; max planning time if the proposed runs' max
+    plan() wall clock is <= 89.33 ms. Comparisons between variants use the tables' paired runs.
+    """
+    C = paper.CLAIMS_BY_KEY
+    t1, t2 = table1, table2
+    out = [_reduction_claim(C["selection_runtime_cut"], t1, "runtime_mean_ms", "proposed-h0", "passive",
+                            "mean runtime [ms]")]
+
+    j0, j1 = t1.ours("jerk_sq_mean", "proposed-h0"), t1.ours("jerk_sq_mean", "passive")
+    a0, a1 = t1.ours("accel_sq_mean", "proposed-h0"), t1.ours("accel_sq_mean", "passive")
+    diff = NAN
+    if t1.n_pairs and j1 > 0 and a1 > 0:
+        diff = max(100.0 * abs(j0 - j1) / j1, 100.0 * abs(a0 - a1) / a1)
+    why = (f"jerk^2 {j0:.4g} vs {j1:.4g}, accel^2 {a0:.4g} vs {a1:.4g}" if math.isfinite(diff)
+           else "needs paired proposed-h0 and passive runs")
+    out.append(_verdict(C["selection_equal_comfort"], "equal (0.056/0.39 both)", "% difference", diff,
+                        diff <= EQUAL_COMFORT_TOLERANCE_PCT, why,
+                        f"differ by {diff:.1f} % > {EQUAL_COMFORT_TOLERANCE_PCT:g} %"))
+
+    out.append(_reduction_claim(C["heuristic_mean_runtime_cut"], t2, "runtime_mean_ms", "proposed",
+                                "proposed-h0", "mean runtime [ms]"))
+    out.append(_reduction_claim(C["heuristic_max_runtime_cut"], t2, "runtime_max_ms", "proposed",
+                                "proposed-h0", "max runtime [ms]"))
+    out.append(_same_optimum(C["heuristic_same_optimum"], figures))
+    out.append(_fewer_nodes(C["heuristic_fewer_nodes"], runs))
+    out.append(_reduction_claim(C["branching_jerk_cut"], t2, "jerk_sq_mean", "proposed", "baseline",
+                                "mean squared jerk"))
+
+    pa, ba = t2.ours("accel_sq_mean", "proposed"), t2.ours("accel_sq_mean", "baseline")
+    red = _reduction_pct(pa, ba) if t2.n_pairs else NAN
+    why = (f"accel^2 proposed {pa:.4g} vs baseline {ba:.4g}" if math.isfinite(red)
+           else "needs paired proposed and baseline runs")
+    out.append(_verdict(C["branching_accel_not_worse"], "0.39 vs 0.40", "%", red, red >= 0, why,
+                        f"proposed is {-red:.1f} % higher"))
+
+    prop = runs[(runs["variant"] == "proposed") & runs["status"].isin(PLANNED_STATUSES)]
+    n_sumo = int(prop["collisions"].fillna(0).sum())
+    n_geo = int(prop["collisions_geometric"].fillna(0).sum())
+    hit = prop[(prop["collisions"].fillna(0) > 0) | (prop["collisions_geometric"].fillna(0) > 0)]
+    where = ", ".join(f"{s}/{sd}" for s, sd in zip(hit["scenario"][:3], hit["seed"][:3], strict=True))
+    why = (f"{n_sumo} SUMO / {n_geo} box collision events in {len(prop)} proposed runs" if len(prop)
+           else "no completed proposed runs")
+    out.append(_verdict(C["no_collisions"], "0 in ~250", "collisions",
+                        float(max(n_sumo, n_geo)) if len(prop) else NAN, n_sumo == 0 and n_geo == 0, why,
+                        f"e.g. {where}"))
+
+    c = C["max_planning_time"]
+    mx = float(pd.to_numeric(prop["runtime_max_ms"], errors="coerce").max()) if len(prop) else NAN
+    why = (f"max plan() wall clock over {int(prop['plans'].fillna(0).sum())} proposed cycles"
+           if math.isfinite(mx) else "no proposed planning cycles")
+    out.append(_verdict(c, "89.33 ms", "ms", mx, mx <= c.claimed,
+                        why, f"{mx:.1f} ms > 89.33 ms (Python on a shared 2-core machine vs the paper's "
+                        "single-thread C++ on a 3.2 GHz Xeon)"))
+    return tuple(out)
+
+
+# ---------------------------------------------------------------- summary
+
+
+def _extra_summary_row(
+    g_runs: pd.DataFrame, figs: Sequence[TraceFigures], ratios: Mapping[tuple[str, int, str], float]
+) -> dict[str, float]:
+    rts = [f.cycle_runtimes_ms for f in figs if f.cycle_runtimes_ms.size]
+    if rts:
+        p95 = float(np.percentile(np.concatenate(rts), 95))
+    else:
+        v = pd.to_numeric(g_runs["runtime_p95_ms"], errors="coerce").to_numpy(dtype=float)
+        w = pd.to_numeric(g_runs["plans"], errors="coerce").to_numpy(dtype=float)
+        ok = np.isfinite(v) & np.isfinite(w) & (w > 0)
+        p95 = float(np.sum(v[ok] * w[ok]) / np.sum(w[ok])) if ok.any() else NAN
+    row: dict[str, float] = {"runtime_p95_ms": p95, "n_traces": float(len(figs))}
+    row.update(summarize_checks([f.checks for f in figs]))
+    for cls in AT_FAULT_CLASSES:
+        row[f"fault_{cls}"] = float(sum(f.fault_counts[cls] for f in figs))
+    r = np.array(
+        [
+            ratios.get((s, int(sd), v), NAN)
+            for s, sd, v in zip(g_runs["scenario"], g_runs["seed"], g_runs["variant"], strict=True)
+        ],
+        dtype=float,
+    )
+    r = r[np.isfinite(r)]
+    row["progress_ratio_vs_sumo"] = float(np.mean(r)) if r.size else NAN
+    row["pass_progress"] = float(np.mean(r >= MIN_PROGRESS_RATIO)) if r.size else NAN
+    plans = float(pd.to_numeric(g_runs["plans"], errors="coerce").fillna(0).sum())
+    fb = float(pd.to_numeric(g_runs["fallbacks"], errors="coerce").fillna(0).sum())
+    row["fallback_share"] = fb / plans if plans > 0 else NAN
+    return row
+
+
+def build_summary(runs: pd.DataFrame, figures: Sequence[TraceFigures]) -> pd.DataFrame:
+    """summary.csv: runner.eval.metrics.summarize_runs, then EXTRA_SUMMARY_COLUMNS."""
+    base = summarize_runs(runs)
+    ratios = {(p.scenario, p.seed, p.variant): p.ratio for p in progress_ratios(runs)}
+    extra = []
+    for variant, category in zip(base["variant"], base["category"], strict=True):
+        g = runs[runs["variant"] == variant]
+        figs = [f for f in figures if f.variant == variant]
+        if category != "all":
+            g = g[g["category"].astype(str) == category]
+            figs = [f for f in figs if f.category == category]
+        extra.append(_extra_summary_row(g, figs, ratios))
+    ext = pd.DataFrame(extra, columns=list(EXTRA_SUMMARY_COLUMNS), index=base.index)
+    return pd.concat([base, ext], axis=1)
+
+
+# ---------------------------------------------------------------- the report
+
+
+@dataclass(frozen=True)
+class Report:
+    run_dir: Path
+    runs: pd.DataFrame = field(repr=False)
+    summary: pd.DataFrame = field(repr=False)
+    table1: PaperTable
+    table2: PaperTable
+    claims: tuple[ClaimResult, ...]
+    figures: tuple[TraceFigures, ...] = field(repr=False)
+    cost_terms: pd.DataFrame = field(repr=False)  # variant x term mean; empty if no cost-term columns
+    markdown: str = field(repr=False)
+
+    def claim(self, key: str) -> ClaimResult:
+        return next(c for c in self.claims if c.key == key)
+
+    def cycle_runtimes(self) -> dict[str, np.ndarray]:
+        """Per-cycle plan() wall clock [ms] pooled per variant from the traces."""
+        out: dict[str, list[np.ndarray]] = {}
+        for f in self.figures:
+            out.setdefault(f.variant, []).append(f.cycle_runtimes_ms)
+        return {v: np.concatenate(x) if x else np.zeros(0) for v, x in out.items()}
+
+
+def _cost_terms(figures: Sequence[TraceFigures]) -> pd.DataFrame:
+    rows = [{"variant": f.variant, **f.cost_terms} for f in figures if f.cost_terms]
+    if not rows:
+        return pd.DataFrame()
+    return pd.DataFrame(rows).groupby("variant", sort=True).mean()
+
+
+def build_report(run_dir: str | Path) -> Report:
+    """Everything `gbmp report` writes, computed from RUN_DIR's CSV files (writes nothing)."""
+    run_dir = Path(run_dir)
+    runs = load_runs(run_dir)
+    figures = []
+    for s, sd, v, cat, _st in zip(
+        runs["scenario"], runs["seed"], runs["variant"], runs["category"], runs["status"], strict=True
+    ):
+        steps = load_trace(trace_path(run_dir, s, sd, v))
+        if steps is not None and len(steps):
+            figures.append(trace_figures(steps, str(s), int(sd), str(v), str(cat)))
+    t1 = compute_table(runs, "Table 1: action selection (no heuristic)", paper.TABLE1_VARIANTS, paper.TABLE1)
+    t2 = compute_table(runs, "Table 2: heuristics and branching", paper.TABLE2_VARIANTS, paper.TABLE2)
+    claims = evaluate_claims(runs, t1, t2, figures)
+    summary = build_summary(runs, figures)
+    cost_terms = _cost_terms(figures)
+    rep = Report(run_dir, runs, summary, t1, t2, claims, tuple(figures), cost_terms, "")
+    return Report(run_dir, runs, summary, t1, t2, claims, tuple(figures), cost_terms, render_markdown(rep))
+
+
+# ---------------------------------------------------------------- markdown
+
+
+def _fmt(x: object, nd: int = 3) -> str:
+    if isinstance(x, (bool, np.bool_)):
+        return str(bool(x))
+    if isinstance(x, (int, np.integer)):
+        return str(int(x))
+    if isinstance(x, (float, np.floating)):
+        if not math.isfinite(float(x)):
+            return "-" if math.isnan(float(x)) else str(x)
+        return f"{float(x):.{nd}g}" if abs(float(x)) < 1e4 else f"{float(x):.0f}"
+    return str(x)
+
+
+def md_table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
+    lines = ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
+    lines += ["| " + " | ".join(_fmt(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def _table_md(t: PaperTable) -> str:
+    headers = ["metric"] + [f"{v} (ours)" for v in t.variants] + [f"{v} (paper)" for v in t.variants]
+    rows = [
+        [f"{r.label} [{r.unit}]"]
+        + [_fmt(r.ours[v], 4) for v in t.variants]
+        + [f"{r.paper[v]:g}" for v in t.variants]
+        for r in t.rows
+    ]
+    note = f"N = {t.n_pairs} (scenario, seed) pairs run by all of {', '.join(t.variants)}"
+    if t.missing:
+        note += f"; not in this run: {', '.join(t.missing)}"
+    return f"### {t.title}\n\n{md_table(headers, rows)}\n\n{note}.\n"
+
+
+def render_markdown(rep: Report) -> str:
+    runs, summ = rep.runs, rep.summary
+    parts = [f"# Report: {rep.run_dir}\n"]
+    # N per variant
+    n_rows = []
+    for v, g in runs.groupby("variant", sort=True):
+        st = g["status"].value_counts()
+        n_traces = sum(1 for f in rep.figures if f.variant == v)
+        n_rows.append(
+            [v, len(g), *(int(st.get(s, 0)) for s in ("ok", "collision", "timeout", "error")), n_traces]
+        )
+    parts.append(
+        "## Runs per variant\n\n"
+        + md_table(["variant", "runs", "ok", "collision", "timeout", "error", "traces"], n_rows)
+        + "\n"
+    )
+    parts.append("## The paper's tables, ours beside the paper's\n")
+    parts.append(_table_md(rep.table1))
+    parts.append(_table_md(rep.table2))
+    parts.append(
+        "Runtime is the wall clock of plan() per planning cycle (mean over all cycles, max over runs); "
+        "squared jerk and acceleration are means over the driven samples (runs weighted by sim time). "
+        "The paper's runtimes are single-thread C++ on a 3.2 GHz Xeon; ours are Python.\n"
+    )
+    # claims
+    parts.append(
+        "## Claims\n\n"
+        + md_table(
+            ["claim", "paper", "ours", "verdict", "how measured / why not"],
+            [
+                [
+                    c.text,
+                    c.claimed,
+                    f"{_fmt(c.ours)} {c.unit}" if math.isfinite(c.ours) else "-",
+                    c.verdict,
+                    c.why,
+                ]
+                for c in rep.claims
+            ],
+        )
+    )
+    parts.append(
+        f"\nA claimed reduction of X % holds if ours is at least X - {CLAIM_TOLERANCE_PP:g} pp; "
+        f"equal comfort: within {EQUAL_COMFORT_TOLERANCE_PCT:g} %. Sources: runner/eval/paper.py.\n"
+    )
+    # per category
+    cat = summ[summ["category"] != "all"].sort_values(["category", "variant"], kind="stable")
+    cols = [
+        "collisions",
+        "collisions_geometric",
+        "goal_rate",
+        "fallbacks",
+        "fallback_share",
+        "min_ttc_s",
+        "pass_accel_lon",
+        "pass_accel_lat",
+        "pass_jerk_lon",
+        "pass_yaw_rate",
+        "pass_ttc",
+        "pass_comfort",
+        "progress_ratio_vs_sumo",
+    ]
+    parts.append(
+        "## Per category\n\n"
+        + md_table(
+            [
+                "category",
+                "variant",
+                "runs",
+                "SUMO coll.",
+                "box coll.",
+                "goal rate",
+                "fallbacks",
+                "fallback share",
+                "min TTC [s]",
+                "pass a_lon",
+                "pass a_lat",
+                "pass jerk",
+                "pass yaw",
+                "pass TTC",
+                "pass comfort",
+                "progress/sumo",
+            ],
+            [[r["category"], r["variant"], r["n_runs"], *(r[c] for c in cols)] for _, r in cat.iterrows()],
+        )
+    )
+    parts.append(
+        "\nChecks (runner/eval/checks.py): nuPlan comfort bounds on Savitzky-Golay-filtered signals "
+        "(0.7 s window, order 2); pass rate = share of traces with no violating sample.\n"
+    )
+    # at-fault
+    fault_cols = [f"fault_{c}" for c in AT_FAULT_CLASSES]
+    allv = summ[summ["category"] == "all"]
+    if len(allv) and allv[fault_cols].fillna(0).to_numpy().sum() > 0:
+        parts.append(
+            "## Collisions by at-fault class\n\n"
+            + md_table(
+                ["variant", *AT_FAULT_CLASSES],
+                [[r["variant"], *(int(r[c]) for c in fault_cols)] for _, r in allv.iterrows()],
+            )
+            + "\n"
+        )
+        evs = [(f, e) for f in rep.figures for e in f.events]
+        parts.append(
+            md_table(
+                ["scenario", "seed", "variant", "t [s]", "detected by", "at fault", "basis", "why"],
+                [
+                    [f.scenario, f.seed, f.variant, e.t_s, e.source, e.at_fault, e.basis, e.why]
+                    for f, e in evs[:MAX_LISTED_EVENTS]
+                ],
+            )
+            + (
+                f"\n\n({len(evs) - MAX_LISTED_EVENTS} more not listed)"
+                if len(evs) > MAX_LISTED_EVENTS
+                else ""
+            )
+            + "\n\nRules (runner/eval/checks.py classify_collision, first match): ego speed < 0.1 m/s -> "
+            "ego_hit_while_stopped; other ahead in ego's heading and ego closing -> ego_rear_ends; ego "
+            "moving laterally (|dd/dt| >= 0.2 m/s over the last 1 s) towards it -> ego_cuts_in; else other. "
+            "Without the other vehicle's state in the trace (basis ego_trace_only), a closing leader "
+            "(finite TTC) just before stands for 'other ahead'.\n"
+        )
+    # cost terms
+    if rep.cost_terms.empty:
+        parts.append(
+            "## Cost terms\n\nThe traces have no cost-term columns (cost_<term>); not broken down.\n"
+        )
+    else:
+        ct = rep.cost_terms
+        parts.append(
+            "## Cost terms (mean per planning cycle of the optimal plan)\n\n"
+            + md_table(["variant", *ct.columns], [[v, *ct.loc[v].tolist()] for v in ct.index])
+            + "\n"
+        )
+    return "\n".join(parts) + "\n"
+
+
+def write_report(rep: Report) -> dict[str, Path]:
+    """summary.csv and report.md into the run folder."""
+    out = {"summary": rep.run_dir / "summary.csv", "report": rep.run_dir / "report.md"}
+    rep.summary.to_csv(out["summary"], index=False)
+    out["report"].write_text(rep.markdown)
+    return out

@@ -1,0 +1,1 @@
+"""Simulation: the only libsumo user (sumo), observations, background traffic, collision checks, the closed loop."""

@@ -1,0 +1,715 @@
+"""The closed loop: SUMO steps the world, the planner drives the ego, the trace is recorded.
+
+One run = one scenario, one variant, one seed:
+- SUMO runs at 0.1 s; every `planning_period_s` the runner builds an Observation
+  (runner.sim.observe), calls `planner.plan(obs)` (wall clock measured here) and then executes that
+  trajectory, sampled by time and linearly interpolated, until the next cycle: each step the ego
+  is moved to the trajectory's pose at the end of the step (moveToXY keepRoute=2 + setSpeed).
+  The trajectory is that of the front bumper; its heading is the bumper's direction of motion,
+  and that is the angle SUMO gets (moveToXY weighs the angle when it maps the ego onto a lane:
+  the body angle below mapped it onto another lane of a fanning junction, ingolstadt_lanechange_4
+  seed 1 at gneJ30, off its route). The box check poses the ego's body as SUMO poses its own
+  vehicles: front bumper there, angle from the back position to the front, the back position
+  being the point of the bumper's own driven trace one vehicle length behind (`BodyTrace`).
+  With the bumper's tangent as the body angle the rear swung out of the lane on short, sharp
+  internal lanes (a right turn of ~3 m radius, an S-jog of 3 m in 8 m): 1-2 m into the
+  neighbour lane, the box check's three DRT junction contacts of the session-3 reference run.
+  A lane change needs no special handling: once the executed trajectory puts the ego on the
+  neighbour lane, SUMO maps it there and the next observation is built from that lane.
+- variant `sumo`: SUMO's own models drive the ego; the same trace is recorded.
+- background vehicles get the paper's random acceleration each step (runner.sim.sumo).
+- the run ends at the goal (within `GOAL_TOLERANCE_M` of the route end, or SUMO removed the
+  ego on arrival), at `duration_s` (status ok, goal not reached), or at the first collision of the
+  ego: SUMO's getCollisions OR the oriented-box check (runner.sim.collisions) against every vehicle
+  whose position shares a junction node with the ego's (`geometric_hits`). On that step the trace
+  records the other vehicle's state (other_* columns, runner.eval.metrics).
+- per planning cycle the trace records the plan's cost terms and fallback reason; two sidecar
+  tables feed the report's Figure 3 (`write_steps` writes them next to the trace):
+  `others` (vehicles within OTHERS_RANGE_M of the ego every OTHERS_PERIOD_S, and at the three
+  instants runner.eval.plots draws, `figure3_steps`) and `plans`
+  (the planned trajectory of one cycle per PLANS_PERIOD_S, every PLAN_POINT_STRIDE-th sample).
+  A planner/observer/SUMO failure ends the run with status `error` and the reason.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import gc
+import math
+import time
+import traceback
+from collections.abc import Iterator
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from planner.types import Trajectory
+from runner.eval import paper
+from runner.eval.metrics import COST_TERM_COLUMNS, OTHER_COLUMNS, TRACE_COLUMNS
+from runner.sim.collisions import Box, box_from_front, boxes_overlap, can_meet
+from runner.sim.observe import Observer, OffRouteError
+from runner.sim.sumo import EGO_ID, CollisionEvent, SumoConfig, SumoError, SumoSim, VehicleState
+from runner.sim.traffic import write_traffic_routes
+
+SUMO_VARIANT = "sumo"
+GOAL_TOLERANCE_M = 3.0
+STEP_LENGTH_S = 0.1
+LEADER_RANGE_M = 150.0
+# Background rule: a = min(a_max, gain * (v_allowed - v)) + U[-x, x] (runner.sim.sumo explains the
+# tracking term; 0 gives the literal rule, under which stopped vehicles never get going again).
+BACKGROUND_TRACKING_GAIN_1PS = 0.5
+# The oriented-box check ignores overlaps shallower than this on each side (see geometric_hits).
+GEOMETRIC_MARGIN_M = 0.1
+# Figure-3 sidecars (runner.eval.plots): surrounding vehicles and planned trajectories, thinned.
+OTHERS_RANGE_M = 80.0
+OTHERS_PERIOD_S = 0.5
+PLANS_PERIOD_S = 1.0
+PLAN_POINT_STRIDE = 3
+OTHERS_COLUMNS: tuple[str, ...] = ("t", "id", "x", "y", "heading", "v", "length", "width")
+PLANS_COLUMNS: tuple[str, ...] = ("t_plan", "t", "x", "y", "v")
+
+
+@dataclass(frozen=True, eq=False)
+class RunOutcome:
+    scenario: str
+    variant: str
+    seed: int
+    steps: pd.DataFrame  # columns runner.eval.metrics.TRACE_COLUMNS, one row per simulation step
+    status: str  # ok | collision | error  (timeouts are the batch's wall-clock limit)
+    reason: str
+    goal_reached: bool
+    sim_time_s: float
+    progress_m: float
+    route_length_m: float
+    desired_speed_mps: float
+    wall_s: float
+    collision_events: list[CollisionEvent] = field(default_factory=list)
+    background_collisions: int = 0  # SUMO collisions not involving the ego (distinct pairs; should stay 0)
+    others: pd.DataFrame | None = None  # OTHERS_COLUMNS: vehicles near the ego every OTHERS_PERIOD_S
+    plans: pd.DataFrame | None = None  # PLANS_COLUMNS: t_plan = cycle start, t absolute [s]
+
+
+def planner_variants() -> tuple[str, ...]:
+    """The planner variants planner.variants offers (empty if it is not installed)."""
+    try:
+        from planner import variants as pv
+    except ImportError:
+        return ()
+    return tuple(pv.VARIANTS)
+
+
+# Closed-loop runs bound the search by expansions, not by wall clock: a wall-clock deadline makes
+# the result depend on the machine load (same seed, different trajectory), which breaks the
+# project's determinism rule. The budget is far above what the proposed variant needs (bench:
+# mean ~600, max ~6400 expansions) and caps pathological passive searches. Runtime is still
+# measured per cycle; `realtime=True` restores the planner's own wall-clock deadline.
+CLOSED_LOOP_MAX_EXPANSIONS = 20000
+
+
+def load_planner(variant: str, realtime: bool = False) -> Any:
+    """The planner of a variant; ValueError naming the valid ones if it cannot be had.
+
+    Unless `realtime`, the planner runs with a deterministic expansion budget instead of its
+    wall-clock deadline (see CLOSED_LOOP_MAX_EXPANSIONS)."""
+    try:
+        from planner import variants as pv
+    except ImportError as e:
+        raise ValueError(
+            f"variant {variant!r} is not available: planner.variants not installed ({e}); "
+            f"valid: {SUMO_VARIANT}"
+        ) from e
+    valid = tuple(pv.VARIANTS)
+    if variant not in valid:
+        raise ValueError(f"unknown variant {variant!r}; valid: {', '.join((*valid, SUMO_VARIANT))}")
+    if realtime:
+        return pv.make_planner(variant)
+    from planner.params import PlannerParams
+
+    params = replace(PlannerParams(), deadline_ms=math.inf, max_expansions=CLOSED_LOOP_MAX_EXPANSIONS)
+    return pv.make_planner(variant, params)
+
+
+def sample_trajectory(traj: Trajectory, t_s: float) -> tuple[float, float, float, float, float]:
+    """(x, y, heading, v, a) at time t (relative to the plan), linear interpolation.
+
+    Past the last sample the ego continues at the last speed along the last heading (a = 0).
+    """
+    t = np.asarray(traj.t_s, dtype=float)
+    if len(t) == 0:
+        raise ValueError("empty trajectory")
+    h = _unwrap(np.asarray(traj.heading_rad, dtype=float))
+    if t_s <= t[-1] or len(t) == 1:
+        tt = min(max(t_s, t[0]), t[-1])
+        return (
+            float(np.interp(tt, t, traj.x_m)),
+            float(np.interp(tt, t, traj.y_m)),
+            float(np.interp(tt, t, h)),
+            float(np.interp(tt, t, traj.v_mps)),
+            float(np.interp(tt, t, traj.a_mps2)),
+        )
+    dt = t_s - t[-1]
+    v = max(0.0, float(traj.v_mps[-1]))
+    return (
+        float(traj.x_m[-1] + v * dt * math.cos(h[-1])),
+        float(traj.y_m[-1] + v * dt * math.sin(h[-1])),
+        float(h[-1]),
+        v,
+        0.0,
+    )
+
+
+def _unwrap(p: np.ndarray) -> np.ndarray:
+    """np.unwrap(p) for a 1-D array, without its ~20 us of overhead when it would correct nothing.
+
+    np.unwrap zeroes the correction of every step with |diff| < pi; if that is every step, its
+    result is p[0], then p[1:] + 0.0 (the cumulative sum of zero corrections): built here."""
+    if len(p) > 1 and bool((np.abs(p[1:] - p[:-1]) < math.pi).all()):
+        out = p + 0.0
+        out[0] = p[0]
+        return out
+    return np.unwrap(p)
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+class BodyTrace:
+    """The ego's body angle as SUMO computes it for its own vehicles (module docstring).
+
+    SUMO draws a vehicle from its front position to its back position along the lanes it
+    drove, so on a curved lane its angle is the chord's, not the lane's tangent at the front
+    (on the DRT S-jog :1677246221_4_1, whose last segment points at 0.09 rad, SUMO's own
+    vehicle adjacent1_0 stood at 0.458 rad, the chord from its back to its front).
+    For the ego the back position is the point one vehicle length behind the front along the
+    front bumper's own trace; before the ego has driven that far, the trace starts one length
+    behind the insertion point along the insertion heading (SUMO inserts on the lane).
+    """
+
+    def __init__(self, x_m: float, y_m: float, heading_rad: float, length_m: float) -> None:
+        self.length_m = float(length_m)
+        c, s = math.cos(heading_rad), math.sin(heading_rad)
+        back = (x_m - self.length_m * c, y_m - self.length_m * s)
+        self._pts: list[tuple[float, float]] = [back, (x_m, y_m)]
+        # _seg[i] = |_pts[i + 1] - _pts[i]|, computed once when a point is recorded
+        self._seg: list[float] = [math.hypot(x_m - back[0], y_m - back[1])]
+        self._heading = float(heading_rad)
+
+    def heading_to(self, x_m: float, y_m: float) -> float:
+        """Record the front bumper at (x, y); the body angle there [rad, ENU]."""
+        lx, ly = self._pts[-1]
+        step = math.hypot(x_m - lx, y_m - ly)
+        if step > 1e-6:
+            self._pts.append((x_m, y_m))
+            self._seg.append(step)
+        # walk back along the trace to one vehicle length behind the front
+        acc = 0.0
+        back = None
+        cut = 0
+        segs = self._seg
+        for i in range(len(segs) - 1, -1, -1):
+            seg = segs[i]
+            if acc + seg >= self.length_m:
+                (qx, qy), (px, py) = self._pts[i], self._pts[i + 1]
+                u = (self.length_m - acc) / seg if seg > 0.0 else 0.0
+                back = (px + u * (qx - px), py + u * (qy - py))
+                cut = i
+                break
+            acc += seg
+        if back is None:  # cannot happen (the trace starts one length back); keep the last angle
+            return self._heading
+        del self._pts[:cut]  # points behind the back position are no longer needed
+        del self._seg[:cut]
+        fx, fy = self._pts[-1]
+        if math.hypot(fx - back[0], fy - back[1]) > 1e-6:
+            self._heading = math.atan2(fy - back[1], fx - back[0])
+        return self._heading
+
+
+def _box(v: VehicleState, margin_m: float) -> Box:
+    b = box_from_front(v.x_m, v.y_m, v.heading_rad, v.length_m, v.width_m)
+    return Box(
+        b.cx, b.cy, b.heading_rad, max(0.1, b.length_m - 2 * margin_m), max(0.1, b.width_m - 2 * margin_m)
+    )
+
+
+def vehicle_junctions(sim: SumoSim, v: VehicleState) -> frozenset[str] | None:
+    """The junction nodes a vehicle's box touches (None if unknown: the check then counts it).
+
+    The nodes of its current edge ({from, to}, or {junction} on an internal lane) plus, when its
+    rear reaches back past the start of its lane (lane position < length), the nodes of the
+    normal route edge before (short edges inside junction clusters).
+    """
+    if not v.road_id:
+        return None
+    try:
+        nodes = sim.edge_junctions(v.road_id)
+        if v.lane_pos_m < v.length_m:
+            route = sim.route(v.id)
+            # on an internal lane the route index is still the edge just left
+            prev = v.route_index if v.road_id.startswith(":") else v.route_index - 1
+            if 0 <= prev < len(route) and route[prev] != v.road_id:
+                nodes = nodes | sim.edge_junctions(route[prev])
+    except SumoError:
+        return None
+    return nodes
+
+
+def geometric_hits(sim: SumoSim, ego: VehicleState, margin_m: float = GEOMETRIC_MARGIN_M) -> list[str]:
+    """Vehicles whose oriented box overlaps the ego's (front bumper -> box centre), all of them.
+
+    Two filters keep drawing artefacts out (measured on the default suite with SUMO's driver):
+    - topology (runner.sim.collisions.can_meet): an overlap counts only if the two positions share a
+      junction node (`vehicle_junctions`). Roads crossing at different levels share none: on
+      a10kw the motorway edge 4054057 and the primary road 308396219 below it overlap by
+      0.25 m in plan view (a10kw_onramp_2 x1.5 seed 2, t=13.8 s, before this filter a "collision").
+    - margin: each box is shrunk by `margin_m` on every side first (an overlap must be about
+      2 * margin_m deep). Topology cannot remove these: two vehicles side by side on adjacent
+      lanes of one edge are drawn a few cm into each other where the lane shape kinks (3.5-3.8 cm
+      on a10kw roundabout edge 253109042: the only raw ego overlaps in the 260 sumo-variant runs
+      of the default suite, 2 runs; 3 runs of the earlier suite). A real crash penetrates far
+      more within one 0.1 s step. Opposing left turns on conflicting internal lanes of a
+      Helsinki cluster overlapped 18 cm (helsinki_junction_4 seed 1, t=28.4 s): SUMO reports
+      that one as a collision 0.1 s later, so it is a real conflict that this check (below
+      2 margins) leaves to SUMO's.
+    """
+    ids, xy = sim.positions()
+    if not ids:
+        return []
+    reach = ego.length_m + 20.0  # longer than any passenger car / truck half-diagonal sum
+    near = np.nonzero((xy[:, 0] - ego.x_m) ** 2 + (xy[:, 1] - ego.y_m) ** 2 <= reach * reach)[0]
+    eb = _box(ego, margin_m)
+    ego_nodes: list[frozenset[str] | None] = []  # computed on the first overlap only
+    hits = []
+    for j in near:
+        vid = ids[int(j)]
+        if vid == EGO_ID:
+            continue
+        other = sim.vehicle(vid)
+        if not boxes_overlap(eb, _box(other, margin_m)):
+            continue
+        if not ego_nodes:
+            ego_nodes.append(vehicle_junctions(sim, ego))
+        if can_meet(ego_nodes[0], vehicle_junctions(sim, other)):
+            hits.append(vid)
+    return hits
+
+
+def ttc_to_leader(sim: SumoSim, ego: VehicleState) -> float:
+    lead = sim.leader(EGO_ID, LEADER_RANGE_M)
+    if lead is None or not sim.has_vehicle(lead.id):
+        return math.inf
+    closing = ego.v_mps - sim.vehicle(lead.id).v_mps
+    if lead.gap_m <= 0.0:
+        return 0.0
+    return lead.gap_m / closing if closing > 1e-6 else math.inf
+
+
+def _traffic_scales(scenario: Any, traffic_scale: float) -> tuple[float, float]:
+    """(factor for the generated vehicles_per_hour, SUMO --scale for the routes file).
+
+    sumo_scenarios.suite.scenario_with already applies its scale to [traffic] and records it in
+    `scenario.traffic_scale`; a plain loaded scenario has 1.0 there and gets `traffic_scale`.
+    """
+    applied = float(getattr(scenario, "traffic_scale", 1.0))
+    if applied != 1.0:
+        if traffic_scale not in (1.0, applied):
+            raise ValueError(f"traffic_scale {traffic_scale} conflicts with the scenario's applied {applied}")
+        return 1.0, applied
+    return float(traffic_scale), float(traffic_scale)
+
+
+@contextlib.contextmanager
+def _gc_frozen() -> Iterator[None]:
+    """Keep the objects that exist before the closed loop out of the cyclic GC's full collections.
+
+    The sumolib networks (load_network's cache, the LaneGraph) are some 10^5 objects or more, and
+    every full collection traversed all of them: ~0.2 s each, about one per 1000 steps (0.19 ms
+    per step in 4 helsinki/a10kw/drt runs). gc.freeze() moves them to the permanent generation
+    for the run, gc.unfreeze() hands them back. Skipped when the caller froze objects itself
+    (unfreeze would release those too). Results do not change: only when garbage is collected.
+    """
+    if gc.get_freeze_count():
+        yield
+        return
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
+def run_scenario(
+    scenario: Any,
+    variant: str,
+    seed: int,
+    out_dir: Path,
+    planning_period_s: float = 0.1,
+    traffic_scale: float = 1.0,
+    run_name: str | None = None,
+    gui: bool = False,
+    *,
+    planner: Any | None = None,
+) -> RunOutcome:
+    """Run one scenario in closed loop and return its trace and outcome (see module docstring).
+
+    `scenario` is a sumo_scenarios.manifest.Scenario (duck-typed: name, network, routes,
+    duration_s, ego, traffic, random_accel_mps2, traffic_scale). Raises ValueError for an
+    unknown / unavailable variant or bad arguments before SUMO starts; every later failure is
+    returned as status "error". `planner` (keyword) overrides the variant's planner (tests,
+    scripted replays); `variant` is then only the label.
+    """
+    wall0 = time.perf_counter()
+    if planner is None and variant != SUMO_VARIANT:
+        planner = load_planner(variant)
+    if planning_period_s < STEP_LENGTH_S - 1e-9:
+        raise ValueError(f"planning_period_s must be >= the step {STEP_LENGTH_S} s, got {planning_period_s}")
+    name = run_name or scenario.name
+    out_dir = Path(out_dir)
+    work = out_dir / "sumo" / f"{name}__{seed}__{variant}"
+    work.mkdir(parents=True, exist_ok=True)
+    vph_factor, routes_scale = _traffic_scales(scenario, traffic_scale)
+    route_files: list[Path] = []
+    if scenario.routes is not None:
+        route_files.append(Path(scenario.routes))
+    if scenario.traffic is not None:
+        route_files.append(write_traffic_routes(scenario, work / "traffic.rou.xml", seed, scale=vph_factor))
+    if scenario.routes is None:
+        routes_scale = 1.0
+    cfg = SumoConfig(
+        Path(scenario.network),
+        tuple(route_files),
+        seed=int(seed),
+        step_length_s=STEP_LENGTH_S,
+        error_log=work / "sumo-errors.log",
+        demand_scale=routes_scale,
+        gui=gui,
+    )
+    ego_spec = scenario.ego
+    accel_amp = float(getattr(scenario, "random_accel_mps2", 1.0))
+    rng = np.random.default_rng([int(seed), 2])  # background accelerations; traffic uses [seed, 1]
+    rows: list[dict[str, Any]] = []
+    events: list[CollisionEvent] = []
+    status, reason, goal = "ok", "duration reached", False
+    background_pairs: set[tuple[str, str]] = set()
+    others_rows: list[tuple[Any, ...]] = []
+    plans_rows: list[tuple[float, ...]] = []
+    t_plan_recorded = -math.inf
+    observer = Observer(scenario.network, tuple(ego_spec.route), ego_spec.desired_speed_mps)
+    progress = 0.0
+    try:
+        with _gc_frozen(), SumoSim(cfg) as sim:
+            ego = sim.add_ego(
+                ego_spec.route,
+                ego_spec.depart_lane,
+                ego_spec.depart_pos_m,
+                ego_spec.depart_speed_mps,
+                controlled=planner is not None,
+                desired_speed_mps=ego_spec.desired_speed_mps,
+            )
+            traj: Trajectory | None = None
+            t_plan = -math.inf
+            a_cmd = ego.a_mps2 if planner is None else 0.0
+            body = BodyTrace(ego.x_m, ego.y_m, ego.heading_rad, ego.length_m)
+            h_body = ego.heading_rad  # the body angle of the planner-driven ego (box check)
+            prev_a, prev_h = a_cmd, ego.heading_rad
+            progress = observer.progress_m(*observer.locate(ego))
+            row = _row(sim, ego, a_cmd, 0.0, progress, 0.0, [], [])
+            rows.append(row)
+            _record_others(sim, ego, others_rows)
+            while True:
+                now = sim.time_s()
+                if now >= scenario.duration_s - 1e-9:
+                    break
+                plan_fig: dict[str, Any] = {}
+                if planner is not None:
+                    if traj is None or now - t_plan >= planning_period_s - 1e-6:
+                        # the previous plan, timed from this observation like every Trajectory
+                        prev = None if traj is None else replace(traj, t_s=traj.t_s - (now - t_plan))
+                        obs = observer.observe(sim, ego_accel_mps2=a_cmd, previous=prev)
+                        t0 = time.perf_counter()
+                        try:
+                            res = planner.plan(obs)
+                        except Exception as e:  # the contract says never; a bug must not lose the run
+                            status, reason = "error", f"planner raised {type(e).__name__}: {e}"
+                            break
+                        runtime_ms = (time.perf_counter() - t0) * 1e3
+                        traj, t_plan = res.trajectory, now
+                        plan_fig = dict(
+                            planned=1,
+                            plan_runtime_ms=runtime_ms,
+                            nodes_expanded=res.nodes_expanded,
+                            nodes_generated=res.nodes_generated,
+                            fallback=int(bool(res.fallback)),
+                            plan_cost=float(res.cost),
+                            fallback_reason=str(res.reason or ""),
+                            **_cost_terms(res),
+                        )
+                        if now - t_plan_recorded >= PLANS_PERIOD_S - 1e-6:
+                            t_plan_recorded = now
+                            _record_plan(now, traj, plans_rows)
+                    x, y, h, v, a_cmd = sample_trajectory(traj, now + STEP_LENGTH_S - t_plan)
+                    if not all(math.isfinite(q) for q in (x, y, h, v, a_cmd)):
+                        status, reason = "error", f"planner trajectory not finite at t={now:.1f} s"
+                        break
+                    sim.move_ego(x, y, h, v)
+                    h_body = body.heading_to(x, y)
+                sim.apply_random_acceleration(rng, accel_amp, BACKGROUND_TRACKING_GAIN_1PS)
+                sim.step()
+                if not sim.has_vehicle(EGO_ID):
+                    if (
+                        EGO_ID in sim.arrived_ids()
+                        or progress >= observer.route_length_m - 4 * GOAL_TOLERANCE_M
+                    ):
+                        goal, reason = True, "goal"
+                    else:
+                        status, reason = "error", "SUMO removed the ego before its route end"
+                    break
+                if planner is not None:
+                    sim.keep_ego_route()
+                ego = sim.vehicle(EGO_ID)
+                a = a_cmd if planner is not None else ego.a_mps2
+                try:
+                    progress = observer.progress_m(*observer.locate(ego))
+                except OffRouteError as e:
+                    status, reason = "error", str(e)
+                    break
+                jerk = (a - prev_a) / STEP_LENGTH_S
+                yaw_rate = _wrap(ego.heading_rad - prev_h) / STEP_LENGTH_S
+                prev_a, prev_h = a, ego.heading_rad
+                sumo_hits = []
+                for c in sim.collisions():
+                    if EGO_ID in (c.collider, c.victim):
+                        sumo_hits.append(c)
+                    else:
+                        background_pairs.add((c.collider, c.victim))
+                geo = geometric_hits(sim, ego if planner is None else replace(ego, heading_rad=h_body))
+                row = _row(sim, ego, a, jerk, progress, yaw_rate, sumo_hits, geo)
+                row.update(plan_fig)
+                if sumo_hits or geo:
+                    row.update(_other_state(sim, sumo_hits, geo))
+                rows.append(row)
+                _record_others(sim, ego, others_rows)
+                if sumo_hits or geo:
+                    events.extend(sumo_hits)
+                    t = sim.time_s()
+                    events.extend(
+                        CollisionEvent(t, EGO_ID, vid, "geometric", ego.lane_id, ego.lane_pos_m, "geometric")
+                        for vid in geo
+                    )
+                    others = sorted(
+                        {c.victim if c.collider == EGO_ID else c.collider for c in sumo_hits} | set(geo)
+                    )
+                    status = "collision"
+                    reason = (
+                        f"ego collided with {', '.join(others)} at t={t:.1f} s (sumo: {len(sumo_hits)}, "
+                        f"boxes: {len(geo)})"
+                    )
+                    break
+                if progress >= observer.route_length_m - GOAL_TOLERANCE_M:
+                    goal, reason = True, "goal"
+                    break
+            sim_time = sim.time_s()
+    except (SumoError, OffRouteError) as e:
+        status, reason = "error", f"{type(e).__name__}: {e}"
+        sim_time = rows[-1]["t"] if rows else 0.0
+    except Exception as e:  # a bug in observe/loop: keep the partial trace, keep the traceback
+        (work / "traceback.txt").write_text(traceback.format_exc())
+        status, reason = "error", f"{type(e).__name__}: {e} (traceback in {work / 'traceback.txt'})"
+        sim_time = rows[-1]["t"] if rows else 0.0
+    steps = pd.DataFrame(rows, columns=list(TRACE_COLUMNS))
+    for col in ("planned", "fallback", "collisions", "collisions_geometric"):
+        steps[col] = steps[col].fillna(0).astype(int)
+    for col in ("fallback_reason", "other_id", "other_lane"):
+        steps[col] = steps[col].fillna("").astype(str)
+    return RunOutcome(
+        scenario=name,
+        variant=variant,
+        seed=int(seed),
+        steps=steps,
+        status=status,
+        reason=reason,
+        goal_reached=goal,
+        sim_time_s=float(sim_time),
+        progress_m=float(progress - (steps["s"].iloc[0] if len(steps) else 0.0)),
+        route_length_m=float(observer.route_length_m),
+        desired_speed_mps=float(ego_spec.desired_speed_mps),
+        wall_s=time.perf_counter() - wall0,
+        collision_events=events,
+        background_collisions=len(background_pairs),
+        others=_thin_others(others_rows, steps["t"].to_numpy(dtype=float)),
+        plans=pd.DataFrame(plans_rows, columns=list(PLANS_COLUMNS)),
+    )
+
+
+def _row(
+    sim: SumoSim,
+    ego: VehicleState,
+    a: float,
+    jerk: float,
+    s: float,
+    yaw_rate: float,
+    sumo_hits: list[CollisionEvent],
+    geo: list[str],
+) -> dict[str, Any]:
+    row = dict(
+        t=round(sim.time_s(), 6),
+        x=ego.x_m,
+        y=ego.y_m,
+        heading=ego.heading_rad,
+        v=ego.v_mps,
+        a=a,
+        jerk=jerk,
+        lane=ego.lane_id,
+        s=s,
+        d=ego.lateral_offset_m,
+        a_lat=ego.v_mps * yaw_rate,
+        yaw_rate=yaw_rate,
+        ttc_s=ttc_to_leader(sim, ego),
+        collisions=len(sumo_hits),
+        collisions_geometric=len(geo),
+    )
+    row.update(_ROW_DEFAULTS)
+    return row
+
+
+# The columns of a step row that planning cycles and collision steps fill in (built once)
+_ROW_DEFAULTS: dict[str, Any] = dict(
+    planned=0,
+    plan_runtime_ms=math.nan,
+    nodes_expanded=math.nan,
+    nodes_generated=math.nan,
+    fallback=0,
+    plan_cost=math.nan,
+    fallback_reason="",
+    **dict.fromkeys(COST_TERM_COLUMNS, math.nan),
+    **{c: ("" if c in ("other_id", "other_lane") else math.nan) for c in OTHER_COLUMNS},
+)
+
+
+def _cost_terms(res: Any) -> dict[str, float]:
+    """The plan's cost terms as trace columns cost_<term>.
+
+    NaN when the cycle has no optimal plan (non-finite cost: the fallback's CostTerms() are zeros
+    that would drag the report's per-term means down) or the result has no terms."""
+    terms = getattr(res, "cost_terms", None)
+    if not math.isfinite(float(res.cost)):
+        terms = None
+    return {c: float(getattr(terms, c[len("cost_") :], math.nan)) for c in COST_TERM_COLUMNS}
+
+
+def _other_state(sim: SumoSim, sumo_hits: list[CollisionEvent], geo: list[str]) -> dict[str, Any]:
+    """other_* columns of a collision step: SUMO's first collider/victim, else the first box partner."""
+    oid = next((c.victim if c.collider == EGO_ID else c.collider for c in sumo_hits), geo[0] if geo else "")
+    out: dict[str, Any] = {"other_id": oid}
+    if oid and sim.has_vehicle(oid):
+        o = sim.vehicle(oid)
+        out.update(
+            other_x=o.x_m,
+            other_y=o.y_m,
+            other_heading=o.heading_rad,
+            other_v=o.v_mps,
+            other_length=o.length_m,
+            other_width=o.width_m,
+            other_lane=o.lane_id,
+        )
+    return out
+
+
+def _record_others(sim: SumoSim, ego: VehicleState, out: list[tuple[Any, ...]]) -> None:
+    """Append the vehicles within OTHERS_RANGE_M of the ego (every step; `_thin_others` thins).
+    Sidecar values are rounded (cm, 1e-4 rad): they are for plots, the trace keeps full precision."""
+    t = round(sim.time_s(), 6)
+    ids, xy = sim.positions()
+    if not ids:
+        return
+    near = np.nonzero((xy[:, 0] - ego.x_m) ** 2 + (xy[:, 1] - ego.y_m) ** 2 <= OTHERS_RANGE_M**2)[0]
+    for j in near:
+        vid = ids[int(j)]
+        if vid == EGO_ID:
+            continue
+        o = sim.vehicle(vid)
+        out.append(
+            (
+                t,
+                vid,
+                round(o.x_m, 2),
+                round(o.y_m, 2),
+                round(o.heading_rad, 4),
+                round(o.v_mps, 2),
+                o.length_m,
+                o.width_m,
+            )
+        )
+
+
+def figure3_steps(t: np.ndarray) -> set[float]:
+    """The trace times runner.eval.plots.plot_figure3 draws by default: the samples nearest to the
+    paper's instants (6, 11, 16 s of 17.95 s) scaled onto the trace (same rule as
+    runner.eval.plots.figure3_instants; that module is not imported here: matplotlib)."""
+    t = np.asarray(t, dtype=float)
+    t = t[np.isfinite(t)]
+    if t.size == 0:
+        return set()
+    t0, t1 = float(t.min()), float(t.max())
+    out = set()
+    for f in paper.FIGURE3_INSTANTS_S:
+        ti = t0 + f / paper.FIGURE3_T_END_S * (t1 - t0)
+        out.add(round(float(t[int(np.argmin(np.abs(t - ti)))]), 6))
+    return out
+
+
+def _thin_others(rows: list[tuple[Any, ...]], trace_t: np.ndarray) -> pd.DataFrame:
+    """Rows at multiples of OTHERS_PERIOD_S and at the Figure-3 steps of the trace."""
+    keep = figure3_steps(trace_t)
+    out = []
+    for r in rows:
+        k = r[0] / OTHERS_PERIOD_S
+        if abs(k - round(k)) <= 1e-6 or r[0] in keep:
+            out.append(r)
+    return pd.DataFrame(out, columns=list(OTHERS_COLUMNS))
+
+
+def _record_plan(t_plan: float, traj: Trajectory, out: list[tuple[float, ...]]) -> None:
+    """Append every PLAN_POINT_STRIDE-th sample (and the last) of a planned trajectory, absolute t."""
+    n = len(traj.t_s)
+    for i in sorted({*range(0, n, PLAN_POINT_STRIDE), n - 1} if n else set()):
+        out.append(
+            (
+                round(t_plan, 6),
+                round(t_plan + float(traj.t_s[i]), 6),
+                round(float(traj.x_m[i]), 2),
+                round(float(traj.y_m[i]), 2),
+                round(float(traj.v_mps[i]), 2),
+            )
+        )
+
+
+def write_steps(outcome: RunOutcome, path: Path) -> Path:
+    """Write the step trace as CSV (columns runner.eval.metrics.TRACE_COLUMNS) and, next to it, the
+    Figure-3 sidecars `<stem>.others.csv` and `<stem>.plans.csv` (runner.eval.plots reads them;
+    header only when the run has none, e.g. no plans for the sumo variant)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    outcome.steps.to_csv(path, index=False)
+    for suffix, df, cols in (
+        (".others.csv", outcome.others, OTHERS_COLUMNS),
+        (".plans.csv", outcome.plans, PLANS_COLUMNS),
+    ):
+        side = df if df is not None else pd.DataFrame(columns=list(cols))
+        side.to_csv(sidecar_file(path, suffix), index=False)
+    return path
+
+
+def sidecar_file(steps_path: Path, suffix: str) -> Path:
+    """`steps/<stem><suffix>` next to a trace (suffix ".others.csv" / ".plans.csv")."""
+    p = Path(steps_path)
+    return p.with_name(p.stem + suffix)
+
+
+def steps_file(out_dir: Path, run_name: str, seed: int, variant: str) -> Path:
+    """out_dir/steps/<run_name>__<seed>__<variant>.csv"""
+    return Path(out_dir) / "steps" / f"{run_name}__{seed}__{variant}.csv"

@@ -1,0 +1,313 @@
+"""runner.sim.observe on real networks: reference path, s, lane bands, agents, right of way."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from planner.types import Observation
+from runner.sim.observe import MIN_SEGMENT_M, Observer, _remap_s, drop_short_segments, lane_graph, project
+from runner.sim.sumo import EGO_ID, SumoConfig, SumoSim
+from tests.runner.conftest import A10_ROUNDABOUT_ROUTE
+
+pytestmark = pytest.mark.sumo
+
+
+def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    return np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
+
+
+def _observe(
+    net: Path,
+    route: tuple[str, ...],
+    lane: int,
+    pos: float,
+    speed: float = 10.0,
+    others: tuple[tuple[str, tuple[str, ...], int, float, float], ...] = (),
+) -> tuple[Observation, dict]:
+    with SumoSim(SumoConfig(net, seed=1)) as sim:
+        for vid, r, ln, p, v in others:
+            sim.add_vehicle(vid, r, ln, p, v)
+        sim.add_ego(route, lane, pos, speed, controlled=True, desired_speed_mps=12.0)
+        assert all(sim.has_vehicle(o[0]) for o in others), [o[0] for o in others if not sim.has_vehicle(o[0])]
+        obs = Observer(net, route, 12.0).observe(sim)
+        ego = sim.vehicle(EGO_ID)
+        info = {"lane_id": ego.lane_id, "lane_pos": ego.lane_pos_m}
+    return obs, info
+
+
+def _s_d(obs: Observation, x: float, y: float) -> tuple[float, float, float]:
+    px, py = obs.reference_path.x, obs.reference_path.y
+    return project(px, py, _cum(px, py), x, y)
+
+
+def test_reference_path_through_ego_and_s_consistent_with_lane_position(cross_net: Path) -> None:
+    obs, info = _observe(cross_net, ("WC", "CE"), 0, 100.0, speed=10.0)
+    s, d, dist = _s_d(obs, obs.ego.x_m, obs.ego.y_m)
+    assert dist < 0.5
+    assert s == pytest.approx(20.0, abs=0.5)  # the path starts 20 m behind the front bumper
+    lane = lane_graph(str(cross_net.resolve())).lane("WC_0")
+    end_x, end_y = lane.getShape()[-1]
+    s_end, _, _ = _s_d(obs, end_x, end_y)
+    assert s_end - s == pytest.approx(lane.getLength() - info["lane_pos"], abs=0.5)
+    length = float(_cum(obs.reference_path.x, obs.reference_path.y)[-1])
+    assert length >= 20.0 + 12.0 * 10.0 + 50.0 - 1e-6  # max(v, v_desired) * 10 s + 50 m ahead
+    assert obs.goal_s_m is None
+    assert obs.speed_limit_mps == pytest.approx(13.89)
+
+
+def test_reference_path_on_a10kw_follows_the_route_to_its_end(a10_net: Path) -> None:
+    obs, info = _observe(a10_net, A10_ROUNDABOUT_ROUTE, 0, 30.0, speed=12.0)
+    s, _, dist = _s_d(obs, obs.ego.x_m, obs.ego.y_m)
+    assert dist < 0.5
+    assert s == pytest.approx(20.0, abs=0.5)
+    length = float(_cum(obs.reference_path.x, obs.reference_path.y)[-1])
+    # dropping the vertices of short segments (MIN_SEGMENT_M) cuts a few cm off joints
+    assert length >= 20.0 + 12.0 * 10.0 + 50.0 - 0.05 or obs.goal_s_m is not None
+    segments = np.hypot(np.diff(obs.reference_path.x), np.diff(obs.reference_path.y))
+    assert segments.min() >= MIN_SEGMENT_M
+    # every vertex of the path lies on a lane of the route (or a junction-internal lane)
+    net = lane_graph(str(a10_net.resolve())).net
+    for x, y in zip(obs.reference_path.x[::3], obs.reference_path.y[::3], strict=False):
+        near = net.getNeighboringLanes(x, y, r=0.6, includeJunctions=True)
+        edges = {ln.getEdge().getID() for ln, _ in near}
+        assert edges & set(A10_ROUNDABOUT_ROUTE) or any(e.startswith(":") for e in edges), (x, y, edges)
+
+
+def test_goal_s_is_the_route_end(cross_net: Path) -> None:
+    obs, info = _observe(cross_net, ("CE",), 0, 100.0, speed=13.0)
+    goal = Observer(cross_net, ("CE",), 12.0)
+    remaining = goal.route_length_m - goal.progress_m(info["lane_id"], info["lane_pos"])
+    assert obs.goal_s_m is not None
+    assert obs.goal_s_m - 20.0 == pytest.approx(remaining, abs=1.0)
+
+
+def test_neighbour_bands_on_a_three_lane_motorway_edge(a10_net: Path) -> None:
+    g = lane_graph(str(a10_net.resolve()))
+    edge = g.net.getEdge("264306385")
+    assert edge.getLaneNumber() == 3
+    nxt = sorted({c.getTo().getID() for c in edge.getOutgoing() for c in edge.getOutgoing()[c]})[0]
+    obs, _ = _observe(a10_net, ("264306385", nxt), 1, 400.0, speed=20.0)
+    s_ego = 20.0
+    at_ego = {b.offset: b for b in obs.lanes if b.s_start_m <= s_ego <= b.s_end_m}
+    assert set(at_ego) == {-1, 0, 1}
+    widths = [ln.getWidth() for ln in edge.getLanes()]
+    assert at_ego[0].d_center_m == 0.0
+    assert at_ego[1].d_center_m == pytest.approx(0.5 * (widths[1] + widths[2]), abs=1e-6)
+    assert at_ego[-1].d_center_m == pytest.approx(-0.5 * (widths[0] + widths[1]), abs=1e-6)
+    assert at_ego[1].lane_id == "264306385_2" and at_ego[-1].lane_id == "264306385_0"
+    # the neighbour centres really are where SUMO's lanes are
+    for off in (-1, 1):
+        pts = np.asarray(edge.getLanes()[1 + off].getShape())
+        lc = _cum(pts[:, 0], pts[:, 1])
+        ls, _, _ = project(pts[:, 0], pts[:, 1], lc, obs.ego.x_m, obs.ego.y_m)
+        _, d, _ = _s_d(obs, float(np.interp(ls, lc, pts[:, 0])), float(np.interp(ls, lc, pts[:, 1])))
+        assert d == pytest.approx(at_ego[off].d_center_m, abs=0.3)
+
+
+def test_lane_that_does_not_continue_the_route_ends_its_band(cross_net: Path) -> None:
+    # WC_0 goes straight / right only; the left turn to CN needs lane WC_1
+    obs, info = _observe(cross_net, ("WC", "CN"), 0, 150.0, speed=10.0)
+    b0 = [b for b in obs.lanes if b.offset == 0]
+    b1 = [b for b in obs.lanes if b.offset == 1]
+    assert len(b0) == 1 and not b0[0].continues_route
+    lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
+    # the path leaves WC_0 JUMP_LEAVE_M before its end, diagonally into WC_1's left-turn lane
+    from runner.sim.observe import JUMP_LEAVE_M
+
+    assert b0[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"] - JUMP_LEAVE_M, abs=0.5)
+    assert b1[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"], abs=1.0)
+    x, y = obs.reference_path.x, obs.reference_path.y
+    h = np.arctan2(np.diff(y), np.diff(x))
+    seg = np.hypot(np.diff(x), np.diff(y))
+    turn = np.abs(np.angle(np.exp(1j * np.diff(h))))
+    cum = np.concatenate(([0.0], np.cumsum(seg)))
+    j = int(np.argmin(np.abs(cum - b0[0].s_end_m)))  # the vertex where the path leaves WC_0
+    assert abs(cum[j] - b0[0].s_end_m) < 0.5
+    assert np.degrees(turn[j - 1]) < 15.0  # a diagonal of ~atan(3.2 / 15+), not a sideways step
+    assert b1 and b1[0].continues_route and b1[0].d_center_m == pytest.approx(3.2)
+    # the path still leads to the goal edge: its end is on CN (north of the junction)
+    assert obs.reference_path.y[-1] > 260.0
+
+
+def test_a_lane_off_the_route_ends_at_the_same_s_whichever_lane_the_path_follows(cross_net: Path) -> None:
+    """WC_0 does not lead to CN. Followed by the path (the ego in WC_0) its band ends where the
+    path leaves it, JUMP_LEAVE_M before the lane end; seen from WC_1 it is a side band and must
+    end there too. Otherwise an ego that changed from WC_0 into WC_1 of a three-lane road with
+    the route two lanes over (helsinki_roundabout_3) saw the lane it entered end 15 m sooner
+    as soon as the path switched to it, found no plan and stopped across the two lanes."""
+    from runner.sim.observe import JUMP_LEAVE_M
+
+    lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
+    ends = []
+    for lane in (0, 1):
+        obs, info = _observe(cross_net, ("WC", "CN"), lane, 150.0, speed=10.0)
+        off = 0 if lane == 0 else -1
+        band = [b for b in obs.lanes if b.offset == off]
+        assert len(band) == 1 and band[0].lane_id == "WC_0" and not band[0].continues_route
+        ends.append(band[0].s_end_m - 20.0 + info["lane_pos"])  # from the lane's start
+        route_band = [b for b in obs.lanes if b.offset == off + 1]
+        assert route_band and route_band[0].continues_route
+    assert ends[0] == pytest.approx(lane_len - JUMP_LEAVE_M, abs=0.5)
+    assert ends[1] == pytest.approx(ends[0], abs=0.5)
+
+
+def test_right_of_way_at_a_priority_junction(cross_net: Path) -> None:
+    others = (
+        ("main", ("WC", "CE"), 1, 180.0, 5.0),  # on the main road towards C: priority over the ego
+        ("opposite", ("NC", "CS"), 0, 200.0, 0.0),  # minor road opposite, straight: no conflict
+        ("gone", ("CW",), 0, 20.0, 5.0),  # already past the junction
+    )
+    obs, _ = _observe(cross_net, ("SC", "CN"), 0, 200.0, speed=0.0, others=others)
+    agents = {a.id: a for a in obs.agents}
+    assert set(agents) == {"main", "opposite", "gone"}
+    assert agents["main"].ego_must_yield
+    assert not agents["opposite"].ego_must_yield
+    assert not agents["gone"].ego_must_yield
+    j = obs.junctions[0]
+    assert not j.ego_has_priority and j.kind == "priority"
+    assert j.s_entry_m == pytest.approx(20.0 + (239.6 - 200.0), abs=1.0)
+    assert j.s_exit_m > j.s_entry_m + 10.0
+    for a in obs.agents:  # each path starts at the agent's front bumper and covers the horizon
+        assert math.hypot(a.path.x[0] - a.x_m, a.path.y[0] - a.y_m) < 1.0
+        assert float(_cum(a.path.x, a.path.y)[-1]) >= 30.0 - 1e-6 or a.id == "gone"
+
+
+def test_main_road_ego_does_not_yield_to_the_minor_road(cross_net: Path) -> None:
+    others = (("minor", ("SC", "CN"), 0, 200.0, 0.0),)
+    obs, _ = _observe(cross_net, ("WC", "CE"), 0, 180.0, speed=5.0, others=others)
+    assert [a.id for a in obs.agents] == ["minor"]
+    assert not obs.agents[0].ego_must_yield
+    assert obs.junctions[0].ego_has_priority
+
+
+def test_left_turn_yields_to_oncoming_traffic(cross_net: Path) -> None:
+    others = (("oncoming", ("EC", "CW"), 1, 180.0, 5.0),)
+    obs, _ = _observe(cross_net, ("WC", "CN"), 1, 200.0, speed=5.0, others=others)
+    assert obs.agents[0].ego_must_yield
+    assert not obs.junctions[0].ego_has_priority
+
+
+def test_roundabout_entry_yields_to_circulating_traffic(a10_net: Path) -> None:
+    g = lane_graph(str(a10_net.resolve()))
+    entry = g.net.getEdge(A10_ROUNDABOUT_ROUTE[0])
+    node = entry.getToNode()
+    ring = set(g.net.getRoundabouts()[0].getEdges())
+    ring_in = next(e for e in node.getIncoming() if e.getID() in ring)
+    others = (
+        (
+            "circulating",
+            (ring_in.getID(), A10_ROUNDABOUT_ROUTE[1]),
+            0,
+            max(1.0, ring_in.getLength() - 8.0),
+            3.0,
+        ),
+    )
+    # the one-lane ring merges into lane 1 of the exit edge: entry lane 1 conflicts with it
+    obs, _ = _observe(a10_net, A10_ROUNDABOUT_ROUTE, 1, entry.getLength() - 15.0, speed=3.0, others=others)
+    a = next(a for a in obs.agents if a.id == "circulating")
+    assert a.ego_must_yield
+    assert obs.junctions[0].kind == "roundabout" and not obs.junctions[0].ego_has_priority
+    # entry lane 0 continues into lane 0, which SUMO's request matrix says has no foe at this node
+    obs, _ = _observe(a10_net, A10_ROUNDABOUT_ROUTE, 0, entry.getLength() - 15.0, speed=3.0, others=others)
+    assert not next(a for a in obs.agents if a.id == "circulating").ego_must_yield
+
+
+def test_locate_rejects_internal_lanes_of_other_connections(cross_net: Path) -> None:
+    """SUMO may map the ego onto an overlapping internal lane of a turn it does not take."""
+    from runner.sim.observe import OffRouteError
+    from runner.sim.sumo import VehicleState
+
+    g = lane_graph(str(cross_net.resolve()))
+    wc0 = g.lane("WC_0")
+    straight = next(c for c in wc0.getOutgoing() if c.getTo().getID() == "CE")
+    right = next(c for c in wc0.getOutgoing() if c.getTo().getID() == "CS")
+    lane_s = g.via_chain(straight)[0]
+    x, y, cum = g.shape(lane_s)
+    px, py = float(np.interp(2.0, cum, x)), float(np.interp(2.0, cum, y))
+    obs = Observer(cross_net, ("WC", "CE"), 12.0)
+    wrong = VehicleState("ego", px, py, 0.0, 5.0, 0.0, 5.0, 1.8, g.via_chain(right)[0], 0, 2.0, 0.0, "", 0)
+    with pytest.raises(OffRouteError):
+        obs.route_index(wrong.lane_id)
+    lane, pos = obs.locate(wrong)
+    assert lane == lane_s and pos == pytest.approx(2.0, abs=0.2)
+    far = VehicleState("ego", px, py + 50.0, 0.0, 5.0, 0.0, 5.0, 1.8, "", 0, 0.0, 0.0, "", 0)
+    with pytest.raises(OffRouteError):
+        obs.locate(far)
+
+
+def test_traffic_light_stop_lines_and_priority(tmp_path: Path) -> None:
+    from tests.runner.conftest import NETS
+
+    net = NETS / "cross_tls.net.xml"  # phase 0 (t < 42 s): main road W-E green, minor road red
+    obs, info = _observe(net, ("SC", "CN"), 0, 150.0, speed=10.0)
+    lane_len = lane_graph(str(net.resolve())).lane("SC_0").getLength()
+    assert len(obs.stop_lines) == 1
+    sl = obs.stop_lines[0]
+    assert sl.state == "r" and sl.must_stop and sl.kind == "traffic_light"
+    assert sl.s_m == pytest.approx(20.0 + lane_len - info["lane_pos"], abs=0.5)
+    assert obs.junctions[0].kind == "traffic_light" and not obs.junctions[0].ego_has_priority
+    obs, _ = _observe(net, ("WC", "CE"), 0, 150.0, speed=10.0)
+    assert [s.state for s in obs.stop_lines] == ["G"] and obs.junctions[0].ego_has_priority
+    # left turn on a permissive green ('g') yields to oncoming traffic
+    others = (("oncoming", ("EC", "CW"), 1, 180.0, 5.0),)
+    obs, _ = _observe(net, ("WC", "CN"), 1, 200.0, speed=5.0, others=others)
+    assert [s.state for s in obs.stop_lines] == ["g"] and not obs.stop_lines[0].must_stop
+    assert not obs.junctions[0].ego_has_priority
+    assert obs.agents[0].ego_must_yield
+
+
+def test_lane_split_takes_the_branch_that_stays_on_the_route() -> None:
+    from tests.runner.conftest import ROOT
+
+    net = ROOT / "sumo_scenarios" / "networks" / "ingolstadt" / "ingolstadt.net.xml.gz"
+    route = ("29119849#1", "29119850", "29119850.76", "gneE12", "54169280#0")
+    g = lane_graph(str(net.resolve()))
+    # 29119850_2 splits into 29119850.76_2 (turns off the route) and _3 (continues to gneE12)
+    ch = g.chain("29119849#1_2", route, 0, need_m=1e9)
+    assert "29119850.76_3" in ch.lanes and "29119850.76_2" not in ch.lanes
+    assert all(c.getFromLane().getID() == ch.lanes[i] for c, i in ch.conns)  # no jump needed
+
+
+def test_agent_at_the_end_of_an_ending_lane_has_its_path_from_its_position(a10_net: Path) -> None:
+    """264308374_0 (an on-ramp's acceleration lane) has no successor: a car 5 m before its end
+    must merge left. Its path starts at its front bumper beside the ego's lane, not on the lane it
+    joins (where cutting the centre-line chain at its lane position put it: 2.7 m to the side)."""
+    route = ("264308374", "399250313")
+    g = lane_graph(str(a10_net.resolve()))
+    end = g.net.getEdge("264308374").getLanes()[0].getLength()
+    obs, _ = _observe(a10_net, route, 1, end - 8.0, speed=5.0, others=(("m", route, 0, end - 5.0, 0.0),))
+    (m,) = [a for a in obs.agents if a.id == "m"]
+    assert math.hypot(m.path.x[0] - m.x_m, m.path.y[0] - m.y_m) < 1e-9
+    s_m, d_m, _ = _s_d(obs, m.x_m, m.y_m)
+    assert d_m == pytest.approx(-3.2, abs=0.3)  # it stands in the lane to the ego's right
+    # the path then joins the ego's lane ahead of the agent, not beside it
+    s1, d1, _ = _s_d(obs, float(m.path.x[1]), float(m.path.y[1]))
+    assert s1 >= s_m + 7.0 and abs(d1) < 0.5
+
+
+def test_short_segments_are_dropped_and_path_s_follows() -> None:
+    # a 3 degree joint on a 0.1 m segment between two longer ones, then a short last segment
+    x = np.array([0.0, 6.0, 6.1, 10.0, 14.0, 14.3])
+    y = np.array([0.0, 0.0, 0.005, 0.2, 0.4, 0.41])
+    keep = drop_short_segments(x, y, MIN_SEGMENT_M)
+    assert keep.tolist() == [0, 1, 3, 5]  # the vertex 0.1 m after 1 goes; 14.3 replaces 14.0
+    kx, ky = x[keep], y[keep]
+    assert np.hypot(np.diff(kx), np.diff(ky)).min() >= MIN_SEGMENT_M
+    s_full = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
+    s_kept = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(kx), np.diff(ky)))))
+    f = _remap_s(s_full[keep], s_kept)
+    # a kept vertex keeps its place on the path; before the start and past the end: shifted
+    at_vertex, before, after = f([float(s_full[3]), -1.0, float(s_full[-1]) + 5.0])
+    assert at_vertex == pytest.approx(float(s_kept[2]))
+    assert before == -1.0
+    assert after == pytest.approx(float(s_kept[-1]) + 5.0)
+    # one call for many s gives each the value of np.interp on that s alone (bit for bit)
+    ss = np.random.default_rng(0).uniform(0.01, float(s_full[-1]) - 0.01, 50).tolist()
+    assert f(ss) == [float(np.interp(s, s_full[keep], s_kept)) for s in ss]
+    assert f([]) == []
+    assert s_kept[-1] < s_full[-1]  # the cut corners are shorter
+    assert drop_short_segments(np.array([0.0, 0.2]), np.array([0.0, 0.0]), MIN_SEGMENT_M).tolist() == [0, 1]
