@@ -54,8 +54,6 @@ from typing import Any
 
 import numpy as np
 
-from planner.kernel import HAVE_NUMBA, njit
-from planner.scene_kernel import _interp as _interp_compiled
 from planner.types import (
     Agent,
     EgoState,
@@ -66,21 +64,18 @@ from planner.types import (
     StopLine,
     Trajectory,
 )
+from runner.sim.lanegraph import (
+    JUMP_LEAVE_M,
+    Chain,
+    cum_length,
+    cut,
+    drop_short_segments,
+    jump_leave_m,
+    lane_graph,
+    project,
+)
 from runner.sim.sumo import EGO_ID, SumoSim, VehicleState
-from sumo_scenarios.network import load_network
 
-PASSENGER = "passenger"
-# Where the path has to jump to a neighbour lane's connection it joins that connection's first
-# internal lane this fraction along it, leaving its own lane JUMP_LEAVE_M before the lane end
-# (a diagonal instead of a sideways step).
-JUMP_JOIN_FRACTION = 0.7
-JUMP_LEAVE_M = 15.0
-
-
-def jump_leave_m(lane_length_m: float) -> float:
-    """How far before its end the path leaves a lane it has to jump from (JUMP_LEAVE_M, at most
-    half the lane); a side lane off the route ends there too (`Observer._bands`)."""
-    return min(JUMP_LEAVE_M, 0.5 * lane_length_m)
 _PRIORITY_STATES = ("G", "M", "O")
 # An agent whose path (cut at its lane position) starts farther than this from its front bumper
 # gets a path from its own position (`_from_position`) [m]
@@ -124,52 +119,6 @@ class ObserverParams:
     max_off_route_m: float = 3.0
 
 
-@dataclass(frozen=True)
-class _Step:
-    """How a path continues from one lane onto the next route edge."""
-
-    conn: Any  # sumolib Connection
-    from_lane: str  # == the path lane unless the path had to jump to a neighbour lane
-    internal: tuple[str, ...]
-    to_lane: str
-
-
-@dataclass
-class _Chain:
-    lanes: list[str]
-    starts: list[float]  # s of each lane's first vertex in the concatenated polyline
-    x: np.ndarray
-    y: np.ndarray
-    cum: np.ndarray
-    conns: list[tuple[Any, int]]  # (connection, index into `lanes` of the lane it leaves)
-    ends_at_route_end: bool
-    ends: list[float]  # s where each lane's piece ends (before the jump trim for a jumped lane)
-    junction_ids: tuple[str, ...] | None = None  # of each of `conns` (filled on first use)
-    # LaneGraph.chain returns this same chain for every need_m in (need_lo, need_hi]
-    need_lo: float = -math.inf
-    need_hi: float = math.inf
-    bands_plan: tuple | None = None  # (route, Observer._bands_plan of it) (filled on first use)
-
-
-@njit(cache=True)
-def drop_short_segments(x: np.ndarray, y: np.ndarray, min_len: float) -> np.ndarray:
-    """Indices of the vertices to keep so that no segment is shorter than min_len: a vertex
-    closer than that to the last kept one is dropped (the first and the last vertex stay; the
-    kept vertex before the last one goes instead if it is too close to the end)."""
-    n = len(x)
-    keep = np.empty(n, dtype=np.int64)
-    keep[0] = 0
-    m = 1
-    for i in range(1, n - 1):
-        if math.hypot(x[i] - x[keep[m - 1]], y[i] - y[keep[m - 1]]) >= min_len:
-            keep[m] = i
-            m += 1
-    if n > 1:
-        if m > 1 and math.hypot(x[n - 1] - x[keep[m - 1]], y[n - 1] - y[keep[m - 1]]) < min_len:
-            m -= 1
-        keep[m] = n - 1
-        m += 1
-    return keep[:m]
 
 
 def _remap_s(s_old: np.ndarray, s_new: np.ndarray):
@@ -202,396 +151,6 @@ def _replace(obj: Any, **changes: Any) -> Any:
     return type(obj)(**kwargs)
 
 
-def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    return np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
-
-
-def project(
-    x: np.ndarray, y: np.ndarray, cum: np.ndarray, px: float, py: float
-) -> tuple[float, float, float]:
-    """(s, d, distance) of point p on the polyline; d positive to the left."""
-    x0, y0 = x[:-1], y[:-1]
-    dx, dy = np.diff(x), np.diff(y)
-    seg2 = dx * dx + dy * dy
-    seg2 = np.where(seg2 < 1e-12, 1e-12, seg2)
-    u = np.clip(((px - x0) * dx + (py - y0) * dy) / seg2, 0.0, 1.0)
-    qx, qy = x0 + u * dx, y0 + u * dy
-    dist2 = (px - qx) ** 2 + (py - qy) ** 2
-    i = int(np.argmin(dist2))
-    seg = math.sqrt(seg2[i])
-    s = float(cum[i] + u[i] * seg)
-    cross = dx[i] * (py - y0[i]) - dy[i] * (px - x0[i])
-    return (
-        s,
-        float(math.copysign(math.sqrt(dist2[i]), cross) if cross != 0 else 0.0),
-        float(math.sqrt(dist2[i])),
-    )
-
-
-def cut(x: np.ndarray, y: np.ndarray, cum: np.ndarray, s0: float, s1: float) -> tuple[np.ndarray, np.ndarray]:
-    """The part of a polyline between s0 and s1 (clamped), with interpolated end points.
-
-    The inner vertices are those with s0 < cum < s1: cum is non-decreasing, so a slice. With
-    numba one compiled call (`_cut_compiled`, the same values)."""
-    s0, s1 = max(0.0, s0), min(float(cum[-1]), s1)
-    if HAVE_NUMBA:
-        return _cut_compiled(x, y, cum, float(s0), float(s1))
-    ends = np.array((s0, s1))
-    ex, ey = np.interp(ends, cum, x), np.interp(ends, cum, y)
-    i0, i1 = int(cum.searchsorted(s0, "right")), int(cum.searchsorted(s1, "left"))
-    return np.concatenate((ex[:1], x[i0:i1], ex[1:])), np.concatenate((ey[:1], y[i0:i1], ey[1:]))
-
-
-@njit(cache=True)
-def _cut_compiled(x, y, cum, s0, s1):
-    """`cut` after the clamp: the end points by np.interp (planner.scene_kernel's copy of its C
-    loop), the inner vertices the slice between searchsorted(s0, right) and searchsorted(s1, left)."""
-    ends = np.empty(2)
-    ends[0], ends[1] = s0, s1
-    ex, ey = np.empty(2), np.empty(2)
-    _interp_compiled(ends, cum, x, x[0], x[-1], ex)
-    _interp_compiled(ends, cum, y, y[0], y[-1], ey)
-    i0 = np.searchsorted(cum, s0, side="right")
-    i1 = np.searchsorted(cum, s1, side="left")
-    n = max(0, i1 - i0)
-    xs, ys = np.empty(n + 2), np.empty(n + 2)
-    xs[0], ys[0] = ex[0], ey[0]
-    for k in range(n):
-        xs[k + 1], ys[k + 1] = x[i0 + k], y[i0 + k]
-    xs[n + 1], ys[n + 1] = ex[1], ey[1]
-    return xs, ys
-
-
-@njit(cache=True)
-def _project_s_compiled(x0, y0, dx, dy, seg2, s0, length, px, py):
-    """`LaneGraph.project_on_lane`'s numpy expressions per segment in one loop (np.clip keeps
-    NaN and -0.0; np.argmin takes the first minimum, or the first NaN)."""
-    bi, best, bu = -1, 0.0, 0.0
-    for i in range(len(x0)):
-        u = ((px - x0[i]) * dx[i] + (py - y0[i]) * dy[i]) / seg2[i]
-        if u < 0.0:
-            u = 0.0
-        elif u > 1.0:
-            u = 1.0
-        ex = x0[i] + u * dx[i] - px
-        ey = y0[i] + u * dy[i] - py
-        d2 = ex * ex + ey * ey
-        if math.isnan(d2):
-            return s0[i] + u * length[i]
-        if bi < 0 or d2 < best:
-            bi, best, bu = i, d2, u
-    return s0[bi] + bu * length[bi]
-
-
-class LaneGraph:
-    """Cached lane geometry and connectivity of one network (sumolib, internal lanes included)."""
-
-    def __init__(self, net: Any) -> None:
-        self.net = net
-        self._shape: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
-        self._segs: dict[str, tuple[np.ndarray, ...]] = {}
-        self._chains: dict[tuple, _Chain] = {}
-        self._steps: dict[tuple[str, str, str | None], _Step | None] = {}
-        self._link_index: dict[int, int] = {}
-        self._internal_conn: dict[str, Any] = {}
-        self._internal_chain: dict[int, tuple[str, ...]] = {}
-        self._allowed_lanes: dict[str, list[Any]] = {}
-        self._connects: dict[tuple[str, str], bool] = {}
-        self._linked: dict[tuple[int, int], bool] = {}
-        self.roundabout_nodes: set[str] = set()
-        for r in net.getRoundabouts():
-            self.roundabout_nodes.update(r.getNodes())
-        for node in net.getNodes():
-            self._index_node(node)
-
-    def _index_node(self, node: Any) -> None:
-        """Link indices as in the junction's <request> rows (sumolib's getLinkIndex, precomputed)."""
-        idx = 0
-        incoming = {e.getID(): e for e in node.getIncoming()}
-        for lane_id in node._incLanes:
-            eid, _, li = lane_id.rpartition("_")
-            edge = incoming.get(eid)
-            if edge is None:
-                continue
-            for c in edge.getLane(int(li)).getOutgoing():
-                ff, tf = c.getFromLane().getEdge().getFunction(), c.getToLane().getEdge().getFunction()
-                if tf == "walkingarea" or (ff == "walkingarea" and tf != "crossing"):
-                    continue
-                self._link_index[id(c)] = idx
-                idx += 1
-                for lane in self.via_chain(c):
-                    self._internal_conn.setdefault(lane, c)
-
-    # ---- geometry --------------------------------------------------------------------------------
-    def shape(self, lane_id: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        g = self._shape.get(lane_id)
-        if g is None:
-            pts = np.asarray(self.net.getLane(lane_id).getShape(), dtype=float)
-            x, y = pts[:, 0].copy(), pts[:, 1].copy()
-            g = (x, y, _cum(x, y))
-            self._shape[lane_id] = g
-        return g
-
-    def project_on_lane(self, lane_id: str, px: float, py: float) -> float:
-        """s (shape metres) of a point's projection on a lane (segment arrays cached per lane)."""
-        seg = self._segs.get(lane_id)
-        if seg is None:
-            x, y, cum = self.shape(lane_id)
-            dx, dy = np.diff(x), np.diff(y)
-            seg2 = np.maximum(dx * dx + dy * dy, 1e-12)
-            seg = (x[:-1], y[:-1], dx, dy, seg2, cum[:-1], np.sqrt(seg2))
-            self._segs[lane_id] = seg
-        if HAVE_NUMBA:
-            return float(_project_s_compiled(*seg, float(px), float(py)))
-        x0, y0, dx, dy, seg2, s0, length = seg
-        u = np.clip(((px - x0) * dx + (py - y0) * dy) / seg2, 0.0, 1.0)
-        i = int(np.argmin((x0 + u * dx - px) ** 2 + (y0 + u * dy - py) ** 2))
-        return float(s0[i] + u[i] * length[i])
-
-    def chain_cached(self, lane_id: str, route: tuple[str, ...], k: int, need_m: float) -> _Chain:
-        """`chain` without lanes behind, cached per (lane, route ahead, need rounded up to 50 m)."""
-        bucket = max(1, math.ceil(need_m / 50.0))
-        key = (lane_id, route[k : k + 12], bucket)
-        ch = self._chains.get(key)
-        if ch is None:
-            if len(self._chains) > 20000:
-                self._chains.clear()
-            ch = self.chain(lane_id, route, k, need_m=bucket * 50.0)
-            self._chains[key] = ch
-        return ch
-
-    def lane(self, lane_id: str) -> Any:
-        return self.net.getLane(lane_id)
-
-    def via_chain(self, conn: Any) -> tuple[str, ...]:
-        """The internal lanes a connection drives through, in order (they can chain)."""
-        key = id(conn)
-        chain = self._internal_chain.get(key)
-        if chain is None:
-            out: list[str] = []
-            via = conn.getViaLaneID()
-            target = conn.getToLane()
-            while via and via not in out:
-                out.append(via)
-                nxt = ""
-                for c in self.net.getLane(via).getOutgoing():
-                    if c.getToLane() is target:
-                        nxt = c.getViaLaneID() or ""
-                        break
-                via = nxt
-            chain = tuple(out)
-            self._internal_chain[key] = chain
-        return chain
-
-    def connection_of_internal(self, lane_id: str) -> Any | None:
-        """The normal-lane connection whose internal chain contains this internal lane."""
-        return self._internal_conn.get(lane_id)
-
-    def link_index(self, conn: Any) -> int:
-        return self._link_index.get(id(conn), -1)
-
-    def passenger_lanes(self, edge_id: str) -> list[Any]:
-        lanes = self._allowed_lanes.get(edge_id)
-        if lanes is None:
-            lanes = [ln for ln in self.net.getEdge(edge_id).getLanes() if ln.allows(PASSENGER)]
-            self._allowed_lanes[edge_id] = lanes
-        return lanes
-
-    # ---- connectivity ----------------------------------------------------------------------------
-    def step(self, lane_id: str, next_edge: str, after_edge: str | None = None) -> _Step | None:
-        """Best way from `lane_id` onto `next_edge` (cached); None if the edge is not reachable.
-
-        Among the connections onto `next_edge` the one whose target lane also continues to
-        `after_edge` (the route edge after it) wins, then the smallest lateral jump: at a lane
-        split the path takes the branch that stays on the route.
-        """
-        key = (lane_id, next_edge, after_edge)
-        if key in self._steps:
-            return self._steps[key]
-        lane = self.net.getLane(lane_id)
-        res = self._best_from(lane, next_edge, after_edge)
-        if res is None:  # the path lane does not continue the route: nearest lane that does
-            edge_lanes = self.passenger_lanes(lane.getEdge().getID())
-            me = lane.getIndex()
-            for other in sorted(edge_lanes, key=lambda ln: (abs(ln.getIndex() - me), ln.getIndex())):
-                if other is not lane:
-                    res = self._best_from(other, next_edge, after_edge)
-                    if res is not None:
-                        break
-        self._steps[key] = res
-        return res
-
-    def _best_from(self, lane: Any, next_edge: str, after_edge: str | None) -> _Step | None:
-        best = None
-        end = np.asarray(lane.getShape()[-1])
-        for c in lane.getOutgoing():
-            to = c.getToLane()
-            if to.getEdge().getID() != next_edge or not to.allows(PASSENGER):
-                continue
-            stays = after_edge is None or self.connects_to_edge(to, after_edge)
-            jump = float(np.hypot(*(np.asarray(to.getShape()[0]) - end)))
-            rank = (0 if stays else 1, jump)
-            if best is None or rank < best[0]:
-                best = (rank, c)
-        if best is None:
-            return None
-        c = best[1]
-        return _Step(c, c.getFromLane().getID(), self.via_chain(c), c.getToLane().getID())
-
-    def internal_successor(self, lane_id: str) -> str | None:
-        outs = self.net.getLane(lane_id).getOutgoing()
-        if not outs:
-            return None
-        c = outs[0]
-        return c.getViaLaneID() or c.getToLane().getID()
-
-    def predecessor(self, lane_id: str, prev_edge: str) -> _Step | None:
-        """A connection from `prev_edge` into `lane_id` (the one leaving the laterally nearest lane)."""
-        key = ("<" + lane_id, prev_edge, None)
-        if key in self._steps:
-            return self._steps[key]
-        target = self.net.getLane(lane_id)
-        best = None
-        for ln in self.passenger_lanes(prev_edge):
-            for c in ln.getOutgoing():
-                if c.getToLane() is target:
-                    jump = float(
-                        np.hypot(*(np.asarray(ln.getShape()[-1]) - np.asarray(target.getShape()[0])))
-                    )
-                    if best is None or jump < best[0]:
-                        best = (jump, c)
-        res = (
-            None
-            if best is None
-            else _Step(best[1], best[1].getFromLane().getID(), self.via_chain(best[1]), lane_id)
-        )
-        self._steps[key] = res
-        return res
-
-    def connects_to_edge(self, lane: Any, edge_id: str) -> bool:
-        """Whether a connection leads from the lane onto the edge (cached)."""
-        key = (lane.getID(), edge_id)
-        r = self._connects.get(key)
-        if r is None:
-            r = self._connects[key] = any(
-                c.getToLane().getEdge().getID() == edge_id for c in lane.getOutgoing()
-            )
-        return r
-
-    def lanes_linked(self, a: Any, b: Any) -> bool:
-        """Whether lane `a` is lane `b` or has a connection onto it (cached)."""
-        key = (id(a), id(b))  # sumolib lanes live as long as the network (as in _link_index)
-        r = self._linked.get(key)
-        if r is None:
-            r = self._linked[key] = any(c.getToLane() is b for c in a.getOutgoing()) or a is b
-        return r
-
-    # ---- chains ----------------------------------------------------------------------------------
-    def chain(
-        self,
-        lane_id: str,
-        route: tuple[str, ...],
-        k: int,
-        need_m: float,
-        behind_m: float = 0.0,
-        lane_s_m: float = 0.0,
-    ) -> _Chain:
-        """Lanes from `lane_id` (on route edge k, or inside the junction after it) along the route.
-
-        Reaches at least `need_m` beyond the start of `lane_id` (or the route end). With
-        behind_m > lane_s_m, lanes before `lane_id` are prepended (the previous route edge).
-        """
-        lanes: list[str] = []
-        conns: list[tuple[Any, int]] = []
-        if behind_m > lane_s_m:
-            lanes, conns = self._backward(lane_id, route, k)
-        lanes.append(lane_id)
-        length = self.shape(lane_id)[2][-1]
-        cur = lane_id
-        while cur.startswith(":"):
-            nxt = self.internal_successor(cur)
-            if nxt is None:
-                break
-            lanes.append(nxt)
-            length += self.shape(nxt)[2][-1]
-            cur = nxt
-            if not cur.startswith(":"):
-                k = k + 1
-        ends = False
-        skip: dict[int, float] = {}
-        trim: dict[int, float] = {}
-        # the loop stops at the first length >= need_m, or at the route's end: the same lanes for
-        # every need_m in (need_lo, need_hi] (Observer._ego_chain reuses the chain within that)
-        need_lo, need_hi = -math.inf, math.inf
-        while length < need_m:
-            if k + 1 >= len(route):
-                ends = True
-                need_lo = float(length)
-                break
-            st = self.step(cur, route[k + 1], route[k + 2] if k + 2 < len(route) else None)
-            if st is None:
-                need_lo = float(length)
-                break
-            need_lo = float(length)
-            conns.append((st.conn, len(lanes) - 1))
-            if st.from_lane != cur and st.internal:
-                # the path jumps to a neighbour lane's connection: leave this lane JUMP_LEAVE_M
-                # before its end and join that connection's internal lane diagonally, instead of
-                # a sideways step (the ego has to change lanes before here)
-                cur_len = float(self.shape(cur)[2][-1])
-                trim[len(lanes) - 1] = jump_leave_m(cur_len)
-                skip[len(lanes)] = JUMP_JOIN_FRACTION * float(self.shape(st.internal[0])[2][-1])
-            for ln in (*st.internal, st.to_lane):
-                lanes.append(ln)
-                length += self.shape(ln)[2][-1]
-            cur, k = st.to_lane, k + 1
-        else:
-            need_hi = float(length)
-        xs: list[np.ndarray] = []
-        ys: list[np.ndarray] = []
-        starts: list[float] = []
-        s_acc = 0.0
-        piece_ends: list[float] = []
-        for i, ln in enumerate(lanes):
-            x, y, cum = self.shape(ln)
-            cut0, cut1 = skip.get(i, 0.0), trim.get(i, 0.0)
-            if cut0 > 0.0 or cut1 > 0.0:
-                x, y = cut(x, y, cum, cut0, float(cum[-1]) - cut1)
-            if xs and math.hypot(x[0] - xs[-1][-1], y[0] - ys[-1][-1]) < 1e-6:
-                x, y = x[1:], y[1:]
-            elif xs:
-                s_acc += math.hypot(x[0] - xs[-1][-1], y[0] - ys[-1][-1])
-            starts.append(s_acc - cut0)  # s of the lane's (possibly skipped) first vertex
-            xs.append(x)
-            ys.append(y)
-            s_acc += float(cum[-1]) - cut0 - cut1
-            piece_ends.append(s_acc)
-        X, Y = np.concatenate(xs), np.concatenate(ys)
-        return _Chain(lanes, starts, X, Y, _cum(X, Y), conns, ends, piece_ends, None, need_lo, need_hi)
-
-    def _backward(
-        self, lane_id: str, route: tuple[str, ...], k: int
-    ) -> tuple[list[str], list[tuple[Any, int]]]:
-        if lane_id.startswith(":"):
-            c = self.connection_of_internal(lane_id)
-            if c is None:
-                return [], []
-            chain = self.via_chain(c)
-            before = list(chain[: chain.index(lane_id)]) if lane_id in chain else []
-            return [c.getFromLane().getID(), *before], [(c, 0)]
-        if k <= 0:
-            return [], []
-        st = self.predecessor(lane_id, route[k - 1])
-        if st is None:
-            return [], []
-        return [st.from_lane, *st.internal], [(st.conn, 0)]
-
-
-@functools.lru_cache(maxsize=4)
-def lane_graph(net_file: str) -> LaneGraph:
-    """The cached LaneGraph of a network file (one per process and file)."""
-    return LaneGraph(load_network(net_file, with_internal=True))
-
 
 class Observer:
     """Builds the ego's Observation from a running SumoSim, along the ego's planned route."""
@@ -608,7 +167,7 @@ class Observer:
         self.desired_speed_mps = float(desired_speed_mps)
         self.params = params
         self._k = 0  # ego's route index (monotonic)
-        self._ego_chains: dict[tuple[str, int, bool], _Chain] = {}  # see _ego_chain
+        self._ego_chains: dict[tuple[str, int, bool], Chain] = {}  # see _ego_chain
         self._candidates: list[tuple[int, str]] | None = None
         g = self.graph
         self._edge_len = [float(g.net.getEdge(e).getLength()) for e in self.route]
@@ -723,7 +282,7 @@ class Observer:
             n = math.hypot(ux, uy) or 1.0
             X = np.concatenate(([X[0] - ext * ux / n], X))
             Y = np.concatenate(([Y[0] - ext * uy / n], Y))
-            C = _cum(X, Y)
+            C = cum_length(X, Y)
             shift = ext
         else:
             shift = 0.0
@@ -743,9 +302,9 @@ class Observer:
         )
         keep = drop_short_segments(px, py, MIN_SEGMENT_M)
         if len(keep) < len(px):  # every path s above was measured along the full path
-            s_full = _cum(px, py)
+            s_full = cum_length(px, py)
             px, py = px[keep], py[keep]
-            f = _remap_s(s_full[keep], _cum(px, py))
+            f = _remap_s(s_full[keep], cum_length(px, py))
             # every s in one call, read back in the same order: band starts and ends, stop lines,
             # junction entries and exits, the goal
             s_in = [s for b in lanes for s in (b.s_start_m, b.s_end_m)] + [sl.s_m for sl in stop_lines]
@@ -773,7 +332,7 @@ class Observer:
             previous=previous,
         )
 
-    def _ego_chain(self, lane_id: str, k: int, need_m: float, lane_s_m: float) -> _Chain:
+    def _ego_chain(self, lane_id: str, k: int, need_m: float, lane_s_m: float) -> Chain:
         """`LaneGraph.chain` of the ego's path (with the lanes behind it when path_behind_m >
         lane_s_m), the previous step's chain while it is the same one: while need_m stays within
         its (need_lo, need_hi] (a chain is rebuilt only when the path reaches another lane)."""
@@ -785,7 +344,7 @@ class Observer:
             self._ego_chains[key] = ch
         return ch
 
-    def _bands_plan(self, ch: _Chain) -> list[tuple]:
+    def _bands_plan(self, ch: Chain) -> list[tuple]:
         """The part of `_bands` that depends on the chain and the route only (cached on the chain):
         per normal lane of the chain (index in ch.lanes, whether it is the last, its shape length,
         the offsets of its edge's passenger lanes, and per such lane (whether it is the path
@@ -834,7 +393,7 @@ class Observer:
         return plan
 
     def _bands(
-        self, ch: _Chain, starts: list[float], ends: list[float], length: float
+        self, ch: Chain, starts: list[float], ends: list[float], length: float
     ) -> tuple[LaneBand, ...]:
         g = self.graph
         tol = self.params.band_merge_tol_m
@@ -882,7 +441,7 @@ class Observer:
     def _right_of_way(
         self,
         sim: SumoSim,
-        ch: _Chain,
+        ch: Chain,
         starts: list[float],
         ends: list[float],
         s_ego: float,
@@ -984,7 +543,7 @@ class Observer:
         return tuple(out)
 
     def _must_yield(
-        self, sim: SumoSim, av: VehicleState, ch: _Chain, ego_junctions: dict[str, tuple]
+        self, sim: SumoSim, av: VehicleState, ch: Chain, ego_junctions: dict[str, tuple]
     ) -> bool:
         """The module docstring's rule, at every conflict junction the ego and the agent share."""
         if not ego_junctions:

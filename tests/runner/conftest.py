@@ -118,7 +118,7 @@ class PathFollower:
         self.calls += 1
         px, py = obs.reference_path.x, obs.reference_path.y
         cum = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(px), np.diff(py)))))
-        from runner.sim.observe import project
+        from runner.sim.lanegraph import project
 
         s0, d0, _ = project(px, py, cum, obs.ego.x_m, obs.ego.y_m)
         t = np.arange(0.0, 3.0001, 0.1)

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from planner.types import Observation
-from runner.sim.observe import MIN_SEGMENT_M, Observer, _remap_s, drop_short_segments, lane_graph, project
+from runner.sim.lanegraph import drop_short_segments, lane_graph, project
+from runner.sim.observe import MIN_SEGMENT_M, Observer, _remap_s
 from runner.sim.sumo import EGO_ID, SumoConfig, SumoSim
 from tests.runner.conftest import A10_ROUNDABOUT_ROUTE
 
@@ -116,7 +117,7 @@ def test_lane_that_does_not_continue_the_route_ends_its_band(cross_net: Path) ->
     assert len(b0) == 1 and not b0[0].continues_route
     lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
     # the path leaves WC_0 JUMP_LEAVE_M before its end, diagonally into WC_1's left-turn lane
-    from runner.sim.observe import JUMP_LEAVE_M
+    from runner.sim.lanegraph import JUMP_LEAVE_M
 
     assert b0[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"] - JUMP_LEAVE_M, abs=0.5)
     assert b1[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"], abs=1.0)
@@ -139,7 +140,7 @@ def test_a_lane_off_the_route_ends_at_the_same_s_whichever_lane_the_path_follows
     end there too. Otherwise an ego that changed from WC_0 into WC_1 of a three-lane road with
     the route two lanes over (helsinki_roundabout_3) saw the lane it entered end 15 m sooner
     as soon as the path switched to it, found no plan and stopped across the two lanes."""
-    from runner.sim.observe import JUMP_LEAVE_M
+    from runner.sim.lanegraph import JUMP_LEAVE_M
 
     lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
     ends = []

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from runner.sim.loop import GEOMETRIC_MARGIN_M, geometric_hits
-from runner.sim.observe import lane_graph
+from runner.sim.lanegraph import lane_graph
 from runner.sim.sumo import (
     EGO_ID,
     MAX_DEPART_DELAY_S,
