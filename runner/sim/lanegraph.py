@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -302,17 +303,24 @@ class LaneGraph:
         return res
 
     def _best_from(self, lane: Any, next_edge: str, after_edge: str | None) -> _Step | None:
+        def rank(to: Any) -> float:
+            return 0.0 if after_edge is None or self.connects_to_edge(to, after_edge) else 1.0
+
+        return self.best_connection(lane, next_edge, rank)
+
+    def best_connection(self, lane: Any, next_edge: str, rank: Callable[[Any], float]) -> _Step | None:
+        """The connection from `lane` onto a passenger lane of `next_edge` with the lowest
+        (rank(target lane), lateral jump between the lane ends); None if there is none."""
         best = None
         end = np.asarray(lane.getShape()[-1])
         for c in lane.getOutgoing():
             to = c.getToLane()
             if to.getEdge().getID() != next_edge or not to.allows(PASSENGER):
                 continue
-            stays = after_edge is None or self.connects_to_edge(to, after_edge)
             jump = float(np.hypot(*(np.asarray(to.getShape()[0]) - end)))
-            rank = (0 if stays else 1, jump)
-            if best is None or rank < best[0]:
-                best = (rank, c)
+            key = (rank(to), jump)
+            if best is None or key < best[0]:
+                best = (key, c)
         if best is None:
             return None
         c = best[1]
@@ -375,11 +383,14 @@ class LaneGraph:
         need_m: float,
         behind_m: float = 0.0,
         lane_s_m: float = 0.0,
+        step: Callable[[str, int], _Step | None] | None = None,
     ) -> Chain:
         """Lanes from `lane_id` (on route edge k, or inside the junction after it) along the route.
 
         Reaches at least `need_m` beyond the start of `lane_id` (or the route end). With
         behind_m > lane_s_m, lanes before `lane_id` are prepended (the previous route edge).
+        `step(lane, k)` chooses the way from a lane on route edge k onto edge k + 1 (default:
+        `LaneGraph.step` with one edge of look-ahead; the ego's path uses RouteLanes.step).
         """
         lanes: list[str] = []
         conns: list[tuple[Any, int]] = []
@@ -408,7 +419,10 @@ class LaneGraph:
                 ends = True
                 need_lo = float(length)
                 break
-            st = self.step(cur, route[k + 1], route[k + 2] if k + 2 < len(route) else None)
+            if step is None:
+                st = self.step(cur, route[k + 1], route[k + 2] if k + 2 < len(route) else None)
+            else:
+                st = step(cur, k)
             if st is None:
                 need_lo = float(length)
                 break
@@ -472,3 +486,98 @@ def lane_graph(net_file: str) -> LaneGraph:
     """The cached LaneGraph of a network file (one per process and file)."""
     return LaneGraph(load_network(net_file, with_internal=True))
 
+
+
+# RouteLanes compares free distances only up to this far: beyond it two lanes count as equally
+# good and the smaller lateral jump (or the ego's own lane) wins [m]
+FREE_CAP_M = 500.0
+
+
+class RouteLanes:
+    """The lane-level route of one vehicle: which lanes of its route lead on, and how far.
+
+    free_m(lane, k) is how far one can drive from the start of `lane` (a passenger lane of route
+    edge k) along the route without changing lanes: the lane's length plus, over its best
+    connection onto route edge k + 1, the connection's internal lanes and that lane's free_m;
+    a lane without a connection onto the next route edge must be left by its end; a lane of the
+    last route edge leads to the goal (inf). The latest point to leave a lane is therefore
+    free_m from its start, and the window of a change into a neighbour lane is where both exist.
+
+    `step` chooses among the connections onto the next route edge the one whose target lane
+    leads farthest (capped at FREE_CAP_M), then the smallest lateral jump; `path_lane` chooses
+    the lane the ego's reference path follows: its own lane while that leads on as far as the
+    path reaches, else the lane of its edge that leads farthest (nearest first). The ego's
+    lane is then a side band that ends where it must be left, and the path does not jump to a
+    neighbour lane's connection at a lane end (`LaneGraph.chain`) where the change can be made
+    on the ego's own edge.
+    """
+
+    def __init__(self, graph: LaneGraph, route: tuple[str, ...]) -> None:
+        self.graph = graph
+        self.route = tuple(route)
+        self._free: dict[tuple[str, int], float] = {}
+        self._steps: dict[tuple[str, int], _Step | None] = {}
+
+    def _length(self, lane_id: str) -> float:
+        return float(self.graph.shape(lane_id)[2][-1])
+
+    def free_m(self, lane_id: str, k: int) -> float:
+        key = (lane_id, k)
+        hit = self._free.get(key)
+        if hit is not None:
+            return hit
+        g = self.graph
+        if k + 1 >= len(self.route):
+            out = math.inf
+        else:
+            on = -math.inf
+            for c in g.lane(lane_id).getOutgoing():
+                to = c.getToLane()
+                if to.getEdge().getID() == self.route[k + 1] and to.allows(PASSENGER):
+                    via = sum(self._length(v) for v in g.via_chain(c))
+                    on = max(on, via + self.free_m(to.getID(), k + 1))
+            out = self._length(lane_id) + (on if on > -math.inf else 0.0)
+        self._free[key] = out
+        return out
+
+    def step(self, lane_id: str, k: int) -> _Step | None:
+        """The way from `lane_id` (on route edge k) onto route edge k + 1 (cached): the
+        connection whose target leads farthest, then the smallest jump; if the lane has none,
+        the nearest lane of the same edge that has one (the path jumps there, LaneGraph.chain)."""
+        key = (lane_id, k)
+        if key in self._steps:
+            return self._steps[key]
+        g = self.graph
+        nxt = self.route[k + 1]
+
+        def rank(to: Any) -> float:
+            return -min(self.free_m(to.getID(), k + 1), FREE_CAP_M)
+
+        lane = g.lane(lane_id)
+        res = g.best_connection(lane, nxt, rank)
+        if res is None:
+            me = lane.getIndex()
+            others = sorted(
+                g.passenger_lanes(lane.getEdge().getID()), key=lambda ln: (abs(ln.getIndex() - me), ln.getIndex())
+            )
+            for other in others:
+                if other is not lane:
+                    res = g.best_connection(other, nxt, rank)
+                    if res is not None:
+                        break
+        self._steps[key] = res
+        return res
+
+    def path_lane(self, lane_id: str, k: int, s_lane_m: float, need_m: float) -> str:
+        """The lane of route edge k the ego's path follows, for an ego at s_lane_m on `lane_id`
+        whose path reaches need_m ahead (class docstring)."""
+        want = min(need_m, FREE_CAP_M)
+        if self.free_m(lane_id, k) - s_lane_m >= want:
+            return lane_id
+        g = self.graph
+        me = g.lane(lane_id).getIndex()
+        best = max(
+            g.passenger_lanes(self.route[k]),
+            key=lambda ln: (min(self.free_m(ln.getID(), k) - s_lane_m, want), -abs(ln.getIndex() - me)),
+        )
+        return best.getID()

@@ -67,6 +67,7 @@ from planner.types import (
 from runner.sim.lanegraph import (
     JUMP_LEAVE_M,
     Chain,
+    RouteLanes,
     cum_length,
     cut,
     drop_short_segments,
@@ -77,6 +78,10 @@ from runner.sim.lanegraph import (
 from runner.sim.sumo import EGO_ID, SumoSim, VehicleState
 
 _PRIORITY_STATES = ("G", "M", "O")
+# A side band is not extended across a junction into a lane that does not lead on and leaves
+# less than this before it must be left (`_bands`): a lane change takes longer, and the change
+# cannot be made inside the junction [m]
+MIN_CHANGE_WINDOW_M = 10.0
 # An agent whose path (cut at its lane position) starts farther than this from its front bumper
 # gets a path from its own position (`_from_position`) [m]
 OFF_PATH_M = 1.0
@@ -168,6 +173,7 @@ class Observer:
         self.params = params
         self._k = 0  # ego's route index (monotonic)
         self._ego_chains: dict[tuple[str, int, bool], Chain] = {}  # see _ego_chain
+        self.lanes = RouteLanes(self.graph, self.route)
         self._candidates: list[tuple[int, str]] | None = None
         g = self.graph
         self._edge_len = [float(g.net.getEdge(e).getLength()) for e in self.route]
@@ -272,8 +278,13 @@ class Observer:
         s_lane = g.project_on_lane(lane_id, ev.x_m, ev.y_m)
         # as far as the ego could get at the larger of its speed and the desired speed
         ahead = max(ev.v_mps, self.desired_speed_mps) * p.path_horizon_s + p.path_margin_m
-        ch = self._ego_chain(lane_id, k, s_lane + ahead, s_lane)
-        i_ego = ch.lanes.index(lane_id)
+        path_lane = lane_id
+        if not lane_id.startswith(":"):  # no lane changes inside junctions
+            path_lane = self.lanes.path_lane(lane_id, k, s_lane, ahead)
+            if path_lane != lane_id:
+                s_lane = g.project_on_lane(path_lane, ev.x_m, ev.y_m)
+        ch = self._ego_chain(path_lane, k, s_lane + ahead, s_lane)
+        i_ego = ch.lanes.index(path_lane)
         s_ego = ch.starts[i_ego] + s_lane
         X, Y, C = ch.x, ch.y, ch.cum
         if s_ego < p.path_behind_m:  # not enough lane behind: extend the first segment backwards
@@ -340,35 +351,34 @@ class Observer:
         key = (lane_id, k, behind_m > lane_s_m)
         ch = self._ego_chains.get(key)
         if ch is None or not ch.need_lo < need_m <= ch.need_hi:
-            ch = self.graph.chain(lane_id, self.route, k, need_m=need_m, behind_m=behind_m, lane_s_m=lane_s_m)
+            ch = self.graph.chain(
+                lane_id, self.route, k, need_m=need_m, behind_m=behind_m, lane_s_m=lane_s_m, step=self.lanes.step
+            )
             self._ego_chains[key] = ch
         return ch
 
     def _bands_plan(self, ch: Chain) -> list[tuple]:
         """The part of `_bands` that depends on the chain and the route only (cached on the chain):
         per normal lane of the chain (index in ch.lanes, whether it is the last, its shape length,
-        the offsets of its edge's passenger lanes, and per such lane (whether it is the path
-        lane, offset, d_center, width, continues_route, lane id, lane))."""
+        per passenger lane of its edge (whether it is the path lane, offset, d_center, width,
+        continues_route, lane id, lane), the offsets of those lanes, whether the path reaches the
+        lane by a jump from a neighbour lane, and whether it leaves the lane by one).
+
+        Offsets count from the path lane of each edge, also after a jump: the path is drivable
+        by construction (it joins the connection the ego has to take), so band 0 follows it
+        across the jump (`_bands`)."""
         if ch.bands_plan is not None and ch.bands_plan[0] is self.route:
             return ch.bands_plan[1]
         g = self.graph
-        plan: list[tuple] = []
-        shift = 0
+        plan: list[list] = []
         prev_path_lane: Any = None
         normal = [(i, ln) for i, ln in enumerate(ch.lanes) if not ln.startswith(":")]
         for n, (i, lid) in enumerate(normal):
             lane = g.lane(lid)
             edge_id = lane.getEdge().getID()
-            if prev_path_lane is not None:  # a jump: the path did not follow the previous lane
-                jumped = [
-                    c for c, _ in ch.conns if c.getToLane() is lane and c.getFromLane() is not prev_path_lane
-                ]
-                if jumped:
-                    prev_lanes = g.passenger_lanes(prev_path_lane.getEdge().getID())
-                    rank = {ln.getID(): r for r, ln in enumerate(prev_lanes)}
-                    shift += rank.get(jumped[0].getFromLane().getID(), 0) - rank.get(
-                        prev_path_lane.getID(), 0
-                    )
+            jump_in = prev_path_lane is not None and any(
+                c.getToLane() is lane and c.getFromLane() is not prev_path_lane for c, _ in ch.conns
+            )
             prev_path_lane = lane
             try:
                 k = self.route.index(edge_id)
@@ -380,17 +390,19 @@ class Observer:
             widths = [float(ln.getWidth()) for ln in lanes]
             entries = []
             for r, ln in enumerate(lanes):
-                off = r - me + shift
                 if r >= me:
                     d = sum(widths[me : r + 1]) - 0.5 * (widths[me] + widths[r])
                 else:
                     d = -(sum(widths[r : me + 1]) - 0.5 * (widths[me] + widths[r]))
                 cont = True if next_edge is None else g.connects_to_edge(ln, next_edge)
-                entries.append((r == me, off, d, widths[r], cont, ln.getID(), ln))
+                entries.append((r == me, r - me, d, widths[r], cont, ln.getID(), ln))
             offs = frozenset(e[1] for e in entries)
-            plan.append((i, n == len(normal) - 1, float(g.shape(lid)[2][-1]), tuple(entries), offs))
-        ch.bands_plan = (self.route, plan)
-        return plan
+            plan.append([i, n == len(normal) - 1, float(g.shape(lid)[2][-1]), tuple(entries), offs, jump_in, False])
+        for n in range(len(plan) - 1):
+            plan[n][6] = plan[n + 1][5]
+        out = [tuple(row) for row in plan]
+        ch.bands_plan = (self.route, out)
+        return out
 
     def _bands(
         self, ch: Chain, starts: list[float], ends: list[float], length: float
@@ -399,7 +411,7 @@ class Observer:
         tol = self.params.band_merge_tol_m
         done: list[LaneBand] = []
         open_: dict[int, tuple[LaneBand, Any]] = {}  # offset -> (band so far, its current lane)
-        for i, last, lane_len, entries, offs in self._bands_plan(ch):
+        for i, last, lane_len, entries, offs, jump_in, jump_out in self._bands_plan(ch):
             a = 0.0 if not (open_ or done) else max(0.0, starts[i])
             b = length if last else min(length, ends[i])  # the path lane (left early on a jump)
             b_side = length if last else min(length, starts[i] + lane_len)
@@ -407,14 +419,21 @@ class Observer:
             # it if it were the path lane: the same lane ends at the same s whichever lane the
             # path follows
             b_off_route = length if last else min(length, starts[i] + lane_len - jump_leave_m(lane_len))
+            if jump_out:  # beyond the jump's start the lanes are not parallel to the path
+                b_side = b_off_route = b
             if b <= a:
                 continue
             for is_path_lane, off, d, width, cont, lane_id, ln in entries:
                 b_lane = b if is_path_lane else (b_side if cont else b_off_route)
+                # a side lane that must be left before it is long enough for a lane change is
+                # not entered across a junction: the change has to be done before the junction
+                too_short = not is_path_lane and not cont and b_lane - max(a, starts[i]) < MIN_CHANGE_WINDOW_M
                 prev = open_.get(off)
                 if prev is not None:
                     band, prev_ln = prev
-                    if g.lanes_linked(prev_ln, ln) and abs(band.d_center_m - d) <= tol:
+                    bridged = is_path_lane and jump_in and off == 0 and band.d_center_m == d
+                    linked = g.lanes_linked(prev_ln, ln) and abs(band.d_center_m - d) <= tol and not too_short
+                    if bridged or linked:
                         open_[off] = (
                             LaneBand(
                                 off, band.s_start_m, b_lane, band.d_center_m, band.width_m, cont, band.lane_id

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from planner.types import Observation
-from runner.sim.lanegraph import drop_short_segments, lane_graph, project
+from runner.sim.lanegraph import RouteLanes, drop_short_segments, lane_graph, project
 from runner.sim.observe import MIN_SEGMENT_M, Observer, _remap_s
 from runner.sim.sumo import EGO_ID, SumoConfig, SumoSim
 from tests.runner.conftest import A10_ROUNDABOUT_ROUTE
@@ -61,7 +61,8 @@ def test_reference_path_through_ego_and_s_consistent_with_lane_position(cross_ne
 
 
 def test_reference_path_on_a10kw_follows_the_route_to_its_end(a10_net: Path) -> None:
-    obs, info = _observe(a10_net, A10_ROUNDABOUT_ROUTE, 0, 30.0, speed=12.0)
+    # lane 1 of the entry edge leads into the ring (lane 0 must be left: see the tests below)
+    obs, info = _observe(a10_net, A10_ROUNDABOUT_ROUTE, 1, 30.0, speed=12.0)
     s, _, dist = _s_d(obs, obs.ego.x_m, obs.ego.y_m)
     assert dist < 0.5
     assert s == pytest.approx(20.0, abs=0.5)
@@ -109,44 +110,78 @@ def test_neighbour_bands_on_a_three_lane_motorway_edge(a10_net: Path) -> None:
         assert d == pytest.approx(at_ego[off].d_center_m, abs=0.3)
 
 
-def test_lane_that_does_not_continue_the_route_ends_its_band(cross_net: Path) -> None:
-    # WC_0 goes straight / right only; the left turn to CN needs lane WC_1
+def test_route_lanes_free_distance_on_the_cross(cross_net: Path) -> None:
+    g = lane_graph(str(cross_net.resolve()))
+    lanes = RouteLanes(g, ("WC", "CN"))
+    wc0, wc1 = g.lane("WC_0"), g.lane("WC_1")
+    # WC_0 has no connection onto CN: it must be left by its end; WC_1 leads to the route's end
+    assert lanes.free_m("WC_0", 0) == pytest.approx(float(g.shape("WC_0")[2][-1]))
+    assert lanes.free_m("WC_1", 0) == math.inf
+    assert lanes.free_m("CN_0", 1) == math.inf
+    assert lanes.step("WC_1", 0).to_lane == "CN_0"
+    # an ego far before the lane end keeps its own lane as the path (the change is not due yet)
+    assert lanes.path_lane("WC_0", 0, 10.0, 170.0) == "WC_0"
+    assert lanes.path_lane("WC_0", 0, 150.0, 170.0) == "WC_1"
+    assert lanes.path_lane("WC_1", 0, 150.0, 170.0) == "WC_1"
+    assert wc0.getIndex() == 0 and wc1.getIndex() == 1
+
+
+def test_lane_that_must_be_left_is_a_side_band_of_the_path_along_the_lane_that_leads_on(cross_net: Path) -> None:
+    # WC_0 goes straight / right only; the left turn to CN needs lane WC_1. The ego, 100 m before
+    # WC_0's end, sees it as band -1 ending where it must be left, and the path follows WC_1.
     obs, info = _observe(cross_net, ("WC", "CN"), 0, 150.0, speed=10.0)
-    b0 = [b for b in obs.lanes if b.offset == 0]
-    b1 = [b for b in obs.lanes if b.offset == 1]
-    assert len(b0) == 1 and not b0[0].continues_route
-    lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
-    # the path leaves WC_0 JUMP_LEAVE_M before its end, diagonally into WC_1's left-turn lane
+    s, d, _ = _s_d(obs, obs.ego.x_m, obs.ego.y_m)
+    assert d == pytest.approx(-3.2, abs=0.2) and s == pytest.approx(20.0, abs=0.5)
+    own = [b for b in obs.lanes if b.offset == -1]
+    route = [b for b in obs.lanes if b.offset == 0]
+    assert len(own) == 1 and own[0].lane_id == "WC_0" and not own[0].continues_route
     from runner.sim.lanegraph import JUMP_LEAVE_M
 
-    assert b0[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"] - JUMP_LEAVE_M, abs=0.5)
-    assert b1[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"], abs=1.0)
+    lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
+    assert own[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"] - JUMP_LEAVE_M, abs=0.5)
+    assert len(route) == 1 and route[0].continues_route and route[0].s_end_m >= obs.lanes[-1].s_end_m - 1e-6
+    # no jump: up to WC_1's end the path is WC_1's centre line
     x, y = obs.reference_path.x, obs.reference_path.y
-    h = np.arctan2(np.diff(y), np.diff(x))
-    seg = np.hypot(np.diff(x), np.diff(y))
-    turn = np.abs(np.angle(np.exp(1j * np.diff(h))))
-    cum = np.concatenate(([0.0], np.cumsum(seg)))
-    j = int(np.argmin(np.abs(cum - b0[0].s_end_m)))  # the vertex where the path leaves WC_0
-    assert abs(cum[j] - b0[0].s_end_m) < 0.5
-    assert np.degrees(turn[j - 1]) < 15.0  # a diagonal of ~atan(3.2 / 15+), not a sideways step
-    assert b1 and b1[0].continues_route and b1[0].d_center_m == pytest.approx(3.2)
-    # the path still leads to the goal edge: its end is on CN (north of the junction)
-    assert obs.reference_path.y[-1] > 260.0
+    cum = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
+    lx, ly, lcum = lane_graph(str(cross_net.resolve())).shape("WC_1")
+    s_end = own[0].s_end_m + JUMP_LEAVE_M
+    for s in np.linspace(0.0, s_end - 0.5, 20):
+        _, _, dist = project(lx, ly, lcum, float(np.interp(s, cum, x)), float(np.interp(s, cum, y)))
+        assert dist < 0.05, s
+    assert obs.reference_path.y[-1] > 260.0  # the path leads to the goal edge CN
+
+
+def test_a_jump_ahead_keeps_band_zero_along_the_path(a10_net: Path) -> None:
+    """On the A10KW two-lane ring the route arrives on 253109041's inner lane and leaves from its
+    outer one (2.3 m long): the path jumps there (diagonally, to the exit's connection). Band 0
+    follows the drivable path across the jump: one band from the ego to the path's end, no lane
+    end in it; the outer lane's piece before the jump ends where the jump starts."""
+    route = ("253109038", "253109040", "4935289", "253109041", "4935299#0", "4935299#1")
+    g = lane_graph(str(a10_net.resolve()))
+    assert not any(c.getTo().getID() == "4935299#0" for c in g.lane("253109041_1").getOutgoing())
+    obs, _ = _observe(a10_net, route, 1, 20.0, speed=8.0)
+    b0 = [b for b in obs.lanes if b.offset == 0]
+    path_len = float(_cum(obs.reference_path.x, obs.reference_path.y)[-1])
+    assert len(b0) == 1 and b0[0].s_start_m <= 20.0 and b0[0].s_end_m >= path_len - 1e-6
+    outer = [b for b in obs.lanes if b.lane_id == "253109041_0"]
+    assert len(outer) == 1 and outer[0].s_end_m - outer[0].s_start_m < 2.3
+    # the path still lies on the route: its end is on the exit edge's continuation
+    near = g.net.getNeighboringLanes(float(obs.reference_path.x[-1]), float(obs.reference_path.y[-1]), r=1.0)
+    assert {ln.getEdge().getID() for ln, _ in near} & set(route)
 
 
 def test_a_lane_off_the_route_ends_at_the_same_s_whichever_lane_the_path_follows(cross_net: Path) -> None:
     """WC_0 does not lead to CN. Followed by the path (the ego in WC_0) its band ends where the
     path leaves it, JUMP_LEAVE_M before the lane end; seen from WC_1 it is a side band and must
-    end there too. Otherwise an ego that changed from WC_0 into WC_1 of a three-lane road with
-    the route two lanes over (helsinki_roundabout_3) saw the lane it entered end 15 m sooner
-    as soon as the path switched to it, found no plan and stopped across the two lanes."""
+    end there too: an ego that changes lanes on a road with the route two lanes over must not see
+    the lane it enters end sooner once the path switches to it."""
     from runner.sim.lanegraph import JUMP_LEAVE_M
 
     lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
     ends = []
     for lane in (0, 1):
         obs, info = _observe(cross_net, ("WC", "CN"), lane, 150.0, speed=10.0)
-        off = 0 if lane == 0 else -1
+        off = -1  # WC_0 must be left within the path's reach: the path follows WC_1 either way
         band = [b for b in obs.lanes if b.offset == off]
         assert len(band) == 1 and band[0].lane_id == "WC_0" and not band[0].continues_route
         ends.append(band[0].s_end_m - 20.0 + info["lane_pos"])  # from the lane's start
@@ -212,9 +247,11 @@ def test_roundabout_entry_yields_to_circulating_traffic(a10_net: Path) -> None:
     a = next(a for a in obs.agents if a.id == "circulating")
     assert a.ego_must_yield
     assert obs.junctions[0].kind == "roundabout" and not obs.junctions[0].ego_has_priority
-    # entry lane 0 continues into lane 0, which SUMO's request matrix says has no foe at this node
+    # entry lane 0 continues into lane 0 (no foe at this node in SUMO's request matrix), but that
+    # lane does not lead on along the route: the path follows lane 1, and so does the right of way
     obs, _ = _observe(a10_net, A10_ROUNDABOUT_ROUTE, 0, entry.getLength() - 15.0, speed=3.0, others=others)
-    assert not next(a for a in obs.agents if a.id == "circulating").ego_must_yield
+    assert next(b for b in obs.lanes if b.lane_id == A10_ROUNDABOUT_ROUTE[0] + "_0").offset == -1
+    assert next(a for a in obs.agents if a.id == "circulating").ego_must_yield
 
 
 def test_locate_rejects_internal_lanes_of_other_connections(cross_net: Path) -> None:
