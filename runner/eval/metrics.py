@@ -37,6 +37,9 @@ Extra trace columns (`EXTRA_STEP_COLUMNS`, after those; a run's file has `TRACE_
                        collider/victim of the ego, else the first box partner), front bumper,
                        heading [rad], speed, size [m], lane; ""/NaN on every other step
                        (runner.eval.checks reads them under its prefix "other_")
+    wait_excused       1 if the ego stands (v < STAND_SPEED_MPS) with a reason: a standing leader
+                       or a red / amber light or stop sign within EXCUSE_RANGE_M ahead
+                       (runner.sim.loop.wait_excused); 0 otherwise
 `STEP_COLUMNS` stays the core that every trace and consumer has.
 """
 
@@ -90,7 +93,7 @@ OTHER_COLUMNS: tuple[str, ...] = (
     "other_width",
     "other_lane",
 )
-EXTRA_STEP_COLUMNS: tuple[str, ...] = (*COST_TERM_COLUMNS, "fallback_reason", *OTHER_COLUMNS)
+EXTRA_STEP_COLUMNS: tuple[str, ...] = (*COST_TERM_COLUMNS, "fallback_reason", *OTHER_COLUMNS, "wait_excused")
 TRACE_COLUMNS: tuple[str, ...] = (*STEP_COLUMNS, *EXTRA_STEP_COLUMNS)
 
 # DESIGN.md "Results (CSV)", in this order; extra columns only after them.
@@ -120,6 +123,10 @@ RUNS_COLUMNS: tuple[str, ...] = (
     "mean_speed_ratio",
     "fallbacks",
     "wall_s",
+    # DESIGN.md's further columns
+    "stand_s",
+    "max_stand_s",
+    "budget_hits",
     # extras
     "scenario_name",
     "traffic_scale",
@@ -217,6 +224,10 @@ def compute_run_metrics(steps: pd.DataFrame, desired_speed_mps: float) -> dict[s
     - collisions / collisions_geometric: collision events (see `_events`).
     - progress_m: s[last] - s[first].
     - n_steps: trace rows (the weight of this run's sample means when runs are pooled).
+    - stand_s / max_stand_s: time the ego stands (v < STAND_SPEED_MPS) without a reason
+      (wait_excused 0), in all and in the longest such episode [s] (each sample counts for the
+      step to the next one); budget_hits: planning cycles whose search hit the expansion budget
+      (fallback_reason "budget").
     """
     t = _col(steps, "t")
     a = _col(steps, "a")
@@ -234,6 +245,8 @@ def compute_run_metrics(steps: pd.DataFrame, desired_speed_mps: float) -> dict[s
     ttc = ttc[ttc >= 0]
     s = _finite(_col(steps, "s"))
     rt = _finite(runtime)
+    stand_s, max_stand_s = standing_times(steps)
+    reasons = steps["fallback_reason"].astype(str).to_numpy() if "fallback_reason" in steps else np.array([])
 
     return {
         "collisions": _events(_col(steps, "collisions")),
@@ -255,7 +268,35 @@ def compute_run_metrics(steps: pd.DataFrame, desired_speed_mps: float) -> dict[s
         "cost_mean": _mean(cost),
         "nodes_generated_mean": _mean(generated),
         "n_steps": len(steps),
+        "stand_s": stand_s,
+        "max_stand_s": max_stand_s,
+        "budget_hits": int((reasons[planned] == "budget").sum()) if reasons.size else 0,
     }
+
+
+STAND_SPEED_MPS = 0.1  # below this the ego stands (stand_s)
+
+
+def standing_times(steps: pd.DataFrame) -> tuple[float, float]:
+    """(stand_s, max_stand_s) of a trace (compute_run_metrics): samples with v < STAND_SPEED_MPS
+    and wait_excused 0 (a trace without the column excuses nothing), each weighted with the time
+    to the next sample."""
+    t = _col(steps, "t")
+    if t.size < 2:
+        return 0.0, 0.0
+    v = _col(steps, "v")
+    excused = np.nan_to_num(_col(steps, "wait_excused"), nan=0.0) > 0.5  # all False without the column
+    stand = (v < STAND_SPEED_MPS) & ~excused
+    dt = np.diff(t)
+    total = longest = run = 0.0
+    for standing, step in zip(stand[:-1].tolist(), dt.tolist(), strict=True):
+        if standing:
+            run += step
+            total += step
+            longest = max(longest, run)
+        else:
+            run = 0.0
+    return float(total), float(longest)
 
 
 def empty_row(

@@ -48,7 +48,7 @@ import pandas as pd
 
 from planner.types import Trajectory
 from runner.eval import paper
-from runner.eval.metrics import COST_TERM_COLUMNS, OTHER_COLUMNS, TRACE_COLUMNS
+from runner.eval.metrics import COST_TERM_COLUMNS, OTHER_COLUMNS, STAND_SPEED_MPS, TRACE_COLUMNS
 from runner.sim.collisions import Box, box_from_front, boxes_overlap, can_meet
 from runner.sim.observe import Observer, OffRouteError
 from runner.sim.sumo import EGO_ID, CollisionEvent, SumoConfig, SumoError, SumoSim, VehicleState
@@ -298,6 +298,28 @@ def geometric_hits(sim: SumoSim, ego: VehicleState, margin_m: float = GEOMETRIC_
     return hits
 
 
+# wait_excused: how far ahead a standing leader, a red / amber light or a stop sign excuses a stop [m]
+EXCUSE_RANGE_M = 30.0
+
+
+def wait_excused(sim: SumoSim, ego: VehicleState) -> int:
+    """1 if the ego stands (v < STAND_SPEED_MPS) and has a reason to: a standing leader within
+    EXCUSE_RANGE_M in its lane, or a red / amber light or a stop sign that close ahead (the
+    trace column wait_excused; stand_s counts the stops without one). 0 when it moves."""
+    if ego.v_mps >= STAND_SPEED_MPS:
+        return 0
+    lead = sim.leader(EGO_ID, EXCUSE_RANGE_M)
+    if lead is not None and sim.has_vehicle(lead.id) and sim.vehicle(lead.id).v_mps < STAND_SPEED_MPS:
+        return 1
+    tls = sim.next_tls(EGO_ID)
+    if tls and tls[0].distance_m <= EXCUSE_RANGE_M and tls[0].state in "rRyYu":
+        return 1
+    links = sim.next_links(EGO_ID)
+    if links and links[0].state == "s" and not ego.lane_id.startswith(":"):
+        return int(sim.lane_length(ego.lane_id) - ego.lane_pos_m <= EXCUSE_RANGE_M)
+    return 0
+
+
 def ttc_to_leader(sim: SumoSim, ego: VehicleState) -> float:
     lead = sim.leader(EGO_ID, LEADER_RANGE_M)
     if lead is None or not sim.has_vehicle(lead.id):
@@ -521,7 +543,7 @@ def run_scenario(
         status, reason = "error", f"{type(e).__name__}: {e} (traceback in {work / 'traceback.txt'})"
         sim_time = rows[-1]["t"] if rows else 0.0
     steps = pd.DataFrame(rows, columns=list(TRACE_COLUMNS))
-    for col in ("planned", "fallback", "collisions", "collisions_geometric"):
+    for col in ("planned", "fallback", "collisions", "collisions_geometric", "wait_excused"):
         steps[col] = steps[col].fillna(0).astype(int)
     for col in ("fallback_reason", "other_id", "other_lane"):
         steps[col] = steps[col].fillna("").astype(str)
@@ -573,6 +595,7 @@ def _row(
         collisions_geometric=len(geo),
     )
     row.update(_ROW_DEFAULTS)
+    row["wait_excused"] = wait_excused(sim, ego)
     return row
 
 

@@ -383,6 +383,11 @@ class SumoSim:
                 for a, b, c, d, e, f, g, h in self._api.vehicle.getNextLinks(vid)
             ]
 
+    def lane_length(self, lane_id: str) -> float:
+        """SUMO's length of a lane (its lane-position units) [m]."""
+        with self._sorted_errors(f"lane.getLength({lane_id})"):
+            return float(self._api.lane.getLength(lane_id))
+
     def tls_state(self, tls_id: str) -> str:
         """The red-yellow-green string of a traffic light (one char per link index), per step."""
         s = self._tls_cache.get(tls_id)

@@ -227,3 +227,21 @@ def test_summary_pools_driven_samples_exactly():
     assert summary.jerk_sq_mean == pytest.approx(np.mean(jerks**2), rel=1e-12)
     assert summary.accel_sq_mean == pytest.approx(np.mean(accels**2), rel=1e-12)
     assert summary.mean_speed_ratio == pytest.approx(np.mean(speeds) / 20.0, rel=1e-12)
+
+
+def test_standing_times_count_unexcused_stops_and_the_longest_episode() -> None:
+    from runner.eval.metrics import standing_times
+
+    t = np.round(np.arange(0.0, 10.01, 0.5), 6)  # 21 samples, 0.5 s apart
+    v = np.full(t.size, 5.0)
+    v[2:6] = 0.0  # stands 2.0 s (samples 2..5 weigh 0.5 s each)
+    v[8:10] = 0.05  # 1.0 s more, below the 0.1 m/s threshold
+    v[12:18] = 0.0  # 3.0 s, but the first 2 s of it excused (a standing leader)
+    excused = np.zeros(t.size, dtype=int)
+    excused[12:16] = 1
+    steps = pd.DataFrame({"t": t, "v": v, "wait_excused": excused})
+    total, longest = standing_times(steps)
+    assert total == pytest.approx(2.0 + 1.0 + 1.0)
+    assert longest == pytest.approx(2.0)
+    # a trace of an older version (no wait_excused column) excuses nothing
+    assert standing_times(steps.drop(columns="wait_excused")) == pytest.approx((6.0, 3.0))

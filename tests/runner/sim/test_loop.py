@@ -419,3 +419,33 @@ def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_
     # background collisions go into runs.csv
     row = run_row(out, "cc", "intersection", 1, "follower")
     assert row["background_collisions"] == 0
+
+
+def test_stand_time_counts_stops_without_a_reason(cross_net: Path, tmp_path: Path) -> None:
+    """An ego that stands on a free road accrues stand_s; one that waits behind standing traffic
+    in both lanes does not (wait_excused), though it stands just as long."""
+    from runner.eval.metrics import compute_run_metrics
+
+    sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=10.0, speed=0.0, duration=12.0)
+    free = run_scenario(sc, "still", 1, tmp_path / "free", planner=PathFollower(speed_mps=0.0))
+    m = compute_run_metrics(free.steps, 12.0)
+    assert m["stand_s"] == pytest.approx(12.0, abs=0.15) and m["max_stand_s"] == pytest.approx(m["stand_s"])
+
+    routes = tmp_path / "queue.rou.xml"
+    routes.write_text(
+        "<routes>\n  <route id=\"q\" edges=\"WC CE\"/>\n"
+        + "".join(
+            f'  <vehicle id="parked{ln}" route="q" depart="0" departLane="{ln}" departPos="45" departSpeed="0">\n'
+            f'    <stop lane="WC_{ln}" endPos="50" duration="10000"/>\n  </vehicle>\n'
+            for ln in (0, 1)
+        )
+        + "</routes>\n"
+    )
+    sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=10.0, speed=5.0, duration=25.0, routes=routes)
+    queued = run_scenario(sc, "proposed", 1, tmp_path / "queued")
+    m = compute_run_metrics(queued.steps, 12.0)
+    standing = float((queued.steps["v"] < 0.1).mean()) * queued.sim_time_s
+    assert queued.status == "ok" and not queued.goal_reached
+    assert standing > 8.0  # it did wait behind the parked cars ...
+    assert m["stand_s"] < 0.5  # ... and every second of it was excused
+    assert queued.steps["wait_excused"].sum() > 90
