@@ -488,6 +488,10 @@ def lane_graph(net_file: str) -> LaneGraph:
 
 
 
+# A lane change needs at least this much of both lanes: a lane of the route that must be left
+# sooner is not left by a change but by the path's jump at its end (RouteLanes.path_lane), and
+# a side lane that must be left sooner is not entered across a junction (observe._bands) [m]
+MIN_CHANGE_WINDOW_M = 10.0
 # RouteLanes compares free distances only up to this far: beyond it two lanes count as equally
 # good and the smaller lateral jump (or the ego's own lane) wins [m]
 FREE_CAP_M = 500.0
@@ -499,14 +503,16 @@ class RouteLanes:
     free_m(lane, k) is how far one can drive from the start of `lane` (a passenger lane of route
     edge k) along the route without changing lanes: the lane's length plus, over its best
     connection onto route edge k + 1, the connection's internal lanes and that lane's free_m;
-    a lane without a connection onto the next route edge must be left by its end; a lane of the
-    last route edge leads to the goal (inf). The latest point to leave a lane is therefore
+    a lane without a connection onto the next route edge must be left where a path along it
+    would leave it, jump_leave_m before its end; a lane of the last route edge leads to the goal
+    (inf). The latest point to leave a lane is therefore
     free_m from its start, and the window of a change into a neighbour lane is where both exist.
 
     `step` chooses among the connections onto the next route edge the one whose target lane
     leads farthest (capped at FREE_CAP_M), then the smallest lateral jump; `path_lane` chooses
     the lane the ego's reference path follows: its own lane while that leads on as far as the
-    path reaches, else the lane of its edge that leads farthest (nearest first). The ego's
+    path reaches (or ends too soon for a change: MIN_CHANGE_WINDOW_M), else the lane of its
+    edge that leads farthest (nearest first). The ego's
     lane is then a side band that ends where it must be left, and the path does not jump to a
     neighbour lane's connection at a lane end (`LaneGraph.chain`) where the change can be made
     on the ego's own edge.
@@ -536,7 +542,9 @@ class RouteLanes:
                 if to.getEdge().getID() == self.route[k + 1] and to.allows(PASSENGER):
                     via = sum(self._length(v) for v in g.via_chain(c))
                     on = max(on, via + self.free_m(to.getID(), k + 1))
-            out = self._length(lane_id) + (on if on > -math.inf else 0.0)
+            length = self._length(lane_id)
+            # without a connection the lane must be left where the path would leave it
+            out = length + on if on > -math.inf else length - jump_leave_m(length)
         self._free[key] = out
         return out
 
@@ -572,7 +580,10 @@ class RouteLanes:
         """The lane of route edge k the ego's path follows, for an ego at s_lane_m on `lane_id`
         whose path reaches need_m ahead (class docstring)."""
         want = min(need_m, FREE_CAP_M)
-        if self.free_m(lane_id, k) - s_lane_m >= want:
+        rem = self.free_m(lane_id, k) - s_lane_m
+        if rem >= want or rem < MIN_CHANGE_WINDOW_M:
+            # it leads on far enough, or it ends too soon for a lane change: the path stays on
+            # it and jumps to the connection that leads on (`LaneGraph.chain`), as the ego must
             return lane_id
         g = self.graph
         me = g.lane(lane_id).getIndex()

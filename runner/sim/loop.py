@@ -435,6 +435,7 @@ def run_scenario(
             traj: Trajectory | None = None
             t_plan = -math.inf
             a_cmd = ego.a_mps2 if planner is None else 0.0
+            v_cmd = ego.v_mps
             body = BodyTrace(ego.x_m, ego.y_m, ego.heading_rad, ego.length_m)
             h_body = ego.heading_rad  # the body angle of the planner-driven ego (box check)
             prev_a, prev_h = a_cmd, ego.heading_rad
@@ -451,7 +452,7 @@ def run_scenario(
                     if traj is None or now - t_plan >= planning_period_s - 1e-6:
                         # the previous plan, timed from this observation like every Trajectory
                         prev = None if traj is None else replace(traj, t_s=traj.t_s - (now - t_plan))
-                        obs = observer.observe(sim, ego_accel_mps2=a_cmd, previous=prev)
+                        obs = observer.observe(sim, ego_speed_mps=v_cmd, ego_accel_mps2=a_cmd, previous=prev)
                         t0 = time.perf_counter()
                         try:
                             res = planner.plan(obs)
@@ -473,11 +474,11 @@ def run_scenario(
                         if now - t_plan_recorded >= PLANS_PERIOD_S - 1e-6:
                             t_plan_recorded = now
                             _record_plan(now, traj, plans_rows)
-                    x, y, h, v, a_cmd = sample_trajectory(traj, now + STEP_LENGTH_S - t_plan)
-                    if not all(math.isfinite(q) for q in (x, y, h, v, a_cmd)):
+                    x, y, h, v_cmd, a_cmd = sample_trajectory(traj, now + STEP_LENGTH_S - t_plan)
+                    if not all(math.isfinite(q) for q in (x, y, h, v_cmd, a_cmd)):
                         status, reason = "error", f"planner trajectory not finite at t={now:.1f} s"
                         break
-                    sim.move_ego(x, y, h, v)
+                    sim.move_ego(x, y, h, v_cmd)
                     h_body = body.heading_to(x, y)
                 sim.apply_random_acceleration(rng, accel_amp, BACKGROUND_TRACKING_GAIN_1PS)
                 sim.step()
@@ -493,6 +494,10 @@ def run_scenario(
                 if planner is not None:
                     sim.keep_ego_route()
                 ego = sim.vehicle(EGO_ID)
+                if planner is not None and ego.v_mps != v_cmd:
+                    # the commanded speed is the ego's (SUMO reports 0 for a step when moveToXY
+                    # takes the ego over the end of a lane whose connections leave its route)
+                    ego = replace(ego, v_mps=max(0.0, v_cmd))
                 a = a_cmd if planner is not None else ego.a_mps2
                 try:
                     progress = observer.progress_m(*observer.locate(ego))

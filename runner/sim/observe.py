@@ -66,6 +66,7 @@ from planner.types import (
 )
 from runner.sim.lanegraph import (
     JUMP_LEAVE_M,
+    MIN_CHANGE_WINDOW_M,
     Chain,
     RouteLanes,
     cum_length,
@@ -78,10 +79,6 @@ from runner.sim.lanegraph import (
 from runner.sim.sumo import EGO_ID, SumoSim, VehicleState
 
 _PRIORITY_STATES = ("G", "M", "O")
-# A side band is not extended across a junction into a lane that does not lead on and leaves
-# less than this before it must be left (`_bands`): a lane change takes longer, and the change
-# cannot be made inside the junction [m]
-MIN_CHANGE_WINDOW_M = 10.0
 # An agent whose path (cut at its lane position) starts farther than this from its front bumper
 # gets a path from its own position (`_from_position`) [m]
 OFF_PATH_M = 1.0
@@ -267,8 +264,15 @@ class Observer:
 
     # ---- the observation -------------------------------------------------------------------------
     def observe(
-        self, sim: SumoSim, *, ego_accel_mps2: float | None = None, previous: Trajectory | None = None
+        self,
+        sim: SumoSim,
+        *,
+        ego_speed_mps: float | None = None,
+        ego_accel_mps2: float | None = None,
+        previous: Trajectory | None = None,
     ) -> Observation:
+        """The Observation of this step. ego_speed_mps / ego_accel_mps2: the ego's commanded
+        speed and acceleration when the runner drives it (instead of SUMO's reading)."""
         p = self.params
         g = self.graph
         ev = sim.vehicle(EGO_ID)
@@ -277,7 +281,8 @@ class Observer:
         self._k = k
         s_lane = g.project_on_lane(lane_id, ev.x_m, ev.y_m)
         # as far as the ego could get at the larger of its speed and the desired speed
-        ahead = max(ev.v_mps, self.desired_speed_mps) * p.path_horizon_s + p.path_margin_m
+        v = ev.v_mps if ego_speed_mps is None else max(0.0, ego_speed_mps)
+        ahead = max(v, self.desired_speed_mps) * p.path_horizon_s + p.path_margin_m
         path_lane = lane_id
         if not lane_id.startswith(":"):  # no lane changes inside junctions
             path_lane = self.lanes.path_lane(lane_id, k, s_lane, ahead)
@@ -328,7 +333,7 @@ class Observer:
             goal = None if goal is None else next(s_out)
         agents = self._agents(sim, ev, ego_junctions)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
-        ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, ev.v_mps, a, ev.length_m, ev.width_m)
+        ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, v, a, ev.length_m, ev.width_m)
         return Observation(
             time_s=sim.time_s(),
             ego=ego,

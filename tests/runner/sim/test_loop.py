@@ -449,3 +449,19 @@ def test_stand_time_counts_stops_without_a_reason(cross_net: Path, tmp_path: Pat
     assert standing > 8.0  # it did wait behind the parked cars ...
     assert m["stand_s"] < 0.5  # ... and every second of it was excused
     assert queued.steps["wait_excused"].sum() > 90
+
+
+def test_the_ego_keeps_its_commanded_speed_where_the_path_jumps_across_a_lane_end(
+    a10_net: Path, tmp_path: Path
+) -> None:
+    """On the A10KW ring the entry 26216780#1 leads onto the outer lane of the ring edge 253109042,
+    whose connection leaves the route; the route goes on from the inner lane: the path jumps
+    across (observe: band 0 follows it). Driven along that path, the ego passes the end of the
+    outer lane, where SUMO reports speed 0 for a step (an "emergency stop" at a lane end off the
+    route): the trace and the next observation keep the commanded speed."""
+    route = ("26216780#1", "253109042", "253109039", "253109043", "4935288")
+    sc = make_scenario(a10_net, route, lane=0, pos=2.0, speed=8.0, desired=8.0, duration=8.0)
+    out = run_scenario(sc, "follower", 1, tmp_path, planner=PathFollower(speed_mps=8.0))
+    assert out.status == "ok", out.reason
+    assert {"253109042_0", "253109039_0"} <= set(out.steps["lane"])  # across the jump
+    assert out.steps["v"].min() == pytest.approx(8.0, abs=1e-6)

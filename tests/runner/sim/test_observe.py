@@ -114,8 +114,11 @@ def test_route_lanes_free_distance_on_the_cross(cross_net: Path) -> None:
     g = lane_graph(str(cross_net.resolve()))
     lanes = RouteLanes(g, ("WC", "CN"))
     wc0, wc1 = g.lane("WC_0"), g.lane("WC_1")
-    # WC_0 has no connection onto CN: it must be left by its end; WC_1 leads to the route's end
-    assert lanes.free_m("WC_0", 0) == pytest.approx(float(g.shape("WC_0")[2][-1]))
+    # WC_0 has no connection onto CN: it must be left where a path along it would jump to WC_1's
+    # connection; WC_1 leads to the route's end
+    from runner.sim.lanegraph import JUMP_LEAVE_M
+
+    assert lanes.free_m("WC_0", 0) == pytest.approx(float(g.shape("WC_0")[2][-1]) - JUMP_LEAVE_M)
     assert lanes.free_m("WC_1", 0) == math.inf
     assert lanes.free_m("CN_0", 1) == math.inf
     assert lanes.step("WC_1", 0).to_lane == "CN_0"
