@@ -1,21 +1,32 @@
-"""Generate the base scenarios and the default suite from the committed OSM networks.
+"""Generate the base scenarios and the suites from the committed networks.
 
-Run once (its output is committed):
+Run once per suite (its output is committed):
 
     python -m runner.batch.calibrate                # writes sumo_scenarios/scenarios/<name>/ + suites/default.toml
-    python -m sumo_scenarios.build_suite --dry-run  # prints the table only
+    python -m runner.batch.calibrate --suite generalization   # ... + suites/generalization.toml
+    python -m sumo_scenarios.build_suite --dry-run [--suite NAME]  # prints the table only
 
-For every network in `NETWORKS`, the finders of `sumo_scenarios.locate` list candidate locations;
-`PLAN` says how many of each category to take from each network, in the finders' deterministic
-order. Each becomes a folder `sumo_scenarios/scenarios/<name>/` with a format-1 `scenario.toml` and a
+A `SuitePlan` names the suite's networks and, per (network, kind), how many candidate locations
+to take, in the deterministic order of the kind's finder (`KINDS`: the category finders of
+`sumo_scenarios.locate` and the finders of `sumo_scenarios.locate_kinds`). Each becomes a folder
+`sumo_scenarios/scenarios/<network>_<short kind>_<n>/` with a format-1 `scenario.toml` and a
 `traffic.rou.xml` holding the timed background vehicles that meet the ego there.
+
+Plans: `DEFAULT` (OSM networks, the four categories) and `GENERALIZATION` (the kinds the
+planner failed at in the default suite: single- and two-lane roundabout entries, lanes that end
+within 50 m, unprotected left turns and right-before-left junctions, motorway merges from an
+acceleration lane; on networks the default suite does not use, or at points of interest it
+does not use: `new_places_only`). The generalization suite runs every base at seeds (1, 2) and
+scales (1.0, 1.5) and keeps a base only if SUMO's driver passes all four runs; its log is
+`suites/generalization.calibration.txt`.
 
 Calibration (the slow part, ~10 min on 2 cores): every base is driven by SUMO's own driver
 (`runner.batch.calibrate`, variant `sumo`) at each of CALIBRATION_SEEDS x SCALES. `choose_seeds` picks how
 many seeds each category gets so that every category has >= 40 runs and the suite 240-260
 (scenario, seed, scale) runs per variant; a base that failed (ego not at the goal within
 duration_s, or any collision) at one of its suite runs is dropped. The log is
-`suites/default.calibration.txt`. Locations left out by hand are in `EXCLUDE` with the reason.
+`suites/default.calibration.txt`. Locations left out by hand are in the plan's `exclude` with
+the reason.
 """
 
 from __future__ import annotations
@@ -28,51 +39,16 @@ import re
 import shutil
 from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import sumolib
 
-from sumo_scenarios import locate
+from sumo_scenarios import locate, locate_kinds
 from sumo_scenarios.locate import Location
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 SCENARIOS_DIR = "scenarios"  # the scenario folders, under PACKAGE_DIR
-NETWORKS: dict[str, str] = {
-    "a10kw": "networks/a10kw/osm.net.xml.gz",
-    "drt": "networks/drt/osm.net.xml.gz",
-    "helsinki": "networks/helsinki/osm.net.xml.gz",
-    "bs3d": "networks/bs3d/bs.net.xml.gz",
-    "ingolstadt": "networks/ingolstadt/ingolstadt.net.xml.gz",
-}
-SHORT = {
-    "on_ramp": "onramp",
-    "roundabout": "roundabout",
-    "intersection": "junction",
-    "lane_change": "lanechange",
-}
-
-# (network, category) -> how many candidate locations (the calibration then drops some);
-# intersections are also capped per junction type.
-PLAN: dict[tuple[str, str], int] = {
-    ("a10kw", "on_ramp"): 8,
-    ("drt", "on_ramp"): 8,
-    ("helsinki", "on_ramp"): 4,
-    ("bs3d", "on_ramp"): 4,
-    ("ingolstadt", "on_ramp"): 4,
-    ("a10kw", "roundabout"): 8,
-    ("helsinki", "roundabout"): 8,
-    ("helsinki", "intersection"): 8,
-    ("drt", "intersection"): 9,
-    ("bs3d", "intersection"): 6,
-    ("a10kw", "intersection"): 5,
-    ("ingolstadt", "intersection"): 2,
-    ("a10kw", "lane_change"): 4,
-    ("drt", "lane_change"): 10,
-    ("helsinki", "lane_change"): 6,
-    ("bs3d", "lane_change"): 2,
-    ("ingolstadt", "lane_change"): 4,
-}
 INTERSECTION_PER_TYPE = 3  # at most this many junctions of one type (priority / rbl / tls) per network
 LANE_CHANGE_MAX_M = 420.0  # driving length of a lane-change scenario (slow leaders make it slow)
 
@@ -93,12 +69,6 @@ VEHICLES_PER_HOUR = {"on_ramp": 300, "roundabout": 150, "intersection": 150, "la
 # the limit only bounds a stuck run. Roundabouts get more: Helsinki's roundabout is signalised
 # (57 s red phases) and it is the second network with a roundabout.
 DURATION_S = {"on_ramp": 100.0, "roundabout": 150.0, "intersection": 100.0, "lane_change": 100.0}
-# scenario name -> why it is left out without calibration (found by inspection)
-EXCLUDE: dict[str, str] = {
-    "bs3d_junction_1": "SUMO's junction model lets crossing vehicles hit the ego while it waits inside junction 269964106",
-}
-
-
 @dataclass(frozen=True)
 class Base:
     name: str
@@ -171,50 +141,207 @@ def _trim_lane_change(net: sumolib.net.Net, loc: Location) -> Location:
     )
 
 
-def select(net_name: str, net: sumolib.net.Net) -> list[Location]:
-    finders = {
-        "on_ramp": lambda: locate.find_on_ramps(net, net_name),
-        "roundabout": lambda: locate.find_roundabouts(net, net_name),
-        "intersection": lambda: locate.find_intersections(net, net_name, per_type=INTERSECTION_PER_TYPE),
-        "lane_change": lambda: locate.find_multilane_segments(net, net_name),
-    }
-    chosen: list[Location] = []
-    for (n, cat), count in PLAN.items():
+def _intersections(net: sumolib.net.Net, net_name: str) -> list[Location]:
+    """find_intersections with the junction types interleaved, so a small count covers all three."""
+    by: dict[str, list[Location]] = {}
+    for loc in locate.find_intersections(net, net_name, per_type=INTERSECTION_PER_TYPE):
+        by.setdefault(loc.kind.split("_")[0], []).append(loc)
+    mixed: list[Location] = []
+    while any(by.values()):
+        for k in sorted(by):
+            if by[k]:
+                mixed.append(by[k].pop(0))
+    return mixed
+
+
+def _right_before_left(net: sumolib.net.Net, net_name: str) -> list[Location]:
+    locs = locate.find_intersections(net, net_name, per_type=RBL_PER_NETWORK)
+    return [loc for loc in locs if loc.kind.startswith("right_before_left")]
+
+
+Finder = Callable[[sumolib.net.Net, str], list[Location]]
+# kind -> its finder (every location it returns has the kind's category)
+KINDS: dict[str, Finder] = {
+    "on_ramp": locate.find_on_ramps,
+    "roundabout": locate.find_roundabouts,
+    "intersection": _intersections,
+    "lane_change": lambda net, n: [_trim_lane_change(net, loc) for loc in locate.find_multilane_segments(net, n)],
+    # one exit per entry: every entry is its own place
+    "roundabout_entry": lambda net, n: locate.find_roundabouts(net, n, exits_per_entry=1),
+    "lane_end": locate_kinds.find_lane_ends,
+    "unprotected_left": locate_kinds.find_unprotected_lefts,
+    "right_before_left": _right_before_left,
+    "merge": locate_kinds.find_acceleration_lanes,
+}
+RBL_PER_NETWORK = 12  # right-before-left junctions the generalization finder looks at per network
+
+
+@dataclass(frozen=True)
+class SuitePlan:
+    """What one suite is generated from. `plan`: (network, kind) -> how many candidate locations
+    of that kind to take (the calibration then drops some); `short`: kind -> the name part."""
+
+    name: str
+    description: str
+    networks: dict[str, str]  # network name -> its file, relative to PACKAGE_DIR
+    plan: dict[tuple[str, str], int]
+    short: dict[str, str]
+    seeds: tuple[int, ...] | None = None  # every base's seeds; None: runner.batch.calibrate.choose_seeds
+    exclude: dict[str, str] = field(default_factory=dict)  # scenario name -> why it is left out
+    new_places_only: bool = False  # drop locations at a point of interest of the default suite
+
+
+DEFAULT = SuitePlan(
+    name="default",
+    description="Base scenarios on OpenStreetMap networks (A10KW, DRT, Helsinki, Braunschweig, "
+    "Ingolstadt): on-ramps, roundabouts, intersections, lane changes",
+    networks={
+        "a10kw": "networks/a10kw/osm.net.xml.gz",
+        "drt": "networks/drt/osm.net.xml.gz",
+        "helsinki": "networks/helsinki/osm.net.xml.gz",
+        "bs3d": "networks/bs3d/bs.net.xml.gz",
+        "ingolstadt": "networks/ingolstadt/ingolstadt.net.xml.gz",
+    },
+    plan={
+        ("a10kw", "on_ramp"): 8,
+        ("drt", "on_ramp"): 8,
+        ("helsinki", "on_ramp"): 4,
+        ("bs3d", "on_ramp"): 4,
+        ("ingolstadt", "on_ramp"): 4,
+        ("a10kw", "roundabout"): 8,
+        ("helsinki", "roundabout"): 8,
+        ("helsinki", "intersection"): 8,
+        ("drt", "intersection"): 9,
+        ("bs3d", "intersection"): 6,
+        ("a10kw", "intersection"): 5,
+        ("ingolstadt", "intersection"): 2,
+        ("a10kw", "lane_change"): 4,
+        ("drt", "lane_change"): 10,
+        ("helsinki", "lane_change"): 6,
+        ("bs3d", "lane_change"): 2,
+        ("ingolstadt", "lane_change"): 4,
+    },
+    short={"on_ramp": "onramp", "roundabout": "roundabout", "intersection": "junction", "lane_change": "lanechange"},
+    exclude={
+        "bs3d_junction_1": "SUMO's junction model lets crossing vehicles hit the ego while it waits inside junction 269964106",
+    },
+)
+
+GENERALIZATION = SuitePlan(
+    name="generalization",
+    description="The kinds the planner failed at in the default suite, on other networks or at other "
+    "places: single- and two-lane roundabout entries (hand-built), lanes that end within 50 m "
+    "(hand-built lane drops; Helsinki, DRT, Braunschweig), unprotected left turns and "
+    "right-before-left junctions (Kotka, DRT, Helsinki, A10KW, Braunschweig), motorway merges from an acceleration "
+    "lane (Kotka, SUMO's ramp game, hand-built)",
+    networks={
+        "rb1lane": "networks/rb1lane/rb1lane.net.xml.gz",
+        "rb2lane": "networks/rb2lane/rb2lane.net.xml.gz",
+        "lanedrop": "networks/lanedrop/lanedrop.net.xml.gz",
+        "accmerge": "networks/accmerge/accmerge.net.xml.gz",
+        "ramp": "networks/ramp/ramp.net.xml.gz",
+        "kotka": "networks/kotka/osm.net.xml.gz",
+        "helsinki": "networks/helsinki/osm.net.xml.gz",
+        "drt": "networks/drt/osm.net.xml.gz",
+        "bs3d": "networks/bs3d/bs.net.xml.gz",
+        "a10kw": "networks/a10kw/osm.net.xml.gz",
+    },
+    plan={
+        ("rb1lane", "roundabout_entry"): 4,
+        ("rb2lane", "roundabout_entry"): 4,
+        ("lanedrop", "lane_end"): 2,
+        ("helsinki", "lane_end"): 2,
+        ("drt", "lane_end"): 2,
+        ("bs3d", "lane_end"): 1,
+        ("kotka", "unprotected_left"): 3,
+        ("drt", "unprotected_left"): 1,
+        ("helsinki", "right_before_left"): 2,
+        ("a10kw", "right_before_left"): 1,
+        ("bs3d", "right_before_left"): 1,
+        ("kotka", "merge"): 3,
+        ("accmerge", "merge"): 2,
+        ("ramp", "merge"): 1,
+    },
+    short={
+        "roundabout_entry": "roundabout",
+        "lane_end": "laneend",
+        "unprotected_left": "leftturn",
+        "right_before_left": "rbl",
+        "merge": "merge",
+    },
+    seeds=(1, 2),
+    new_places_only=True,
+)
+PLANS = {p.name: p for p in (DEFAULT, GENERALIZATION)}
+
+
+def poi_edge(net: sumolib.net.Net, loc: Location) -> str:
+    """The route edge the point of interest lies on (the later one where it is an edge's start)."""
+    offs = locate.offsets(net, loc.ego_route)
+    return next(e for e, o in reversed(list(zip(loc.ego_route, offs, strict=True))) if o <= loc.poi_offset_m + 1e-6)
+
+
+def places(net_name: str, net: sumolib.net.Net, loc: Location) -> set[str]:
+    """Where a location is: its junction, and the edge of its point of interest."""
+    out = {f"{net_name}:edge:{poi_edge(net, loc)}"}
+    if loc.node:
+        out.add(f"{net_name}:node:{loc.node}")
+    return out
+
+
+@functools.lru_cache(maxsize=1)
+def default_places() -> frozenset[str]:
+    """The places of the bases in the committed default suite (suites/default.toml), and every edge
+    its lane-change bases drive on (a place on one of them is not new either)."""
+    kept = set(suite_names(PACKAGE_DIR / "suites" / "default.toml"))
+    out: set[str] = set()
+    for b in plan_bases(DEFAULT):
+        if b.name not in kept:
+            continue
+        net = _net(b.network_file)
+        out |= places(b.loc.network, net, b.loc)
+        if b.loc.category == "lane_change":
+            out |= {f"{b.loc.network}:edge:{e}" for e in b.loc.ego_route}
+    return frozenset(out)
+
+
+def select(plan: SuitePlan, net_name: str, net: sumolib.net.Net) -> list[tuple[str, Location]]:
+    """(kind, location) for every (net_name, kind) of the plan, in the plan's order."""
+    chosen: list[tuple[str, Location]] = []
+    for (n, kind), count in plan.plan.items():
         if n != net_name:
             continue
-        locs = finders[cat]()
-        if cat == "lane_change":
-            locs = [_trim_lane_change(net, loc) for loc in locs]
-        if cat == "intersection":
-            # interleave junction types so a small count still covers all three
-            by: dict[str, list[Location]] = {}
-            for loc in locs:
-                by.setdefault(loc.kind.split("_")[0], []).append(loc)
-            mixed: list[Location] = []
-            while any(by.values()):
-                for k in sorted(by):
-                    if by[k]:
-                        mixed.append(by[k].pop(0))
-            locs = mixed
-        chosen += [loc for loc in locs if loc.streams][:count]
+        locs = [loc for loc in KINDS[kind](net, net_name) if loc.streams]
+        if plan.new_places_only:
+            locs = [loc for loc in locs if not places(net_name, net, loc) & default_places()]
+        chosen += [(kind, loc) for loc in locs[:count]]
     return chosen
 
 
-def plan_bases() -> list[Base]:
+def plan_bases(plan: SuitePlan = DEFAULT) -> list[Base]:
     bases: list[Base] = []
-    for net_name, rel in NETWORKS.items():
+    for net_name, rel in plan.networks.items():
         net_file = PACKAGE_DIR / rel
         net = _net(net_file)
         counters: Counter[str] = Counter()
-        for loc in select(net_name, net):
-            counters[loc.category] += 1
-            name = f"{net_name}_{SHORT[loc.category]}_{counters[loc.category]}"
-            if name in EXCLUDE:
+        for kind, loc in select(plan, net_name, net):
+            short = plan.short[kind]
+            counters[short] += 1
+            name = f"{net_name}_{short}_{counters[short]}"
+            if name in plan.exclude:
                 continue
             v0 = depart_speed(loc)
             loc = start_before_signal(net, loc, v0)
-            bases.append(Base(name, loc, net_file, DURATION_S[loc.category], v0))
+            seeds = plan.seeds if plan.seeds is not None else CALIBRATION_SEEDS
+            bases.append(Base(name, loc, net_file, DURATION_S[loc.category], v0, seeds))
     return bases
+
+
+def suite_names(path: Path) -> list[str]:
+    """The scenario folder names a generated suite file lists (none if it does not exist)."""
+    if not path.is_file():
+        return []
+    return re.findall(rf'^path = "\.\./{SCENARIOS_DIR}/([^"]+)"$', path.read_text(encoding="utf-8"), flags=re.M)
 
 
 def _toml_str(s: str) -> str:
@@ -265,13 +392,12 @@ def write_base(b: Base, root: Path = PACKAGE_DIR) -> Path:
     return folder
 
 
-def suite_text(bases: list[Base]) -> str:
+def suite_text(bases: list[Base], plan: SuitePlan = DEFAULT) -> str:
     lines = [
         "# generated by sumo_scenarios/build_suite.py; base scenarios x seeds x traffic scales",
         "format = 1",
-        'name = "default"',
-        'description = "Base scenarios on OpenStreetMap networks (A10KW, DRT, Helsinki, Braunschweig, '
-        'Ingolstadt): on-ramps, roundabouts, intersections, lane changes"',
+        f"name = {_toml_str(plan.name)}",
+        f"description = {_toml_str(plan.description)}",
         'variants = ["proposed", "proposed-h0", "passive", "baseline", "sumo"]',
         "",
     ]
@@ -303,7 +429,16 @@ def table(bases: list[Base]) -> list[str]:
     return rows
 
 
-Calibrate = Callable[[list[Base], Path, list[str], int], list[Base]]
+Calibrate = Callable[[SuitePlan, list[Base], Path, list[str], int], list[Base]]
+GENERATED = "# generated by sumo_scenarios/build_suite.py"
+
+
+def _drop_generated(root: Path, names: set[str]) -> None:
+    """Remove the generated scenario folders among `names` (a folder edited by hand stays)."""
+    for name in sorted(names):
+        manifest = root / SCENARIOS_DIR / name / "scenario.toml"
+        if manifest.is_file() and manifest.read_text(encoding="utf-8").startswith(GENERATED):
+            shutil.rmtree(manifest.parent)
 
 
 def main(argv: list[str] | None = None, calibrate: Calibrate | None = None) -> int:
@@ -312,6 +447,7 @@ def main(argv: list[str] | None = None, calibrate: Calibrate | None = None) -> i
     `python -m runner.batch.calibrate` is the full build and this module's own entry point
     runs only with --dry-run or --no-calibrate."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--suite", choices=sorted(PLANS), default=DEFAULT.name, help="which suite to generate")
     ap.add_argument("--dry-run", action="store_true", help="print the table, write nothing")
     ap.add_argument("--out", default=str(PACKAGE_DIR), help="where the scenario folders go")
     ap.add_argument(
@@ -323,17 +459,22 @@ def main(argv: list[str] | None = None, calibrate: Calibrate | None = None) -> i
     args = ap.parse_args(argv)
     if calibrate is None and not (args.dry_run or args.no_calibrate):
         ap.error("calibration drives SUMO: run `python -m runner.batch.calibrate`, or pass --dry-run / --no-calibrate")
-    bases = plan_bases()
+    plan = PLANS[args.suite]
+    bases = plan_bases(plan)
+    planned = {b.name for b in bases}
     root = Path(args.out)
+    suite_file = root / "suites" / f"{plan.name}.toml"
     if not args.dry_run and not args.no_calibrate:
         for b in bases:
             write_base(b, root)
         log: list[str] = []
-        bases = calibrate(bases, root, log, args.workers)
+        bases = calibrate(plan, bases, root, log, args.workers)
         print("\n".join(log))
         (root / "suites").mkdir(exist_ok=True)
-        (root / "suites" / "default.calibration.txt").write_text(
-            "# python -m sumo_scenarios.build_suite: every suite run driven by SUMO's own driver (variant sumo)\n"
+        (root / "suites" / f"{plan.name}.calibration.txt").write_text(
+            "# python -m runner.batch.calibrate"
+            + ("" if plan is DEFAULT else f" --suite {plan.name}")
+            + ": every suite run driven by SUMO's own driver (variant sumo)\n"
             + "\n".join(log)
             + "\n",
             encoding="utf-8",
@@ -343,13 +484,12 @@ def main(argv: list[str] | None = None, calibrate: Calibrate | None = None) -> i
     print("runs per category:", dict(counts), "total", sum(counts.values()))
     if args.dry_run:
         return 0
-    for old in (root / SCENARIOS_DIR).glob("*/scenario.toml"):  # regenerate: drop folders written by an earlier run
-        if old.read_text(encoding="utf-8").startswith("# generated by sumo_scenarios/build_suite.py"):
-            shutil.rmtree(old.parent)
+    # regenerate: drop this suite's folders of an earlier run (and those the calibration dropped)
+    _drop_generated(root, planned | set(suite_names(suite_file)))
     for b in bases:
         write_base(b, root)
     (root / "suites").mkdir(exist_ok=True)
-    (root / "suites" / "default.toml").write_text(suite_text(bases), encoding="utf-8")
+    suite_file.write_text(suite_text(bases, plan), encoding="utf-8")
     return 0
 
 

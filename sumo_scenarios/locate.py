@@ -49,7 +49,7 @@ class Stream:
     """Background vehicles on one route, timed to reach `conflict_offset_m` (from the start of
     route[0]) when the ego reaches its point of interest.
 
-    role: main_road | ramp | crossing | circulating | slow_leader | adjacent
+    role: main_road | ramp | crossing | circulating | slow_leader | adjacent | target_lane | oncoming
     count / headway_s: a platoon centred on the meeting time (slow leaders: spaced ahead).
     """
 
@@ -252,6 +252,7 @@ def _ego(
     poi_at_end: bool = True,
     approach_m: float = APPROACH_M,
     exit_m: float = EXIT_M,
+    max_route_m: float = MAX_ROUTE_M,
 ) -> tuple[list[str], float, float] | None:
     """Ego route around `core`: (route, depart_pos_m, poi_offset_m), or None if too short.
 
@@ -292,7 +293,7 @@ def _ego(
     total = total_length(net, route)
     if not route_signals_ok(net, route):
         return None
-    if poi - depart < 200.0 or total - poi < min(exit_m, 60.0) or total - depart > MAX_ROUTE_M:
+    if poi - depart < 200.0 or total - poi < min(exit_m, 60.0) or total - depart > max_route_m:
         return None
     return route, round(depart, 1), poi
 
@@ -865,11 +866,11 @@ def build_vehicles(
                     "id": f"{st.role}{si}_{k}",
                     "type": vtype,
                     "depart": f"{t_dep:.1f}",
-                    # lane-change streams keep their lane (the ego's / the one next to it); the others
-                    # start on the rightmost lane that leads on along their route
+                    # lane-change streams keep their lane (the ego's / the one next to it / the one
+                    # it must change into); the others start on the rightmost lane that leads on
                     "departLane": str(
                         st.lane
-                        if st.role in ("slow_leader", "adjacent") and route[0] == st.route[0]
+                        if st.role in ("slow_leader", "adjacent", "target_lane") and route[0] == st.route[0]
                         else _first_lane(net, route)
                     ),
                     "departPos": f"{pos:.1f}",

@@ -1,8 +1,9 @@
 """Calibration of the generated suite: every base scenario driven by SUMO's own driver.
 
-`python -m runner.batch.calibrate [--out DIR] [--workers N]` is sumo_scenarios.build_suite's
-command line with the calibration that needs the closed loop (this module imports the runner;
-sumo_scenarios does not). See sumo_scenarios/build_suite.py for what is generated.
+`python -m runner.batch.calibrate [--suite default|generalization] [--out DIR] [--workers N]` is
+sumo_scenarios.build_suite's command line with the calibration that needs the closed loop (this
+module imports the runner; sumo_scenarios does not). See sumo_scenarios/build_suite.py for what
+is generated.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from sumo_scenarios.build_suite import (
     SCENARIOS_DIR,
     SUITE_RUNS,
     Base,
+    SuitePlan,
 )
 from sumo_scenarios.build_suite import main as build_main
 
@@ -33,17 +35,17 @@ class Drive:
     reason: str
 
 
-def _drive_base(args: tuple[str, str]) -> tuple[str, list[Drive]]:
+def _drive_base(args: tuple[str, str, tuple[int, ...]]) -> tuple[str, list[Drive]]:
     """Worker: all calibration runs of one base (one libsumo simulation at a time per process)."""
     import tempfile
 
     from runner.sim.loop import run_scenario
     from sumo_scenarios.manifest import load_manifest
 
-    name, manifest = args
+    name, manifest, seeds = args
     sc = load_manifest(manifest)
     drives = []
-    for seed in CALIBRATION_SEEDS:
+    for seed in seeds:
         for scale in SCALES:
             with tempfile.TemporaryDirectory() as tmp:
                 o = run_scenario(sc, "sumo", seed, Path(tmp), traffic_scale=scale)
@@ -52,15 +54,17 @@ def _drive_base(args: tuple[str, str]) -> tuple[str, list[Drive]]:
     return name, drives
 
 
-def drive_all(bases: list[Base], root: Path, workers: int = 2) -> dict[str, list[Drive]]:
-    """Every base at every CALIBRATION_SEEDS x SCALES with runner.sim.loop's variant `sumo`, with the
+def drive_all(
+    bases: list[Base], root: Path, workers: int = 2, seeds: tuple[int, ...] = CALIBRATION_SEEDS
+) -> dict[str, list[Drive]]:
+    """Every base at every seeds x SCALES with runner.sim.loop's variant `sumo`, with the
     manifest's duration_s (DURATION_S), in `workers` processes. ok = goal reached and no
     collision (SUMO's or the runner's box check). The runner (libsumo) is imported in the
     workers only: the rest of this module needs only sumolib."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    jobs = [(b.name, str(root / SCENARIOS_DIR / b.name / "scenario.toml")) for b in bases]
+    jobs = [(b.name, str(root / SCENARIOS_DIR / b.name / "scenario.toml"), seeds) for b in bases]
     ctx = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
         return dict(pool.map(_drive_base, jobs))
@@ -100,14 +104,19 @@ def choose_seeds(bases: list[Base], drives: dict[str, list[Drive]]) -> dict[str,
     return best[1]
 
 
-def calibrate(bases: list[Base], root: Path, log: list[str], workers: int = 2) -> list[Base]:
-    """Drive all calibration runs, choose the seeds, drop bases that failed at any of those seeds."""
-    drives = drive_all(bases, root, workers)
-    ks = choose_seeds(bases, drives)
+def calibrate(plan: SuitePlan, bases: list[Base], root: Path, log: list[str], workers: int = 2) -> list[Base]:
+    """Drive all calibration runs, choose the seeds (the plan's, else `choose_seeds`), drop bases
+    that failed at any of those seeds."""
+    seeds = plan.seeds if plan.seeds is not None else CALIBRATION_SEEDS
+    drives = drive_all(bases, root, workers, seeds)
+    if plan.seeds is None:
+        ks = choose_seeds(bases, drives)
+        chosen = {c: CALIBRATION_SEEDS[:k] for c, k in ks.items()}
+    else:
+        chosen = {b.loc.category: plan.seeds for b in bases}
     kept: list[Base] = []
     for b in bases:
-        k = ks[b.loc.category]
-        mine = [d for d in drives[b.name] if d.seed in CALIBRATION_SEEDS[:k]]
+        mine = [d for d in drives[b.name] if d.seed in chosen[b.loc.category]]
         bad = [d for d in mine if not d.ok]
         if bad:
             d = bad[0]
@@ -118,9 +127,8 @@ def calibrate(bases: list[Base], root: Path, log: list[str], workers: int = 2) -
             f"{b.name}: SUMO's driver reaches the goal in all {len(mine)} runs "
             f"(slowest {worst:.1f} s of {b.duration_s:.0f} s)"
         )
-        kept.append(dataclasses.replace(b, seeds=CALIBRATION_SEEDS[:k]))
+        kept.append(dataclasses.replace(b, seeds=chosen[b.loc.category]))
     return kept
-
 
 
 def main(argv: list[str] | None = None) -> int:
