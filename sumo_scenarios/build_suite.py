@@ -165,7 +165,9 @@ KINDS: dict[str, Finder] = {
     "on_ramp": locate.find_on_ramps,
     "roundabout": locate.find_roundabouts,
     "intersection": _intersections,
-    "lane_change": lambda net, n: [_trim_lane_change(net, loc) for loc in locate.find_multilane_segments(net, n)],
+    "lane_change": lambda net, n: [
+        _trim_lane_change(net, loc) for loc in locate.find_multilane_segments(net, n)
+    ],
     # one exit per entry: every entry is its own place
     "roundabout_entry": lambda net, n: locate.find_roundabouts(net, n, exits_per_entry=1),
     "lane_end": locate_kinds.find_lane_ends,
@@ -221,7 +223,12 @@ DEFAULT = SuitePlan(
         ("bs3d", "lane_change"): 2,
         ("ingolstadt", "lane_change"): 4,
     },
-    short={"on_ramp": "onramp", "roundabout": "roundabout", "intersection": "junction", "lane_change": "lanechange"},
+    short={
+        "on_ramp": "onramp",
+        "roundabout": "roundabout",
+        "intersection": "junction",
+        "lane_change": "lanechange",
+    },
     exclude={
         "bs3d_junction_1": "SUMO's junction model lets crossing vehicles hit the ego while it waits inside junction 269964106",
     },
@@ -232,8 +239,8 @@ GENERALIZATION = SuitePlan(
     description="The kinds the planner failed at in the default suite, on other networks or at other "
     "places: single- and two-lane roundabout entries (hand-built), lanes that end within 50 m "
     "(hand-built lane drops; Helsinki, DRT, Braunschweig), unprotected left turns and "
-    "right-before-left junctions (Kotka, DRT, Helsinki, A10KW, Braunschweig), motorway merges from an acceleration "
-    "lane (Kotka, SUMO's ramp game, hand-built)",
+    "right-before-left junctions (Kotka, DRT, Helsinki, A10KW, Braunschweig), motorway merges from an "
+    "acceleration lane (Kotka, SUMO's ramp game, hand-built)",
     networks={
         "rb1lane": "networks/rb1lane/rb1lane.net.xml.gz",
         "rb2lane": "networks/rb2lane/rb2lane.net.xml.gz",
@@ -249,14 +256,14 @@ GENERALIZATION = SuitePlan(
     plan={
         ("rb1lane", "roundabout_entry"): 4,
         ("rb2lane", "roundabout_entry"): 4,
-        ("lanedrop", "lane_end"): 2,
+        ("lanedrop", "lane_end"): 3,
         ("helsinki", "lane_end"): 2,
         ("drt", "lane_end"): 2,
         ("bs3d", "lane_end"): 1,
         ("kotka", "unprotected_left"): 3,
         ("drt", "unprotected_left"): 1,
-        ("helsinki", "right_before_left"): 2,
-        ("a10kw", "right_before_left"): 1,
+        ("helsinki", "right_before_left"): 5,
+        ("a10kw", "right_before_left"): 2,
         ("bs3d", "right_before_left"): 1,
         ("kotka", "merge"): 3,
         ("accmerge", "merge"): 2,
@@ -278,7 +285,8 @@ PLANS = {p.name: p for p in (DEFAULT, GENERALIZATION)}
 def poi_edge(net: sumolib.net.Net, loc: Location) -> str:
     """The route edge the point of interest lies on (the later one where it is an edge's start)."""
     offs = locate.offsets(net, loc.ego_route)
-    return next(e for e, o in reversed(list(zip(loc.ego_route, offs, strict=True))) if o <= loc.poi_offset_m + 1e-6)
+    pairs = list(zip(loc.ego_route, offs, strict=True))
+    return next(e for e, o in reversed(pairs) if o <= loc.poi_offset_m + 1e-6)
 
 
 def places(net_name: str, net: sumolib.net.Net, loc: Location) -> set[str]:
@@ -341,7 +349,8 @@ def suite_names(path: Path) -> list[str]:
     """The scenario folder names a generated suite file lists (none if it does not exist)."""
     if not path.is_file():
         return []
-    return re.findall(rf'^path = "\.\./{SCENARIOS_DIR}/([^"]+)"$', path.read_text(encoding="utf-8"), flags=re.M)
+    text = path.read_text(encoding="utf-8")
+    return re.findall(rf'^path = "\.\./{SCENARIOS_DIR}/([^"]+)"$', text, flags=re.M)
 
 
 def _toml_str(s: str) -> str:

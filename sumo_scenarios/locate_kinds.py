@@ -46,14 +46,16 @@ def _lane_map(a: sumolib.net.edge.Edge, b: sumolib.net.edge.Edge) -> dict[int, s
 
 
 def _platoon_source(
-    b: sumolib.net.edge.Edge, target: set[int], prefer: sumolib.net.edge.Edge
+    b: sumolib.net.edge.Edge, target: set[int], near: int, prefer: sumolib.net.edge.Edge
 ) -> tuple[sumolib.net.edge.Edge, int] | None:
-    """A predecessor of b (prefer first) and its lane that feeds one of b's `target` lanes."""
+    """A predecessor of b (prefer first) and its lane that feeds the lane of b's `target` lanes
+    nearest lane `near` (the lane the ego must change into)."""
     preds = [prefer] + [p for p in locate._preds(b) if p is not prefer]
-    for p in preds:
-        lanes = sorted(la for la, to in _lane_map(p, b).items() if to & target)
-        if lanes:
-            return p, lanes[0]
+    for t in sorted(target, key=lambda t: (abs(t - near), t)):
+        for p in preds:
+            lanes = sorted(la for la, to in _lane_map(p, b).items() if t in to)
+            if lanes:
+                return p, lanes[0]
     return None
 
 
@@ -104,7 +106,7 @@ def _lane_end_location(net, network, a, b, c, ego_lane, ok, strict):  # type: ig
         lane = locate._first_lane(net, route)
     else:
         return None
-    src = _platoon_source(b, ok, a)
+    src = _platoon_source(b, ok, min(_lane_map(a, b)[ego_lane]), a)
     if src is None:
         return None
     p, p_lane = src
@@ -115,12 +117,12 @@ def _lane_end_location(net, network, a, b, c, ego_lane, ok, strict):  # type: ig
     turn = {"s": "straight on", "r": "right", "l": "left", "R": "right", "L": "left"}.get(
         locate._conns(b, c)[0].getDirection(), "on"
     )
+    entered = min(_lane_map(a, b)[ego_lane]) if route[0] == a.getID() else "of the approach"
     return Location(
         "lane_change",
         network,
-        f"lane end on {b.getID()} ({len(locate.car_lanes(b))} lanes, {b.getLength():.0f} m) after {a.getID()}: "
-        f"entered on lane {sorted(_lane_map(a, b)[ego_lane])[0] if route[0] == a.getID() else 'of the approach'}, "
-        f"only lane(s) {sorted(ok)} lead {turn} to {c.getID()}",
+        f"lane end on {b.getID()} ({len(locate.car_lanes(b))} lanes, {b.getLength():.0f} m) "
+        f"after {a.getID()}: entered on lane {entered}, only lane(s) {sorted(ok)} lead {turn} to {c.getID()}",
         tuple(route),
         depart,
         lane,
@@ -156,7 +158,10 @@ def _accel_location(net, network, e, ramp, main, nxt):  # type: ignore[no-untype
     r, r_map = ramp
     m, m_map = main
     ego = locate._ego(
-        net, [r.getID(), e.getID(), nxt.getID()], 0, exit_m=e.getLength() + ACCEL_EXIT_M,
+        net,
+        [r.getID(), e.getID(), nxt.getID()],
+        0,
+        exit_m=e.getLength() + ACCEL_EXIT_M,
         max_route_m=ACCEL_MAX_ROUTE_M,
     )
     if ego is None:
@@ -166,7 +171,9 @@ def _accel_location(net, network, e, ramp, main, nxt):  # type: ignore[no-untype
     beside = min(set().union(*m_map.values()))  # the main-road lane the ego merges into
     m_lane = min(la for la, to in m_map.items() if beside in to)
     foe, off = locate._foe_route(net, [m.getID(), e.getID(), nxt.getID()], m.getID())
-    platoon = Stream("main_road", tuple(foe), off, m_lane, PLATOON_SPEED * m.getSpeed(), count=4, headway_s=2.2)
+    platoon = Stream(
+        "main_road", tuple(foe), off, m_lane, PLATOON_SPEED * m.getSpeed(), count=4, headway_s=2.2
+    )
     motorway = "motorway" in e.getType() or "motorway" in r.getType()
     return Location(
         "on_ramp",
@@ -222,7 +229,10 @@ def _left_location(net, network, node, c, conns):  # type: ignore[no-untyped-def
     oncoming = [
         f
         for f in conns
-        if f.getDirection() == "s" and f.getFrom() is not c.getFrom() and node.forbids(f, c) and _opposite(f, c)
+        if f.getDirection() == "s"
+        and f.getFrom() is not c.getFrom()
+        and node.forbids(f, c)
+        and _opposite(f, c)
     ]
     if not (yields and major and oncoming):
         return None
@@ -233,8 +243,13 @@ def _left_location(net, network, node, c, conns):  # type: ignore[no-untyped-def
     f = sorted(oncoming, key=lambda f: (f.getFrom().getID(), f.getFromLane().getIndex()))[0]
     foe, off = locate._foe_route(net, [f.getFrom().getID(), f.getTo().getID()], f.getFrom().getID())
     platoon = Stream(
-        "oncoming", tuple(foe), off, f.getFromLane().getIndex(), PLATOON_SPEED * f.getFrom().getSpeed(),
-        count=4, headway_s=3.0,
+        "oncoming",
+        tuple(foe),
+        off,
+        f.getFromLane().getIndex(),
+        PLATOON_SPEED * f.getFrom().getSpeed(),
+        count=4,
+        headway_s=3.0,
     )
     return Location(
         "intersection",

@@ -68,3 +68,21 @@ def write_scenario(tmp_path: Path) -> Callable[..., Path]:
         return d
 
     return write
+
+
+def assert_sumo_driver_reaches_goal(manifest: Path) -> None:
+    """SUMO's own driver (runner.sim.loop variant `sumo`) drives the scenario at its manifest seed
+    to the goal before duration_s, with no collision by SUMO or by the box check."""
+    import tempfile
+
+    from runner.sim.loop import run_scenario
+    from sumo_scenarios.manifest import load_manifest
+
+    sc = load_manifest(manifest)
+    with tempfile.TemporaryDirectory() as tmp:
+        out = run_scenario(sc, "sumo", sc.seed, Path(tmp))
+    assert out.status == "ok", out.reason
+    assert out.goal_reached, (out.reason, out.sim_time_s, out.progress_m, out.route_length_m)
+    assert out.collision_events == []
+    assert int(out.steps["collisions"].sum()) == 0 and int(out.steps["collisions_geometric"].sum()) == 0
+    assert out.sim_time_s < sc.duration_s

@@ -14,6 +14,7 @@ from sumo_scenarios.locate import first_signal_m
 from sumo_scenarios.manifest import load_manifest, validate_manifest
 from sumo_scenarios.network import load_network, route_length_m
 from sumo_scenarios.suite import default_suite_path, load_suite
+from tests.sumo_scenarios.conftest import assert_sumo_driver_reaches_goal
 
 pytestmark = pytest.mark.sumo
 
@@ -70,7 +71,8 @@ def test_networks_are_documented_and_small() -> None:
     assert len(folders) >= 5
     for f in folders:
         source = (f / "SOURCE.md").read_text(encoding="utf-8")
-        assert "OpenStreetMap" in source and "```sh" in source, f
+        # provenance: map data, or plain XML drawn by hand; and the command that built the net
+        assert ("OpenStreetMap" in source or "hand-built" in source) and "```sh" in source, f
         assert list(f.glob("*.net.xml.gz")), f
     total = sum(p.stat().st_size for p in PKG.rglob("*") if p.is_file() and "__pycache__" not in p.parts)
     assert total < 30e6
@@ -78,16 +80,7 @@ def test_networks_are_documented_and_small() -> None:
 
 @pytest.mark.parametrize("manifest", BASES, ids=[p.parent.name for p in BASES])
 def test_sumo_driver_reaches_the_goal_without_collision(manifest: Path) -> None:
-    from runner.sim.loop import run_scenario
-
-    sc = load_manifest(manifest)
-    with tempfile.TemporaryDirectory() as tmp:
-        out = run_scenario(sc, "sumo", sc.seed, Path(tmp))
-    assert out.status == "ok", out.reason
-    assert out.goal_reached, (out.reason, out.sim_time_s, out.progress_m, out.route_length_m)
-    assert out.collision_events == []
-    assert int(out.steps["collisions"].sum()) == 0 and int(out.steps["collisions_geometric"].sum()) == 0
-    assert out.sim_time_s < sc.duration_s
+    assert_sumo_driver_reaches_goal(manifest)
 
 
 def test_netedit_example_is_drivable() -> None:
