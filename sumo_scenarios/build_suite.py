@@ -473,7 +473,7 @@ def main(argv: list[str] | None = None, calibrate: Calibrate | None = None) -> i
     planned = {b.name for b in bases}
     root = Path(args.out)
     suite_file = root / "suites" / f"{plan.name}.toml"
-    if not args.dry_run and not args.no_calibrate:
+    if calibrate is not None and not args.dry_run and not args.no_calibrate:
         for b in bases:
             write_base(b, root)
         log: list[str] = []
