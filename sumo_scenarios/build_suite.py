@@ -236,11 +236,11 @@ DEFAULT = SuitePlan(
 
 GENERALIZATION = SuitePlan(
     name="generalization",
-    description="The kinds the planner failed at in the default suite, on other networks or at other "
-    "places: single- and two-lane roundabout entries (hand-built), lanes that end within 50 m "
-    "(hand-built lane drops; Helsinki, DRT, Braunschweig), unprotected left turns and "
-    "right-before-left junctions (Kotka, DRT, Helsinki, A10KW, Braunschweig), motorway merges from an "
-    "acceleration lane (Kotka, SUMO's ramp game, hand-built)",
+    description="The kinds the planner failed at in the default suite: single- and two-lane roundabout "
+    "entries, lanes that end within 50 m, unprotected left turns and right-before-left junctions, "
+    "motorway merges from an acceleration lane; candidates on hand-built networks, Kotka (OSM) and "
+    "SUMO's ramp game, and at places the default suite does not use on Helsinki, DRT, Braunschweig "
+    "and A10KW",
     networks={
         "rb1lane": "networks/rb1lane/rb1lane.net.xml.gz",
         "rb2lane": "networks/rb2lane/rb2lane.net.xml.gz",
