@@ -576,14 +576,20 @@ class RouteLanes:
         self._steps[key] = res
         return res
 
-    def path_lane(self, lane_id: str, k: int, s_lane_m: float, need_m: float) -> str:
+    def path_lane(self, lane_id: str, k: int, s_lane_m: float, need_m: float, previous: str | None = None) -> str:
         """The lane of route edge k the ego's path follows, for an ego at s_lane_m on `lane_id`
-        whose path reaches need_m ahead (class docstring)."""
+        whose path reaches need_m ahead (class docstring). `previous`: the path lane of the
+        previous cycle on this edge; while it leads on farther than the ego's lane it is kept,
+        so that the path does not switch back under a lane change that is under way."""
         want = min(need_m, FREE_CAP_M)
         rem = self.free_m(lane_id, k) - s_lane_m
-        if rem >= want or rem < MIN_CHANGE_WINDOW_M:
-            # it leads on far enough, or it ends too soon for a lane change: the path stays on
-            # it and jumps to the connection that leads on (`LaneGraph.chain`), as the ego must
+        if rem >= want:
+            return lane_id
+        if previous is not None and previous != lane_id and self.free_m(previous, k) - s_lane_m > rem:
+            return previous
+        if rem < MIN_CHANGE_WINDOW_M:
+            # it ends too soon for a lane change: the path stays on it and jumps to the
+            # connection that leads on (`LaneGraph.chain`), as the ego must
             return lane_id
         g = self.graph
         me = g.lane(lane_id).getIndex()

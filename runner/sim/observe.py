@@ -171,6 +171,7 @@ class Observer:
         self._k = 0  # ego's route index (monotonic)
         self._ego_chains: dict[tuple[str, int, bool], Chain] = {}  # see _ego_chain
         self.lanes = RouteLanes(self.graph, self.route)
+        self._path_lane: tuple[int, str] | None = None  # (route index, lane) of the last path start
         self._candidates: list[tuple[int, str]] | None = None
         g = self.graph
         self._edge_len = [float(g.net.getEdge(e).getLength()) for e in self.route]
@@ -285,7 +286,9 @@ class Observer:
         ahead = max(v, self.desired_speed_mps) * p.path_horizon_s + p.path_margin_m
         path_lane = lane_id
         if not lane_id.startswith(":"):  # no lane changes inside junctions
-            path_lane = self.lanes.path_lane(lane_id, k, s_lane, ahead)
+            prev = self._path_lane[1] if self._path_lane is not None and self._path_lane[0] == k else None
+            path_lane = self.lanes.path_lane(lane_id, k, s_lane, ahead, prev)
+            self._path_lane = (k, path_lane)
             if path_lane != lane_id:
                 s_lane = g.project_on_lane(path_lane, ev.x_m, ev.y_m)
         ch = self._ego_chain(path_lane, k, s_lane + ahead, s_lane)

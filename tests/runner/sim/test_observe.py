@@ -126,6 +126,11 @@ def test_route_lanes_free_distance_on_the_cross(cross_net: Path) -> None:
     assert lanes.path_lane("WC_0", 0, 10.0, 170.0) == "WC_0"
     assert lanes.path_lane("WC_0", 0, 150.0, 170.0) == "WC_1"
     assert lanes.path_lane("WC_1", 0, 150.0, 170.0) == "WC_1"
+    # too close to where WC_0 must be left for a lane change: the path stays and jumps at its
+    # end, unless the path already followed WC_1 (a change under way is not taken back)
+    late = lanes.free_m("WC_0", 0) - 5.0
+    assert lanes.path_lane("WC_0", 0, late, 170.0) == "WC_0"
+    assert lanes.path_lane("WC_0", 0, late, 170.0, previous="WC_1") == "WC_1"
     assert wc0.getIndex() == 0 and wc1.getIndex() == 1
 
 
