@@ -19,6 +19,7 @@ from __future__ import annotations
 import gzip
 import io
 import json
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -150,6 +151,7 @@ def observation_to_dict(obs: Observation) -> dict[str, Any]:
         "stop_lines": [_stop_line_to_dict(s) for s in obs.stop_lines],
         "junctions": [_junction_to_dict(j) for j in obs.junctions],
         "previous": None if obs.previous is None else _trajectory_to_dict(obs.previous),
+        "no_lane_change": [[float(a), float(b)] for a, b in obs.no_lane_change],
     }
 
 
@@ -338,7 +340,19 @@ class _Reader:
                 for i, j in enumerate(self.seq(d, "junctions", key, []))
             ),
             previous=None if prev is None else self.trajectory(prev, f"{key}.previous"),
+            no_lane_change=tuple(
+                self.interval(iv, f"{key}.no_lane_change[{i}]")
+                for i, iv in enumerate(self.seq(d, "no_lane_change", key, []))
+            ),
         )
+
+    def interval(self, v: Any, key: str) -> tuple[float, float]:
+        def number(x: Any) -> bool:
+            return not isinstance(x, bool) and isinstance(x, (int, float)) and math.isfinite(x)
+
+        if not isinstance(v, list) or len(v) != 2 or not all(number(x) for x in v) or v[0] > v[1]:
+            raise self.fail(key, f"expected [start, end] with start <= end (finite numbers), got {v!r}")
+        return float(v[0]), float(v[1])
 
     def problem(self, v: Any, key: str) -> Problem:
         d = self.obj(v, key)

@@ -133,6 +133,9 @@ class Observation:
     # this observation: t = 0 is now, its start lies in the past. The planner prices a change of
     # its first step against it (costs.consistency_cost).
     previous: Trajectory | None = None
+    # s intervals (start, end) of the path inside junctions (the internal lanes of every
+    # connection, conflicts or not): no lane change may be started there
+    no_lane_change: tuple[tuple[float, float], ...] = ()
 
 
 @dataclass(frozen=True, eq=False)

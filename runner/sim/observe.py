@@ -123,6 +123,25 @@ class ObserverParams:
 
 
 
+def _internal_intervals(
+    ch: Chain, starts: list[float], ends: list[float], length: float
+) -> tuple[tuple[float, float], ...]:
+    """The path's s intervals on junction-internal lanes (consecutive ones merged), within
+    [0, length]."""
+    out: list[tuple[float, float]] = []
+    for i, lane in enumerate(ch.lanes):
+        if not lane.startswith(":"):
+            continue
+        a, b = max(0.0, starts[i]), min(length, ends[i])
+        if b <= a:
+            continue
+        if out and a <= out[-1][1] + 1e-6:
+            out[-1] = (out[-1][0], b)
+        else:
+            out.append((a, b))
+    return tuple(out)
+
+
 def _remap_s(s_old: np.ndarray, s_new: np.ndarray):
     """Path s before -> after dropping vertices: linear between the kept vertices, shifted by
     the change of length beyond the end, unchanged before the start. The returned function maps
@@ -319,6 +338,7 @@ class Observer:
         stop_lines, junctions, ego_junctions = self._right_of_way(
             sim, ch, starts, ends, s_ego - origin, lane_id, length
         )
+        inside = _internal_intervals(ch, starts, ends, length)
         keep = drop_short_segments(px, py, MIN_SEGMENT_M)
         if len(keep) < len(px):  # every path s above was measured along the full path
             s_full = cum_length(px, py)
@@ -328,11 +348,13 @@ class Observer:
             # junction entries and exits, the goal
             s_in = [s for b in lanes for s in (b.s_start_m, b.s_end_m)] + [sl.s_m for sl in stop_lines]
             s_in += [s for j in junctions for s in (j.s_entry_m, j.s_exit_m)]
+            s_in += [s for iv in inside for s in iv]
             s_in += [] if goal is None else [goal]
             s_out = iter(f(s_in))
             lanes = tuple(_replace(b, s_start_m=next(s_out), s_end_m=next(s_out)) for b in lanes)
             stop_lines = tuple(_replace(sl, s_m=next(s_out)) for sl in stop_lines)
             junctions = tuple(_replace(j, s_entry_m=next(s_out), s_exit_m=next(s_out)) for j in junctions)
+            inside = tuple((next(s_out), next(s_out)) for _ in inside)
             goal = None if goal is None else next(s_out)
         agents = self._agents(sim, ev, ego_junctions)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
@@ -349,6 +371,7 @@ class Observer:
             stop_lines=stop_lines,
             junctions=junctions,
             previous=previous,
+            no_lane_change=inside,
         )
 
     def _ego_chain(self, lane_id: str, k: int, need_m: float, lane_s_m: float) -> Chain:

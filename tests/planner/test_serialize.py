@@ -132,6 +132,15 @@ def test_observation_round_trip_via_json_is_exact() -> None:
     assert back.lanes[0].continues_route is False
     assert back.stop_lines[1].kind == "stop_sign" and back.stop_lines[0].must_stop
     assert back.previous is not None and back.previous.lane_offset.dtype.kind == "i"
+    zones = dataclasses.replace(obs, no_lane_change=((12.5, 30.25), (80.0, 95.5)))
+    assert_same(zones, observation_from_dict(json.loads(json.dumps(observation_to_dict(zones)))))
+
+
+def test_a_bad_no_lane_change_interval_names_its_key() -> None:
+    d = observation_to_dict(rich_observation(with_previous=False))
+    d["no_lane_change"] = [[30.0, 12.0]]
+    with pytest.raises(InputError, match=r"no_lane_change\[0\].*start <= end"):
+        observation_from_dict(d)
 
 
 def test_optional_fields_round_trip() -> None:

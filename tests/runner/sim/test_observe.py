@@ -157,6 +157,10 @@ def test_lane_that_must_be_left_is_a_side_band_of_the_path_along_the_lane_that_l
         _, _, dist = project(lx, ly, lcum, float(np.interp(s, cum, x)), float(np.interp(s, cum, y)))
         assert dist < 0.05, s
     assert obs.reference_path.y[-1] > 260.0  # the path leads to the goal edge CN
+    # the junction's internal lanes are where no lane change may start
+    (zone,) = obs.no_lane_change
+    assert zone == pytest.approx((obs.junctions[0].s_entry_m, obs.junctions[0].s_exit_m), abs=0.05)
+    assert zone[0] == pytest.approx(own[0].s_end_m + JUMP_LEAVE_M, abs=0.5)  # where WC_1 ends
 
 
 def test_a_jump_ahead_keeps_band_zero_along_the_path(a10_net: Path) -> None:
