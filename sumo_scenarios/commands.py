@@ -11,6 +11,7 @@ import argparse
 from collections.abc import Iterable
 from pathlib import Path
 
+from sumo_scenarios.files import regular_file_problem, resolve
 from sumo_scenarios.manifest import MANIFEST_NAME, Problem, load_manifest, read_toml, validate_manifest
 from sumo_scenarios.network import load_network, route_length_m
 from sumo_scenarios.suite import RunSpec, Suite, check_suite, load_suite
@@ -39,13 +40,15 @@ def _targets(paths: Iterable[str]) -> tuple[list[Path], list[Path], list[Problem
                     continue
             manifests.append(p)
         else:
-            problems.append(Problem(str(p), "", "not found; expected a scenario.toml, a scenario folder, "
+            why = regular_file_problem(p)
+            why = "not found" if why == "file not found" else why
+            problems.append(Problem(str(p), "", f"{why}; expected a scenario.toml, a scenario folder, "
                                     "a suite file or a folder of scenarios"))
     return manifests, suites, problems
 
 
 def _same_key(p: Problem) -> tuple[Path, str, str]:
-    return Path(p.file).resolve(), p.key, p.message
+    return resolve(p.file)[0], p.key, p.message
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
@@ -53,7 +56,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     checked: set[Path] = set()
     invalid: set[Path] = set()
     for f in manifests:
-        key = f.resolve()
+        key = resolve(f)[0]
         if key in checked:
             continue
         checked.add(key)
@@ -67,10 +70,10 @@ def cmd_validate(args: argparse.Namespace) -> int:
         if report.problems:
             bad_suites += 1
         for m in report.manifests:
-            checked.add(m.resolve())
+            checked.add(resolve(m)[0])
         for p in report.problems:
             if p.file != str(f):
-                invalid.add(Path(p.file).resolve())
+                invalid.add(resolve(p.file)[0])
             if _same_key(p) not in {_same_key(q) for q in problems}:
                 problems.append(p)  # a manifest named directly and by a suite is reported once
     for p in problems:

@@ -10,37 +10,40 @@ category = "on_ramp"          # required: lane_change | on_ramp | roundabout | i
 location = "A10KW on-ramp"    # optional free text shown by `gbmp scenarios list` (default "")
 network = "osm.net.xml"       # required: SUMO .net.xml or .net.xml.gz, relative to this file
 routes = "traffic.rou.xml"    # optional: SUMO routes/flows for background traffic
-duration_s = 40.0             # required, > 0
+duration_s = 40.0             # required, 0 < duration <= 3600
 seed = 1                      # required, integer 0 .. 2**31-1
 
 [ego]                         # required; all keys required
 route = ["edgeA", "edgeB"]    # SUMO normal edge ids in driving order, connected for passenger cars
 depart_lane = 0               # lane index on route[0] (0 = rightmost); must allow passenger cars
 depart_pos_m = 10.0           # 0 <= pos <= length of route[0]
-depart_speed_mps = 15.0       # >= 0
-desired_speed_mps = 25.0      # > 0
+depart_speed_mps = 15.0       # 0 .. 55.56, and at most 2 x the depart lane's speed limit
+desired_speed_mps = 25.0      # > 0, <= 55.56, and at most 2 x the route's highest speed limit
 
 [traffic]                     # optional: generated background traffic
-vehicles_per_hour = 1200      # required in [traffic], >= 0
-random_accel_mps2 = 1.0       # optional, >= 0, default 1.0
+vehicles_per_hour = 1200      # 0 .. 10000; required without `routes`, default 0 with it
+random_accel_mps2 = 1.0       # optional, 0 .. 9.81, default 1.0
 ```
 
-Paths are relative to the manifest's folder (`..` is allowed). An integer is accepted wherever a
-float is expected; a boolean is never a number. Any other key is an error.
+Paths are relative to the manifest's folder (`..` is allowed) and must name regular files. An
+integer is accepted wherever a float is expected; a boolean is never a number. Any other key is an
+error. Every number has an upper bound that says what makes a larger value meaningless (55.56 m/s
+is the top speed of SUMO's passenger car, which the ego is; 2 x the limit is SUMO's largest speed
+factor). A routes file is checked for what SUMO would refuse (sumo_scenarios.routes).
 
 The paper's background rule (every other vehicle draws a uniform acceleration in [-x, x] each
 step) applies to every run, including traffic from `routes` only: `Scenario.random_accel_mps2` is
-`[traffic].random_accel_mps2` when the table is present and 1.0 otherwise.
+`[traffic].random_accel_mps2` when the table is present and 1.0 otherwise. A scenario whose
+routes file brings all its traffic (from netedit, say) can write `[traffic]` with only
+`random_accel_mps2`.
 
 `validate_manifest` collects every problem; `load_manifest` raises the first as `InputError`.
 """
 
 from __future__ import annotations
 
-import gzip
 import math
 import re
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -51,7 +54,9 @@ except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib  # type: ignore[no-redef]
 
 from sumo_scenarios.errors import InputError
+from sumo_scenarios.files import regular_file_problem, resolve
 from sumo_scenarios.network import PASSENGER, indexed_route_problems, load_network
+from sumo_scenarios.routes import DEFAULT_MAX_SPEED_MPS, check_routes
 
 FORMAT = 1
 MANIFEST_NAME = "scenario.toml"
@@ -64,7 +69,48 @@ _TOP_KEYS = ("format", "name", "category", "location", "network", "routes", "dur
 _EGO_KEYS = ("route", "depart_lane", "depart_pos_m", "depart_speed_mps", "desired_speed_mps")
 _TRAFFIC_KEYS = ("vehicles_per_hour", "random_accel_mps2")
 _MAX_SEED = 2**31 - 1
-_MAX_ROUTE_FILE_PROBLEMS = 5
+# Upper bounds of the manifest's numbers: each names what makes a larger value meaningless.
+MAX_DURATION_S = 3600.0
+MAX_VEHICLES_PER_HOUR = 10_000.0
+MAX_RANDOM_ACCEL_MPS2 = 9.81
+EGO_MAX_SPEED_MPS = DEFAULT_MAX_SPEED_MPS
+# SUMO draws speed factors from normc(1, 0.1, 0.2, 2): no driver goes faster than twice the limit
+MAX_SPEED_FACTOR = 2.0
+
+
+def fmt_bound(x: float) -> str:
+    return f"{x:.2f}".rstrip("0").rstrip(".")
+
+
+@dataclass(frozen=True)
+class Bound:
+    """lo..hi for a number (lo excluded if lo_open), in `unit`; `why` says where hi comes from."""
+
+    what: str
+    lo: float
+    hi: float
+    unit: str
+    why: str
+    lo_open: bool = False
+
+    def holds(self, v: float) -> bool:
+        return (v > self.lo if self.lo_open else v >= self.lo) and v <= self.hi
+
+    def expected(self) -> str:
+        u = f" {self.unit}" if self.unit else ""
+        op = ">" if self.lo_open else ">="
+        lo, hi = fmt_bound(self.lo), fmt_bound(self.hi)
+        return f"expected {self.what} {op} {lo}{u} and <= {hi}{u} ({self.why})"
+
+
+_TOP_SPEED = "the top speed of SUMO's passenger car, which the ego is"
+DURATION = Bound("a duration", 0.0, MAX_DURATION_S, "s", "the longest run a scenario may ask for", True)
+DEPART_SPEED = Bound("a speed", 0.0, EGO_MAX_SPEED_MPS, "m/s", _TOP_SPEED)
+DESIRED_SPEED = Bound("a speed", 0.0, EGO_MAX_SPEED_MPS, "m/s", _TOP_SPEED, True)
+VEHICLES_PER_HOUR = Bound("a rate", 0.0, MAX_VEHICLES_PER_HOUR, "vehicles/h",
+                          "about five motorway lanes at capacity")
+RANDOM_ACCEL = Bound("an acceleration bound", 0.0, MAX_RANDOM_ACCEL_MPS2, "m/s^2",
+                     "1 g: more than tyres transmit")
 
 
 @dataclass(frozen=True)
@@ -128,15 +174,17 @@ def manifest_file(path: str | Path) -> Path:
 
 
 def read_toml(file: Path) -> tuple[dict[str, Any] | None, Problem | None]:
-    """Parse a TOML file; a syntax error becomes a Problem keyed `line N`."""
+    """Parse a TOML file (a leading UTF-8 byte-order mark is skipped); a syntax error becomes a
+    Problem keyed `line N`."""
+    why = regular_file_problem(file)  # before opening: a FIFO would block, /dev/zero never end
+    if why is not None:
+        return None, Problem(str(file), "", why)
     try:
         data = file.read_bytes()
-    except FileNotFoundError:
-        return None, Problem(str(file), "", "file not found")
     except OSError as e:
         return None, Problem(str(file), "", f"cannot read file: {e.strerror or e}")
-    try:
-        return tomllib.loads(data.decode("utf-8")), None
+    try:  # utf-8-sig: editors on Windows save a byte-order mark that TOML does not allow
+        return tomllib.loads(data.decode("utf-8-sig")), None
     except UnicodeDecodeError:
         return None, Problem(str(file), "", "not UTF-8 text; expected a TOML file")
     except tomllib.TOMLDecodeError as e:
@@ -189,6 +237,15 @@ class _Reader:
             return None
         return float(v)
 
+    def bounded(self, table: dict[str, Any], key: str, prefix: str, bound: Bound,
+                required: bool = True) -> float | None:
+        """`number`, within `bound`; the message names the bound and why it is there."""
+        v = self.number(table, key, prefix, required)
+        if v is None or bound.holds(v):
+            return v
+        self.add(prefix + key, f"{bound.expected()}, got {v:g}")
+        return None
+
     def integer(self, table: dict[str, Any], key: str, prefix: str, required: bool = True) -> int | None:
         v = self.get(table, key, prefix, required, "an integer")
         if v is None:
@@ -223,7 +280,7 @@ def check_manifest(path: str | Path) -> tuple[Scenario | None, list[Problem]]:
     if data is None:
         return None, [err] if err else []
     r = _Reader(str(file), problems)
-    folder = file.resolve().parent
+    folder = resolve(file)[0].parent
     r.unknown_keys(data, _TOP_KEYS, "")
 
     fmt = r.integer(data, "format", "")
@@ -239,9 +296,7 @@ def check_manifest(path: str | Path) -> tuple[Scenario | None, list[Problem]]:
         r.add("category", f"unknown category {category!r}; expected one of: {', '.join(CATEGORIES)}")
     location = r.string(data, "location", "", required=False) or ""
 
-    duration_s = r.number(data, "duration_s", "")
-    if duration_s is not None and duration_s <= 0:
-        r.add("duration_s", f"expected a positive number of seconds, got {duration_s:g}")
+    duration_s = r.bounded(data, "duration_s", "", DURATION)
     seed = r.integer(data, "seed", "")
     if seed is not None and not 0 <= seed <= _MAX_SEED:
         r.add("seed", f"expected an integer in 0..{_MAX_SEED}, got {seed}")
@@ -252,7 +307,7 @@ def check_manifest(path: str | Path) -> tuple[Scenario | None, list[Problem]]:
     routes_path = _existing_file(r, folder, "routes", routes_value)
 
     ego = _read_ego(r, r.table(data, "ego", required=True))
-    traffic = _read_traffic(r, r.table(data, "traffic", required=False))
+    traffic = _read_traffic(r, r.table(data, "traffic", required=False), routes_value is not None)
 
     net = None
     if network_path is not None:
@@ -263,7 +318,8 @@ def check_manifest(path: str | Path) -> tuple[Scenario | None, list[Problem]]:
     if net is not None and ego is not None:
         _check_ego_on_net(r, net, net_value or "", ego)
     if routes_path is not None:
-        _check_routes_file(r, routes_path, routes_value or "", net, net_value or "")
+        check_routes(routes_path, routes_value or "", net, network_path if net is not None else None,
+                     net_value or "", lambda msg: r.add("routes", msg))
 
     if problems:
         return None, problems
@@ -272,7 +328,7 @@ def check_manifest(path: str | Path) -> tuple[Scenario | None, list[Problem]]:
     scenario = Scenario(
         name=name, category=category, network=network_path, routes=routes_path,
         duration_s=duration_s, seed=seed, ego=ego, traffic=traffic,
-        manifest_path=file.resolve(), folder=folder, location=location,
+        manifest_path=resolve(file)[0], folder=folder, location=location,
         random_accel_mps2=traffic.random_accel_mps2 if traffic else DEFAULT_RANDOM_ACCEL_MPS2,
     )
     return scenario, problems
@@ -284,12 +340,13 @@ def _existing_file(r: _Reader, folder: Path, key: str, value: str | None) -> Pat
     if not value.strip():
         r.add(key, "expected a file path relative to the manifest, got an empty string")
         return None
-    p = (folder / value).resolve()
-    if not p.exists():
+    p, _ = resolve(folder / value)
+    why = regular_file_problem(p)
+    if why == "file not found":
         r.add(key, f"file not found: {value} (looked for {p})")
         return None
-    if not p.is_file():
-        r.add(key, f"expected a file, found a folder: {value} ({p})")
+    if why is not None:
+        r.add(key, f"{why}: {value} ({p})")
         return None
     return p
 
@@ -319,28 +376,24 @@ def _read_ego(r: _Reader, t: dict[str, Any] | None) -> EgoSpec | None:
     pos = r.number(t, "depart_pos_m", "ego.")
     if pos is not None and pos < 0:
         r.add("ego.depart_pos_m", f"expected a position >= 0 m from the start of the edge, got {pos:g}")
-    v0 = r.number(t, "depart_speed_mps", "ego.")
-    if v0 is not None and v0 < 0:
-        r.add("ego.depart_speed_mps", f"expected a speed >= 0 m/s, got {v0:g}")
-    vd = r.number(t, "desired_speed_mps", "ego.")
-    if vd is not None and vd <= 0:
-        r.add("ego.desired_speed_mps", f"expected a speed > 0 m/s, got {vd:g}")
+    v0 = r.bounded(t, "depart_speed_mps", "ego.", DEPART_SPEED)
+    vd = r.bounded(t, "desired_speed_mps", "ego.", DESIRED_SPEED)
     if len(r.problems) > n_before or route is None or lane is None or pos is None or v0 is None or vd is None:
         return None
     return EgoSpec(route, lane, pos, v0, vd)
 
 
-def _read_traffic(r: _Reader, t: dict[str, Any] | None) -> TrafficSpec | None:
+def _read_traffic(r: _Reader, t: dict[str, Any] | None, has_routes: bool) -> TrafficSpec | None:
+    """[traffic]; without a routes file `vehicles_per_hour` is required (nothing else would drive),
+    with one it defaults to 0 (the routes file's vehicles, under the paper's random acceleration)."""
     if t is None:
         return None
     n_before = len(r.problems)
     r.unknown_keys(t, _TRAFFIC_KEYS, "traffic.")
-    vph = r.number(t, "vehicles_per_hour", "traffic.")
-    if vph is not None and vph < 0:
-        r.add("traffic.vehicles_per_hour", f"expected a rate >= 0 vehicles/h, got {vph:g}")
-    acc = r.number(t, "random_accel_mps2", "traffic.", required=False)
-    if acc is not None and acc < 0:
-        r.add("traffic.random_accel_mps2", f"expected an acceleration bound >= 0 m/s^2, got {acc:g}")
+    vph = r.bounded(t, "vehicles_per_hour", "traffic.", VEHICLES_PER_HOUR, required=not has_routes)
+    if vph is None and has_routes and "vehicles_per_hour" not in t:
+        vph = 0.0
+    acc = r.bounded(t, "random_accel_mps2", "traffic.", RANDOM_ACCEL, required=False)
     if len(r.problems) > n_before or vph is None:
         return None
     return TrafficSpec(vph, DEFAULT_RANDOM_ACCEL_MPS2 if acc is None else acc)
@@ -369,51 +422,24 @@ def _check_ego_on_net(r: _Reader, net: Any, net_name: str, ego: EgoSpec) -> None
         what = f"lane {ego.depart_lane} of edge '{first}'" if lane_ok else f"edge '{first}'"
         r.add("ego.depart_pos_m", f"{ego.depart_pos_m:g} m is beyond the end of {what} "
               f"(length {length:.2f} m); expected 0..{length:.2f}")
+    if lane_ok:
+        _check_ego_speeds(r, net, ego, lanes[ego.depart_lane])
 
 
-def _check_routes_file(r: _Reader, path: Path, value: str, net: Any, net_name: str) -> None:
-    """The routes file must be XML rooted at <routes> (or <additional>); edges must exist."""
-    try:
-        with path.open("rb") as fh:
-            magic = fh.read(2)
-        opener = gzip.open if magic == b"\x1f\x8b" else open
-        with opener(path, "rb") as fh:
-            root = ET.parse(fh).getroot()
-    except ET.ParseError as e:
-        line, col = e.position
-        r.add("routes", f"{value}: not well-formed XML at line {line}, column {col}; "
-              "expected a SUMO routes file")
-        return
-    except (OSError, EOFError) as e:
-        r.add("routes", f"{value}: cannot read: {e}")
-        return
-    if root.tag not in ("routes", "additional"):
-        r.add("routes", f"{value}: root element <{root.tag}>; expected a SUMO routes file (<routes>)")
-        return
-    route_ids = {el.get("id") for el in root.iter() if el.tag in ("route", "routeDistribution")}
-    for el in root.iter():
-        ref = el.get("route") if el.tag in ("vehicle", "flow") else None
-        if ref and ref not in route_ids:
-            r.add("routes", f"{value}: <{el.tag} id={el.get('id')!r}> uses route {ref!r}, which this file "
-                  "does not define; expected a <route> or <routeDistribution> id")
-    if net is None:
-        return
-    found = 0
-    for el in root.iter():
-        refs: list[str] = []
-        if el.tag == "route":
-            refs += el.get("edges", "").split()
-        if el.tag in ("trip", "flow", "vehicle", "personTrip"):
-            refs += [el.get(k, "") for k in ("from", "to")] + el.get("via", "").split()
-        for eid in refs:
-            if eid and not net.hasEdge(eid):
-                found += 1
-                if found <= _MAX_ROUTE_FILE_PROBLEMS:
-                    ident = f" id={el.get('id')!r}" if el.get("id") else ""
-                    r.add("routes", f"{value}: <{el.tag}{ident}> references edge '{eid}' which is not "
-                          f"in network {net_name}")
-    if found > _MAX_ROUTE_FILE_PROBLEMS:
-        r.add("routes", f"{value}: {found - _MAX_ROUTE_FILE_PROBLEMS} more references to unknown edges")
+def _check_ego_speeds(r: _Reader, net: Any, ego: EgoSpec, depart_lane: Any) -> None:
+    """Speeds against the road: SUMO drivers never exceed MAX_SPEED_FACTOR x the limit, and the
+    `sumo` variant's ego asked for much more made libsumo's vehicle.add loop forever."""
+    limit = float(depart_lane.getSpeed())
+    if ego.depart_speed_mps > MAX_SPEED_FACTOR * limit + 1e-9:
+        r.add("ego.depart_speed_mps", f"{ego.depart_speed_mps:g} m/s is above {MAX_SPEED_FACTOR:g} x the "
+              f"speed limit {limit:.2f} m/s of the depart lane (SUMO's largest speed factor); expected at "
+              f"most {MAX_SPEED_FACTOR * limit:.2f} m/s")
+    edges = [net.getEdge(e) for e in ego.route if net.hasEdge(e)]
+    speeds = [float(ln.getSpeed()) for e in edges for ln in e.getLanes() if ln.allows(PASSENGER)]
+    if speeds and ego.desired_speed_mps > MAX_SPEED_FACTOR * max(speeds) + 1e-9:
+        r.add("ego.desired_speed_mps", f"{ego.desired_speed_mps:g} m/s is above {MAX_SPEED_FACTOR:g} x the "
+              f"highest speed limit {max(speeds):.2f} m/s along the route (SUMO's largest speed factor); "
+              f"expected at most {MAX_SPEED_FACTOR * max(speeds):.2f} m/s")
 
 
 def validate_manifest(path: str | Path) -> list[Problem]:

@@ -13,6 +13,7 @@ from pathlib import Path
 import sumolib
 
 from sumo_scenarios.errors import InputError
+from sumo_scenarios.files import regular_file_problem, resolve
 
 PASSENGER = "passenger"
 
@@ -29,13 +30,11 @@ def load_network(path: str | Path, with_internal: bool = True) -> sumolib.net.Ne
     Raises InputError(path, None, ...) when the file is missing, unreadable, not XML or holds
     no edges. The returned object is shared between callers: do not modify it.
     """
-    p = Path(path).resolve()
-    try:
-        st = p.stat()
-    except OSError as e:
-        raise InputError(p, None, f"cannot read SUMO network: {e.strerror or e}") from None
-    if not p.is_file():
-        raise InputError(p, None, "expected a SUMO network file (.net.xml or .net.xml.gz), found a folder")
+    p, _ = resolve(path)
+    why = regular_file_problem(p)
+    if why is not None:
+        raise InputError(p, None, f"expected a SUMO network file (.net.xml or .net.xml.gz): {why}")
+    st = p.stat()
     try:
         net = _read_net(str(p), st.st_mtime_ns, st.st_size, with_internal)
     except Exception as e:  # sumolib raises SAX, gzip, EOF, Key and Value errors alike

@@ -58,14 +58,19 @@ def sumo_home() -> Path:
     return Path(sumo.SUMO_HOME)
 
 
-def netconvert_binary() -> Path:
-    exe = sumo_home() / "bin" / "netconvert"
+def sumo_tool(name: str) -> Path:
+    """A SUMO binary (`netconvert`, `sumo`) of the eclipse-sumo wheel, else the one on PATH."""
+    exe = sumo_home() / "bin" / name
     if not exe.exists():
-        found = shutil.which("netconvert")
+        found = shutil.which(name)
         if found is None:
-            raise InputError(None, None, "netconvert not found (install eclipse-sumo)")
+            raise InputError(None, None, f"{name} not found (install eclipse-sumo)")
         return Path(found)
     return exe
+
+
+def netconvert_binary() -> Path:
+    return sumo_tool("netconvert")
 
 
 def typemap() -> Path:

@@ -38,6 +38,7 @@ from pathlib import Path
 from typing import Any
 
 from sumo_scenarios.errors import InputError
+from sumo_scenarios.files import regular_file_problem, resolve
 from sumo_scenarios.manifest import (
     FORMAT,
     MANIFEST_NAME,
@@ -266,14 +267,20 @@ def _entry_manifest(suite_file: Path, entry: dict[str, Any], pre: str, add: Any)
     if not isinstance(v, str) or not v.strip():
         add(f"{pre}.path", f"expected a scenario folder (string), got {type_name(v)} {v!r}")
         return None
-    p = (suite_file.resolve().parent / v).resolve()
+    p, why = resolve(resolve(suite_file)[0].parent / v)
+    if why is not None:
+        add(f"{pre}.path", f"{v}: {why}")
+        return None
     if p.is_dir():
         p = p / MANIFEST_NAME
         if not p.is_file():
             add(f"{pre}.path", f"no {MANIFEST_NAME} in {v} ({p.parent})")
             return None
-    elif not p.is_file():
+    elif not p.exists():
         add(f"{pre}.path", f"scenario folder not found: {v} (looked for {p})")
+        return None
+    elif (why := regular_file_problem(p)) is not None:
+        add(f"{pre}.path", f"expected a scenario folder or its {MANIFEST_NAME}: {why}: {v} ({p})")
         return None
     return p
 

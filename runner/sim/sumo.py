@@ -24,7 +24,8 @@ import numpy as np
 import sumo as _sumo_pkg
 import traci.constants as tc
 
-EGO_ID = "ego"
+from sumo_scenarios.routes import EGO_ID, EGO_ROUTE_ID, EGO_TYPE_ID, SCRIPTED_ROUTE_PREFIX
+
 # A vehicle SUMO could not insert within this long after its depart time is dropped: one
 # blocked at its depart position was otherwise inserted there seconds later, wherever the ego
 # then was. SUMO places it against the lane's vehicles only, and a planner-driven ego mid-lane-
@@ -32,8 +33,9 @@ EGO_ID = "ego"
 # ego, overlapping its body (a10kw_lanechange_3 x1.5 seed 1, 6 s after its depart). The ego
 # waits as long (SumoSim.add_ego): 3 s left a10kw_lanechange_2 x1.5 seed 2 without its ego [s]
 MAX_DEPART_DELAY_S = 5.0
-EGO_TYPE_ID = "gbmp_ego"
-EGO_ROUTE_ID = "gbmp_ego_route"
+# the upper end of DEFAULT_VEHTYPE's speed-factor distribution normc(1, 0.1, 0.2, 2): SUMO draws
+# until a value falls inside, so a mean far above it never returns from vehicle.add
+TYPE_MAX_SPEED_FACTOR = 2.0
 EGO_LENGTH_M = 5.0
 EGO_WIDTH_M = 1.8
 
@@ -442,11 +444,13 @@ class SumoSim:
             api.vehicletype.setColor(EGO_TYPE_ID, (255, 0, 0, 255))
             if not controlled:
                 api.vehicletype.setImperfection(EGO_TYPE_ID, 0.0)
-                api.vehicletype.setMaxSpeed(EGO_TYPE_ID, desired_speed_mps)
+                # a type slower than the depart speed refuses the vehicle
+                api.vehicletype.setMaxSpeed(EGO_TYPE_ID, max(desired_speed_mps, depart_speed_mps))
                 limits = [api.lane.getMaxSpeed(f"{e}_0") for e in route]
-                api.vehicletype.setSpeedFactor(
-                    EGO_TYPE_ID, max(1.0, desired_speed_mps / max(1e-3, min(limits)))
-                )
+                factor = max(1.0, desired_speed_mps / max(1e-3, min(limits)))
+                if factor > TYPE_MAX_SPEED_FACTOR:
+                    api.vehicletype.setSpeedDeviation(EGO_TYPE_ID, 0.0)  # exact: nothing to draw
+                api.vehicletype.setSpeedFactor(EGO_TYPE_ID, factor)
             api.route.add(EGO_ROUTE_ID, list(route))
             api.vehicle.add(
                 EGO_ID,
@@ -567,7 +571,7 @@ class SumoSim:
     ) -> None:
         """Insert another vehicle now (tests and scripted obstacles)."""
         with self._sorted_errors(f"add({vid})"):
-            rid = f"gbmp_route_{vid}"
+            rid = f"{SCRIPTED_ROUTE_PREFIX}{vid}"
             self._api.route.add(rid, list(route))
             self._api.vehicle.add(
                 vid,

@@ -31,9 +31,10 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from sumo_scenarios.network import load_network
+from sumo_scenarios.routes import BACKGROUND_ROUTE_PREFIX, BACKGROUND_TYPE_ID, BACKGROUND_VEHICLE_PREFIX
 
 PASSENGER = "passenger"
-VTYPE_ID = "gbmp_bg"
+VTYPE_ID = BACKGROUND_TYPE_ID
 INSERT_AFTER_EGO_S = 0.1
 
 
@@ -226,7 +227,10 @@ def plan_traffic(
     # vehicles never take its depart place
     vehicles = [(max(t, INSERT_AFTER_EGO_S), r, lane, pos) for t, r, lane, pos in vehicles]
     vehicles.sort(key=lambda v: v[0])  # stable: initial population first, in edge/lane order
-    out = tuple(BackgroundVehicle(f"bg.{i}", t, r, lane, pos) for i, (t, r, lane, pos) in enumerate(vehicles))
+    out = tuple(
+        BackgroundVehicle(f"{BACKGROUND_VEHICLE_PREFIX}{i}", t, r, lane, pos)
+        for i, (t, r, lane, pos) in enumerate(vehicles)
+    )
     return TrafficPlan(tuple(e.getID() for e in area), tuple(routes), out)
 
 
@@ -237,7 +241,7 @@ def write_traffic_routes(
     plan = plan_traffic(scenario, seed, scale, params)
     route_ids: dict[tuple[str, ...], str] = {}
     for r in (*plan.routes, *(v.route for v in plan.vehicles)):
-        route_ids.setdefault(r, f"bg_route{len(route_ids)}")
+        route_ids.setdefault(r, f"{BACKGROUND_ROUTE_PREFIX}{len(route_ids)}")
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f"<!-- gbmp generated background traffic: scenario {scenario.name}, seed {seed}, scale {scale:g} -->",

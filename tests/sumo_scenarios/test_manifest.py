@@ -41,8 +41,8 @@ BAD = {
     "depart_lane_not_for_passenger": ("ego.depart_lane", "does not allow passenger cars"),
     "depart_pos_beyond_edge": ("ego.depart_pos_m", "beyond the end of lane 1 of edge 'e0' (length 98.50 m)"),
     "depart_pos_negative": ("ego.depart_pos_m", "expected a position >= 0 m"),
-    "nonpositive_duration": ("duration_s", "expected a positive number of seconds, got 0"),
-    "negative_depart_speed": ("ego.depart_speed_mps", "expected a speed >= 0 m/s, got -2.5"),
+    "nonpositive_duration": ("duration_s", "expected a duration > 0 s and <= 3600 s"),
+    "negative_depart_speed": ("ego.depart_speed_mps", "expected a speed >= 0 m/s and <= 55.56 m/s"),
     "nonpositive_desired_speed": ("ego.desired_speed_mps", "expected a speed > 0 m/s"),
     "negative_vehicles_per_hour": ("traffic.vehicles_per_hour", "expected a rate >= 0"),
     "negative_random_accel": ("traffic.random_accel_mps2", "expected an acceleration bound >= 0"),
@@ -169,7 +169,7 @@ def test_real_osm_network_route(tmp_path: Path, sumo_home: Path) -> None:
     assert shortest_route(net, route[0], route[-1]) is not None
     text = (f'format = 1\nname = "a10"\ncategory = "lane_change"\nnetwork = "{net_file.as_posix()}"\n'
             f'duration_s = 30\nseed = 3\n[ego]\nroute = {route!r}\ndepart_lane = 1\n'
-            'depart_pos_m = 0\ndepart_speed_mps = 20\ndesired_speed_mps = 30\n').replace("'", '"')
+            'depart_pos_m = 0\ndepart_speed_mps = 20\ndesired_speed_mps = 25\n').replace("'", '"')
     (tmp_path / "scenario.toml").write_text(text)
     assert validate_manifest(tmp_path) == []
     assert load_manifest(tmp_path).ego.route == tuple(route)
