@@ -11,7 +11,10 @@ import sys
 from collections.abc import Callable, Sequence
 from importlib import import_module
 
+from runner.args import DEFAULT_TIMEOUT_S, OneLineParser, number
 from sumo_scenarios.errors import InputError
+
+TIMEOUT_HELP = f"wall-clock limit per run, seconds (default {DEFAULT_TIMEOUT_S:g}); a run over it is killed"
 
 
 def _lazy(target: str) -> Callable[[argparse.Namespace], int]:
@@ -25,29 +28,35 @@ def _lazy(target: str) -> Callable[[argparse.Namespace], int]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="gbmp", description="Graph-based motion planning in SUMO co-simulation")
+    p = OneLineParser(prog="gbmp", description="Graph-based motion planning in SUMO co-simulation")
     sub = p.add_subparsers(dest="command", required=True)
 
     run = sub.add_parser("run", help="run one scenario in closed loop")
     run.add_argument("scenario", help="scenario folder, its scenario.toml, or a scenario name")
     run.add_argument("--variant", default="proposed")
-    run.add_argument("--seed", type=int, default=None, help="default: the manifest's seed")
+    run.add_argument("--seed", type=number("--seed"), default=None, help="default: the manifest's seed")
     run.add_argument("--gui", action="store_true", help="run sumo-gui instead of libsumo")
     run.add_argument("--out", default=None, help="output folder (default results/run-<timestamp>)")
-    run.add_argument("--planning-period", type=float, default=0.1, help="seconds between planning cycles")
+    run.add_argument(
+        "--planning-period",
+        type=number("--planning-period"),
+        default=0.1,
+        help="seconds between planning cycles",
+    )
+    run.add_argument("--timeout", type=number("--timeout"), default=None, help=TIMEOUT_HELP)
     run.add_argument(
         "--traffic-scale",
-        type=float,
+        type=number("--traffic-scale"),
         default=1.0,
         help="demand factor as in suites (traffic_scales); the run is named <scenario>@x<scale> as "
         "in a suite's runs.csv (default 1)",
     )
-    run.set_defaults(func=_lazy("runner.batch.workers:cmd_run"))
+    run.set_defaults(func=_lazy("runner.batch.commands:cmd_run"))
 
     batch = sub.add_parser("batch", help="run a suite of scenarios x seeds x variants")
     batch.add_argument("suite", nargs="?", default=None, help="suite file (default: the default suite)")
     batch.add_argument("--variants", default=None, help="comma-separated variant names")
-    batch.add_argument("--workers", type=int, default=None, help="default: the CPU count")
+    batch.add_argument("--workers", type=number("--workers"), default=None, help="default: the CPU count")
     batch.add_argument("--backend", choices=("local", "ray"), default="local")
     batch.add_argument("--out", default=None)
     batch.add_argument(
@@ -58,9 +67,11 @@ def build_parser() -> argparse.ArgumentParser:
         "killed worker, the wall-clock limit) are run again and their row is replaced; missing runs "
         "are run. runs.csv keeps one row per run",
     )
-    batch.add_argument("--timeout", type=float, default=None, help="wall-clock limit per run, seconds")
-    batch.add_argument("--limit", type=int, default=None, help="only the first N runs of the suite")
-    batch.set_defaults(func=_lazy("runner.batch.workers:cmd_batch"))
+    batch.add_argument("--timeout", type=number("--timeout"), default=None, help=TIMEOUT_HELP)
+    batch.add_argument(
+        "--limit", type=number("--limit"), default=None, help="only the first N runs of the suite"
+    )
+    batch.set_defaults(func=_lazy("runner.batch.commands:cmd_batch"))
 
     report = sub.add_parser("report", help="tables and plots of a batch run folder")
     report.add_argument("run_dir")
@@ -69,10 +80,13 @@ def build_parser() -> argparse.ArgumentParser:
     bench = sub.add_parser("bench", help="planner-only benchmark on recorded planning problems")
     bench.add_argument("--variants", default=None, help="comma-separated (default: all planner variants)")
     bench.add_argument("--problems", default=None, help="problem file (default: the committed set)")
-    bench.add_argument("--limit", type=int, default=None)
+    bench.add_argument("--limit", type=number("--limit"), default=None)
     bench.add_argument("--csv", default=None, help="also write per-problem figures to this CSV")
     bench.add_argument(
-        "--deadline-ms", type=float, default=None, help="search deadline per problem (default: 10000 ms)"
+        "--deadline-ms",
+        type=number("--deadline-ms"),
+        default=None,
+        help="search deadline per problem (default: 10000 ms)",
     )
     bench.set_defaults(func=_lazy("runner.bench.bench:cmd_bench"))
 
@@ -99,7 +113,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as e:  # --help (0) and usage errors (2, one line printed): a return code here
+        return e.code if isinstance(e.code, int) else 2
     try:
         return args.func(args)
     except InputError as e:

@@ -55,8 +55,16 @@ except ModuleNotFoundError:  # Python 3.10
 
 from sumo_scenarios.errors import InputError
 from sumo_scenarios.files import regular_file_problem, resolve
+from sumo_scenarios.limits import (
+    DEFAULT_MAX_SPEED_MPS,
+    MAX_DURATION_S,
+    MAX_RANDOM_ACCEL_MPS2,
+    MAX_SEED,
+    MAX_SPEED_FACTOR,
+    MAX_VEHICLES_PER_HOUR,
+)
 from sumo_scenarios.network import PASSENGER, indexed_route_problems, load_network
-from sumo_scenarios.routes import DEFAULT_MAX_SPEED_MPS, check_routes
+from sumo_scenarios.routes import check_routes
 
 FORMAT = 1
 MANIFEST_NAME = "scenario.toml"
@@ -68,14 +76,7 @@ _TOP_KEYS = ("format", "name", "category", "location", "network", "routes", "dur
              "ego", "traffic")
 _EGO_KEYS = ("route", "depart_lane", "depart_pos_m", "depart_speed_mps", "desired_speed_mps")
 _TRAFFIC_KEYS = ("vehicles_per_hour", "random_accel_mps2")
-_MAX_SEED = 2**31 - 1
-# Upper bounds of the manifest's numbers: each names what makes a larger value meaningless.
-MAX_DURATION_S = 3600.0
-MAX_VEHICLES_PER_HOUR = 10_000.0
-MAX_RANDOM_ACCEL_MPS2 = 9.81
 EGO_MAX_SPEED_MPS = DEFAULT_MAX_SPEED_MPS
-# SUMO draws speed factors from normc(1, 0.1, 0.2, 2): no driver goes faster than twice the limit
-MAX_SPEED_FACTOR = 2.0
 
 
 def fmt_bound(x: float) -> str:
@@ -298,8 +299,8 @@ def check_manifest(path: str | Path) -> tuple[Scenario | None, list[Problem]]:
 
     duration_s = r.bounded(data, "duration_s", "", DURATION)
     seed = r.integer(data, "seed", "")
-    if seed is not None and not 0 <= seed <= _MAX_SEED:
-        r.add("seed", f"expected an integer in 0..{_MAX_SEED}, got {seed}")
+    if seed is not None and not 0 <= seed <= MAX_SEED:
+        r.add("seed", f"expected an integer in 0..{MAX_SEED}, got {seed}")
 
     net_value = r.string(data, "network", "")
     network_path = _existing_file(r, folder, "network", net_value)

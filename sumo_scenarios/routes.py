@@ -31,6 +31,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from sumo_scenarios.limits import DEFAULT_MAX_SPEED_MPS
+
 # Ids the runner gives its own SUMO objects (runner.sim.sumo, runner.sim.traffic use these).
 EGO_ID = "ego"
 EGO_TYPE_ID = "gbmp_ego"
@@ -39,8 +41,6 @@ BACKGROUND_TYPE_ID = "gbmp_bg"
 BACKGROUND_VEHICLE_PREFIX = "bg."  # generated vehicles are bg.0, bg.1, ...
 BACKGROUND_ROUTE_PREFIX = "bg_route"
 SCRIPTED_ROUTE_PREFIX = "gbmp_route_"
-# SUMO's DEFAULT_VEHTYPE (passenger): maxSpeed 200 km/h; the ego is a copy of it
-DEFAULT_MAX_SPEED_MPS = 200.0 / 3.6
 
 MAX_PROBLEMS = 5
 SUMO_CHECK_TIMEOUT_S = 120.0

@@ -39,6 +39,7 @@ from typing import Any
 
 from sumo_scenarios.errors import InputError
 from sumo_scenarios.files import regular_file_problem, resolve
+from sumo_scenarios.limits import MAX_SEED, MAX_TRAFFIC_SCALE, MAX_VEHICLES_PER_HOUR
 from sumo_scenarios.manifest import (
     FORMAT,
     MANIFEST_NAME,
@@ -56,7 +57,6 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 
 _TOP_KEYS = ("format", "name", "description", "variants", "seeds", "traffic_scales", "scenarios")
 _ENTRY_KEYS = ("path", "seeds", "traffic_scales")
-_MAX_SEED = 2**31 - 1
 
 
 @dataclass(frozen=True)
@@ -109,15 +109,32 @@ def scenario_with(scenario: Scenario, seed: int, traffic_scale: float = 1.0) -> 
     `[traffic].vehicles_per_hour` is multiplied here; `Scenario.traffic_scale` accumulates the
     factor so the runner can scale the routes file's demand (SUMO `--scale`).
     """
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= _MAX_SEED:
-        raise InputError(None, "seed", f"expected an integer in 0..{_MAX_SEED}, got {seed!r}")
-    if not (isinstance(traffic_scale, int | float) and math.isfinite(traffic_scale) and traffic_scale > 0):
-        raise InputError(None, "traffic_scale", f"expected a positive factor, got {traffic_scale!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        raise InputError(None, "seed", f"expected an integer in 0..{MAX_SEED}, got {seed!r}")
+    why = scale_problem(scenario, traffic_scale)
+    if why is not None:
+        raise InputError(None, "traffic_scale", why)
     traffic = scenario.traffic
     if traffic is not None and traffic_scale != 1.0:
         traffic = dataclasses.replace(traffic, vehicles_per_hour=traffic.vehicles_per_hour * traffic_scale)
     return dataclasses.replace(scenario, seed=seed, traffic=traffic,
                                traffic_scale=scenario.traffic_scale * float(traffic_scale))
+
+
+def scale_problem(scenario: Scenario | None, traffic_scale: object) -> str | None:
+    """Why `traffic_scale` cannot scale `scenario`'s demand (None: it can). Without a scenario
+    only the factor itself is checked."""
+    if not (isinstance(traffic_scale, int | float) and not isinstance(traffic_scale, bool)
+            and math.isfinite(traffic_scale) and 0 < traffic_scale <= MAX_TRAFFIC_SCALE):
+        return (f"expected a factor > 0 and <= {MAX_TRAFFIC_SCALE:g} (ten times the scenario's demand), "
+                f"got {traffic_scale!r}")
+    if scenario is not None and scenario.traffic is not None:
+        vph = scenario.traffic.vehicles_per_hour * scenario.traffic_scale * float(traffic_scale)
+        if vph > MAX_VEHICLES_PER_HOUR:
+            return (f"{traffic_scale:g} x [traffic].vehicles_per_hour {scenario.traffic.vehicles_per_hour:g} "
+                    f"is {vph:g} vehicles/h; expected at most {MAX_VEHICLES_PER_HOUR:g} (about five motorway "
+                    "lanes at capacity)")
+    return None
 
 
 def load_run(run: RunSpec) -> Scenario:
@@ -245,6 +262,10 @@ def check_suite(path: str | Path) -> SuiteReport:
             add(f"{pre}.traffic_scales", "scales other than 1.0 need background traffic, but the manifest "
                 "has neither [traffic] nor routes")
             continue
+        too_much = next(((s, w) for s in scales if (w := scale_problem(scenario, s)) is not None), None)
+        if too_much is not None:
+            add(f"{pre}.traffic_scales", too_much[1])
+            continue
         for scale in scales:
             for seed in seeds or (scenario.seed,):
                 rn = run_name(scenario.name, scale)
@@ -292,8 +313,8 @@ def _seeds(table: dict[str, Any], key: str, add: Any, pre: str = "") -> tuple[in
         add(k, f"expected a non-empty array of integer seeds, got {type_name(v)} {v!r}")
         return None
     for j, s in enumerate(v):
-        if isinstance(s, bool) or not isinstance(s, int) or not 0 <= s <= _MAX_SEED:
-            add(f"{k}[{j}]", f"expected an integer seed in 0..{_MAX_SEED}, got {s!r}")
+        if isinstance(s, bool) or not isinstance(s, int) or not 0 <= s <= MAX_SEED:
+            add(f"{k}[{j}]", f"expected an integer seed in 0..{MAX_SEED}, got {s!r}")
             return None
     if len(set(v)) != len(v):
         add(k, f"expected distinct seeds, got {v}")
@@ -308,8 +329,9 @@ def _scales(table: dict[str, Any], key: str, add: Any, pre: str = "") -> tuple[f
         add(k, f"expected a non-empty array of positive factors, got {type_name(v)} {v!r}")
         return None
     for j, s in enumerate(v):
-        if isinstance(s, bool) or not isinstance(s, int | float) or not math.isfinite(s) or s <= 0:
-            add(f"{k}[{j}]", f"expected a positive factor, got {s!r}")
+        why = scale_problem(None, s)
+        if why is not None:
+            add(f"{k}[{j}]", why)
             return None
     out = tuple(float(s) for s in v)
     if len(set(out)) != len(out):

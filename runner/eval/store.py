@@ -13,11 +13,13 @@ is never half-written, never holds two rows of a key, and never is without its w
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import fcntl
 import io
 import math
 import os
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -26,6 +28,7 @@ from runner.eval.metrics import DESIGN_RUNS_COLUMNS, RUNS_COLUMNS
 from sumo_scenarios.errors import InputError
 
 RunKey = tuple[str, int, str]  # (scenario, seed, variant)
+_LINE_BREAKS = re.compile(r"[\r\n\v\f\x1c-\x1e\x85\u2028\u2029]+")  # what str.splitlines splits on
 
 
 def run_key(scenario: str, seed: int, variant: str) -> RunKey:
@@ -38,6 +41,8 @@ def key_str(key: RunKey) -> str:
 
 
 def _cell(v: Any) -> str:
+    """One field: a raw line break (an error message from SUMO, say) would split the row in two
+    for a reader that is not a CSV parser; it becomes a space."""
     if v is None:
         return ""
     if isinstance(v, bool):
@@ -46,7 +51,7 @@ def _cell(v: Any) -> str:
         return "" if math.isnan(v) else repr(v)
     if hasattr(v, "item") and not isinstance(v, str):  # numpy scalar
         return _cell(v.item())
-    return str(v)
+    return _LINE_BREAKS.sub(" ", str(v))
 
 
 def format_row(row: Mapping[str, Any], columns: Sequence[str] = RUNS_COLUMNS) -> str:
@@ -162,9 +167,17 @@ class RunsCsv:
             self._write(_header_line(self.columns))
 
     def _write(self, line: str) -> None:
-        self._f.write(line)
-        self._f.flush()
-        os.fsync(self._f.fileno())
+        """Append one line, or nothing: a failed write (a full disk) is cut back off so that the
+        file keeps only complete rows; the OSError names the file."""
+        start = self._f.tell()
+        try:
+            self._f.write(line)
+            self._f.flush()
+            os.fsync(self._f.fileno())
+        except OSError as e:
+            with contextlib.suppress(OSError):
+                os.ftruncate(self._f.fileno(), start)
+            raise OSError(e.errno, e.strerror, str(self.path)) from e
 
     def append(self, row: Mapping[str, Any]) -> bool:
         """Write one row; False (nothing written) if its key is already in the file."""
@@ -203,9 +216,11 @@ class RunsCsv:
             f.flush()
             os.fsync(f.fileno())
             os.replace(tmp, self.path)
-        except BaseException:
+        except BaseException as e:
             f.close()
             tmp.unlink(missing_ok=True)
+            if isinstance(e, OSError) and e.filename is None:
+                raise OSError(e.errno, e.strerror, str(tmp)) from e
             raise
         _fsync_dir(self.path.parent)
         old, self._f = self._f, f  # f now is runs.csv, locked, positioned at its end
@@ -227,6 +242,23 @@ def upsert_row(path: Path, row: Mapping[str, Any]) -> None:
     kept). Holds the file's lock throughout; see `RunsCsv.replace`."""
     with RunsCsv(path) as cur:
         cur.replace(row)
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Write `text` to `path` through a temporary file that replaces it when complete: a failed
+    write leaves the previous file (or none), never a truncated one. OSError names the path."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp")
+    try:
+        with open(tmp, "w", newline="") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except OSError as e:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise OSError(e.errno, e.strerror, e.filename or str(path)) from e
 
 
 def write_rows(path: Path, rows: Iterable[Mapping[str, Any]]) -> None:

@@ -22,6 +22,7 @@ from runner.eval.metrics import (
     summarize_runs,
 )
 from runner.eval.store import RunsCsv, read_keys, read_rows, upsert_row
+from tests.conftest import repo_env
 
 
 def _row(scenario="s", seed=1, variant="sumo", category="lane_change", **kw):
@@ -429,7 +430,7 @@ def test_resume_retries_error_rows_and_keeps_completed_ones(scenario_dir, tmp_pa
 @pytest.mark.sumo
 def test_resume_retries_timeout_rows(scenario_dir, tmp_path):
     suite, out = _suite(tmp_path, scenario_dir, [1]), tmp_path / "rt"
-    assert gbmp(["batch", str(suite), "--out", str(out), "--timeout", "0.05"]) == 0
+    assert gbmp(["batch", str(suite), "--out", str(out), "--timeout", "0.05"]) == 1  # all runs failed
     assert list(_runs(out)["status"]) == ["timeout"]
     assert gbmp(["batch", str(suite), "--out", str(out), "--resume"]) == 0
     df = _runs(out)
@@ -437,13 +438,14 @@ def test_resume_retries_timeout_rows(scenario_dir, tmp_path):
 
 
 @pytest.mark.sumo
-def test_timeout_becomes_timeout_row(scenario_dir, tmp_path):
+def test_timeout_becomes_timeout_row(scenario_dir, tmp_path, capsys):
     out = tmp_path / "t"
     t0 = time.monotonic()
     assert (
         gbmp(["batch", str(_suite(tmp_path, scenario_dir, [1, 2])), "--out", str(out), "--timeout", "0.05"])
-        == 0
+        == 1
     )
+    assert "failed: all 2 runs ended in error or timeout" in capsys.readouterr().err
     assert time.monotonic() - t0 < 30
     df = _runs(out)
     assert list(df["status"]) == ["timeout", "timeout"]
@@ -471,7 +473,7 @@ def test_resume_after_limit_runs_each_key_once(scenario_dir, tmp_path):
 def test_sigint_leaves_valid_runs_csv_and_resume_completes(scenario_dir, tmp_path):
     suite, out = _suite(tmp_path, scenario_dir, list(range(1, 13))), tmp_path / "i"
     cmd = [sys.executable, "-m", "runner.cli", "batch", str(suite), "--out", str(out), "--workers", "1"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path, env=repo_env())
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
         if (out / "runs.csv").exists() and len((out / "runs.csv").read_text().splitlines()) >= 3:
@@ -486,7 +488,7 @@ def test_sigint_leaves_valid_runs_csv_and_resume_completes(scenario_dir, tmp_pat
     if interrupted:
         assert len(rows) < 12, err
         assert b"interrupted" in err
-    r = subprocess.run(cmd + ["--resume"], capture_output=True, cwd=tmp_path, timeout=120)
+    r = subprocess.run(cmd + ["--resume"], capture_output=True, cwd=tmp_path, timeout=120, env=repo_env())
     assert r.returncode == 0, r.stderr
     keys = _keys(_runs(out))
     assert sorted(keys, key=lambda k: int(k[1])) == [("tiny_road", str(s), "sumo") for s in range(1, 13)]
@@ -531,7 +533,8 @@ def test_forked_runs_find_the_batch_networks_already_read(tmp_path: Path) -> Non
     a forkserver already running in this one may have started with other networks."""
     import multiprocessing as mp
 
-    from runner.batch.workers import RunJob, _job_networks
+    from runner.batch.local import _job_networks
+    from runner.batch.workers import RunJob
 
     if "forkserver" not in mp.get_all_start_methods():
         pytest.skip("no forkserver on this platform")
@@ -542,7 +545,7 @@ def test_forked_runs_find_the_batch_networks_already_read(tmp_path: Path) -> Non
     assert nets == [str((scen / "../../networks/a10kw/osm.net.xml.gz").resolve())]
     script = f"""
 import os
-from runner.batch.workers import PRELOAD_NETWORKS_ENV, _context
+from runner.batch.local import PRELOAD_NETWORKS_ENV, _context
 os.environ[PRELOAD_NETWORKS_ENV] = {nets[0]!r}
 def child(q):
     from sumo_scenarios.network import _read_net
@@ -557,6 +560,6 @@ if __name__ == "__main__":
 """
     f = tmp_path / "probe.py"
     f.write_text(script)
-    out = subprocess.run([sys.executable, str(f)], capture_output=True, text=True, timeout=300)
+    out = subprocess.run([sys.executable, str(f)], capture_output=True, text=True, timeout=300, env=repo_env())
     assert out.returncode == 0, out.stderr
     assert int(out.stdout.strip().splitlines()[-1]) == 1  # the network, read before the fork
