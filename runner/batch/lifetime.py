@@ -8,7 +8,8 @@ A batch killed with SIGKILL runs no cleanup, so its processes must notice on the
   worker's parent is the raylet; it follows the driver).
 The local backend chains them: the forkserver follows the batch, each worker the forkserver.
 `kill_after(seconds)`: a worker also ends itself past its wall-clock limit plus a grace, should
-nobody be left to enforce the limit.
+nobody be left to enforce the limit. `start_reaper()`: a separate process that kills a driver's
+whole process tree when the driver is gone (ray's agents follow their raylet only after ~60 s).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import ctypes
 import math
 import os
 import signal
+import subprocess
 import sys
 import threading
 import time
@@ -92,3 +94,73 @@ def kill_after(seconds: float) -> None:
     timer.daemon = True
     timer.name = "gbmp-wall-clock-limit"
     timer.start()
+
+
+# ---------------------------------------------------------------- reaper (a driver's whole tree)
+
+
+def _proc_table() -> dict[int, tuple[int, str]]:
+    """pid -> (parent pid, start time in clock ticks) of every process (Linux /proc)."""
+    table = {}
+    for name in os.listdir("/proc"):
+        if not name.isdigit():
+            continue
+        with contextlib.suppress(OSError, IndexError, ValueError):
+            stat = Path(f"/proc/{name}/stat").read_text()
+            fields = stat[stat.rindex(")") + 2 :].split()
+            table[int(name)] = (int(fields[1]), fields[19])
+    return table
+
+
+def _descendants(root: int, table: dict[int, tuple[int, str]]) -> dict[int, str]:
+    found: dict[int, str] = {}
+    frontier = {root}
+    while frontier:
+        frontier = {p for p, (pp, _) in table.items() if pp in frontier and p not in found and p != root}
+        found.update({p: table[p][1] for p in frontier})
+    return found
+
+
+def reap(root: int, period_s: float = 0.5) -> None:
+    """Follow process `root`; when it is gone, SIGKILL every process that descended from it.
+
+    Descendants are recorded while `root` lives, since its death reparents them; a pid is killed
+    only if it still has the recorded start time (never a process that reused the pid)."""
+    me = os.getpid()
+    seen: dict[int, str] = {}
+    while _alive(root):
+        table = _proc_table()
+        seen = {p: t for p, t in seen.items() if table.get(p, (0, ""))[1] == t}
+        seen.update({p: t for p, t in _descendants(root, table).items() if p != me})
+        time.sleep(period_s)
+    for _ in range(2):  # a second round for what the first round's victims started meanwhile
+        table = _proc_table()
+        for p, t in list(seen.items()):
+            if table.get(p, (0, ""))[1] == t:
+                with contextlib.suppress(OSError):
+                    os.kill(p, signal.SIGKILL)
+        seen = {p: table[p][1] for p in _descendants_of_any(set(seen), table) if p != me}
+        time.sleep(period_s)
+
+
+def _descendants_of_any(roots: set[int], table: dict[int, tuple[int, str]]) -> set[int]:
+    return {p for p, (pp, _) in table.items() if pp in roots}
+
+
+def start_reaper() -> subprocess.Popen[bytes] | None:
+    """A process that SIGKILLs this process's whole tree once this process is gone, however it
+    ends (for helpers that do not follow their parent, e.g. ray's agents). Linux only; stop it
+    with `.kill()` after a normal end."""
+    if not Path("/proc/self/stat").exists():
+        return None
+    return subprocess.Popen(
+        [sys.executable, "-S", __file__, str(os.getpid())],
+        stdin=subprocess.DEVNULL,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,  # a Ctrl-C of the terminal's process group must not reach it
+    )
+
+
+if __name__ == "__main__":
+    reap(int(sys.argv[1]))

@@ -2,8 +2,9 @@
 every failure a row) on a local ray instance or a cluster named by RAY_ADDRESS.
 
 When the driver dies, however: its tasks' workers on this machine follow its pid
-(runner.batch.lifetime.die_with) and every worker ends itself past its limit plus a grace; on
-any exception or signal the driver force-cancels its tasks and shuts down the ray it started.
+(runner.batch.lifetime.die_with), every worker ends itself past its limit plus a grace, and a
+local ray instance the driver started is killed whole by a reaper process; on any exception or
+signal the driver force-cancels its tasks and shuts down the ray it started.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from runner.batch.lifetime import die_with, kill_after
+from runner.batch.lifetime import die_with, kill_after, start_reaper
 from runner.batch.local import WORKER_GRACE_S
 from runner.batch.workers import (
     KILL_HOOK_ENV,
@@ -64,6 +65,7 @@ def run_ray(
 
     address = os.environ.get("RAY_ADDRESS")
     started_here = not ray.is_initialized()
+    reaper = start_reaper() if started_here and not address else None
     if started_here:
         kw: dict[str, Any] = dict(include_dashboard=False, log_to_driver=False, logging_level="ERROR")
         ray.init(address=address, **kw) if address else ray.init(num_cpus=max(1, int(workers)), **kw)
@@ -117,3 +119,6 @@ def run_ray(
     finally:
         if started_here:
             ray.shutdown()
+        if reaper is not None:
+            reaper.kill()
+            reaper.wait()
