@@ -43,6 +43,7 @@ routes file brings all its traffic (from netedit, say) can write `[traffic]` wit
 from __future__ import annotations
 
 import math
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -275,7 +276,7 @@ def check_manifest(path: str | Path) -> tuple[Scenario | None, list[Problem]]:
     """Validate a manifest; return the Scenario (None if any problem) and all problems."""
     file = manifest_file(path)
     problems: list[Problem] = []
-    if Path(path).is_dir() and not file.is_file():
+    if Path(path).is_dir() and not os.path.lexists(file):
         return None, [Problem(str(path), "", f"no {MANIFEST_NAME} in this folder")]
     data, err = read_toml(file)
     if data is None:

@@ -227,9 +227,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     from sumo_scenarios.manifest import load_manifest
     from sumo_scenarios.suite import run_name, scale_problem
 
-    variant = check_variants([args.variant], where="--variant")[0]
     path = _resolve_scenario(args.scenario)
     scenario = load_manifest(path)
+    variant = check_variants([args.variant], where="--variant")[0]  # imports the planner: after
     seed = scenario.seed if args.seed is None else int(args.seed)
     scale = float(getattr(args, "traffic_scale", 1.0))
     why = scale_problem(scenario, scale)  # the factor is in range (argparse); the scaled demand?

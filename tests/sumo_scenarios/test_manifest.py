@@ -58,8 +58,24 @@ BAD = {
     "routes_not_xml": ("routes", "not well-formed XML at line 3"),
     "routes_unknown_edge": ("routes", "<flow id='f1'> references edge 'zz'"),
     "routes_unknown_route_id": ("routes", "<flow id='f0'> uses route 'r9', which this file does not define"),
+    # what SUMO would refuse or hang on, refused before any run (issue 24)
+    "desired_speed_far_above_limit": ("ego.desired_speed_mps", "above 2 x the highest speed limit 14.00 m/s"),
+    "depart_speed_above_lane_limit": ("ego.depart_speed_mps", "above 2 x the speed limit 14.00 m/s of the depart"),
+    "depart_speed_above_top_speed": ("ego.depart_speed_mps", "<= 55.56 m/s (the top speed of SUMO's passenger"),
+    "duration_too_long": ("duration_s", "<= 3600 s (the longest run a scenario may ask for), got 7200"),
+    "vehicles_per_hour_too_high": ("traffic.vehicles_per_hour", "<= 10000 vehicles/h"),
+    "random_accel_too_high": ("traffic.random_accel_mps2", "<= 9.81 m/s^2 (1 g"),
+    "network_is_a_device": ("network", "expected a regular file, found a character device: /dev/zero"),
+    "routes_bad_vtype_number": ("routes", "<vType id='car'> decel='quick'; expected a number > 0"),
+    "routes_bad_depart_time": ("routes", "<vehicle id='v0'> depart='at-noon'; expected one of triggered"),
+    "routes_bad_depart_lane": ("routes", "departLane='middle'; expected one of random, free"),
+    "routes_trip_with_ego_id": ("routes", "<trip id='ego'> uses the ego vehicle's id"),
+    "routes_flow_with_background_id": ("routes", "<flow id='bg'> uses the generated background vehicles' ids"),
+    "routes_entity": ("routes", "line 3 declares the XML entity 'road', which SUMO does not expand"),
+    "routes_depart_speed_above_vtype": ("routes", "departSpeed=19.5 m/s is above the maxSpeed 12 m/s of vType"),
+    "routes_refused_by_sumo": ("routes", "SUMO refuses this routes file: Unknown lane change model 'LC1999'"),
 }
-GOOD = ("good_basic", "good_gz", "good_routes_no_traffic")
+GOOD = ("good_basic", "good_gz", "good_routes_no_traffic", "good_routes_accel_only", "good_bom")
 
 
 def test_corpus_is_complete() -> None:
@@ -124,6 +140,25 @@ def test_routes_without_traffic_table_keep_paper_background_rule() -> None:
     assert s.traffic is None
     assert s.random_accel_mps2 == 1.0
     assert s.routes == (CORPUS / "good_routes_no_traffic" / "traffic.rou.xml").resolve()
+
+
+def test_routes_with_accel_only_traffic_table_generate_nothing() -> None:
+    s = load_manifest(CORPUS / "good_routes_accel_only")
+    assert s.traffic is not None and s.traffic.vehicles_per_hour == 0.0  # the default beside a routes file
+    assert s.random_accel_mps2 == 0.4
+
+
+def test_byte_order_mark_is_skipped() -> None:
+    assert (CORPUS / "good_bom" / "scenario.toml").read_bytes()[:3] == b"\xef\xbb\xbf"
+    assert load_manifest(CORPUS / "good_bom").name == "tiny_good_bom"
+
+
+def test_vehicles_per_hour_still_required_without_routes(write_scenario) -> None:
+    text = (CORPUS / "good_basic" / "scenario.toml").read_text().replace("vehicles_per_hour = 600",
+                                                                           "random_accel_mps2 = 0.5")
+    text = text.replace('"../../nets/tiny.net.xml"', f'"{NETS / "tiny.net.xml"}"')
+    (p,) = validate_manifest(write_scenario("accel_only", text=text))
+    assert p.key == "traffic.vehicles_per_hour" and "missing required key" in p.message
 
 
 def test_random_accel_from_traffic_table(write_scenario) -> None:
