@@ -114,8 +114,11 @@ def execute(job: RunJob) -> dict[str, Any]:
         gui=job.gui,
     )
     path = steps_path(out_dir, job.scenario, job.seed, job.variant)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_steps(outcome, path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        write_steps(outcome, path)
+    except OSError as e:  # pandas drops the file name: the row must say which file failed
+        raise OSError(e.errno, e.strerror, e.filename or str(path)) from e
     return run_row(
         outcome,
         job.scenario,

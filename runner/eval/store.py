@@ -28,7 +28,8 @@ from runner.eval.metrics import DESIGN_RUNS_COLUMNS, RUNS_COLUMNS
 from sumo_scenarios.errors import InputError
 
 RunKey = tuple[str, int, str]  # (scenario, seed, variant)
-_LINE_BREAKS = re.compile(r"[\r\n\v\f\x1c-\x1e\x85\u2028\u2029]+")  # what str.splitlines splits on
+# what str.splitlines splits on, with the blanks around it
+_LINE_BREAKS = re.compile(r"[ \t]*[\r\n\v\f\x1c-\x1e\x85\u2028\u2029]+[ \t]*")
 
 
 def run_key(scenario: str, seed: int, variant: str) -> RunKey:

@@ -69,7 +69,11 @@ FLAG_CASES = [
     ("batch-timeout-inf", ["batch", "--timeout", "inf"], ["--timeout"]),
     ("bench-limit-negative", ["bench", "--limit", "-1"], ["--limit"]),
     ("bench-deadline-nan", ["bench", "--deadline-ms", "nan"], ["--deadline-ms"]),
-    ("run-out-is-a-file", ["run", str(GOOD), "--variant", "sumo", "--out", "BUSY_FILE"], ["BUSY_FILE", "--out"]),
+    (
+        "run-out-is-a-file",
+        ["run", str(GOOD), "--variant", "sumo", "--out", "BUSY_FILE"],
+        ["BUSY_FILE", "--out"],
+    ),
 ]
 
 
@@ -112,7 +116,10 @@ def _path_cases(root: Path) -> dict[str, tuple[list[str], list[str]]]:
             os.mkfifo(d / "road.net.xml")
         suite = root / f"suite_{kind}.toml"
         suite.write_text(f'format = 1\nvariants = ["sumo"]\n[[scenarios]]\npath = "{d}"\n')
-        cases[f"run-network-{kind}"] = (["run", str(d), "--variant", "sumo"], [f"{d}/scenario.toml", "network"])
+        cases[f"run-network-{kind}"] = (
+            ["run", str(d), "--variant", "sumo"],
+            [f"{d}/scenario.toml", "network"],
+        )
         cases[f"batch-network-{kind}"] = (["batch", str(suite)], [f"{d}/scenario.toml", "network"])
     fifo_manifest = root / "fifo_manifest"
     fifo_manifest.mkdir()
@@ -138,8 +145,12 @@ def outcomes(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Outcom
         f"run-{case}": (["run", str(CORPUS / case), "--variant", "sumo"], [f"{case}/scenario.toml", key])
         for case, key in MANIFEST_CASES.items()
     }
-    jobs.update({f"batch-{case}": (["batch", _suite(root, case)], [f"{case}/scenario.toml", MANIFEST_CASES[case]])
-                 for case in ("desired_speed_far_above_limit", "routes_entity")})
+    jobs.update(
+        {
+            f"batch-{case}": (["batch", _suite(root, case)], [f"{case}/scenario.toml", MANIFEST_CASES[case]])
+            for case in ("desired_speed_far_above_limit", "routes_entity")
+        }
+    )
     jobs.update({cid: (argv, frags) for cid, argv, frags in FLAG_CASES})
     jobs.update(_path_cases(root))
 
