@@ -40,7 +40,9 @@ def test_folder_is_searched_recursively(capsys: pytest.CaptureFixture[str]) -> N
     rc, out = validate(capsys, CORPUS)
     n_cases = sum(1 for p in CORPUS.iterdir() if (p / "scenario.toml").is_file())
     assert rc == 2
-    assert out[-1].endswith(f"{n_cases - 3} of {n_cases} manifest(s) invalid")
+    n_good = sum(1 for p in CORPUS.iterdir() if p.name.startswith("good_"))
+    assert n_good == 5
+    assert out[-1].endswith(f"{n_cases - n_good} of {n_cases} manifest(s) invalid")
     assert not any("good_" in line for line in out[:-1])
 
 
