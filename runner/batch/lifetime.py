@@ -23,10 +23,12 @@ import subprocess
 import sys
 import threading
 import time
+import uuid
 from collections.abc import Callable
 from pathlib import Path
 
 PR_SET_PDEATHSIG = 1  # linux/prctl.h
+REAPER_TOKEN_ENV = "GBMP_REAPER_TOKEN"
 WATCHDOG_PERIOD_S = 1.0
 
 
@@ -121,11 +123,26 @@ def _descendants(root: int, table: dict[int, tuple[int, str]]) -> dict[int, str]
     return found
 
 
-def reap(root: int, period_s: float = 0.5) -> None:
+def _marked(token: str, table: dict[int, tuple[int, str]]) -> dict[int, str]:
+    """Processes whose environment holds REAPER_TOKEN_ENV=token (inherited from the root)."""
+    mark = f"{REAPER_TOKEN_ENV}={token}".encode()
+    found = {}
+    for p, (_, start) in table.items():
+        with contextlib.suppress(OSError):
+            if mark in Path(f"/proc/{p}/environ").read_bytes().split(b"\0"):
+                found[p] = start
+    return found
+
+
+def reap(root: int, token: str, period_s: float = 0.5) -> None:
     """Follow process `root`; when it is gone, SIGKILL every process that descended from it.
 
-    Descendants are recorded while `root` lives, since its death reparents them; a pid is killed
-    only if it still has the recorded start time (never a process that reused the pid)."""
+    Two ways to know them: the environment variable REAPER_TOKEN_ENV=token that they inherited,
+    and the descendants recorded while `root` lives (its death reparents them); the first also
+    finds a process `root` forked just before it died. A recorded pid is taken only if it still
+    has the recorded start time (never a process that reused the pid). The tree is stopped
+    (SIGSTOP) before it is killed, so that a process it forks meanwhile is still the child of a
+    stopped one at the next look, and found."""
     me = os.getpid()
     seen: dict[int, str] = {}
     while _alive(root):
@@ -133,28 +150,40 @@ def reap(root: int, period_s: float = 0.5) -> None:
         seen = {p: t for p, t in seen.items() if table.get(p, (0, ""))[1] == t}
         seen.update({p: t for p, t in _descendants(root, table).items() if p != me})
         time.sleep(period_s)
-    for _ in range(2):  # a second round for what the first round's victims started meanwhile
+    stopped: set[int] = set()
+    while True:
         table = _proc_table()
-        for p, t in list(seen.items()):
-            if table.get(p, (0, ""))[1] == t:
-                with contextlib.suppress(OSError):
-                    os.kill(p, signal.SIGKILL)
-        seen = {p: table[p][1] for p in _descendants_of_any(set(seen), table) if p != me}
-        time.sleep(period_s)
-
-
-def _descendants_of_any(roots: set[int], table: dict[int, tuple[int, str]]) -> set[int]:
-    return {p for p, (pp, _) in table.items() if pp in roots}
+        seen.update({p: t for p, t in _marked(token, table).items() if p != me})
+        targets = {p for p, t in seen.items() if table.get(p, (0, ""))[1] == t}
+        grew = True
+        while grew:  # and whatever they forked since the last look
+            new = {p for p, (pp, _) in table.items() if pp in targets and p != me} - targets
+            targets |= new
+            grew = bool(new)
+        todo = targets - stopped
+        if not todo:
+            break
+        for p in todo:
+            with contextlib.suppress(OSError):
+                os.kill(p, signal.SIGSTOP)
+        stopped |= todo
+        seen.update({p: table[p][1] for p in todo})
+        time.sleep(0.05)
+    for p in stopped:
+        with contextlib.suppress(OSError):
+            os.kill(p, signal.SIGKILL)
 
 
 def start_reaper() -> subprocess.Popen[bytes] | None:
     """A process that SIGKILLs this process's whole tree once this process is gone, however it
-    ends (for helpers that do not follow their parent, e.g. ray's agents). Linux only; stop it
-    with `.kill()` after a normal end."""
+    ends (for helpers that do not follow their parent, e.g. ray's agents). Linux only; after a
+    normal end stop it with `.kill()` and drop REAPER_TOKEN_ENV from os.environ."""
     if not Path("/proc/self/stat").exists():
         return None
+    token = f"{os.getpid()}-{uuid.uuid4().hex}"
+    os.environ[REAPER_TOKEN_ENV] = token  # what this process starts from now on inherits it
     return subprocess.Popen(
-        [sys.executable, "-S", __file__, str(os.getpid())],
+        [sys.executable, "-S", __file__, str(os.getpid()), token],
         stdin=subprocess.DEVNULL,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
@@ -163,4 +192,4 @@ def start_reaper() -> subprocess.Popen[bytes] | None:
 
 
 if __name__ == "__main__":
-    reap(int(sys.argv[1]))
+    reap(int(sys.argv[1]), sys.argv[2])

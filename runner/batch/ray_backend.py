@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from runner.batch.lifetime import die_with, kill_after, start_reaper
+from runner.batch.lifetime import REAPER_TOKEN_ENV, die_with, kill_after, start_reaper
 from runner.batch.local import WORKER_GRACE_S
 from runner.batch.workers import (
     KILL_HOOK_ENV,
@@ -122,3 +122,4 @@ def run_ray(
         if reaper is not None:
             reaper.kill()
             reaper.wait()
+            os.environ.pop(REAPER_TOKEN_ENV, None)
