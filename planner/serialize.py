@@ -115,6 +115,7 @@ def _agent_to_dict(a: Agent) -> dict[str, Any]:
         "path": _polyline_to_dict(a.path),
         "ego_must_yield": bool(a.ego_must_yield),
         "lane_id": str(a.lane_id),
+        "stop_m": None if math.isinf(a.stop_m) else float(a.stop_m),
     }
 
 
@@ -288,7 +289,16 @@ class _Reader:
             path=self.polyline(self.get(d, "path", key), f"{key}.path"),
             ego_must_yield=self.boolean(d, "ego_must_yield", key, False),
             lane_id=self.string(d, "lane_id", key, ""),
+            stop_m=self._stop_m(d, key),
         )
+
+    def _stop_m(self, d: dict[str, Any], key: str) -> float:
+        v = self.opt_number(d, "stop_m", key)
+        if v is None:
+            return math.inf
+        if not math.isfinite(v) or v < 0.0:
+            raise self.fail(_k(key, "stop_m"), f"expected a distance >= 0 m or null, got {v!r}")
+        return v
 
     def stop_line(self, v: Any, key: str) -> StopLine:
         d = self.obj(v, key)

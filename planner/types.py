@@ -18,6 +18,7 @@ The runner builds one `Observation` per planning cycle; `Planner.plan(obs)` retu
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -87,6 +88,9 @@ class Agent:
     # (the ego's link is minor, or the agent is already circulating / on the main road).
     ego_must_yield: bool = False
     lane_id: str = ""
+    # Distance along `path` from its front bumper to where it will stop: the stop line of a red
+    # (or amber, where it can still stop) light it faces; inf if none is on its path.
+    stop_m: float = math.inf
 
 
 @dataclass(frozen=True)

@@ -79,6 +79,8 @@ from runner.sim.lanegraph import (
 from runner.sim.sumo import EGO_ID, SumoSim, VehicleState
 
 _PRIORITY_STATES = ("G", "M", "O")
+# an agent stops at an amber light it can stop for at this deceleration (Agent.stop_m) [m/s^2]
+AMBER_STOP_DECEL_MPS2 = 4.5
 # An agent whose path (cut at its lane position) starts farther than this from its front bumper
 # gets a path from its own position (`_from_position`) [m]
 OFF_PATH_M = 1.0
@@ -575,6 +577,7 @@ class Observer:
             if math.hypot(float(path.x[0]) - av.x_m, float(path.y[0]) - av.y_m) > OFF_PATH_M:
                 path = _from_position(path, av.x_m, av.y_m, av.heading_rad, 0.5 * JUMP_LEAVE_M)
             must_yield = self._must_yield(sim, av, ch, ego_junctions)
+            stop_m = self._agent_stop_m(sim, av, ch, s0, s1)
             out.append(
                 Agent(
                     vid,
@@ -588,9 +591,26 @@ class Observer:
                     path,
                     must_yield,
                     av.lane_id,
+                    stop_m,
                 )
             )
         return tuple(out)
+
+    def _agent_stop_m(self, sim: SumoSim, av: VehicleState, ch: Chain, s0: float, s1: float) -> float:
+        """Distance from the agent's front bumper (at s0 of its chain) to the first traffic light
+        on its path up to s1 that is red for it, or amber where it can still stop at
+        AMBER_STOP_DECEL_MPS2: SUMO's drivers stop there (Agent.stop_m); inf if there is none."""
+        for conn, i_from in ch.conns:
+            s_line = ch.ends[i_from]
+            if s_line > s1:
+                break
+            if s_line < s0 or not conn.getTLSID():
+                continue
+            state = self._link_state(sim, conn)
+            dist = s_line - s0
+            if state in "ru" or (state in "yY" and av.v_mps**2 <= 2.0 * AMBER_STOP_DECEL_MPS2 * dist):
+                return dist
+        return math.inf
 
     def _must_yield(
         self, sim: SumoSim, av: VehicleState, ch: Chain, ego_junctions: dict[str, tuple]

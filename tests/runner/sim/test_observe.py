@@ -300,7 +300,13 @@ def test_traffic_light_stop_lines_and_priority(tmp_path: Path) -> None:
     assert sl.state == "r" and sl.must_stop and sl.kind == "traffic_light"
     assert sl.s_m == pytest.approx(20.0 + lane_len - info["lane_pos"], abs=0.5)
     assert obs.junctions[0].kind == "traffic_light" and not obs.junctions[0].ego_has_priority
-    obs, _ = _observe(net, ("WC", "CE"), 0, 150.0, speed=10.0)
+    # agents know where they will stop: at their red light (the minor road), not on green
+    others = (("minor", ("NC", "CS"), 0, 200.0, 8.0), ("main", ("EC", "CW"), 0, 200.0, 8.0))
+    obs, _ = _observe(net, ("WC", "CE"), 0, 200.0, speed=10.0, others=others)
+    agents = {a.id: a for a in obs.agents}
+    nc_len = lane_graph(str(net.resolve())).lane("NC_0").getLength()
+    assert agents["minor"].stop_m == pytest.approx(nc_len - 200.0, abs=0.5)
+    assert math.isinf(agents["main"].stop_m)
     assert [s.state for s in obs.stop_lines] == ["G"] and obs.junctions[0].ego_has_priority
     # left turn on a permissive green ('g') yields to oncoming traffic
     others = (("oncoming", ("EC", "CW"), 1, 180.0, 5.0),)
