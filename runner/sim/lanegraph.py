@@ -28,6 +28,11 @@ JUMP_JOIN_FRACTION = 0.7
 JUMP_LEAVE_M = 15.0
 
 
+# A lane that does not lead on along the route must be left this far before its end (its band
+# ends there; RouteLanes.free_m counts to there) [m]
+LANE_END_MARGIN_M = 1.0
+
+
 def jump_leave_m(lane_length_m: float) -> float:
     """How far before its end the path leaves a lane it has to jump from (JUMP_LEAVE_M, at most
     half the lane); a side lane off the route ends there too (`Observer._bands`)."""
@@ -503,9 +508,8 @@ class RouteLanes:
     free_m(lane, k) is how far one can drive from the start of `lane` (a passenger lane of route
     edge k) along the route without changing lanes: the lane's length plus, over its best
     connection onto route edge k + 1, the connection's internal lanes and that lane's free_m;
-    a lane without a connection onto the next route edge must be left where a path along it
-    would leave it, jump_leave_m before its end; a lane of the last route edge leads to the goal
-    (inf). The latest point to leave a lane is therefore
+    a lane without a connection onto the next route edge must be left LANE_END_MARGIN_M before
+    its end; a lane of the last route edge leads to the goal (inf). The latest point to leave a lane is therefore
     free_m from its start, and the window of a change into a neighbour lane is where both exist.
 
     `step` chooses among the connections onto the next route edge the one whose target lane
@@ -543,8 +547,7 @@ class RouteLanes:
                     via = sum(self._length(v) for v in g.via_chain(c))
                     on = max(on, via + self.free_m(to.getID(), k + 1))
             length = self._length(lane_id)
-            # without a connection the lane must be left where the path would leave it
-            out = length + on if on > -math.inf else length - jump_leave_m(length)
+            out = length + on if on > -math.inf else max(0.0, length - LANE_END_MARGIN_M)
         self._free[key] = out
         return out
 

@@ -66,13 +66,13 @@ from planner.types import (
 )
 from runner.sim.lanegraph import (
     JUMP_LEAVE_M,
+    LANE_END_MARGIN_M,
     MIN_CHANGE_WINDOW_M,
     Chain,
     RouteLanes,
     cum_length,
     cut,
     drop_short_segments,
-    jump_leave_m,
     lane_graph,
     project,
 )
@@ -448,10 +448,9 @@ class Observer:
             a = 0.0 if not (open_ or done) else max(0.0, starts[i])
             b = length if last else min(length, ends[i])  # the path lane (left early on a jump)
             b_side = length if last else min(length, starts[i] + lane_len)
-            # a side lane that does not lead on along the route ends where the path would leave
-            # it if it were the path lane: the same lane ends at the same s whichever lane the
-            # path follows
-            b_off_route = length if last else min(length, starts[i] + lane_len - jump_leave_m(lane_len))
+            # a side lane that does not lead on along the route ends where it must be left
+            # (RouteLanes.free_m), whichever lane the path follows
+            b_off_route = length if last else min(length, starts[i] + lane_len - LANE_END_MARGIN_M)
             if jump_out:  # beyond the jump's start the lanes are not parallel to the path
                 b_side = b_off_route = b
             if b <= a:

@@ -114,11 +114,11 @@ def test_route_lanes_free_distance_on_the_cross(cross_net: Path) -> None:
     g = lane_graph(str(cross_net.resolve()))
     lanes = RouteLanes(g, ("WC", "CN"))
     wc0, wc1 = g.lane("WC_0"), g.lane("WC_1")
-    # WC_0 has no connection onto CN: it must be left where a path along it would jump to WC_1's
-    # connection; WC_1 leads to the route's end
-    from runner.sim.lanegraph import JUMP_LEAVE_M
+    # WC_0 has no connection onto CN: it must be left (LANE_END_MARGIN_M before its end); WC_1
+    # leads to the route's end
+    from runner.sim.lanegraph import LANE_END_MARGIN_M
 
-    assert lanes.free_m("WC_0", 0) == pytest.approx(float(g.shape("WC_0")[2][-1]) - JUMP_LEAVE_M)
+    assert lanes.free_m("WC_0", 0) == pytest.approx(float(g.shape("WC_0")[2][-1]) - LANE_END_MARGIN_M)
     assert lanes.free_m("WC_1", 0) == math.inf
     assert lanes.free_m("CN_0", 1) == math.inf
     assert lanes.step("WC_1", 0).to_lane == "CN_0"
@@ -143,16 +143,16 @@ def test_lane_that_must_be_left_is_a_side_band_of_the_path_along_the_lane_that_l
     own = [b for b in obs.lanes if b.offset == -1]
     route = [b for b in obs.lanes if b.offset == 0]
     assert len(own) == 1 and own[0].lane_id == "WC_0" and not own[0].continues_route
-    from runner.sim.lanegraph import JUMP_LEAVE_M
+    from runner.sim.lanegraph import LANE_END_MARGIN_M
 
     lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
-    assert own[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"] - JUMP_LEAVE_M, abs=0.5)
+    assert own[0].s_end_m == pytest.approx(20.0 + lane_len - info["lane_pos"] - LANE_END_MARGIN_M, abs=0.5)
     assert len(route) == 1 and route[0].continues_route and route[0].s_end_m >= obs.lanes[-1].s_end_m - 1e-6
     # no jump: up to WC_1's end the path is WC_1's centre line
     x, y = obs.reference_path.x, obs.reference_path.y
     cum = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
     lx, ly, lcum = lane_graph(str(cross_net.resolve())).shape("WC_1")
-    s_end = own[0].s_end_m + JUMP_LEAVE_M
+    s_end = own[0].s_end_m + LANE_END_MARGIN_M
     for s in np.linspace(0.0, s_end - 0.5, 20):
         _, _, dist = project(lx, ly, lcum, float(np.interp(s, cum, x)), float(np.interp(s, cum, y)))
         assert dist < 0.05, s
@@ -160,7 +160,7 @@ def test_lane_that_must_be_left_is_a_side_band_of_the_path_along_the_lane_that_l
     # the junction's internal lanes are where no lane change may start
     (zone,) = obs.no_lane_change
     assert zone == pytest.approx((obs.junctions[0].s_entry_m, obs.junctions[0].s_exit_m), abs=0.05)
-    assert zone[0] == pytest.approx(own[0].s_end_m + JUMP_LEAVE_M, abs=0.5)  # where WC_1 ends
+    assert zone[0] == pytest.approx(own[0].s_end_m + LANE_END_MARGIN_M, abs=0.5)  # where WC_1 ends
 
 
 def test_a_jump_ahead_keeps_band_zero_along_the_path(a10_net: Path) -> None:
@@ -187,7 +187,7 @@ def test_a_lane_off_the_route_ends_at_the_same_s_whichever_lane_the_path_follows
     path leaves it, JUMP_LEAVE_M before the lane end; seen from WC_1 it is a side band and must
     end there too: an ego that changes lanes on a road with the route two lanes over must not see
     the lane it enters end sooner once the path switches to it."""
-    from runner.sim.lanegraph import JUMP_LEAVE_M
+    from runner.sim.lanegraph import LANE_END_MARGIN_M
 
     lane_len = lane_graph(str(cross_net.resolve())).lane("WC_0").getLength()
     ends = []
@@ -199,7 +199,7 @@ def test_a_lane_off_the_route_ends_at_the_same_s_whichever_lane_the_path_follows
         ends.append(band[0].s_end_m - 20.0 + info["lane_pos"])  # from the lane's start
         route_band = [b for b in obs.lanes if b.offset == off + 1]
         assert route_band and route_band[0].continues_route
-    assert ends[0] == pytest.approx(lane_len - JUMP_LEAVE_M, abs=0.5)
+    assert ends[0] == pytest.approx(lane_len - LANE_END_MARGIN_M, abs=0.5)
     assert ends[1] == pytest.approx(ends[0], abs=0.5)
 
 
