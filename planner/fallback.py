@@ -1,7 +1,11 @@
-"""Fallback when the search finds no plan: in-lane braking to standstill (never an exception).
+"""Fallback when the search finds no plan: braking to standstill (never an exception).
 
-The ego keeps its current lateral offset d (lane keeping along the reference path; the braking
-distance is measured along the offset curve at d, through the frame's metric curvature) and brakes:
+Where it goes: along the previous cycle's plan (`Observation.previous`) while the ego is on it
+(within FOLLOW_PREVIOUS_M of its position now), so that a lane change the plan had under way
+goes on while the ego brakes instead of stopping it across two lanes; beyond the previous plan's
+end straight on along its last heading. Without a previous plan (or off it) the ego keeps its
+current lateral offset d (lane keeping along the reference path; the braking distance is
+measured along the offset curve at d, through the frame's metric curvature). How it brakes:
 - comfortable: the jerk-limited velocity profile to v = 0 (transitions.velocity_profile with
   d_max = comfort_decel, j_max = comfort_jerk; it ends with a = 0 at standstill), used when
   there is no obstacle (stop_distance_m None) or when it stops within
@@ -111,6 +115,46 @@ def _lane_offset(obs: Observation, s: float, d: float) -> int:
     return min(bands, key=lambda b: abs(b.d_center_m - d)).offset
 
 
+# the fallback follows the previous plan while the ego is this close to it [m]
+FOLLOW_PREVIOUS_M = 0.5
+
+
+def _previous_path(obs: Observation) -> tuple[np.ndarray, np.ndarray] | None:
+    """The previous plan's positions from now on (x, y), starting at the ego, if the ego is on it."""
+    prev = obs.previous
+    if prev is None or len(prev) < 2:
+        return None
+    t = np.asarray(prev.t_s, dtype=float)
+    if t[-1] <= 0.0:
+        return None
+    x0 = float(np.interp(0.0, t, prev.x_m))
+    y0 = float(np.interp(0.0, t, prev.y_m))
+    if math.hypot(x0 - obs.ego.x_m, y0 - obs.ego.y_m) > FOLLOW_PREVIOUS_M:
+        return None
+    later = t > 0.0
+    xs = np.concatenate(([obs.ego.x_m], np.asarray(prev.x_m, dtype=float)[later]))
+    ys = np.concatenate(([obs.ego.y_m], np.asarray(prev.y_m, dtype=float)[later]))
+    step = np.hypot(np.diff(xs), np.diff(ys))
+    keep = np.concatenate(([True], step > 1e-3))  # standing samples carry no direction
+    xs, ys = xs[keep], ys[keep]
+    if len(xs) < 2:
+        return None
+    return xs, ys
+
+
+def _along(xs: np.ndarray, ys: np.ndarray, dist: np.ndarray):
+    """Positions and headings at arc lengths `dist` along the polyline, straight on beyond its end."""
+    sig = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(xs), np.diff(ys)))))
+    h_seg = np.arctan2(np.diff(ys), np.diff(xs))
+    x = np.interp(dist, sig, xs)
+    y = np.interp(dist, sig, ys)
+    beyond = dist > sig[-1]
+    x = np.where(beyond, xs[-1] + (dist - sig[-1]) * math.cos(h_seg[-1]), x)
+    y = np.where(beyond, ys[-1] + (dist - sig[-1]) * math.sin(h_seg[-1]), y)
+    i = np.clip(np.searchsorted(sig, dist, side="right") - 1, 0, len(h_seg) - 1)
+    return x, y, np.unwrap(h_seg)[i]
+
+
 def fallback_trajectory(
     obs: Observation,
     frame: FrenetFrame,
@@ -118,8 +162,8 @@ def fallback_trajectory(
     stop_distance_m: float | None = None,
     p: FallbackParams = FallbackParams(),
 ) -> PlanResult:
-    """In-lane braking plan (module docstring). stop_distance_m: from the ego front to the
-    obstacle / stop point [m]; None = no obstacle (comfortable braking)."""
+    """Braking plan (module docstring). stop_distance_m: from the ego front to the obstacle /
+    stop point [m]; None = no obstacle (comfortable braking)."""
     t_start = time.perf_counter()
     ego = obs.ego
     s0, d0 = frame.to_frenet(ego.x_m, ego.y_m)
@@ -141,12 +185,22 @@ def fallback_trajectory(
         dist = ph[-1][1]
     ds, v, a = _sample_phases(ph, t)
     ds = np.maximum.accumulate(ds)
-    s = _s_along_offset(frame, s0, d0, ds)
-    x, y = frame.to_cartesian_many(s, d0)
-    kr = frame.metric_curvature_many(s)
-    kappa = kr / np.maximum(1.0 - kr * d0, MIN_STRETCH)
-    heading = (frame.heading_many(s) + math.pi) % (2.0 * math.pi) - math.pi
-    lane = _lane_offset(obs, s0, d0)
+    previous = _previous_path(obs)
+    if previous is not None:
+        x, y, heading = _along(previous[0], previous[1], ds)
+        s, d = frame.to_frenet_many(x, y)
+        dsig = np.diff(ds)
+        kappa = np.concatenate((np.where(dsig > 1e-6, np.diff(heading) / np.maximum(dsig, 1e-6), 0.0), [0.0]))
+        lane_offset = np.array([_lane_offset(obs, float(si), float(di)) for si, di in zip(s, d, strict=True)])
+    else:
+        s = _s_along_offset(frame, s0, d0, ds)
+        x, y = frame.to_cartesian_many(s, d0)
+        kr = frame.metric_curvature_many(s)
+        kappa = kr / np.maximum(1.0 - kr * d0, MIN_STRETCH)
+        heading = frame.heading_many(s)
+        d = np.full(n + 1, d0)
+        lane_offset = np.full(n + 1, _lane_offset(obs, s0, d0), dtype=int)
+    heading = (heading + math.pi) % (2.0 * math.pi) - math.pi
     traj = Trajectory(
         t_s=t,
         x_m=x,
@@ -156,13 +210,14 @@ def fallback_trajectory(
         a_mps2=a,
         kappa_1pm=kappa,
         s_m=s,
-        d_m=np.full(n + 1, d0),
-        lane_offset=np.full(n + 1, lane, dtype=int),
+        d_m=d,
+        lane_offset=lane_offset,
     )
     k_per_s = int(round(1.0 / p.step_s))
     behavior = tuple(
         BehaviorState(
-            float(t[i]), float(s[i]), d0, 0.0, float(kappa[i]), float(v[i]), float(a[i]), lane, mode
+            float(t[i]), float(s[i]), float(d[i]), 0.0, float(kappa[i]), float(v[i]), float(a[i]),
+            int(lane_offset[i]), mode,
         )
         for i in range(0, n + 1, k_per_s)
     )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -118,3 +119,31 @@ def test_speed_is_the_speed_of_the_positions_off_centre():
     assert ok.sum() > 100
     assert np.abs(tr.v_mps[1:-1][ok] / vp[ok] - 1.0).max() < 2e-3
     assert np.allclose(tr.d_m, d0)
+
+
+def test_a_lane_change_under_way_goes_on_along_the_previous_plan_while_braking():
+    """The previous plan moved the ego from lane 0 to lane 1 (d 0 -> 3.2 m over ~40 m); the
+    search found nothing this cycle. The fallback follows that plan's path while it brakes: the
+    ego ends nearer the target lane's centre than where it started, never reverses, and its
+    heading at t = 0 is the plan's (no snap to the path's heading)."""
+    from planner.types import Trajectory
+
+    path = _straight_path()
+    frame = FrenetFrame(path)
+    v0 = 8.0
+    t = np.arange(0.0, 10.01, 0.1)
+    xs = 40.0 + v0 * t
+    ys = 3.2 * 0.5 * (1.0 - np.cos(np.pi * np.clip((xs - 40.0) / 40.0, 0.0, 1.0)))
+    hd = np.arctan2(np.gradient(ys), np.gradient(xs))
+    prev = Trajectory(t - 0.3, xs, ys, hd, np.full(t.size, v0), np.zeros(t.size), np.zeros(t.size), xs, ys,
+                      np.zeros(t.size, dtype=int))
+    x0, y0, h0 = (float(np.interp(0.0, t - 0.3, q)) for q in (xs, ys, hd))
+    obs = dataclasses.replace(_obs(path, x0, y0, h0, v0), previous=prev)
+    r = fallback_trajectory(obs, frame, "no_solution")
+    tr = r.trajectory
+    assert tr.heading_rad[0] == pytest.approx(h0, abs=0.02) and h0 > 0.01
+    assert tr.d_m[-1] > y0 + 0.5  # it went on towards lane 1
+    assert np.all(np.diff(tr.s_m) >= -1e-9) and tr.v_mps[-1] == 0.0
+    # without the previous plan it keeps its offset (lane keeping along the path)
+    plain = fallback_trajectory(_obs(path, x0, y0, h0, v0), frame, "no_solution").trajectory
+    assert np.allclose(plain.d_m, plain.d_m[0])
