@@ -227,6 +227,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     from sumo_scenarios.manifest import load_manifest
     from sumo_scenarios.suite import run_name, scale_problem
 
+    if args.gui:
+        from runner.sim.sumo import gui_problem
+
+        problem = gui_problem()
+        if problem:
+            raise InputError(None, "--gui", problem)
     path = _resolve_scenario(args.scenario)
     scenario = load_manifest(path)
     variant = check_variants([args.variant], where="--variant")[0]  # imports the planner: after

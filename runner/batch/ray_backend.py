@@ -28,14 +28,16 @@ from runner.batch.workers import (
     parse_kill_hook,
     steps_path,
 )
+from runner.eval.traces import trace_files
 from sumo_scenarios.errors import InputError
 
 
 def _ray_task(
     job: RunJob, kill_after_steps: int | None, driver: tuple[str, int], limit_s: float
-) -> tuple[dict[str, Any], bytes | None]:
+) -> tuple[dict[str, Any], dict[str, bytes] | None]:
     """One run in a ray worker (max_calls=1: a fresh process per run); returns the row and the
-    step trace's bytes so the driver can write them where the worker's filesystem is not shared.
+    bytes of the trace and its sidecars by file name, so the driver can write them where the
+    worker's filesystem is not shared.
 
     The worker follows the driver (`driver`: host name and pid) when it runs on the driver's
     machine, and ends itself WORKER_GRACE_S past the limit wherever it runs."""
@@ -43,8 +45,8 @@ def _ray_task(
         die_with(driver[1])
     kill_after(limit_s + WORKER_GRACE_S)
     row = execute_safely(job, kill_after_steps)
-    p = steps_path(Path(job.out_dir), job.scenario, job.seed, job.variant)
-    return row, (p.read_bytes() if p.exists() else None)
+    files = trace_files(steps_path(Path(job.out_dir), job.scenario, job.seed, job.variant))
+    return row, ({p.name: p.read_bytes() for p in files} or None)
 
 
 def run_ray(
@@ -94,11 +96,11 @@ def run_ray(
                         failure_row(job, "error", one_line(f"{type(e).__name__}: {first}"), now - t0),
                         None,
                     )
-                if trace is not None:
-                    p = steps_path(Path(job.out_dir), job.scenario, job.seed, job.variant)
-                    if not p.exists():
-                        p.parent.mkdir(parents=True, exist_ok=True)
-                        p.write_bytes(trace)
+                steps_dir = steps_path(Path(job.out_dir), job.scenario, job.seed, job.variant).parent
+                for name, data in (trace or {}).items():
+                    if not (steps_dir / name).exists():
+                        steps_dir.mkdir(parents=True, exist_ok=True)
+                        (steps_dir / name).write_bytes(data)
                 on_row(row)
             for ref, (job, t0) in list(running.items()):
                 if now - t0 > timeout_s:

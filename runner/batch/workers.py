@@ -1,7 +1,7 @@
 """One run as a pure function: `execute(job) -> row`, and what every backend shares about a run.
 
 A run loads the manifest, runs the closed loop (runner.sim.loop), writes the step trace into
-`<out>/steps/<scenario>__<seed>__<variant>.csv` and returns the runs.csv row. The backends
+`<out>/steps/<scenario>__<seed>__<variant>.parquet` (runner.eval.traces) and returns the runs.csv row. The backends
 (runner.batch.local: a fresh forkserver process per run; runner.batch.ray_backend) call
 `execute_safely`, which turns every failure into an `error` row; the commands `gbmp run` and
 `gbmp batch` live in runner.batch.commands.
@@ -89,7 +89,9 @@ def check_variants(names: Iterable[str], where: str = "--variants") -> tuple[str
 
 
 def steps_path(out_dir: Path, scenario: str, seed: int, variant: str) -> Path:
-    return Path(out_dir) / "steps" / f"{key_str(run_key(scenario, seed, variant))}.csv"
+    from runner.eval.traces import trace_file
+
+    return trace_file(out_dir, scenario, seed, variant)
 
 
 def execute(job: RunJob) -> dict[str, Any]:

@@ -1,7 +1,8 @@
 """Run metrics as pure functions of the recorded ego history (the steps trace).
 
-Everything in a runs.csv row except status/reason/wall-clock can be recomputed from the
-`steps/<scenario>__<seed>__<variant>.csv` file with `compute_run_metrics`.
+Everything in a runs.csv row except status/reason/wall-clock and SUMO's ssm columns can be
+recomputed from the `steps/<scenario>__<seed>__<variant>.parquet` (or older .csv) trace with
+`compute_run_metrics`.
 
 Trace columns (`STEP_COLUMNS`, one row per simulation step of the driven ego):
     t                  simulation time [s]
@@ -136,6 +137,10 @@ RUNS_COLUMNS: tuple[str, ...] = (
     "nodes_generated_mean",
     "n_steps",
     "background_collisions",  # SUMO collisions between background vehicles in the run
+    # SUMO's ssm device on the ego (runner.sim.ssm): extremes over its conflicts, NaN without one
+    "ssm_min_ttc_s",
+    "ssm_max_drac_mps2",
+    "ssm_min_pet_s",
 )
 # The columns DESIGN.md fixes; a runs.csv must start with them (extras may differ between versions).
 DESIGN_RUNS_COLUMNS: tuple[str, ...] = RUNS_COLUMNS[: RUNS_COLUMNS.index("wall_s") + 1]
@@ -369,6 +374,7 @@ def run_row(
         desired_speed_mps=float(outcome.desired_speed_mps),
         background_collisions=int(getattr(outcome, "background_collisions", 0)),
     )
+    row.update({k: float(v) for k, v in (getattr(outcome, "ssm", None) or {}).items() if k in row})
     return {k: row[k] for k in RUNS_COLUMNS}
 
 

@@ -5,9 +5,10 @@ Every plot function takes data (DataFrames / arrays), returns the matplotlib Fig
 
 Figure 3 (the left turn) shows, like the paper: a top view at three instants (the ego box, its
 driven path, the planned trajectory if the trace has one) over the ego's velocity and acceleration.
-Planned trajectories are looked for in a sidecar `steps/<stem>.plans.csv` with columns
-`t_plan, t, x, y` (t_plan = the cycle's start time); other vehicles in a sidecar
-`steps/<stem>.others.csv` with columns `t, id, x, y, heading[, length, width]`, or in trace
+Planned trajectories are looked for in the sidecar `plans` (runner.eval.traces:
+`steps/<stem>.plans.parquet`, or .csv) with columns `t_plan, t, x, y` (t_plan = the cycle's
+start time); other vehicles in the sidecar `others` with columns
+`t, id, x, y, heading[, length, width]`, or in trace
 columns `other_x, other_y, other_heading` (one vehicle: the leader / collider). Whatever is
 missing is left out and the caption says so.
 """
@@ -29,6 +30,7 @@ from matplotlib.patches import Polygon  # noqa: E402
 
 from runner.eval import paper  # noqa: E402
 from runner.eval.report import Report, load_trace, trace_path  # noqa: E402
+from runner.eval.traces import read_sidecar  # noqa: E402
 from runner.sim.collisions import box_from_front  # noqa: E402
 
 VARIANT_ORDER: tuple[str, ...] = ("proposed", "proposed-h0", "passive", "baseline", "sumo")
@@ -296,16 +298,6 @@ def choose_figure3_run(
     return None
 
 
-def _sidecar(path: Path, suffix: str) -> pd.DataFrame | None:
-    side = path.with_name(path.stem + suffix)
-    if not side.is_file():
-        return None
-    try:
-        return pd.read_csv(side)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError):
-        return None
-
-
 def make_plots(rep: Report, figure3_run: tuple[str, int, str] | None = None) -> dict[str, Path]:
     """All PNGs of a report into RUN_DIR/plots/; returns {name: path}."""
     out_dir = rep.run_dir / "plots"
@@ -321,8 +313,8 @@ def make_plots(rep: Report, figure3_run: tuple[str, int, str] | None = None) -> 
                 steps,
                 f"Figure 3 (cf. paper): {key[0]} seed {key[1]}, {key[2]}",
                 p,
-                plans=_sidecar(tp, ".plans.csv"),
-                others=_sidecar(tp, ".others.csv"),
+                plans=read_sidecar(tp, "plans"),
+                others=read_sidecar(tp, "others"),
             )
             plt.close(fig)
             paths["figure3"] = p

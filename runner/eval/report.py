@@ -1,6 +1,7 @@
 """`gbmp report RUN_DIR`: the paper's tables, closed-loop checks, claims and plots of a batch run.
 
-Reads `RUN_DIR/runs.csv` and, where present, `RUN_DIR/steps/<scenario>__<seed>__<variant>.csv`.
+Reads `RUN_DIR/runs.csv` and, where present, `RUN_DIR/steps/<scenario>__<seed>__<variant>.parquet`
+(or the .csv of earlier versions).
 Writes `RUN_DIR/summary.csv` (runner.eval.metrics.summarize_runs plus the columns of
 `EXTRA_SUMMARY_COLUMNS`), `RUN_DIR/report.md` and `RUN_DIR/plots/*.png`; prints the tables.
 
@@ -38,7 +39,7 @@ from runner.eval.checks import (
     summarize_checks,
 )
 from runner.eval.metrics import RUNS_COLUMNS, summarize_runs
-from runner.eval.store import key_str, run_key
+from runner.eval.traces import find_trace, read_trace
 from sumo_scenarios.errors import InputError
 
 NAN = float("nan")
@@ -122,17 +123,14 @@ def load_runs(run_dir: Path) -> pd.DataFrame:
 
 
 def trace_path(run_dir: Path, scenario: str, seed: int, variant: str) -> Path:
-    return Path(run_dir) / "steps" / f"{key_str(run_key(scenario, seed, variant))}.csv"
+    """The run's trace: parquet, else an older CSV one (runner.eval.traces.find_trace)."""
+    return find_trace(run_dir, scenario, seed, variant)
 
 
 def load_trace(path: Path) -> pd.DataFrame | None:
-    """A steps CSV, or None if missing/unreadable (a report never fails on one bad trace)."""
-    if not path.is_file() or path.stat().st_size == 0:
-        return None
-    try:
-        return pd.read_csv(path)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError):
-        return None
+    """A step trace (parquet or CSV), or None if missing/unreadable (a report never fails on one
+    bad trace)."""
+    return read_trace(path)
 
 
 # ---------------------------------------------------------------- per-trace figures

@@ -17,6 +17,8 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
+import numpy as np
+
 
 @dataclass(frozen=True, slots=True)
 class Box:
@@ -132,3 +134,27 @@ def colliding_ids(ego: Box, others: Iterable[tuple[str, Box]], min_penetration_m
         elif boxes_overlap(ego, box):
             hits.append(vid)
     return hits
+
+
+def polyline_intersections(a: np.ndarray, b: np.ndarray) -> list[tuple[float, float]]:
+    """Intersection points of the segments of polylines a and b ((n, 2) arrays).
+
+    On Python floats (tolist): the same double arithmetic as on numpy scalars, without their
+    per-operation overhead."""
+    out = []
+    al, bl = np.asarray(a, dtype=float).tolist(), np.asarray(b, dtype=float).tolist()
+    for i in range(len(al) - 1):
+        p0, p1 = al[i][0], al[i][1]
+        r0, r1 = al[i + 1][0] - p0, al[i + 1][1] - p1
+        for j in range(len(bl) - 1):
+            q0, q1 = bl[j][0], bl[j][1]
+            s0, s1 = bl[j + 1][0] - q0, bl[j + 1][1] - q1
+            den = r0 * s1 - r1 * s0
+            if abs(den) < 1e-12:
+                continue
+            qp0, qp1 = q0 - p0, q1 - p1
+            t = (qp0 * s1 - qp1 * s0) / den
+            u = (qp0 * r1 - qp1 * r0) / den
+            if 0.0 <= t <= 1.0 and 0.0 <= u <= 1.0:
+                out.append((p0 + t * r0, p1 + t * r1))
+    return out

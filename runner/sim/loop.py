@@ -24,10 +24,11 @@ One run = one scenario, one variant, one seed:
   whose position shares a junction node with the ego's (`geometric_hits`). On that step the trace
   records the other vehicle's state (other_* columns, runner.eval.metrics).
 - per planning cycle the trace records the plan's cost terms and fallback reason; two sidecar
-  tables feed the report's Figure 3 (`write_steps` writes them next to the trace):
-  `others` (vehicles within OTHERS_RANGE_M of the ego every OTHERS_PERIOD_S, and at the three
-  instants runner.eval.plots draws, `figure3_steps`) and `plans`
-  (the planned trajectory of one cycle per PLANS_PERIOD_S, every PLAN_POINT_STRIDE-th sample).
+  tables (runner.sim.recording: the vehicles around the ego, the plans) feed replays and the
+  report's Figure 3; `write_steps` writes all three (runner.eval.traces).
+- SUMO's ssm device watches the ego (runner.sim.ssm); its extremes are `RunOutcome.ssm`.
+- `gui=True` runs sumo-gui through TraCI (libsumo has no GUI), `traci=True` the plain sumo
+  binary through TraCI: the same commands, the same trajectory.
   A planner/observer/SUMO failure ends the run with status `error` and the reason.
 """
 
@@ -47,10 +48,19 @@ import numpy as np
 import pandas as pd
 
 from planner.types import Trajectory
-from runner.eval import paper
 from runner.eval.metrics import COST_TERM_COLUMNS, OTHER_COLUMNS, STAND_SPEED_MPS, TRACE_COLUMNS
+from runner.eval.traces import run_meta, write_trace
 from runner.sim.collisions import Box, box_from_front, boxes_overlap, can_meet
 from runner.sim.observe import Observer, OffRouteError
+from runner.sim.recording import (
+    OTHERS_COLUMNS,
+    PLANS_COLUMNS,
+    PLANS_PERIOD_S,
+    record_others,
+    record_plan,
+    thin_others,
+)
+from runner.sim.ssm import read_ssm, ssm_options
 from runner.sim.sumo import EGO_ID, CollisionEvent, SumoConfig, SumoError, SumoSim, VehicleState
 from runner.sim.traffic import write_traffic_routes
 
@@ -63,13 +73,6 @@ LEADER_RANGE_M = 150.0
 BACKGROUND_TRACKING_GAIN_1PS = 0.5
 # The oriented-box check ignores overlaps shallower than this on each side (see geometric_hits).
 GEOMETRIC_MARGIN_M = 0.1
-# Figure-3 sidecars (runner.eval.plots): surrounding vehicles and planned trajectories, thinned.
-OTHERS_RANGE_M = 80.0
-OTHERS_PERIOD_S = 0.5
-PLANS_PERIOD_S = 1.0
-PLAN_POINT_STRIDE = 3
-OTHERS_COLUMNS: tuple[str, ...] = ("t", "id", "x", "y", "heading", "v", "length", "width")
-PLANS_COLUMNS: tuple[str, ...] = ("t_plan", "t", "x", "y", "v")
 
 
 @dataclass(frozen=True, eq=False)
@@ -88,8 +91,14 @@ class RunOutcome:
     wall_s: float
     collision_events: list[CollisionEvent] = field(default_factory=list)
     background_collisions: int = 0  # SUMO collisions not involving the ego (distinct pairs; should stay 0)
-    others: pd.DataFrame | None = None  # OTHERS_COLUMNS: vehicles near the ego every OTHERS_PERIOD_S
+    others: pd.DataFrame | None = None  # runner.sim.recording.OTHERS_COLUMNS: vehicles near the ego
     plans: pd.DataFrame | None = None  # PLANS_COLUMNS: t_plan = cycle start, t absolute [s]
+    ssm: dict[str, float] = field(default_factory=dict)  # runner.sim.ssm.SSM_COLUMNS
+    # where the run happened (the trace's metadata: a replay draws this network's lanes)
+    network: str = ""
+    route: tuple[str, ...] = ()
+    manifest: str = ""
+    scenario_name: str = ""
 
 
 def planner_variants() -> tuple[str, ...]:
@@ -375,6 +384,7 @@ def run_scenario(
     gui: bool = False,
     *,
     planner: Any | None = None,
+    traci: bool = False,
 ) -> RunOutcome:
     """Run one scenario in closed loop and return its trace and outcome (see module docstring).
 
@@ -393,6 +403,7 @@ def run_scenario(
     out_dir = Path(out_dir)
     work = out_dir / "sumo" / f"{name}__{seed}__{variant}"
     work.mkdir(parents=True, exist_ok=True)
+    (work / "ssm.xml").unlink(missing_ok=True)  # a file left by an earlier run of this key
     vph_factor, routes_scale = _traffic_scales(scenario, traffic_scale)
     route_files: list[Path] = []
     if scenario.routes is not None:
@@ -409,6 +420,8 @@ def run_scenario(
         error_log=work / "sumo-errors.log",
         demand_scale=routes_scale,
         gui=gui,
+        traci=traci,
+        extra_args=ssm_options(EGO_ID, work / "ssm.xml"),
     )
     ego_spec = scenario.ego
     accel_amp = float(getattr(scenario, "random_accel_mps2", 1.0))
@@ -442,7 +455,7 @@ def run_scenario(
             progress = observer.progress_m(*observer.locate(ego))
             row = _row(sim, ego, a_cmd, 0.0, progress, 0.0, [], [])
             rows.append(row)
-            _record_others(sim, ego, others_rows)
+            record_others(sim, ego, others_rows)
             while True:
                 now = sim.time_s()
                 if now >= scenario.duration_s - 1e-9:
@@ -473,7 +486,7 @@ def run_scenario(
                         )
                         if now - t_plan_recorded >= PLANS_PERIOD_S - 1e-6:
                             t_plan_recorded = now
-                            _record_plan(now, traj, plans_rows)
+                            record_plan(now, traj, plans_rows)
                     x, y, h, v_cmd, a_cmd = sample_trajectory(traj, now + STEP_LENGTH_S - t_plan)
                     if not all(math.isfinite(q) for q in (x, y, h, v_cmd, a_cmd)):
                         status, reason = "error", f"planner trajectory not finite at t={now:.1f} s"
@@ -519,7 +532,7 @@ def run_scenario(
                 if sumo_hits or geo:
                     row.update(_other_state(sim, sumo_hits, geo))
                 rows.append(row)
-                _record_others(sim, ego, others_rows)
+                record_others(sim, ego, others_rows)
                 if sumo_hits or geo:
                     events.extend(sumo_hits)
                     t = sim.time_s()
@@ -548,6 +561,7 @@ def run_scenario(
         status, reason = "error", f"{type(e).__name__}: {e} (traceback in {work / 'traceback.txt'})"
         sim_time = rows[-1]["t"] if rows else 0.0
     steps = pd.DataFrame(rows, columns=list(TRACE_COLUMNS))
+    ssm = read_ssm(work / "ssm.xml", EGO_ID)  # written when SUMO closed
     for col in ("planned", "fallback", "collisions", "collisions_geometric", "wait_excused"):
         steps[col] = steps[col].fillna(0).astype(int)
     for col in ("fallback_reason", "other_id", "other_lane"):
@@ -567,8 +581,13 @@ def run_scenario(
         wall_s=time.perf_counter() - wall0,
         collision_events=events,
         background_collisions=len(background_pairs),
-        others=_thin_others(others_rows, steps["t"].to_numpy(dtype=float)),
+        others=thin_others(others_rows, steps["t"].to_numpy(dtype=float)),
         plans=pd.DataFrame(plans_rows, columns=list(PLANS_COLUMNS)),
+        ssm=ssm,
+        network=str(scenario.network),
+        route=tuple(ego_spec.route),
+        manifest=str(getattr(scenario, "manifest_path", "") or ""),
+        scenario_name=str(scenario.name),
     )
 
 
@@ -647,97 +666,24 @@ def _other_state(sim: SumoSim, sumo_hits: list[CollisionEvent], geo: list[str]) 
     return out
 
 
-def _record_others(sim: SumoSim, ego: VehicleState, out: list[tuple[Any, ...]]) -> None:
-    """Append the vehicles within OTHERS_RANGE_M of the ego (every step; `_thin_others` thins).
-    Sidecar values are rounded (cm, 1e-4 rad): they are for plots, the trace keeps full precision."""
-    t = round(sim.time_s(), 6)
-    ids, xy = sim.positions()
-    if not ids:
-        return
-    near = np.nonzero((xy[:, 0] - ego.x_m) ** 2 + (xy[:, 1] - ego.y_m) ** 2 <= OTHERS_RANGE_M**2)[0]
-    for j in near:
-        vid = ids[int(j)]
-        if vid == EGO_ID:
-            continue
-        o = sim.vehicle(vid)
-        out.append(
-            (
-                t,
-                vid,
-                round(o.x_m, 2),
-                round(o.y_m, 2),
-                round(o.heading_rad, 4),
-                round(o.v_mps, 2),
-                o.length_m,
-                o.width_m,
-            )
-        )
-
-
-def figure3_steps(t: np.ndarray) -> set[float]:
-    """The trace times runner.eval.plots.plot_figure3 draws by default: the samples nearest to the
-    paper's instants (6, 11, 16 s of 17.95 s) scaled onto the trace (same rule as
-    runner.eval.plots.figure3_instants; that module is not imported here: matplotlib)."""
-    t = np.asarray(t, dtype=float)
-    t = t[np.isfinite(t)]
-    if t.size == 0:
-        return set()
-    t0, t1 = float(t.min()), float(t.max())
-    out = set()
-    for f in paper.FIGURE3_INSTANTS_S:
-        ti = t0 + f / paper.FIGURE3_T_END_S * (t1 - t0)
-        out.add(round(float(t[int(np.argmin(np.abs(t - ti)))]), 6))
-    return out
-
-
-def _thin_others(rows: list[tuple[Any, ...]], trace_t: np.ndarray) -> pd.DataFrame:
-    """Rows at multiples of OTHERS_PERIOD_S and at the Figure-3 steps of the trace."""
-    keep = figure3_steps(trace_t)
-    out = []
-    for r in rows:
-        k = r[0] / OTHERS_PERIOD_S
-        if abs(k - round(k)) <= 1e-6 or r[0] in keep:
-            out.append(r)
-    return pd.DataFrame(out, columns=list(OTHERS_COLUMNS))
-
-
-def _record_plan(t_plan: float, traj: Trajectory, out: list[tuple[float, ...]]) -> None:
-    """Append every PLAN_POINT_STRIDE-th sample (and the last) of a planned trajectory, absolute t."""
-    n = len(traj.t_s)
-    for i in sorted({*range(0, n, PLAN_POINT_STRIDE), n - 1} if n else set()):
-        out.append(
-            (
-                round(t_plan, 6),
-                round(t_plan + float(traj.t_s[i]), 6),
-                round(float(traj.x_m[i]), 2),
-                round(float(traj.y_m[i]), 2),
-                round(float(traj.v_mps[i]), 2),
-            )
-        )
-
-
 def write_steps(outcome: RunOutcome, path: Path) -> Path:
-    """Write the step trace as CSV (columns runner.eval.metrics.TRACE_COLUMNS) and, next to it, the
-    Figure-3 sidecars `<stem>.others.csv` and `<stem>.plans.csv` (runner.eval.plots reads them;
-    header only when the run has none, e.g. no plans for the sumo variant)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    outcome.steps.to_csv(path, index=False)
-    for suffix, df, cols in (
-        (".others.csv", outcome.others, OTHERS_COLUMNS),
-        (".plans.csv", outcome.plans, PLANS_COLUMNS),
-    ):
-        side = df if df is not None else pd.DataFrame(columns=list(cols))
-        side.to_csv(sidecar_file(path, suffix), index=False)
-    return path
-
-
-def sidecar_file(steps_path: Path, suffix: str) -> Path:
-    """`steps/<stem><suffix>` next to a trace (suffix ".others.csv" / ".plans.csv")."""
-    p = Path(steps_path)
-    return p.with_name(p.stem + suffix)
-
-
-def steps_file(out_dir: Path, run_name: str, seed: int, variant: str) -> Path:
-    """out_dir/steps/<run_name>__<seed>__<variant>.csv"""
-    return Path(out_dir) / "steps" / f"{run_name}__{seed}__{variant}.csv"
+    """Write the step trace and its sidecars (runner.eval.traces: parquet, or CSV by the suffix of
+    `path`); the parquet metadata names the run, its network and route (a replay needs them)."""
+    meta = run_meta(
+        scenario=outcome.scenario,
+        scenario_name=outcome.scenario_name or outcome.scenario,
+        seed=outcome.seed,
+        variant=outcome.variant,
+        network=outcome.network,
+        route=outcome.route,
+        manifest=outcome.manifest,
+        step_length_s=STEP_LENGTH_S,
+        status=outcome.status,
+        reason=outcome.reason,
+    )
+    empty = {"others": OTHERS_COLUMNS, "plans": PLANS_COLUMNS}
+    sidecars = {
+        name: df if df is not None else pd.DataFrame(columns=list(empty[name]))
+        for name, df in (("others", outcome.others), ("plans", outcome.plans))
+    }
+    return write_trace(path, outcome.steps, sidecars, meta)

@@ -12,19 +12,43 @@ degrees are converted here), positions are the FRONT BUMPER centre.
 from __future__ import annotations
 
 import contextlib
+import io
 import math
+import os
+import shutil
+import sys
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-import libsumo
 import numpy as np
 import sumo as _sumo_pkg
 import traci.constants as tc
 
+from runner.sim.collisions import polyline_intersections
 from sumo_scenarios.routes import EGO_ID, EGO_ROUTE_ID, EGO_TYPE_ID, SCRIPTED_ROUTE_PREFIX
+
+
+def _import_libsumo() -> ModuleType:
+    """libsumo without its import-time note on pyarrow's version: libsumo's own arrow lives under a
+    private name, measured harmless beside pyarrow (docs/design/pyarrow-beside-libsumo.md).
+    Anything else it prints is kept."""
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        import libsumo as module
+    kept = [
+        ln
+        for ln in buf.getvalue().splitlines()
+        if not (ln.startswith("Warning! pyarrow is installed with version") or "matching pyarrow" in ln)
+    ]
+    if kept:
+        print("\n".join(kept))
+    return module
+
+
+libsumo = _import_libsumo()
 
 # A vehicle SUMO could not insert within this long after its depart time is dropped: one
 # blocked at its depart position was otherwise inserted there seconds later, wherever the ego
@@ -87,11 +111,16 @@ class SumoConfig:
     step_length_s: float = 0.1
     error_log: Path | None = None
     demand_scale: float = 1.0  # SUMO --scale on the route files
-    gui: bool = False
+    gui: bool = False  # sumo-gui through TraCI
+    traci: bool = False  # the sumo binary through TraCI (what --gui does, without a display)
     extra_args: tuple[str, ...] = ()
 
+    @property
+    def uses_traci(self) -> bool:
+        return self.gui or self.traci
+
     def command(self) -> list[str]:
-        binary = Path(_sumo_pkg.SUMO_HOME) / "bin" / ("sumo-gui" if self.gui else "sumo")
+        binary = sumo_binary("sumo-gui" if self.gui else "sumo")
         cmd = [
             str(binary),
             "--net-file",
@@ -122,8 +151,32 @@ class SumoConfig:
         if self.error_log is not None:
             cmd += ["--error-log", str(self.error_log)]
         if self.gui:
-            cmd += ["--start", "true", "--quit-on-end", "true"]
+            # about real time to watch (the delay slider changes it); closes when the run ends
+            cmd += ["--start", "true", "--quit-on-end", "true", "--delay", f"{GUI_DELAY_MS:g}"]
         return cmd + list(self.extra_args)
+
+
+GUI_DELAY_MS = 100.0  # sumo-gui's pause per step: one 0.1 s step per 0.1 s of wall clock
+GUI_VIEW = "View #0"
+
+
+def sumo_binary(name: str) -> Path:
+    return Path(_sumo_pkg.SUMO_HOME) / "bin" / name
+
+
+def gui_problem() -> str | None:
+    """Why sumo-gui cannot open a window here, or None. Checked before a `--gui` run starts: without
+    a display sumo-gui exits at once and TraCI only reports a closed connection."""
+    binary = sumo_binary("sumo-gui")
+    if not (binary.is_file() or shutil.which("sumo-gui")):
+        return f"sumo-gui ({binary}) installed with eclipse-sumo"
+    display = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    if sys.platform.startswith("linux") and not display:
+        return (
+            "a display for sumo-gui (DISPLAY and WAYLAND_DISPLAY are not set); run without --gui and "
+            "watch the run with `gbmp replay TRACE -o run.gif`"
+        )
+    return None
 
 
 @dataclass(frozen=True, slots=True)
@@ -215,7 +268,7 @@ class SumoSim:
     def start(self) -> SumoSim:
         if SumoSim._open_instances:
             raise SumoFatalError("another SumoSim is open in this process (libsumo allows one)")
-        if self.config.gui:
+        if self.config.uses_traci:
             import traci  # TraCI over a socket: slow, only for watching a run
 
             self._api = traci
@@ -480,6 +533,10 @@ class SumoSim:
             waited += self.step_length_s
         with self._sorted_errors("ego minGap"):
             self._ego_min_gap_m = float(api.vehicle.getMinGap(EGO_ID))
+        if self.config.gui:
+            with self._sorted_errors("gui: track the ego"):
+                api.gui.trackVehicle(GUI_VIEW, EGO_ID)
+                api.gui.setZoom(GUI_VIEW, 800.0)
         return self.vehicle(EGO_ID)
 
     def move_ego(self, x_m: float, y_m: float, heading_rad: float, v_mps: float) -> None:
@@ -530,7 +587,7 @@ class SumoSim:
                     continue
                 if self.edge_junctions(e) & rnodes:
                     continue
-                points.extend(_polyline_intersections(shapes[r], shapes[e]))
+                points.extend(polyline_intersections(shapes[r], shapes[e]))
         return np.asarray(points, dtype=float).reshape(-1, 2)
 
     def keep_ego_route(self) -> None:
@@ -637,27 +694,3 @@ class SumoSim:
 
 
 OVERPASS_RADIUS_M = 20.0  # around a grade-separated crossing the ego is mapped to route edges only
-
-
-def _polyline_intersections(a: np.ndarray, b: np.ndarray) -> list[tuple[float, float]]:
-    """Intersection points of the segments of polylines a and b ((n, 2) arrays).
-
-    On Python floats (tolist): the same double arithmetic as on numpy scalars, without their
-    per-operation overhead."""
-    out = []
-    al, bl = np.asarray(a, dtype=float).tolist(), np.asarray(b, dtype=float).tolist()
-    for i in range(len(al) - 1):
-        p0, p1 = al[i][0], al[i][1]
-        r0, r1 = al[i + 1][0] - p0, al[i + 1][1] - p1
-        for j in range(len(bl) - 1):
-            q0, q1 = bl[j][0], bl[j][1]
-            s0, s1 = bl[j + 1][0] - q0, bl[j + 1][1] - q1
-            den = r0 * s1 - r1 * s0
-            if abs(den) < 1e-12:
-                continue
-            qp0, qp1 = q0 - p0, q1 - p1
-            t = (qp0 * s1 - qp1 * s0) / den
-            u = (qp0 * r1 - qp1 * r0) / den
-            if 0.0 <= t <= 1.0 and 0.0 <= u <= 1.0:
-                out.append((p0 + t * r0, p1 + t * r1))
-    return out

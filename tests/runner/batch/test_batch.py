@@ -22,6 +22,7 @@ from runner.eval.metrics import (
     summarize_runs,
 )
 from runner.eval.store import RunsCsv, read_keys, read_rows, upsert_row
+from runner.eval.traces import read_trace
 from tests.conftest import repo_env
 
 
@@ -307,7 +308,7 @@ def test_gbmp_run_writes_row_and_trace_that_recompute(scenario_dir, tmp_path, ca
     assert len(runs) == 1
     row = runs.iloc[0]
     assert row["status"] == "ok" and bool(row["goal_reached"]) and row["progress_m"] > 450
-    steps = pd.read_csv(out / "steps" / "tiny_road__2__sumo.csv")
+    steps = read_trace(out / "steps" / "tiny_road__2__sumo.parquet")
     assert steps["t"].iloc[-1] == pytest.approx(row["sim_time_s"])
     assert len(steps) == int(round((steps["t"].iloc[-1] - steps["t"].iloc[0]) / 0.1)) + 1  # every step
     m = compute_run_metrics(steps, 25.0)  # metrics are a pure function of the trace file
@@ -363,7 +364,7 @@ def test_same_seed_same_row_and_trace(scenario_dir, tmp_path):
     assert list(a["status"]) == ["ok", "ok"]
     pd.testing.assert_frame_equal(a, b)
     for seed in (1, 2):
-        f = f"steps/tiny_road__{seed}__sumo.csv"
+        f = f"steps/tiny_road__{seed}__sumo.parquet"
         assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes()
     # the same run in this process (the function both backends call) gives the same row
     from runner.batch.workers import run_one
@@ -394,7 +395,7 @@ def test_killed_worker_becomes_error_row_and_batch_goes_on(scenario_dir, tmp_pat
     assert "SIGKILL after simulation step 50 (t = " in df.loc["2", "reason"]
     assert float(df.loc["2", "wall_s"]) > 0
     assert df.loc["1", "status"] == "ok" and df.loc["3", "status"] == "ok"
-    assert not (out / "steps" / "tiny_road__2__sumo.csv").exists()
+    assert not (out / "steps" / "tiny_road__2__sumo.parquet").exists()
     assert (
         "logs/tiny_road__2__sumo.log" in df.loc["2", "reason"]
         and (out / "logs" / "tiny_road__2__sumo.log").exists()
@@ -410,7 +411,7 @@ def test_resume_retries_error_rows_and_keeps_completed_ones(scenario_dir, tmp_pa
     assert gbmp(["batch", str(suite), "--out", str(out), "--workers", "1"]) == 0
     before = (out / "runs.csv").read_text().splitlines()
     assert list(_runs(out)["status"]) == ["ok", "error", "ok"]
-    traces = {s: (out / "steps" / f"tiny_road__{s}__sumo.csv").stat().st_mtime_ns for s in (1, 3)}
+    traces = {s: (out / "steps" / f"tiny_road__{s}__sumo.parquet").stat().st_mtime_ns for s in (1, 3)}
     monkeypatch.delenv("GBMP_TEST_KILL_RUN")
     assert gbmp(["batch", str(suite), "--out", str(out), "--workers", "1", "--resume"]) == 0
     after = (out / "runs.csv").read_text().splitlines()
@@ -419,8 +420,8 @@ def test_resume_retries_error_rows_and_keeps_completed_ones(scenario_dir, tmp_pa
     assert list(df["status"]) == ["ok", "ok", "ok"] and df.loc[1, "reason"] == "goal"
     # the completed runs were not run again: their rows (wall_s included) and traces are untouched
     assert [after[0], after[1], after[3]] == [before[0], before[1], before[3]]
-    assert {s: (out / "steps" / f"tiny_road__{s}__sumo.csv").stat().st_mtime_ns for s in (1, 3)} == traces
-    assert (out / "steps" / "tiny_road__2__sumo.csv").exists()
+    assert {s: (out / "steps" / f"tiny_road__{s}__sumo.parquet").stat().st_mtime_ns for s in (1, 3)} == traces
+    assert (out / "steps" / "tiny_road__2__sumo.parquet").exists()
     s = pd.read_csv(out / "summary.csv")
     assert s.loc[0, "n_ok"] == 3 and s.loc[0, "n_error"] == 0
     assert gbmp(["batch", str(suite), "--out", str(out), "--resume"]) == 0  # nothing left: no change
@@ -510,8 +511,9 @@ def test_ray_backend_gives_the_local_rows(scenario_dir, tmp_path, monkeypatch):
     assert list(ray_["status"]) == ["ok", "error", "ok"] and "Worker" in ray_.loc[1, "reason"]
     pd.testing.assert_frame_equal(local.drop(columns=drop), ray_.drop(columns=drop))
     for seed in (1, 3):
-        f = f"steps/tiny_road__{seed}__sumo.csv"
-        assert (tmp_path / "l" / f).read_bytes() == (tmp_path / "r" / f).read_bytes()
+        # the trace and its sidecars come back from the ray workers byte for byte
+        for f in (f"tiny_road__{seed}__sumo{s}.parquet" for s in ("", ".others", ".plans")):
+            assert (tmp_path / "l" / "steps" / f).read_bytes() == (tmp_path / "r" / "steps" / f).read_bytes()
 
 
 @pytest.mark.sumo
@@ -521,7 +523,7 @@ def test_gbmp_run_traffic_scale_names_the_run_as_a_suite_does(scenario_dir, tmp_
     assert gbmp([*args, "--traffic-scale", "1.5"]) == 0
     runs = pd.read_csv(out / "runs.csv")
     assert list(runs["scenario"]) == ["tiny_road@x1.5"] and runs["traffic_scale"].iloc[0] == 1.5
-    assert (out / "steps" / "tiny_road@x1.5__2__sumo.csv").exists()
+    assert (out / "steps" / "tiny_road@x1.5__2__sumo.parquet").exists()
     capsys.readouterr()
     assert gbmp([*args, "--traffic-scale", "-1"]) == 2
     assert "--traffic-scale" in capsys.readouterr().err

@@ -216,11 +216,13 @@ def test_full_disk_for_runs_csv_is_refused_before_the_run(tmp_path: Path, capsys
 def test_full_disk_for_the_trace_becomes_a_row_naming_the_file(tmp_path: Path, capsys) -> None:
     out = tmp_path / "trace"
     (out / "steps").mkdir(parents=True)
-    (out / "steps" / f"{KEY}.csv").symlink_to("/dev/full")
+    # the trace is written to <name>.tmp, then renamed (runner.eval.traces)
+    (out / "steps" / f"{KEY}.parquet.tmp").symlink_to("/dev/full")
     assert gbmp(["run", str(GOOD), "--variant", "sumo", "--out", str(out)]) == 1
     (row,) = read_rows(out / "runs.csv")
     assert row["status"] == "error"
-    assert f"steps/{KEY}.csv" in row["reason"] and "No space left on device (ENOSPC)" in row["reason"]
+    assert f"steps/{KEY}.parquet" in row["reason"] and "No space left on device (ENOSPC)" in row["reason"]
+    assert not (out / "steps" / f"{KEY}.parquet").exists()  # no half-written trace
     assert "Traceback" not in capsys.readouterr().err
 
 

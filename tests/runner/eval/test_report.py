@@ -19,6 +19,7 @@ from runner.eval.report import (
     load_runs,
     trace_path,
 )
+from runner.eval.traces import trace_file, write_trace
 from sumo_scenarios.errors import InputError
 
 
@@ -104,13 +105,12 @@ def run_row(scenario: str, seed: int, variant: str, category: str = "lane_change
     return row
 
 
-def write_run_dir(tmp: Path, rows: list[dict], traces: dict | None = None) -> Path:
+def write_run_dir(tmp: Path, rows: list[dict], traces: dict | None = None, suffix: str = ".parquet") -> Path:
+    """A run folder: runs.csv and traces (parquet as runs write them, or the CSV of earlier versions)."""
     tmp.mkdir(parents=True, exist_ok=True)
     pd.DataFrame(rows, columns=list(RUNS_COLUMNS)).to_csv(tmp / "runs.csv", index=False)
     for (sc, seed, var), df in (traces or {}).items():
-        p = trace_path(tmp, sc, seed, var)
-        p.parent.mkdir(parents=True, exist_ok=True)
-        df.to_csv(p, index=False)
+        write_trace(trace_file(tmp, sc, seed, var, suffix), df, {}, {})
     return tmp
 
 
@@ -397,6 +397,11 @@ def test_summary_extra_columns_from_traces(tmp_path):
     assert inter["pass_jerk_lon"] == 0.0 and inter["n_runs"] == 1
     assert (rd / "report.md").read_text().count("| intersection |") >= 1
     assert (rd / "plots" / "figure3.png").is_file()
+    # the CSV traces of earlier versions give the same summary
+    rd_csv = write_run_dir(tmp_path / "csv", rows, tr, suffix=".csv")
+    assert trace_path(rd_csv, "A", 1, "proposed").suffix == ".csv"
+    assert cmd_report(argparse.Namespace(run_dir=str(rd_csv))) == 0
+    pd.testing.assert_frame_equal(pd.read_csv(rd_csv / "summary.csv"), summ)
 
 
 def test_missing_or_malformed_runs_csv_names_file_and_column(tmp_path):

@@ -11,17 +11,16 @@ import pandas as pd
 import pytest
 
 from planner.types import Trajectory
-from runner.eval.metrics import COST_TERM_COLUMNS, OTHER_COLUMNS, STEP_COLUMNS, TRACE_COLUMNS, run_row
-from runner.sim.loop import (
+from runner.eval.metrics import COST_TERM_COLUMNS, STEP_COLUMNS, TRACE_COLUMNS, run_row
+from runner.eval.traces import read_meta, read_sidecar, read_trace, sidecar_file, trace_file
+from runner.sim.loop import geometric_hits, run_scenario, sample_trajectory, write_steps
+from runner.sim.recording import (
     OTHERS_COLUMNS,
+    OTHERS_PERIOD_S,
     OTHERS_RANGE_M,
     PLANS_COLUMNS,
-    geometric_hits,
-    run_scenario,
-    sample_trajectory,
-    sidecar_file,
-    steps_file,
-    write_steps,
+    PLANS_PERIOD_S,
+    figure3_steps,
 )
 from tests.runner.conftest import A10_ROUNDABOUT_ROUTE, PathFollower, make_scenario, write_obstacle_routes
 
@@ -40,18 +39,29 @@ def test_sumo_variant_reaches_the_goal_and_writes_the_trace(cross_net: Path, tmp
     assert out.steps["v"].max() == pytest.approx(12.0, abs=0.05)  # drives at the desired speed
     assert (out.steps["planned"] == 0).all()
     assert np.allclose(np.diff(out.steps["t"]), 0.1)
-    path = write_steps(out, steps_file(tmp_path, "cross", 1, "sumo"))
-    assert path.name == "cross__1__sumo.csv"
-    back = pd.read_csv(path)
+    path = write_steps(out, trace_file(tmp_path, "cross", 1, "sumo"))
+    assert path.name == "cross__1__sumo.parquet"
+    back = read_trace(path)
     assert list(back.columns) == list(TRACE_COLUMNS) and len(back) == len(out.steps)
-    # no planner, no collision: cost terms and the other vehicle's state are empty
-    assert back[[*COST_TERM_COLUMNS, *OTHER_COLUMNS]].isna().all().all()
-    # Figure-3 sidecars next to the trace (runner.eval.plots looks for <stem>.others.csv / .plans.csv)
-    plans = pd.read_csv(sidecar_file(path, ".plans.csv"))
-    assert path.with_name("cross__1__sumo.plans.csv").is_file()
+    pd.testing.assert_frame_equal(back, out.steps)  # parquet keeps values and dtypes exactly
+    # no planner, no collision: cost terms and the other vehicle's numbers are empty
+    assert back[[*COST_TERM_COLUMNS, "other_x", "other_v"]].isna().all().all()
+    assert (back["other_id"] == "").all()
+    # the trace names where it ran: a replay finds the network's lanes from it alone
+    meta = read_meta(path)
+    assert meta["network"] == "tests/runner/nets/cross.net.xml" and meta["route"] == ["WC", "CE"]
+    assert (meta["scenario"], meta["seed"], meta["variant"], meta["status"]) == ("test", 1, "sumo", "ok")
+    # sidecars next to the trace (runner.eval.plots and runner.eval.replay read them)
+    plans = read_sidecar(path, "plans")
+    assert path.with_name("cross__1__sumo.plans.parquet").is_file()
     assert list(plans.columns) == list(PLANS_COLUMNS) and plans.empty
-    others = pd.read_csv(sidecar_file(path, ".others.csv"))
+    others = read_sidecar(path, "others")
     assert list(others.columns) == list(OTHERS_COLUMNS)
+    # the CSV of earlier versions is still written on request and read the same way
+    old = write_steps(out, trace_file(tmp_path, "cross", 1, "sumo", ".csv"))
+    assert old.name == "cross__1__sumo.csv" and sidecar_file(old, "plans").name == "cross__1__sumo.plans.csv"
+    assert read_trace(old)[["t", "x", "v", "lane"]].equals(back[["t", "x", "v", "lane"]])
+    assert read_meta(old) == {}
 
 
 def test_unknown_variant_is_a_clear_error(cross_net: Path, tmp_path: Path) -> None:
@@ -104,8 +114,8 @@ def test_crash_into_stopped_vehicle_ends_the_run_as_collision(cross_net: Path, t
     # ... so the at-fault class is decided from both states: the ego rear-ended a stopped car
     from runner.eval.checks import collision_events
 
-    path = write_steps(out, steps_file(tmp_path, "crash", 1, "follower"))
-    (ev,) = collision_events(pd.read_csv(path))
+    path = write_steps(out, trace_file(tmp_path, "crash", 1, "follower"))
+    (ev,) = collision_events(read_trace(path))
     assert (ev.basis, ev.at_fault, ev.other_id) == ("other_state", "ego_rear_ends", "obstacle")
 
 
@@ -288,15 +298,14 @@ def test_boxes_crossing_at_different_levels_are_no_collision(overpass_net: Path,
     assert out.steps["collisions_geometric"].sum() == 0
     others = out.others
     near = others[others["id"] == "obstacle"]
-    assert len(near) and near["v"].iloc[-1] == 0.0  # the parked car under the bridge, every 0.5 s
-    # every 0.5 s, plus the three steps Figure 3 draws (so runner.eval.plots finds the others there)
-    from runner.sim.loop import figure3_steps
-
+    assert len(near) and near["v"].iloc[-1] == 0.0  # the parked car under the bridge, every 0.2 s
+    # every 0.2 s (5 replay frames per simulated second), plus the three steps Figure 3 draws
+    assert OTHERS_PERIOD_S == 0.2
     fig3 = figure3_steps(out.steps["t"].to_numpy())
     assert len(fig3) == 3 and fig3 <= set(others["t"])
-    k = others["t"].to_numpy() / 0.5
+    k = others["t"].to_numpy() / OTHERS_PERIOD_S
     on_grid = np.isclose(k, np.round(k), atol=1e-6)
-    assert set(others["t"][~on_grid]) <= fig3 and len(np.unique(k[on_grid])) > 20
+    assert set(others["t"][~on_grid]) <= fig3 and len(np.unique(k[on_grid])) > 50
     ego_xy = out.steps.set_index("t")[["x", "y"]]
     d = np.hypot(
         others["x"].to_numpy() - ego_xy.loc[others["t"], "x"].to_numpy(),
@@ -389,15 +398,16 @@ def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_
     # the report's per-cost-term breakdown reads these columns back from the CSV
     from runner.eval.report import trace_figures
 
-    path = write_steps(out, steps_file(tmp_path, "cc", 1, "follower"))
-    back = pd.read_csv(path)
+    path = write_steps(out, trace_file(tmp_path, "cc", 1, "follower"))
+    back = read_trace(path)
     fig = trace_figures(back, "cc", 1, "follower", "intersection")
     assert set(fig.cost_terms) == {c[len("cost_") :] for c in COST_TERM_COLUMNS}
     assert fig.cost_terms["following"] == pytest.approx(k[~fb].mean())
-    # plans sidecar: one cycle per second of planning, absolute times from the cycle's start
-    plans = pd.read_csv(sidecar_file(path, ".plans.csv"))
+    # plans sidecar: one cycle per PLANS_PERIOD_S of planning, absolute times from the cycle's start
+    plans = read_sidecar(path, "plans")
     t_plan = np.unique(plans["t_plan"])
-    assert np.allclose(np.diff(t_plan), 1.0) and t_plan[0] == pytest.approx(cyc["t"].iloc[0] - 0.0, abs=0.11)
+    assert np.allclose(np.diff(t_plan), PLANS_PERIOD_S)
+    assert t_plan[0] == pytest.approx(cyc["t"].iloc[0] - 0.0, abs=0.11)
     first = plans[plans["t_plan"] == t_plan[0]]
     assert first["t"].iloc[0] == pytest.approx(t_plan[0]) and first["t"].iloc[-1] == pytest.approx(
         t_plan[0] + 3.0
@@ -407,7 +417,7 @@ def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_
     # Figure 3 from the files as the report finds them: the others and the plan at each instant
     from runner.eval.plots import plot_figure3
 
-    others = pd.read_csv(sidecar_file(path, ".others.csv"))
+    others = read_sidecar(path, "others")
     assert len(others) and set(others["t"]) <= set(back["t"])
     fig = plot_figure3(back, plans=plans, others=others)
     assert all(len(ax.patches) >= 2 for ax in fig.axes[:3])  # ego + at least one other vehicle
