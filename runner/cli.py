@@ -77,6 +77,14 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("run_dir")
     report.set_defaults(func=_lazy("runner.eval.commands:cmd_report"))
 
+    rp = sub.add_parser("replay", help="animate one run's trace (GIF or MP4) with the road drawn")
+    rp.add_argument("trace", help="a steps/<scenario>__<seed>__<variant>.parquet (or .csv) trace")
+    rp.add_argument("-o", "--out", required=True, help="FILE.gif (Pillow) or FILE.mp4 (imageio-ffmpeg)")
+    rp.add_argument("--fps", type=float, default=5.0, help="frames per simulated second, real-time playback")
+    rp.add_argument("--follow", action="store_true", help="a view that follows the ego (default: whole path)")
+    rp.add_argument("--net", default=None, help="the SUMO network if the trace names none (older CSV)")
+    rp.set_defaults(func=_lazy("runner.eval.replay:cmd_replay"))
+
     bench = sub.add_parser("bench", help="planner-only benchmark on recorded planning problems")
     bench.add_argument("--variants", default=None, help="comma-separated (default: all planner variants)")
     bench.add_argument("--problems", default=None, help="problem file (default: the committed set)")
