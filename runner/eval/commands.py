@@ -1,4 +1,5 @@
-"""`gbmp report RUN_DIR`: the report (runner.eval.report) and its plots (runner.eval.plots)."""
+"""`gbmp report RUN_DIR`: the report (runner.eval.report), its plots (runner.eval.plots) and replays of
+the failing runs and of one good run per category (runner.eval.replay)."""
 
 from __future__ import annotations
 
@@ -6,6 +7,7 @@ import argparse
 from pathlib import Path
 
 from runner.eval.plots import choose_figure3_run, make_plots
+from runner.eval.replay import report_replays
 from runner.eval.report import build_report, write_report
 
 
@@ -23,6 +25,16 @@ def cmd_report(args: argparse.Namespace) -> int:
         rel = "\n".join(f"- plots/{p.name}: {what.get(k, k)}" for k, p in pngs.items())
         rep_md = rep.markdown + f"## Plots\n\n{rel}\n"
         paths["report"].write_text(rep_md)
+    replays = report_replays(rep.run_dir, rep.runs)
+    if replays:
+        listed = "\n".join(
+            f"- replays/{r.path.name}: {why}, {r.frames} frames over {r.sim_s:.1f} s, {r.bytes / 1e6:.2f} MB"
+            for why, r in replays
+        )
+        paths["report"].write_text(paths["report"].read_text() + f"\n## Replays\n\n{listed}\n")
     print(rep.markdown)
-    print(f"wrote {paths['summary']}, {paths['report']}, {len(pngs)} plots in {rep.run_dir / 'plots'}")
+    print(
+        f"wrote {paths['summary']}, {paths['report']}, {len(pngs)} plots in {rep.run_dir / 'plots'}, "
+        f"{len(replays)} replays in {rep.run_dir / 'replays'}"
+    )
     return 0

@@ -30,8 +30,10 @@ from matplotlib.patches import Polygon  # noqa: E402
 
 from runner.eval import paper  # noqa: E402
 from runner.eval.report import Report, load_trace, trace_path  # noqa: E402
+from runner.eval.road import Road, draw_road, load_road, trace_network  # noqa: E402
 from runner.eval.traces import read_sidecar  # noqa: E402
 from runner.sim.collisions import box_from_front  # noqa: E402
+from sumo_scenarios.errors import InputError  # noqa: E402
 
 VARIANT_ORDER: tuple[str, ...] = ("proposed", "proposed-h0", "passive", "baseline", "sumo")
 EGO_LENGTH_M, EGO_WIDTH_M = 5.0, 1.8
@@ -91,8 +93,10 @@ def plot_figure3(
     plans: pd.DataFrame | None = None,
     others: pd.DataFrame | None = None,
     instants: Sequence[float] | None = None,
+    road: Road | None = None,
 ) -> Figure:
-    """Top view at three instants over v(t) and a(t) (the paper's Figure 3) for one trace.
+    """Top view at three instants over v(t) and a(t) (the paper's Figure 3) for one trace, on the
+    lanes of `road` (runner.eval.road) where given.
 
     Axes: fig.axes[0:3] top views, fig.axes[3] velocity, fig.axes[4] acceleration.
     """
@@ -116,7 +120,9 @@ def plot_figure3(
     ax_a = fig.add_subplot(gs[2, :], sharex=ax_v)
     for k, (ax, ti) in enumerate(zip(tops, inst, strict=False), start=1):
         i = int(np.nanargmin(np.abs(t - ti))) if np.isfinite(t).any() else 0
-        ax.plot(x, y, color="0.75", lw=1.0, label="driven path (whole run)")
+        if road is not None:
+            draw_road(ax, road)
+        ax.plot(x, y, color="0.55", lw=1.0, label="driven path (whole run)")
         ax.plot(x[: i + 1], y[: i + 1], color="tab:red", lw=1.6, label="driven so far")
         _box(ax, x[i], y[i], h[i], EGO_LENGTH_M, EGO_WIDTH_M, "tab:red", 5)
         if plans is not None and len(plans):
@@ -173,7 +179,7 @@ def plot_figure3(
         ax.grid(alpha=0.3)
     if np.isfinite(t).any():
         ax_v.set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
-    missing = []
+    missing = [] if road is not None and len(road) else ["lanes not drawn (network not found)"]
     if plans is None or not len(plans):
         missing.append("planned trajectory not recorded")
     if others is None or not len(others):
@@ -298,6 +304,19 @@ def choose_figure3_run(
     return None
 
 
+def figure3_road(trace: Path, steps: pd.DataFrame) -> Road | None:
+    """The lanes around a trace's path for Figure 3, or None when its network cannot be found."""
+    x, y = _num(steps, "x"), _num(steps, "y")
+    if not (np.isfinite(x).any() and np.isfinite(y).any()):
+        return None
+    try:
+        net = trace_network(trace)
+    except InputError:
+        return None
+    pad = 2 * VIEW_HALF_M
+    return load_road(net, (np.nanmin(x) - pad, np.nanmin(y) - pad, np.nanmax(x) + pad, np.nanmax(y) + pad))
+
+
 def make_plots(rep: Report, figure3_run: tuple[str, int, str] | None = None) -> dict[str, Path]:
     """All PNGs of a report into RUN_DIR/plots/; returns {name: path}."""
     out_dir = rep.run_dir / "plots"
@@ -315,6 +334,7 @@ def make_plots(rep: Report, figure3_run: tuple[str, int, str] | None = None) -> 
                 p,
                 plans=read_sidecar(tp, "plans"),
                 others=read_sidecar(tp, "others"),
+                road=figure3_road(tp, steps),
             )
             plt.close(fig)
             paths["figure3"] = p

@@ -24,8 +24,9 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -382,22 +383,86 @@ def render_replay(
     return ReplayResult(out, n, sim_s, time.perf_counter() - t0, out.stat().st_size, options)
 
 
+REPORT_MAX_BYTES = 2_000_000  # per replay in RUN_DIR/replays/
+FOLLOW_ABOVE_M = 250.0  # report replays follow the ego when its path spans more than this
+
+
 def render_within(trace: Path, out: Path, max_bytes: int, options: ReplayOptions) -> ReplayResult:
     """`render_replay`, then smaller frames, fewer colours and fewer frames (not below MIN_FPS)
-    until the file is at most `max_bytes` (the last attempt is kept if none fits)."""
+    until the file is at most `max_bytes`; the last attempt is kept if none fits."""
     attempts = [
         options,
         replace(options, width_px=512, height_px=416, gif_colors=32),
         replace(options, width_px=448, height_px=352, gif_colors=24, fps=max(MIN_FPS, options.fps / 2)),
         replace(options, width_px=384, height_px=304, gif_colors=16, fps=MIN_FPS),
     ]
-    res = None
     for opt in attempts:
         res = render_replay(trace, out, opt)
         if res.bytes <= max_bytes:
             break
-    assert res is not None
     return res
+
+
+def choose_replays(
+    runs: pd.DataFrame, has_trace: Callable[[str, int, str], bool]
+) -> list[tuple[str, int, str, str]]:
+    """(scenario, seed, variant, why) of the runs `gbmp report` animates: every run that failed
+    (status collision or error) or collided (a SUMO or box collision event), then one good run
+    (status ok, goal reached) per category, a `proposed` one where there is one."""
+    out: list[tuple[str, int, str, str]] = []
+    coll = pd.to_numeric(runs["collisions"], errors="coerce").fillna(0) + pd.to_numeric(
+        runs["collisions_geometric"], errors="coerce"
+    ).fillna(0)
+    bad = runs["status"].isin(("collision", "error")) | (coll > 0)
+    for s, sd, v, st in zip(
+        runs["scenario"][bad], runs["seed"][bad], runs["variant"][bad], runs["status"][bad], strict=True
+    ):
+        if has_trace(str(s), int(sd), str(v)):
+            out.append((str(s), int(sd), str(v), str(st) if st != "ok" else "collided"))
+    good = runs[(runs["status"] == "ok") & runs["goal_reached"].astype(bool) & ~bad]
+    good = good.assign(_rank=(good["variant"] != "proposed").astype(int)).sort_values(
+        ["category", "_rank", "scenario", "seed", "variant"], kind="stable"
+    )
+    for cat, g in good.groupby("category", sort=True):
+        hit = next(
+            (
+                k
+                for k in zip(g["scenario"], g["seed"], g["variant"], strict=True)
+                if has_trace(str(k[0]), int(k[1]), str(k[2]))
+            ),
+            None,
+        )
+        if hit is not None:
+            out.append((str(hit[0]), int(hit[1]), str(hit[2]), f"good run ({cat})"))
+    return out
+
+
+def report_replays(run_dir: Path, runs: pd.DataFrame) -> list[tuple[str, ReplayResult]]:
+    """Render `choose_replays` into RUN_DIR/replays/<key>.gif, each at most REPORT_MAX_BYTES;
+    a trace that cannot be rendered (no network found) is skipped with a note on stderr."""
+    from runner.eval.traces import find_trace
+
+    def has(s: str, sd: int, v: str) -> bool:
+        return find_trace(run_dir, s, sd, v).is_file()
+
+    done = []
+    for s, sd, v, why in choose_replays(runs, has):
+        trace = find_trace(run_dir, s, sd, v)
+        steps = read_trace(trace)
+        if steps is None or not len(steps):
+            continue
+        span = max(
+            np.nanmax(_num(steps, "x")) - np.nanmin(_num(steps, "x")),
+            np.nanmax(_num(steps, "y")) - np.nanmin(_num(steps, "y")),
+        )
+        opt = ReplayOptions(follow=bool(span > FOLLOW_ABOVE_M))
+        try:
+            res = render_within(trace, Path(run_dir) / "replays" / f"{trace.stem}.gif", REPORT_MAX_BYTES, opt)
+        except InputError as e:
+            print(f"replay of {trace.name} skipped: {e.describe()}", file=sys.stderr)
+            continue
+        done.append((why, res))
+    return done
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
