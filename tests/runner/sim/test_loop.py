@@ -415,13 +415,15 @@ def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_
     assert len(first) == 11  # every 3rd of 31 samples, plus the last
     assert np.all(np.diff(first["x"]) > 0)
     # Figure 3 from the files as the report finds them: the others and the plan at each instant
-    from runner.eval.plots import plot_figure3
+    from runner.eval.plots import figure3_road, plot_figure3
 
     others = read_sidecar(path, "others")
     assert len(others) and set(others["t"]) <= set(back["t"])
-    fig = plot_figure3(back, plans=plans, others=others)
+    road = figure3_road(path, back)  # the lanes of the network the trace names
+    assert road is not None and len(road.lanes) == 4 and len(road.junctions) >= 1  # WC both ways
+    fig = plot_figure3(back, plans=plans, others=others, road=road)
     assert all(len(ax.patches) >= 2 for ax in fig.axes[:3])  # ego + at least one other vehicle
-    assert all(len(ax.collections) == 1 for ax in fig.axes[:3])  # planned trajectory dots
+    assert all(len(ax.collections) == 3 for ax in fig.axes[:3])  # junctions, lanes, planned dots
     assert "not" not in fig.texts[-1].get_text()  # caption: nothing missing
     import matplotlib.pyplot as plt
 
@@ -475,3 +477,23 @@ def test_the_ego_keeps_its_commanded_speed_where_the_path_jumps_across_a_lane_en
     assert out.status == "ok", out.reason
     assert {"253109042_0", "253109039_0"} <= set(out.steps["lane"])  # across the jump
     assert out.steps["v"].min() == pytest.approx(8.0, abs=1e-6)
+
+
+def test_traci_path_of_gui_runs_gives_the_libsumo_row(a10_net: Path, tmp_path: Path) -> None:
+    """`gbmp run --gui` drives sumo-gui through TraCI; the same path with the plain sumo binary
+    (no display needed) must give the row libsumo gives, planner and traffic included."""
+    from runner.eval.metrics import NONDETERMINISTIC_COLUMNS
+
+    sc = make_scenario(
+        a10_net, A10_ROUNDABOUT_ROUTE, lane=0, pos=20.0, speed=8.0, desired=12.0, duration=12.0, vph=2000.0
+    )
+    rows, steps = {}, {}
+    for traci in (False, True):
+        out = run_scenario(sc, "proposed", 1, tmp_path / str(traci), traci=traci)
+        assert out.status == "ok" and out.steps["planned"].sum() > 100, out.reason
+        rows[traci], steps[traci] = run_row(out, "rb", "roundabout", 1, "proposed"), out.steps
+    assert _same_traces(steps[False], steps[True])
+    a, b = rows[False], rows[True]
+    same = [c for c in a if c not in NONDETERMINISTIC_COLUMNS]
+    assert [c for c in same if a[c] != b[c] and not (a[c] != a[c] and b[c] != b[c])] == []
+    assert b["ssm_max_drac_mps2"] > 0.5  # the device runs on the TraCI path too
