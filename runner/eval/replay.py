@@ -48,6 +48,7 @@ MIN_FPS = 2.0  # frames per simulated second a replay needs to be watched (below
 MAX_FPS = 30.0
 FIXED_MARGIN_M = 25.0  # road shown around the driven path in the fixed view
 EGO_COLOR, OTHER_COLOR, HIT_COLOR, PLAN_COLOR = "#d62728", "#1f5fbf", "#d61fd6", "#ff9900"
+SWATCHES = (EGO_COLOR, OTHER_COLOR, HIT_COLOR, PLAN_COLOR)
 MAP_BOX = (0.0, 0.26, 1.0, 0.74)  # the top view in figure fractions; below it bar and strip
 
 
@@ -138,8 +139,7 @@ class _Scene:
         self.ax = self.fig.add_axes(MAP_BOX)
         self.ax.set_xticks([])
         self.ax.set_yticks([])
-        self.bbox = self._view_bbox()
-        draw_road(self.ax, load_road(run.network, self.bbox))
+        draw_road(self.ax, load_road(run.network, self._road_bbox()))
         self.ax.plot(self.x, self.y, color=EGO_COLOR, lw=0.6, alpha=0.35, zorder=2)
         self._strip()
         anim: dict[str, Any] = dict(animated=True)
@@ -193,8 +193,25 @@ class _Scene:
         self.o_rows = np.split(np.column_stack((*cols, *sizes)), starts[1:])
         self.o_ids = np.split(ids, starts[1:])
 
-    def _view_bbox(self) -> tuple[float, float, float, float]:
-        pad = self.opt.view_half_m * 1.5 if self.opt.follow else FIXED_MARGIN_M
+    def _limits(self, cx: float, cy: float, hw: float, hh: float) -> tuple[float, float, float, float]:
+        """The view around (cx, cy) of at least 2 hw x 2 hh metres, widened to the axes' pixel
+        aspect so that one metre is as long across as up (no aspect adjustment by matplotlib)."""
+        w_px, h_px = self.opt.width_px * MAP_BOX[2], self.opt.height_px * MAP_BOX[3]
+        scale = max(hw / w_px, hh / h_px)  # metres per pixel
+        return cx - scale * w_px, cy - scale * h_px, cx + scale * w_px, cy + scale * h_px
+
+    def _fixed_limits(self) -> tuple[float, float, float, float]:
+        x0, x1 = float(np.nanmin(self.x)), float(np.nanmax(self.x))
+        y0, y1 = float(np.nanmin(self.y)), float(np.nanmax(self.y))
+        m = FIXED_MARGIN_M
+        return self._limits((x0 + x1) / 2, (y0 + y1) / 2, (x1 - x0) / 2 + m, (y1 - y0) / 2 + m)
+
+    def _road_bbox(self) -> tuple[float, float, float, float]:
+        """What the views can show: the fixed view, or every following view along the path."""
+        if not self.opt.follow:
+            return self._fixed_limits()
+        a0, b0, a1, b1 = self._limits(0.0, 0.0, self.opt.view_half_m, self.opt.view_half_m)
+        pad = 2.0 * max(a1 - a0, b1 - b0)
         return (
             float(np.nanmin(self.x)) - pad,
             float(np.nanmin(self.y)) - pad,
@@ -203,19 +220,13 @@ class _Scene:
         )
 
     def _set_view(self, cx: float, cy: float) -> None:
-        """Limits around (cx, cy) (following) or the driven path, widened to the axes' pixel aspect
-        so that one metre is as long across as up (no aspect adjustment by matplotlib)."""
         if self.opt.follow:
-            hw = hh = self.opt.view_half_m
             self.centre = (cx, cy)
+            x0, y0, x1, y1 = self._limits(cx, cy, self.opt.view_half_m, self.opt.view_half_m)
         else:
-            x0, y0, x1, y1 = self.bbox
-            m = FIXED_MARGIN_M * 0.6
-            cx, cy, hw, hh = (x0 + x1) / 2, (y0 + y1) / 2, (x1 - x0) / 2 - m, (y1 - y0) / 2 - m
-        w_px, h_px = self.opt.width_px * MAP_BOX[2], self.opt.height_px * MAP_BOX[3]
-        scale = max(hw / w_px, hh / h_px)  # metres per pixel
-        self.ax.set_xlim(cx - scale * w_px, cx + scale * w_px)
-        self.ax.set_ylim(cy - scale * h_px, cy + scale * h_px)
+            x0, y0, x1, y1 = self._fixed_limits()
+        self.ax.set_xlim(x0, x1)
+        self.ax.set_ylim(y0, y1)
 
     def _strip(self) -> None:
         ax = self.fig.add_axes((0.07, 0.065, 0.86, 0.13))
@@ -301,15 +312,23 @@ def _write_gif(frames: Iterator[np.ndarray], out: Path, opt: ReplayOptions) -> i
     """One palette for all frames; every frame after the first stores only the pixels that changed,
     the others as the transparent index over the previous frame (disposal 1): the background
     costs bytes once, wherever on the frame the moving parts are."""
-    from PIL import Image
+    from PIL import Image, ImageColor
 
     images = [Image.fromarray(f) for f in frames]
     if not images:
         return 0
     probe = [images[0], images[len(images) // 2], images[-1]]
-    strip = Image.new("RGB", (images[0].width, images[0].height * len(probe)))
+    w, h = images[0].size
+    strip = Image.new("RGB", (w, h * len(probe) + h // 2))
     for k, im in enumerate(probe):
-        strip.paste(im, (0, k * im.height))
+        strip.paste(im, (0, k * h))
+    # the moving parts' colours as large swatches: a few boxes' pixels would lose the vote
+    # to the antialiased shades of the road (a collision's magenta became red)
+    swatch = w // len(SWATCHES)
+    for k, c in enumerate(SWATCHES):
+        strip.paste(
+            ImageColor.getrgb(c), (k * swatch, h * len(probe), (k + 1) * swatch, h * len(probe) + h // 2)
+        )
     # the last palette index stays free: it marks "unchanged"
     palette = strip.quantize(
         colors=opt.gif_colors - 1, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE
