@@ -2,9 +2,10 @@
 
     python results/experiments/trace_size.py OUT_DIR [EVERY]
 
-Runs every EVERY-th run (default 41: variants are innermost, so each is sampled) of the default suite crossed with the reference batch's
-variants (proposed, proposed-h0, baseline, sumo), two at a time, with the others sidecar kept at
-every step, and writes each trace four ways from the same run:
+Runs every EVERY-th run (default 41: variants are innermost, so each is sampled) of the default
+suite crossed with the reference batch's variants (proposed, proposed-h0, baseline, sumo), two
+at a time, with the others sidecar kept at every step, and writes each trace four ways from the
+same run:
 - csv: steps, others every 0.5 s, plans every 1 s, as CSV (what runs wrote before);
 - parquet: steps, others every 0.2 s, plans every 0.5 s (what runs write now);
 - parquet_0.1: the same with others at every step (the smoothest replay);
@@ -47,8 +48,8 @@ def _sizes(job: tuple[str, str, int, str, str, float]) -> dict:
     sim_s = float(res.steps["t"].iloc[-1] - res.steps["t"].iloc[0]) if len(res.steps) else 0.0
     fig3 = figure3_steps(res.steps["t"].to_numpy())
     o, p = res.others, res.plans
-    ot = o["t"].to_numpy()
-    pt = p["t_plan"].to_numpy()
+    ot = o["t"].to_numpy(dtype=float)
+    pt = p["t_plan"].to_numpy(dtype=float)
     p0 = float(pt[0]) if len(pt) else 0.0
     versions = {
         "csv": (".csv", _on_grid(ot, 0.5), _on_grid(pt, 1.0, p0)),
@@ -79,16 +80,27 @@ def main() -> None:
         (str(s.scenario_path), s.run_name, int(s.seed), v, str(out), float(s.traffic_scale))
         for s, v in expand(load_suite(default_suite_path()), list(VARIANTS))
     ][::every]
-    with Pool(2) as pool:
-        rows = pool.map(_sizes, jobs, chunksize=1)
-    (out / "sizes.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
-    df = pd.DataFrame(rows)
+    out.mkdir(parents=True, exist_ok=True)
+    log = out / "sizes.jsonl"  # one row per finished run; a rerun skips those
+    done = (
+        {(r["run"], r["seed"], r["variant"]) for r in map(json.loads, log.read_text().splitlines())}
+        if log.exists()
+        else set()
+    )
+    todo = [j for j in jobs if (j[1], j[2], j[3]) not in done]
+    with Pool(2) as pool, log.open("a") as f:
+        for row in pool.imap_unordered(_sizes, todo, chunksize=1):
+            f.write(json.dumps(row) + "\n")
+            f.flush()
+    df = pd.DataFrame([json.loads(ln) for ln in log.read_text().splitlines()])
     ref = pd.read_csv(ROOT / "results" / "reference" / "runs.csv")
     total_s = float(ref["sim_time_s"].sum())
-    print(f"{len(df)} runs, {df['sim_s'].sum():.0f} s simulated; reference batch {len(ref)} runs, {total_s:.0f} s")
+    print(f"{len(df)} runs, {df['sim_s'].sum():.0f} s simulated; reference: {len(ref)} runs, {total_s:.0f} s")
     for name in ("csv", "parquet", "parquet_0.1", "parquet_0.5"):
         per_s = df[name].sum() / df["sim_s"].sum()
-        print(f"{name:12s} {per_s / 1e3:7.2f} kB per simulated s -> reference batch {per_s * total_s / 1e6:7.1f} MB")
+        print(
+            f"{name:12s} {per_s / 1e3:7.2f} kB per simulated s -> reference {per_s * total_s / 1e6:7.1f} MB"
+        )
 
 
 if __name__ == "__main__":

@@ -282,7 +282,7 @@ class _Scene:
         self.plan.set_data(*self._plan_at(float(self.t[i])))
         boxes, ids = self._others_at(float(self.t[i]))
         self.others.set_verts(boxes)
-        self.others.set_facecolors(
+        self.others.set_facecolor(
             [HIT_COLOR if hit and j == self.hit_id else OTHER_COLOR for j in ids] or OTHER_COLOR
         )
         self.ego.set_xy(_box(self.x[i], self.y[i], self.h[i], EGO_LENGTH_M, EGO_WIDTH_M))
@@ -334,6 +334,8 @@ def _write_gif(frames: Iterator[np.ndarray], out: Path, opt: ReplayOptions) -> i
         colors=opt.gif_colors - 1, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE
     )
     keep = opt.gif_colors - 1
+    colors = (palette.getpalette() or [])[: 3 * keep]
+    colors += [255, 255, 255] * (keep + 1 - len(colors) // 3)  # unused entries, then "unchanged"
     indexed, prev = [], None
     for im in images:
         idx = np.asarray(im.quantize(palette=palette, dither=Image.Dither.NONE))
@@ -341,8 +343,8 @@ def _write_gif(frames: Iterator[np.ndarray], out: Path, opt: ReplayOptions) -> i
         if prev is not None:
             frame[idx == prev] = keep
         prev = idx
-        p = Image.fromarray(frame, mode="P")
-        p.putpalette(palette.getpalette()[: 3 * keep] + [255, 255, 255])
+        p = Image.frombytes("P", im.size, np.ascontiguousarray(frame).tobytes())
+        p.putpalette(colors)
         indexed.append(p)
     indexed[0].save(
         out,

@@ -79,7 +79,8 @@ def _network_lanes(net_file: str) -> tuple[tuple[np.ndarray, tuple[float, ...], 
 def load_road(net_file: str | Path, bbox: tuple[float, float, float, float]) -> Road:
     """The lanes of `net_file` whose area meets bbox = (xmin, ymin, xmax, ymax) [m]."""
     x0, y0, x1, y1 = bbox
-    lanes, junctions = [], []
+    lanes: list[np.ndarray] = []
+    junctions: list[np.ndarray] = []
     for poly, (a0, b0, a1, b1), internal in _network_lanes(str(Path(net_file).resolve())):
         if a1 < x0 or a0 > x1 or b1 < y0 or b0 > y1:
             continue
