@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import json
 import sys
+from dataclasses import replace
 from multiprocessing import Pool
 from pathlib import Path
 
@@ -62,7 +63,7 @@ def _sizes(job: tuple[str, str, int, str, str, float]) -> dict:
         o_keep = o_keep | np.isin(np.round(ot, 6), list(fig3))
         path = Path(out) / name / f"{run}__{seed}__{variant}{suffix}"
         if name == "parquet":
-            write_steps(res, path)  # exactly what a run writes
+            write_steps(replace(res, others=o[o_keep], plans=p[p_keep]), path)  # what a run writes
         else:
             sides = {"others": o[o_keep], "plans": p[p_keep]}
             write_trace(path, res.steps, sides, {"network": str(sc.network)})
