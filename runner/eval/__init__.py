@@ -1,1 +1,2 @@
-"""Evaluation: metrics and checks from recorded traces, the run store (runs.csv), reports, plots, the paper's figures."""
+"""Evaluation: trace files, metrics and checks from recorded traces, the run store (runs.csv),
+reports with the paper's tables and claims, plots, replays."""

@@ -1,1 +1,2 @@
-"""Simulation: the only libsumo user (sumo), observations, background traffic, collision checks, the closed loop."""
+"""Simulation: the only SUMO user (sumo: libsumo, or TraCI for sumo-gui), observations, background
+traffic, collision checks, the trace's sidecars, SUMO's ssm device, the closed loop."""
