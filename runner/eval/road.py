@@ -39,8 +39,8 @@ class Road:
 def lane_polygon(shape: np.ndarray, width_m: float) -> np.ndarray:
     """A lane's area: its centre line offset by width/2 to the left, back along the right side.
 
-    Vertex normals average the normals of the adjacent segments (a joint's offset lies on its
-    bisector; close enough for drawing)."""
+    A joint is offset along the bisector of its segments' normals, by width/2 / cos(half the
+    turn) so that both segments keep their width (mitred; at most twice width/2 at sharp turns)."""
     p = np.asarray(shape, dtype=float)
     seg = np.diff(p, axis=0)
     length = np.hypot(seg[:, 0], seg[:, 1])
@@ -51,6 +51,8 @@ def lane_polygon(shape: np.ndarray, width_m: float) -> np.ndarray:
     n = np.column_stack((-seg[:, 1], seg[:, 0])) / length[:, None]
     vn = np.vstack((n[:1], n[:-1] + n[1:], n[-1:]))
     vn /= np.maximum(np.hypot(vn[:, 0], vn[:, 1]), 1e-9)[:, None]
+    cos_half = np.concatenate(([1.0], (vn[1:-1] * n[1:]).sum(axis=1), [1.0]))
+    vn /= np.maximum(cos_half, 0.5)[:, None]
     pts = np.vstack((p[:1], p[1:][keep]))
     half = 0.5 * float(width_m)
     return np.vstack((pts + half * vn, (pts - half * vn)[::-1]))
