@@ -1,8 +1,8 @@
 """One run as a pure function: `execute(job) -> row`, and what every backend shares about a run.
 
 A run loads the manifest, runs the closed loop (runner.sim.loop), writes the step trace into
-`<out>/steps/<scenario>__<seed>__<variant>.parquet` (runner.eval.traces) and returns the runs.csv row. The backends
-(runner.batch.local: a fresh forkserver process per run; runner.batch.ray_backend) call
+`<out>/steps/<scenario>__<seed>__<variant>.parquet` (runner.eval.traces) and returns the runs.csv
+row. The backends (runner.batch.local: a fresh forkserver process per run; runner.batch.ray_backend) call
 `execute_safely`, which turns every failure into an `error` row; the commands `gbmp run` and
 `gbmp batch` live in runner.batch.commands.
 
