@@ -2,9 +2,9 @@
 
 A run loads the manifest, runs the closed loop (runner.sim.loop), writes the step trace into
 `<out>/steps/<scenario>__<seed>__<variant>.parquet` (runner.eval.traces) and returns the runs.csv
-row. The backends (runner.batch.local: a fresh forkserver process per run; runner.batch.ray_backend) call
-`execute_safely`, which turns every failure into an `error` row; the commands `gbmp run` and
-`gbmp batch` live in runner.batch.commands.
+row. The backends (runner.batch.local: a fresh forkserver process per run;
+runner.batch.ray_backend) call `execute_safely`, which turns every failure into an `error` row;
+the commands `gbmp run` and `gbmp batch` live in runner.batch.commands.
 
 Test hook: the environment variable GBMP_TEST_KILL_RUN (read by the batch process) names one
 run whose worker SIGKILLs itself, so the tests can exercise the crash path with a real worker:

@@ -405,7 +405,7 @@ def render_replay(
 
 
 REPORT_MAX_BYTES = 2_000_000  # per replay in RUN_DIR/replays/
-FOLLOW_ABOVE_M = 250.0  # report replays follow the ego when its path spans more than this
+FOLLOW_ABOVE_M = 250.0  # a good run's report replay follows the ego when its path spans more
 
 
 def render_within(trace: Path, out: Path, max_bytes: int, options: ReplayOptions) -> ReplayResult:
@@ -476,7 +476,8 @@ def report_replays(run_dir: Path, runs: pd.DataFrame) -> list[tuple[str, ReplayR
             np.nanmax(_num(steps, "x")) - np.nanmin(_num(steps, "x")),
             np.nanmax(_num(steps, "y")) - np.nanmin(_num(steps, "y")),
         )
-        opt = ReplayOptions(follow=bool(span > FOLLOW_ABOVE_M))
+        # a failure is a local event: seen up close; a good run whole unless it is long
+        opt = ReplayOptions(follow=bool(not why.startswith("good") or span > FOLLOW_ABOVE_M))
         try:
             res = render_within(trace, Path(run_dir) / "replays" / f"{trace.stem}.gif", REPORT_MAX_BYTES, opt)
         except InputError as e:
