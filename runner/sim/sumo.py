@@ -17,6 +17,7 @@ import math
 import os
 import shutil
 import sys
+import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -151,12 +152,10 @@ class SumoConfig:
         if self.error_log is not None:
             cmd += ["--error-log", str(self.error_log)]
         if self.gui:
-            # about real time to watch (the delay slider changes it); closes when the run ends
-            cmd += ["--start", "true", "--quit-on-end", "true", "--delay", f"{GUI_DELAY_MS:g}"]
+            cmd += ["--start", "true", "--quit-on-end", "true"]  # runs at once, closes at the end
         return cmd + list(self.extra_args)
 
 
-GUI_DELAY_MS = 100.0  # sumo-gui's pause per step: one 0.1 s step per 0.1 s of wall clock
 GUI_VIEW = "View #0"
 
 
@@ -165,8 +164,7 @@ def sumo_binary(name: str) -> Path:
 
 
 def gui_problem() -> str | None:
-    """Why sumo-gui cannot open a window here, or None. Checked before a `--gui` run starts: without
-    a display sumo-gui exits at once and TraCI only reports a closed connection."""
+    """Why sumo-gui cannot open a window here, or None (without a display it exits at once)."""
     binary = sumo_binary("sumo-gui")
     if not (binary.is_file() or shutil.which("sumo-gui")):
         return f"sumo-gui ({binary}) installed with eclipse-sumo"
@@ -263,6 +261,7 @@ class SumoSim:
         self._ego_min_gap_m = 0.0
         self._ego_route: tuple[str, ...] = ()
         self._overpass_points: np.ndarray | None = None
+        self._wall = 0.0  # wall clock of the last step (a watched run is paced)
 
     # ---- process -------------------------------------------------------------------------------
     def start(self) -> SumoSim:
@@ -326,6 +325,9 @@ class SumoSim:
             self._tls_cache.clear()
             self._arrived = set(self._api.simulation.getArrivedIDList())
             self._refresh_subscriptions()
+        if self.config.gui:  # watched: at most real time (sumo-gui's --delay does not pace TraCI)
+            time.sleep(max(0.0, self._wall + self.step_length_s - time.monotonic()))
+            self._wall = time.monotonic()
 
     def _refresh_subscriptions(self) -> None:
         v = self._api.vehicle
