@@ -5,9 +5,10 @@ Every plot function takes data (DataFrames / arrays), returns the matplotlib Fig
 
 Figure 3 (the left turn) shows, like the paper: a top view at three instants (the ego box, its
 driven path, the planned trajectory if the trace has one) over the ego's velocity and acceleration.
-Planned trajectories are looked for in a sidecar `steps/<stem>.plans.csv` with columns
-`t_plan, t, x, y` (t_plan = the cycle's start time); other vehicles in a sidecar
-`steps/<stem>.others.csv` with columns `t, id, x, y, heading[, length, width]`, or in trace
+Planned trajectories are looked for in the sidecar `plans` (runner.eval.traces:
+`steps/<stem>.plans.parquet`, or .csv) with columns `t_plan, t, x, y` (t_plan = the cycle's
+start time); other vehicles in the sidecar `others` with columns
+`t, id, x, y, heading[, length, width]`, or in trace
 columns `other_x, other_y, other_heading` (one vehicle: the leader / collider). Whatever is
 missing is left out and the caption says so.
 """
@@ -29,7 +30,10 @@ from matplotlib.patches import Polygon  # noqa: E402
 
 from runner.eval import paper  # noqa: E402
 from runner.eval.report import Report, load_trace, trace_path  # noqa: E402
+from runner.eval.road import Road, draw_road, load_road, trace_network  # noqa: E402
+from runner.eval.traces import read_sidecar  # noqa: E402
 from runner.sim.collisions import box_from_front  # noqa: E402
+from sumo_scenarios.errors import InputError  # noqa: E402
 
 VARIANT_ORDER: tuple[str, ...] = ("proposed", "proposed-h0", "passive", "baseline", "sumo")
 EGO_LENGTH_M, EGO_WIDTH_M = 5.0, 1.8
@@ -89,8 +93,10 @@ def plot_figure3(
     plans: pd.DataFrame | None = None,
     others: pd.DataFrame | None = None,
     instants: Sequence[float] | None = None,
+    road: Road | None = None,
 ) -> Figure:
-    """Top view at three instants over v(t) and a(t) (the paper's Figure 3) for one trace.
+    """Top view at three instants over v(t) and a(t) (the paper's Figure 3) for one trace, on the
+    lanes of `road` (runner.eval.road) where given.
 
     Axes: fig.axes[0:3] top views, fig.axes[3] velocity, fig.axes[4] acceleration.
     """
@@ -114,7 +120,9 @@ def plot_figure3(
     ax_a = fig.add_subplot(gs[2, :], sharex=ax_v)
     for k, (ax, ti) in enumerate(zip(tops, inst, strict=False), start=1):
         i = int(np.nanargmin(np.abs(t - ti))) if np.isfinite(t).any() else 0
-        ax.plot(x, y, color="0.75", lw=1.0, label="driven path (whole run)")
+        if road is not None:
+            draw_road(ax, road)
+        ax.plot(x, y, color="0.55", lw=1.0, label="driven path (whole run)")
         ax.plot(x[: i + 1], y[: i + 1], color="tab:red", lw=1.6, label="driven so far")
         _box(ax, x[i], y[i], h[i], EGO_LENGTH_M, EGO_WIDTH_M, "tab:red", 5)
         if plans is not None and len(plans):
@@ -171,7 +179,7 @@ def plot_figure3(
         ax.grid(alpha=0.3)
     if np.isfinite(t).any():
         ax_v.set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
-    missing = []
+    missing = [] if road is not None and len(road) else ["lanes not drawn (network not found)"]
     if plans is None or not len(plans):
         missing.append("planned trajectory not recorded")
     if others is None or not len(others):
@@ -296,14 +304,17 @@ def choose_figure3_run(
     return None
 
 
-def _sidecar(path: Path, suffix: str) -> pd.DataFrame | None:
-    side = path.with_name(path.stem + suffix)
-    if not side.is_file():
+def figure3_road(trace: Path, steps: pd.DataFrame) -> Road | None:
+    """The lanes around a trace's path for Figure 3, or None when its network cannot be found."""
+    x, y = _num(steps, "x"), _num(steps, "y")
+    if not (np.isfinite(x).any() and np.isfinite(y).any()):
         return None
     try:
-        return pd.read_csv(side)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError):
+        net = trace_network(trace)
+    except InputError:
         return None
+    pad = 2 * VIEW_HALF_M
+    return load_road(net, (np.nanmin(x) - pad, np.nanmin(y) - pad, np.nanmax(x) + pad, np.nanmax(y) + pad))
 
 
 def make_plots(rep: Report, figure3_run: tuple[str, int, str] | None = None) -> dict[str, Path]:
@@ -321,8 +332,9 @@ def make_plots(rep: Report, figure3_run: tuple[str, int, str] | None = None) -> 
                 steps,
                 f"Figure 3 (cf. paper): {key[0]} seed {key[1]}, {key[2]}",
                 p,
-                plans=_sidecar(tp, ".plans.csv"),
-                others=_sidecar(tp, ".others.csv"),
+                plans=read_sidecar(tp, "plans"),
+                others=read_sidecar(tp, "others"),
+                road=figure3_road(tp, steps),
             )
             plt.close(fig)
             paths["figure3"] = p
