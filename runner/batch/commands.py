@@ -6,7 +6,10 @@ same default), so a crash or a hang becomes a row. The output folder's runs.csv 
 before the first run and held until the last row is written: a second command into a folder in
 use fails at once, before it computes anything.
 
-Batch: rows are appended to runs.csv as runs finish (runner.eval.store). `--resume` continues a
+Batch: jobs start in suite order with the variants of each run one after another (the variants
+of a (scenario, seed, traffic scale) run within seconds of each other, so runtime comparisons
+between variants see the same machine); rows are appended to runs.csv as runs finish
+(runner.eval.store), each naming its suite (`suite` column). `--resume` continues a
 folder: keys whose row has a result (`ok`, `collision`) are skipped, keys of the suite whose row
 is `error` or `timeout` (an exception, a killed worker, the wall-clock limit) are run again and
 their row is replaced in place when the new one arrives (RunsCsv.replace), keys without a row are
@@ -50,12 +53,18 @@ def _backend(name: str) -> Callable[..., None]:
     return run_local
 
 
-def _jobs_from_suite(
+def jobs_from_suite(
     suite: Any, variants: Sequence[str], out_dir: Path, planning_period_s: float
 ) -> list[RunJob]:
+    """The batch's jobs in the order the backends start them: the suite's runs in order, the
+    variants of each (scenario, seed, traffic scale) one after another, so that the machine's
+    drift over a batch affects the variants of a run alike (docs/design/interleaved-timing.md)."""
     from sumo_scenarios.suite import expand
 
-    return [job_for(spec, v, out_dir, planning_period_s) for spec, v in expand(suite, list(variants))]
+    return [
+        job_for(spec, v, out_dir, planning_period_s, suite=suite.name)
+        for spec, v in expand(suite, list(variants))
+    ]
 
 
 def write_summary(out_dir: Path) -> Path:
@@ -137,7 +146,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
     # absolute: ray workers run in another working directory
     out_dir = (Path(args.out) if args.out else _default_out(suite.name, args.resume)).absolute()
     planning_period_s = float(getattr(args, "planning_period", None) or 0.1)
-    jobs = _jobs_from_suite(suite, variants, out_dir, planning_period_s)
+    jobs = jobs_from_suite(suite, variants, out_dir, planning_period_s)
     if args.limit is not None:
         jobs = jobs[: args.limit]
     runs_path = out_dir / "runs.csv"
@@ -151,6 +160,13 @@ def cmd_batch(args: argparse.Namespace) -> int:
     timeout_s = float(args.timeout or DEFAULT_TIMEOUT_S)
     counts: dict[str, int] = {}
     with _locked_runs(runs_path) as out, _sigterm_raises():
+        if "suite" not in out.columns:  # the file's header wins (runner.eval.store)
+            print(
+                f"note: {runs_path} was written by an earlier version without the `suite` column; "
+                f"the rows of this batch will not name suite {suite.name!r}, and `gbmp report` counts "
+                "them with the folder's main suite",
+                file=sys.stderr,
+            )
         # without --resume the file has no rows here; with it, error/timeout rows are run again
         seen: set[str] = set()
         unique = [j for j in jobs if not (j.key in seen or seen.add(j.key))]  # type: ignore[func-returns-value]

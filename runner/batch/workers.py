@@ -54,6 +54,7 @@ class RunJob:
     out_dir: str
     planning_period_s: float = 0.1
     gui: bool = False
+    suite: str = ""  # runs.csv `suite`: the suite file's name (the report sets suites apart by it)
 
     @property
     def key(self) -> str:
@@ -129,6 +130,7 @@ def execute(job: RunJob) -> dict[str, Any]:
         job.variant,
         scenario_name=job.scenario_name,
         traffic_scale=job.traffic_scale,
+        suite=job.suite,
     )
 
 
@@ -143,6 +145,7 @@ def failure_row(job: RunJob, status: str, reason: str, wall_s: float) -> dict[st
         wall_s,
         job.scenario_name,
         job.traffic_scale,
+        job.suite,
     )
 
 
@@ -240,8 +243,10 @@ def log_path(job: RunJob) -> Path:
     return Path(job.out_dir) / "logs" / f"{job.key}.log"
 
 
-def job_for(spec: Any, variant: str, out_dir: Path, planning_period_s: float = 0.1) -> RunJob:
-    """The job of a sumo_scenarios.suite.RunSpec crossed with a variant."""
+def job_for(
+    spec: Any, variant: str, out_dir: Path, planning_period_s: float = 0.1, suite: str = ""
+) -> RunJob:
+    """The job of a sumo_scenarios.suite.RunSpec crossed with a variant (of the suite named `suite`)."""
     return RunJob(
         scenario_path=str(spec.scenario_path),
         scenario=str(spec.run_name),
@@ -252,6 +257,7 @@ def job_for(spec: Any, variant: str, out_dir: Path, planning_period_s: float = 0
         traffic_scale=float(spec.traffic_scale),
         out_dir=str(out_dir),
         planning_period_s=float(planning_period_s),
+        suite=str(suite),
     )
 
 

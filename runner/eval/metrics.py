@@ -131,6 +131,7 @@ RUNS_COLUMNS: tuple[str, ...] = (
     # extras
     "scenario_name",
     "traffic_scale",
+    "suite",  # the suite file's `name` of a `gbmp batch` row; "" for `gbmp run`
     "route_length_m",
     "desired_speed_mps",
     "cost_mean",
@@ -314,6 +315,7 @@ def empty_row(
     wall_s: float = NAN,
     scenario_name: str = "",
     traffic_scale: float = 1.0,
+    suite: str = "",
 ) -> dict[str, Any]:
     """A runs.csv row for a run that produced no trace (crash, hang, setup error)."""
     if status not in STATUSES:
@@ -333,6 +335,7 @@ def empty_row(
         wall_s=wall_s,
         scenario_name=scenario_name or scenario,
         traffic_scale=float(traffic_scale),
+        suite=str(suite),
     )
     return row
 
@@ -345,6 +348,7 @@ def run_row(
     variant: str,
     scenario_name: str = "",
     traffic_scale: float = 1.0,
+    suite: str = "",
 ) -> dict[str, Any]:
     """The runs.csv row of a finished run (keys exactly RUNS_COLUMNS, in order).
 
@@ -365,6 +369,7 @@ def run_row(
         float(outcome.wall_s),
         scenario_name,
         traffic_scale,
+        suite,
     )
     row.update(m)
     row.update(

@@ -495,6 +495,41 @@ def test_sigint_leaves_valid_runs_csv_and_resume_completes(scenario_dir, tmp_pat
     assert sorted(keys, key=lambda k: int(k[1])) == [("tiny_road", str(s), "sumo") for s in range(1, 13)]
 
 
+def test_jobs_of_the_default_suite_run_the_variants_of_a_run_one_after_another(tmp_path):
+    from runner.batch.commands import jobs_from_suite
+    from sumo_scenarios.suite import VARIANTS, load_suite
+
+    suite = load_suite()
+    jobs = jobs_from_suite(suite, VARIANTS, tmp_path, 0.1)
+    assert len(jobs) == len(suite.runs) * len(VARIANTS) >= 240 * len(VARIANTS)
+    groups = [jobs[i : i + len(VARIANTS)] for i in range(0, len(jobs), len(VARIANTS))]
+    for group, spec in zip(groups, suite.runs, strict=True):
+        assert {(j.scenario, j.seed) for j in group} == {(spec.run_name, spec.seed)}
+        assert tuple(j.variant for j in group) == VARIANTS
+    assert {j.suite for j in jobs} == {"default"}
+    # every key once: a variant of a run is never started apart from its siblings
+    assert len({(j.scenario, j.seed) for j in jobs}) == len(groups)
+
+
+@pytest.mark.sumo
+def test_batch_rows_come_per_run_with_its_variants_and_name_the_suite(scenario_dir, tmp_path):
+    suite = tmp_path / "pair.toml"
+    suite.write_text(
+        f'format = 1\nname = "pair"\nvariants = ["sumo", "baseline"]\n\n[[scenarios]]\n'
+        f'path = "{scenario_dir}"\nseeds = [1, 2]\n'
+    )
+    out = tmp_path / "b"
+    assert gbmp(["batch", str(suite), "--out", str(out), "--workers", "1"]) == 0
+    df = _runs(out)  # one worker: rows in start order
+    assert _keys(df) == [
+        ("tiny_road", "1", "sumo"),
+        ("tiny_road", "1", "baseline"),
+        ("tiny_road", "2", "sumo"),
+        ("tiny_road", "2", "baseline"),
+    ]
+    assert list(df["suite"]) == ["pair"] * 4 and set(df["status"]) == {"ok"}
+
+
 @pytest.mark.sumo
 @pytest.mark.slow
 def test_ray_backend_gives_the_local_rows(scenario_dir, tmp_path, monkeypatch):
