@@ -18,6 +18,7 @@ How the figures are formed:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -39,22 +40,24 @@ from runner.eval.checks import (
     summarize_checks,
 )
 from runner.eval.claims import (
-    CLAIM_TOLERANCE_PP,
-    EQUAL_COMFORT_TOLERANCE_PCT,
     STATE_COLUMNS,
     ClaimResult,
     PaperTable,
     compute_table,
     evaluate_claims,
 )
+from runner.eval.markdown import fmt, md_table
 from runner.eval.metrics import RUNS_COLUMNS, summarize_runs
+from runner.eval.runtimes import cycle_rows
+from runner.eval.sections import apart_md, claims_md, comfort_md, runtime_md, stand_md
+from runner.eval.suites import SuitePart, split_suites
 from runner.eval.traces import find_trace, read_trace
 from sumo_scenarios.errors import InputError
 
 NAN = float("nan")
 
 REQUIRED_RUNS_COLUMNS: tuple[str, ...] = RUNS_COLUMNS[: RUNS_COLUMNS.index("wall_s") + 1]
-_TEXT_COLUMNS = ("scenario", "category", "variant", "status", "reason", "scenario_name")
+_TEXT_COLUMNS = ("scenario", "category", "variant", "status", "reason", "scenario_name", "suite")
 _BOOL_COLUMNS = ("goal_reached",)
 
 EXTRA_SUMMARY_COLUMNS: tuple[str, ...] = (
@@ -153,6 +156,9 @@ class TraceFigures:
     # rows x (x, y, v, plan_cost; cost NaN where no cycle ran): only for OPTIMUM_VARIANTS, else None
     states: np.ndarray | None = field(default=None, repr=False)
     events: tuple[CollisionEvent, ...] = ()
+    # per entry of cycle_runtimes_ms: did the search hit the expansion budget (fallback_reason
+    # "budget"); None for traces without fallback_reason (earlier versions)
+    cycle_budget: np.ndarray | None = field(default=None, repr=False)
 
 
 def cost_term_columns(steps: pd.DataFrame) -> tuple[str, ...]:
@@ -166,6 +172,9 @@ def trace_figures(steps: pd.DataFrame, scenario: str, seed: int, variant: str, c
     )
     rt = pd.to_numeric(steps.get("plan_runtime_ms", pd.Series(np.nan, index=steps.index)), errors="coerce")
     rt = rt[planned].to_numpy(dtype=float)
+    budget = None
+    if "fallback_reason" in steps.columns:
+        budget = (steps["fallback_reason"][planned].astype(str).to_numpy() == "budget")[np.isfinite(rt)]
     cost = pd.to_numeric(steps.get("plan_cost", pd.Series(np.nan, index=steps.index)), errors="coerce")[
         planned
     ]
@@ -200,6 +209,7 @@ def trace_figures(steps: pd.DataFrame, scenario: str, seed: int, variant: str, c
         MappingProxyType(terms),
         states,
         events,
+        budget,
     )
 
 
@@ -271,6 +281,15 @@ class Report:
     figures: tuple[TraceFigures, ...] = field(repr=False)
     cost_terms: pd.DataFrame = field(repr=False)  # variant x term mean; empty if no cost-term columns
     markdown: str = field(repr=False)
+    # the main part's suite names ("" for rows naming none) and the suites reported apart
+    # (runner.eval.suites); `runs` and everything above are the main part's
+    suites: tuple[str, ...] = ()
+    apart: tuple[SuitePart, ...] = field(default=(), repr=False)
+
+    @property
+    def all_runs(self) -> pd.DataFrame:
+        """Every row of runs.csv, the suites reported apart included."""
+        return pd.concat([self.runs, *(p.runs for p in self.apart)]) if self.apart else self.runs
 
     def claim(self, key: str) -> ClaimResult:
         return next(c for c in self.claims if c.key == key)
@@ -293,7 +312,8 @@ def _cost_terms(figures: Sequence[TraceFigures]) -> pd.DataFrame:
 def build_report(run_dir: str | Path) -> Report:
     """Everything `gbmp report` writes, computed from RUN_DIR's CSV files (writes nothing)."""
     run_dir = Path(run_dir)
-    runs = load_runs(run_dir)
+    main, apart = split_suites(load_runs(run_dir))
+    runs = main.runs
     figures = []
     for s, sd, v, cat, _st in zip(
         runs["scenario"], runs["seed"], runs["variant"], runs["category"], runs["status"], strict=True
@@ -306,48 +326,37 @@ def build_report(run_dir: str | Path) -> Report:
     claims = evaluate_claims(runs, t1, t2, figures)
     summary = build_summary(runs, figures)
     cost_terms = _cost_terms(figures)
-    rep = Report(run_dir, runs, summary, t1, t2, claims, tuple(figures), cost_terms, "")
-    return Report(run_dir, runs, summary, t1, t2, claims, tuple(figures), cost_terms, render_markdown(rep))
+    rep = Report(run_dir, runs, summary, t1, t2, claims, tuple(figures), cost_terms, "", main.suites, apart)
+    return dataclasses.replace(rep, markdown=render_markdown(rep))
 
 
 # ---------------------------------------------------------------- markdown
-
-
-def _fmt(x: object, nd: int = 3) -> str:
-    if isinstance(x, (bool, np.bool_)):
-        return str(bool(x))
-    if isinstance(x, (int, np.integer)):
-        return str(int(x))
-    if isinstance(x, (float, np.floating)):
-        if not math.isfinite(float(x)):
-            return "-" if math.isnan(float(x)) else str(x)
-        return f"{float(x):.{nd}g}" if abs(float(x)) < 1e4 else f"{float(x):.0f}"
-    return str(x)
-
-
-def md_table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
-    lines = ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
-    lines += ["| " + " | ".join(_fmt(c) for c in r) + " |" for r in rows]
-    return "\n".join(lines)
 
 
 def _table_md(t: PaperTable) -> str:
     headers = ["metric"] + [f"{v} (ours)" for v in t.variants] + [f"{v} (paper)" for v in t.variants]
     rows = [
         [f"{r.label} [{r.unit}]"]
-        + [_fmt(r.ours[v], 4) for v in t.variants]
+        + [fmt(r.ours[v], 4) for v in t.variants]
         + [f"{r.paper[v]:g}" for v in t.variants]
         for r in t.rows
     ]
     note = f"N = {t.n_pairs} (scenario, seed) pairs run by all of {', '.join(t.variants)}"
     if t.missing:
         note += f"; not in this run: {', '.join(t.missing)}"
+    if t.n_pairs:
+        note += (
+            f"; {int(t.budget_cycles)} cycles in {t.budget_runs} of these runs hit the expansion budget "
+            "(in these figures; the claims leave them out of runtimes where the traces tell)"
+            if math.isfinite(t.budget_cycles)
+            else "; budget hits not recorded (runs.csv of an earlier version)"
+        )
     return f"### {t.title}\n\n{md_table(headers, rows)}\n\n{note}.\n"
 
 
 def render_markdown(rep: Report) -> str:
     runs, summ = rep.runs, rep.summary
-    parts = [f"# Report: {rep.run_dir}\n"]
+    parts = [f"# Report: {rep.run_dir}\n", *([line] if (line := _suites_line(rep)) else [])]
     # N per variant
     n_rows = []
     for v, g in runs.groupby("variant", sort=True):
@@ -369,27 +378,10 @@ def render_markdown(rep: Report) -> str:
         "squared jerk and acceleration are means over the driven samples (runs weighted by sim time). "
         "The paper's runtimes are single-thread C++ on a 3.2 GHz Xeon; ours are Python.\n"
     )
-    # claims
-    parts.append(
-        "## Claims\n\n"
-        + md_table(
-            ["claim", "paper", "ours", "verdict", "how measured / why not"],
-            [
-                [
-                    c.text,
-                    c.claimed,
-                    f"{_fmt(c.ours)} {c.unit}" if math.isfinite(c.ours) else "-",
-                    c.verdict,
-                    c.why,
-                ]
-                for c in rep.claims
-            ],
-        )
-    )
-    parts.append(
-        f"\nA claimed reduction of X % holds if ours is at least X - {CLAIM_TOLERANCE_PP:g} pp; "
-        f"equal comfort: within {EQUAL_COMFORT_TOLERANCE_PCT:g} %. Sources: runner/eval/paper.py.\n"
-    )
+    parts.append(claims_md(rep.claims))
+    for section in (runtime_md(cycle_rows(runs, rep.figures)), comfort_md(runs), stand_md(runs)):
+        if section:
+            parts.append(section)
     # per category
     cat = summ[summ["category"] != "all"].sort_values(["category", "variant"], kind="stable")
     cols = [
@@ -491,7 +483,20 @@ def render_markdown(rep: Report) -> str:
             + md_table(["variant", *ct.columns], [[v, *ct.loc[v].tolist()] for v in ct.index])
             + "\n"
         )
+    parts += [apart_md(p) for p in rep.apart]
     return "\n".join(parts) + "\n"
+
+
+def _suites_line(rep: Report) -> str:
+    named = [s for s in rep.suites if s]
+    if not named and not rep.apart:
+        return ""
+    line = f"Suite: {', '.join(named) or '(none named)'} ({len(rep.runs)} runs)"
+    if "" in rep.suites and named:
+        line += ", with the rows that name no suite"
+    if rep.apart:
+        line += "; reported apart at the end: " + ", ".join(f"{p.title} ({len(p.runs)} runs)" for p in rep.apart)
+    return line + ".\n"
 
 
 def write_report(rep: Report) -> dict[str, Path]:
