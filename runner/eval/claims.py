@@ -143,7 +143,13 @@ def _with_per_run(
 
 
 def _reduction_verdicts(
-    c: paper.Claim, pooled: tuple[float, float], ratios: Spread, new: str, old: str, what: str, n_pairs: int,
+    c: paper.Claim,
+    pooled: tuple[float, float],
+    ratios: Spread,
+    new: str,
+    old: str,
+    what: str,
+    n_pairs: int,
     budget: str,
 ) -> ClaimResult:
     """A claimed reduction by c.claimed % of `new` against `old`, pooled and per run."""
@@ -161,8 +167,14 @@ def _reduction_verdicts(
 
 
 def _runtime_claim(
-    c: paper.Claim, runs: pd.DataFrame, table: Mapping[Any, RunRuntime], stat: str, new: str, old: str,
-    pair_variants: Sequence[str], what: str,
+    c: paper.Claim,
+    runs: pd.DataFrame,
+    table: Mapping[Any, RunRuntime],
+    stat: str,
+    new: str,
+    old: str,
+    pair_variants: Sequence[str],
+    what: str,
 ) -> ClaimResult:
     """A runtime reduction (stat: "mean_ms" over cycles, or "max_ms") with the budget cycles left
     out where the traces tell (runner.eval.runtimes)."""
@@ -200,8 +212,14 @@ def _comfort_budget(p: Pooled) -> str:
 
 
 def _comfort_claim(
-    c: paper.Claim, runs: pd.DataFrame, t: PaperTable, table: Mapping[Any, RunRuntime], col: str,
-    new: str, old: str, what: str,
+    c: paper.Claim,
+    runs: pd.DataFrame,
+    t: PaperTable,
+    table: Mapping[Any, RunRuntime],
+    col: str,
+    new: str,
+    old: str,
+    what: str,
 ) -> ClaimResult:
     pr = paired_runs(runs, t.variants)
     spread, _ = ratio_spread(*paired(pr, new, old, col))
@@ -211,18 +229,30 @@ def _comfort_claim(
     )
 
 
-def _equal_comfort(c: paper.Claim, runs: pd.DataFrame, t: PaperTable, table: Mapping[Any, RunRuntime]) -> ClaimResult:
+def _equal_comfort(
+    c: paper.Claim, runs: pd.DataFrame, t: PaperTable, table: Mapping[Any, RunRuntime]
+) -> ClaimResult:
     """proposed-h0 and passive within EQUAL_COMFORT_TOLERANCE_PCT in jerk^2 and in a^2."""
     j0, j1 = t.ours("jerk_sq_mean", "proposed-h0"), t.ours("jerk_sq_mean", "passive")
     a0, a1 = t.ours("accel_sq_mean", "proposed-h0"), t.ours("accel_sq_mean", "passive")
     diff = NAN
     if t.n_pairs and j1 > 0 and a1 > 0:
         diff = max(100.0 * abs(j0 - j1) / j1, 100.0 * abs(a0 - a1) / a1)
-    why = (f"jerk^2 {j0:.4g} vs {j1:.4g}, accel^2 {a0:.4g} vs {a1:.4g}" if math.isfinite(diff)
-           else "needs paired proposed-h0 and passive runs")
+    why = (
+        f"jerk^2 {j0:.4g} vs {j1:.4g}, accel^2 {a0:.4g} vs {a1:.4g}"
+        if math.isfinite(diff)
+        else "needs paired proposed-h0 and passive runs"
+    )
     tol = EQUAL_COMFORT_TOLERANCE_PCT
-    r = _verdict(c, "equal (0.056/0.39 both)", "% difference", diff, diff <= tol, why,
-                 f"differ by {diff:.1f} % > {tol:g} %")
+    r = _verdict(
+        c,
+        "equal (0.056/0.39 both)",
+        "% difference",
+        diff,
+        diff <= tol,
+        why,
+        f"differ by {diff:.1f} % > {tol:g} %",
+    )
     pr = paired_runs(runs, t.variants)
     sj, _ = ratio_spread(*paired(pr, "proposed-h0", "passive", "jerk_sq_mean"))
     sa, _ = ratio_spread(*paired(pr, "proposed-h0", "passive", "accel_sq_mean"))
@@ -232,11 +262,16 @@ def _equal_comfort(c: paper.Claim, runs: pd.DataFrame, t: PaperTable, table: Map
     return _with_per_run(r, per, per <= tol, min(sj.n, sa.n), ratio, budget)
 
 
-def _accel_not_worse(c: paper.Claim, runs: pd.DataFrame, t: PaperTable, table: Mapping[Any, RunRuntime]) -> ClaimResult:
+def _accel_not_worse(
+    c: paper.Claim, runs: pd.DataFrame, t: PaperTable, table: Mapping[Any, RunRuntime]
+) -> ClaimResult:
     pa, ba = t.ours("accel_sq_mean", "proposed"), t.ours("accel_sq_mean", "baseline")
     red = reduction_pct(pa / ba) if t.n_pairs and ba > 0 else NAN
-    why = (f"accel^2 proposed {pa:.4g} vs baseline {ba:.4g}" if math.isfinite(red)
-           else "needs paired proposed and baseline runs")
+    why = (
+        f"accel^2 proposed {pa:.4g} vs baseline {ba:.4g}"
+        if math.isfinite(red)
+        else "needs paired proposed and baseline runs"
+    )
     r = _verdict(c, "0.39 vs 0.40", "%", red, red >= 0, why, f"proposed is {-red:.1f} % higher")
     pr = paired_runs(runs, t.variants)
     spread, _ = ratio_spread(*paired(pr, "proposed", "baseline", "accel_sq_mean"))
@@ -280,11 +315,15 @@ def _same_optimum(c: paper.Claim, figures: Sequence[Any]) -> ClaimResult:
     if n_cycles == 0:
         why = "needs proposed and proposed-h0 traces with plan_cost on the same scenario/seed"
     else:
-        why = (f"optimal plan cost equal within rtol {SAME_COST_RTOL:g} in {n_cycles - n_differ} of "
-               f"{n_cycles} cycles planned from identical ego states ({n_pairs} scenario/seed pairs)")
+        why = (
+            f"optimal plan cost equal within rtol {SAME_COST_RTOL:g} in {n_cycles - n_differ} of "
+            f"{n_cycles} cycles planned from identical ego states ({n_pairs} scenario/seed pairs)"
+        )
     pct = 100.0 * n_differ / n_cycles if n_cycles else NAN
-    why_not = (f"{bad_pairs} pairs differ, largest relative difference {worst:.3g}: h_all is not admissible "
-               "there (or the search is not exhaustive)")
+    why_not = (
+        f"{bad_pairs} pairs differ, largest relative difference {worst:.3g}: h_all is not admissible "
+        "there (or the search is not exhaustive)"
+    )
     r = _verdict(c, "0 % differing", "% of cycles", pct, n_differ == 0, why, why_not)
     return dataclasses.replace(
         r, budget="cycles where either search returned the fallback (budget included) are not compared"
@@ -299,9 +338,11 @@ def _fewer_nodes(c: paper.Claim, runs: pd.DataFrame) -> ClaimResult:
     n_all, n_h0 = float(nodes.get("proposed", NAN)), float(nodes.get("proposed-h0", NAN))
     red = reduction_pct(n_all / n_h0) if n_h0 > 0 else NAN
     n = int(pr.groupby(["scenario", "seed"]).ngroups) if len(pr) else 0
-    why = (f"mean nodes expanded per cycle: proposed {n_all:.4g} vs proposed-h0 {n_h0:.4g} "
-           f"over {n} paired runs" if math.isfinite(red)
-           else "needs paired proposed and proposed-h0 runs with nodes_expanded")
+    why = (
+        f"mean nodes expanded per cycle: proposed {n_all:.4g} vs proposed-h0 {n_h0:.4g} over {n} paired runs"
+        if math.isfinite(red)
+        else "needs paired proposed and proposed-h0 runs with nodes_expanded"
+    )
     r = _verdict(c, "fewer", "%", red, red > 0, why, f"h_all expands {-red:.1f} % more")
     spread, _ = ratio_spread(*paired(pr, "proposed", "proposed-h0", "nodes_expanded_mean"))
     per = reduction_pct(spread.median)
@@ -314,10 +355,20 @@ def _no_collisions(c: paper.Claim, runs: pd.DataFrame) -> ClaimResult:
     n_geo = int(prop["collisions_geometric"].fillna(0).sum())
     hit = prop[(prop["collisions"].fillna(0) > 0) | (prop["collisions_geometric"].fillna(0) > 0)]
     where = ", ".join(f"{s}/{sd}" for s, sd in zip(hit["scenario"][:3], hit["seed"][:3], strict=True))
-    why = (f"{n_sumo} SUMO / {n_geo} box collision events in {len(prop)} proposed runs" if len(prop)
-           else "no completed proposed runs")
-    return _verdict(c, "0 in ~250", "collisions", float(max(n_sumo, n_geo)) if len(prop) else NAN,
-                    n_sumo == 0 and n_geo == 0, why, f"e.g. {where}")
+    why = (
+        f"{n_sumo} SUMO / {n_geo} box collision events in {len(prop)} proposed runs"
+        if len(prop)
+        else "no completed proposed runs"
+    )
+    return _verdict(
+        c,
+        "0 in ~250",
+        "collisions",
+        float(max(n_sumo, n_geo)) if len(prop) else NAN,
+        n_sumo == 0 and n_geo == 0,
+        why,
+        f"e.g. {where}",
+    )
 
 
 def _max_planning_time(
@@ -329,13 +380,26 @@ def _max_planning_time(
     p = pooled_over(table, use, "proposed")
     cycles = kept_cycles([f for f in figures if f.variant == "proposed" and f.cycle_runtimes_ms.size])
     mx = p.max_ms if p.runs else NAN
-    p99 = (f", p99 {np.percentile(cycles, 99):.3g} ms over the {cycles.size} cycles of the traces"
-           if cycles.size else ", p99 needs the traces")
-    why = (f"max plan() wall clock over {p.cycles} proposed cycles{p99}" if math.isfinite(mx)
-           else "no proposed planning cycles")
-    r = _verdict(c, f"{c.claimed:g} ms", "ms", mx, mx <= c.claimed, why,
-                 f"{mx:.1f} ms > {c.claimed:g} ms (Python on a shared 2-core machine vs the paper's "
-                 "single-thread C++ on a 3.2 GHz Xeon)")
+    p99 = (
+        f", p99 {np.percentile(cycles, 99):.3g} ms over the {cycles.size} cycles of the traces"
+        if cycles.size
+        else ", p99 needs the traces"
+    )
+    why = (
+        f"max plan() wall clock over {p.cycles} proposed cycles{p99}"
+        if math.isfinite(mx)
+        else "no proposed planning cycles"
+    )
+    r = _verdict(
+        c,
+        f"{c.claimed:g} ms",
+        "ms",
+        mx,
+        mx <= c.claimed,
+        why,
+        f"{mx:.1f} ms > {c.claimed:g} ms (Python on a shared 2-core machine vs the paper's "
+        "single-thread C++ on a 3.2 GHz Xeon)",
+    )
     return dataclasses.replace(r, budget=p.budget_note())
 
 
@@ -359,17 +423,42 @@ def evaluate_claims(
     t1, t2 = table1, table2
     rt = run_runtimes(runs, figures)
     return (
-        _runtime_claim(C["selection_runtime_cut"], runs, rt, "mean_ms", "proposed-h0", "passive", t1.variants,
-                       "mean runtime per cycle [ms]"),
+        _runtime_claim(
+            C["selection_runtime_cut"],
+            runs,
+            rt,
+            "mean_ms",
+            "proposed-h0",
+            "passive",
+            t1.variants,
+            "mean runtime per cycle [ms]",
+        ),
         _equal_comfort(C["selection_equal_comfort"], runs, t1, rt),
-        _runtime_claim(C["heuristic_mean_runtime_cut"], runs, rt, "mean_ms", "proposed", "proposed-h0",
-                       t2.variants, "mean runtime per cycle [ms]"),
-        _runtime_claim(C["heuristic_max_runtime_cut"], runs, rt, "max_ms", "proposed", "proposed-h0",
-                       t2.variants, "max runtime per cycle [ms]"),
+        _runtime_claim(
+            C["heuristic_mean_runtime_cut"],
+            runs,
+            rt,
+            "mean_ms",
+            "proposed",
+            "proposed-h0",
+            t2.variants,
+            "mean runtime per cycle [ms]",
+        ),
+        _runtime_claim(
+            C["heuristic_max_runtime_cut"],
+            runs,
+            rt,
+            "max_ms",
+            "proposed",
+            "proposed-h0",
+            t2.variants,
+            "max runtime per cycle [ms]",
+        ),
         _same_optimum(C["heuristic_same_optimum"], figures),
         _fewer_nodes(C["heuristic_fewer_nodes"], runs),
-        _comfort_claim(C["branching_jerk_cut"], runs, t2, rt, "jerk_sq_mean", "proposed", "baseline",
-                       "mean squared jerk"),
+        _comfort_claim(
+            C["branching_jerk_cut"], runs, t2, rt, "jerk_sq_mean", "proposed", "baseline", "mean squared jerk"
+        ),
         _accel_not_worse(C["branching_accel_not_worse"], runs, t2, rt),
         _no_collisions(C["no_collisions"], runs),
         _max_planning_time(C["max_planning_time"], runs, rt, figures),

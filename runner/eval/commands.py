@@ -25,7 +25,7 @@ def cmd_report(args: argparse.Namespace) -> int:
         rel = "\n".join(f"- plots/{p.name}: {what.get(k, k)}" for k, p in pngs.items())
         rep_md = rep.markdown + f"## Plots\n\n{rel}\n"
         paths["report"].write_text(rep_md)
-    replays = report_replays(rep.run_dir, rep.runs)
+    replays = report_replays(rep.run_dir, rep.all_runs)
     if replays:
         listed = "\n".join(
             f"- replays/{r.path.name}: {why}, {r.frames} frames over {r.sim_s:.1f} s, {r.bytes / 1e6:.2f} MB"

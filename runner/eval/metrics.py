@@ -406,6 +406,9 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
     "mean_speed_ratio",
     "sim_time_s",
     "wall_s",
+    "stand_s_mean",
+    "max_stand_s",
+    "budget_hits",
 )
 
 
@@ -455,7 +458,15 @@ def _summary_row(g: pd.DataFrame, variant: str, category: str) -> dict[str, Any]
         "mean_speed_ratio": _weighted(num["mean_speed_ratio"], samples),
         "sim_time_s": float(num["sim_time_s"].fillna(0).sum()),
         "wall_s": float(num["wall_s"].fillna(0).sum()),
+        # NaN where runs.csv (of an earlier version) has no such column
+        "stand_s_mean": _mean(_num_col(num, "stand_s")),
+        "max_stand_s": _max(_num_col(num, "max_stand_s")),
+        "budget_hits": float(np.nansum(b)) if np.isfinite(b := _num_col(num, "budget_hits")).any() else NAN,
     }
+
+
+def _num_col(num: dict[str, pd.Series], col: str) -> np.ndarray:
+    return num[col].to_numpy(dtype=float) if col in num else np.zeros(0)
 
 
 def summarize_runs(runs: pd.DataFrame) -> pd.DataFrame:
@@ -468,8 +479,9 @@ def summarize_runs(runs: pd.DataFrame) -> pd.DataFrame:
     - jerk_sq_mean, accel_sq_mean, mean_speed_ratio: per-run means weighted by the run's number of
       jerk values (n_steps - 1) or samples (n_steps), i.e. exactly the mean over all driven
       samples of all runs pooled (by sim_time_s for files without n_steps).
-    - collisions, collisions_geometric, fallbacks, plans, sim_time_s, wall_s: sums;
-      min_ttc_s: min; goal_rate: share of runs with goal_reached.
+    - collisions, collisions_geometric, fallbacks, plans, sim_time_s, wall_s, budget_hits: sums;
+      min_ttc_s: min; goal_rate: share of runs with goal_reached; stand_s_mean: mean of the runs'
+      stand_s; max_stand_s: max over runs (NaN for a runs.csv without these columns).
     """
     rows: list[dict[str, Any]] = []
     if len(runs):

@@ -190,7 +190,12 @@ def stand_rows(runs: pd.DataFrame) -> list[dict[str, object]]:
             own, sumo = paired(cat, variant, SUMO_VARIANT, "stand_s")
             own_max, sumo_max = paired(cat, variant, SUMO_VARIANT, "max_stand_s")
             g = cat[cat["variant"] == variant]
-            row: dict[str, object] = {"category": category, "variant": variant, "runs": len(g), "pairs": own.size}
+            row: dict[str, object] = {
+                "category": category,
+                "variant": variant,
+                "runs": len(g),
+                "pairs": own.size,
+            }
             if not own.size:  # no sumo beside it: the variant alone
                 own = column(g, "stand_s").to_numpy(dtype=float)
                 own_max = column(g, "max_stand_s").to_numpy(dtype=float)

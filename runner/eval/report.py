@@ -48,6 +48,7 @@ from runner.eval.claims import (
 )
 from runner.eval.markdown import fmt, md_table
 from runner.eval.metrics import RUNS_COLUMNS, summarize_runs
+from runner.eval.perrun import stand_rows
 from runner.eval.runtimes import cycle_rows
 from runner.eval.sections import apart_md, claims_md, comfort_md, runtime_md, stand_md
 from runner.eval.suites import SuitePart, split_suites
@@ -77,6 +78,10 @@ EXTRA_SUMMARY_COLUMNS: tuple[str, ...] = (
     "ssm_min_ttc_s",
     "ssm_max_drac_mps2",
     "ssm_min_pet_s",
+    # standing beside SUMO's driver on the same (scenario, seed) pairs (runner.eval.perrun.stand_rows)
+    "stand_pairs",
+    "sumo_stand_s_mean",
+    "stand_excess_share",
 )
 
 MAX_LISTED_EVENTS = 30  # collision events listed one by one in report.md
@@ -255,6 +260,7 @@ def build_summary(runs: pd.DataFrame, figures: Sequence[TraceFigures]) -> pd.Dat
     """summary.csv: runner.eval.metrics.summarize_runs, then EXTRA_SUMMARY_COLUMNS."""
     base = summarize_runs(runs)
     ratios = {(p.scenario, p.seed, p.variant): p.ratio for p in progress_ratios(runs)}
+    stand = {(str(r["category"]), str(r["variant"])): r for r in stand_rows(runs)}
     extra = []
     for variant, category in zip(base["variant"], base["category"], strict=True):
         g = runs[runs["variant"] == variant]
@@ -262,7 +268,14 @@ def build_summary(runs: pd.DataFrame, figures: Sequence[TraceFigures]) -> pd.Dat
         if category != "all":
             g = g[g["category"].astype(str) == category]
             figs = [f for f in figs if f.category == category]
-        extra.append(_extra_summary_row(g, figs, ratios))
+        row = _extra_summary_row(g, figs, ratios)
+        st = stand.get((str(category), str(variant)), {})
+        row.update(
+            stand_pairs=float(st.get("pairs", NAN)),  # type: ignore[arg-type]
+            sumo_stand_s_mean=float(st.get("sumo_stand_mean", NAN)),  # type: ignore[arg-type]
+            stand_excess_share=float(st.get("share_excess", NAN)),  # type: ignore[arg-type]
+        )
+        extra.append(row)
     ext = pd.DataFrame(extra, columns=list(EXTRA_SUMMARY_COLUMNS), index=base.index)
     return pd.concat([base, ext], axis=1)
 
@@ -495,7 +508,9 @@ def _suites_line(rep: Report) -> str:
     if "" in rep.suites and named:
         line += ", with the rows that name no suite"
     if rep.apart:
-        line += "; reported apart at the end: " + ", ".join(f"{p.title} ({len(p.runs)} runs)" for p in rep.apart)
+        line += "; reported apart at the end: " + ", ".join(
+            f"{p.title} ({len(p.runs)} runs)" for p in rep.apart
+        )
     return line + ".\n"
 
 

@@ -42,8 +42,15 @@ def claims_md(claims: Sequence[ClaimResult]) -> str:
         how = c.why + (f"; {c.budget}" if c.budget else "")
         rows.append([c.text, c.claimed, _figure(c.ours, c.unit), c.verdict, per, c.per_run_verdict, how])
     table = md_table(
-        ["claim", "paper", "ours: pooled", "verdict", "ours: per run (median of paired ratios)", "verdict",
-         "how measured / why not"],
+        [
+            "claim",
+            "paper",
+            "ours: pooled",
+            "verdict",
+            "ours: per run (median of paired ratios)",
+            "verdict",
+            "how measured / why not",
+        ],
         rows,
     )
     return (
@@ -68,11 +75,33 @@ def runtime_md(rows: Sequence[dict[str, object]]) -> str:
     if not rows:
         return ""
     body = md_table(
-        ["variant", "runs", "traces", "cycles", "budget cycles (runs)", "mean [ms]", "p50 [ms]", "p95 [ms]",
-         "p99 [ms]", "max [ms]", "max with budget cycles [ms]"],
         [
-            [r["variant"], r["runs"], r["traces"], r["cycles"], _count_cell(r["budget_cycles"], r["budget_runs"]),
-             r["mean_ms"], r["p50_ms"], r["p95_ms"], r["p99_ms"], r["max_ms"], r["max_all_ms"]]
+            "variant",
+            "runs",
+            "traces",
+            "cycles",
+            "budget cycles (runs)",
+            "mean [ms]",
+            "p50 [ms]",
+            "p95 [ms]",
+            "p99 [ms]",
+            "max [ms]",
+            "max with budget cycles [ms]",
+        ],
+        [
+            [
+                r["variant"],
+                r["runs"],
+                r["traces"],
+                r["cycles"],
+                _count_cell(r["budget_cycles"], r["budget_runs"]),
+                r["mean_ms"],
+                r["p50_ms"],
+                r["p95_ms"],
+                r["p99_ms"],
+                r["max_ms"],
+                r["max_all_ms"],
+            ]
             for r in rows
         ],
     )
@@ -96,11 +125,20 @@ def comfort_md(runs: pd.DataFrame) -> str:
         return ""
     head = ["category", "variant", "runs"]
     for _, label in COMFORT_COLUMNS:
-        head += [f"{label} pooled", f"{label} median", f"{label} Q1", f"{label} Q3", f"{label} median (goal runs)"]
+        head += [
+            f"{label} pooled",
+            f"{label} median",
+            f"{label} Q1",
+            f"{label} Q3",
+            f"{label} median (goal runs)",
+        ]
     body = [
         [r["category"], r["variant"], r["runs"]]
-        + [c for col, _ in COMFORT_COLUMNS
-           for c in (r[f"{col}_pooled"], *_spread_cells(r[f"{col}_spread"]), r[f"{col}_goal_median"])]
+        + [
+            c
+            for col, _ in COMFORT_COLUMNS
+            for c in (r[f"{col}_pooled"], *_spread_cells(r[f"{col}_spread"]), r[f"{col}_goal_median"])
+        ]
         for r in rows
     ]
     new, old = RATIO_VARIANTS
@@ -114,13 +152,26 @@ def comfort_md(runs: pd.DataFrame) -> str:
     if ratios:
         rhead = ["category"]
         for _, label in COMFORT_COLUMNS:
-            rhead += [f"{label} pairs", f"{label} pooled ratio", f"{label} median ratio", f"{label} Q1",
-                      f"{label} Q3", f"{label} share {new} higher"]
+            rhead += [
+                f"{label} pairs",
+                f"{label} pooled ratio",
+                f"{label} median ratio",
+                f"{label} Q1",
+                f"{label} Q3",
+                f"{label} share {new} higher",
+            ]
         rbody = [
             [r["category"]]
-            + [c for col, _ in COMFORT_COLUMNS
-               for c in (r[f"{col}_pairs"], r[f"{col}_pooled"], *_spread_cells(r[f"{col}_spread"]),
-                         r[f"{col}_share_higher"])]
+            + [
+                c
+                for col, _ in COMFORT_COLUMNS
+                for c in (
+                    r[f"{col}_pairs"],
+                    r[f"{col}_pooled"],
+                    *_spread_cells(r[f"{col}_spread"]),
+                    r[f"{col}_share_higher"],
+                )
+            ]
             for r in ratios
         ]
         out += (
@@ -137,14 +188,37 @@ def stand_md(runs: pd.DataFrame, title: str = "## Standing beside SUMO's driver"
     if not rows:
         return ""
     if "stand_s" not in runs.columns or not pd.to_numeric(runs["stand_s"], errors="coerce").notna().any():
-        return (f"{title}\n\nThis runs.csv has no stand_s / max_stand_s (written by an earlier version): "
-                "n/a.\n")
+        return (
+            f"{title}\n\nThis runs.csv has no stand_s / max_stand_s (written by an earlier version): n/a.\n"
+        )
     body = md_table(
-        ["category", "variant", "runs", "pairs with sumo", "stand_s mean [s]", "stand_s median [s]",
-         "sumo stand_s mean [s]", "max_stand_s [s]", "sumo max_stand_s [s]",
-         f"share stand_s > sumo + {STAND_EXCESS_S:g} s"],
-        [[r["category"], r["variant"], r["runs"], r["pairs"], r["stand_mean"], r["stand_median"],
-          r["sumo_stand_mean"], r["max_stand"], r["sumo_max_stand"], r["share_excess"]] for r in rows],
+        [
+            "category",
+            "variant",
+            "runs",
+            "pairs with sumo",
+            "stand_s mean [s]",
+            "stand_s median [s]",
+            "sumo stand_s mean [s]",
+            "max_stand_s [s]",
+            "sumo max_stand_s [s]",
+            f"share stand_s > sumo + {STAND_EXCESS_S:g} s",
+        ],
+        [
+            [
+                r["category"],
+                r["variant"],
+                r["runs"],
+                r["pairs"],
+                r["stand_mean"],
+                r["stand_median"],
+                r["sumo_stand_mean"],
+                r["max_stand"],
+                r["sumo_max_stand"],
+                r["share_excess"],
+            ]
+            for r in rows
+        ],
     )
     return (
         f"{title}\n\n{body}\n\nstand_s: seconds the ego stands (v < 0.1 m/s) without a standing leader "
@@ -161,18 +235,40 @@ def apart_md(part: SuitePart) -> str:
     summ = summarize_runs(runs)
     summ = summ.sort_values(["category", "variant"], key=lambda c: c.map(lambda x: (x != "all", x)))
     goals = md_table(
-        ["category", "variant", "runs", "goals", "goal rate", "SUMO coll.", "box coll.", "collision runs",
-         "timeout", "error"],
         [
-            [r["category"], r["variant"], r["n_runs"], round(r["goal_rate"] * r["n_runs"]), r["goal_rate"],
-             r["collisions"], r["collisions_geometric"], r["n_collision"], r["n_timeout"], r["n_error"]]
+            "category",
+            "variant",
+            "runs",
+            "goals",
+            "goal rate",
+            "SUMO coll.",
+            "box coll.",
+            "collision runs",
+            "timeout",
+            "error",
+        ],
+        [
+            [
+                r["category"],
+                r["variant"],
+                r["n_runs"],
+                round(r["goal_rate"] * r["n_runs"]),
+                r["goal_rate"],
+                r["collisions"],
+                r["collisions_geometric"],
+                r["n_collision"],
+                r["n_timeout"],
+                r["n_error"],
+            ]
             for _, r in summ.iterrows()
         ],
     )
-    n_bases = runs["scenario_name"].nunique() if "scenario_name" in runs.columns else runs["scenario"].nunique()
+    n_bases = (
+        runs["scenario_name"].nunique() if "scenario_name" in runs.columns else runs["scenario"].nunique()
+    )
     out = (
-        f"## Suite reported apart: {part.title}\n\n{len(runs)} runs of {n_bases} base scenarios that the main "
-        "part does not use (runner/eval/suites.py); not in the tables, claims and categories above.\n\n"
+        f"## Suite reported apart: {part.title}\n\n{len(runs)} runs of {n_bases} base scenarios that the "
+        "main part does not use (runner/eval/suites.py); not in the tables, claims and categories above.\n\n"
         f"{goals}\n"
     )
     stand = stand_md(runs, title=f"### Standing beside SUMO's driver ({part.title})")

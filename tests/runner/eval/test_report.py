@@ -350,7 +350,7 @@ def test_same_optimum_compares_only_cycles_before_the_runs_diverge(tmp_path):
 
 
 def test_same_optimum_ends_where_only_the_acceleration_differs(tmp_path):
-    # helsinki_roundabout_6 s2 (session 10): a tie between plans of equal cost was broken
+    # helsinki_roundabout_6 s2 (reference of 2026-12): a tie between plans of equal cost was broken
     # differently at one cycle; positions and speeds agreed within 1e-6, the executed
     # acceleration by 1e-5 only, and the next cycle planned from it at a cost 1.3e-5 apart
     rows = [run_row("A", 1, "proposed"), run_row("A", 1, "proposed-h0")]
@@ -487,3 +487,25 @@ def test_collision_at_fault_counted_in_summary_and_listed(tmp_path):
     assert allp["pass_ttc"] == pytest.approx(0.0)  # the one trace with a leader had TTC 0.3 s
     assert "| A | 1 | proposed | 6 | sumo | ego_rear_ends | ego_trace_only |" in rep.markdown
     assert rep.claim("no_collisions").verdict == "does not hold"
+
+
+def test_committed_reference_reports_with_the_new_figures_na(tmp_path):
+    """results/reference as an earlier version wrote it (no stand_s, max_stand_s, budget_hits,
+    suite, no traces): the report still comes out, the new per-run figures filled, the rest n/a."""
+    ref = Path(__file__).resolve().parents[3] / "results" / "reference" / "runs.csv"
+    runs = pd.read_csv(ref, dtype=str, keep_default_na=False)
+    runs = runs.drop(columns=[c for c in ("stand_s", "max_stand_s", "budget_hits", "suite") if c in runs])
+    tmp_path.mkdir(exist_ok=True)
+    runs.to_csv(tmp_path / "runs.csv", index=False)
+    assert cmd_report(argparse.Namespace(run_dir=str(tmp_path))) == 0
+    rep = build_report(tmp_path)
+    c = rep.claim("heuristic_mean_runtime_cut")
+    assert c.per_run_n == rep.table2.n_pairs > 200 and math.isfinite(c.per_run)
+    assert c.budget.startswith("budget hits not recorded for")
+    assert rep.claim("heuristic_same_optimum").verdict == "not measured"  # traces are not committed
+    md = (tmp_path / "report.md").read_text()
+    assert "has no stand_s / max_stand_s (written by an earlier version): n/a" in md
+    runtime = md.split("## Runtime per planning cycle")[1].split("##")[0]
+    proposed = next(ln for ln in runtime.splitlines() if ln.startswith("| proposed |"))
+    assert proposed.split("|")[5].strip() == "-" and proposed.split("|")[9].strip() == "-"  # budget, p99
+    assert "## Comfort per run" in md and "### proposed/baseline" in md
