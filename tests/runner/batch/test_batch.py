@@ -600,3 +600,14 @@ if __name__ == "__main__":
     out = subprocess.run([sys.executable, str(f)], capture_output=True, text=True, timeout=300, env=repo_env())
     assert out.returncode == 0, out.stderr
     assert int(out.stdout.strip().splitlines()[-1]) == 1  # the network, read before the fork
+
+
+def test_the_default_suite_runs_passive_with_the_other_variants():
+    """Table 1 pairs passive with proposed-h0 on the whole default suite: one batch of the default
+    suite file runs both (no subset suite file for passive)."""
+    from sumo_scenarios.suite import default_suite_path, load_suite
+
+    suite = load_suite()
+    assert {"proposed-h0", "passive", "proposed", "baseline", "sumo"} <= set(suite.variants)
+    assert len(suite.runs) >= 240
+    assert not (default_suite_path().parent / "passive.toml").exists()
