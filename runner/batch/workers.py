@@ -261,6 +261,9 @@ def job_for(
     )
 
 
-def run_one(spec: Any, variant: str, out_dir: Path, planning_period_s: float = 0.1) -> dict[str, Any]:
-    """(RunSpec, variant, out_dir) -> runs.csv row, in this process (writes the step trace)."""
-    return execute(job_for(spec, variant, out_dir, planning_period_s))
+def run_one(
+    spec: Any, variant: str, out_dir: Path, planning_period_s: float = 0.1, suite: str = ""
+) -> dict[str, Any]:
+    """(RunSpec, variant, out_dir) -> runs.csv row, in this process (writes the step trace); `suite`
+    is the row's `suite` (the name `gbmp batch` writes)."""
+    return execute(job_for(spec, variant, out_dir, planning_period_s, suite=suite))

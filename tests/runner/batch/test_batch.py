@@ -372,7 +372,7 @@ def test_same_seed_same_row_and_trace(scenario_dir, tmp_path):
 
     spec = next(r for r in load_suite(suite).runs if r.seed == 2)
     with RunsCsv(tmp_path / "c" / "runs.csv") as out:
-        out.append(run_one(spec, "sumo", tmp_path / "c"))
+        out.append(run_one(spec, "sumo", tmp_path / "c", suite="tiny"))
     c = _runs(tmp_path / "c").drop(columns=list(NONDETERMINISTIC_COLUMNS))
     pd.testing.assert_frame_equal(c, a[a["seed"] == "2"].reset_index(drop=True))
     summary = pd.read_csv(tmp_path / "a" / "summary.csv")
