@@ -17,16 +17,22 @@ from __future__ import annotations
 
 import math
 
-from planner.models.idm import IDMParams, idm_acceleration
+import numpy as np
+
+from planner.jit import leaf, to_record
+from planner.models.idm import IDMParams, idm_accel
 from planner.params import CostWeights
 from planner.types import CostTerms
 
 __all__ = [
     "acceleration_cost",
     "consistency_cost",
+    "consistency_term",
     "courtesy_cost",
     "edge_terms",
+    "edge_terms_into",
     "following_cost",
+    "follower_accelerations",
     "follower_deceleration",
     "jerk_cost",
     "lane_change_cost",
@@ -35,7 +41,8 @@ __all__ = [
 ]
 
 
-def following_cost(gap_m: float, v_mps: float, s0_m: float, headway_s: float) -> float:
+@leaf
+def following_cost(gap_m, v_mps, s0_m, headway_s):
     """j_f = max(0, 1 - g / (s0 + tau v))^2  [-], in [0, 1] for g >= 0.
 
     g: bumper gap to the leader's worst-case (slowest) prediction [m]; the desired space-time
@@ -61,15 +68,21 @@ def follower_deceleration(
     without the ego: to `ahead` = (gap [m], speed [m/s]) of the next vehicle beyond the ego, or
     free road. The courtesy cost is the deceleration the ego adds, see `courtesy_cost`.
     """
-    a_ego = idm_acceleration(v_f_mps, v_des_f_mps, gap_f_m, v_ego_mps, idm)
-    if ahead is None:
-        a_ref = idm_acceleration(v_f_mps, v_des_f_mps, math.inf, None, idm)
-    else:
-        a_ref = idm_acceleration(v_f_mps, v_des_f_mps, ahead[0], ahead[1], idm)
-    return a_ref, a_ego
+    gap, v = (math.inf, 0.0) if ahead is None else (float(ahead[0]), float(ahead[1]))
+    a_ref, a_ego = follower_accelerations(
+        float(v_f_mps), float(gap_f_m), float(v_ego_mps), float(v_des_f_mps), gap, v, to_record(idm)
+    )
+    return float(a_ref), float(a_ego)
 
 
-def courtesy_cost(a_ref_mps2: float, a_ego_mps2: float) -> float:
+@leaf
+def follower_accelerations(v_f, gap_f, v_ego, v_des_f, ahead_gap, ahead_v, idm):
+    """(a_ref, a_ego) of `follower_deceleration`; ahead_gap = inf: free road; idm: to_record(IDMParams)."""
+    return idm_accel(v_f, v_des_f, ahead_gap, ahead_v, idm), idm_accel(v_f, v_des_f, gap_f, v_ego, idm)
+
+
+@leaf
+def courtesy_cost(a_ref_mps2, a_ego_mps2):
     """j_c = max(0, a_ref - a_ego)^2  [(m/s^2)^2]: the square of the deceleration the ego imposes
     on its follower (its IDM response to the ego, relative to its response without the ego)."""
     x = a_ref_mps2 - a_ego_mps2
@@ -102,11 +115,17 @@ def consistency_cost(a_end_mps2: float, a_previous_mps2: float | None) -> float:
     Why: the ego executes only the first 0.1 s of each plan, moving towards the new first edge's
     end acceleration. Where several first edges cost nearly the same, the optimum flips between
     them from one cycle to the next, and each flip is a jerk the cost function never saw
-    (results/experiments/README.md, session 6). This term prices a change of plan like the
+    (results/experiments/README.md, 2026-12-17). This term prices a change of plan like the
     jerk it causes; a plan that was right stays the cheaper one. Safety is untouched: it is a
     cost, never a constraint."""
     if a_previous_mps2 is None:
         return 0.0
+    return float(consistency_term(float(a_end_mps2), float(a_previous_mps2)))
+
+
+@leaf
+def consistency_term(a_end_mps2, a_previous_mps2):
+    """(a_1 - a_prev)^2 of `consistency_cost` (a previous plan exists)."""
     x = a_end_mps2 - a_previous_mps2
     return x * x
 
@@ -128,14 +147,21 @@ def edge_terms(
 ) -> tuple[float, float, float, float, float, float]:
     """The weighted terms (following, courtesy, velocity, acceleration, jerk, lane change) of one
     edge (module docstring); their sum is J_edge."""
-    return (
-        dt_s * w.w_f * mean_f,
-        dt_s * w.w_c * j_c,
-        dt_s * w.w_v * mean_v,
-        dt_s * w.w_a * mean_a,
-        dt_s * w.w_jerk * mean_jerk,
-        w.w_lc * lane_change_cost(started_lc),
-    )
+    out = np.empty(6)
+    edge_terms_into(to_record(w), float(dt_s), float(mean_f), float(j_c), float(mean_v), float(mean_a),
+                    float(mean_jerk), bool(started_lc), out)
+    return tuple(out.tolist())
+
+
+@leaf
+def edge_terms_into(w, dt_s, mean_f, j_c, mean_v, mean_a, mean_jerk, started_lc, out):
+    """`edge_terms` into out[0:6] (w: to_record(CostWeights))."""
+    out[0] = dt_s * w.w_f * mean_f
+    out[1] = dt_s * w.w_c * j_c
+    out[2] = dt_s * w.w_v * mean_v
+    out[3] = dt_s * w.w_a * mean_a
+    out[4] = dt_s * w.w_jerk * mean_jerk
+    out[5] = w.w_lc * (1.0 if started_lc else 0.0)
 
 
 def sum_terms(edges: list[tuple[float, float, float, float, float, float]]) -> CostTerms:

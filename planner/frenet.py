@@ -51,17 +51,18 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_right
+from typing import NamedTuple
 
 import numpy as np
 
-from planner.kernel import HAVE_NUMBA, njit
+from planner.jit import leaf, njit
 from planner.types import Polyline
 
-__all__ = ["MIN_STRETCH", "FrenetFrame"]
+__all__ = ["MIN_STRETCH", "FrameArrays", "FrenetFrame", "frame_xy", "lerp", "lerp_from", "to_reference_s", "walk"]
 
-# Python-list copies of the arrays for the scalar hot loops that index them per vertex
-# (`_nearest_segment`, `_seg_of`, Pure Pursuit via `_segment_table`): built on first access
-# (`FrenetFrame.__getattr__`), as most frames of a planning cycle never read them.
+# Python-list copies of the arrays for the scalar inverse (`to_frenet`: `_nearest_segment`,
+# `_seg_of`), which indexes them per vertex: built on first access (`FrenetFrame.__getattr__`),
+# as most frames of a planning cycle never read them.
 _LISTS = {
     "_l_s": "s_vertices",
     "_l_x": "x",
@@ -69,25 +70,32 @@ _LISTS = {
     "_l_len": "_seg_len",
     "_l_ux": "_ux",
     "_l_uy": "_uy",
-    "_l_nx": "_nx",
-    "_l_ny": "_ny",
-    "_l_ks": "_ks",
-    "_l_kh": "_kh",
-    "_l_cs": "_cs",
-    "_l_cv": "_cv",
-    "_l_ms": "_ms",
-    "_l_mv": "_mv",
 }
 
 # The stretch 1 - kappa_m d of every conversion between Cartesian speed and Frenet rates is kept
 # >= this. The frame is singular where d reaches the radius 1 / kappa_m (an ego 1.5 m off the
 # reference right after a reference-lane switch at a sharp joint: 1 - kappa_m d = 0.08 made
 # s' = 12 v, and the trajectory's quintic sent the ego at 171 m/s; drt_onramp_5 x1.5 s2).
-# planner/kernel.py repeats the value (_MIN_STRETCH; tests/planner/test_kernel.py checks it).
 MIN_STRETCH = 0.5
 
 # interior sample points per segment of the metric-curvature table (plus both ends)
 _METRIC_TAU = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
+
+
+class FrameArrays(NamedTuple):
+    """The frame as arrays for compiled code (`FrenetFrame.arrays`).
+
+    seg[i] = (s_i, L_i, x_i, y_i, ux_i, uy_i, nx_i, ny_i, nx_i+1, ny_i+1) of segment i (what
+    `frame_xy` reads); s_v: the vertices' arc lengths; ends = (nx_0, ny_0, nx_n, ny_n), the end
+    normals; ks, kh: the heading knots; ms, mv: the metric curvature's table."""
+
+    seg: np.ndarray
+    s_v: np.ndarray
+    ends: np.ndarray
+    ks: np.ndarray
+    kh: np.ndarray
+    ms: np.ndarray
+    mv: np.ndarray
 
 
 def _cross(ax: float, ay: float, bx: float, by: float) -> float:
@@ -107,104 +115,121 @@ def _unwrap(p: np.ndarray) -> np.ndarray:
     return up
 
 
-def _lerp_sorted(xs: np.ndarray, ys: np.ndarray, s: float) -> float:
-    """Piecewise-linear ys(xs) at s, xs strictly increasing, the end values kept beyond the ends
-    (ys[i] + (ys[i+1] - ys[i]) (s - xs[i]) / (xs[i+1] - xs[i]) in Python floats)."""
+# ---- table lookups (compiled; the search's rollouts call them per sample) ---------------------
+
+
+@leaf
+def _bisect_right(arr, x):
+    lo, hi = 0, arr.shape[0]
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if x < arr[mid]:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
+@leaf
+def walk(arr, x, q):
+    """bisect_right(arr, x) - 1 (clamped at 0), walking from the index q of a nearby x: the
+    rollouts query increasing s, so this is O(1) where a bisection costs log(n) on the long
+    vertex tables of junction-internal lanes."""
+    n = arr.shape[0]
+    if q < 0:
+        q = 0
+    elif q > n - 1:
+        q = n - 1
+    while q + 1 < n and arr[q + 1] <= x:
+        q += 1
+    while q > 0 and arr[q] > x:
+        q -= 1
+    return q
+
+
+@leaf
+def lerp_from(xs, ys, s, q):
+    """Piecewise-linear ys(xs) at s (xs strictly increasing, the end values kept beyond the
+    ends); q: index hint (`walk`); returns (value, index)."""
     if s <= xs[0]:
-        return float(ys[0])
-    if s >= xs[-1]:
-        return float(ys[-1])
-    i = int(np.searchsorted(xs, s, side="right")) - 1
-    x0, x1, y0, y1 = float(xs[i]), float(xs[i + 1]), float(ys[i]), float(ys[i + 1])
-    return y0 + (y1 - y0) * (s - x0) / (x1 - x0)
+        return ys[0], q
+    if s >= xs[xs.shape[0] - 1]:
+        return ys[ys.shape[0] - 1], q
+    q = walk(xs, s, q)
+    return ys[q] + (ys[q + 1] - ys[q]) * (s - xs[q]) / (xs[q + 1] - xs[q]), q
 
 
-
-def _frame_arrays_numpy(xa: np.ndarray, ya: np.ndarray, heading_blend_m: float) -> tuple:
-    """The frame's arrays of the vertices xa, ya (FrenetFrame.__init__; the readable reference):
-    (x, y, seg_len, ux, uy, s_vertices, nx, ny, heading knots k_s, k_h, metric table ms, mv)."""
-    dx, dy = xa[1:] - xa[:-1], ya[1:] - ya[:-1]
-    seg_len = np.hypot(dx, dy)
-    distinct = seg_len > 1e-6
-    if not distinct.all():  # drop repeated vertices
-        keep = np.concatenate(([True], distinct))
-        xa, ya = xa[keep], ya[keep]
-        dx, dy = xa[1:] - xa[:-1], ya[1:] - ya[:-1]
-        seg_len = np.hypot(dx, dy)
-    if len(xa) < 2:
-        raise ValueError("FrenetFrame needs at least 2 distinct vertices")
-    ux, uy = dx / seg_len, dy / seg_len
-    s_v = np.concatenate(([0.0], np.cumsum(seg_len)))
-    # Vertex normals: bisector of adjacent left normals (-uy, ux).
-    nxs, nys = -uy, ux
-    # Weighted by the other segment's length: radial for vertices on a circle, also with
-    # irregular spacing (the plain bisector is off by (L_i - L_{i-1}) / (4 R)).
-    w_in, w_out = seg_len[1:], seg_len[:-1]
-    nx = np.concatenate(([nxs[0]], w_in * nxs[:-1] + w_out * nxs[1:], [nxs[-1]]))
-    ny = np.concatenate(([nys[0]], w_in * nys[:-1] + w_out * nys[1:], [nys[-1]]))
-    nn = np.hypot(nx, ny)
-    bad = nn < 1e-9  # a full reversal: fall back to the incoming segment normal
-    nx[bad] = np.concatenate(([nxs[0]], nxs))[bad]
-    ny[bad] = np.concatenate(([nys[0]], nys))[bad]
-    nn = np.hypot(nx, ny)
-    nx, ny = nx / nn, ny / nn
-    # Heading knots.
-    h = _unwrap(np.arctan2(dy, dx))
-    off = np.minimum(seg_len / 2.0, heading_blend_m)
-    k_s = np.stack((s_v[:-1] + off, s_v[1:] - off), axis=1).ravel()
-    k_h = np.repeat(h, 2)
-    uniq = np.concatenate(([True], k_s[1:] - k_s[:-1] > 1e-9))
-    ms, mv = _metric_table_numpy(seg_len, ux, uy, nx, ny, s_v)
-    return xa, ya, seg_len, ux, uy, s_v, nx, ny, k_s[uniq], k_h[uniq], ms, mv
+@leaf
+def lerp(xs, ys, s):
+    """`lerp_from` without a hint."""
+    return lerp_from(xs, ys, s, _bisect_right(xs, s) - 1)[0]
 
 
-def _metric_table_numpy(L, ux, uy, nx, ny, s_v) -> tuple[np.ndarray, np.ndarray]:
-    """kappa_m = -t_i . dN/ds (module docstring) at tau in _METRIC_TAU of every segment,
-    the value at tau = 1 placed just before the vertex, 0 beyond both ends.
-
-    With N = M / |M|, M = N_i + tau dM and the per-segment dot products a = t.N_i,
-    b = t.dM, c = N_i.dM, e = dM.dM (|N_i| = 1) the numerator is linear in tau:
-        kappa_m = -((b - a c) + tau (b c - a e)) / (L_i |M|^3),  |M|^2 = 1 + 2 c tau + e tau^2
-    """
-    n0x, n0y = nx[:-1], ny[:-1]
-    dmx, dmy = nx[1:] - n0x, ny[1:] - n0y
-    a = ux * n0x + uy * n0y
-    b = ux * dmx + uy * dmy
-    c = n0x * dmx + n0y * dmy
-    e = dmx * dmx + dmy * dmy
-    tau = _METRIC_TAU
-    m2 = 1.0 + np.outer(2.0 * c, tau) + np.outer(e, tau * tau)
-    kap = -((b - a * c)[:, None] + np.outer(b * c - a * e, tau)) / (L[:, None] * m2 * np.sqrt(m2))
-    pos = s_v[:-1, None] + np.outer(L, tau)
-    pos[:, -1] = s_v[1:] - np.minimum(1e-6, 1e-3 * L)
-    n = pos.size
-    bs = np.empty(n + 2)
-    bv = np.empty(n + 2)
-    bs[0] = -min(1e-6, 1e-3 * float(L[0]))
-    bs[1:-1] = pos.ravel()
-    bs[-1] = float(s_v[-1]) + min(1e-6, 1e-3 * float(L[-1]))
-    bv[0] = bv[-1] = 0.0
-    bv[1:-1] = kap.ravel()
-    keep = bs[1:] > bs[:-1]  # strictly increasing (float ties)
-    if not keep.all():
-        keep = np.concatenate(([True], keep))
-        bs, bv = bs[keep], bv[keep]
-    return bs, bv
+@leaf
+def frame_xy(seg, s_v, ends, s, d, q):
+    """(x, y, segment index) of path coordinates (s, d) on the frame's arrays (FrameArrays seg,
+    s_v, ends; module docstring: the interpolated normal, the end segments extended linearly);
+    q: index hint."""
+    last = seg.shape[0] - 1
+    q = walk(s_v, s, q)
+    q = last if q > last else q
+    s_i, Lq, x_i, y_i, ux_i, uy_i = seg[q, 0], seg[q, 1], seg[q, 2], seg[q, 3], seg[q, 4], seg[q, 5]
+    tau = (s - s_i) / Lq
+    x = x_i + tau * Lq * ux_i
+    y = y_i + tau * Lq * uy_i
+    if tau <= 0.0 and q == 0:
+        x, y = x + d * ends[0], y + d * ends[1]
+    elif tau >= 1.0 and q == last:
+        x, y = x + d * ends[2], y + d * ends[3]
+    else:
+        nx = (1.0 - tau) * seg[q, 6] + tau * seg[q, 8]
+        ny = (1.0 - tau) * seg[q, 7] + tau * seg[q, 9]
+        kk = d / math.sqrt(nx * nx + ny * ny)
+        x, y = x + kk * nx, y + kk * ny
+    return x, y, q
 
 
-def _frame_arrays_compiled(xa: np.ndarray, ya: np.ndarray, heading_blend_m: float) -> tuple:
-    """_frame_arrays_numpy with its arithmetic compiled (the same values bit for bit; the test
-    in tests/planner/test_frenet.py compares them). np.arctan2 stays numpy's: numba's libm
-    atan2 differs from numpy's in the last bit."""
-    if len(xa) < 2 or xa.ndim != 1 or ya.shape != xa.shape:
-        return _frame_arrays_numpy(xa, ya, heading_blend_m)  # its errors
-    xa, ya, dx, dy, seg_len = _jit_segments(np.ascontiguousarray(xa), np.ascontiguousarray(ya))
+@leaf
+def to_reference_s(ms, mv, s0, d, ss, n):
+    """Reference-path s of lane-keeping samples at offset d, in place on ss[:n]: ss[m] - s0 is
+    the distance driven along the offset curve, ds = du / (1 - kappa_m(s) d) with the metric
+    curvature (table ms, mv) at the previous sample (the stretch of the offset mapping, clamped at
+    MIN_STRETCH), so that an edge's speeds are the speeds of its positions, as in the
+    trajectory's Frenet rates. Unchanged at d = 0. (Counting s as the distance driven at any d
+    made the trajectory's boundary rates s' = v / (1 - kappa d) disagree with the states' s: on
+    a 60 m circle at d = 3.2 the acceleration oscillated by +-3.7 m/s^2 within every step.)"""
+    if d == 0.0:
+        return
+    q = _bisect_right(ms, s0) - 1
+    s = s0
+    u_prev = s0
+    for m in range(n):
+        k, q = lerp_from(ms, mv, s, q)
+        f = 1.0 - k * d
+        u = ss[m]
+        s = s + (u - u_prev) / (f if f > MIN_STRETCH else MIN_STRETCH)
+        u_prev = u
+        ss[m] = s
+
+
+# ---- construction (compiled: the same values as numpy's vectorised form, cheaper per frame) ----
+
+
+def _frame_arrays(xa: np.ndarray, ya: np.ndarray, heading_blend_m: float) -> tuple:
+    """The frame's arrays of the vertices xa, ya (FrenetFrame.__init__): (x, y, seg_len, ux, uy,
+    s_vertices, nx, ny, heading knots k_s, k_h, metric table ms, mv). np.arctan2 stays numpy's
+    (numba's libm atan2 differs from numpy's in the last bit)."""
+    if xa.ndim != 1 or ya.shape != xa.shape:
+        raise ValueError(f"FrenetFrame needs 1-D x and y of one length, got shapes {xa.shape} and {ya.shape}")
+    if len(xa) >= 2:
+        xa, ya, dx, dy, seg_len = _segments(np.ascontiguousarray(xa), np.ascontiguousarray(ya))
     if len(xa) < 2:
         raise ValueError("FrenetFrame needs at least 2 distinct vertices")
     h = _unwrap(np.arctan2(dy, dx))
-    return _jit_frame_rest(xa, ya, dx, dy, seg_len, h, heading_blend_m, _METRIC_TAU)
+    return _frame_rest(xa, ya, dx, dy, seg_len, h, heading_blend_m, _METRIC_TAU)
 
 
+@njit(cache=True)
 def _segments(xa, ya):
     """Repeated vertices (segments of length <= 1e-6) dropped; (x, y, dx, dy, seg_len)."""
     n = len(xa)
@@ -223,9 +248,20 @@ def _segments(xa, ya):
     return xa, ya, dx, dy, seg_len
 
 
+@njit(cache=True)
 def _frame_rest(xa, ya, dx, dy, seg_len, h, blend, tau):
-    """_frame_arrays_numpy after the headings h (statement by statement, same order of the
-    floating-point operations)."""
+    """The frame's arrays after the segment headings h.
+
+    Vertex normals: the bisector of the adjacent left normals (-uy, ux), each weighted by the
+    other segment's length (radial for vertices on a circle, also with irregular spacing: the
+    plain bisector is off by (L_i - L_{i-1}) / (4 R)); a full reversal takes the incoming
+    segment normal. Heading knots at min(L/2, blend) from both ends of every segment (ties
+    dropped). The metric curvature kappa_m = -t_i . dN/ds (module docstring) at tau in _METRIC_TAU
+    of every segment, the value at tau = 1 placed just before the vertex, 0 beyond both ends:
+    with N = M / |M|, M = N_i + tau dM and the per-segment dot products a = t.N_i, b = t.dM,
+    c = N_i.dM, e = dM.dM (|N_i| = 1) the numerator is linear in tau,
+        kappa_m = -((b - a c) + tau (b c - a e)) / (L_i |M|^3),  |M|^2 = 1 + 2 c tau + e tau^2
+    """
     ns = len(seg_len)
     ux = dx / seg_len
     uy = dy / seg_len
@@ -261,7 +297,6 @@ def _frame_rest(xa, ya, dx, dy, seg_len, h, blend, tau):
     uniq[0] = True
     for i in range(1, 2 * ns):
         uniq[i] = k_s[i] - k_s[i - 1] > 1e-9
-    # _metric_table_numpy
     nt = len(tau)
     bs = np.empty(ns * nt + 2)
     bv = np.empty(ns * nt + 2)
@@ -292,9 +327,10 @@ def _frame_rest(xa, ya, dx, dy, seg_len, h, blend, tau):
     return xa, ya, seg_len, ux, uy, s_v, nx, ny, k_s[uniq], k_h[uniq], bs[keep], bv[keep]
 
 
+@njit(cache=True)
 def _to_cartesian(s, d, s_v, x, y, seg_len, ux, uy, nx, ny):
-    """FrenetFrame.to_cartesian_many's operations per sample, for 1-D s (np.searchsorted side
-    right, np.clip and np.hypot as scalar code: the same values; NaN s maps to the last segment)."""
+    """FrenetFrame.to_cartesian_many per sample of 1-D s and d (NaN s maps to the last segment;
+    beyond the ends the end normal is kept)."""
     n = len(s)
     m = len(seg_len)
     px = np.empty(n)
@@ -313,7 +349,7 @@ def _to_cartesian(s, d, s_v, x, y, seg_len, ux, uy, nx, ny):
         tau = (sq - s_v[i]) / seg_len[i]
         bx = x[i] + (sq - s_v[i]) * ux[i]
         by = y[i] + (sq - s_v[i]) * uy[i]
-        tc = 0.0 if tau < 0.0 else (1.0 if tau > 1.0 else tau)  # beyond the ends the end normal is kept
+        tc = 0.0 if tau < 0.0 else (1.0 if tau > 1.0 else tau)
         ax = (1.0 - tc) * nx[i] + tc * nx[i + 1]
         ay = (1.0 - tc) * ny[i] + tc * ny[i + 1]
         k = d[q] / math.hypot(ax, ay)
@@ -322,19 +358,12 @@ def _to_cartesian(s, d, s_v, x, y, seg_len, ux, uy, nx, ny):
     return px, py
 
 
-if HAVE_NUMBA:
-    _jit_to_cartesian = njit(cache=True)(_to_cartesian)
-    _jit_segments = njit(cache=True)(_segments)
-    _jit_frame_rest = njit(cache=True)(_frame_rest)
-    _frame_arrays = _frame_arrays_compiled
-else:  # pragma: no cover - without numba the numpy reference is the only path
-    _frame_arrays = _frame_arrays_numpy
-
 class FrenetFrame:
-    """Precomputed Frenet frame of a polyline. Scalar methods use math/bisect; `_many` numpy.
+    """Precomputed Frenet frame of a polyline. Scalar methods take floats; `_many` numpy arrays;
+    `arrays` is the frame as arrays for compiled code.
 
-    The arrays are built in __init__; their Python-list copies (`_l_*`, for the scalar loops
-    over vertices) only when first read."""
+    The arrays are built in __init__; their Python-list copies (`_l_*`, for the scalar inverse)
+    only when first read."""
 
     def __init__(
         self,
@@ -361,7 +390,8 @@ class FrenetFrame:
         self._n_seg = len(seg_len)
         self._tree: tuple | None = None
         self._length = float(s_v[-1])
-        self._ms, self._mv = ms, mv  # the metric curvature's table (_metric_table_numpy)
+        self._ms, self._mv = ms, mv  # the metric curvature's table (_frame_rest)
+        self._arrays: FrameArrays | None = None
         # the smoothed curvature's table (_cs, _cv): on first read
 
     def __getattr__(self, name: str) -> list[float]:
@@ -383,81 +413,42 @@ class FrenetFrame:
         """Arc length of the polyline [m]."""
         return self._length
 
+    @property
+    def arrays(self) -> FrameArrays:
+        """The frame as arrays for compiled code (built on first read)."""
+        if self._arrays is None:
+            seg = np.column_stack(
+                (self.s_vertices[:-1], self._seg_len, self.x[:-1], self.y[:-1], self._ux, self._uy,
+                 self._nx[:-1], self._ny[:-1], self._nx[1:], self._ny[1:])
+            )
+            ends = np.array([self._nx[0], self._ny[0], self._nx[-1], self._ny[-1]], dtype=np.float64)
+            self._arrays = FrameArrays(seg, self.s_vertices, ends, self._ks, self._kh, self._ms, self._mv)
+        return self._arrays
+
     # ---- Cartesian from Frenet -------------------------------------------------------------
     def _seg_of(self, s: float) -> int:
         i = bisect_right(self._l_s, s) - 1
         return 0 if i < 0 else (self._n_seg - 1 if i >= self._n_seg else i)
 
     def to_cartesian(self, s: float, d: float) -> tuple[float, float]:
-        """(x, y) [m] of path coordinates (s [m], d [m])."""
-        i = self._seg_of(s)
-        L = self._l_len[i]
-        tau = (s - self._l_s[i]) / L
-        px = self._l_x[i] + tau * L * self._l_ux[i]
-        py = self._l_y[i] + tau * L * self._l_uy[i]
-        if tau <= 0.0 and i == 0 or tau >= 1.0 and i == self._n_seg - 1:
-            j = 0 if i == 0 and tau <= 0.0 else self._n_seg
-            return px + d * self._l_nx[j], py + d * self._l_ny[j]
-        nx = (1.0 - tau) * self._l_nx[i] + tau * self._l_nx[i + 1]
-        ny = (1.0 - tau) * self._l_ny[i] + tau * self._l_ny[i + 1]
-        k = d / math.sqrt(nx * nx + ny * ny)
-        return px + k * nx, py + k * ny
+        """(x, y) [m] of path coordinates (s [m], d [m]) (`frame_xy`)."""
+        fa = self.arrays
+        x, y, _ = frame_xy(fa.seg, fa.s_v, fa.ends, float(s), float(d), 0)
+        return float(x), float(y)
 
     def to_cartesian_many(self, s: np.ndarray, d: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
         """Vectorised `to_cartesian`; s and d broadcast."""
         s = np.asarray(s, dtype=float)
         d = np.broadcast_to(np.asarray(d, dtype=float), s.shape)
-        if HAVE_NUMBA and s.ndim == 1:  # the same operations compiled (one call, no temporaries)
-            return _jit_to_cartesian(
-                s, d, self.s_vertices, self.x, self.y, self._seg_len, self._ux, self._uy, self._nx, self._ny
-            )
-        i = np.clip(np.searchsorted(self.s_vertices, s, side="right") - 1, 0, self._n_seg - 1)
-        tau = (s - self.s_vertices[i]) / self._seg_len[i]
-        px = self.x[i] + (s - self.s_vertices[i]) * self._ux[i]
-        py = self.y[i] + (s - self.s_vertices[i]) * self._uy[i]
-        tc = np.clip(tau, 0.0, 1.0)  # beyond the ends the end normal is kept
-        nx = (1.0 - tc) * self._nx[i] + tc * self._nx[i + 1]
-        ny = (1.0 - tc) * self._ny[i] + tc * self._ny[i + 1]
-        k = d / np.hypot(nx, ny)
-        return px + k * nx, py + k * ny
-
-    def _segment_table(self) -> tuple[list[tuple[float, ...]], list[float], int, tuple, tuple]:
-        """Per segment i: (s_i, L_i, x_i, y_i, ux_i, uy_i, nx_i, ny_i, nx_i+1, ny_i+1), the vertex
-        arc lengths, the segment count and the two end normals: what `to_cartesian` reads, in
-        one tuple per segment for callers that inline it in a hot loop (Pure Pursuit). Cached."""
-        t = self.__dict__.get("_seg_table")
-        if t is None:
-            segs = [
-                (
-                    self._l_s[i],
-                    self._l_len[i],
-                    self._l_x[i],
-                    self._l_y[i],
-                    self._l_ux[i],
-                    self._l_uy[i],
-                    self._l_nx[i],
-                    self._l_ny[i],
-                    self._l_nx[i + 1],
-                    self._l_ny[i + 1],
-                )
-                for i in range(self._n_seg)
-            ]
-            t = (
-                segs,
-                self._l_s,
-                self._n_seg,
-                (self._l_nx[0], self._l_ny[0]),
-                (self._l_nx[self._n_seg], self._l_ny[self._n_seg]),
-            )
-            self._seg_table = t
-        return t
+        px, py = _to_cartesian(
+            np.ascontiguousarray(s.ravel()), np.ascontiguousarray(d.ravel()), self.s_vertices, self.x, self.y,
+            self._seg_len, self._ux, self._uy, self._nx, self._ny,
+        )
+        return px.reshape(s.shape), py.reshape(s.shape)
 
     def _row(self, i: int) -> tuple[float, ...]:
-        """Segment i's `_segment_table` row (s_i, L_i, x_i, y_i, ux_i, uy_i, nx_i, ny_i, nx_i+1,
-        ny_i+1) as Python floats, read from the arrays (a scalar inverse reads up to 5 rows)."""
-        t = self.__dict__.get("_seg_table")
-        if t is not None:
-            return t[0][i]
+        """Segment i's (s_i, L_i, x_i, y_i, ux_i, uy_i, nx_i, ny_i, nx_i+1, ny_i+1) as Python
+        floats (a scalar inverse reads up to 5 rows)."""
         return (
             float(self.s_vertices[i]),
             float(self._seg_len[i]),
@@ -640,11 +631,11 @@ class FrenetFrame:
 
     # ---- heading and curvature -------------------------------------------------------------
     def _theta(self, s: float) -> float:
-        return _lerp_sorted(self._ks, self._kh, s)
+        return float(lerp(self._ks, self._kh, float(s)))
 
     def heading(self, s: float) -> float:
         """Path heading at s [rad] (unwrapped along the path, not wrapped to (-pi, pi])."""
-        return _lerp_sorted(self._ks, self._kh, s)
+        return float(lerp(self._ks, self._kh, float(s)))
 
     def heading_many(self, s: np.ndarray) -> np.ndarray:
         return np.interp(np.asarray(s, dtype=float), self._ks, self._kh)
@@ -677,14 +668,14 @@ class FrenetFrame:
     def metric_curvature(self, s: float) -> float:
         """Curvature of the frame's offset mapping at s [1/m] (module docstring): the factor
         1 - kappa d of the conversions between Cartesian speed and Frenet rates."""
-        return _lerp_sorted(self._ms, self._mv, s)
+        return float(lerp(self._ms, self._mv, float(s)))
 
     def metric_curvature_many(self, s: np.ndarray) -> np.ndarray:
         return np.interp(np.asarray(s, dtype=float), self._ms, self._mv)
 
     def curvature(self, s: float) -> float:
         """Smoothed path curvature at s [1/m] (module docstring)."""
-        return _lerp_sorted(self._cs, self._cv, s)
+        return float(lerp(self._cs, self._cv, float(s)))
 
     def curvature_many(self, s: np.ndarray) -> np.ndarray:
         return np.interp(np.asarray(s, dtype=float), self._cs, self._cv)

@@ -138,3 +138,5 @@ class PlannerParams:
     def n_sub(self) -> int:
         """Fine samples per graph step."""
         return int(round(self.dt_s / self.collision_check_step_s))
+
+

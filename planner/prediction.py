@@ -52,11 +52,10 @@ the line; a stop sign only until the ego has come within stop_sign_release_m of 
 point at < 2 m/s: the planner has no memory, and a permanent obstacle kept it there forever), and the end of every band that ends before the path does. The route goal is not an
 obstacle: bands reaching the path end continue beyond it (`_open_path_end`).
 
-Layout: all Entries are rows of one columnar table (`Occupancy`), which the compiled search
-packs without a Python loop; Scene.occ lists them as plain Python lists of Entry per band and
-fine time (built on first access) for the Python engine. The per-agent geometry
-(`_agent_bands_numpy`, the reference) runs compiled when numba is installed
-(planner/scene_kernel.py, bit for bit the same values).
+Layout: all Entries are rows of one columnar table (`Occupancy`), which the search packs
+without a Python loop (planner.search.pack); Scene.occ lists them as plain Python lists of Entry
+per band and fine time (built on first access). The per-agent geometry is compiled
+(planner/scene_kernel.py: agent_bands).
 """
 
 from __future__ import annotations
@@ -71,10 +70,11 @@ from planner import scene_kernel as _sk
 from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.models.idm import idm_acceleration
 from planner.params import PlannerParams
-from planner.types import Agent, LaneBand, Observation, Trajectory
+from planner.types import LaneBand, Observation, Trajectory
 
 __all__ = [
-    "VEHICLE", "STATIC", "CONFLICT", "Entry", "Occupancy", "Scene", "build_scene", "predict_along_path",
+    "VEHICLE", "STATIC", "CONFLICT", "Entry", "Occupancy", "Scene", "band_arrays", "build_scene",
+    "predict_along_path",
 ]
 
 VEHICLE, STATIC, CONFLICT = 0, 1, 2
@@ -231,13 +231,8 @@ class _OccBuilder:
 
 def occupancy_order(cell, rear_m, uid, n_cells: int) -> tuple[np.ndarray, np.ndarray]:
     """The rows' order np.lexsort((uid, rear_m, cell)) and the pointers ptr of the sorted cells
-    (Occupancy); compiled as scene_kernel.occupancy_order (the same order)."""
-    if _sk.HAVE_NUMBA:
-        return _sk.occupancy_order(cell, np.ascontiguousarray(rear_m, dtype=np.float64), uid, n_cells)
-    order = np.lexsort((uid, rear_m, cell))
-    ptr = np.zeros(n_cells + 1, dtype=np.int64)
-    np.cumsum(np.bincount(cell, minlength=n_cells), out=ptr[1:])
-    return order, ptr
+    (Occupancy; scene_kernel.occupancy_order)."""
+    return _sk.occupancy_order(cell, np.ascontiguousarray(rear_m, dtype=np.float64), uid, n_cells)
 
 
 class _OccView(Mapping):
@@ -298,9 +293,9 @@ class Scene:
     occ[offset][j]: Entries in band `offset` at fine time j * fine_dt_s, sorted by rear_m
     (materialised from `occupancy` on first access; the compiled search reads `occupancy`).
     bands[offset]: (s_start, s_end, d_center, width) segments of that band.
-    vd_list[i]: desired speed at s = vd_s0 + i * vd_ds (min of desired, speed limit and the
-    curvature limit sqrt(lat_accel_comfort / |kappa|)); kappa_list on the same grid;
-    vd_suffix_max / vd_suffix_min: max / min of vd_list from index i to the end.
+    vd_grid[i]: desired speed at s = vd_s0 + i * vd_ds (min of desired, speed limit and the
+    curvature limit sqrt(lat_accel_comfort / |kappa|)); kappa_grid on the same grid;
+    vd_suffix_max / vd_suffix_min: max / min of vd_grid from index i to the end (arrays).
     """
 
     frame: FrenetFrame
@@ -321,10 +316,10 @@ class Scene:
     occupancy: Occupancy  # all Entries as columns (read by the kernel); `occ` lists them
     vd_s0: float
     vd_ds: float
-    vd_list: list[float]
-    kappa_list: list[float]
-    vd_suffix_max: list[float]
-    vd_suffix_min: list[float]
+    vd_grid: np.ndarray
+    kappa_grid: np.ndarray
+    vd_suffix_max: np.ndarray
+    vd_suffix_min: np.ndarray
     goal_s_m: float
     single_lane: bool
     desired_speed_mps: float
@@ -334,7 +329,6 @@ class Scene:
     vd_const: float | None = None  # the desired speed where it is the same everywhere on the grid
     # the previous cycle's planned acceleration at t = dt (costs.consistency_cost); None: none
     a_previous_mps2: float | None = None
-    terminal_check: bool = True  # nodes must be able to stop behind their leader (expansion.make_root)
     s_gain: float = (
         1.25  # bound of ds / (distance driven): 1 / (1 - kappa_max d_max) (Pure Pursuit in Frenet)
     )
@@ -356,75 +350,32 @@ class Scene:
 
     def vd_at(self, s: float) -> float:
         i = int((s - self.vd_s0) / self.vd_ds)
-        n = len(self.vd_list)
-        return self.vd_list[0 if i < 0 else (n - 1 if i >= n else i)]
+        n = len(self.vd_grid)
+        return float(self.vd_grid[0 if i < 0 else (n - 1 if i >= n else i)])
 
     def kappa_at(self, s: float) -> float:
         i = int((s - self.vd_s0) / self.vd_ds)
-        n = len(self.kappa_list)
-        return self.kappa_list[0 if i < 0 else (n - 1 if i >= n else i)]
+        n = len(self.kappa_grid)
+        return float(self.kappa_grid[0 if i < 0 else (n - 1 if i >= n else i)])
 
     def vd_range_from(self, s: float) -> tuple[float, float]:
         """(min, max) desired speed over [s, end of grid]."""
         i = int((s - self.vd_s0) / self.vd_ds)
-        n = len(self.vd_list)
+        n = len(self.vd_grid)
         i = 0 if i < 0 else (n - 1 if i >= n else i)
-        return self.vd_suffix_min[i], self.vd_suffix_max[i]
+        return float(self.vd_suffix_min[i]), float(self.vd_suffix_max[i])
 
 
 def predict_along_path(
     u0: float, v0: float, accels: tuple[float, ...], t: np.ndarray, duration_s: float = math.inf
 ) -> tuple[np.ndarray, np.ndarray]:
     """Arc length u [m] and speed v [m/s] along the agent's path, shape (len(accels), len(t)):
-    constant acceleration a_p for duration_s, then constant speed, clamped at standstill."""
-    a = np.asarray(accels, dtype=float)[:, None]
-    tt = t[None, :]
-    t_stop = np.where(a < 0, v0 / np.maximum(-a, 1e-12), np.inf)
-    ta = np.minimum(np.minimum(tt, t_stop), duration_s)  # time spent accelerating
-    v_end = v0 + a * ta
-    u = u0 + v0 * ta + 0.5 * a * ta * ta + np.maximum(v_end, 0.0) * (tt - ta)
-    return u, np.maximum(v_end, 0.0)
-
-
-def _project(frame: FrenetFrame, xs: np.ndarray, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Vectorised orthogonal projection onto the nearest segment of the ego path: (s, d).
-
-    Cheaper than FrenetFrame.to_frenet_many (python loop per point); differs from the exact
-    inverse only by d * (heading change at a vertex), which is negligible for obstacle mapping.
-    """
-    px, py = frame.x, frame.y
-    dx, dy = np.diff(px), np.diff(py)
-    seg = np.hypot(dx, dy)
-    ux, uy = dx / seg, dy / seg
-    rx = xs[:, None] - px[None, :-1]
-    ry = ys[:, None] - py[None, :-1]
-    t = rx * ux + ry * uy
-    tc = np.clip(t, 0.0, seg)
-    d2 = (rx - tc * ux) ** 2 + (ry - tc * uy) ** 2
-    i = np.argmin(d2, axis=1)
-    r = np.arange(len(xs))
-    ti = t[r, i]
-    # beyond the ends: linear extension of the end segments
-    ti = np.where((i > 0) & (ti < 0.0), np.maximum(ti, 0.0), ti)
-    ti = np.where((i < len(seg) - 1) & (ti > seg[i]), np.minimum(ti, seg[i]), ti)
-    s = frame.s_vertices[i] + ti
-    d = -rx[r, i] * uy[i] + ry[r, i] * ux[i]
-    return s, d
-
-
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2.0 * np.pi) - np.pi
-
-
-def _agent_path_arrays(agent: Agent) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    x, y = np.asarray(agent.path.x, float), np.asarray(agent.path.y, float)
-    seg = np.hypot(np.diff(x), np.diff(y))
-    keep = np.concatenate(([True], seg > 1e-6))
-    x, y = x[keep], y[keep]
-    seg = np.hypot(np.diff(x), np.diff(y))
-    u = np.concatenate(([0.0], np.cumsum(seg)))
-    h = np.unwrap(np.arctan2(np.diff(y), np.diff(x)))
-    return x, y, u, h
+    constant acceleration a_p for duration_s, then constant speed, clamped at standstill
+    (scene_kernel.predict_along_path)."""
+    return _sk.predict_along_path(
+        float(u0), float(v0), np.asarray(accels, dtype=np.float64), np.ascontiguousarray(t, dtype=np.float64),
+        float(duration_s),
+    )
 
 
 def _band_table(lanes: tuple[LaneBand, ...]) -> dict[int, list[tuple[float, float, float, float]]]:
@@ -489,9 +440,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         if math.hypot(agent.x_m - ego.x_m, agent.y_m - ego.y_m) > p.relevance_radius_m:
             continue
         ids.append(agent.id)
-        _add_agent(
-            agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args, merge_ref
-        )
+        _add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref)
 
     # --- desired speed grid -----------------------------------------------------------------
     ds = 1.0
@@ -526,10 +475,10 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         occupancy=table.finish(),
         vd_s0=vd_s0,
         vd_ds=ds,
-        vd_list=vd.tolist(),
-        kappa_list=kap.tolist(),
-        vd_suffix_max=suf_max.tolist(),
-        vd_suffix_min=suf_min.tolist(),
+        vd_grid=vd,
+        kappa_grid=kap,
+        vd_suffix_max=suf_max,
+        vd_suffix_min=suf_min,
         goal_s_m=goal,
         single_lane=single,
         desired_speed_mps=obs.desired_speed_mps,
@@ -540,8 +489,6 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
         a_previous_mps2=previous_acceleration(obs.previous, p.dt_s),
     )
-    # the grids as arrays too (the same values as the lists), for the kernel's packing
-    sc._grid_arrays = (vd, kap, suf_min, suf_max)
     return sc
 
 
@@ -562,7 +509,7 @@ _LATERAL_PLAN_M = 0.05
 # below this speed the previous plan's curvature is not carried over [m/s]: the quintic's
 # curvature grows as 1 / v^2 for the same lateral acceleration; carried over down to 1 m/s, an
 # ego settling at 1.5 m/s swung from 1.2 m left of its lane centre to 1.7 m right of it
-# (helsinki_roundabout_1 s2, session 12)
+# (helsinki_roundabout_1 s2, 2026-12-17)
 _STEERING_MIN_SPEED_MPS = 3.0
 
 
@@ -587,7 +534,7 @@ def _root_curvature(previous: Trajectory | None, frame: FrenetFrame, s0: float, 
     and the next cycle began again from there: in closed loop a lane change crossed the lane
     boundary 1.6x later than planned and overshot the target centre by 1 m
     (tests/planner/test_closed_loop_lateral.py); in SUMO it crept across the boundary for
-    seconds and often ended standing across two lanes (results/experiments, session 12). In
+    seconds and often ended standing across two lanes (results/experiments, 2026-12-17). In
     lane keeping the offset curve's curvature stays: the previous plan's includes the joints of
     the lane polygons that a quintic smooths differently each cycle (jerk spikes of 25 m/s^3 in
     junction turns when it was used there too). The previous plan's value is used only while
@@ -670,21 +617,11 @@ def _s_gain(kap: np.ndarray, frame: FrenetFrame, bands) -> float:
     return max(1.05, 1.0 / (1.0 - kd))
 
 
-def _add_agent(
-    agent, frame, p, accels, t, bands, table, s0, ego_rear0, half_ego, compiled_args, merge_ref
-) -> None:
+def _add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref) -> None:
     """The rows of one agent: per band one VEHICLE Entry per fine index it occupies, and its
-    conflict zone (module docstring). The geometry is `_agent_bands_numpy` (the reference) or
-    its compiled copy planner/scene_kernel.agent_bands (same values bit for bit). merge_ref:
+    conflict zone (module docstring; the geometry: scene_kernel.agent_bands). merge_ref:
     (index of the ego's band, ego speed, desired speed) for `_merge_unsafe`."""
-    if _use_compiled(agent):
-        M, V, any_ov, hit, aligned, rear, front, in_at_start = _agent_bands_compiled(
-            agent, frame, p, accels, t, bands, half_ego, compiled_args
-        )
-    else:
-        M, V, any_ov, hit, aligned, rear, front, in_at_start = _agent_bands_numpy(
-            agent, frame, p, accels, t, bands, half_ego
-        )
+    M, V, any_ov, hit, aligned, rear, front, in_at_start = _agent_bands(agent, t, half_ego, compiled_args)
     # behind the ego at t = 0 (aligned): rear traffic in every band, also one it merges
     # into behind the ego (its duty to keep the distance; a lane change into that band
     # still checks it). Only in the band it drove in at t = 0 made a car approaching in
@@ -716,13 +653,9 @@ def _merge_unsafe(agent, M, rear, s0, merge_ref, p) -> bool:
     return idm_acceleration(v_ego, v_des, gap, max(agent.v_mps, 0.0), p.idm) < -p.mobil.b_safe_mps2
 
 
-def _use_compiled(agent) -> bool:
-    # fewer than 2 distinct path vertices: the reference raises (as it always did)
-    return _sk.HAVE_NUMBA and len(agent.path.x) >= 2
-
-
-def _band_arrays(bands):
-    """seg_ptr, segs (a, b, d_center) of the band table, in band order (for the compiled code)."""
+def band_arrays(bands) -> tuple[np.ndarray, np.ndarray]:
+    """seg_ptr, segs (a, b, d_center) of the band table, in band order (for compiled code):
+    the segments of the i-th band are segs[seg_ptr[i] : seg_ptr[i + 1]]."""
     seg_ptr, segs = [0], []
     for o_segs in bands.values():
         segs.extend((a_, b_, dc) for a_, b_, dc, _w in o_segs)
@@ -731,121 +664,33 @@ def _band_arrays(bands):
 
 
 def _compiled_scene_args(frame, bands, accels, p):
-    """What every agent's compiled mapping of one scene shares (built once per scene): the
-    prediction accelerations, the ego frame's tables and the band table."""
-    if not _sk.HAVE_NUMBA:
-        return None
-    seg_ptr, segs = _band_arrays(bands)
+    """What every agent's mapping of one scene shares (built once per scene): the prediction
+    accelerations and their duration, the ego frame's tables, the band table and the agent
+    filter's parameters."""
+    seg_ptr, segs = band_arrays(bands)
     return (
         np.asarray(accels, dtype=np.float64),
         float(p.accel_uncertainty_duration_s),
         (frame.x, frame.y, frame._seg_len, frame._ux, frame._uy, frame.s_vertices, frame._ks, frame._kh, seg_ptr, segs),
+        float(p.aligned_heading_rad),
+        float(p.waiting_speed_mps),
     )
 
 
-def _agent_bands_compiled(agent, frame, p, accels, t, bands, half_ego, compiled_args):
+def _agent_bands(agent, t, half_ego, compiled_args):
+    """scene_kernel.agent_bands of one agent (its docstring has the outputs)."""
     x, y, u, dx, dy = _sk.path_prep(
         np.ascontiguousarray(agent.path.x, dtype=np.float64),
         np.ascontiguousarray(agent.path.y, dtype=np.float64),
     )
     if len(x) < 2:
-        return _agent_bands_numpy(agent, frame, p, accels, t, bands, half_ego)
-    acc, duration, tables = compiled_args  # _compiled_scene_args, once per scene
+        raise ValueError(f"agent {agent.id!r}: its path needs at least 2 distinct vertices")
+    acc, duration, tables, aligned_rad, waiting_mps = compiled_args  # once per scene
     return _sk.agent_bands(
         x, y, u, dx, dy, np.arctan2(dy, dx), float(agent.x_m), float(agent.y_m), float(max(agent.v_mps, 0.0)),
         float(agent.length_m), float(agent.width_m), acc, t, duration, *tables,
-        float(half_ego), float(p.aligned_heading_rad), bool(agent.ego_must_yield), bool(agent.v_mps < p.waiting_speed_mps),
+        float(half_ego), aligned_rad, bool(agent.ego_must_yield), bool(agent.v_mps < waiting_mps),
     )
-
-
-def _agent_bands_numpy(agent, frame, p, accels, t, bands, half_ego):
-    """The reference geometry of one agent (numpy). Returns, with P predictions and n fine times:
-    M (bands, n): the agent is in the band at j (after the right-of-way filter of the module
-    docstring); V (bands, 7, n): rear_m, front_m, v_lo_mps, v_hi_mps, rear_nom_m, front_nom_m,
-    v_nom_mps of its Entry there (meaningful where M); any_ov (P, n): a sample overlaps some band
-    (before the filter); hit (bands,): the band is overlapped by some sample (before the
-    filter); aligned, rear, front (P, n) per sample; in_at_start: it overlaps a band at t = 0."""
-    x, y, u, hseg = _agent_path_arrays(agent)
-    # the agent's front on its path
-    rx, ry = agent.x_m - x[:-1], agent.y_m - y[:-1]
-    segl = np.diff(u)
-    ux, uy = np.diff(x) / segl, np.diff(y) / segl
-    tt = np.clip(rx * ux + ry * uy, 0.0, segl)
-    i0 = int(np.argmin((rx - tt * ux) ** 2 + (ry - tt * uy) ** 2))
-    u0 = float(u[i0] + tt[i0])
-    uu, vv = predict_along_path(u0, max(agent.v_mps, 0.0), accels, t, p.accel_uncertainty_duration_s)
-    uc = uu - 0.5 * agent.length_m  # box centre
-    # arc-length grid along the agent path, mapped once into ego coordinates
-    lo, hi = float(uc.min()) - 2.0, float(uc.max()) + 2.0
-    ug = np.arange(lo, hi + 2.5, 2.5)
-    xg = np.interp(ug, u, x, left=np.nan, right=np.nan)
-    yg = np.interp(ug, u, y, left=np.nan, right=np.nan)
-    # extend linearly beyond the ends of the agent path
-    hg = np.interp(ug, 0.5 * (u[:-1] + u[1:]), hseg)
-    for end, idx in ((0, ug < 0.0), (-1, ug > u[-1])):
-        if idx.any():
-            base_u = u[end]
-            he = hseg[end]
-            xg[idx] = x[end] + (ug[idx] - base_u) * math.cos(he)
-            yg[idx] = y[end] + (ug[idx] - base_u) * math.sin(he)
-    sg, dg = _project(frame, xg, yg)
-    phig = _wrap(hg - frame.heading_many(sg))
-    s = np.interp(uc, ug, sg)
-    d = np.interp(uc, ug, dg)
-    phi = np.interp(uc, ug, np.unwrap(phig))
-    phi = _wrap(phi)
-    c, sn = np.abs(np.cos(phi)), np.abs(np.sin(phi))
-    L2, W2 = 0.5 * agent.length_m, 0.5 * agent.width_m
-    sh = L2 * c + W2 * sn
-    dh = L2 * sn + W2 * c
-    rear, front = s - sh, s + sh
-    v_along = vv * np.cos(phi)
-    aligned = np.abs(phi) < p.aligned_heading_rad
-    # overlap with each band's ego corridor
-    ov_band = []
-    any_ov = np.zeros_like(s, dtype=bool)
-    for segs in bands.values():
-        m = np.zeros_like(s, dtype=bool)
-        for a_, b_, dc, _w in segs:
-            m |= (np.abs(d - dc) < dh + half_ego) & (front >= a_) & (rear <= b_)
-        ov_band.append(m)
-        any_ov |= m
-    in_at_start = bool(any_ov[:, 0].any())
-    keep = np.ones_like(s, dtype=bool)
-    if not agent.ego_must_yield and not in_at_start:
-        if agent.v_mps < p.waiting_speed_mps:
-            keep = np.zeros_like(s, dtype=bool)  # it yields and waits: it stays out of our lanes
-        else:
-            keep = aligned  # it yields: crossing samples dropped (it waits before the conflict)
-    n_fine = s.shape[1]
-    nb = len(ov_band)
-    M = np.zeros((nb, n_fine), dtype=bool)
-    V = np.zeros((nb, 7, n_fine))
-    cols = np.arange(n_fine)
-    for bi, m in enumerate(ov_band):
-        m = m & keep
-        if not m.any():
-            continue
-        rr = np.where(m, rear, np.inf)
-        ff = np.where(m, front, -np.inf)
-        ir = np.argmin(rr, axis=0)
-        jf = np.argmax(ff, axis=0)
-        rmin = rr[ir, cols]
-        fmax = ff[jf, cols]
-        vlo = v_along[ir, cols]
-        nom = m[0]  # prediction 0 is the nominal (constant velocity) one
-        M[bi] = m.any(axis=0)
-        V[bi] = (
-            rmin,
-            fmax,
-            vlo,
-            v_along[jf, cols],
-            np.where(nom, rear[0], rmin),
-            np.where(nom, front[0], fmax),
-            np.where(nom, v_along[0], vlo),
-        )
-    hit = np.array([m.any() for m in ov_band], dtype=bool)
-    return M, V, any_ov, hit, aligned, rear, front, in_at_start
 
 
 def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine):

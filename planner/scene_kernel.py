@@ -1,9 +1,10 @@
-"""Compiled copy (numba) of the per-agent prediction mapping of planner/prediction.py.
+"""The per-agent prediction geometry of planner/prediction.py, compiled (numba; plain Python
+without it, planner.jit).
 
-The readable reference is `prediction._agent_bands_numpy` (numpy); `agent_bands` here computes
-the same arrays statement by statement, bit for bit (tests/planner/test_prediction.py compares
-both on the committed benchmark problems). Every rule is documented in prediction.py; here only
-how the numpy calls are mirrored:
+`agent_bands` maps one agent's predictions into the ego's bands (prediction's module docstring
+has the rules); `occupancy_order` sorts the scene's occupancy rows. Where the code stands for a
+numpy call, it computes the same values bit for bit (tests/planner/test_prediction.py compares
+them with numpy's):
 
 - np.interp: numpy's C loop (compiled_base.c, arr_interp): on [xp[j], xp[j+1])
   slope * (x - xp[j]) + fp[j], slope = (fp[j+1] - fp[j]) / (xp[j+1] - xp[j]) (if NaN, from the
@@ -12,12 +13,10 @@ how the numpy calls are mirrored:
   a[1] = start + step, a[i] = start + i * (a[1] - a[0]) (numpy's DOUBLE_fill).
 - np.unwrap (period 2 pi): ddmod = (dd + pi) % (2 pi) - pi, pi where ddmod == -pi and dd > 0,
   no correction where |dd| < pi, corrections summed sequentially (cumsum).
-- argmin / argmax: the first extreme index.
-- np.arctan2 is not mirrored (numpy's SIMD version differs from libm in the last bit): the
+- argmin / argmax: the first extreme index; np.lexsort: `occupancy_order`.
+- np.arctan2 is not computed here (numpy's SIMD version differs from libm in the last bit): the
   agent path's segment headings come in already computed by numpy. cos, sin, hypot and the
-  float modulo of numba and numpy agree bit for bit (checked by the test above).
-
-Without numba (planner.kernel.HAVE_NUMBA false) prediction.py uses its numpy reference.
+  float modulo of numba and numpy agree bit for bit.
 """
 
 from __future__ import annotations
@@ -26,14 +25,14 @@ import math
 
 import numpy as np
 
-from planner.kernel import HAVE_NUMBA, _leaf, njit
+from planner.jit import leaf, njit
 
-__all__ = ["HAVE_NUMBA", "agent_bands", "occupancy_order", "path_prep"]
+__all__ = ["agent_bands", "occupancy_order", "path_prep", "predict_along_path"]
 
 _TWO_PI = 2.0 * math.pi
 
 
-@_leaf
+@leaf
 def _interp(x, xp, fp, left, right, out):
     """np.interp(x, xp, fp, left, right) into out (xp strictly increasing)."""
     n, m = len(x), len(xp)
@@ -93,7 +92,7 @@ def _unwrap(p):
     return out
 
 
-@_leaf
+@leaf
 def _wrap(a):
     return (a + math.pi) % _TWO_PI - math.pi
 
@@ -113,9 +112,29 @@ def _arange(start, stop, step):
 
 
 @njit(cache=True)
+def predict_along_path(u0, v0, accels, t, duration):
+    """Arc length u [m] and speed v [m/s] along the agent's path, shape (len(accels), len(t)):
+    constant acceleration accels[p] for `duration` [s], then constant speed, clamped at
+    standstill."""
+    P, n = len(accels), len(t)
+    uu = np.empty((P, n))
+    vv = np.empty((P, n))
+    for k in range(P):
+        a = accels[k]
+        t_stop = v0 / max(-a, 1e-12) if a < 0 else np.inf
+        for j in range(n):
+            ta = min(min(t[j], t_stop), duration)  # time spent accelerating
+            v_end = v0 + a * ta
+            ve = max(v_end, 0.0)
+            uu[k, j] = u0 + v0 * ta + 0.5 * a * ta * ta + ve * (t[j] - ta)
+            vv[k, j] = ve
+    return uu, vv
+
+
+@njit(cache=True)
 def path_prep(xr, yr):
-    """prediction._agent_path_arrays without the headings: (x, y, u, dx, dy) of the agent path
-    with repeated vertices dropped; the caller takes np.arctan2(dy, dx)."""
+    """(x, y, u, dx, dy) of the agent path with repeated vertices dropped (u: arc length); the
+    caller takes the headings np.arctan2(dy, dx)."""
     n = len(xr)
     keep = np.empty(n, dtype=np.bool_)
     keep[0] = True
@@ -139,17 +158,11 @@ def path_prep(xr, yr):
 
 
 @njit(cache=True)
-def agent_bands(
-    x, y, u, dx, dy, hraw, ax, ay, v0, length, width, accels, t, duration,
-    fx, fy, fseg, fux, fuy, fsv, fks, fkh, seg_ptr, segs,
-    half_ego, aligned_rad, must_yield, waiting,
-):
-    """prediction._agent_bands_numpy, compiled (same arguments unpacked, same outputs)."""
-    nseg_a = len(x) - 1
-    hseg = _unwrap(hraw)
-    # the agent's front on its path
+def _front_on_path(x, y, u, dx, dy, ax, ay):
+    """Arc length u0 of the agent's front (ax, ay) on its path: the nearest point of its
+    segments (the first of equally near ones)."""
     best, i0, t0 = np.inf, 0, 0.0
-    for k in range(nseg_a):
+    for k in range(len(x) - 1):
         segl = u[k + 1] - u[k]
         ux, uy = dx[k] / segl, dy[k] / segl
         rx, ry = ax - x[k], ay - y[k]
@@ -159,23 +172,14 @@ def agent_bands(
         d2 = ex * ex + ey * ey
         if d2 < best:
             best, i0, t0 = d2, k, tt
-    u0 = u[i0] + t0
-    # predict_along_path
-    P, n = len(accels), len(t)
-    uc = np.empty((P, n))
-    vv = np.empty((P, n))
-    for k in range(P):
-        a = accels[k]
-        t_stop = v0 / max(-a, 1e-12) if a < 0 else np.inf
-        for j in range(n):
-            ta = min(min(t[j], t_stop), duration)
-            v_end = v0 + a * ta
-            ve = max(v_end, 0.0)
-            uu = u0 + v0 * ta + 0.5 * a * ta * ta + ve * (t[j] - ta)
-            uc[k, j] = uu - 0.5 * length
-            vv[k, j] = ve
-    ucf = uc.ravel()
-    lo, hi = ucf.min() - 2.0, ucf.max() + 2.0
+    return u[i0] + t0
+
+
+@njit(cache=True)
+def _path_grid_in_frame(x, y, u, hseg, lo, hi, fx, fy, fseg, fux, fuy, fsv, fks, fkh):
+    """An arc-length grid ug every 2.5 m over [lo, hi] along the agent path (x, y, u, segment
+    headings hseg; extended linearly beyond its ends), mapped once into the ego frame: (ug, s,
+    d, heading relative to the frame, unwrapped)."""
     ug = _arange(lo, hi + 2.5, 2.5)
     ng = len(ug)
     xg, yg, hg = np.empty(ng), np.empty(ng), np.empty(ng)
@@ -193,7 +197,9 @@ def agent_bands(
         if ug[i] > u[-1]:
             xg[i] = x[-1] + (ug[i] - u[-1]) * c1
             yg[i] = y[-1] + (ug[i] - u[-1]) * s1_
-    # _project onto the ego path
+    # orthogonal projection onto the nearest segment of the ego path: cheaper than the frame's
+    # exact inverse, from which it differs only by d * (heading change at a vertex), negligible
+    # for obstacle mapping; beyond the ends the end segments are extended linearly
     nf = len(fseg)
     sg, dg = np.empty(ng), np.empty(ng)
     for i in range(ng):
@@ -218,7 +224,95 @@ def agent_bands(
     phig = np.empty(ng)
     for i in range(ng):
         phig[i] = _wrap(hg[i] - hf[i])
-    phig = _unwrap(phig)
+    return ug, sg, dg, _unwrap(phig)
+
+
+@njit(cache=True)
+def _entries(ov, aligned, rear, front, v_al, mode):
+    """The agent's Entry per band and fine index (M, V of `agent_bands`) from its samples in
+    each band (ov) kept by the right-of-way filter (mode 0: all, 1: aligned ones, 2: none)."""
+    nb, P, n = ov.shape
+    M = np.zeros((nb, n), dtype=np.bool_)
+    V = np.zeros((nb, 7, n))
+    for b in range(nb):
+        for j in range(n):
+            ir, jf = -1, -1
+            for k in range(P):
+                if ov[b, k, j] and (mode == 0 or (mode == 1 and aligned[k, j])):
+                    if ir < 0 or rear[k, j] < rear[ir, j]:
+                        ir = k
+                    if jf < 0 or front[k, j] > front[jf, j]:
+                        jf = k
+                    if k == 0:
+                        M[b, j] = True
+            if ir < 0:
+                continue
+            nom = M[b, j]  # prediction 0 (the nominal one) is in the band
+            M[b, j] = True
+            V[b, 0, j] = rear[ir, j]
+            V[b, 1, j] = front[jf, j]
+            V[b, 2, j] = v_al[ir, j]
+            V[b, 3, j] = v_al[jf, j]
+            V[b, 4, j] = rear[0, j] if nom else rear[ir, j]
+            V[b, 5, j] = front[0, j] if nom else front[jf, j]
+            V[b, 6, j] = v_al[0, j] if nom else v_al[ir, j]
+    return M, V
+
+
+@njit(cache=True)
+def agent_bands(
+    x,
+    y,
+    u,
+    dx,
+    dy,
+    hraw,
+    ax,
+    ay,
+    v0,
+    length,
+    width,
+    accels,
+    t,
+    duration,
+    fx,
+    fy,
+    fseg,
+    fux,
+    fuy,
+    fsv,
+    fks,
+    fkh,
+    seg_ptr,
+    segs,
+    half_ego,
+    aligned_rad,
+    must_yield,
+    waiting,
+):
+    """The geometry of one agent (prediction's module docstring): its front on its path (x, y, u,
+    dx, dy from `path_prep`, hraw its segment headings), its predictions (accels for `duration`)
+    at the fine times t, each box mapped to the ego frame (fx, fy, fseg, fux, fuy, fsv: the
+    frame's vertices, segment lengths and unit tangents, vertex s; fks, fkh: its heading knots)
+    and tested against the bands (seg_ptr, segs: (s_start, s_end, d_center) per band).
+
+    Returns, with P predictions and n fine times: M (bands, n): the agent is in the band at j
+    (after the right-of-way filter: an agent that yields keeps only its aligned samples, one
+    that waits none, unless it is in the ego's lanes at t = 0 or the ego must yield to it);
+    V (bands, 7, n): rear_m, front_m, v_lo_mps, v_hi_mps, rear_nom_m, front_nom_m, v_nom_mps of
+    its Entry there (meaningful where M; the nominal values are prediction 0's where it is in
+    the band, else the worst case); any_ov (P, n): a sample overlaps some band (before the
+    filter); hit (bands,): the band is overlapped by some sample (before the filter); aligned,
+    rear, front (P, n) per sample; in_at_start: it overlaps a band at t = 0."""
+    hseg = _unwrap(hraw)
+    u0 = _front_on_path(x, y, u, dx, dy, ax, ay)
+    P, n = len(accels), len(t)
+    uu, vv = predict_along_path(u0, v0, accels, t, duration)
+    uc = uu - 0.5 * length  # box centre
+    ucf = uc.ravel()
+    ug, sg, dg, phig = _path_grid_in_frame(
+        x, y, u, hseg, ucf.min() - 2.0, ucf.max() + 2.0, fx, fy, fseg, fux, fuy, fsv, fks, fkh
+    )
     N = P * n
     s, d, phi = np.empty(N), np.empty(N), np.empty(N)
     _interp(ucf, ug, sg, sg[0], sg[-1], s)
@@ -259,35 +353,14 @@ def agent_bands(
             in_at_start = True
     mode = 0  # keep all samples
     if not must_yield and not in_at_start:
+        # it yields: crossing samples dropped (it waits before the conflict); one that waits
+        # stays out of our lanes altogether
         mode = 2 if waiting else 1  # 2: none, 1: aligned ones
-    M = np.zeros((nb, n), dtype=np.bool_)
-    V = np.zeros((nb, 7, n))
-    for b in range(nb):
-        for j in range(n):
-            ir, jf = -1, -1
-            for k in range(P):
-                if ov[b, k, j] and (mode == 0 or (mode == 1 and aligned[k, j])):
-                    if ir < 0 or rear[k, j] < rear[ir, j]:
-                        ir = k
-                    if jf < 0 or front[k, j] > front[jf, j]:
-                        jf = k
-                    if k == 0:
-                        M[b, j] = True
-            if ir < 0:
-                continue
-            nom = M[b, j]  # prediction 0 (the nominal one) is in the band
-            M[b, j] = True
-            V[b, 0, j] = rear[ir, j]
-            V[b, 1, j] = front[jf, j]
-            V[b, 2, j] = v_al[ir, j]
-            V[b, 3, j] = v_al[jf, j]
-            V[b, 4, j] = rear[0, j] if nom else rear[ir, j]
-            V[b, 5, j] = front[0, j] if nom else front[jf, j]
-            V[b, 6, j] = v_al[0, j] if nom else v_al[ir, j]
+    M, V = _entries(ov, aligned, rear, front, v_al, mode)
     return M, V, any_ov, ov.reshape(nb, N).sum(axis=1) > 0, aligned, rear, front, in_at_start
 
 
-@_leaf
+@leaf
 def _row_after(vals0, uid, a, b):
     """Row a sorts after row b by (rear_m, uid), NaN rear_m last (np.lexsort's order)."""
     x, y = vals0[a], vals0[b]

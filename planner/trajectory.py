@@ -33,9 +33,8 @@ Standstill: if the s-quintic dips below s' = 0 near a stop, s' is clamped to 0 a
 at its running maximum (the vehicle never drives backwards; v >= 0 always; the clamped samples
 are then not exactly the quintic).
 
-With numba (planner.kernel.HAVE_NUMBA) the quintic fit and the samples of s, d and their rates
-(`_samples`, numpy) are computed by `_samples_compiled`, the same operations in the same order
-in one loop (bit for bit; tests/planner/test_trajectory.py compares both).
+The quintic fit and the samples of s, d and their rates are compiled (`_samples`, one loop;
+planner.jit).
 """
 
 from __future__ import annotations
@@ -46,7 +45,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from planner.frenet import MIN_STRETCH, FrenetFrame
-from planner.kernel import HAVE_NUMBA, njit
+from planner.jit import njit
 from planner.types import BehaviorState, Trajectory
 
 __all__ = ["min_jerk_knot_accelerations", "plan_trajectory", "quintic_coefficients"]
@@ -69,12 +68,8 @@ def quintic_coefficients(
     T: np.ndarray,
 ) -> np.ndarray:
     """Coefficients c0..c5 (shape (n, 6)) of the quintics matching (p, p', p'') at 0 and T."""
-    dp = p1 - p0
-    T2 = T * T
-    c3 = (20.0 * dp - (8.0 * v1 + 12.0 * v0) * T - (3.0 * a0 - a1) * T2) / (2.0 * T2 * T)
-    c4 = (-30.0 * dp + (14.0 * v1 + 16.0 * v0) * T + (3.0 * a0 - 2.0 * a1) * T2) / (2.0 * T2 * T2)
-    c5 = (12.0 * dp - 6.0 * (v1 + v0) * T - (a0 - a1) * T2) / (2.0 * T2 * T2 * T)
-    return np.stack((p0, v0, 0.5 * a0, c3, c4, c5), axis=1)
+    args = np.broadcast_arrays(*(np.asarray(x, dtype=np.float64) for x in (p0, v0, a0, p1, v1, a1, T)))
+    return _quintic_rows(*(np.ascontiguousarray(x.ravel()) for x in args))
 
 
 @njit(cache=True)
@@ -147,47 +142,6 @@ def min_jerk_knot_accelerations(
     return out
 
 
-def _eval(c: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """p, p', p'', p''' of per-sample coefficient rows c (n, 6) at tau (n,)."""
-    c0, c1, c2, c3, c4, c5 = c.T
-    p = c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))))
-    dp = c1 + tau * (2.0 * c2 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))
-    ddp = 2.0 * c2 + tau * (6.0 * c3 + tau * (12.0 * c4 + tau * 20.0 * c5))
-    dddp = 6.0 * c3 + tau * (24.0 * c4 + tau * 60.0 * c5)
-    return p, dp, ddp, dddp
-
-
-def _samples(
-    t_k: np.ndarray,
-    s_k: np.ndarray,
-    sd_k: np.ndarray,
-    sdd_k: np.ndarray,
-    d_k: np.ndarray,
-    dd_k: np.ndarray,
-    ddd_k: np.ndarray,
-    step_s: float,
-) -> tuple[np.ndarray, ...]:
-    """(t, s, s', s'', d, d', d'') every step_s through >= 2 behavior states (times strictly
-    increasing), s' clamped at 0 and s held at its running maximum (module docstring)."""
-    T = np.diff(t_k)
-    cs = quintic_coefficients(s_k[:-1], sd_k[:-1], sdd_k[:-1], s_k[1:], sd_k[1:], sdd_k[1:], T)
-    cd = quintic_coefficients(d_k[:-1], dd_k[:-1], ddd_k[:-1], d_k[1:], dd_k[1:], ddd_k[1:], T)
-    n = int(math.floor((t_k[-1] - t_k[0]) / step_s + 1e-9))
-    t = t_k[0] + step_s * np.arange(n + 1)
-    if t_k[-1] - t[-1] > 1e-9:
-        t = np.append(t, t_k[-1])
-    seg = np.clip(np.searchsorted(t_k, t, side="right") - 1, 0, len(T) - 1)
-    tau = t - t_k[seg]
-    s, sd, sdd, _ = _eval(cs[seg], tau)
-    d, dd, ddd, _ = _eval(cd[seg], tau)
-    back = sd < 0.0
-    if back.any():  # standstill: never drive backwards
-        sd = np.where(back, 0.0, sd)
-        sdd = np.where(back, 0.0, sdd)
-    s = np.maximum.accumulate(s)
-    return t, s, sd, sdd, d, dd, ddd
-
-
 @njit(cache=True)
 def _quintic_row(p0, v0, a0, p1, v1, a1, T, out):
     """One row of `quintic_coefficients` into out[0:6]."""
@@ -202,8 +156,16 @@ def _quintic_row(p0, v0, a0, p1, v1, a1, T, out):
 
 
 @njit(cache=True)
+def _quintic_rows(p0, v0, a0, p1, v1, a1, T):
+    out = np.empty((len(p0), 6))
+    for i in range(len(p0)):
+        _quintic_row(p0[i], v0[i], a0[i], p1[i], v1[i], a1[i], T[i], out[i])
+    return out
+
+
+@njit(cache=True)
 def _eval_row(c, tau, out, r, i):
-    """p, p', p'' of `_eval` for one sample into out[r:r + 3, i]."""
+    """p, p', p'' of the quintic c at tau into out[r:r + 3, i]."""
     c0, c1, c2, c3, c4, c5 = c[0], c[1], c[2], c[3], c[4], c[5]
     out[r, i] = c0 + tau * (c1 + tau * (c2 + tau * (c3 + tau * (c4 + tau * c5))))
     out[r + 1, i] = c1 + tau * (2.0 * c2 + tau * (3.0 * c3 + tau * (4.0 * c4 + tau * 5.0 * c5)))
@@ -211,9 +173,9 @@ def _eval_row(c, tau, out, r, i):
 
 
 @njit(cache=True)
-def _samples_compiled(t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k, step_s):
-    """`_samples`, statement by statement in one loop (np.searchsorted(side="right") - 1 as
-    the count of knots <= t minus one; np.maximum.accumulate as a running max)."""
+def _samples(t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k, step_s):
+    """(t, s, s', s'', d, d', d'') (rows) every step_s through >= 2 behavior states (times
+    strictly increasing), s' clamped at 0 and s held at its running maximum (module docstring)."""
     m = len(t_k) - 1
     cs = np.empty((m, 6))
     cd = np.empty((m, 6))
@@ -309,11 +271,7 @@ def plan_trajectory(
         if sd[0] < 0.0:  # standstill: never drive backwards
             sd[0] = sdd[0] = 0.0
     else:
-        args = (t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k, float(step_s))
-        if HAVE_NUMBA:
-            t, s, sd, sdd, d, dd, ddd = _samples_compiled(*args)
-        else:
-            t, s, sd, sdd, d, dd, ddd = _samples(*args)
+        t, s, sd, sdd, d, dd, ddd = _samples(t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k, float(step_s))
     kr = frame.metric_curvature_many(s)
     f = 1.0 - kr * d
     free = f > MIN_STRETCH  # where the stretch is clamped, it is constant

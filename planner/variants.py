@@ -19,14 +19,24 @@ import traceback
 
 import numpy as np
 
+from planner import jit
 from planner.costs import sum_terms
-from planner.expansion import BASELINE, PASSIVE, PROPOSED, ActionSelection, Node
 from planner.fallback import fallback_trajectory
 from planner.frenet import MIN_STRETCH, FrenetFrame
-from planner.heuristics import h_all, h_zero
 from planner.params import PlannerParams
 from planner.prediction import Scene, build_scene
-from planner.search import Heuristic, SearchResult, astar
+from planner.search import (
+    BASELINE,
+    PASSIVE,
+    PROPOSED,
+    ActionSelection,
+    Heuristic,
+    Node,
+    SearchResult,
+    astar,
+    h_all,
+    h_zero,
+)
 from planner.trajectory import plan_trajectory
 from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory
 
@@ -94,17 +104,16 @@ _WARM = False
 
 
 def warm_up() -> None:
-    """Load (or compile) the search kernel and the trajectory sampler once per process on a tiny
-    two-lane scene, so the first planning cycle of a run is not charged with it (~0.4 s from
-    numba's cache, ~30 s without one). A no-op on the Python engine."""
+    """Load (or compile) the compiled search and the trajectory sampler once per process on a
+    tiny two-lane scene, so the first planning cycle of a run is not charged with it (~0.4 s
+    from numba's cache, ~30 s without one). A no-op without compilation (planner.jit)."""
     global _WARM
     if _WARM:
         return
     _WARM = True
-    from planner import kernel
     from planner.types import Agent, EgoState, LaneBand, Polyline
 
-    if not kernel.HAVE_NUMBA:
+    if not jit.JIT:
         return
     x = np.linspace(-50.0, 500.0, 56)
     path = Polyline(x, np.zeros_like(x))
@@ -115,7 +124,7 @@ def warm_up() -> None:
     frame = FrenetFrame(path)
     for sel, heur in ((PROPOSED, h_all), (PASSIVE, h_zero)):
         astar(build_scene(obs, frame, p), sel, heur, max_expansions=50)
-    # the compiled trajectory sampler (planner.trajectory._samples_compiled)
+    # the compiled trajectory sampler (planner.trajectory._samples)
     b0 = BehaviorState(0.0, 0.0, 0.0, 0.0, 0.0, 10.0, 0.0, 0, "")
     plan_trajectory(frame, (b0, BehaviorState(1.0, 10.0, 0.0, 0.0, 0.0, 10.0, 0.0, 0, "")))
 

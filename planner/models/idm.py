@@ -13,7 +13,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["IDMParams", "idm_acceleration", "idm_equilibrium_gap"]
+from planner.jit import leaf, to_record
+
+__all__ = ["IDMParams", "idm_accel", "idm_acceleration", "idm_equilibrium_gap"]
 
 
 @dataclass(frozen=True)
@@ -38,6 +40,33 @@ class IDMParams:
 _DEFAULT = IDMParams()
 
 
+@leaf
+def idm_accel(v, v_desired, gap_m, v_leader, p):
+    """IDM acceleration [m/s^2] (module docstring), clipped below at p.a_floor_mps2; p is an
+    to_record(IDMParams), v_leader the leader's speed (unused without a leader, gap_m = inf).
+
+    gap_m <= 0 returns p.a_floor_mps2. v_desired <= 0 means "stop": the free-road term becomes
+    -b_comf while moving (0 at standstill), so the vehicle brakes comfortably to rest. Negative
+    v is treated as 0."""
+    if gap_m <= 0.0:
+        return p.a_floor_mps2
+    if v < 0.0:
+        v = 0.0
+    a_max = p.a_max_mps2
+    if v_desired > 0.0:
+        free = a_max * (1.0 - (v / v_desired) ** p.delta)
+    else:
+        free = -p.b_comf_mps2 if v > 0.0 else 0.0
+    if gap_m == math.inf:
+        acc = free
+    else:
+        x = v * p.time_headway_s + v * (v - v_leader) / (2.0 * math.sqrt(a_max * p.b_comf_mps2))
+        s_star = p.s0_m + (x if x > 0.0 else 0.0)
+        ratio = s_star / gap_m
+        acc = free - a_max * ratio * ratio
+    return acc if acc > p.a_floor_mps2 else p.a_floor_mps2
+
+
 def idm_acceleration(
     v: float,
     v_desired: float,
@@ -45,30 +74,10 @@ def idm_acceleration(
     v_leader: float | None = None,
     p: IDMParams = _DEFAULT,
 ) -> float:
-    """IDM acceleration [m/s^2] (module docstring), clipped below at p.a_floor_mps2.
-
-    gap_m <= 0 returns p.a_floor_mps2. v_leader None with a finite gap means a standing obstacle
-    (v_l = 0). v_desired <= 0 means "stop": the free-road term becomes -b_comf while moving
-    (0 at standstill), so the vehicle brakes comfortably to rest. Negative v is treated as 0.
-    """
-    if gap_m <= 0.0:
-        return p.a_floor_mps2
-    if v < 0.0:
-        v = 0.0
-    if v_desired > 0.0:
-        free = p.a_max_mps2 * (1.0 - (v / v_desired) ** p.delta)
-    else:
-        free = -p.b_comf_mps2 if v > 0.0 else 0.0
-    if gap_m == math.inf:
-        acc = free
-    else:
-        vl = 0.0 if v_leader is None else v_leader
-        s_star = p.s0_m + max(
-            0.0, v * p.time_headway_s + v * (v - vl) / (2.0 * math.sqrt(p.a_max_mps2 * p.b_comf_mps2))
-        )
-        ratio = s_star / gap_m
-        acc = free - p.a_max_mps2 * ratio * ratio
-    return acc if acc > p.a_floor_mps2 else p.a_floor_mps2
+    """`idm_accel` with IDMParams; v_leader None with a finite gap means a standing obstacle
+    (v_l = 0)."""
+    vl = 0.0 if v_leader is None else float(v_leader)
+    return float(idm_accel(float(v), float(v_desired), float(gap_m), vl, to_record(p)))
 
 
 def idm_equilibrium_gap(v: float, v_desired: float, p: IDMParams = _DEFAULT) -> float:

@@ -20,9 +20,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from planner.models.idm import IDMParams, idm_acceleration
+import numpy as np
 
-__all__ = ["MOBILParams", "MobilDecision", "mobil_decision", "mobil_lane_change"]
+from planner.jit import leaf, to_record
+from planner.models.idm import IDMParams, idm_accel
+
+__all__ = [
+    "MOBILParams", "MobilDecision", "mobil_accelerations", "mobil_decide", "mobil_decision",
+    "mobil_lane_change",
+]
 
 
 @dataclass(frozen=True)
@@ -48,6 +54,49 @@ _DEFAULT = MOBILParams()
 _DEFAULT_IDM = IDMParams()
 
 
+@leaf
+def mobil_decide(a_ego_now, a_ego_after, a_nf_now, a_nf_after, a_of_now, a_of_after, p, direction):
+    """(safe, incentive [m/s^2], change) of the MOBIL criterion (module docstring) on given
+    accelerations [m/s^2] (0 for absent followers, now and after); p is a to_record(MOBILParams)."""
+    safe = a_nf_after >= -p.b_safe_mps2 and a_ego_after >= -p.b_safe_mps2
+    incentive = (a_ego_after - a_ego_now) + p.politeness * (
+        (a_nf_after - a_nf_now) + (a_of_after - a_of_now)
+    )
+    bias = p.keep_right_bias_mps2 * (1 if direction > 0 else (-1 if direction < 0 else 0))
+    return safe, incentive, safe and incentive > p.threshold_mps2 + bias
+
+
+@leaf
+def mobil_accelerations(v_ego, v_desired, now, tgt, idm, ego_length_m, v_desired_f):
+    """The six IDM accelerations of `mobil_decide` from the neighbours of the ego box:
+    now / tgt = (has leader, leader gap [m], leader speed, has follower, follower gap [m],
+    follower speed) in the current / target lane (gaps bumper to bumper). The old follower
+    after the change follows the ego's current leader at gap_f + ego_length_m + gap_leader
+    (free road without one); the new follower now follows the target-lane leader likewise.
+    Followers' desired speed v_desired_f, or their own speed where it is < 0. idm: to_record(IDMParams)."""
+    inf = math.inf
+    a_ego_now = idm_accel(v_ego, v_desired, now[1] if now[0] > 0 else inf, now[2], idm)
+    a_ego_after = idm_accel(v_ego, v_desired, tgt[1] if tgt[0] > 0 else inf, tgt[2], idm)
+    a_nf_now = a_nf_after = a_of_now = a_of_after = 0.0
+    if tgt[3] > 0:
+        gap_f, v_f = tgt[4], tgt[5]
+        vd = v_f if v_desired_f < 0.0 else v_desired_f
+        if tgt[0] > 0:
+            a_nf_now = idm_accel(v_f, vd, gap_f + ego_length_m + tgt[1], tgt[2], idm)
+        else:
+            a_nf_now = idm_accel(v_f, vd, inf, 0.0, idm)
+        a_nf_after = idm_accel(v_f, vd, gap_f, v_ego, idm)
+    if now[3] > 0:
+        gap_f, v_f = now[4], now[5]
+        vd = v_f if v_desired_f < 0.0 else v_desired_f
+        a_of_now = idm_accel(v_f, vd, gap_f, v_ego, idm)
+        if now[0] > 0:
+            a_of_after = idm_accel(v_f, vd, gap_f + ego_length_m + now[1], now[2], idm)
+        else:
+            a_of_after = idm_accel(v_f, vd, inf, 0.0, idm)
+    return a_ego_now, a_ego_after, a_nf_now, a_nf_after, a_of_now, a_of_after
+
+
 def mobil_decision(
     a_ego_now: float,
     a_ego_after: float,
@@ -58,20 +107,22 @@ def mobil_decision(
     p: MOBILParams = _DEFAULT,
     direction: int = 0,
 ) -> MobilDecision:
-    """MOBIL criterion on given accelerations [m/s^2] (module docstring). Pass 0 for absent
+    """MOBIL criterion on given accelerations [m/s^2] (`mobil_decide`). Pass 0 for absent
     followers (both now and after)."""
-    safe = a_new_follower_after >= -p.b_safe_mps2 and a_ego_after >= -p.b_safe_mps2
-    incentive = (a_ego_after - a_ego_now) + p.politeness * (
-        (a_new_follower_after - a_new_follower_now) + (a_old_follower_after - a_old_follower_now)
+    safe, incentive, change = mobil_decide(
+        float(a_ego_now), float(a_ego_after), float(a_new_follower_now), float(a_new_follower_after),
+        float(a_old_follower_now), float(a_old_follower_after), to_record(p), int(direction),
     )
-    bias = p.keep_right_bias_mps2 * (1 if direction > 0 else (-1 if direction < 0 else 0))
-    return MobilDecision(safe, incentive, safe and incentive > p.threshold_mps2 + bias)
+    return MobilDecision(bool(safe), float(incentive), bool(change))
 
 
-def _idm(v: float, v_des: float, leader: tuple[float, float] | None, idm: IDMParams) -> float:
-    if leader is None:
-        return idm_acceleration(v, v_des, math.inf, None, idm)
-    return idm_acceleration(v, v_des, leader[0], leader[1], idm)
+def _neighbours(leader: tuple[float, float] | None, follower: tuple[float, float] | None) -> np.ndarray:
+    out = np.zeros(6)
+    if leader is not None:
+        out[0], out[1], out[2] = 1.0, leader[0], leader[1]
+    if follower is not None:
+        out[3], out[4], out[5] = 1.0, follower[0], follower[1]
+    return out
 
 
 def mobil_lane_change(
@@ -87,29 +138,16 @@ def mobil_lane_change(
     follower_v_desired_mps: float | None = None,
     direction: int = 0,
 ) -> MobilDecision:
-    """MOBIL with IDM accelerations from gaps.
+    """MOBIL with IDM accelerations from gaps (`mobil_accelerations`).
 
     leader_now / leader_target: (gap [m] ego front -> leader rear, leader speed [m/s]) in the
     current / target lane; follower_now / follower_target: (gap [m] follower front -> ego rear,
     follower speed [m/s]) in the current / target lane; None = no such vehicle.
     Followers' desired speed: follower_v_desired_mps, default their current speed (cruising).
-    Old follower after the change follows the ego's current leader at
-    gap_f + ego_length_m + gap_leader (free road without one); the new follower now follows the
-    target-lane leader at gap_f + ego_length_m + gap_leader_target.
     """
-    a_ego_now = _idm(v_ego, v_desired, leader_now, idm)
-    a_ego_after = _idm(v_ego, v_desired, leader_target, idm)
-    a_nf_now = a_nf_after = a_of_now = a_of_after = 0.0
-    if follower_target is not None:
-        gap_f, v_f = follower_target
-        vd = v_f if follower_v_desired_mps is None else follower_v_desired_mps
-        ahead = None if leader_target is None else (gap_f + ego_length_m + leader_target[0], leader_target[1])
-        a_nf_now = _idm(v_f, vd, ahead, idm)
-        a_nf_after = _idm(v_f, vd, (gap_f, v_ego), idm)
-    if follower_now is not None:
-        gap_f, v_f = follower_now
-        vd = v_f if follower_v_desired_mps is None else follower_v_desired_mps
-        ahead = None if leader_now is None else (gap_f + ego_length_m + leader_now[0], leader_now[1])
-        a_of_now = _idm(v_f, vd, (gap_f, v_ego), idm)
-        a_of_after = _idm(v_f, vd, ahead, idm)
-    return mobil_decision(a_ego_now, a_ego_after, a_nf_now, a_nf_after, a_of_now, a_of_after, p, direction)
+    acc = mobil_accelerations(
+        float(v_ego), float(v_desired), _neighbours(leader_now, follower_now),
+        _neighbours(leader_target, follower_target), to_record(idm), float(ego_length_m),
+        -1.0 if follower_v_desired_mps is None else float(follower_v_desired_mps),
+    )
+    return mobil_decision(*acc, p, direction)

@@ -23,10 +23,13 @@ the vehicle would stop during the step (no lane changes while coming to rest).
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from dataclasses import dataclass
 
-from planner.frenet import MIN_STRETCH, FrenetFrame
+import numpy as np
+
+from planner.frenet import MIN_STRETCH, FrenetFrame, _bisect_right, frame_xy, lerp_from
+from planner.jit import leaf, to_record
+from planner.models.transitions import const_jerk_sample
 
 __all__ = [
     "LateralLimits",
@@ -34,6 +37,7 @@ __all__ = [
     "PurePursuitParams",
     "lookahead_m",
     "pure_pursuit_curvature",
+    "rollout",
     "simulate_lateral",
 ]
 
@@ -94,20 +98,103 @@ class LateralRollout:
     a_abs_max_mps2: float  # largest total acceleration met [m/s^2]
 
 
-def lookahead_m(v: float, p: PurePursuitParams) -> float:
-    """L_look = clamp(k_v v, L_min, L_max) [m]."""
+@leaf
+def lookahead(v, p):
+    """L_look = clamp(k_v v, L_min, L_max) [m]; p: to_record(PurePursuitParams)."""
     L = p.lookahead_gain_s * v
     return p.lookahead_min_m if L < p.lookahead_min_m else (p.lookahead_max_m if L > p.lookahead_max_m else L)
 
 
+@leaf
+def _curvature_command(x, y, heading, tx, ty):
+    """kappa = 2 sin(alpha) / L_d [1/m], alpha = angle of (tx - x, ty - y) minus heading
+    (sin(alpha) L_d = cross(heading unit, target direction))."""
+    ex, ey = tx - x, ty - y
+    ld2 = ex * ex + ey * ey
+    return 2.0 * (math.cos(heading) * ey - math.sin(heading) * ex) / ld2 if ld2 > 1e-18 else 0.0
+
+
+@leaf
+def rollout(fa, s, d, theta_rel, kappa, v, a, a_target, d_target, dt, pp, lim, ro, end):
+    """Pure Pursuit towards lateral offset d_target for dt [s] (module docstring) on the frame's
+    arrays fa (FrenetFrame.arrays); pp: to_record(PurePursuitParams), lim: to_record(LateralLimits).
+
+    The internal steps' end states go into ro[i] = (s, d, v, a, kappa, theta_rel, t) (at least
+    ceil(dt / step) rows), the end state into end = (s, d, theta_rel, kappa, v, a); returns the
+    step count, 0 if infeasible."""
+    h = pp.step_s
+    n = max(1, int(math.ceil(dt / h - 1e-9)))
+    j = (a_target - a) / dt
+    dk_max = lim.kappa_dot_max_1pms
+    k_max = lim.kappa_max_1pm
+    a_lim = max(lim.a_abs_max_mps2, abs(a) + lim.a_abs_over_start_mps2)
+    a2_max = a_lim * a_lim
+    seg, s_v, ends = fa.seg, fa.s_v, fa.ends
+    t = 0.0
+    s_lon = 0.0
+    v_cur = v
+    v1 = v
+    a1 = a
+    # index hints of the five table lookups per step (the rollout moves forward: O(1) each)
+    q0 = _bisect_right(fa.s_v, s) - 1
+    q1 = _bisect_right(fa.s_v, s + pp.lookahead_min_m) - 1
+    q2 = _bisect_right(fa.ks, s) - 1
+    q3 = _bisect_right(fa.ms, s) - 1
+    q4 = q3
+    for i in range(1, n + 1):
+        t1 = dt if i == n else i * h
+        step = t1 - t
+        # Pure Pursuit command at the start of the step
+        L = lookahead(v_cur, pp)
+        x, y, q0 = frame_xy(seg, s_v, ends, s, d, q0)
+        tx, ty, q1 = frame_xy(seg, s_v, ends, s + L, d_target, q1)
+        psi, q2 = lerp_from(fa.ks, fa.kh, s, q2)
+        k_cmd = _curvature_command(x, y, psi + theta_rel, tx, ty)
+        dk = dk_max * step
+        diff = k_cmd - kappa
+        k_new = kappa + (dk if diff > dk else (-dk if diff < -dk else diff))
+        # longitudinal constant jerk (exact): the distance travelled in this step
+        s1_lon, v1, a1 = const_jerk_sample(0.0, v, a, j, t1)
+        if v1 < 0.0:
+            return 0
+        sigma = s1_lon - s_lon
+        k_mid = 0.5 * (kappa + k_new)
+        # midpoint rule in arc length, the metric curvature at the start, then at the midpoint
+        kr, q3 = lerp_from(fa.ms, fa.mv, s, q3)
+        f = 1.0 - kr * d
+        ds1 = math.cos(theta_rel) / (f if f > MIN_STRETCH else MIN_STRETCH)
+        sm = s + 0.5 * sigma * ds1
+        dm = d + 0.5 * sigma * math.sin(theta_rel)
+        thm = theta_rel + 0.5 * sigma * (k_mid - kr * ds1)
+        kr, q4 = lerp_from(fa.ms, fa.mv, sm, q4)
+        f = 1.0 - kr * dm
+        ds2 = math.cos(thm) / (f if f > MIN_STRETCH else MIN_STRETCH)
+        s += sigma * ds2
+        d += sigma * math.sin(thm)
+        theta_rel += sigma * (k_mid - kr * ds2)
+        kappa = k_new
+        if abs(kappa) > k_max:
+            return 0
+        lat = v1 * v1 * kappa
+        a2 = a1 * a1 + lat * lat
+        if a2 > a2_max:
+            return 0
+        r = i - 1
+        ro[r, 0], ro[r, 1], ro[r, 2], ro[r, 3] = s, d, v1, a1
+        ro[r, 4], ro[r, 5], ro[r, 6] = kappa, theta_rel, t1
+        t, s_lon, v_cur = t1, s1_lon, v1
+    end[0], end[1], end[2], end[3], end[4], end[5] = s, d, theta_rel, kappa, v1, a1
+    return n
+
+
+def lookahead_m(v: float, p: PurePursuitParams) -> float:
+    """L_look = clamp(k_v v, L_min, L_max) [m] (`lookahead`)."""
+    return float(lookahead(float(v), to_record(p)))
+
+
 def pure_pursuit_curvature(x: float, y: float, heading: float, tx: float, ty: float) -> float:
     """kappa = 2 sin(alpha) / L_d [1/m], alpha = angle of (tx - x, ty - y) minus heading."""
-    dx, dy = tx - x, ty - y
-    ld = math.hypot(dx, dy)
-    if ld < 1e-9:
-        return 0.0
-    # sin(alpha) = cross(heading unit, target direction) / L_d
-    return 2.0 * (math.cos(heading) * dy - math.sin(heading) * dx) / (ld * ld)
+    return float(_curvature_command(float(x), float(y), float(heading), float(tx), float(ty)))
 
 
 def simulate_lateral(
@@ -124,144 +211,26 @@ def simulate_lateral(
     p: PurePursuitParams = PurePursuitParams(),
     lim: LateralLimits = LateralLimits(),
 ) -> LateralRollout | None:
-    """Forward-simulate Pure Pursuit towards lateral offset d_target for dt [s] (module doc).
+    """Forward-simulate Pure Pursuit towards lateral offset d_target for dt [s] (`rollout`).
 
     Inputs: path coordinates s [m], d [m], heading relative to the path theta_rel [rad],
     vehicle curvature kappa [1/m], speed v [m/s], acceleration a [m/s^2], acceleration target
     a_target [m/s^2] reached with constant jerk over dt. Returns None if infeasible.
     """
-    h = p.step_s
-    n = max(1, int(math.ceil(dt / h - 1e-9)))
-    j = (a_target - a) / dt
-    dk_max = lim.kappa_dot_max_1pms
-    k_max = lim.kappa_max_1pm
-    a_lim = max(lim.a_abs_max_mps2, abs(a) + lim.a_abs_over_start_mps2)
-    a2_max = a_lim * a_lim
-    # the frame's lookups (to_cartesian, heading, curvature) inlined with the same arithmetic
-    segs, ls, n_seg, end0, end1 = frame._segment_table()
-    ks, kh = frame._l_ks, frame._l_kh
-    cs, cv = frame._l_ms, frame._l_mv  # frame.metric_curvature's table
-    ks0, ks1, kh0, kh1 = ks[0], ks[-1], kh[0], kh[-1]
-    cs0, cs1, cv0, cv1 = cs[0], cs[-1], cv[0], cv[-1]
-    last = n_seg - 1
-    cos, sin, sqrt = math.cos, math.sin, math.sqrt
-    gain, l_min, l_max = p.lookahead_gain_s, p.lookahead_min_m, p.lookahead_max_m
-    ts: list[float] = []
-    ss: list[float] = []
-    ds: list[float] = []
-    vs: list[float] = []
-    as_: list[float] = []
-    ks_out: list[float] = []
-    ths: list[float] = []
-    a2_seen = 0.0
-    t = 0.0
-    s_lon = 0.0
-    v_cur = v
-    for i in range(1, n + 1):
-        t1 = dt if i == n else i * h
-        step = t1 - t
-        # Pure Pursuit command at the start of the step.
-        L = gain * v_cur  # lookahead_m, inlined
-        L = l_min if L < l_min else (l_max if L > l_max else L)
-        # x, y = frame.to_cartesian(s, d)
-        q = bisect_right(ls, s) - 1
-        q = 0 if q < 0 else (last if q > last else q)
-        s_i, Lq, x_i, y_i, ux_i, uy_i, nx0, ny0, nx1, ny1 = segs[q]
-        tau = (s - s_i) / Lq
-        x = x_i + tau * Lq * ux_i
-        y = y_i + tau * Lq * uy_i
-        if tau <= 0.0 and q == 0:
-            x, y = x + d * end0[0], y + d * end0[1]
-        elif tau >= 1.0 and q == last:
-            x, y = x + d * end1[0], y + d * end1[1]
-        else:
-            nx = (1.0 - tau) * nx0 + tau * nx1
-            ny = (1.0 - tau) * ny0 + tau * ny1
-            kk = d / sqrt(nx * nx + ny * ny)
-            x, y = x + kk * nx, y + kk * ny
-        # tx, ty = frame.to_cartesian(s + L, d_target)
-        st = s + L
-        q = bisect_right(ls, st) - 1
-        q = 0 if q < 0 else (last if q > last else q)
-        s_i, Lq, x_i, y_i, ux_i, uy_i, nx0, ny0, nx1, ny1 = segs[q]
-        tau = (st - s_i) / Lq
-        tx = x_i + tau * Lq * ux_i
-        ty = y_i + tau * Lq * uy_i
-        if tau <= 0.0 and q == 0:
-            tx, ty = tx + d_target * end0[0], ty + d_target * end0[1]
-        elif tau >= 1.0 and q == last:
-            tx, ty = tx + d_target * end1[0], ty + d_target * end1[1]
-        else:
-            nx = (1.0 - tau) * nx0 + tau * nx1
-            ny = (1.0 - tau) * ny0 + tau * ny1
-            kk = d_target / sqrt(nx * nx + ny * ny)
-            tx, ty = tx + kk * nx, ty + kk * ny
-        # psi = frame.heading(s) + theta_rel
-        if s <= ks0:
-            psi = kh0
-        elif s >= ks1:
-            psi = kh1
-        else:
-            q = bisect_right(ks, s) - 1
-            psi = kh[q] + (kh[q + 1] - kh[q]) * (s - ks[q]) / (ks[q + 1] - ks[q])
-        psi += theta_rel
-        ex, ey = tx - x, ty - y  # pure_pursuit_curvature, inlined
-        ld2 = ex * ex + ey * ey
-        k_cmd = 2.0 * (cos(psi) * ey - sin(psi) * ex) / ld2 if ld2 > 1e-18 else 0.0
-        dk = dk_max * step
-        diff = k_cmd - kappa
-        k_new = kappa + (dk if diff > dk else (-dk if diff < -dk else diff))
-        # Longitudinal constant jerk (exact): distance travelled in this step.
-        tt = t1 * t1
-        s1_lon = v * t1 + 0.5 * a * tt + j * tt * t1 / 6.0
-        v1 = v + a * t1 + 0.5 * j * tt
-        a1 = a + j * t1
-        if v1 < 0.0:
-            return None
-        sigma = s1_lon - s_lon
-        k_mid = 0.5 * (kappa + k_new)
-        # Midpoint rule in arc length; kr = frame.metric_curvature(s), then at the midpoint.
-        if s <= cs0:
-            kr = cv0
-        elif s >= cs1:
-            kr = cv1
-        else:
-            q = bisect_right(cs, s) - 1
-            kr = cv[q] + (cv[q + 1] - cv[q]) * (s - cs[q]) / (cs[q + 1] - cs[q])
-        f = 1.0 - kr * d
-        ds1 = cos(theta_rel) / (f if f > MIN_STRETCH else MIN_STRETCH)
-        sm = s + 0.5 * sigma * ds1
-        dm = d + 0.5 * sigma * sin(theta_rel)
-        thm = theta_rel + 0.5 * sigma * (k_mid - kr * ds1)
-        if sm <= cs0:
-            kr = cv0
-        elif sm >= cs1:
-            kr = cv1
-        else:
-            q = bisect_right(cs, sm) - 1
-            kr = cv[q] + (cv[q + 1] - cv[q]) * (sm - cs[q]) / (cs[q + 1] - cs[q])
-        f = 1.0 - kr * dm
-        ds2 = cos(thm) / (f if f > MIN_STRETCH else MIN_STRETCH)
-        s += sigma * ds2
-        d += sigma * sin(thm)
-        theta_rel += sigma * (k_mid - kr * ds2)
-        kappa = k_new
-        if abs(kappa) > k_max:
-            return None
-        lat = v1 * v1 * kappa
-        a2 = a1 * a1 + lat * lat
-        if a2 > a2_max:
-            return None
-        if a2 > a2_seen:
-            a2_seen = a2
-        ts.append(t1)
-        ss.append(s)
-        ds.append(d)
-        vs.append(v1)
-        as_.append(a1)
-        ks_out.append(kappa)
-        ths.append(theta_rel)
-        t, s_lon, v_cur = t1, s1_lon, v1
+    n_max = max(1, int(math.ceil(dt / p.step_s - 1e-9)))
+    ro = np.empty((n_max, 7))
+    end = np.empty(6)
+    n = rollout(
+        frame.arrays, float(s), float(d), float(theta_rel), float(kappa), float(v), float(a), float(a_target),
+        float(d_target), float(dt), to_record(p), to_record(lim), ro, end,
+    )
+    if n == 0:
+        return None
+    r = ro[:n]
+    lat = r[:, 2] * r[:, 2] * r[:, 4]
+    a_abs = math.sqrt(max(0.0, float(np.max(r[:, 3] * r[:, 3] + lat * lat))))
+    s1, d1, th1, k1, v1, a1 = end.tolist()
     return LateralRollout(
-        s, d, theta_rel, kappa, vs[-1], as_[-1], ts, ss, ds, vs, as_, ks_out, ths, sqrt(a2_seen)
+        s1, d1, th1, k1, v1, a1, r[:, 6].tolist(), r[:, 0].tolist(), r[:, 1].tolist(), r[:, 2].tolist(),
+        r[:, 3].tolist(), r[:, 4].tolist(), r[:, 5].tolist(), a_abs,
     )

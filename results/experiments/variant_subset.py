@@ -1,7 +1,7 @@
-"""Session-6 experiment runner: the runs of `subset.toml` (seed 1, traffic x1.0) with a planner
+"""Experiment runner (2026-12-17, commit d22345e): the runs of `subset.toml` (seed 1, traffic x1.0) with a planner
 built from a named configuration, to compare action-selection and parameter variants that are
 not planner variants of the contract. Not part of the package; kept as the record of how the
-session-6 rows in this folder were made.
+2026-12-17 rows in this folder were made.
 
     python results/experiments/variant_subset.py CONFIG OUT_DIR [SCENARIO_SUBSTRINGS]
 
@@ -9,7 +9,7 @@ CONFIG: proposed | baseline (as in the batch, closed-loop expansion budget), noi
 without IDM edges), noexcl (proposed without the IDM exclusion), novt (without velocity
 targets), nomobil (without MOBIL gating); any name starting with "proposed" is proposed.
 Parameter overrides from the environment: EXP_VEL_J (velocity-target jerk limit),
-EXP_FOLLOW_RANGE (follow_range_m), EXP_IDM_AMAX (IDM a_max), EXP_WCONS (session 7:
+EXP_FOLLOW_RANGE (follow_range_m), EXP_IDM_AMAX (IDM a_max), EXP_WCONS (added 2026-12-17:
 weights.w_consistency). Rows go to OUT_DIR/rows.jsonl (appended, resumable), traces to
 OUT_DIR/steps/<scenario>__1__<CONFIG>.csv; at the end it prints
 per configuration: runs, goals, collision runs, squared jerk (sample-weighted, without
@@ -34,8 +34,9 @@ CHAOTIC = "ingolstadt_lanechange_1"
 
 
 def _params():
-    from planner.params import PlannerParams
     from runner.loop import CLOSED_LOOP_MAX_EXPANSIONS
+
+    from planner.params import PlannerParams
 
     p = replace(PlannerParams(), deadline_ms=math.inf, max_expansions=CLOSED_LOOP_MAX_EXPANSIONS)
     if os.environ.get("EXP_VEL_J"):
@@ -50,8 +51,7 @@ def _params():
 
 
 def make_planner(name: str):
-    from planner.expansion import BASELINE, PROPOSED
-    from planner.heuristics import h_all, h_zero
+    from planner.search import BASELINE, PROPOSED, h_all, h_zero
     from planner.variants import GraphPlanner
 
     p = _params()
@@ -72,6 +72,7 @@ def _job(args):
     scen, conf, out = args
     from runner.loop import run_scenario
     from runner.metrics import compute_run_metrics
+
     from sumo_scenarios.manifest import load_manifest
     from sumo_scenarios.suite import find_scenario
 

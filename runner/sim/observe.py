@@ -54,7 +54,7 @@ from typing import Any
 
 import numpy as np
 
-from planner.kernel import HAVE_NUMBA, njit
+from planner.jit import njit
 from planner.scene_kernel import _interp as _interp_compiled
 from planner.types import (
     Agent,
@@ -231,19 +231,13 @@ def project(
 def cut(x: np.ndarray, y: np.ndarray, cum: np.ndarray, s0: float, s1: float) -> tuple[np.ndarray, np.ndarray]:
     """The part of a polyline between s0 and s1 (clamped), with interpolated end points.
 
-    The inner vertices are those with s0 < cum < s1: cum is non-decreasing, so a slice. With
-    numba one compiled call (`_cut_compiled`, the same values)."""
+    The inner vertices are those with s0 < cum < s1: cum is non-decreasing, so a slice."""
     s0, s1 = max(0.0, s0), min(float(cum[-1]), s1)
-    if HAVE_NUMBA:
-        return _cut_compiled(x, y, cum, float(s0), float(s1))
-    ends = np.array((s0, s1))
-    ex, ey = np.interp(ends, cum, x), np.interp(ends, cum, y)
-    i0, i1 = int(cum.searchsorted(s0, "right")), int(cum.searchsorted(s1, "left"))
-    return np.concatenate((ex[:1], x[i0:i1], ex[1:])), np.concatenate((ey[:1], y[i0:i1], ey[1:]))
+    return _cut(x, y, cum, float(s0), float(s1))
 
 
 @njit(cache=True)
-def _cut_compiled(x, y, cum, s0, s1):
+def _cut(x, y, cum, s0, s1):
     """`cut` after the clamp: the end points by np.interp (planner.scene_kernel's copy of its C
     loop), the inner vertices the slice between searchsorted(s0, right) and searchsorted(s1, left)."""
     ends = np.empty(2)
@@ -263,9 +257,10 @@ def _cut_compiled(x, y, cum, s0, s1):
 
 
 @njit(cache=True)
-def _project_s_compiled(x0, y0, dx, dy, seg2, s0, length, px, py):
-    """`LaneGraph.project_on_lane`'s numpy expressions per segment in one loop (np.clip keeps
-    NaN and -0.0; np.argmin takes the first minimum, or the first NaN)."""
+def _project_s(x0, y0, dx, dy, seg2, s0, length, px, py):
+    """s of the point's projection on the nearest segment (`LaneGraph.project_on_lane`): per
+    segment u = clip(((p - x0) . d) / |d|^2, 0, 1) and the squared distance to x0 + u d; the
+    first minimum wins (the first NaN distance, as np.argmin's)."""
     bi, best, bu = -1, 0.0, 0.0
     for i in range(len(x0)):
         u = ((px - x0[i]) * dx[i] + (py - y0[i]) * dy[i]) / seg2[i]
@@ -341,12 +336,7 @@ class LaneGraph:
             seg2 = np.maximum(dx * dx + dy * dy, 1e-12)
             seg = (x[:-1], y[:-1], dx, dy, seg2, cum[:-1], np.sqrt(seg2))
             self._segs[lane_id] = seg
-        if HAVE_NUMBA:
-            return float(_project_s_compiled(*seg, float(px), float(py)))
-        x0, y0, dx, dy, seg2, s0, length = seg
-        u = np.clip(((px - x0) * dx + (py - y0) * dy) / seg2, 0.0, 1.0)
-        i = int(np.argmin((x0 + u * dx - px) ** 2 + (y0 + u * dy - py) ** 2))
-        return float(s0[i] + u[i] * length[i])
+        return float(_project_s(*seg, float(px), float(py)))
 
     def chain_cached(self, lane_id: str, route: tuple[str, ...], k: int, need_m: float) -> _Chain:
         """`chain` without lanes behind, cached per (lane, route ahead, need rounded up to 50 m)."""

@@ -4,10 +4,10 @@ import dataclasses
 
 import pytest
 
-from planner.expansion import BASELINE, PASSIVE, PROPOSED, expand, make_root
 from planner.frenet import FrenetFrame
 from planner.params import PlannerParams
 from planner.prediction import VEHICLE, build_scene
+from planner.search import BASELINE, PASSIVE, PROPOSED, expand, make_root, terminal_check
 from tests.planner.obs_factory import observation, red_light, straight_road, vehicle
 
 P = PlannerParams(horizon_s=4.0)
@@ -180,15 +180,13 @@ def test_terminal_check_off_when_the_root_cannot_stop():
     # a slow car cut in 8 m ahead: stopping with terminal_decel behind its worst case is
     # impossible from the root, so this cycle's graph has no terminal check (h_all follows)
     sc = scene(observation(road, ego_v_mps=12, agents=[vehicle(road, "L", 13, v_mps=4)]))
-    make_root(sc)
-    assert not sc.terminal_check
+    assert not terminal_check(sc)
     sc = scene(observation(road, ego_v_mps=12, agents=[vehicle(road, "L", 60, v_mps=10)]))
-    make_root(sc)
-    assert sc.terminal_check
+    assert terminal_check(sc)
     # the check prunes: a node just behind a standing obstacle at speed has no children
     sc = scene(observation(road, ego_v_mps=12, stop_lines=[red_light(road, 30)]))
     kids = expand(make_root(sc), sc, PASSIVE)
-    assert sc.terminal_check and not kids
+    assert terminal_check(sc) and not kids
 
 
 def test_an_edge_that_stops_pays_for_the_step_of_its_acceleration_to_zero():

@@ -201,17 +201,14 @@ def test_metric_curvature_of_a_circle():
     assert np.allclose(f.metric_curvature_many(s), 1.0 / 50.0, rtol=1e-3)
 
 
-def test_compiled_frame_arrays_are_the_numpy_reference_bit_for_bit():
-    """FrenetFrame's compiled construction against its numpy reference on random polylines
-    with repeated vertices and full reversals (the fallback normal)."""
-    from planner import frenet
-
-    if not frenet.HAVE_NUMBA:
-        pytest.skip("numba not installed: the numpy reference is the only path")
+def test_frame_arrays_of_random_polylines():
+    """Random polylines with repeated vertices and full reversals (the fallback normal): unit
+    vertex normals, arc length the sum of the distinct segments, strictly increasing tables;
+    fewer than 2 distinct vertices is an error."""
     rng = np.random.default_rng(3)
-    reversals = 0
+    reversals = errors = 0
     for _ in range(300):
-        n = int(rng.integers(2, 60))
+        n = int(rng.integers(1, 60))
         x = np.cumsum(rng.normal(size=n) * rng.uniform(0.01, 5.0))
         y = np.cumsum(rng.normal(size=n) * 3.0)
         if rng.random() < 0.3:
@@ -220,29 +217,33 @@ def test_compiled_frame_arrays_are_the_numpy_reference_bit_for_bit():
         if rng.random() < 0.2 and n >= 4:  # back along the last segments
             x, y = np.concatenate((x, x[::-1][1:4])), np.concatenate((y, y[::-1][1:4]))
             reversals += 1
-        try:
-            ref = frenet._frame_arrays_numpy(x, y, 2.5)
-        except ValueError:
+        seg = np.hypot(np.diff(x), np.diff(y))
+        if int(np.sum(seg > 1e-6)) < 1:
             with pytest.raises(ValueError):
-                frenet._frame_arrays_compiled(x, y, 2.5)
+                FrenetFrame(x=x, y=y)
+            errors += 1
             continue
-        got = frenet._frame_arrays_compiled(x, y, 2.5)
-        for a, b in zip(ref, got, strict=True):
-            assert a.shape == b.shape and np.array_equal(a, b)
-    assert reversals > 20
+        f = FrenetFrame(x=x, y=y)
+        assert f.length == pytest.approx(float(np.sum(seg[seg > 1e-6])), rel=1e-12)
+        assert np.allclose(np.hypot(f._nx, f._ny), 1.0, atol=1e-12)
+        for tab in (f.s_vertices, f._ks, f._ms):
+            assert np.all(np.diff(tab) > 0.0)
+    assert reversals > 20 and errors > 0
 
 
-def test_compiled_to_cartesian_many_is_the_numpy_path_bit_for_bit():
-    """1-D s takes the compiled loop; the same samples as a 2-D array take the numpy code."""
+def test_to_cartesian_many_is_the_scalar_mapping():
+    """The vectorised mapping (any shape of s, d broadcast) and the scalar one (`frame_xy`,
+    what Pure Pursuit reads) give the same points, also beyond both ends."""
     rng = np.random.default_rng(4)
     for _ in range(100):
         n = int(rng.integers(2, 40))
         x, y = np.cumsum(rng.uniform(0.1, 4.0, n)), np.cumsum(rng.normal(size=n))
         fr = FrenetFrame(Polyline(x, y))
         s = rng.uniform(-10.0, fr.length + 10.0, int(rng.integers(1, 120)))
-        s[0] = np.nan if rng.random() < 0.2 else s[0]
         for d in (float(rng.normal()), rng.normal(size=len(s)) * 3.0):
-            got = fr.to_cartesian_many(s, d)
-            ref = fr.to_cartesian_many(s[None, :], np.asarray(d)[None, ...] if np.ndim(d) else d)
-            for a, b in zip(got, ref, strict=True):
-                assert np.array_equal(a, b.ravel(), equal_nan=True)
+            px, py = fr.to_cartesian_many(s, d)
+            dd = np.broadcast_to(d, s.shape)
+            ref = np.array([fr.to_cartesian(si, di) for si, di in zip(s, dd, strict=True)])
+            assert np.allclose(px, ref[:, 0], rtol=0, atol=1e-9) and np.allclose(py, ref[:, 1], rtol=0, atol=1e-9)
+            qx, qy = fr.to_cartesian_many(s[None, :], np.asarray(d)[None, ...] if np.ndim(d) else d)
+            assert qx.shape == (1, len(s)) and np.array_equal(qx[0], px) and np.array_equal(qy[0], py)

@@ -4,15 +4,13 @@ A vehicle behind the ego in its own lane follows it (the planner skips it in the
 checks: it is the follower's job to brake). Traffic simulations, like drivers, assign a car to
 one lane: once the ego's centre has crossed into the next lane, a vehicle behind it in the lane
 it left no longer follows it, and the part of the ego's box still over the boundary is in its
-way (drt_junction_2 s2, session 12: settling in its new lane at 0.4 m/s, the ego was side-swiped
+way (drt_junction_2 s2, 2026-12-17: settling in its new lane at 0.4 m/s, the ego was side-swiped
 by a car passing in the old lane). Those vehicles are checked like any other."""
 
 from __future__ import annotations
 
 import dataclasses
 import math
-
-import pytest
 
 from planner.params import PlannerParams
 from planner.variants import make_planner
@@ -33,9 +31,7 @@ def _settling(road, d: float, follower_gap_m: float | None):
     return dataclasses.replace(obs, ego=dataclasses.replace(obs.ego, x_m=x, y_m=y))
 
 
-@pytest.mark.parametrize("engine", ["kernel", "python"])
-def test_a_car_behind_in_the_lane_left_is_not_counted_on_to_brake(engine, monkeypatch):
-    monkeypatch.setenv("GBMP_ENGINE", engine)
+def test_a_car_behind_in_the_lane_left_is_not_counted_on_to_brake():
     road = straight_road(lanes_left=1)
     # centre 5 cm past the boundary: the box (half width 0.9 m + lat_margin 0.3 m) still
     # reaches 0.3 m into the width of a car centred in lane 0

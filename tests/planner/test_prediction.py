@@ -148,7 +148,7 @@ def test_curvature_of_a_polygonal_ramp_is_the_circle_not_the_joint_spikes():
         speed_limit_mps=25.0,
     )
     sc = scene(obs)
-    k = np.abs(np.array(sc.kappa_list))
+    k = np.abs(sc.kappa_grid)
     s = sc.vd_s0 + sc.vd_ds * np.arange(len(k))
     inside = (s > 50.0) & (s < 40.0 + 1.75 * R - 10.0)  # the arc: s = 40 .. 145 (path end)
     assert k[inside].max() < 1.35 / R
@@ -165,26 +165,14 @@ def test_stop_sign_holds_until_the_ego_has_stopped_at_it():
     assert not entries(at, 0, 0, kind=STATIC)
 
 
-# ---- the compiled agent mapping (planner/scene_kernel.py) against its numpy reference ----------
+# ---- the numpy calls the compiled agent mapping (planner/scene_kernel.py) stands for ----------
 
 
-def _problems():
-    from pathlib import Path
+def test_scene_kernel_computes_numpys_values_bit_for_bit():
+    from planner import scene_kernel
 
-    from planner.serialize import load_problems
-    from runner.bench.generate import DEFAULT_PATH
-
-    recorded = Path(DEFAULT_PATH).with_name("recorded_problems.jsonl.gz")
-    return load_problems(DEFAULT_PATH) + load_problems(recorded)[::4]
-
-
-def test_scene_kernel_mirrors_numpy_bit_for_bit():
-    from planner import prediction, scene_kernel
-
-    if not scene_kernel.HAVE_NUMBA:
-        pytest.skip("numba not installed: the numpy reference is the only path")
     rng = np.random.default_rng(0)
-    for _ in range(300):  # the mirrored numpy calls
+    for _ in range(300):
         m, n = int(rng.integers(1, 40)), int(rng.integers(1, 80))
         xp = np.cumsum(rng.uniform(0.01, 5.0, m)) - 20.0
         fp = rng.normal(size=m) * 30.0
@@ -197,20 +185,6 @@ def test_scene_kernel_mirrors_numpy_bit_for_bit():
         assert np.array_equal(scene_kernel._arange(lo, hi + 2.5, 2.5), np.arange(lo, hi + 2.5, 2.5))
         ph = np.cumsum(rng.normal(size=n) * 3.0)
         assert np.array_equal(scene_kernel._unwrap(ph), np.unwrap(ph))
-    compiled = prediction._use_compiled
-    try:
-        for prob in _problems():
-            obs = prob.observation
-            frame = FrenetFrame(obs.reference_path)
-            a = build_scene(obs, frame, P).occupancy
-            prediction._use_compiled = lambda agent: False
-            b = build_scene(obs, frame, P).occupancy
-            prediction._use_compiled = compiled
-            assert a.names == b.names, prob.id
-            for f in ("ptr", "cell", "vals", "rear", "kind", "name", "uid"):
-                assert np.array_equal(getattr(a, f), getattr(b, f)), (prob.id, f)
-    finally:
-        prediction._use_compiled = compiled
 
 
 def test_compiled_occupancy_order_is_lexsorts():
@@ -218,8 +192,6 @@ def test_compiled_occupancy_order_is_lexsorts():
     tied and NaN rear values and shared uids (one static obstacle in many cells)."""
     from planner import scene_kernel
 
-    if not scene_kernel.HAVE_NUMBA:
-        pytest.skip("numba not installed: np.lexsort is the only path")
     rng = np.random.default_rng(1)
     for _ in range(200):
         n_cells = int(rng.integers(1, 30))

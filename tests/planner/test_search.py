@@ -1,20 +1,32 @@
-"""A* against the exhaustive reference: the same optimum for every variant, h_all admissible
-(h_all(x) <= optimal cost-to-go for every state of the graph), fewer expansions with h_all."""
+"""A* against the exhaustive oracle (planner.search.oracle, over the same expansion): the same
+optimum for every variant, h_all admissible (h_all(x) <= optimal cost-to-go for every state of
+the graph), fewer expansions with h_all."""
 
 import math
 import time
 from dataclasses import replace
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from planner.expansion import BASELINE, PASSIVE, PROPOSED, expand, make_root
 from planner.frenet import FrenetFrame
-from planner.heuristics import h_all, h_zero, make_bounds
 from planner.params import PlannerParams
 from planner.prediction import build_scene
-from planner.search import astar, exhaustive_cost_to_go, is_goal
+from planner.search import (
+    BASELINE,
+    PASSIVE,
+    PROPOSED,
+    astar,
+    exhaustive,
+    exhaustive_cost_to_go,
+    expand,
+    h_all,
+    h_zero,
+    is_goal,
+    make_root,
+)
 from tests.planner.obs_factory import (
     crossing_vehicle,
     curved_road,
@@ -78,35 +90,15 @@ def problems(draw):
     return obs, PlannerParams(horizon_s=horizon, deadline_ms=math.inf)
 
 
-def all_nodes(sc, sel):
-    """Every node of the graph (one per state key, the cheapest copy is not needed for h)."""
-    root = make_root(sc)
-    out, stack, seen = [], [root], {root.key()}
-    while stack:
-        n = stack.pop()
-        out.append(n)
-        if is_goal(n, sc):
-            continue
-        for c in expand(n, sc, sel):
-            if c.key() not in seen:
-                seen.add(c.key())
-                stack.append(c)
-    return out
-
-
 @given(problems())
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True)
 def test_h_all_admissible_and_optimal(problem):
     obs, p = problem
     sc = scene(obs, p)
-    ctg = exhaustive_cost_to_go(sc, PROPOSED)
-    root = make_root(sc)
-    opt = ctg[root.key()]
-    hb = make_bounds(p)
-    for n in all_nodes(sc, PROPOSED):
-        c = ctg[n.key()]
-        if c < math.inf:
-            assert h_all(n, sc, hb) <= c + 1e-9 * max(1.0, c), (n, h_all(n, sc, hb), c)
+    ex = exhaustive(sc, PROPOSED, with_h_all=True)
+    opt = ex.root_cost
+    finite = np.isfinite(ex.cost_to_go)
+    assert np.all(ex.h_all[finite] <= ex.cost_to_go[finite] + 1e-9 * np.maximum(1.0, ex.cost_to_go[finite]))
     r0 = astar(sc, PROPOSED, h_zero)
     r1 = astar(sc, PROPOSED, h_all)
     if opt == math.inf:
@@ -116,7 +108,28 @@ def test_h_all_admissible_and_optimal(problem):
     assert r1.goal.g == pytest.approx(opt, rel=1e-9, abs=1e-9)
     assert r1.nodes_expanded <= r0.nodes_expanded
     for n in r1.path:  # along the optimal path: g + h <= optimum
-        assert n.g + h_all(n, sc, hb) <= opt + 1e-9 * max(1.0, opt)
+        assert n.g + h_all(n, sc) <= opt + 1e-9 * max(1.0, opt)
+
+
+def test_the_oracle_enumerates_what_expand_generates():
+    """The oracle's states are the closure of `expand` (one expansion for both), and its
+    cost-to-go satisfies Bellman's equation on them."""
+    road = straight_road(lanes_left=1)
+    obs = observation(road, ego_v_mps=11, agents=[vehicle(road, "L", 30, v_mps=7)])
+    sc = scene(obs, PlannerParams(horizon_s=2.0, deadline_ms=math.inf))
+    ctg = exhaustive_cost_to_go(sc, PROPOSED)
+    root = make_root(sc)
+    seen, stack = {root.key()}, [root]
+    while stack:
+        n = stack.pop()
+        kids = [] if is_goal(n, sc) else expand(n, sc, PROPOSED)
+        if kids:
+            assert ctg[n.key()] == pytest.approx(min(c.g - n.g + ctg[c.key()] for c in kids), rel=1e-12)
+        for c in kids:
+            if c.key() not in seen:
+                seen.add(c.key())
+                stack.append(c)
+    assert seen == set(ctg) and len(seen) > 20
 
 
 @pytest.mark.parametrize("sel", [PROPOSED, PASSIVE, BASELINE])
@@ -126,7 +139,7 @@ def test_astar_matches_exhaustive_for_each_variant(sel):
         road, ego_v_mps=11, agents=[vehicle(road, "L", 30, v_mps=7), vehicle(road, "N", -10, 1, v_mps=12)]
     )
     sc = scene(obs, PlannerParams(horizon_s=3.0, deadline_ms=math.inf))
-    opt = exhaustive_cost_to_go(sc, sel)[make_root(sc).key()]
+    opt = exhaustive(sc, sel).root_cost
     r = astar(sc, sel, h_zero)
     assert r.goal is not None and r.goal.g == pytest.approx(opt, rel=1e-12)
     assert [n.k for n in r.path] == [0, 1, 2, 3]
@@ -137,8 +150,7 @@ def test_heuristic_is_informative_and_saves_expansions():
     road = straight_road()
     obs = observation(road, ego_v_mps=12, agents=[vehicle(road, "L", 30, v_mps=10)], desired_speed_mps=15)
     sc = scene(obs, PlannerParams(deadline_ms=math.inf))
-    hb = make_bounds(sc.params)
-    assert h_all(make_root(sc), sc, hb) > 1.0
+    assert h_all(make_root(sc), sc) > 1.0
     r0 = astar(sc, PROPOSED, h_zero)
     r1 = astar(sc, PROPOSED, h_all)
     assert r1.goal.g == pytest.approx(r0.goal.g, rel=1e-9)

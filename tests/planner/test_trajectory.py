@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -127,7 +126,8 @@ def test_min_jerk_knot_accelerations_are_the_minimum():
         c = trajectory.quintic_coefficients(p[:-1], v[:-1], aa[:-1], p[1:], v[1:], aa[1:], np.diff(t))
         total = 0.0
         for k, T in enumerate(np.diff(t)):
-            jk = trajectory._eval(np.repeat(c[k : k + 1], len(tau), axis=0), tau * T)[3]
+            tt = tau * T
+            jk = 6.0 * c[k, 3] + tt * (24.0 * c[k, 4] + tt * 60.0 * c[k, 5])  # the third derivative
             total += T * float(np.sum(w * jk * jk))
         return total
 
@@ -226,42 +226,6 @@ def test_heading_holds_at_standstill():
     # moving, the heading follows the direction of motion as before
     mv = plan_trajectory(f, [_bs(0.0, 0.0, 10.0, 0.0, d=0.0), _bs(1.0, 10.0, 10.0, 0.0, d=0.5)], step_s=0.1)
     assert np.max(np.abs(mv.heading_rad)) > 0.02
-
-
-@pytest.mark.skipif(not trajectory.HAVE_NUMBA, reason="numba not installed")
-def test_compiled_samples_equal_numpy_bit_for_bit():
-    """`_samples_compiled` is `_samples` bit for bit: the behavior chains of the committed
-    benchmark problems, also slowed down towards standstill (the clamp and the running max)."""
-    from pathlib import Path
-
-    from planner.params import PlannerParams
-    from planner.prediction import build_scene
-    from planner.search import astar
-    from planner.serialize import load_problems
-    from planner.variants import _SPEC, behavior_of
-    from runner.bench.generate import DEFAULT_PATH
-
-    params = PlannerParams()
-    sel, heur = _SPEC["proposed"]
-    n = 0
-    for prob in load_problems(Path(DEFAULT_PATH))[::3]:
-        fr = FrenetFrame(prob.observation.reference_path)
-        sc = build_scene(prob.observation, fr, params)
-        res = astar(sc, sel, heur, max_expansions=params.max_expansions)
-        if res.goal is None or len(res.path) < 2:
-            continue
-        beh = behavior_of(res.path, sc)
-        slow = tuple(dataclasses.replace(b, v_mps=0.02 * b.v_mps, a_mps2=-abs(b.a_mps2)) for b in beh)
-        for bb in (beh, beh[:2], slow):
-            k = trajectory._boundary(fr, bb)
-            for step in (0.1, 0.07):
-                a = trajectory._samples(*k, step)
-                b = trajectory._samples_compiled(*k, step)
-                assert len(a) == len(b) == 7
-                for x, y in zip(a, b, strict=True):
-                    assert x.shape == y.shape and x.tobytes() == y.tobytes(), prob.id
-                n += 1
-    assert n > 100
 
 
 def _joint_frame(deg: float = 20.0, seg_m: float = 30.0) -> FrenetFrame:

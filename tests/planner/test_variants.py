@@ -145,14 +145,12 @@ def _previous_plan(a_mps2: float) -> Trajectory:
     return Trajectory(t, z, z, z, z, np.full_like(t, a_mps2), z, z, z, np.zeros(len(t), dtype=int))
 
 
-@pytest.mark.parametrize("engine", ["kernel", "python"])
 @pytest.mark.parametrize("variant", ["proposed", "baseline"])
-def test_a_previous_plan_keeps_its_first_step_when_changing_it_costs_more(variant, engine, monkeypatch):
+def test_a_previous_plan_keeps_its_first_step_when_changing_it_costs_more(variant):
     """Free road, 2 m/s below the desired speed: alone, the optimum starts with a = +1. After a
     cycle that planned -1 m/s^2 for t = 1 s, starting with +1 would change the plan by 2 m/s^2
     (w_consistency * 4); starting with 0 and accelerating a second later is cheaper now. A
     previous plan that agrees with the optimum costs nothing, and h_all keeps the optimum."""
-    monkeypatch.setenv("GBMP_ENGINE", engine)
     road = straight_road()
     obs = observation(road, ego_v_mps=10.0, desired_speed_mps=12.0)
     alone = make_planner(variant, P).plan(obs)
@@ -228,16 +226,14 @@ def test_standing_close_behind_a_stopped_leader_is_plannable():
     assert max(b.s_m for b in res.behavior) <= road.s(0.2) + 1e-6
 
 
-@pytest.mark.parametrize("engine", ["kernel", "python"])
 @pytest.mark.parametrize("variant", ["proposed", "baseline"])
 @pytest.mark.parametrize("a0", [-8.0, -6.6, -3.5])
-def test_plans_again_after_emergency_braking(a0, variant, engine, monkeypatch):
+def test_plans_again_after_emergency_braking(a0, variant):
     """A root with an acceleration below the action range (the fallback's emergency braking)
     still has actions (targets selected as from the range's end, so the fallback does not
     stick), and the plan starts from the ego's own acceleration: no jump at the hand-over.
     Clamping the root to the range made the first 0.1 s step jump by 2.5-3 m/s^2 (jerk 25-29
     m/s^3, a10kw_lanechange_4 seed 1 at t = 7.1 s after braking to -6.6 m/s^2)."""
-    monkeypatch.setenv("GBMP_ENGINE", engine)
     road = straight_road()
     obs = observation(road, ego_s_m=0.0, ego_v_mps=8.0, ego_a_mps2=a0)
     res = make_planner(variant, P).plan(obs)
@@ -249,13 +245,11 @@ def test_plans_again_after_emergency_braking(a0, variant, engine, monkeypatch):
     assert jerk.max() <= 9.0, jerk.max()
 
 
-@pytest.mark.parametrize("engine", ["kernel", "python"])
 @pytest.mark.parametrize(("a0", "a_root"), [(216.0, 3.9), (-12.0, -8.0)])
-def test_root_acceleration_is_clamped_to_the_physical_range(a0, a_root, engine, monkeypatch):
+def test_root_acceleration_is_clamped_to_the_physical_range(a0, a_root):
     """A measured acceleration beyond [-max_decel, max a_i + 1.9] is a glitch (216 m/s^2 after a
     reference-lane switch, drt_onramp_5 x1.5 seed 2): the plan starts from the range's end
     instead, and its speeds stay plausible (the unclamped plan went from 11.6 to 67 m/s)."""
-    monkeypatch.setenv("GBMP_ENGINE", engine)
     road = straight_road()
     obs = observation(road, ego_s_m=0.0, ego_v_mps=11.6, ego_a_mps2=a0)
     res = make_planner("proposed", P).plan(obs)
@@ -273,15 +267,13 @@ def test_standing_just_before_a_conflict_zone_is_plannable():
     assert not res.fallback, res.reason
 
 
-@pytest.mark.parametrize("engine", ["kernel", "python"])
 @pytest.mark.parametrize("lane", [1, 0])
-def test_cruising_in_a_curve_off_the_reference_lane_is_at_constant_speed(lane, engine, monkeypatch):
+def test_cruising_in_a_curve_off_the_reference_lane_is_at_constant_speed(lane):
     """At its desired speed in the lane next to the reference lane on a 60 m circle (d = 3.5),
     the ego's planned speed stays constant: lane-keeping edges advance the reference s through
     the frame's metric (ds = v dt / (1 - kappa_m d)), as the trajectory's Frenet rates do.
     When they counted s as the distance driven, the trajectory's acceleration swung by
     +-4.0 m/s^2 within every 1 s step (lane 1; 0 on the reference lane itself)."""
-    monkeypatch.setenv("GBMP_ENGINE", engine)
     road = curved_road(radius_m=60.0, arc_deg=270.0, lanes_left=1)
     obs = observation(road, ego_s_m=20.0, ego_v_mps=12.0, ego_lane=lane, desired_speed_mps=12.0)
     obs = dataclasses.replace(obs, lanes=tuple(b for b in obs.lanes if b.offset == lane))

@@ -1,0 +1,683 @@
+"""Node expansion: the actions of the paper, the action selection of each variant, forward
+simulation with kinematic and collision checks at the fine step (compiled; `expand_node`).
+
+Actions (planner/params.py has the numbers):
+- acceleration targets a_i, constant jerk (a_i - a_k)/dt, only where |a_i - a_k| <= 1.9 m/s^2
+  (a root beyond [min a_i - 1.9, max a_i + 1.9], after emergency braking, selects from the
+  nearest end of that range; its edges still start from its own a_k);
+  a step that would drive v below 0 stops there and stands;
+- IDM target a_idm (leader in the node's band closer than max(follow_range, follow_time v)),
+  clipped to [max(idm_min, a_k - 1.9), a_k + 1.9];
+- velocity targets v_d (desired speed at s) and v_0 = 0, jerk-limited profile, only where
+  reached within dt (and without exceeding the jerk limit);
+- lane changes to the band left / right (Pure Pursuit, models.pure_pursuit.rollout) combined
+  with the acceleration targets (1.9 rule), started only at v >= lane_change_min_speed (Pure
+  Pursuit makes no lateral progress when standing); a started change continues (with any
+  acceleration target) until |d - d_target| < lane_change_done_m. A root off its lane centre
+  (a change started in an earlier cycle) may return to the centre or go on to the neighbour
+  band on that side.
+
+Selection (`Sel`, nodes.ActionSelection): proposed = IDM while following with the 0.5 m/s^2
+exclusion of nearby a_i, velocity targets, lane changes only where MOBIL says change (safe and
+incentive, on the scene predicted PlannerParams.mobil_anticipation_s ahead); passive (Lenz
+2016) = every applicable action, no exclusion, no MOBIL; baseline (Hubmann 2016 / Speidel 2019)
+= acceleration targets and lane changes only.
+
+A child is generated only if every fine sample (t_k + m h, m = 1..n) passes: band exists,
+lateral acceleration v^2 |kappa| <= lat_accel_max (lane keeping; Pure Pursuit checks its own
+limits), and no prediction entry's worst case overlaps the ego box [s - L - gap_rear,
+s + gap_front + gap_front_time v] in the bands it occupies (during a lane change: a band whose
+centre is closer than W_ego/2 + lat_margin + 1 m, about an agent's half width). Rear traffic
+(prediction's `rear` flag) counts only once it is ahead of the ego, except in the target band
+of a lane change. At the child node the ego must be able to stop behind its leader's worst
+case (`can_stop`, terminal_decel), so the horizon never ends in an unavoidable collision.
+Following cost, IDM and MOBIL use the leaders' nominal (constant-velocity) predictions.
+
+Layout (planner.search.pack): entries of band b at fine index j are the occupancy columns
+occ.E[:, ptr[b * n_fine + j] : ptr[b * n_fine + j + 1]] in rear order: E = (rear, front, v_lo,
+rear_nom, front_nom, v_nom), Ei = (rear-traffic flag, kind, agent id). A child's state (s, d,
+theta, kappa, v, a), weighted terms, cost and (lane, target, lc, action code) go to the work
+buffers w.cst, w.cterm, w.cg, w.cint; action code = kind * 16 + index of the acceleration target.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from planner.costs import (
+    consistency_term,
+    courtesy_cost,
+    edge_terms_into,
+    follower_accelerations,
+    following_cost,
+)
+from planner.frenet import to_reference_s
+from planner.jit import leaf
+from planner.models.idm import idm_accel
+from planner.models.mobil import mobil_accelerations, mobil_decide
+from planner.models.pure_pursuit import rollout
+from planner.models.transitions import const_jerk_sample, profile_phases, profile_sample, stop_time
+from planner.prediction import VEHICLE
+
+__all__ = ["ACTION_KINDS", "A_ROOT", "band_at", "can_stop_behind", "expand_node", "leader", "snap"]
+
+_INF = math.inf
+_COLLIDE = -2
+_NONE = -1
+
+# action codes: kind * 16 + index of the acceleration target
+A_ACCEL, A_IDM, A_VD, A_V0, A_LC, A_LCL, A_LCR, A_ROOT = 0, 1, 2, 3, 4, 5, 6, 7
+ACTION_KINDS = ("accel", "idm", "v_d", "v_0", "lc", "lc_left", "lc_right", "root")
+
+
+@leaf
+def snap(x):
+    """x rounded to a multiple of 1e-9 (half up): identical states compare equal exactly, so the
+    merge of duplicates depends on the state only, never on which copy came first."""
+    return math.floor(x * 1e9 + 0.5) / 1e9
+
+
+# ---- scene lookups ----------------------------------------------------------------------------
+
+
+@leaf
+def band_at(bands, b, s):
+    """Index of the segment of band b containing s, -1 if none (Scene.band_at)."""
+    if b < 0:
+        return -1
+    for q in range(bands.seg_ptr[b], bands.seg_ptr[b + 1]):
+        if bands.segs[q, 0] <= s <= bands.segs[q, 1]:
+            return q
+    return -1
+
+
+@leaf
+def grid_at(g, arr, s):
+    """The value of a grid array (vd, kap) at s (Scene.vd_at: the cell, clamped to the grid)."""
+    i = int((s - g.s0) / g.ds)
+    n = arr.shape[0]
+    return arr[0 if i < 0 else (n - 1 if i >= n else i)]
+
+
+@leaf
+def _check(occ, idx, s, rear_lim, front_lim, skip_rear):
+    """The leader entry (_NONE if none) of the list idx = b * n_fine + j, or _COLLIDE if an
+    entry's worst case overlaps [rear_lim, front_lim]; rear traffic is skipped while behind the
+    ego's front if skip_rear."""
+    for q in range(occ.ptr[idx], occ.ptr[idx + 1]):
+        if occ.E[0, q] >= s:
+            return _COLLIDE if occ.E[0, q] < front_lim else q
+        if occ.E[1, q] > rear_lim:
+            if skip_rear and occ.Ei[0, q] == 1:
+                continue
+            return _COLLIDE
+    return _NONE
+
+
+@leaf
+def leader(occ, idx, s):
+    """The first entry of list idx whose worst-case rear is at or ahead of s, _NONE if none."""
+    for q in range(occ.ptr[idx], occ.ptr[idx + 1]):
+        if occ.E[0, q] >= s:
+            return q
+    return _NONE
+
+
+@leaf
+def can_stop_behind(prm, occ, q, s, v):
+    """Terminal safety at a node: the ego can stop with terminal_decel behind the worst case of
+    its leader q, which keeps braking at accel_uncertainty (static obstacles stand):
+    rear - s - gap_front - gap_front_time v >= v^2 / (2 b) - v_l^2 / (2 b_l)."""
+    room = occ.E[0, q] - s - prm.gap_front_m - prm.gap_front_time_s * v
+    need = v * v / (2.0 * prm.terminal_decel_mps2)
+    b_l = prm.accel_uncertainty_mps2
+    if occ.Ei[1, q] == VEHICLE and b_l > 0.0:
+        vl = occ.E[2, q] if occ.E[2, q] > 0.0 else 0.0
+        need -= vl * vl / (2.0 * b_l)
+    return room >= need
+
+
+@leaf
+def _can_stop(prm, cfg, occ, q, s, v):
+    """`can_stop_behind` where there is a leader and the scene checks it: off for the whole
+    cycle when the root already violates it (pack.terminal_check)."""
+    if q < 0 or cfg.terminal_check == 0:
+        return True
+    return can_stop_behind(prm, occ, q, s, v)
+
+
+@leaf
+def _courtesy(prm, cfg, occ, band, j, s, v, lead_gap, lead_v):
+    """Courtesy cost j_c at fine index j for the follower of the ego in `band` (costs): the
+    nearest vehicle whose front is behind the ego's rear, within 80 m; lead_gap = inf: no
+    vehicle beyond the ego."""
+    L = cfg.ego_length
+    rear = s - L
+    fol = -1
+    best = -_INF
+    idx = band * cfg.n_fine + j
+    for q in range(occ.ptr[idx], occ.ptr[idx + 1]):
+        if occ.E[0, q] >= rear:
+            break
+        if occ.Ei[1, q] == VEHICLE and occ.E[1, q] <= rear and occ.E[4, q] > best:
+            if occ.Ei[0, q] == 1 and band == cfg.lane0:
+                continue  # its own follower from the start: the ego did not pull in front of it
+            best = occ.E[4, q]
+            fol = q
+    if fol < 0 or rear - occ.E[4, fol] > 80.0:
+        return 0.0
+    gap_f = rear - occ.E[4, fol]
+    vf = occ.E[5, fol]
+    vdes = vf if vf > 1.0 else 1.0
+    ahead = _INF if lead_gap == _INF else gap_f + L + lead_gap
+    a_ref, a_ego = follower_accelerations(vf, gap_f, v, vdes, ahead, lead_v, prm.idm)
+    return courtesy_cost(a_ref, a_ego)
+
+
+@leaf
+def _neighbours(occ, idx, s, length, out):
+    """(leader, follower) of an ego box [s - length, s] in one list, nominal predictions, into
+    out = (has leader, leader gap, leader speed, has follower, follower gap, follower speed),
+    gaps bumper to bumper [m]; returns whether some non-rear entry's worst case overlaps the box."""
+    occ_E, occ_Ei = occ.E, occ.Ei
+    out[0] = 0.0
+    out[3] = 0.0
+    fol_front = -_INF
+    over = False
+    rear = s - length
+    for q in range(occ.ptr[idx], occ.ptr[idx + 1]):
+        if occ_E[0, q] >= s:
+            out[0], out[1], out[2] = 1.0, occ_E[3, q] - s, occ_E[5, q]
+            break
+        if occ_E[1, q] <= rear:
+            if occ_Ei[1, q] == VEHICLE and occ_E[4, q] > fol_front:
+                fol_front = occ_E[4, q]
+                out[3], out[4], out[5] = 1.0, rear - occ_E[4, q], occ_E[5, q]
+        elif occ_Ei[0, q] == 0:
+            over = True
+    return over
+
+
+@leaf
+def _mobil_ok(prm, cfg, occ, grid, k, lane, s, v, target, direction, nb_now, nb_tgt):
+    """MOBIL on the scene mobil_anticipation_s ahead (PlannerParams): the others at their nominal
+    predictions, the ego at constant speed (clamped to the last fine index)."""
+    n_fine = cfg.n_fine
+    j0 = k * cfg.n_sub
+    j = min(j0 + cfg.mobil_ahead, n_fine - 1)
+    s = s + v * (j - j0) * cfg.fine_dt
+    L = cfg.ego_length
+    _neighbours(occ, lane * n_fine + j, s, L, nb_now)
+    if _neighbours(occ, target * n_fine + j, s, L, nb_tgt):
+        return False
+    acc = mobil_accelerations(v, grid_at(grid, grid.vd, s), nb_now, nb_tgt, prm.idm, L, -1.0)
+    safe, _, change = mobil_decide(acc[0], acc[1], acc[2], acc[3], acc[4], acc[5], prm.mobil, direction)
+    return change and safe
+
+
+# ---- edges ------------------------------------------------------------------------------------
+
+
+@leaf
+def _terms(prm, out, mean_f, jc, mean_v, mean_a, mean_jerk, started, g0):
+    """The edge's weighted terms into out (costs.edge_terms); returns g0 + J_edge."""
+    edge_terms_into(prm.weights, prm.dt_s, mean_f, jc, mean_v, mean_a, mean_jerk, started, out)
+    return g0 + out[0] + out[1] + out[2] + out[3] + out[4] + out[5]
+
+
+@leaf
+def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, out_state, out_terms):
+    """Check and cost a lane-keeping edge given its fine samples ss, vs, as_ (m = 1..n) on the
+    grid g; fills out_state (s, d, theta, kappa, v, a) and out_terms; returns g0 + its cost, or
+    -1.0 if rejected."""
+    ptr = occ.ptr
+    L = cfg.ego_length
+    g_front, g_rear, g_tv = prm.gap_front_m, prm.gap_rear_m, prm.gap_front_time_s
+    n_fine = cfg.n_fine
+    j0 = k * cfg.n_sub
+    base = band * n_fine
+    # the end sample first: most rejections happen there
+    s, v = ss[n - 1], vs[n - 1]
+    idx = base + j0 + n
+    e_end = _NONE
+    if ptr[idx + 1] > ptr[idx]:
+        e_end = _check(occ, idx, s, s - L - g_rear, s + g_front + g_tv * v, True)
+    if e_end == _COLLIDE or not _can_stop(prm, cfg, occ, e_end, s, v):
+        return -1.0
+    qseg = band_at(bands, band, s)
+    if qseg < 0:
+        return -1.0
+    s0f, tau = prm.follow_gap_s0_m, prm.follow_headway_s
+    lat_max = prm.lat_accel_max_mps2
+    vmax = vs[0]
+    for m in range(1, n):
+        if vs[m] > vmax:
+            vmax = vs[m]
+    curvy = vmax > cfg.v_lat_min  # else v^2 |kappa| <= lat_accel_max at every sample
+    has_vdc = cfg.has_vd_const == 1
+    vd_c = cfg.vd_const
+    sum_f = sum_v = sum_a = 0.0
+    j = j0
+    for m in range(n):
+        s, v, a = ss[m], vs[m], as_[m]
+        j += 1
+        if curvy and v * v * abs(grid_at(g, g.kap, s)) > lat_max:
+            return -1.0
+        idx = base + j
+        if ptr[idx + 1] > ptr[idx]:
+            if m == n - 1:
+                e = e_end
+            else:
+                e = _check(occ, idx, s, s - L - g_rear, s + g_front + g_tv * v, True)
+            if e == _COLLIDE:
+                return -1.0
+            if e >= 0:
+                sum_f += following_cost(occ.E[3, e] - s, v, s0f, tau)
+        x = v - (vd_c if has_vdc else grid_at(g, g.vd, s))
+        sum_v += x * x
+        sum_a += a * a
+    s, v, a = ss[n - 1], vs[n - 1], as_[n - 1]
+    if e_end >= 0:
+        jc = _courtesy(prm, cfg, occ, band, j, s, v, occ.E[3, e_end] - s, occ.E[5, e_end])
+    else:
+        jc = _courtesy(prm, cfg, occ, band, j, s, v, _INF, 0.0)
+    gc = _terms(prm, out_terms, sum_f / n, jc, sum_v / n, sum_a / n, jerk_sq, False, g0)
+    out_state[0] = s
+    out_state[1] = bands.segs[qseg, 2]
+    out_state[2] = 0.0
+    out_state[3] = grid_at(g, g.kap, s)
+    out_state[4] = v
+    out_state[5] = a
+    return gc
+
+
+@leaf
+def _mean_sq_jerk(a0, as_, n, h):
+    """j_jerk of an edge from its fine samples: the mean squared finite-difference jerk of the
+    accelerations as_[:n] (every h from a0); the velocity profiles' edges and edges that come to
+    rest."""
+    jsq = 0.0
+    prev = a0
+    for m in range(n):
+        x = (as_[m] - prev) / h
+        jsq += x * x
+        prev = as_[m]
+    return jsq / n
+
+
+@leaf
+def _accel_samples(prm, cfg, s, v, a, a_t, ss, vs, as_):
+    """The fine samples (ss, vs, as_) of the constant-jerk edge to a_t, standing still from
+    the first v = 0 on; returns its j_jerk: the squared jerk, or for an edge that comes to rest
+    the mean squared finite-difference jerk (`_mean_sq_jerk`): the step of its acceleration to 0
+    at standstill counts (the constant jerk alone left it free, so stopping at -2.8 m/s^2 and
+    jumping to 0 looked as cheap as ramping the braking out)."""
+    dt = prm.dt_s
+    h = cfg.fine_dt
+    n = cfg.n_sub
+    jerk = (a_t - a) / dt
+    t_stop = stop_time(v, a, jerk, dt)
+    s_stop = 0.0
+    if t_stop >= 0.0:
+        s_stop = const_jerk_sample(s, v, a, jerk, t_stop)[0]
+    for m in range(1, n + 1):
+        t = m * h if m < n else dt
+        if t_stop >= 0.0 and t >= t_stop:
+            ss[m - 1] = s_stop
+            vs[m - 1] = 0.0
+            as_[m - 1] = 0.0
+        else:
+            ss[m - 1], vs[m - 1], as_[m - 1] = const_jerk_sample(s, v, a, jerk, t)
+    if t_stop < 0.0:
+        return jerk * jerk
+    return _mean_sq_jerk(a, as_, n, h)
+
+
+@leaf
+def _reachable(prm, v, a, v_t):
+    """Necessary condition for a jerk-limited profile (v, a) -> (v_t, 0) within dt: the largest
+    velocity change that ends at a = 0 after time dt with |jerk| <= j_max, acceleration limits
+    ignored (so this is a superset): peak a_p = (j dt + a) / 2, dv = a_p^2 / j - a^2 / (2 j)."""
+    jm = prm.velocity.j_max_mps3
+    dt = prm.dt_s
+    ap = 0.5 * (jm * dt + a)
+    up = (ap * ap / jm - a * a / (2.0 * jm)) if ap > 0.0 else -_INF
+    an = 0.5 * (jm * dt - a)
+    dn = (an * an / jm - a * a / (2.0 * jm)) if an > 0.0 else -_INF
+    return v - dn - 1e-9 <= v_t <= v + up + 1e-9
+
+
+@leaf
+def _profile_samples(prm, cfg, s0, v0, a0, v_t, ss, vs, as_, ph, segbuf):
+    """The fine samples of the velocity-target edge to v_t (ss, vs, as_); returns its mean
+    squared jerk, or -1.0 where the profile does not end within dt (or exceeds the jerk limit)
+    or would undershoot below 0 m/s."""
+    dt = prm.dt_s
+    if not _reachable(prm, v0, a0, v_t):
+        return -1.0
+    nph, dur, s_end, vt, exceeded = profile_phases(v0, a0, v_t, prm.velocity, ph, segbuf)
+    if dur > dt + 1e-9 or exceeded:
+        return -1.0
+    h = cfg.fine_dt
+    n = cfg.n_sub
+    for m in range(1, n + 1):
+        t = m * h if m < n else dt
+        so, v, a = profile_sample(ph, nph, dur, s_end, vt, t)
+        if v < -1e-9:
+            return -1.0
+        ss[m - 1] = s0 + so
+        vs[m - 1] = v if v > 0.0 else 0.0
+        as_[m - 1] = a
+    return _mean_sq_jerk(a0, as_, n, h)
+
+
+@leaf
+def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t):
+    """The checks and sums of a lane-change edge at its fine samples (every ratio-th of the
+    nro rollout steps in ro, and the last one), from band `lane` (centre d_o) towards band
+    `target` (centre d_t): returns (passed, samples, sum of j_f, of j_v, of j_a, the last
+    leader entries in the origin and target bands)."""
+    ptr = occ.ptr
+    segs = bands.segs
+    L = cfg.ego_length
+    n_fine = cfg.n_fine
+    g_front, g_rear, g_tv = prm.gap_front_m, prm.gap_rear_m, prm.gap_front_time_s
+    s0f, tau = prm.follow_gap_s0_m, prm.follow_headway_s
+    same = lane == target
+    thr = 0.5 * cfg.ego_width + prm.lat_margin_m + 1.0  # ego overlaps a band's vehicles (~0.9 m half width)
+    half = 0.5 * abs(d_t - d_o)  # the ego's centre is in the origin lane while within this
+    # Settling on the centre of the band it is in (an off-centre root and its continuation), the
+    # ego may still overlap the neighbour band on the side of d, the one it came from: checked,
+    # its vehicles behind the ego included (for them the ego is in another lane). Without it the
+    # car being overtaken was not checked once the reference lane had switched to the target
+    # lane mid-change (a box collision, a10kw_lanechange_3 x1.5).
+    sb = -1
+    d_s = 0.0
+    if same:
+        sb = bands.left[lane] if st[1] > d_o else bands.right[lane]
+        if sb >= 0:
+            qs = band_at(bands, sb, st[0])
+            if qs >= 0:
+                d_s = segs[qs, 2]
+            else:
+                sb = -1
+    ratio = max(1, int(np.rint(cfg.fine_dt / prm.pure_pursuit.step_s)))
+    j = k * cfg.n_sub
+    sum_f = sum_v = sum_a = 0.0
+    e1 = e2 = _NONE
+    # The edge stays between the origin and target centres (and its start d), lane_change_
+    # corridor_m beyond, and never runs backwards along the path (PlannerParams).
+    corr = prm.lane_change_corridor_m
+    bounded = corr < _INF
+    d_lo = min(d_o, d_t, st[1]) - corr
+    d_hi = max(d_o, d_t, st[1]) + corr
+    s_prev = st[0]
+    # the checked samples: every ratio-th rollout step (the fine step), and the last one
+    n = min(cfg.n_sub, (nro + ratio - 1) // ratio)
+    for q in range(n):
+        i = min((q + 1) * ratio - 1, nro - 1)
+        s, d, v, a = ro[i, 0], ro[i, 1], ro[i, 2], ro[i, 3]
+        j += 1
+        if band_at(bands, target, s) < 0:
+            return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
+        if bounded and (d < d_lo or d > d_hi or s < s_prev):
+            return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
+        s_prev = s
+        lo, hi = s - L - g_rear, s + g_front + g_tv * v
+        in_o = same or abs(d - d_o) < thr
+        in_t = (not same) and abs(d - d_t) < thr
+        # a vehicle behind the ego in the origin band follows it while the ego's centre is in
+        # that lane; once past the lane boundary (and in a neighbour band while settling) the
+        # ego is in another lane for that vehicle, which drives on
+        e1 = _NONE
+        io = lane * n_fine + j
+        if in_o and ptr[io + 1] > ptr[io]:
+            e1 = _check(occ, io, s, lo, hi, same or abs(d - d_o) < half)
+        if e1 == _COLLIDE:
+            return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
+        if sb >= 0 and abs(d - d_s) < thr:
+            isd = sb * n_fine + j
+            if ptr[isd + 1] > ptr[isd] and _check(occ, isd, s, lo, hi, False) == _COLLIDE:
+                return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
+        e2 = _NONE
+        it = target * n_fine + j
+        if in_t and ptr[it + 1] > ptr[it]:
+            e2 = _check(occ, it, s, lo, hi, False)
+        if e2 == _COLLIDE:
+            return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
+        e = e1 if e2 < 0 or (e1 >= 0 and occ.E[3, e1] < occ.E[3, e2]) else e2
+        if e >= 0:
+            sum_f += following_cost(occ.E[3, e] - s, v, s0f, tau)
+        x = v - grid_at(g, g.vd, s)
+        sum_v += x * x
+        sum_a += a * a
+    return True, n, sum_f, sum_v, sum_a, e1, e2
+
+
+@leaf
+def _lc_child(
+    prm, cfg, occ, bands, g, fa, k, lane, st, g0, a_t, target, started, ro, end, out_state, out_terms
+):
+    """A Pure-Pursuit step towards band `target` (rollout buffers ro, end), checked in the origin
+    and target bands; returns (g0 + its cost or -1.0, done)."""
+    segs = bands.segs
+    qt = band_at(bands, target, st[0])
+    if qt < 0:
+        return -1.0, False
+    nro = rollout(
+        fa,
+        st[0],
+        st[1],
+        st[2],
+        st[3],
+        st[4],
+        st[5],
+        a_t,
+        segs[qt, 2],
+        prm.dt_s,
+        prm.pure_pursuit,
+        prm.lateral,
+        ro,
+        end,
+    )
+    if nro == 0:
+        return -1.0, False
+    qo = band_at(bands, lane, st[0])
+    d_o = segs[qo, 2] if qo >= 0 else segs[qt, 2]
+    ok, n, sum_f, sum_v, sum_a, e1, e2 = _lc_samples(
+        prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, segs[qt, 2]
+    )
+    if not ok:
+        return -1.0, False
+    n_fine = cfg.n_fine
+    j = k * cfg.n_sub + n  # the last sample's fine index
+    jerk = (a_t - st[5]) / prm.dt_s
+    d_end = end[1]
+    done = abs(d_end - segs[qt, 2]) < prm.lane_change_done_m
+    s, v, a = end[0], end[4], end[5]
+    if not _can_stop(prm, cfg, occ, e1, s, v) or not _can_stop(prm, cfg, occ, e2, s, v):
+        return -1.0, False
+    qo2 = band_at(bands, lane, s)
+    d_o2 = segs[qo2, 2] if qo2 >= 0 else segs[qt, 2]
+    band_now = target if abs(d_end - segs[qt, 2]) < abs(d_end - d_o2) else lane
+    el = leader(occ, band_now * n_fine + j, s)
+    if el >= 0:
+        jc = _courtesy(prm, cfg, occ, band_now, j, s, v, occ.E[3, el] - s, occ.E[5, el])
+    else:
+        jc = _courtesy(prm, cfg, occ, band_now, j, s, v, _INF, 0.0)
+    gc = _terms(prm, out_terms, sum_f / n, jc, sum_v / n, sum_a / n, jerk * jerk, started, g0)
+    if done:
+        qd = band_at(bands, target, s)
+        out_state[0], out_state[1], out_state[2] = s, segs[qd, 2], 0.0
+        out_state[3], out_state[4], out_state[5] = grid_at(g, g.kap, s), v, a
+    else:
+        out_state[0], out_state[1], out_state[2] = s, end[1], end[2]
+        out_state[3], out_state[4], out_state[5] = end[3], v, a
+    return gc, done
+
+
+@leaf
+def _lc_children(prm, sa, w, a_sel, k, lane, st, g0, tgt, started, kind, nc):
+    """The Pure-Pursuit children towards band tgt, one per acceleration target within the 1.9
+    rule of a_sel, appended to the child buffers from index nc; returns the new count."""
+    targets = prm.accel_targets_mps2
+    da = prm.max_accel_change_mps2 + 1e-9
+    for ti in range(len(targets)):
+        a_i = targets[ti]
+        if abs(a_i - a_sel) > da:
+            continue
+        gc, done = _lc_child(
+            prm,
+            sa.cfg,
+            sa.occ,
+            sa.bands,
+            sa.grid,
+            sa.frame,
+            k,
+            lane,
+            st,
+            g0,
+            a_i,
+            tgt,
+            started,
+            w.ro,
+            w.end,
+            w.cst[nc],
+            w.cterm[nc],
+        )
+        if gc >= 0.0:
+            w.cg[nc] = gc
+            if done:
+                w.cint[nc, 0], w.cint[nc, 1], w.cint[nc, 2] = tgt, tgt, 0
+            else:
+                w.cint[nc, 0], w.cint[nc, 1], w.cint[nc, 2] = lane, tgt, 1
+            w.cint[nc, 3] = kind * 16 + ti
+            nc += 1
+    return nc
+
+
+@leaf
+def _keep_children(prm, sa, sel, w, a_sel, k, lane, st, g0, nc):
+    """The lane-keeping children of a node in band `lane`: acceleration targets, IDM, velocity
+    targets (as the selection has them); appended from index nc; returns the new count."""
+    cfg = sa.cfg
+    occ = sa.occ
+    bands = sa.bands
+    grid = sa.grid
+    fa = sa.frame
+    targets = prm.accel_targets_mps2
+    ntg = len(targets)
+    da = prm.max_accel_change_mps2 + 1e-9
+    a_k = st[5]
+    j = k * cfg.n_sub
+    vd = grid_at(grid, grid.vd, st[0])
+    has_idm = False
+    a_idm = 0.0
+    idx = lane * cfg.n_fine + j
+    if sel.use_idm == 1 and occ.ptr[idx + 1] > occ.ptr[idx]:
+        e = leader(occ, idx, st[0])
+        if e >= 0:
+            gap = occ.E[3, e] - st[0]
+            if gap < max(prm.follow_range_m, prm.follow_time_s * st[4]):
+                a_idm = idm_accel(st[4], vd, gap, occ.E[5, e], prm.idm)
+                lo = max(prm.idm_min_accel_mps2, a_sel - prm.max_accel_change_mps2)
+                hi = a_sel + prm.max_accel_change_mps2
+                a_idm = lo if a_idm < lo else (hi if a_idm > hi else a_idm)
+                has_idm = True
+    for ti in range(ntg + 1):
+        if ti < ntg:
+            a_i = targets[ti]
+            if abs(a_i - a_sel) > da:
+                continue
+            if sel.idm_exclusion == 1 and has_idm and abs(a_i - a_idm) <= prm.idm_exclusion_mps2:
+                continue
+            code = A_ACCEL * 16 + ti
+        else:
+            if not has_idm:
+                continue
+            a_i = a_idm
+            code = A_IDM * 16
+        jsq = _accel_samples(prm, cfg, st[0], st[4], a_k, a_i, w.ss, w.vs, w.as_)
+        to_reference_s(fa.ms, fa.mv, st[0], st[1], w.ss, cfg.n_sub)
+        gc = _keep_child(
+            prm, cfg, occ, bands, grid, k, lane, g0, w.ss, w.vs, w.as_, cfg.n_sub, jsq, w.cst[nc], w.cterm[nc]
+        )
+        if gc >= 0.0:
+            w.cg[nc] = gc
+            w.cint[nc, 0], w.cint[nc, 1], w.cint[nc, 2], w.cint[nc, 3] = lane, lane, 0, code
+            nc += 1
+    if sel.velocity_targets == 1:
+        for r in range(2):
+            v_t = vd if r == 0 else 0.0
+            jm = _profile_samples(prm, cfg, st[0], st[4], a_k, v_t, w.ss, w.vs, w.as_, w.ph, w.segbuf)
+            if jm < 0.0:
+                continue
+            to_reference_s(fa.ms, fa.mv, st[0], st[1], w.ss, cfg.n_sub)
+            gc = _keep_child(
+                prm,
+                cfg,
+                occ,
+                bands,
+                grid,
+                k,
+                lane,
+                g0,
+                w.ss,
+                w.vs,
+                w.as_,
+                cfg.n_sub,
+                jm,
+                w.cst[nc],
+                w.cterm[nc],
+            )
+            if gc >= 0.0:
+                w.cg[nc] = gc
+                w.cint[nc, 0], w.cint[nc, 1], w.cint[nc, 2] = lane, lane, 0
+                w.cint[nc, 3] = (A_VD if r == 0 else A_V0) * 16
+                nc += 1
+    return nc
+
+
+@leaf
+def expand_node(prm, sa, sel, w, k, lane, target, lc, st, g0):
+    """The children of the node (k, band lane, band target, lc, state st, cost g0) under the
+    selection `sel` (module docstring), into the work buffers; returns their count. The root's
+    children (k = 0) also pay the consistency cost against the previous plan
+    (costs.consistency_cost), booked in their jerk term."""
+    cfg = sa.cfg
+    bands = sa.bands
+    a_k = st[5]
+    # the 1.9 rule selects from a_sel; edges start from a_k (see the module docstring)
+    a_sel = cfg.a_sel_lo if a_k < cfg.a_sel_lo else (cfg.a_sel_hi if a_k > cfg.a_sel_hi else a_k)
+    nc = 0
+    if lc == 1:  # a running lane change continues with any acceleration target
+        nc = _lc_children(prm, sa, w, a_sel, k, lane, st, g0, target, False, A_LC, nc)
+        if k == 0:
+            # an off-centre root (a change started by an earlier cycle): back to the centre, or
+            # on to the neighbour band on that side (already paid for: no lane-change cost)
+            qs = band_at(bands, lane, st[0])
+            side = bands.left[lane] if (qs >= 0 and st[1] > bands.segs[qs, 2]) else bands.right[lane]
+            if side >= 0 and band_at(bands, side, st[0]) >= 0:
+                nc = _lc_children(prm, sa, w, a_sel, k, lane, st, g0, side, False, A_LC, nc)
+    else:
+        nc = _keep_children(prm, sa, sel, w, a_sel, k, lane, st, g0, nc)
+        if sel.lane_changes == 1 and st[4] >= prm.lane_change_min_speed_mps:
+            for r in range(2):
+                direction = 1 if r == 0 else -1
+                tgt = bands.left[lane] if r == 0 else bands.right[lane]
+                if tgt < 0 or band_at(bands, tgt, st[0]) < 0:
+                    continue
+                if sel.mobil_gating == 1 and not _mobil_ok(
+                    prm, cfg, sa.occ, sa.grid, k, lane, st[0], st[4], tgt, direction, w.nb_now, w.nb_tgt
+                ):
+                    continue
+                kind = A_LCL if r == 0 else A_LCR
+                nc = _lc_children(prm, sa, w, a_sel, k, lane, st, g0, tgt, True, kind, nc)
+    if k == 0 and cfg.w_consistency > 0.0:
+        for c in range(nc):
+            x = cfg.w_consistency * consistency_term(snap(w.cst[c, 5]), cfg.a_previous)  # the snapped state
+            w.cg[c] += x
+            w.cterm[c, 4] += x
+    return nc
