@@ -77,7 +77,7 @@ def follower_deceleration(
 
 @leaf
 def follower_accelerations(v_f, gap_f, v_ego, v_des_f, ahead_gap, ahead_v, idm):
-    """(a_ref, a_ego) of `follower_deceleration`; ahead_gap = inf: free road; idm: to_record(IDMParams)."""
+    """(a_ref, a_ego) of `follower_deceleration`; ahead_gap = inf: free road; idm: IDMParams's record."""
     return idm_accel(v_f, v_des_f, ahead_gap, ahead_v, idm), idm_accel(v_f, v_des_f, gap_f, v_ego, idm)
 
 
@@ -155,7 +155,7 @@ def edge_terms(
 
 @leaf
 def edge_terms_into(w, dt_s, mean_f, j_c, mean_v, mean_a, mean_jerk, started_lc, out):
-    """`edge_terms` into out[0:6] (w: to_record(CostWeights))."""
+    """`edge_terms` into out[0:6] (w: CostWeights's record)."""
     out[0] = dt_s * w.w_f * mean_f
     out[1] = dt_s * w.w_c * j_c
     out[2] = dt_s * w.w_v * mean_v

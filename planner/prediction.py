@@ -329,9 +329,6 @@ class Scene:
     vd_const: float | None = None  # the desired speed where it is the same everywhere on the grid
     # the previous cycle's planned acceleration at t = dt (costs.consistency_cost); None: none
     a_previous_mps2: float | None = None
-    s_gain: float = (
-        1.25  # bound of ds / (distance driven): 1 / (1 - kappa_max d_max) (Pure Pursuit in Frenet)
-    )
 
     @property
     def occ(self) -> Mapping[int, list[list[Entry]]]:
@@ -484,7 +481,6 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         desired_speed_mps=obs.desired_speed_mps,
         speed_limit_mps=obs.speed_limit_mps,
         agent_ids=ids,
-        s_gain=_s_gain(kap, frame, bands),
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
         a_previous_mps2=previous_acceleration(obs.previous, p.dt_s),
@@ -604,17 +600,6 @@ def _open_path_end(bands, path_length_m: float):
             (a, _INF if b >= path_length_m - 1.0 else b, dc, w) for (a, b, dc, w) in segs
         ]
     return out
-
-
-def _s_gain(kap: np.ndarray, frame: FrenetFrame, bands) -> float:
-    """Upper bound of the Frenet progress per metre driven, 1 / (1 - kappa d) (cos(theta) <= 1),
-    over the grid's curvature, the frame's metric curvature (the conversions of Pure Pursuit and
-    of lane keeping off the reference lane use it) and the bands' offsets plus 2 m (an ego
-    between lanes); kappa d is capped at 1 - MIN_STRETCH as the conversions cap the stretch 1 - kappa d."""
-    d_max = max(abs(seg[2]) for segs in bands.values() for seg in segs) + 2.0
-    k_max = max(float(np.max(np.abs(kap))), float(np.max(np.abs(frame._mv))))
-    kd = min(1.0 - MIN_STRETCH, k_max * d_max)
-    return max(1.05, 1.0 / (1.0 - kd))
 
 
 def _add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref) -> None:

@@ -43,7 +43,7 @@ _DEFAULT = IDMParams()
 @leaf
 def idm_accel(v, v_desired, gap_m, v_leader, p):
     """IDM acceleration [m/s^2] (module docstring), clipped below at p.a_floor_mps2; p is an
-    to_record(IDMParams), v_leader the leader's speed (unused without a leader, gap_m = inf).
+    IDMParams's record (planner.jit.to_record), v_leader the leader's speed (unused without a leader, gap_m = inf).
 
     gap_m <= 0 returns p.a_floor_mps2. v_desired <= 0 means "stop": the free-road term becomes
     -b_comf while moving (0 at standstill), so the vehicle brakes comfortably to rest. Negative

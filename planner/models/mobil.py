@@ -57,7 +57,7 @@ _DEFAULT_IDM = IDMParams()
 @leaf
 def mobil_decide(a_ego_now, a_ego_after, a_nf_now, a_nf_after, a_of_now, a_of_after, p, direction):
     """(safe, incentive [m/s^2], change) of the MOBIL criterion (module docstring) on given
-    accelerations [m/s^2] (0 for absent followers, now and after); p is a to_record(MOBILParams)."""
+    accelerations [m/s^2] (0 for absent followers, now and after); p is MOBILParams's record (planner.jit.to_record)."""
     safe = a_nf_after >= -p.b_safe_mps2 and a_ego_after >= -p.b_safe_mps2
     incentive = (a_ego_after - a_ego_now) + p.politeness * (
         (a_nf_after - a_nf_now) + (a_of_after - a_of_now)
@@ -73,7 +73,7 @@ def mobil_accelerations(v_ego, v_desired, now, tgt, idm, ego_length_m, v_desired
     follower speed) in the current / target lane (gaps bumper to bumper). The old follower
     after the change follows the ego's current leader at gap_f + ego_length_m + gap_leader
     (free road without one); the new follower now follows the target-lane leader likewise.
-    Followers' desired speed v_desired_f, or their own speed where it is < 0. idm: to_record(IDMParams)."""
+    Followers' desired speed v_desired_f, or their own speed where it is < 0. idm: IDMParams's record."""
     inf = math.inf
     a_ego_now = idm_accel(v_ego, v_desired, now[1] if now[0] > 0 else inf, now[2], idm)
     a_ego_after = idm_accel(v_ego, v_desired, tgt[1] if tgt[0] > 0 else inf, tgt[2], idm)

@@ -16,8 +16,13 @@ as the independent variable (midpoint rule per internal step):
     dtheta_rel/dsigma = kappa - kappa_ref ds/dsigma
 Longitudinal: constant jerk from (v, a) to a_target over dt (transitions.const_jerk_step).
 Infeasible (None): |kappa| > kappa_max, total acceleration sqrt(a_lon^2 + (v^2 kappa)^2) >
-max(a_abs_max, |a| + a_abs_over_start) at any internal step (a: at the start of the step), or
-the vehicle would stop during the step (no lane changes while coming to rest).
+max(a_abs_max, |a| + a_abs_over_start) at any internal step (a: at the start of the step), the
+vehicle would stop during the step (no lane changes while coming to rest), its heading
+relative to the path (at a step's midpoint or end) beyond max(heading_max, |theta_rel at the
+start|), or the midpoint's |d| beyond d_abs_max. The last two bind on no committed planning
+problem (the searches there are unchanged by them; their lane changes stay below ~0.42 rad and
+inside the search's corridor), but they are what the search's heuristic needs to bound the
+distance driven by the progress in s (planner/search/heuristics.py, docs/design/h-all-stretch.md).
 """
 
 from __future__ import annotations
@@ -68,12 +73,15 @@ class LateralLimits:
     |a| + a_abs_over_start_mps2 with a the acceleration at the start of the step: a manoeuvre
     under way goes on while the ego brakes harder than the comfort limit. (Without it an
     off-centre root braking at 3.9 m/s^2 had no child at all, so the fallback braked the ego
-    to a stop across two lanes, where traffic from behind hit it.)"""
+    to a stop across two lanes, where traffic from behind hit it.)
+    heading_max_rad [rad]: largest heading relative to the path while changing lanes (or
+    the heading a manoeuvre starts with, if larger: a rollout may turn back from there)."""
 
     kappa_max_1pm: float = 0.2
     kappa_dot_max_1pms: float = 0.1
     a_abs_max_mps2: float = 3.0
     a_abs_over_start_mps2: float = 1.0
+    heading_max_rad: float = 0.5
 
 
 @dataclass(frozen=True, slots=True)
@@ -100,7 +108,7 @@ class LateralRollout:
 
 @leaf
 def lookahead(v, p):
-    """L_look = clamp(k_v v, L_min, L_max) [m]; p: to_record(PurePursuitParams)."""
+    """L_look = clamp(k_v v, L_min, L_max) [m]; p: PurePursuitParams's record."""
     L = p.lookahead_gain_s * v
     return p.lookahead_min_m if L < p.lookahead_min_m else (p.lookahead_max_m if L > p.lookahead_max_m else L)
 
@@ -115,9 +123,10 @@ def _curvature_command(x, y, heading, tx, ty):
 
 
 @leaf
-def rollout(fa, s, d, theta_rel, kappa, v, a, a_target, d_target, dt, pp, lim, ro, end):
+def rollout(fa, s, d, theta_rel, kappa, v, a, a_target, d_target, dt, pp, lim, d_abs_max, ro, end):
     """Pure Pursuit towards lateral offset d_target for dt [s] (module docstring) on the frame's
-    arrays fa (FrenetFrame.arrays); pp: to_record(PurePursuitParams), lim: to_record(LateralLimits).
+    arrays fa (FrenetFrame.arrays); pp, lim: the records (planner.jit.to_record) of
+    PurePursuitParams, LateralLimits; d_abs_max [m]: the bound of |d| (inf: none).
 
     The internal steps' end states go into ro[i] = (s, d, v, a, kappa, theta_rel, t) (at least
     ceil(dt / step) rows), the end state into end = (s, d, theta_rel, kappa, v, a); returns the
@@ -129,6 +138,7 @@ def rollout(fa, s, d, theta_rel, kappa, v, a, a_target, d_target, dt, pp, lim, r
     k_max = lim.kappa_max_1pm
     a_lim = max(lim.a_abs_max_mps2, abs(a) + lim.a_abs_over_start_mps2)
     a2_max = a_lim * a_lim
+    th_max = max(lim.heading_max_rad, abs(theta_rel))
     seg, s_v, ends = fa.seg, fa.s_v, fa.ends
     t = 0.0
     s_lon = 0.0
@@ -166,6 +176,8 @@ def rollout(fa, s, d, theta_rel, kappa, v, a, a_target, d_target, dt, pp, lim, r
         sm = s + 0.5 * sigma * ds1
         dm = d + 0.5 * sigma * math.sin(theta_rel)
         thm = theta_rel + 0.5 * sigma * (k_mid - kr * ds1)
+        if abs(thm) > th_max or abs(dm) > d_abs_max:
+            return 0
         kr, q4 = lerp_from(fa.ms, fa.mv, sm, q4)
         f = 1.0 - kr * dm
         ds2 = math.cos(thm) / (f if f > MIN_STRETCH else MIN_STRETCH)
@@ -173,7 +185,7 @@ def rollout(fa, s, d, theta_rel, kappa, v, a, a_target, d_target, dt, pp, lim, r
         d += sigma * math.sin(thm)
         theta_rel += sigma * (k_mid - kr * ds2)
         kappa = k_new
-        if abs(kappa) > k_max:
+        if abs(kappa) > k_max or abs(theta_rel) > th_max:
             return 0
         lat = v1 * v1 * kappa
         a2 = a1 * a1 + lat * lat
@@ -210,6 +222,7 @@ def simulate_lateral(
     dt: float,
     p: PurePursuitParams = PurePursuitParams(),
     lim: LateralLimits = LateralLimits(),
+    d_abs_max: float = math.inf,
 ) -> LateralRollout | None:
     """Forward-simulate Pure Pursuit towards lateral offset d_target for dt [s] (`rollout`).
 
@@ -221,8 +234,21 @@ def simulate_lateral(
     ro = np.empty((n_max, 7))
     end = np.empty(6)
     n = rollout(
-        frame.arrays, float(s), float(d), float(theta_rel), float(kappa), float(v), float(a), float(a_target),
-        float(d_target), float(dt), to_record(p), to_record(lim), ro, end,
+        frame.arrays,
+        float(s),
+        float(d),
+        float(theta_rel),
+        float(kappa),
+        float(v),
+        float(a),
+        float(a_target),
+        float(d_target),
+        float(dt),
+        to_record(p),
+        to_record(lim),
+        float(d_abs_max),
+        ro,
+        end,
     )
     if n == 0:
         return None
@@ -231,6 +257,18 @@ def simulate_lateral(
     a_abs = math.sqrt(max(0.0, float(np.max(r[:, 3] * r[:, 3] + lat * lat))))
     s1, d1, th1, k1, v1, a1 = end.tolist()
     return LateralRollout(
-        s1, d1, th1, k1, v1, a1, r[:, 6].tolist(), r[:, 0].tolist(), r[:, 1].tolist(), r[:, 2].tolist(),
-        r[:, 3].tolist(), r[:, 4].tolist(), r[:, 5].tolist(), a_abs,
+        s1,
+        d1,
+        th1,
+        k1,
+        v1,
+        a1,
+        r[:, 6].tolist(),
+        r[:, 0].tolist(),
+        r[:, 1].tolist(),
+        r[:, 2].tolist(),
+        r[:, 3].tolist(),
+        r[:, 4].tolist(),
+        r[:, 5].tolist(),
+        a_abs,
     )

@@ -180,7 +180,7 @@ def _up_segments(dv, a0, a_lim, j, out, sign):
 
 @leaf
 def profile_phases(v0, a0, v_target, lim, ph, segbuf):
-    """The time-optimal jerk-limited transition of `velocity_profile` (lim: to_record(VelocityLimits)):
+    """The time-optimal jerk-limited transition of `velocity_profile` (lim: VelocityLimits's record):
     its phases into ph[i] = (t_start, s, v, a, jerk) (at least 4 rows; segbuf: 3 x 2 scratch);
     returns (phase count, duration, s at the end, v_target clamped at 0, jerk_limit_exceeded)."""
     j = lim.j_max_mps3

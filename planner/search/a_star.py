@@ -87,11 +87,13 @@ def h_all(node: Node, sc: Scene, cap: float = _INF) -> float:
             sa.occ,
             sa.grid,
             sa.vdt,
+            sa.bands,
             pk.work().hb,
             int(node.k),
             pk.band_index[node.lane],
             bool(node.lc),
             float(node.s),
+            float(node.d),
             float(node.v),
             float(node.a),
             float(cap),
@@ -126,9 +128,10 @@ def astar(
     root: Node | None = None,
     max_expansions: int = 0,
 ) -> SearchResult:
-    """A* from the root (default: make_root(sc)) with heuristic h_zero or h_all; deadline_s is an
-    absolute time.perf_counter() value; max_expansions > 0 caps the expansions (a deterministic
-    budget). Either limit ends the search with timed_out."""
+    """A* from the root (default: make_root(sc); another node of the scene's graph gives its
+    cost-to-go) with heuristic h_zero or h_all; deadline_s is an absolute time.perf_counter()
+    value; max_expansions > 0 caps the expansions (a deterministic budget). Either limit ends
+    the search with timed_out."""
     if heuristic is not h_all and heuristic is not h_zero:
         raise ValueError("astar runs h_zero or h_all (planner.search), got another heuristic")
     root = root if root is not None else make_root(sc)
@@ -141,6 +144,7 @@ def astar(
         sel.record(),
         pk.work(),
         heuristic is h_all,
+        int(root.k),
         st,
         ri,
         float(dl),
@@ -243,7 +247,7 @@ def _grow(ints, state, g, terms):
 # The A* loop is one function (~130 lines): its state (open list, node arrays, counters) is
 # local; the expansion and the heuristic are the calls.
 @njit(cache=True)
-def _search(prm, sa, sel, w, use_h, root_state, root_ints, deadline, max_exp):
+def _search(prm, sa, sel, w, use_h, k0, root_state, root_ints, deadline, max_exp):
     cfg = sa.cfg
     T = cfg.n_steps
     goal_s = cfg.goal_s
@@ -253,7 +257,7 @@ def _search(prm, sa, sel, w, use_h, root_state, root_ints, deadline, max_exp):
     g = np.empty(cap_n)
     terms = np.zeros((cap_n, 6))
     nn = 1
-    ints[0, 0] = 0
+    ints[0, 0] = k0
     ints[0, 1] = root_ints[0]
     ints[0, 2] = root_ints[1]
     ints[0, 3] = root_ints[2]
@@ -264,9 +268,9 @@ def _search(prm, sa, sel, w, use_h, root_state, root_ints, deadline, max_exp):
     g[0] = 0.0
     st = w.st
     cst, cg, cint, cterm = w.cst, w.cg, w.cint, w.cterm
-    occ, grid, vdt, hb = sa.occ, sa.grid, sa.vdt, w.hb
+    occ, grid, vdt, bands, hb = sa.occ, sa.grid, sa.vdt, sa.bands, w.hb
     best = _key_table()
-    best[_state_key(0, root_ints, root_state)] = 0.0
+    best[_state_key(k0, root_ints, root_state)] = 0.0
     h0 = 0.0
     if use_h:
         h0 = _h_all(
@@ -275,11 +279,13 @@ def _search(prm, sa, sel, w, use_h, root_state, root_ints, deadline, max_exp):
             occ,
             grid,
             vdt,
+            bands,
             hb,
-            0,
+            k0,
             root_ints[0],
             root_ints[2] == 1,
             root_state[0],
+            root_state[1],
             root_state[4],
             root_state[5],
             _INF,
@@ -338,7 +344,21 @@ def _search(prm, sa, sel, w, use_h, root_state, root_ints, deadline, max_exp):
             hc = 0.0
             if use_h:
                 hc = _h_all(
-                    prm, cfg, occ, grid, vdt, hb, kq + 1, cint[c, 0], lcc == 1, s_c, v_c, a_c, inc - gc
+                    prm,
+                    cfg,
+                    occ,
+                    grid,
+                    vdt,
+                    bands,
+                    hb,
+                    kq + 1,
+                    cint[c, 0],
+                    lcc == 1,
+                    s_c,
+                    d_c,
+                    v_c,
+                    a_c,
+                    inc - gc,
                 )
             fc = gc + hc
             if fc >= inc:

@@ -479,6 +479,7 @@ def _lc_child(
         prm.dt_s,
         prm.pure_pursuit,
         prm.lateral,
+        cfg.d_abs_max,
         ro,
         end,
     )

@@ -3,66 +3,93 @@
     h_all(x_k) = sum_{i=k+1}^{T} w_f j_f,i^min + w_c j_c,i^min + w_v j_v,i^min + w_a j_a,i^min
                  + w_jerk j_jerk,i^min
 
-Every j^min is a lower bound of that term's cost on step i of ANY path from x_k, so h_all is
-a lower bound of the optimal cost-to-go (all terms of J are >= 0; sums of lower bounds are lower
+Every j^min is a lower bound of that term's cost on step i of ANY path from x_k, so h_all is a
+lower bound of the optimal cost-to-go (all terms of J are >= 0; sums of lower bounds are lower
 bounds). The edge costs are means over the fine samples tau_m = m h (costs.py), so the bounds
-are evaluated at the same samples.
+are evaluated at the same samples. Each bound below comes with its proof.
 
-Reachability envelope (`envelope`). Over every action of every variant the acceleration stays in
-[a_lo, a_hi] (a_lo = min(accel targets, idm_min, -d_max), a_hi = max(accel targets, IDM
-a_max, velocity a_max)) once the first edge is done, changes continuously with |jerk| <= j_hi =
-max(max_accel_change / dt, velocity j_max) (constant-jerk targets with the 1.9 rule, the clipped
-IDM target, jerk-limited profiles, Pure Pursuit with constant jerk), except that at standstill
-a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
+Reachability envelope (`envelope`). Over every action of every variant the acceleration stays
+in [a_lo, a_hi] (a_lo = min(accel targets, idm_min, -d_max), a_hi = max(accel targets, IDM
+a_max, velocity a_max)) once the first edge is done, changes continuously with |jerk| <= j_hi
+= max(max_accel_change / dt, velocity j_max) (constant-jerk targets with the 1.9 rule, the
+clipped IDM target, jerk-limited profiles, Pure Pursuit with constant jerk), except that at
+standstill a negative a may jump up to 0. Hence, from (v_k, a_k), with a+ = max(a_k, 0):
 
     a(tau) <= a_up(tau) = min(max(a_hi, a+), a+ + j_hi tau)        (jumps are only up to 0)
     a(tau) >= a_dn(tau) = max(min(a_lo, a_k), a_k - j_hi tau)     (jumps only go up)
     v_up(tau) = v_k + int a_up,   v_lo(tau) = max(0, v_k + int a_dn)   (v >= 0)
 
+v is the speed, the rate of the distance sigma driven; its bounds hold on any path.
+
+Geometry: distance driven against progress in s (the stretch works both ways). With the metric
+curvature kappa_m of the frame and the stretch F = max(1 - kappa_m d, MIN_STRETCH) of the
+conversions (frenet.to_reference_s, models.pure_pursuit.rollout):
+- lane keeping (every edge but Pure Pursuit) drives at the constant d of its start node with
+  theta = 0: each fine sample advances s by ds = dsigma / F, F at the previous sample;
+- Pure Pursuit advances s by ds = dsigma cos(theta_m) / F(s_m, d_m) per internal step (midpoint
+  values), and its rollouts keep |theta_m| <= theta_lim = max(heading_max, |theta_root|) and
+  |d_m| <= D = max |band centre or root d| + lane_change_corridor_m (both checked at every
+  step; by induction over the edges a manoeuvre never starts beyond theta_lim), so ds > 0.
+Let km >= |kappa_m| over the reachable s-range [s_k, s_far] (a sparse range-max table of the
+grid cells) and D' >= |d| on the path. Since 1 - km D' <= F <= 1 + km D':
+  (G1) ds <= g dsigma,    g = 1 / max(MIN_STRETCH, 1 - km D')       (cos <= 1)
+  (G2) dsigma <= phi ds,  phi = (1 + km D') / cos(theta_lim) on any path (D' = D), and
+       phi = 1 + km D_b for lane keeping in band b (theta = 0, D_b = max(|d_k|, band centres)).
+On the reference line of a single-lane road (one band at d = 0, a node with d = 0, no
+manoeuvre: "follow") F = 1 and ds = dsigma exactly (g = phi = 1). The global s_gain (G1 with
+the whole frame's km and D) gives s_far = s_k + s_gain (v_k rem + a_cap rem^2 / 2) + 1.
+(An earlier version took s as the distance driven in (G2): on the outer side of a curve, where
+1 - kappa_m d > 1, the ego drives farther than its progress in s (6.06 m for 4.93 m of s at
+d = 3.2 m, the saved problem hl5x1.5s1-t64.2), and h_all exceeded the cost-to-go.)
+
 - velocity: v(tau) in [v_lo, v_up], v_d(s) in [vd_min(tau), vd_max(tau)], the range of v_d over
-  the sample's own s-interval [s_lo(tau), s_up(tau)] (below; on roads with several lanes or
-  during a lateral manoeuvre, where Frenet progress is not the distance driven, [s_k, s_up(tau)]),
-  so (v - v_d)^2 >= dist([v_lo, v_up], [vd_min, vd_max])^2 ("accelerating at the limit to v_d").
-  The range is a sparse-table query (O(1) per sample) on the scene's v_d grid.
+  the sample's own s-interval [s_lo(tau), s_up(tau)] (follow) or [s_k, s_up(tau)], where
+  s_up(tau) = s_k + g sum_m h v_up(tau_m) >= s(tau) (G1; v_up nondecreasing: right endpoints)
+  and, in follow mode, s_lo(tau) = s_k + sum_m h min(v_lo(tau_{m-1}), v_lo(tau_m)) <= s(tau)
+  (ds = dsigma; v_lo is concave, then 0: its integral over a sample interval is at least h
+  times the smaller endpoint). So (v - v_d)^2 >= dist([v_lo, v_up], [vd_min, vd_max])^2
+  ("accelerating at the limit to v_d"), a sparse-table query per sample on the v_d grid.
 - acceleration: for a_k > 0, a(tau) >= a_k - j_hi tau, so a^2 >= max(0, a_k - j_hi tau)^2; for
   a_k < 0 the same mirrored, but 0 once v_lo(tau) = 0 (a stop may end the braking at once).
 - velocity behind the obstacles. A position bound U_m >= s(tau_m) at every sample m:
-  U_0 = s_k, U_m = min(U_{m-1} + ds_m, max over bands b of B_b), where ds_m = g h v_up(tau_m)
-  is the largest progress since the last sample (g = 1 on single-lane roads, else
-  Scene.s_gain for the Frenet progress of lane changes on curves) and B_b is the smallest
-  rear - gap_front - gap_front_time v_lo(tau_m) of the entries X of band b (not rear traffic)
-  at sample m with front_X + L + gap_rear > U_{m-1} + ds_m (the checked front gap is
-  gap_front + gap_front_time v, and v >= v_lo). Such an X cannot be behind the ego (that needs
-  s >= front_X + L + gap_rear) and overlapping it is a collision, so an ego in band b is behind
-  it; the ego is always checked in at least one band (lane keeping: its band; lane changes:
-  every band closer than ~2.2 m, and the nearest centre is at most half a lane away). A band
-  without such an entry ends the bound. On multi-lane roads a second bound uses the node's
-  band only: valid if the ego never changes lanes; otherwise the path pays w_lc at least, so
-  the velocity part is min(bound_own_band, w_lc + bound_all_bands).
-  From U to speeds: the right sum of sampled speeds exceeds the integral by
-  sum_m int (sigma - tau_{m-1}) a(sigma) dsigma <= h^2 / 2 sum_m a_up(tau_m) (a <= a_up,
-  nondecreasing), so sum_{m<=M} v_m <= Q_M = (U_M - s_k + h^2 / 2 sum_m a_up(tau_m)) / h.
+  U_0 = s_k, U_m = min(U_{m-1} + g h v_up(tau_m), max over bands b of B_b) (G1: the progress
+  since the last sample), where B_b is the smallest rear - gap_front - gap_front_time v_lo(tau_m)
+  of the entries X of band b (not rear traffic) at sample m with front_X + L + gap_rear >
+  U_{m-1} + g h v_up (the checked front gap is gap_front + gap_front_time v, and v >= v_lo).
+  Such an X cannot be behind the ego (that needs s >= front_X + L + gap_rear) and overlapping
+  it is a collision, so an ego in band b is behind it; the ego is always checked in at least
+  one band (lane keeping: its band; lane changes: every band closer than W/2 + lat_margin + 1 m,
+  and the corridor keeps the nearest centre that close for lanes up to 4.4 m wide). A band
+  without such an entry ends the bound. Track 0 takes all bands (any path: g, phi of D and
+  theta_lim; none if phi is unbounded); on multi-lane roads track 1 takes the node's band only,
+  valid if the ego never changes lanes (lane keeping in it: g, phi of D_b); otherwise the path
+  pays w_lc at least, so the velocity part is min(bound_track1, w_lc + bound_track0).
+  From U to speeds: s is nondecreasing, so by (G2) sigma(tau_M) - sigma_k <= phi (U_M - s_k);
+  the right sum of sampled speeds exceeds the integral by
+  sum_m int (sigma' - tau_{m-1}) a dsigma' <= h^2 / 2 sum_m a_up(tau_m) (a <= a_up, nondecreasing),
+  so sum_{m<=M} v_m <= Q_M = (phi (U_M - s_k) + h^2 / 2 sum_m a_up(tau_m)) / h.
   With vd_min the minimum of v_d over [s_k, max U] (the samples' positions), the minimum of
   sum_m max(0, vd_min - v_m)^2 (convex, nonincreasing; v >= 0 dropped: a relaxation) under the
   prefix-sum bounds at the step ends M_1 < M_2 < ... is reached at the slopes of the greatest
   convex minorant of (0, 0), (M_1, Q_1), ... (Jensen per segment). The velocity bound is the
   largest, over the step ends M_i, of this bound for the prefix up to M_i plus the pointwise
   bounds of the samples after it, and the pointwise bounds alone.
-- stopping cap (single-lane roads, lane keeping): every node k' checks that the ego can stop
-  behind its leader's worst case, C - s_k' >= v_k'^2 / (2 b_t) - v_l^2 / (2 b_l) with
-  C = rear - gap_front - gap_front_time v_lo(t_k') (only while Scene.terminal_check; the node's
-  front gap is gap_front + gap_front_time v_k', and v_k' >= v_lo(t_k')). With B = max(b_t, -a_lo) and
-  v_k'^2 >= v(tau)^2 - 2 B (s_k' - s(tau)) this gives, for every sample tau before k',
+- stopping cap (follow mode: ds = dsigma): every node k' checks that the ego can stop behind
+  its leader's worst case, C - s_k' >= v_k'^2 / (2 b_t) - v_l^2 / (2 b_l) with
+  C = rear - gap_front - gap_front_time v_lo(t_k') (only while the scene checks it,
+  pack.terminal_check; the node's front gap is gap_front + gap_front_time v_k', v_k' >=
+  v_lo(t_k')). With B = max(b_t, -min(a_lo, a_k)) >= b_t this gives v_k'^2 <= 2 B (C - s_k') + B v_l^2 / b_l
+  (the right side is B / b_t times the check's, which is >= v_k'^2 >= 0), and braking at most at
+  B from the sample tau to k', v_k'^2 >= v(tau)^2 - 2 B (s_k' - s(tau)); so
   v(tau)^2 <= 2 B (C - s_lo(tau)) + B v_l^2 / b_l (no v_l term for static obstacles), used with
   the node ending the sample's step when E is that node's leader (no other entry between the
   ego and E). v_up is capped by it and stays an upper bound of v.
 - jerk: j_jerk >= 0 (bound 0: no constraint of this relaxation forces a change of a).
-- following (single-lane roads, lane keeping; the leader's worst-case prediction is fixed):
-  with s in [s_lo, s_up] (integrals of v_lo, v_up; s_lo scaled by 0.75, s_up by s_gain), if no
-  entry's rear lies in [s_lo, s_up] the gap is at most R_nom - s_lo (R: first worst-case rear
-  >= s_lo, the leader of every s in the range; R_nom its nominal rear, which the cost uses),
-  the desired gap at least s0 + tau v_lo, and j_f is decreasing in gap and increasing in v:
-  j_f >= following_cost(R_nom - s_lo, v_lo). Evaluated only at the last sample of each step
+- following (follow mode; the leader's worst-case prediction is fixed): with s in
+  [s_lo, s_up], if no entry's rear lies in [s_lo, s_up] the gap is at most R_nom - s_lo (R: first
+  worst-case rear >= s_lo, the leader of every s in the range; R_nom its nominal rear, which the
+  cost uses), the desired gap at least s0 + tau v_lo, and j_f is decreasing in gap and increasing
+  in v: j_f >= following_cost(R_nom - s_lo, v_lo). Evaluated only at the last sample of each step
   (the others count 0); 0 if an entry lies in the range.
 - courtesy, lane change: bound 0 (keeping the lane behind the same vehicles costs none).
 Goal: step i only counts if the goal may not have been reached at step i - 1 (s_up < goal).
@@ -73,6 +100,7 @@ from __future__ import annotations
 import math
 
 from planner.costs import following_cost
+from planner.frenet import MIN_STRETCH
 from planner.jit import leaf
 from planner.prediction import VEHICLE
 
@@ -112,6 +140,45 @@ def _vd_range(g, vdt, s_node, s_far):
 
 
 @leaf
+def _cells(g, s_a, s_b):
+    """A sparse-table query over the grid cells of [s_a, s_b] (clamped to the grid): the level
+    lv and the two overlapping windows' first cells q0, r0 (the range's min / max is that of
+    table[lv, q0] and table[lv, r0])."""
+    nv = g.vd.shape[0]
+    q0 = int((s_a - g.s0) / g.ds)
+    q1 = int((s_b - g.s0) / g.ds)
+    q0 = 0 if q0 < 0 else (nv - 1 if q0 >= nv else q0)
+    q1 = 0 if q1 < 0 else (nv - 1 if q1 >= nv else q1)
+    cnt = q1 - q0 + 1
+    lv = -1
+    while cnt > 0:
+        cnt >>= 1
+        lv += 1
+    return lv, q0, q1 - (1 << lv) + 1
+
+
+@leaf
+def _km_range(g, vdt, s_a, s_b):
+    """The largest |metric curvature| over [s_a, s_b] (grid cells, clamped to the grid: the
+    metric curvature is 0 beyond the frame, which the grid passes by 400 m)."""
+    lv, q0, r0 = _cells(g, s_a, s_b)
+    x0, x1 = vdt.km[lv, q0], vdt.km[lv, r0]
+    return x0 if x0 > x1 else x1
+
+
+@leaf
+def _stretch(km, d_max, cos_heading):
+    """(g, phi): the bounds ds / dsigma <= g (G1) and dsigma / ds <= phi (G2) for |kappa_m| <= km,
+    |d| <= d_max and cos(theta_rel) >= cos_heading (phi = inf where cos_heading = 0 or d_max is
+    unbounded)."""
+    kd = km * d_max if km > 0.0 else 0.0
+    f_lo = 1.0 - kd
+    g = 1.0 / (f_lo if f_lo > MIN_STRETCH else MIN_STRETCH)
+    phi = (1.0 + kd) / cos_heading if cos_heading > 0.0 and kd < _INF else _INF
+    return g, phi
+
+
+@leaf
 def _stop_caps(prm, cfg, occ, caps, k, lane, s_node, v, a, a_fl):
     """The stopping caps (module docstring) into caps[i - 1] = (C, B v_l^2 / b_l) for the
     remaining steps i while the node's leader now (single-lane road, lane keeping) is the
@@ -129,7 +196,7 @@ def _stop_caps(prm, cfg, occ, caps, k, lane, s_node, v, a, a_fl):
             break
     if agent < 0 or cfg.terminal_check == 0:
         return 0, 0.0
-    Bd = max(prm.terminal_decel_mps2, -cfg.a_lo)
+    Bd = max(prm.terminal_decel_mps2, -a_fl)  # a >= a_fl on the whole path
     b_l = prm.accel_uncertainty_mps2
     g_front, g_tv = prm.gap_front_m, prm.gap_front_time_s
     dt = prm.dt_s
@@ -210,10 +277,10 @@ def _jensen(hb, tr, nj, suffix0, wv):
 # sample, the state would go through memory and the search (which calls this per generated
 # child) got slower.
 @leaf
-def h_all(prm, cfg, occ, g, vdt, hb, k, lane, lc, s_node, v, a, cap):
+def h_all(prm, cfg, occ, g, vdt, bands, hb, k, lane, lc, s_node, d_node, v, a, cap):
     """Lower bound of the optimal cost-to-go from the node (k, band lane, running lateral
-    manoeuvre lc, s, v, a) (module docstring) on the scene's cfg, occupancy, grid and its
-    tables (pack.SceneArrays); hb: the buffers (pack.HBuf).
+    manoeuvre lc, s, d, v, a) (module docstring) on the scene's cfg, occupancy, grid and its
+    tables, bands (pack.SceneArrays); hb: the buffers (pack.HBuf).
 
     cap: the caller only needs to know whether the bound reaches cap (A* with an incumbent goal
     of cost g_inc passes g_inc - g: a node with g + h >= g_inc is never needed). Once the terms
@@ -230,17 +297,17 @@ def h_all(prm, cfg, occ, g, vdt, hb, k, lane, lc, s_node, v, a, cap):
     a_pl = a if a > 0.0 else 0.0
     a_cap = cfg.a_hi if cfg.a_hi > a_pl else a_pl
     a_fl = cfg.a_lo if cfg.a_lo < a else a
-    # vd range over the reachable s-range (v_up <= v + a_cap tau)
+    # vd range over the reachable s-range (v_up <= v + a_cap tau; G1 with the scene's K)
     rem = (T - k) * dt
-    gain = cfg.s_gain
-    s_far = s_node + gain * (v * rem + 0.5 * a_cap * rem * rem) + 1.0
+    s_far = s_node + cfg.s_gain * (v * rem + 0.5 * a_cap * rem * rem) + 1.0
     vd_lo, vd_hi, i0 = _vd_range(g, vdt, s_node, s_far)
     vd_arr, vd_mn, vd_mx = g.vd, vdt.mn, vdt.mx
     vd_s0, vd_ds = g.s0, g.ds
     nv = vd_arr.shape[0]
     goal = cfg.goal_s
     use_goal = goal != _INF
-    follow = cfg.single_lane == 1 and not lc
+    # lane keeping on the reference line (one band at d = 0): s advances by the distance driven
+    follow = cfg.single_lane == 1 and not lc and d_node == 0.0
     n_fine = cfg.n_fine
     base = lane * n_fine
     ptr, E, bptr, B = occ.ptr, occ.E, occ.bptr, occ.B
@@ -269,8 +336,17 @@ def h_all(prm, cfg, occ, g, vdt, hb, k, lane, lc, s_node, v, a, cap):
     ntr = 1
     if cfg.single_lane == 0 and not lc and wts.w_lc > 0.0:
         ntr = 2
+    # the stretch bounds (G1, G2) of each track over the reachable s-range
+    if follow:
+        g0, phi0, g1, phi1 = 1.0, 1.0, 1.0, 1.0
+    else:
+        km = _km_range(g, vdt, s_node, s_far)
+        g0, phi0 = _stretch(km, cfg.d_abs_max, cfg.cos_heading)
+        d1 = abs(d_node) if abs(d_node) > bands.dmax[lane] else bands.dmax[lane]
+        g1, phi1 = _stretch(km, d1, 1.0)
     tU0 = tU1 = s_node
-    ton0 = ton1 = True
+    ton0 = phi0 < _INF
+    ton1 = True
     ti0 = ti1 = i0
     tvl0 = tvl1 = _INF  # running min of v_d over [s_k, max U]
     nj0 = nj1 = 0  # Jensen candidates (step index, M, Q_M, vd_min) per step end, in jen
@@ -279,8 +355,6 @@ def h_all(prm, cfg, occ, g, vdt, hb, k, lane, lc, s_node, v, a, cap):
     s_k = s_node
     s_up = s_lo = s_node
     any_on = True
-    # lane keeping only (single lane, no lateral manoeuvre): s advances by exactly the distance
-    u_gain = 1.0 if follow else gain
     v_lo_prev = v
     stopped = False
     m_total = (T - k) * n
@@ -304,18 +378,17 @@ def h_all(prm, cfg, occ, g, vdt, hb, k, lane, lc, s_node, v, a, cap):
             if v_lo <= 0.0:
                 v_lo = 0.0
                 stopped = True
-        s_up += gain * h * v_up  # v_up is nondecreasing: right endpoint
-        s_lo += 0.75 * h * (v_lo if v_lo < v_lo_prev else v_lo_prev)  # unimodal: min of endpoints
+        s_up += g0 * h * v_up  # v_up is nondecreasing: right endpoint
+        s_lo += h * (v_lo if v_lo < v_lo_prev else v_lo_prev)  # unimodal: min of endpoints (follow)
         v_lo_prev = v_lo
         if any_on:  # the position bound of each track, every sample
             any_on = False
             jj = j_base + m
-            ds_u = u_gain * h * v_up
             for tr in range(ntr):
                 if tr == 0:
-                    on, U_prev = ton0, tU0
+                    on, U_prev, ds_u = ton0, tU0, g0 * h * v_up
                 else:
-                    on, U_prev = ton1, tU1
+                    on, U_prev, ds_u = ton1, tU1, g1 * h * v_up
                 if not on:
                     continue
                 Uc = U_prev + ds_u
@@ -382,16 +455,7 @@ def h_all(prm, cfg, occ, g, vdt, hb, k, lane, lc, s_node, v, a, cap):
                 v_up = math.sqrt(cap2) if cap2 > 0.0 else 0.0
         # velocity, pointwise: v_d over the sample's own s-range [s_lo, s_up] (sparse tables)
         if vd_var:
-            q0 = int(((s_lo if follow else s_k) - vd_s0) / vd_ds)
-            q1 = int((s_up - vd_s0) / vd_ds)
-            q0 = 0 if q0 < 0 else (nv - 1 if q0 >= nv else q0)
-            q1 = 0 if q1 < 0 else (nv - 1 if q1 >= nv else q1)
-            cnt = q1 - q0 + 1
-            lv = -1
-            while cnt > 0:
-                cnt >>= 1
-                lv += 1
-            r0 = q1 - (1 << lv) + 1
+            lv, q0, r0 = _cells(g, s_lo if follow else s_k, s_up)
             x0, x1 = vd_mn[lv, q0], vd_mn[lv, r0]
             lo_m = x0 if x0 < x1 else x1
             x0, x1 = vd_mx[lv, q0], vd_mx[lv, r0]
@@ -433,13 +497,13 @@ def h_all(prm, cfg, occ, g, vdt, hb, k, lane, lc, s_node, v, a, cap):
             if ton0:
                 jen[0, nj0, 0] = m // n
                 jen[0, nj0, 1] = m
-                jen[0, nj0, 2] = (tU0 - s_node + hh2 * aup_sum) / h
+                jen[0, nj0, 2] = (phi0 * (tU0 - s_node) + hh2 * aup_sum) / h
                 jen[0, nj0, 3] = tvl0
                 nj0 += 1
             if ntr == 2 and ton1:
                 jen[1, nj1, 0] = m // n
                 jen[1, nj1, 1] = m
-                jen[1, nj1, 2] = (tU1 - s_node + hh2 * aup_sum) / h
+                jen[1, nj1, 2] = (phi1 * (tU1 - s_node) + hh2 * aup_sum) / h
                 jen[1, nj1, 3] = tvl1
                 nj1 += 1
         elif not follow and not any_on and acc_zero and tau >= t_zero_dn:

@@ -30,7 +30,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from planner.frenet import FrameArrays
+from planner.frenet import MIN_STRETCH, FrameArrays, _bisect_right, lerp
 from planner.jit import njit, to_record
 from planner.prediction import Scene, band_arrays
 from planner.search.edges import can_stop_behind, leader
@@ -73,7 +73,9 @@ CFG = np.dtype(
         ("w_consistency", np.float64),  # 0: off, or no previous plan
         ("a_previous", np.float64),  # the previous plan's acceleration at t = dt [m/s^2]
         ("goal_s", np.float64),  # inf: none
-        ("s_gain", np.float64),  # bound of ds / (distance driven) (Scene.s_gain)
+        ("s_gain", np.float64),  # bound of ds / (distance driven) on any path (heuristics: G1)
+        ("d_abs_max", np.float64),  # Pure Pursuit's bound of |d| [m] (inf: no corridor)
+        ("cos_heading", np.float64),  # cos of the bound of |theta_rel| on any path (0: none below pi / 2)
         ("a_sel_lo", np.float64),  # the 1.9 rule selects from a clamped to [a_sel_lo, a_sel_hi] (edges)
         ("a_sel_hi", np.float64),
         ("a_hi", np.float64),  # the action set's envelope (heuristics.envelope)
@@ -85,12 +87,14 @@ CFG = np.dtype(
 
 class Bands(NamedTuple):
     """left[bi] / right[bi]: index of the band to the left / right (-1: none); the segments of
-    band bi are segs[seg_ptr[bi] : seg_ptr[bi + 1]] = (s_start, s_end, d_center)."""
+    band bi are segs[seg_ptr[bi] : seg_ptr[bi + 1]] = (s_start, s_end, d_center); dmax[bi] the
+    largest |d_center| of its segments."""
 
     left: np.ndarray
     right: np.ndarray
     seg_ptr: np.ndarray
     segs: np.ndarray
+    dmax: np.ndarray
 
 
 class Occ(NamedTuple):
@@ -114,13 +118,15 @@ class Grid(NamedTuple):
 
 
 class VdTables(NamedTuple):
-    """Range tables of the grid's vd (h_all): suf_min / suf_max the min / max of vd from i to
-    the end, mn / mx the sparse min / max tables (row q: over vd[i : i + 2^q])."""
+    """Range tables on the grid (h_all): suf_min / suf_max the min / max of vd from i to the
+    end, mn / mx the sparse min / max tables of vd (row q: over vd[i : i + 2^q]), km the sparse
+    max table of the largest |metric curvature| in each grid cell [s0 + i ds, s0 + (i + 1) ds]."""
 
     suf_min: np.ndarray
     suf_max: np.ndarray
     mn: np.ndarray
     mx: np.ndarray
+    km: np.ndarray
 
 
 class SceneArrays(NamedTuple):
@@ -253,15 +259,17 @@ def _pack(sc: Scene) -> Packed:
     band_index = {o: i for i, o in enumerate(offs)}
     f64 = np.float64
     seg_ptr, segs = band_arrays(sc.bands)
+    dmax = np.array([max(abs(seg[2]) for seg in sc.bands[o]) for o in offs], dtype=f64)
     bands = Bands(
         np.array([band_index.get(o + 1, -1) for o in offs], dtype=np.int64),
         np.array([band_index.get(o - 1, -1) for o in offs], dtype=np.int64),
         seg_ptr,
         segs,
+        dmax,
     )
     vd = np.ascontiguousarray(sc.vd_grid, dtype=f64)
     o = sc.occupancy
-    E, Ei, bptr, B, vd_mn, vd_mx = _pack_columns(
+    E, Ei, bptr, B = _pack_columns(
         o.vals,
         o.rear,
         o.kind,
@@ -271,16 +279,28 @@ def _pack(sc: Scene) -> Packed:
         len(o.ptr) - 1,
         sc.ego_length_m + p.gap_rear_m,
         p.gap_front_m,
-        vd,
     )
     occ = Occ(o.ptr, E, Ei, bptr, B)
+    vd_mn, vd_mx = _sparse_tables(vd)
     grid = Grid(float(sc.vd_s0), float(sc.vd_ds), vd, np.ascontiguousarray(sc.kappa_grid, dtype=f64))
+    fa = sc.frame.arrays
+    km_cells = _metric_cells(fa.ms, fa.mv, float(sc.vd_s0), float(sc.vd_ds), len(vd))
     vdt = VdTables(
         np.ascontiguousarray(sc.vd_suffix_min, dtype=f64),
         np.ascontiguousarray(sc.vd_suffix_max, dtype=f64),
         vd_mn,
         vd_mx,
+        _sparse_tables(km_cells)[1],
     )
+    # the lateral bounds of any path (heuristics: G1, G2): Pure Pursuit keeps |d| within the
+    # bands and the root's offset plus the corridor, and |theta_rel| within heading_max or the
+    # root's heading
+    corr = p.lane_change_corridor_m
+    d_abs_max = max(float(np.max(dmax)), abs(float(sc.d0_m))) + corr + 1e-9
+    th_lim = max(p.lateral.heading_max_rad, abs(float(sc.theta0_rad))) + 1e-9
+    cos_heading = math.cos(th_lim) if th_lim < 0.5 * math.pi - 1e-6 else 0.0
+    kd = float(np.max(km_cells)) * d_abs_max if float(np.max(km_cells)) > 0.0 else 0.0
+    s_gain = 1.0 / max(MIN_STRETCH, 1.0 - kd)
     prm = to_record(p)
     a_hi, a_lo, j_hi = envelope(p)
     da = p.max_accel_change_mps2 - 1e-6
@@ -309,7 +329,9 @@ def _pack(sc: Scene) -> Packed:
         w_consistency=float(p.weights.w_consistency) if has_prev else 0.0,
         a_previous=float(sc.a_previous_mps2) if has_prev else 0.0,
         goal_s=float(sc.goal_s_m),
-        s_gain=float(sc.s_gain),
+        s_gain=s_gain,
+        d_abs_max=d_abs_max,
+        cos_heading=cos_heading,
         a_sel_lo=min(t - da for t in p.accel_targets_mps2),
         a_sel_hi=max(t + da for t in p.accel_targets_mps2),
         a_hi=float(a_hi),
@@ -322,12 +344,10 @@ def _pack(sc: Scene) -> Packed:
 
 
 @njit(cache=True)
-def _pack_columns(vals, rear, kind, name, n_names, cell, n_cells, lr, gf, vd):
+def _pack_columns(vals, rear, kind, name, n_names, cell, n_cells, lr, gf):
     """The entry columns of an Occupancy: E (rear, front, v_lo, rear_nom, front_nom, v_nom), Ei
     (rear flag, kind, agent id numbered in order of first appearance), the blockers' pointers
-    bptr and values B (front + L + gap_rear, rear - gap_front) of the non-rear rows, and the
-    sparse tables vd_mn / vd_mx: row q holds the min / max of vd[i : i + 2^q] (inf / -inf where
-    the window passes the end) while 2^q <= len(vd)."""
+    bptr and values B (front + L + gap_rear, rear - gap_front) of the non-rear rows."""
     n = vals.shape[1]
     E = np.empty((6, n))
     Ei = np.empty((3, n), dtype=np.int64)
@@ -357,6 +377,13 @@ def _pack_columns(vals, rear, kind, name, n_names, cell, n_cells, lr, gf, vd):
             B[0, q] = vals[1, r] + lr
             B[1, q] = vals[0, r] - gf
             q += 1
+    return E, Ei, bptr, B
+
+
+@njit(cache=True)
+def _sparse_tables(vd):
+    """The sparse min / max tables of an array: row q holds the min / max of vd[i : i + 2^q]
+    (inf / -inf where the window passes the end) while 2^q <= len(vd)."""
     nv = vd.shape[0]
     levels = 1
     w = 1
@@ -379,4 +406,25 @@ def _pack_columns(vals, rear, kind, name, n_names, cell, n_cells, lr, gf, vd):
                 mn[lv, i] = np.inf
                 mx[lv, i] = -np.inf
         w *= 2
-    return E, Ei, bptr, B, mn, mx
+    return mn, mx
+
+
+@njit(cache=True)
+def _metric_cells(ms, mv, s0, ds, n):
+    """The largest |metric curvature| (the piecewise-linear table ms, mv; its end values beyond
+    the ends) in each cell [s0 + i ds, s0 + (i + 1) ds] of a grid of n cells: at the cell's ends
+    and at the table's breakpoints inside it."""
+    out = np.empty(n)
+    m = ms.shape[0]
+    for i in range(n):
+        a = s0 + i * ds
+        b = a + ds
+        x = max(abs(lerp(ms, mv, a)), abs(lerp(ms, mv, b)))
+        j = _bisect_right(ms, a)
+        while j < m and ms[j] < b:
+            v = abs(mv[j])
+            if v > x:
+                x = v
+            j += 1
+        out[i] = x
+    return out

@@ -31,7 +31,9 @@ runs (libsumo, imported only there):
         a10kw_roundabout_1 helsinki_roundabout_1 a10kw_junction_1 helsinki_junction_1 --every 2
         -o runner/bench/data/recorded_problems.jsonl.gz
 
-(one command line; this wrote the committed recorded set, used with `gbmp bench --problems`)
+(one command line; this wrote the committed recorded set, used with `gbmp bench --problems`;
+appended on 2026-12-20: hl5x1.5s1-t64.2, helsinki_lanechange_5 x1.5 seed 1 at t = 64.2 s, the
+cycle where h_all exceeded the cost-to-go on the outer side of a curve)
 """
 
 from __future__ import annotations

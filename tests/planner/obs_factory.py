@@ -3,7 +3,8 @@
 Public and kept stable for other tests:
     Road                                              reference path + lane bands (+ frame)
     straight_road(length_m=800, lanes_left=0, lanes_right=0, lane_width_m=3.5, start_m=-50)
-    curved_road(radius_m=100, arc_deg=180, lanes_left=0, lanes_right=0, lane_width_m=3.5, lead_m=50)
+    curved_road(radius_m=100, arc_deg=180, lanes_left=0, lanes_right=0, lane_width_m=3.5, lead_m=50,
+                tail_m=300, right=False)
     vehicle(road, id, s_m, lane=0, v_mps=10, a_mps2=0, length_m=5, width_m=1.8, ego_must_yield=False)
     crossing_vehicle(road, id, s_cross_m, dist_m, v_mps, from_right=True, ego_must_yield=True, ...)
     red_light(road, s_m, state="r")                  a StopLine at the factory s_m
@@ -71,8 +72,10 @@ def curved_road(
     lane_width_m: float = 3.5,
     lead_m: float = 50.0,
     tail_m: float = 300.0,
+    right: bool = False,
 ) -> Road:
-    """A straight lead-in of lead_m, a left arc of radius_m over arc_deg, a straight tail."""
+    """A straight lead-in of lead_m, a left (right: a right) arc of radius_m over arc_deg, a
+    straight tail."""
     xs = list(np.linspace(-lead_m, 0.0, int(lead_m / 5.0) + 1))
     ys = [0.0] * len(xs)
     n = max(8, int(radius_m * math.radians(arc_deg) / 2.0))
@@ -84,7 +87,7 @@ def curved_road(
     for _ in range(int(tail_m / 10.0)):
         xs.append(xs[-1] + 10.0 * math.cos(ph))
         ys.append(ys[-1] + 10.0 * math.sin(ph))
-    path = Polyline(np.array(xs), np.array(ys))
+    path = Polyline(np.array(xs), -np.array(ys) if right else np.array(ys))
     frame = FrenetFrame(path)
     return Road(
         path, _bands(lanes_left, lanes_right, lane_width_m, frame.length), frame, lane_width_m, lead_m
