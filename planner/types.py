@@ -18,6 +18,7 @@ The runner builds one `Observation` per planning cycle; `Planner.plan(obs)` retu
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -87,6 +88,9 @@ class Agent:
     # (the ego's link is minor, or the agent is already circulating / on the main road).
     ego_must_yield: bool = False
     lane_id: str = ""
+    # Distance along `path` from its front bumper to where it will stop: the stop line of a red
+    # (or amber, where it can still stop) light it faces; inf if none is on its path.
+    stop_m: float = math.inf
 
 
 @dataclass(frozen=True)
@@ -133,6 +137,9 @@ class Observation:
     # this observation: t = 0 is now, its start lies in the past. The planner prices a change of
     # its first step against it (costs.consistency_cost).
     previous: Trajectory | None = None
+    # s intervals (start, end) of the path inside junctions (the internal lanes of every
+    # connection, conflicts or not): no lane change may be started there
+    no_lane_change: tuple[tuple[float, float], ...] = ()
 
 
 @dataclass(frozen=True, eq=False)

@@ -419,3 +419,49 @@ def test_cost_terms_fallback_reason_and_plans_are_recorded(cross_net: Path, tmp_
     # background collisions go into runs.csv
     row = run_row(out, "cc", "intersection", 1, "follower")
     assert row["background_collisions"] == 0
+
+
+def test_stand_time_counts_stops_without_a_reason(cross_net: Path, tmp_path: Path) -> None:
+    """An ego that stands on a free road accrues stand_s; one that waits behind standing traffic
+    in both lanes does not (wait_excused), though it stands just as long."""
+    from runner.eval.metrics import compute_run_metrics
+
+    sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=10.0, speed=0.0, duration=12.0)
+    free = run_scenario(sc, "still", 1, tmp_path / "free", planner=PathFollower(speed_mps=0.0))
+    m = compute_run_metrics(free.steps, 12.0)
+    assert m["stand_s"] == pytest.approx(12.0, abs=0.15) and m["max_stand_s"] == pytest.approx(m["stand_s"])
+
+    routes = tmp_path / "queue.rou.xml"
+    routes.write_text(
+        "<routes>\n  <route id=\"q\" edges=\"WC CE\"/>\n"
+        + "".join(
+            f'  <vehicle id="parked{ln}" route="q" depart="0" departLane="{ln}" departPos="45" departSpeed="0">\n'
+            f'    <stop lane="WC_{ln}" endPos="50" duration="10000"/>\n  </vehicle>\n'
+            for ln in (0, 1)
+        )
+        + "</routes>\n"
+    )
+    sc = make_scenario(cross_net, ("WC", "CE"), lane=0, pos=10.0, speed=5.0, duration=25.0, routes=routes)
+    queued = run_scenario(sc, "proposed", 1, tmp_path / "queued")
+    m = compute_run_metrics(queued.steps, 12.0)
+    standing = float((queued.steps["v"] < 0.1).mean()) * queued.sim_time_s
+    assert queued.status == "ok" and not queued.goal_reached
+    assert standing > 8.0  # it did wait behind the parked cars ...
+    assert m["stand_s"] < 0.5  # ... and every second of it was excused
+    assert queued.steps["wait_excused"].sum() > 90
+
+
+def test_the_ego_keeps_its_commanded_speed_where_the_path_jumps_across_a_lane_end(
+    a10_net: Path, tmp_path: Path
+) -> None:
+    """On the A10KW ring the entry 26216780#1 leads onto the outer lane of the ring edge 253109042,
+    whose connection leaves the route; the route goes on from the inner lane: the path jumps
+    across (observe: band 0 follows it). Driven along that path, the ego passes the end of the
+    outer lane, where SUMO reports speed 0 for a step (an "emergency stop" at a lane end off the
+    route): the trace and the next observation keep the commanded speed."""
+    route = ("26216780#1", "253109042", "253109039", "253109043", "4935288")
+    sc = make_scenario(a10_net, route, lane=0, pos=2.0, speed=8.0, desired=8.0, duration=8.0)
+    out = run_scenario(sc, "follower", 1, tmp_path, planner=PathFollower(speed_mps=8.0))
+    assert out.status == "ok", out.reason
+    assert {"253109042_0", "253109039_0"} <= set(out.steps["lane"])  # across the jump
+    assert out.steps["v"].min() == pytest.approx(8.0, abs=1e-6)
