@@ -265,7 +265,7 @@ class _OccView(Mapping):
     def __getitem__(self, offset: int) -> list[list[Entry]]:
         lists = self._lists.get(offset)
         if lists is None:
-            if self._vals is None:  # whole bands (the Python engine): convert all rows at once
+            if self._vals is None:  # whole bands (tests, inspection): convert all rows at once
                 o = self._o
                 self._vals = o.vals.T.tolist(), o.rear.tolist(), o.kind.tolist(), o.name.tolist()
             lists = self._lists[offset] = self._o.band_lists(self._index[offset], self._entry)
