@@ -115,7 +115,7 @@ def consistency_cost(a_end_mps2: float, a_previous_mps2: float | None) -> float:
     Why: the ego executes only the first 0.1 s of each plan, moving towards the new first edge's
     end acceleration. Where several first edges cost nearly the same, the optimum flips between
     them from one cycle to the next, and each flip is a jerk the cost function never saw
-    (results/experiments/README.md, 2026-12-17). This term prices a change of plan like the
+    (docs/experiments/2026-12-17-jerk-sources.md). This term prices a change of plan like the
     jerk it causes; a plan that was right stays the cheaper one. Safety is untouched: it is a
     cost, never a constraint."""
     if a_previous_mps2 is None:

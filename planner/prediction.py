@@ -530,7 +530,7 @@ def _root_curvature(previous: Trajectory | None, frame: FrenetFrame, s0: float, 
     and the next cycle began again from there: in closed loop a lane change crossed the lane
     boundary 1.6x later than planned and overshot the target centre by 1 m
     (tests/planner/test_closed_loop_lateral.py); in SUMO it crept across the boundary for
-    seconds and often ended standing across two lanes (results/experiments, 2026-12-17). In
+    seconds and often ended standing across two lanes (docs/experiments/2026-12-18-lane-change-lag.md). In
     lane keeping the offset curve's curvature stays: the previous plan's includes the joints of
     the lane polygons that a quintic smooths differently each cycle (jerk spikes of 25 m/s^3 in
     junction turns when it was used there too). The previous plan's value is used only while

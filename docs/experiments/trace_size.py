@@ -1,6 +1,6 @@
 """Trace sizes, CSV (the format before 2026-12-20) against parquet, on a sample of the default suite.
 
-    python results/experiments/trace_size.py OUT_DIR [EVERY]
+    python docs/experiments/trace_size.py OUT_DIR [EVERY]
 
 Runs every EVERY-th run (default 41: variants are innermost, so each is sampled) of the default
 suite crossed with the reference batch's variants (proposed, proposed-h0, baseline, sumo), two

@@ -1,9 +1,9 @@
 """Experiment runner (2026-12-17, commit d22345e): the runs of `subset.toml` (seed 1, traffic x1.0) with a planner
 built from a named configuration, to compare action-selection and parameter variants that are
 not planner variants of the contract. Not part of the package; kept as the record of how the
-2026-12-17 rows in this folder were made.
+2026-12-17 rows in this folder were made (imports updated to the package layout of 2026-12-20).
 
-    python results/experiments/variant_subset.py CONFIG OUT_DIR [SCENARIO_SUBSTRINGS]
+    python docs/experiments/variant_subset.py CONFIG OUT_DIR [SCENARIO_SUBSTRINGS]
 
 CONFIG: proposed | baseline (as in the batch, closed-loop expansion budget), noidm (proposed
 without IDM edges), noexcl (proposed without the IDM exclusion), novt (without velocity
@@ -27,14 +27,17 @@ from dataclasses import replace
 from multiprocessing import Pool
 from pathlib import Path
 
-import tomllib
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
 
 SUBSET = Path(__file__).resolve().parent / "subset.toml"
 CHAOTIC = "ingolstadt_lanechange_1"
 
 
 def _params():
-    from runner.loop import CLOSED_LOOP_MAX_EXPANSIONS
+    from runner.sim.loop import CLOSED_LOOP_MAX_EXPANSIONS
 
     from planner.params import PlannerParams
 
@@ -70,8 +73,8 @@ def make_planner(name: str):
 
 def _job(args):
     scen, conf, out = args
-    from runner.loop import run_scenario
-    from runner.metrics import compute_run_metrics
+    from runner.sim.loop import run_scenario
+    from runner.eval.metrics import compute_run_metrics
 
     from sumo_scenarios.manifest import load_manifest
     from sumo_scenarios.suite import find_scenario
