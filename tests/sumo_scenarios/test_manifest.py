@@ -7,7 +7,6 @@ import subprocess
 from pathlib import Path
 
 import pytest
-import tomllib
 
 from sumo_scenarios.errors import InputError
 from sumo_scenarios.manifest import (
@@ -15,6 +14,7 @@ from sumo_scenarios.manifest import (
     Problem,
     Scenario,
     load_manifest,
+    tomllib,
     validate_manifest,
 )
 from tests.sumo_scenarios.conftest import CORPUS, NETS
