@@ -1,7 +1,8 @@
-"""Experiment runner (2026-12-17, commit d22345e): the runs of `subset.toml` (seed 1, traffic x1.0) with a planner
-built from a named configuration, to compare action-selection and parameter variants that are
-not planner variants of the contract. Not part of the package; kept as the record of how the
-2026-12-17 rows in this folder were made (imports updated to the package layout of 2026-12-20).
+"""Experiment runner (2026-12-17, commit d22345e): the runs of `subset.toml` (seed 1, traffic
+x1.0) with a planner built from a named configuration, to compare action-selection and parameter
+variants that are not planner variants of the contract. Not part of the package; kept as the
+record of how the 2026-12-17 rows in this folder were made (imports updated to the package
+layout of 2026-12-20).
 
     python docs/experiments/variant_subset.py CONFIG OUT_DIR [SCENARIO_SUBSTRINGS]
 
@@ -37,9 +38,8 @@ CHAOTIC = "ingolstadt_lanechange_1"
 
 
 def _params():
-    from runner.sim.loop import CLOSED_LOOP_MAX_EXPANSIONS
-
     from planner.params import PlannerParams
+    from runner.sim.loop import CLOSED_LOOP_MAX_EXPANSIONS
 
     p = replace(PlannerParams(), deadline_ms=math.inf, max_expansions=CLOSED_LOOP_MAX_EXPANSIONS)
     if os.environ.get("EXP_VEL_J"):
@@ -73,9 +73,8 @@ def make_planner(name: str):
 
 def _job(args):
     scen, conf, out = args
-    from runner.sim.loop import run_scenario
     from runner.eval.metrics import compute_run_metrics
-
+    from runner.sim.loop import run_scenario
     from sumo_scenarios.manifest import load_manifest
     from sumo_scenarios.suite import find_scenario
 
