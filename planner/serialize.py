@@ -4,11 +4,9 @@
 (numpy arrays become lists of Python numbers; floats survive JSON exactly because `json` writes
 the shortest repr that parses back to the same double, NaN/inf included).
 
-A problem file holds a list of `Problem`s. Two layouts, chosen by the file name:
-- `*.jsonl` / `*.jsonl.gz`: JSON lines; the first line is the header
-  `{"format": "gbmp-problems", "version": 1, "count": N}`, then one problem per line;
-- anything else (`*.json`, `*.json.gz`): one document `{"format": ..., "version": 1, "problems": [...]}`.
-A trailing `.gz` means gzip (written with mtime 0 and no file name, so the same problems give the same bytes).
+A problem file holds a list of `Problem`s, as JSON lines (`*.jsonl[.gz]`, a header line first)
+or one document (anything else); a trailing `.gz` is gzip with mtime 0, so the same problems
+give the same bytes. The layouts: docs/formats.md ("Planning-problem files").
 
 A malformed file raises `InputError(file, key, expected)` where key is a path into the
 document such as `problems[3].observation.agents[1].path.x`.

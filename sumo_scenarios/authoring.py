@@ -106,7 +106,7 @@ def template(
         else '# routes = "traffic.rou.xml"   # add once you saved traffic from netedit\'s demand mode'
     )
     edges = ",\n    ".join(_toml_str(e) for e in route)
-    return f"""# Scenario manifest, format 1 (see DESIGN.md "Scenario manifest" and sumo_scenarios/README.md).
+    return f"""# Scenario manifest, format 1 (keys: docs/formats.md; authoring: sumo_scenarios/README.md).
 # Written by `gbmp scenarios new`; edit it, then check it with `gbmp scenarios validate {name}`.
 # Paths are relative to this file.
 

@@ -1,41 +1,10 @@
 """Scenario manifests (`scenario.toml`, format 1): load, validate, and the frozen spec types.
 
-A scenario is a folder with a `scenario.toml` beside its SUMO files (docs: DESIGN.md,
-"Scenario manifest"). Format 1, every key:
-
-```toml
-format = 1                    # required, must be 1
-name = "a10_onramp_east"      # required; letters, digits, _ . - (used in file names)
-category = "on_ramp"          # required: lane_change | on_ramp | roundabout | intersection
-location = "A10KW on-ramp"    # optional free text shown by `gbmp scenarios list` (default "")
-network = "osm.net.xml"       # required: SUMO .net.xml or .net.xml.gz, relative to this file
-routes = "traffic.rou.xml"    # optional: SUMO routes/flows for background traffic
-duration_s = 40.0             # required, 0 < duration <= 3600
-seed = 1                      # required, integer 0 .. 2**31-1
-
-[ego]                         # required; all keys required
-route = ["edgeA", "edgeB"]    # SUMO normal edge ids in driving order, connected for passenger cars
-depart_lane = 0               # lane index on route[0] (0 = rightmost); must allow passenger cars
-depart_pos_m = 10.0           # 0 <= pos <= length of route[0]
-depart_speed_mps = 15.0       # 0 .. 55.56, and at most 2 x the depart lane's speed limit
-desired_speed_mps = 25.0      # > 0, <= 55.56, and at most 2 x the route's highest speed limit
-
-[traffic]                     # optional: generated background traffic
-vehicles_per_hour = 1200      # 0 .. 10000; required without `routes`, default 0 with it
-random_accel_mps2 = 1.0       # optional, 0 .. 9.81, default 1.0
-```
-
-Paths are relative to the manifest's folder (`..` is allowed) and must name regular files. An
-integer is accepted wherever a float is expected; a boolean is never a number. Any other key is an
-error. Every number has an upper bound that says what makes a larger value meaningless (55.56 m/s
-is the top speed of SUMO's passenger car, which the ego is; 2 x the limit is SUMO's largest speed
-factor). A routes file is checked for what SUMO would refuse (sumo_scenarios.routes).
-
-The paper's background rule (every other vehicle draws a uniform acceleration in [-x, x] each
-step) applies to every run, including traffic from `routes` only: `Scenario.random_accel_mps2` is
-`[traffic].random_accel_mps2` when the table is present and 1.0 otherwise. A scenario whose
-routes file brings all its traffic (from netedit, say) can write `[traffic]` with only
-`random_accel_mps2`.
+A scenario is a folder with a `scenario.toml` beside its SUMO files; every key, its bounds and
+the background rule it sets are in docs/formats.md ("Scenario manifest"). Paths are relative to
+the manifest's folder; any key not listed there is an error; every number has an upper bound
+that says what makes a larger value meaningless (sumo_scenarios.limits). A routes file is
+checked for what SUMO would refuse (sumo_scenarios.routes).
 
 `validate_manifest` collects every problem; `load_manifest` raises the first as `InputError`.
 """

@@ -1,31 +1,13 @@
 """Suites: which scenarios, seeds, traffic levels and variants a batch runs.
 
-A suite file lives in `sumo_scenarios/suites/*.toml` (any path works). Format 1, every key:
-
-```toml
-format = 1                      # required, must be 1
-name = "default"                # optional, default: the file name without .toml
-description = "..."             # optional free text
-variants = ["proposed", "proposed-h0", "passive", "baseline", "sumo"]
-                                # optional, default all five; `--variants` overrides it
-seeds = [1, 2, 3]               # optional default for entries without `seeds`
-traffic_scales = [1.0]          # optional default for entries without `traffic_scales`
-
-[[scenarios]]                   # one entry per scenario, at least one
-path = "../a10_onramp_east"     # required: scenario folder (or its scenario.toml), relative to this file
-seeds = [1, 2, 3]               # optional; default: the suite's `seeds`, else the manifest's seed
-traffic_scales = [1.0, 1.5]     # optional; factors on the scenario's background demand
-                                # ([traffic].vehicles_per_hour, and the routes file via SUMO --scale);
-                                # default: the suite's `traffic_scales`, else [1.0]
-```
-
-Each entry expands to one `RunSpec` per (traffic scale, seed), in the order written. Its
-`run_name` is the scenario name, suffixed `@x<scale>` when the scale is not 1 (e.g.
-`a10_onramp_east@x1.5`): this is the `scenario` column of runs.csv, unique per run together with
-the seed. `expand` crosses the runs with the variants (variants innermost). Every referenced
-manifest is validated when the suite loads; unknown keys, bad values, missing folders, invalid
-manifests and duplicate runs are `InputError`s naming the suite file and the key
-(e.g. `scenarios[3].path`).
+A suite file (format 1, every key: docs/formats.md, "Suite file") lives in
+`sumo_scenarios/suites/*.toml` (any path works). Each entry expands to one `RunSpec` per
+(traffic scale, seed), in the order written; its `run_name` is the scenario name, suffixed
+`@x<scale>` when the scale is not 1: the `scenario` column of runs.csv, unique per run together
+with the seed. `expand` crosses the runs with the variants (variants innermost). Every
+referenced manifest is validated when the suite loads; unknown keys, bad values, missing
+folders, invalid manifests and duplicate runs are `InputError`s naming the suite file and the
+key (e.g. `scenarios[3].path`).
 """
 
 from __future__ import annotations

@@ -2,46 +2,9 @@
 
 Everything in a runs.csv row except status/reason/wall-clock and SUMO's ssm columns can be
 recomputed from the `steps/<scenario>__<seed>__<variant>.parquet` (or older .csv) trace with
-`compute_run_metrics`.
-
-Trace columns (`STEP_COLUMNS`, one row per simulation step of the driven ego):
-    t                  simulation time [s]
-    x, y               ego front-bumper centre [m] (SUMO network frame)
-    heading            ego heading [rad], 0 = +x, counter-clockwise
-    v                  ego speed [m/s]
-    a                  ego longitudinal acceleration [m/s^2]
-    jerk               d a / d t as recorded [m/s^3] (metrics recompute it from `a` and `t`)
-    lane               SUMO lane id the ego is on (string)
-    s                  distance driven along the ego's route [m]
-    d                  lateral offset from the reference lane centre [m], left positive
-    a_lat              lateral acceleration [m/s^2] (v^2 kappa or v * yaw_rate); NaN if unknown
-    yaw_rate           [rad/s]
-    ttc_s              time to collision with the leader [s]; NaN/inf when there is none or
-                       the gap is not closing
-    collisions         number of vehicles SUMO reports in collision with the ego at this step
-    collisions_geometric  number of vehicles whose oriented box overlaps the ego's at this step
-    planned            1 if a planning cycle ran at this step, else 0
-    plan_runtime_ms    wall clock of plan() [ms]          (NaN when planned == 0)
-    nodes_expanded     A* nodes expanded                  (NaN when planned == 0)
-    nodes_generated    A* nodes generated                 (NaN when planned == 0)
-    fallback           1 if the plan was the fallback     (0 when planned == 0)
-    plan_cost          optimal cost of the plan           (NaN when planned == 0)
-
-Extra trace columns (`EXTRA_STEP_COLUMNS`, after those; a run's file has `TRACE_COLUMNS`):
-    cost_following, cost_courtesy, cost_velocity, cost_acceleration, cost_jerk, cost_lane_change
-                       the plan's weighted cost terms (PlanResult.cost_terms); NaN when
-                       planned == 0 and on fallback cycles without an optimal plan (cost inf)
-    fallback_reason    PlanResult.reason of the cycle: why the fallback was used ("" otherwise and
-                       when planned == 0)
-    other_id, other_x, other_y, other_heading, other_v, other_length, other_width, other_lane
-                       on a step where a collision is detected: the other vehicle (SUMO's
-                       collider/victim of the ego, else the first box partner), front bumper,
-                       heading [rad], speed, size [m], lane; ""/NaN on every other step
-                       (runner.eval.checks reads them under its prefix "other_")
-    wait_excused       1 if the ego stands (v < STAND_SPEED_MPS) with a reason: a standing leader
-                       or a red / amber light or stop sign within EXCUSE_RANGE_M ahead
-                       (runner.sim.loop.wait_excused); 0 otherwise
-`STEP_COLUMNS` stays the core that every trace and consumer has.
+`compute_run_metrics`. The trace columns (`STEP_COLUMNS`, the core every trace and consumer
+has, then `EXTRA_STEP_COLUMNS`), the runs.csv columns (`RUNS_COLUMNS`) and summary.csv's
+(`SUMMARY_COLUMNS`), each with its meaning and unit: docs/formats.md.
 """
 
 from __future__ import annotations
@@ -97,7 +60,7 @@ OTHER_COLUMNS: tuple[str, ...] = (
 EXTRA_STEP_COLUMNS: tuple[str, ...] = (*COST_TERM_COLUMNS, "fallback_reason", *OTHER_COLUMNS, "wait_excused")
 TRACE_COLUMNS: tuple[str, ...] = (*STEP_COLUMNS, *EXTRA_STEP_COLUMNS)
 
-# DESIGN.md "Results (CSV)", in this order; extra columns only after them.
+# runs.csv, in this order (docs/formats.md); new columns only ever after them.
 RUNS_COLUMNS: tuple[str, ...] = (
     "scenario",
     "category",
@@ -124,7 +87,7 @@ RUNS_COLUMNS: tuple[str, ...] = (
     "mean_speed_ratio",
     "fallbacks",
     "wall_s",
-    # DESIGN.md's further columns
+    # the standing and budget columns
     "stand_s",
     "max_stand_s",
     "budget_hits",
@@ -143,7 +106,7 @@ RUNS_COLUMNS: tuple[str, ...] = (
     "ssm_max_drac_mps2",
     "ssm_min_pet_s",
 )
-# The columns DESIGN.md fixes; a runs.csv must start with them (extras may differ between versions).
+# The columns every runs.csv starts with (docs/formats.md); later ones may differ between versions.
 DESIGN_RUNS_COLUMNS: tuple[str, ...] = RUNS_COLUMNS[: RUNS_COLUMNS.index("wall_s") + 1]
 
 STATUSES: tuple[str, ...] = ("ok", "collision", "timeout", "error")

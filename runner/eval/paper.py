@@ -123,7 +123,7 @@ CLAIMS: tuple[Claim, ...] = (
         0.0,
         "% fewer nodes",
         "Sec. 3 line 255 ('significant reduction of calculation times'; node counts are not given); "
-        "DESIGN.md 'while expanding fewer nodes'",
+        "the project's goal: h_all returns h_0's optimum 'while expanding fewer nodes'",
     ),
     Claim(
         "branching_jerk_cut",

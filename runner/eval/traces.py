@@ -10,6 +10,7 @@ so a trace is either complete or absent.
 Every reader goes through `find_trace` / `read_trace` / `read_sidecar`, which accept the CSV
 traces of earlier versions (`<key>.csv`, `<key>.others.csv`, `<key>.plans.csv`) as well:
 parquet is preferred when both exist. runs.csv and summary.csv stay CSV (runner.eval.store).
+Columns, metadata keys and sidecars: docs/formats.md ("Step traces and their sidecars").
 """
 
 from __future__ import annotations

@@ -7,6 +7,7 @@
   PLAN_POINT_STRIDE-th sample and the last; a replay draws the latest one as the plan of the
   moment.
 Values are rounded (cm, 1e-4 rad, cm/s): they are for drawing; the step trace keeps full precision.
+The columns: docs/formats.md ("Step traces and their sidecars").
 """
 
 from __future__ import annotations
