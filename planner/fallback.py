@@ -19,7 +19,8 @@ measured along the offset curve at d, through the frame's metric curvature). How
       v_1 = v0 - b^2 / (2 J),  v_2 = b^2 / (2 J)
   The release makes the stop about 0.2 m longer than holding -8 m/s^2 until v = 0 (J = 10) and
   removes the step of the acceleration to 0 at standstill (a jerk of 50-80 m/s^3 in one 0.1 s
-  step: the largest single jerk events of the session-4 reference runs).
+  step: the largest single jerk events of the reference runs at d23859b,
+  docs/design/standstill-jerk.md).
 After the stop the ego stays at rest (v = a = 0). The speed is never below 0.
 PlanResult: fallback=True, cost = inf (no optimal plan exists), nodes 0, behavior states every
 1 s with action "fallback_comfort" or "fallback_max".

@@ -74,8 +74,8 @@ _LISTS = {
 
 # The stretch 1 - kappa_m d of every conversion between Cartesian speed and Frenet rates is kept
 # >= this. The frame is singular where d reaches the radius 1 / kappa_m (an ego 1.5 m off the
-# reference right after a reference-lane switch at a sharp joint: 1 - kappa_m d = 0.08 made
-# s' = 12 v, and the trajectory's quintic sent the ego at 171 m/s; drt_onramp_5 x1.5 s2).
+# reference at a sharp joint: 1 - kappa_m d = 0.08 made s' = 12 v, and the trajectory's quintic
+# sent the ego at 171 m/s; docs/design/frenet-metric.md).
 MIN_STRETCH = 0.5
 
 # interior sample points per segment of the metric-curvature table (plus both ends)

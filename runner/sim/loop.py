@@ -6,14 +6,11 @@ One run = one scenario, one variant, one seed:
   trajectory, sampled by time and linearly interpolated, until the next cycle: each step the ego
   is moved to the trajectory's pose at the end of the step (moveToXY keepRoute=2 + setSpeed).
   The trajectory is that of the front bumper; its heading is the bumper's direction of motion,
-  and that is the angle SUMO gets (moveToXY weighs the angle when it maps the ego onto a lane:
-  the body angle below mapped it onto another lane of a fanning junction, ingolstadt_lanechange_4
-  seed 1 at gneJ30, off its route). The box check poses the ego's body as SUMO poses its own
-  vehicles: front bumper there, angle from the back position to the front, the back position
-  being the point of the bumper's own driven trace one vehicle length behind (`BodyTrace`).
-  With the bumper's tangent as the body angle the rear swung out of the lane on short, sharp
-  internal lanes (a right turn of ~3 m radius, an S-jog of 3 m in 8 m): 1-2 m into the
-  neighbour lane, the box check's three DRT junction contacts of the session-3 reference run.
+  and that is the angle SUMO gets (moveToXY weighs the angle when it maps the ego onto a lane).
+  The box check poses the ego's body as SUMO poses its own vehicles: front bumper there, angle
+  from the back position to the front, the back position being the point of the bumper's own
+  driven trace one vehicle length behind (`BodyTrace`); with the bumper's tangent the rear swung
+  1-2 m out of the lane on short, sharp internal lanes (docs/design/ego-body-pose.md).
   A lane change needs no special handling: once the executed trajectory puts the ego on the
   neighbour lane, SUMO maps it there and the next observation is built from that lane.
 - variant `sumo`: SUMO's own models drive the ego; the same trace is recorded.
@@ -270,20 +267,14 @@ def vehicle_junctions(sim: SumoSim, v: VehicleState) -> frozenset[str] | None:
 def geometric_hits(sim: SumoSim, ego: VehicleState, margin_m: float = GEOMETRIC_MARGIN_M) -> list[str]:
     """Vehicles whose oriented box overlaps the ego's (front bumper -> box centre), all of them.
 
-    Two filters keep drawing artefacts out (measured on the default suite with SUMO's driver):
+    Two filters keep drawing artefacts out (the measurements: docs/design/box-check.md):
     - topology (runner.sim.collisions.can_meet): an overlap counts only if the two positions share a
-      junction node (`vehicle_junctions`). Roads crossing at different levels share none: on
-      a10kw the motorway edge 4054057 and the primary road 308396219 below it overlap by
-      0.25 m in plan view (a10kw_onramp_2 x1.5 seed 2, t=13.8 s, before this filter a "collision").
+      junction node (`vehicle_junctions`): roads crossing at different levels share none, and
+      overlap in plan view where one passes over the other.
     - margin: each box is shrunk by `margin_m` on every side first (an overlap must be about
-      2 * margin_m deep). Topology cannot remove these: two vehicles side by side on adjacent
-      lanes of one edge are drawn a few cm into each other where the lane shape kinks (3.5-3.8 cm
-      on a10kw roundabout edge 253109042: the only raw ego overlaps in the 260 sumo-variant runs
-      of the default suite, 2 runs; 3 runs of the earlier suite). A real crash penetrates far
-      more within one 0.1 s step. Opposing left turns on conflicting internal lanes of a
-      Helsinki cluster overlapped 18 cm (helsinki_junction_4 seed 1, t=28.4 s): SUMO reports
-      that one as a collision 0.1 s later, so it is a real conflict that this check (below
-      2 margins) leaves to SUMO's.
+      2 * margin_m deep): vehicles side by side on adjacent lanes are drawn a few cm into each
+      other where the lane shape kinks, and a real crash penetrates far more within one 0.1 s
+      step. A real conflict shallower than that is left to SUMO's check.
     """
     ids, xy = sim.positions()
     if not ids:

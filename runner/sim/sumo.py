@@ -53,10 +53,9 @@ libsumo = _import_libsumo()
 
 # A vehicle SUMO could not insert within this long after its depart time is dropped: one
 # blocked at its depart position was otherwise inserted there seconds later, wherever the ego
-# then was. SUMO places it against the lane's vehicles only, and a planner-driven ego mid-lane-
-# change counts on one lane: a background car of the initial population appeared beside the
-# ego, overlapping its body (a10kw_lanechange_3 x1.5 seed 1, 6 s after its depart). The ego
-# waits as long (SumoSim.add_ego): 3 s left a10kw_lanechange_2 x1.5 seed 2 without its ego [s]
+# then was (SUMO places it against the lane's vehicles only, and counts a planner-driven ego
+# mid-lane-change on one lane). The ego waits as long (SumoSim.add_ego); 3 s was too short for
+# it (docs/design/max-depart-delay.md) [s]
 MAX_DEPART_DELAY_S = 5.0
 # the upper end of DEFAULT_VEHTYPE's speed-factor distribution normc(1, 0.1, 0.2, 2): SUMO draws
 # until a value falls inside, so a mean far above it never returns from vehicle.add
@@ -614,10 +613,10 @@ class SumoSim:
             except SumoRecoverableError:
                 # SUMO refuses a route that does not contain the edge it has just mapped the
                 # ego onto ("current edge ... not found in new route": moveToXY put an ego a
-                # metre or two beside its lane onto a neighbouring edge, e.g. helsinki_roundabout_1
-                # s2 and _2 s2, session 12); the route is set again at the next step on a planned
-                # edge, and an ego that really leaves its route ends the run in the observer
-                # (OffRouteError beyond max_off_route_m)
+                # metre or two beside its lane onto a neighbouring edge); the route is set again
+                # at the next step on a planned edge, and an ego that really leaves its route
+                # ends the run in the observer (OffRouteError beyond max_off_route_m;
+                # docs/design/route-reset-refused.md)
                 pass
 
     def remove_vehicle(self, vid: str) -> None:
