@@ -13,6 +13,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
+SELF = Path(__file__).resolve().relative_to(ROOT).as_posix()
 README_MAX_BYTES = 12_000
 INSTALL_AND_RUN = "python3 -m venv .venv && . .venv/bin/activate && pip install -e . && gbmp batch"
 INSTALL_AND_TEST = (
@@ -103,6 +104,8 @@ def _from_root(p: Path) -> str:
 def _missing() -> list[str]:
     missing = []
     for rel in _tracked():
+        if rel == SELF:  # its examples name missing files on purpose
+            continue
         if rel.endswith(".md"):
             refs = _md_refs(rel, (ROOT / rel).read_text(encoding="utf-8"))
         elif rel.endswith(".py"):
