@@ -30,6 +30,8 @@ class CostWeights:
     w_consistency weighs the replanning jerk of the first edge (costs.consistency_cost): the
     change of its end acceleration against the previous cycle's plan at the same time. It is
     booked in the jerk term (CostTerms has the paper's six terms); 0 switches it off.
+    w_leave (not in the paper, docs/deviations.md) makes a lane change out of a band that ends
+    happen while there is room, not at the last feasible moment.
     """
 
     w_f: float = 4.0
@@ -39,6 +41,10 @@ class CostWeights:
     w_jerk: float = 0.5
     w_lc: float = 3.0
     w_consistency: float = 3.0
+    # urgency of leaving a band that must be left (it ends before the path does: a lane that does
+    # not lead on along the route): per second driven in it, times (1 - D / ramp)^2 with D the
+    # distance to its end (PlannerParams.leave_ramp_*); booked in the lane-change term
+    w_leave: float = 2.0
 
 
 @dataclass(frozen=True)
@@ -67,7 +73,18 @@ class PlannerParams:
     # kappa of both limits: heading change over this window (prediction._smooth_curvature) [m]
     curvature_window_m: float = 15.0
     lane_change_done_m: float = 0.25  # |d - d_target| below this ends a lane change [m]
-    lane_change_min_speed_mps: float = 1.0  # lane changes start only at least this fast [m/s]
+    # lane changes start only at least this fast [m/s]; 0: also from standstill (Pure Pursuit
+    # needs ~8 m of travel for a lane's width: `leave_room_m` keeps that room before a lane end)
+    lane_change_min_speed_mps: float = 0.0
+    # a band that must be left (it ends before the path): its urgency (CostWeights.w_leave)
+    # ramps up over max(leave_ramp_min_m, leave_ramp_s v) before its end, and lane keeping in it
+    # stops leave_room_m before its end (beyond, only a lane change leaves it)
+    leave_ramp_s: float = 20.0  # [s]
+    leave_ramp_min_m: float = 100.0  # [m]
+    leave_room_m: float = 10.0  # [m]
+    # the trajectory of a new plan continues the previous plan's jerk (planner.trajectory,
+    # initial_jerk) while the ego is on that plan
+    stitch_jerk: bool = True
     lane_center_snap_m: float = 0.3  # root |d - d_center| below this counts as lane keeping [m]
     # A lane-change edge stays between the origin and target centres (and its start d), this much
     # beyond, and never runs backwards along the path. Without it a Pure Pursuit rollout in a
@@ -92,6 +109,10 @@ class PlannerParams:
     accel_uncertainty_mps2: float = 1.0  # agents: predictions at a = 0 and a = +-this [m/s^2]
     accel_uncertainty_duration_s: float = 2.0  # ... held this long, then constant speed [s]
     waiting_speed_mps: float = 1.0  # a yielding agent slower than this stays out of the ego's lanes [m/s]
+    # an agent slower than red_wait_speed_mps within red_wait_range_m of a red light it faces
+    # (Agent.stop_m) is predicted to stop at its line (prediction._stop_at)
+    red_wait_speed_mps: float = 2.0  # [m/s]
+    red_wait_range_m: float = 10.0  # [m]
     yield_buffer_s: float = 1.0  # conflict zone blocked this long before / after the agent [s]
     aligned_heading_rad: float = 0.6  # |heading difference| below this: driving along a band
     relevance_radius_m: float = 250.0  # agents farther from the ego than this are ignored [m]

@@ -74,7 +74,7 @@ from planner.types import LaneBand, Observation, Trajectory
 
 __all__ = [
     "VEHICLE", "STATIC", "CONFLICT", "Entry", "Occupancy", "Scene", "band_arrays", "build_scene",
-    "predict_along_path",
+    "lane_end_s", "predict_along_path",
 ]
 
 VEHICLE, STATIC, CONFLICT = 0, 1, 2
@@ -329,6 +329,7 @@ class Scene:
     vd_const: float | None = None  # the desired speed where it is the same everywhere on the grid
     # the previous cycle's planned acceleration at t = dt (costs.consistency_cost); None: none
     a_previous_mps2: float | None = None
+    no_lane_change: tuple[tuple[float, float], ...] = ()  # Observation.no_lane_change
 
     @property
     def occ(self) -> Mapping[int, list[list[Entry]]]:
@@ -423,8 +424,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         add_static(bands.keys(), rear, f"stop@{sl.s_m:.1f}")
     for o, segs in bands.items():
         for k, seg in enumerate(segs):
-            nxt = segs[k + 1][0] if k + 1 < len(segs) else _INF
-            if seg[1] < frame.length - 1.0 and nxt > seg[1] + 1.0 and seg[1] > s0 - 1.0:
+            if _ends_in_lane_end(segs, k, frame.length) and seg[1] > s0 - 1.0:
                 add_static([o], seg[1], f"lane_end{o}@{seg[1]:.1f}")
 
     # --- agents -----------------------------------------------------------------------------
@@ -484,6 +484,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
         a_previous_mps2=previous_acceleration(obs.previous, p.dt_s),
+        no_lane_change=tuple(obs.no_lane_change),
     )
     return sc
 
@@ -638,6 +639,20 @@ def _merge_unsafe(agent, M, rear, s0, merge_ref, p) -> bool:
     return idm_acceleration(v_ego, v_des, gap, max(agent.v_mps, 0.0), p.idm) < -p.mobil.b_safe_mps2
 
 
+def _ends_in_lane_end(segs, k: int, path_length_m: float) -> bool:
+    """Segment k of a band ends in a lane end: before the path does, and no segment of the band
+    goes on within 1 m (the virtual static obstacle `lane_end` stands there)."""
+    nxt = segs[k + 1][0] if k + 1 < len(segs) else _INF
+    return segs[k][1] < path_length_m - 1.0 and nxt > segs[k][1] + 1.0
+
+
+def lane_end_s(sc: Scene, offset: int, k: int) -> float:
+    """Where segment k of band `offset` must be left: its end if it ends in a lane end
+    (`_ends_in_lane_end`), else inf."""
+    segs = sc.bands[offset]
+    return float(segs[k][1]) if _ends_in_lane_end(segs, k, sc.frame.length) else _INF
+
+
 def band_arrays(bands) -> tuple[np.ndarray, np.ndarray]:
     """seg_ptr, segs (a, b, d_center) of the band table, in band order (for compiled code):
     the segments of the i-th band are segs[seg_ptr[i] : seg_ptr[i + 1]]."""
@@ -659,6 +674,7 @@ def _compiled_scene_args(frame, bands, accels, p):
         (frame.x, frame.y, frame._seg_len, frame._ux, frame._uy, frame.s_vertices, frame._ks, frame._kh, seg_ptr, segs),
         float(p.aligned_heading_rad),
         float(p.waiting_speed_mps),
+        (float(p.red_wait_speed_mps), float(p.red_wait_range_m)),
     )
 
 
@@ -670,12 +686,23 @@ def _agent_bands(agent, t, half_ego, compiled_args):
     )
     if len(x) < 2:
         raise ValueError(f"agent {agent.id!r}: its path needs at least 2 distinct vertices")
-    acc, duration, tables, aligned_rad, waiting_mps = compiled_args  # once per scene
+    acc, duration, tables, aligned_rad, waiting_mps, red_wait = compiled_args  # once per scene
     return _sk.agent_bands(
         x, y, u, dx, dy, np.arctan2(dy, dx), float(agent.x_m), float(agent.y_m), float(max(agent.v_mps, 0.0)),
         float(agent.length_m), float(agent.width_m), acc, t, duration, *tables,
         float(half_ego), aligned_rad, bool(agent.ego_must_yield), bool(agent.v_mps < waiting_mps),
+        _stop_at(agent, red_wait),
     )
+
+
+def _stop_at(agent, red_wait) -> float:
+    """How far ahead an agent is predicted to stop: at its red light (Agent.stop_m) when it
+    creeps up to it, slower than red_wait[0] within red_wait[1] of the line (a car that waits
+    there would otherwise be predicted at +accel_uncertainty into the junction, and an ego with
+    the right of way waited for it); inf otherwise. Moving agents keep their predictions: the
+    light may turn before they get there."""
+    speed, dist = red_wait
+    return float(agent.stop_m) if agent.v_mps < speed and agent.stop_m < dist else math.inf
 
 
 def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine):

@@ -289,6 +289,7 @@ def agent_bands(
     aligned_rad,
     must_yield,
     waiting,
+    stop_at=np.inf,
 ):
     """The geometry of one agent (prediction's module docstring): its front on its path (x, y, u,
     dx, dy from `path_prep`, hraw its segment headings), its predictions (accels for `duration`)
@@ -303,11 +304,19 @@ def agent_bands(
     its Entry there (meaningful where M; the nominal values are prediction 0's where it is in
     the band, else the worst case); any_ov (P, n): a sample overlaps some band (before the
     filter); hit (bands,): the band is overlapped by some sample (before the filter); aligned,
-    rear, front (P, n) per sample; in_at_start: it overlaps a band at t = 0."""
+    rear, front (P, n) per sample; in_at_start: it overlaps a band at t = 0. stop_at: how far
+    ahead on its path its front stops (inf: it does not)."""
     hseg = _unwrap(hraw)
     u0 = _front_on_path(x, y, u, dx, dy, ax, ay)
     P, n = len(accels), len(t)
     uu, vv = predict_along_path(u0, v0, accels, t, duration)
+    if stop_at < np.inf:
+        u_stop = u0 + max(stop_at, 0.0)
+        for k in range(P):
+            for j in range(n):
+                if uu[k, j] >= u_stop:
+                    uu[k, j] = u_stop
+                    vv[k, j] = 0.0
     uc = uu - 0.5 * length  # box centre
     ucf = uc.ravel()
     ug, sg, dg, phig = _path_grid_in_frame(

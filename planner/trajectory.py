@@ -56,6 +56,23 @@ __all__ = ["min_jerk_knot_accelerations", "plan_trajectory", "quintic_coefficien
 HEADING_MIN_SPEED_MPS = 0.3
 # a behavior state whose s' is at most this stands; its acceleration stays 0 [m/s]
 STANDING_RATE = 1e-3
+# plan_trajectory(initial_jerk=...) moves the second knot's acceleration at most this far from
+# the minimum-jerk spline's [m/s^2]: a plan that must change course still does within its first
+# second
+INITIAL_JERK_MAX_ACCEL_CHANGE_MPS2 = 1.0
+
+
+def previous_jerk(previous, step_s: float = 0.1) -> float | None:
+    """The jerk of the previous cycle's plan now [m/s^3]: the slope of its acceleration from
+    t = 0 to t = step_s (the Trajectory is timed from this observation); None without a previous
+    plan covering that span."""
+    if previous is None or len(previous) < 2:
+        return None
+    t = np.asarray(previous.t_s, dtype=float)
+    if t[0] > 1e-9 or t[-1] < step_s - 1e-9:
+        return None
+    a = np.asarray(previous.a_mps2, dtype=float)
+    return float((np.interp(step_s, t, a) - np.interp(0.0, t, a)) / step_s)
 
 
 def quintic_coefficients(
@@ -245,9 +262,17 @@ def plan_trajectory(
     lane_width_m: float = 3.2,
     lane_d_center_m: Mapping[int, float] | None = None,
     min_jerk: bool = True,
+    initial_jerk: float | None = None,
 ) -> Trajectory:
     """Sampled trajectory through the behavior states, every step_s [s] from the first state's
     time to the last one's (the last state is always a sample).
+
+    initial_jerk: the third derivative of s at the first state [m/s^3] (the previous cycle's
+    plan's, `previous_jerk`): the second knot's acceleration is then chosen so that the first
+    s-quintic starts with this jerk (at most INITIAL_JERK_MAX_ACCEL_CHANGE_MPS2 from what the
+    minimum-jerk spline would take), and the other free knots are optimised with it fixed:
+    replanning every cycle then continues the executed jerk instead of restarting it (the
+    trajectory is stitched to the previous one in s, v, a and jerk).
 
     lane_offset per sample: with lane_d_center_m (lane offset -> d of its centre [m]) the lane
     among the behavior states' lanes whose centre is nearest to d; otherwise
@@ -264,7 +289,18 @@ def plan_trajectory(
         # the first state's acceleration is the ego's (continuity), a standing state's is 0
         fixed = sd_k <= STANDING_RATE
         fixed[0] = True
+        own = sdd_k
         sdd_k = min_jerk_knot_accelerations(t_k, s_k, sd_k, sdd_k, fixed)
+        if initial_jerk is not None and math.isfinite(initial_jerk) and not fixed[1]:
+            T = t_k[1] - t_k[0]
+            a1 = (
+                initial_jerk * T**3 / 3.0 - 20.0 * (s_k[1] - s_k[0]) + (8.0 * sd_k[1] + 12.0 * sd_k[0]) * T
+            ) / (T * T) + 3.0 * sdd_k[0]
+            lim = INITIAL_JERK_MAX_ACCEL_CHANGE_MPS2
+            fixed[1] = True
+            given = own.copy()
+            given[1] = min(max(a1, sdd_k[1] - lim), sdd_k[1] + lim)
+            sdd_k = min_jerk_knot_accelerations(t_k, s_k, sd_k, given, fixed)
     off_k = np.array([b.lane_offset for b in behavior], dtype=int)
     if len(behavior) == 1:  # the one sample is the state itself
         t, s, sd, sdd, d, dd, ddd = (x.copy() for x in (t_k, s_k, sd_k, sdd_k, d_k, dd_k, ddd_k))

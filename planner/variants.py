@@ -37,10 +37,15 @@ from planner.search import (
     h_all,
     h_zero,
 )
-from planner.trajectory import plan_trajectory
+from planner.trajectory import plan_trajectory, previous_jerk
 from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory
 
 __all__ = ["VARIANTS", "GraphPlanner", "make_planner", "behavior_of"]
+
+# a new plan continues the previous plan's jerk while the ego is this close to that plan's
+# state now (position [m], speed [m/s]); the closed loop executes plans exactly
+STITCH_TOLERANCE_M = 0.3
+STITCH_TOLERANCE_MPS = 0.3
 
 VARIANTS = ("proposed", "proposed-h0", "passive", "baseline")
 
@@ -162,7 +167,9 @@ class GraphPlanner:
                 return self._fallback(obs, frame, sc, reason, t0, res)
             behavior = behavior_of(res.path, sc)
             centres = {o: segs[0][2] for o, segs in sc.bands.items()}
-            traj = plan_trajectory(frame, behavior, step_s=0.1, lane_d_center_m=centres)
+            traj = plan_trajectory(
+                frame, behavior, step_s=0.1, lane_d_center_m=centres, initial_jerk=self._initial_jerk(obs, sc)
+            )
             terms = sum_terms([n.terms for n in res.path[1:]])
             return PlanResult(
                 trajectory=traj,
@@ -184,6 +191,25 @@ class GraphPlanner:
                 return self._fallback(obs, frame, sc, reason, t0, None)
             except Exception as exc2:  # the fallback itself failed: stand where the ego is
                 return _standstill(obs, f"{reason}; fallback failed: {type(exc2).__name__}: {exc2}", t0)
+
+    def _initial_jerk(self, obs: Observation, sc: Scene) -> float | None:
+        """The previous plan's jerk now, as the third derivative of this frame's s, while the ego
+        is on that plan (within STITCH_TOLERANCE_M and STITCH_TOLERANCE_MPS of its state now);
+        None otherwise: the new plan then starts from the measured state alone."""
+        prev = obs.previous
+        if not self.params.stitch_jerk or prev is None or len(prev) < 2:
+            return None
+        t = np.asarray(prev.t_s, dtype=float)
+        x0, y0 = float(np.interp(0.0, t, prev.x_m)), float(np.interp(0.0, t, prev.y_m))
+        if math.hypot(x0 - obs.ego.x_m, y0 - obs.ego.y_m) > STITCH_TOLERANCE_M:
+            return None
+        if abs(float(np.interp(0.0, t, prev.v_mps)) - obs.ego.v_mps) > STITCH_TOLERANCE_MPS:
+            return None
+        j = previous_jerk(prev)
+        if j is None:
+            return None
+        km = sc.frame.metric_curvature(sc.s0_m)
+        return j * math.cos(sc.theta0_rad) / max(1.0 - km * sc.d0_m, MIN_STRETCH)
 
     def _fallback(self, obs, frame, sc, reason, t0, res) -> PlanResult:
         r = fallback_trajectory(obs, frame, reason, _stop_distance(sc), self.params.fallback)

@@ -59,7 +59,7 @@ from planner.models.idm import idm_accel
 from planner.models.mobil import mobil_accelerations, mobil_decide
 from planner.models.pure_pursuit import rollout
 from planner.models.transitions import const_jerk_sample, profile_phases, profile_sample, stop_time
-from planner.prediction import VEHICLE
+from planner.prediction import STATIC, VEHICLE
 
 __all__ = ["ACTION_KINDS", "A_ROOT", "band_at", "can_stop_behind", "expand_node", "leader", "snap"]
 
@@ -102,11 +102,14 @@ def grid_at(g, arr, s):
 
 
 @leaf
-def _check(occ, idx, s, rear_lim, front_lim, skip_rear):
+def _check(occ, idx, s, rear_lim, front_lim, skip_rear, skip_static=False):
     """The leader entry (_NONE if none) of the list idx = b * n_fine + j, or _COLLIDE if an
     entry's worst case overlaps [rear_lim, front_lim]; rear traffic is skipped while behind the
-    ego's front if skip_rear."""
+    ego's front if skip_rear, the band's virtual static obstacles (lane ends, stop lines) if
+    skip_static (an ego whose centre has left the band is not stopped where the band ends)."""
     for q in range(occ.ptr[idx], occ.ptr[idx + 1]):
+        if skip_static and occ.Ei[1, q] == STATIC:
+            continue
         if occ.E[0, q] >= s:
             return _COLLIDE if occ.E[0, q] < front_lim else q
         if occ.E[1, q] > rear_lim:
@@ -221,6 +224,26 @@ def _mobil_ok(prm, cfg, occ, grid, k, lane, s, v, target, direction, nb_now, nb_
 
 
 @leaf
+def leave_urgency(prm, dist, v):
+    """j_leave of a sample dist before the end of a band that must be left: 0 beyond the ramp
+    max(leave_ramp_min_m, leave_ramp_s v), rising as (1 - dist / ramp)^2 to 1 at the end."""
+    ramp = max(prm.leave_ramp_min_m, prm.leave_ramp_s * v)
+    if dist >= ramp:
+        return 0.0
+    x = 1.0 - max(dist, 0.0) / ramp
+    return x * x
+
+
+@leaf
+def _in_zone(nlc, s):
+    """s lies in one of the intervals nlc (Bands.nlc)."""
+    for q in range(nlc.shape[0]):
+        if nlc[q, 0] <= s <= nlc[q, 1]:
+            return True
+    return False
+
+
+@leaf
 def _terms(prm, out, mean_f, jc, mean_v, mean_a, mean_jerk, started, g0):
     """The edge's weighted terms into out (costs.edge_terms); returns g0 + J_edge."""
     edge_terms_into(prm.weights, prm.dt_s, mean_f, jc, mean_v, mean_a, mean_jerk, started, out)
@@ -249,6 +272,11 @@ def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, o
     qseg = band_at(bands, band, s)
     if qseg < 0:
         return -1.0
+    leave = bands.leave[qseg]
+    if s > leave - prm.leave_room_m and s > ss[0] - vs[0] * cfg.fine_dt + 0.5:
+        # beyond this point a band that must be left is left by a lane change only: lane keeping
+        # keeps the room a change from standstill needs (creeping at most 0.5 m per edge)
+        return -1.0
     s0f, tau = prm.follow_gap_s0_m, prm.follow_headway_s
     lat_max = prm.lat_accel_max_mps2
     vmax = vs[0]
@@ -258,13 +286,15 @@ def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, o
     curvy = vmax > cfg.v_lat_min  # else v^2 |kappa| <= lat_accel_max at every sample
     has_vdc = cfg.has_vd_const == 1
     vd_c = cfg.vd_const
-    sum_f = sum_v = sum_a = 0.0
+    sum_f = sum_v = sum_a = sum_l = 0.0
     j = j0
     for m in range(n):
         s, v, a = ss[m], vs[m], as_[m]
         j += 1
         if curvy and v * v * abs(grid_at(g, g.kap, s)) > lat_max:
             return -1.0
+        if leave < _INF:
+            sum_l += leave_urgency(prm, leave - s, v)
         idx = base + j
         if ptr[idx + 1] > ptr[idx]:
             if m == n - 1:
@@ -284,6 +314,10 @@ def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, o
     else:
         jc = _courtesy(prm, cfg, occ, band, j, s, v, _INF, 0.0)
     gc = _terms(prm, out_terms, sum_f / n, jc, sum_v / n, sum_a / n, jerk_sq, False, g0)
+    if sum_l > 0.0:
+        x = prm.dt_s * prm.weights.w_leave * sum_l / n
+        out_terms[5] += x
+        gc += x
     out_state[0] = s
     out_state[1] = bands.segs[qseg, 2]
     out_state[2] = 0.0
@@ -374,7 +408,7 @@ def _profile_samples(prm, cfg, s0, v0, a0, v_t, ss, vs, as_, ph, segbuf):
 
 
 @leaf
-def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t):
+def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t, started):
     """The checks and sums of a lane-change edge at its fine samples (every ratio-th of the
     nro rollout steps in ro, and the last one), from band `lane` (centre d_o) towards band
     `target` (centre d_t): returns (passed, samples, sum of j_f, of j_v, of j_a, the last
@@ -395,12 +429,14 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t)
     # lane mid-change (a box collision, a10kw_lanechange_3 x1.5).
     sb = -1
     d_s = 0.0
+    half_s = 0.0
     if same:
         sb = bands.left[lane] if st[1] > d_o else bands.right[lane]
         if sb >= 0:
             qs = band_at(bands, sb, st[0])
             if qs >= 0:
                 d_s = segs[qs, 2]
+                half_s = 0.5 * abs(d_s - d_o)
             else:
                 sb = -1
     ratio = max(1, int(np.rint(cfg.fine_dt / prm.pure_pursuit.step_s)))
@@ -424,6 +460,10 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t)
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         if bounded and (d < d_lo or d > d_hi or s < s_prev):
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
+        if (started or k > 0) and _in_zone(bands.nlc, s):
+            # no lane change inside a junction (SUMO has none there): a change is not started
+            # there and goes on there only in the first step of a change already under way
+            return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         s_prev = s
         lo, hi = s - L - g_rear, s + g_front + g_tv * v
         in_o = same or abs(d - d_o) < thr
@@ -434,12 +474,12 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t)
         e1 = _NONE
         io = lane * n_fine + j
         if in_o and ptr[io + 1] > ptr[io]:
-            e1 = _check(occ, io, s, lo, hi, same or abs(d - d_o) < half)
+            e1 = _check(occ, io, s, lo, hi, same or abs(d - d_o) < half, (not same) and abs(d - d_o) >= half)
         if e1 == _COLLIDE:
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         if sb >= 0 and abs(d - d_s) < thr:
             isd = sb * n_fine + j
-            if ptr[isd + 1] > ptr[isd] and _check(occ, isd, s, lo, hi, False) == _COLLIDE:
+            if ptr[isd + 1] > ptr[isd] and _check(occ, isd, s, lo, hi, False, abs(d - d_s) >= half_s) == _COLLIDE:
                 return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         e2 = _NONE
         it = target * n_fine + j
@@ -488,7 +528,7 @@ def _lc_child(
     qo = band_at(bands, lane, st[0])
     d_o = segs[qo, 2] if qo >= 0 else segs[qt, 2]
     ok, n, sum_f, sum_v, sum_a, e1, e2 = _lc_samples(
-        prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, segs[qt, 2]
+        prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, segs[qt, 2], started
     )
     if not ok:
         return -1.0, False
@@ -642,6 +682,14 @@ def _keep_children(prm, sa, sel, w, a_sel, k, lane, st, g0, nc):
 
 
 @leaf
+def _must_leave(prm, bands, lane, s, v):
+    """The ego is within the urgency ramp of the end of a band it must leave: MOBIL does not
+    veto leaving it (its incentive does not see a lane end far ahead)."""
+    q = band_at(bands, lane, s)
+    return q >= 0 and bands.leave[q] < _INF and leave_urgency(prm, bands.leave[q] - s, v) > 0.0
+
+
+@leaf
 def expand_node(prm, sa, sel, w, k, lane, target, lc, st, g0):
     """The children of the node (k, band lane, band target, lc, state st, cost g0) under the
     selection `sel` (module docstring), into the work buffers; returns their count. The root's
@@ -670,7 +718,7 @@ def expand_node(prm, sa, sel, w, k, lane, target, lc, st, g0):
                 tgt = bands.left[lane] if r == 0 else bands.right[lane]
                 if tgt < 0 or band_at(bands, tgt, st[0]) < 0:
                     continue
-                if sel.mobil_gating == 1 and not _mobil_ok(
+                if sel.mobil_gating == 1 and not _must_leave(prm, bands, lane, st[0], st[4]) and not _mobil_ok(
                     prm, cfg, sa.occ, sa.grid, k, lane, st[0], st[4], tgt, direction, w.nb_now, w.nb_tgt
                 ):
                     continue

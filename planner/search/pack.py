@@ -32,7 +32,7 @@ import numpy as np
 
 from planner.frenet import MIN_STRETCH, FrameArrays, _bisect_right, lerp
 from planner.jit import njit, to_record
-from planner.prediction import Scene, band_arrays
+from planner.prediction import Scene, band_arrays, lane_end_s
 from planner.search.edges import can_stop_behind, leader
 from planner.search.heuristics import envelope
 
@@ -88,13 +88,17 @@ CFG = np.dtype(
 class Bands(NamedTuple):
     """left[bi] / right[bi]: index of the band to the left / right (-1: none); the segments of
     band bi are segs[seg_ptr[bi] : seg_ptr[bi + 1]] = (s_start, s_end, d_center); dmax[bi] the
-    largest |d_center| of its segments."""
+    largest |d_center| of its segments; leave[q]: where segment q must be left (its end, where
+    it ends in a lane end: prediction's lane_end obstacle; inf otherwise); nlc: the path's s
+    intervals (start, end) where no lane change may start (Observation.no_lane_change)."""
 
     left: np.ndarray
     right: np.ndarray
     seg_ptr: np.ndarray
     segs: np.ndarray
     dmax: np.ndarray
+    leave: np.ndarray
+    nlc: np.ndarray
 
 
 class Occ(NamedTuple):
@@ -266,6 +270,8 @@ def _pack(sc: Scene) -> Packed:
         seg_ptr,
         segs,
         dmax,
+        np.array([lane_end_s(sc, o, q) for o in offs for q in range(len(sc.bands[o]))], dtype=f64),
+        np.array(sc.no_lane_change, dtype=f64).reshape(-1, 2),
     )
     vd = np.ascontiguousarray(sc.vd_grid, dtype=f64)
     o = sc.occupancy

@@ -254,3 +254,20 @@ def test_a_yielding_vehicle_merges_into_the_egos_lane_only_into_a_safe_gap(s_m, 
     gap = road.s(s_m) - 5.0 - sc.s0_m
     safe = idm_acceleration(25.0, 25.0, gap, v_mps, P.idm) >= -P.mobil.b_safe_mps2
     assert safe == merges
+
+
+@pytest.mark.parametrize("v, stops", [(1.5, True), (8.0, False)])
+def test_an_agent_creeping_up_to_its_red_light_is_predicted_to_stop_there(v, stops):
+    """An agent in the ego's lane 30 m ahead whose red light is 2 m ahead of it (Agent.stop_m):
+    creeping (1.5 m/s) it stays behind its line; driving on at 8 m/s its predictions go on (the
+    light may turn before it gets there)."""
+    road = straight_road()
+    p = PlannerParams()
+    lead = dataclasses.replace(vehicle(road, "lead", 30.0, v_mps=v), stop_m=2.0)
+    sc = build_scene(observation(road, agents=(lead,)), road.frame, p)
+    fronts = [e.front_m for j in range(len(sc.occ[0])) for e in sc.occ[0][j] if e.agent == "lead"]
+    assert fronts
+    if stops:
+        assert max(fronts) == pytest.approx(road.s(30.0) + 2.0, abs=0.05)
+    else:
+        assert max(fronts) > road.s(30.0) + 40.0

@@ -1,0 +1,102 @@
+"""Leaving a lane that ends: the change is made while there is room (urgency), lane keeping
+keeps the room a change from standstill needs, changes start at any speed, never inside a
+junction, and an ego whose centre has left the ending lane is not stopped by its end.
+
+Road: two lanes; the ego's lane (offset -1, the path's right neighbour) ends 120 m ahead and
+does not lead on; the path's lane (0) does."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from planner.params import CostWeights, PlannerParams
+from planner.types import LaneBand
+from planner.variants import make_planner
+from tests.planner.obs_factory import observation, straight_road, vehicle
+
+W = 3.5
+
+
+def _road(end_m: float):
+    road = straight_road(lanes_right=1, lane_width_m=W)
+    lanes = tuple(
+        dataclasses.replace(b, s_end_m=road.s(end_m), continues_route=False) if b.offset == -1 else b
+        for b in road.lanes
+    )
+    return dataclasses.replace(road, lanes=lanes)
+
+
+def _params(**kw) -> PlannerParams:
+    weights = kw.pop("weights", CostWeights())
+    return PlannerParams(deadline_ms=float("inf"), max_expansions=200000, weights=weights, **kw)
+
+
+def _first_change_s(res) -> float | None:
+    """s (factory coordinates: the path's s minus the road offset) of the first behavior state
+    of a lane change, None if the plan has none."""
+    for b in res.behavior[1:]:
+        if b.action.startswith(("lc_left", "lc_right")):
+            return b.s_m
+    return None
+
+
+@pytest.mark.parametrize("variant", ["proposed", "baseline"])
+def test_a_lane_that_ends_is_left_early_while_the_neighbour_is_free(variant) -> None:
+    road = _road(end_m=120.0)
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=10.0, ego_lane=-1, desired_speed_mps=10.0)
+    urgent = make_planner(variant, _params()).plan(obs)
+    lazy = make_planner(variant, _params(weights=CostWeights(w_leave=0.0))).plan(obs)
+    assert not urgent.fallback and not lazy.fallback
+    s_urgent, s_lazy = _first_change_s(urgent), _first_change_s(lazy)
+    assert s_urgent is not None
+    # with the urgency the change starts within the plan's first steps, well before the lane's
+    # last 60 m; without it the cost-neutral change is not made earlier
+    assert s_urgent - road.s(0.0) < 40.0
+    assert s_lazy is None or s_lazy >= s_urgent - 1e-6
+
+
+def test_lane_keeping_stops_short_of_the_end_and_a_change_starts_from_standstill() -> None:
+    """Standing 20 m before the end of its lane with the neighbour lane blocked beside it: the
+    ego may not creep towards the end (it keeps 10 m for a change), and once the neighbour is
+    free it changes lanes from standstill."""
+    road = _road(end_m=20.0)
+    p = _params()
+    blocked = observation(
+        road, ego_s_m=0.0, ego_v_mps=0.0, ego_lane=-1,
+        agents=(vehicle(road, "beside", 3.0, lane=0, v_mps=0.0, length_m=12.0),),
+    )
+    res = make_planner("proposed", p).plan(blocked)
+    end = road.s(20.0)
+    keeping = [b for b in res.behavior[1:] if not b.action.startswith("lc") and abs(b.d_m + W) < 0.3]
+    assert keeping and all(b.s_m <= end - p.leave_room_m + 0.5 + 1e-6 for b in keeping)
+    free = observation(road, ego_s_m=0.0, ego_v_mps=0.0, ego_lane=-1)
+    res = make_planner("proposed", p).plan(free)
+    assert not res.fallback and _first_change_s(res) is not None
+    assert res.behavior[-1].lane_offset == 0
+
+
+def test_no_lane_change_starts_inside_a_junction() -> None:
+    road = _road(end_m=300.0)
+    s0 = road.s(0.0)
+    slow = vehicle(road, "slow", 60.0, lane=-1, v_mps=3.0)
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=10.0, ego_lane=-1, agents=(slow,), desired_speed_mps=12.0)
+    free = make_planner("passive", _params()).plan(obs)
+    assert _first_change_s(free) is not None  # it overtakes the slow car
+    zone = (s0 - 1.0, s0 + 200.0)
+    res = make_planner("passive", _params()).plan(dataclasses.replace(obs, no_lane_change=(zone,)))
+    assert _first_change_s(res) is None and all(abs(b.d_m + W) < 0.3 for b in res.behavior)
+
+
+def test_an_ego_whose_centre_has_left_an_ending_lane_settles_past_its_end() -> None:
+    """Off-centre at d = -1.3 m (centre in lane 0, its right side still over lane -1) 3 m before
+    lane -1 ends, at 3 m/s: a plan onto lane 0's centre exists (the end of lane -1 does not stop
+    an ego that is no longer in it)."""
+    road = _road(end_m=3.0)
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=3.0, ego_lane=0)
+    x, y = road.frame.to_cartesian(road.s(0.0), -1.3)
+    obs = dataclasses.replace(obs, ego=dataclasses.replace(obs.ego, x_m=x, y_m=y))
+    res = make_planner("proposed", _params()).plan(obs)
+    assert not res.fallback
+    assert abs(res.behavior[-1].d_m) < 0.3
