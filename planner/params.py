@@ -83,8 +83,10 @@ class PlannerParams:
     leave_ramp_min_m: float = 100.0  # [m]
     leave_room_m: float = 10.0  # [m]
     # the trajectory of a new plan continues the previous plan's jerk (planner.trajectory,
-    # initial_jerk) while the ego is on that plan
-    stitch_jerk: bool = True
+    # initial_jerk) while the ego is on that plan. Off: on 20 paired runs of subset40
+    # (2026-12-20) it raised the per-run squared jerk (median ratio on/off 1.17, mean 0.272
+    # against 0.233; docs/experiments/2026-12-20-freezes.md)
+    stitch_jerk: bool = False
     lane_center_snap_m: float = 0.3  # root |d - d_center| below this counts as lane keeping [m]
     # A lane-change edge stays between the origin and target centres (and its start d), this much
     # beyond, and never runs backwards along the path. Without it a Pure Pursuit rollout in a
