@@ -35,7 +35,7 @@ import numpy as np
 
 from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.models.transitions import VelocityLimits, velocity_profile
-from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory
+from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory, search_stats
 
 __all__ = ["FallbackParams", "braking_phases", "fallback_trajectory", "stopping_distance_m"]
 
@@ -221,18 +221,6 @@ def fallback_trajectory(
         )
         for i in range(0, n + 1, k_per_s)
     )
-    return PlanResult(
-        trajectory=traj,
-        behavior=behavior,
-        cost=math.inf,
-        cost_terms=CostTerms(),
-        nodes_expanded=0,
-        nodes_generated=0,
-        runtime_ms=(time.perf_counter() - t_start) * 1e3,
-        fallback=True,
-        reason=reason,
-        extras={
-            "fallback_stop_distance_m": float(dist),
-            "fallback_max_braking": float(mode == "fallback_max"),
-        },
-    )
+    extras = {"fallback_stop_distance_m": float(dist), "fallback_max_braking": float(mode == "fallback_max")}
+    stats = search_stats(math.inf, CostTerms(), 0, 0, (time.perf_counter() - t_start) * 1e3, extras)
+    return PlanResult(traj, fallback=True, reason=reason, stats=stats, behavior=behavior)

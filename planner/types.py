@@ -19,7 +19,8 @@ The runner builds one `Observation` per planning cycle; `Planner.plan(obs)` retu
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields
 from typing import Protocol
 
 import numpy as np
@@ -192,21 +193,98 @@ class CostTerms:
         return self.following + self.courtesy + self.velocity + self.acceleration + self.jerk + self.lane_change
 
 
+# The keys of PlanResult.stats a graph search fills (planner.variants); other planners may set
+# any of them, or none (the runner records NaN for a missing figure).
+SEARCH_STATS: tuple[str, ...] = (
+    "nodes_expanded",
+    "nodes_generated",
+    "cost",
+    *(f"cost_{f}" for f in ("following", "courtesy", "velocity", "acceleration", "jerk", "lane_change")),
+    "runtime_ms",
+)
+
+
+def search_stats(
+    cost: float,
+    terms: CostTerms,
+    nodes_expanded: int,
+    nodes_generated: int,
+    runtime_ms: float,
+    extras: Mapping[str, float] | None = None,
+) -> dict[str, float]:
+    """PlanResult.stats of a search: the keys of SEARCH_STATS (cost terms as cost_<term>), then
+    `extras`."""
+    out = {"nodes_expanded": float(nodes_expanded), "nodes_generated": float(nodes_generated), "cost": float(cost)}
+    out.update({f"cost_{f.name}": float(getattr(terms, f.name)) for f in fields(CostTerms)})
+    out["runtime_ms"] = float(runtime_ms)
+    out.update(extras or {})
+    return out
+
+
 @dataclass(frozen=True, eq=False)
 class PlanResult:
+    """What `Planner.plan` returns: the trajectory to drive, whether it is a fallback (and why),
+    and `stats`, the figures a report shows (every key optional; planner.api documents them).
+
+    The properties below read the search's figures from `stats` (NaN where a planner did not
+    set them); `cost_terms` rebuilds the CostTerms (0 for a missing term)."""
+
     trajectory: Trajectory
-    behavior: tuple[BehaviorState, ...]
-    cost: float
-    cost_terms: CostTerms
-    nodes_expanded: int
-    nodes_generated: int
-    runtime_ms: float
-    fallback: bool
-    reason: str = ""  # why a fallback was used, or "" when the search succeeded
-    extras: dict[str, float] = field(default_factory=dict)
+    fallback: bool = False
+    reason: str = ""  # why a fallback was used, or "" when the planner succeeded
+    stats: Mapping[str, float] = field(default_factory=dict)
+    behavior: tuple[BehaviorState, ...] = ()  # the behaviour states of a graph search, if any
+
+    def _stat(self, key: str) -> float:
+        return float(self.stats.get(key, math.nan))
+
+    @property
+    def cost(self) -> float:
+        return self._stat("cost")
+
+    @property
+    def nodes_expanded(self) -> float:
+        return self._stat("nodes_expanded")
+
+    @property
+    def nodes_generated(self) -> float:
+        return self._stat("nodes_generated")
+
+    @property
+    def runtime_ms(self) -> float:
+        return self._stat("runtime_ms")
+
+    @property
+    def cost_terms(self) -> CostTerms:
+        return CostTerms(**{f.name: float(self.stats.get(f"cost_{f.name}", 0.0)) for f in fields(CostTerms)})
+
+    @property
+    def extras(self) -> dict[str, float]:
+        """The stats beyond SEARCH_STATS (e.g. the fallback's figures)."""
+        return {k: float(v) for k, v in self.stats.items() if k not in SEARCH_STATS}
+
+
+@dataclass(frozen=True)
+class ScenarioInfo:
+    """The static data of one run, given to `Planner.reset` before its first cycle."""
+
+    scenario: str  # the run's name (runs.csv `scenario`)
+    route: tuple[str, ...]  # the ego's route: SUMO edge ids in driving order
+    desired_speed_mps: float
+    planning_period_s: float  # time between two plan() calls [s]
+    # wall-clock budget of one plan() call [ms]; the runner measures plan() but does not cut it
+    # off (closed-loop runs must not depend on the machine's load)
+    time_budget_ms: float
+    network: str = ""  # the SUMO .net.xml(.gz) file, for planners that read the map themselves
+    seed: int = 0  # the run's seed: a planner that draws random numbers seeds them from it
+    duration_s: float = math.inf  # the run ends at the latest after this long [s]
 
 
 class Planner(Protocol):
-    name: str
+    """What the runner drives the ego with (planner.api): `reset` once per run, then `plan`
+    every planning period. `plan` should not raise: a planner that cannot plan returns a
+    fallback trajectory with fallback=True and the reason."""
+
+    def reset(self, info: ScenarioInfo) -> None: ...
 
     def plan(self, obs: Observation) -> PlanResult: ...

@@ -1,4 +1,5 @@
-"""The planner variants of the paper's evaluation, behind one factory.
+"""The planner variants of the paper's evaluation, behind one factory (`make_planner`, which
+also makes the peers of planner.peers).
 
     proposed     proposed action selection + h_all
     proposed-h0  proposed action selection + h_0
@@ -16,6 +17,7 @@ from __future__ import annotations
 import math
 import time
 import traceback
+from typing import Any
 
 import numpy as np
 
@@ -23,6 +25,7 @@ from planner import jit
 from planner.costs import sum_terms
 from planner.fallback import fallback_trajectory
 from planner.frenet import MIN_STRETCH, FrenetFrame
+from planner.names import BUILTIN_PLANNERS, PAPER_VARIANTS, PEERS
 from planner.params import PlannerParams
 from planner.prediction import Scene, build_scene
 from planner.search import (
@@ -38,11 +41,11 @@ from planner.search import (
     h_zero,
 )
 from planner.trajectory import plan_trajectory
-from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory
+from planner.types import BehaviorState, CostTerms, Observation, PlanResult, ScenarioInfo, Trajectory, search_stats
 
 __all__ = ["VARIANTS", "GraphPlanner", "make_planner", "behavior_of"]
 
-VARIANTS = ("proposed", "proposed-h0", "passive", "baseline")
+VARIANTS = PAPER_VARIANTS
 
 _SPEC: dict[str, tuple[ActionSelection, Heuristic]] = {
     "proposed": (PROPOSED, h_all),
@@ -141,6 +144,10 @@ class GraphPlanner:
         self.last_search: SearchResult | None = None
         self.last_scene: Scene | None = None
 
+    def reset(self, info: ScenarioInfo) -> None:
+        """Nothing to do: the graph planner keeps no state from cycle to cycle (the previous plan
+        arrives in the Observation)."""
+
     def plan(self, obs: Observation) -> PlanResult:
         t0 = time.perf_counter()
         frame = sc = None
@@ -164,17 +171,9 @@ class GraphPlanner:
             centres = {o: segs[0][2] for o, segs in sc.bands.items()}
             traj = plan_trajectory(frame, behavior, step_s=0.1, lane_d_center_m=centres)
             terms = sum_terms([n.terms for n in res.path[1:]])
-            return PlanResult(
-                trajectory=traj,
-                behavior=behavior,
-                cost=res.goal.g,
-                cost_terms=terms,
-                nodes_expanded=res.nodes_expanded,
-                nodes_generated=res.nodes_generated,
-                runtime_ms=(time.perf_counter() - t0) * 1e3,
-                fallback=False,
-                reason="",
-            )
+            rt = (time.perf_counter() - t0) * 1e3
+            stats = search_stats(res.goal.g, terms, res.nodes_expanded, res.nodes_generated, rt)
+            return PlanResult(traj, fallback=False, reason="", stats=stats, behavior=behavior)
         except Exception as exc:  # never raise into the runner
             reason = f"error: {type(exc).__name__}: {exc}"
             self.last_error = traceback.format_exc()
@@ -187,18 +186,15 @@ class GraphPlanner:
 
     def _fallback(self, obs, frame, sc, reason, t0, res) -> PlanResult:
         r = fallback_trajectory(obs, frame, reason, _stop_distance(sc), self.params.fallback)
-        return PlanResult(
-            trajectory=r.trajectory,
-            behavior=r.behavior,
-            cost=r.cost,
-            cost_terms=r.cost_terms,
-            nodes_expanded=res.nodes_expanded if res else 0,
-            nodes_generated=res.nodes_generated if res else 0,
-            runtime_ms=(time.perf_counter() - t0) * 1e3,
-            fallback=True,
-            reason=reason,
-            extras=dict(r.extras),
+        stats = search_stats(
+            r.cost,
+            r.cost_terms,
+            res.nodes_expanded if res else 0,
+            res.nodes_generated if res else 0,
+            (time.perf_counter() - t0) * 1e3,
+            r.extras,
         )
+        return PlanResult(r.trajectory, fallback=True, reason=reason, stats=stats, behavior=r.behavior)
 
 
 def _standstill(obs: Observation, reason: str, t0: float) -> PlanResult:
@@ -216,12 +212,19 @@ def _standstill(obs: Observation, reason: str, t0: float) -> PlanResult:
         d_m=z,
         lane_offset=np.zeros(1, dtype=int),
     )
-    return PlanResult(traj, (), math.inf, CostTerms(), 0, 0, (time.perf_counter() - t0) * 1e3, True, reason)
+    stats = search_stats(math.inf, CostTerms(), 0, 0, (time.perf_counter() - t0) * 1e3)
+    return PlanResult(traj, fallback=True, reason=reason, stats=stats)
 
 
-def make_planner(name: str, params: PlannerParams | None = None) -> GraphPlanner:
-    """A planner of variant `name` (one of VARIANTS); ValueError names the valid ones."""
+def make_planner(name: str, params: PlannerParams | None = None) -> Any:
+    """The built-in planner `name` (planner.names.BUILTIN_PLANNERS: a variant of VARIANTS, or a
+    peer of planner.peers); ValueError names the valid ones. ImportError if a peer's optional
+    package is not installed."""
+    if name in PEERS:
+        from planner.peers import make_peer
+
+        return make_peer(name, params if params is not None else PlannerParams())
     if name not in _SPEC:
-        raise ValueError(f"unknown planner variant {name!r}; valid: {', '.join(VARIANTS)}")
+        raise ValueError(f"unknown planner variant {name!r}; valid: {', '.join(BUILTIN_PLANNERS)}")
     sel, heur = _SPEC[name]
     return GraphPlanner(name, sel, heur, params if params is not None else PlannerParams())

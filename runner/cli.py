@@ -14,6 +14,7 @@ from importlib import import_module
 from runner.args import DEFAULT_TIMEOUT_S, OneLineParser, number
 from sumo_scenarios.errors import InputError
 
+PARAMS_HELP = "TOML file of [planner] and [observer] parameters (runner/sim/params_file.py)"
 TIMEOUT_HELP = f"wall-clock limit per run, seconds (default {DEFAULT_TIMEOUT_S:g}); a run over it is killed"
 
 
@@ -33,7 +34,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="run one scenario in closed loop")
     run.add_argument("scenario", help="scenario folder, its scenario.toml, or a scenario name")
-    run.add_argument("--variant", default="proposed")
+    run.add_argument("--variant", default=None, help="a built-in planner or sumo (default proposed)")
+    run.add_argument(
+        "--planner", action="append", default=None, metavar="MODULE:CALLABLE",
+        help="your planner (planner.api): the callable, given a parameters mapping, returns it",
+    )
+    run.add_argument("--label", action="append", default=None, help="runs.csv variant of --planner (default: the spec)")
+    run.add_argument("--params", default=None, metavar="FILE", help=PARAMS_HELP)
     run.add_argument("--seed", type=number("--seed"), default=None, help="default: the manifest's seed")
     run.add_argument("--gui", action="store_true", help="run sumo-gui instead of libsumo")
     run.add_argument("--out", default=None, help="output folder (default results/run-<timestamp>)")
@@ -55,7 +62,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     batch = sub.add_parser("batch", help="run a suite of scenarios x seeds x variants")
     batch.add_argument("suite", nargs="?", default=None, help="suite file (default: the default suite)")
-    batch.add_argument("--variants", default=None, help="comma-separated variant names")
+    batch.add_argument(
+        "--variants", default=None,
+        help="comma-separated variant names (built-ins, sumo, the suite's [[planners]]); default: the suite's",
+    )
+    batch.add_argument(
+        "--planner", action="append", default=None, metavar="MODULE:CALLABLE",
+        help="also run this planner (repeatable); without --variants: these planners and sumo",
+    )
+    batch.add_argument("--label", action="append", default=None, help="runs.csv variant of each --planner, in order")
+    batch.add_argument("--params", default=None, metavar="FILE", help=PARAMS_HELP + "; default: the suite's params")
     batch.add_argument("--workers", type=number("--workers"), default=None, help="default: the CPU count")
     batch.add_argument("--backend", choices=("local", "ray"), default="local")
     batch.add_argument("--out", default=None)
@@ -90,6 +106,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--problems", default=None, help="problem file (default: the committed set)")
     bench.add_argument("--limit", type=number("--limit"), default=None)
     bench.add_argument("--csv", default=None, help="also write per-problem figures to this CSV")
+    bench.add_argument("--params", default=None, metavar="FILE", help=PARAMS_HELP)
     bench.add_argument(
         "--deadline-ms",
         type=number("--deadline-ms"),

@@ -10,6 +10,8 @@ variants = ["proposed", "proposed-h0", "passive", "baseline", "sumo"]
                                 # optional, default all five; `--variants` overrides it
 seeds = [1, 2, 3]               # optional default for entries without `seeds`
 traffic_scales = [1.0]          # optional default for entries without `traffic_scales`
+params = "params.toml"          # optional: planner / observer parameters (runner.sim.params_file),
+                                # relative to this file; `--params` overrides it
 
 [[scenarios]]                   # one entry per scenario, at least one
 path = "../a10_onramp_east"     # required: scenario folder (or its scenario.toml), relative to this file
@@ -19,24 +21,34 @@ traffic_scales = [1.0, 1.5]     # optional; factors on the scenario's background
                                 # default: the suite's `traffic_scales`, else [1.0]
 ```
 
+[[planners]]                    # optional, any number: planners beside the variants (planner.api)
+name = "my-planner"             # required: the runs.csv `variant` of its rows (unique, not a built-in's)
+factory = "pkg.mod:make"        # required: MODULE:CALLABLE, called with `params` in every worker
+params = {horizon_s = 5.0}      # optional: the factory's argument (a table; default {})
+```
+
 Each entry expands to one `RunSpec` per (traffic scale, seed), in the order written. Its
 `run_name` is the scenario name, suffixed `@x<scale>` when the scale is not 1 (e.g.
 `a10_onramp_east@x1.5`): this is the `scenario` column of runs.csv, unique per run together with
 the seed. `expand` crosses the runs with the variants (variants innermost). Every referenced
 manifest is validated when the suite loads; unknown keys, bad values, missing folders, invalid
 manifests and duplicate runs are `InputError`s naming the suite file and the key
-(e.g. `scenarios[3].path`).
+(e.g. `scenarios[3].path`, `planners[0].factory`). A factory is imported only by the workers
+(an import error there is an error row naming the planner).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from planner.names import BUILTIN_PLANNERS, PAPER_VARIANTS, SUMO_VARIANT
 from sumo_scenarios.errors import InputError
 from sumo_scenarios.files import regular_file_problem, resolve
 from sumo_scenarios.limits import MAX_SEED, MAX_TRAFFIC_SCALE, MAX_VEHICLES_PER_HOUR
@@ -52,11 +64,15 @@ from sumo_scenarios.manifest import (
     type_name,
 )
 
-VARIANTS = ("proposed", "proposed-h0", "passive", "baseline", "sumo")
+VARIANTS = (*PAPER_VARIANTS, SUMO_VARIANT)  # a suite's default
+KNOWN_VARIANTS = (*BUILTIN_PLANNERS, SUMO_VARIANT)  # every name a suite may list
 PACKAGE_DIR = Path(__file__).resolve().parent
 
-_TOP_KEYS = ("format", "name", "description", "variants", "seeds", "traffic_scales", "scenarios")
+_TOP_KEYS = ("format", "name", "description", "variants", "seeds", "traffic_scales", "params", "scenarios",
+             "planners")
 _ENTRY_KEYS = ("path", "seeds", "traffic_scales")
+_PLANNER_KEYS = ("name", "factory", "params")
+_FACTORY_RE = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_][\w.]*$")
 
 
 @dataclass(frozen=True)
@@ -75,12 +91,23 @@ class RunSpec:
 
 
 @dataclass(frozen=True)
+class SuitePlanner:
+    """A [[planners]] entry: runs.csv label, MODULE:CALLABLE, the factory's params as JSON."""
+
+    name: str
+    factory: str
+    params_json: str = ""
+
+
+@dataclass(frozen=True)
 class Suite:
     name: str
     variants: tuple[str, ...]
     runs: tuple[RunSpec, ...]
     path: Path
     description: str = ""
+    planners: tuple[SuitePlanner, ...] = ()
+    params_file: Path | None = None  # `params`, resolved
 
 
 @dataclass(frozen=True)
@@ -152,11 +179,11 @@ def expand(suite: Suite, variants: Sequence[str] | None = None) -> list[tuple[Ru
 
 def check_variants(variants: Sequence[str], file: str | Path | None, key: str) -> None:
     if not variants:
-        raise InputError(file, key, f"expected at least one variant of: {', '.join(VARIANTS)}")
+        raise InputError(file, key, f"expected at least one variant of: {', '.join(KNOWN_VARIANTS)}")
     seen: set[str] = set()
     for v in variants:
-        if v not in VARIANTS:
-            raise InputError(file, key, f"unknown variant {v!r}; expected one of: {', '.join(VARIANTS)}")
+        if v not in KNOWN_VARIANTS:
+            raise InputError(file, key, f"unknown variant {v!r}; expected one of: {', '.join(KNOWN_VARIANTS)}")
         if v in seen:
             raise InputError(file, key, f"variant {v!r} listed twice")
         seen.add(v)
@@ -274,10 +301,58 @@ def check_suite(path: str | Path) -> SuiteReport:
                     continue
                 seen_runs[(rn, seed)] = pre
                 runs.append(RunSpec(manifest, scenario.name, rn, scenario.category, seed, scale))
+    planners = _planners(data, variants, add)
+    params_file = _params_file(file, data, add)
     suite = None
     if not problems:
-        suite = Suite(str(name), variants, tuple(runs), file.resolve(), description)
+        suite = Suite(str(name), variants, tuple(runs), file.resolve(), description, planners, params_file)
     return SuiteReport(suite, tuple(problems), tuple(manifests))
+
+
+def _planners(data: dict[str, Any], variants: Sequence[str], add: Any) -> tuple[SuitePlanner, ...]:
+    """The [[planners]] entries (module docstring); problems go to `add`."""
+    entries = data.get("planners", [])
+    if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+        add("planners", "expected an array of tables [[planners]] with name and factory")
+        return ()
+    out: list[SuitePlanner] = []
+    taken = set(KNOWN_VARIANTS)
+    for i, e in enumerate(entries):
+        pre = f"planners[{i}]"
+        for k in e:
+            if k not in _PLANNER_KEYS:
+                add(f"{pre}.{k}", f"unknown key; expected one of: {', '.join(_PLANNER_KEYS)}")
+        name, factory, params = e.get("name"), e.get("factory"), e.get("params", {})
+        if not isinstance(name, str) or not NAME_RE.match(name):
+            add(f"{pre}.name", f"expected a name of letters, digits, '_', '.', '-', got {name!r}")
+            continue
+        if name in taken:
+            what = "a built-in planner's name" if name in KNOWN_VARIANTS else "listed twice"
+            add(f"{pre}.name", f"{name!r} is {what}; expected a name of its own (the runs.csv variant)")
+            continue
+        taken.add(name)
+        if not isinstance(factory, str) or not _FACTORY_RE.match(factory):
+            add(f"{pre}.factory", f"expected MODULE:CALLABLE (e.g. \"mypkg.planner:make\"), got {factory!r}")
+            continue
+        if not isinstance(params, dict):
+            add(f"{pre}.params", f"expected a table of the factory's parameters, got {type_name(params)} {params!r}")
+            continue
+        out.append(SuitePlanner(name, factory, json.dumps(params, sort_keys=True) if params else ""))
+    return tuple(out)
+
+
+def _params_file(file: Path, data: dict[str, Any], add: Any) -> Path | None:
+    if "params" not in data:
+        return None
+    v = data["params"]
+    if not isinstance(v, str) or not v.strip():
+        add("params", f"expected a parameters file (string) relative to the suite, got {type_name(v)} {v!r}")
+        return None
+    p = (resolve(file)[0].parent / v).resolve()
+    if not p.is_file():
+        add("params", f"parameters file not found: {v} (looked for {p})")
+        return None
+    return p
 
 
 def _entry_manifest(suite_file: Path, entry: dict[str, Any], pre: str, add: Any) -> Path | None:

@@ -36,7 +36,7 @@ from pathlib import Path
 from typing import Any
 
 from runner.args import DEFAULT_TIMEOUT_S, os_reason, output_folder
-from runner.batch.workers import RETRY_STATUSES, RunJob, check_variants, job_for
+from runner.batch.workers import RETRY_STATUSES, SUMO_VARIANT, RunJob, check_variants, job_for, valid_variants
 from runner.eval.store import RunsCsv, key_str, read_rows, run_key, write_atomically
 from sumo_scenarios.errors import InputError
 
@@ -54,17 +54,72 @@ def _backend(name: str) -> Callable[..., None]:
 
 
 def jobs_from_suite(
-    suite: Any, variants: Sequence[str], out_dir: Path, planning_period_s: float
+    suite: Any, variants: Sequence[Any], out_dir: Path, planning_period_s: float, params_file: str = ""
 ) -> list[RunJob]:
     """The batch's jobs in the order the backends start them: the suite's runs in order, the
     variants of each (scenario, seed, traffic scale) one after another, so that the machine's
-    drift over a batch affects the variants of a run alike (docs/design/interleaved-timing.md)."""
-    from sumo_scenarios.suite import expand
-
+    drift over a batch affects the variants of a run alike (docs/design/interleaved-timing.md).
+    A variant is a name or a runner.sim.planners.PlannerSpec."""
     return [
-        job_for(spec, v, out_dir, planning_period_s, suite=suite.name)
-        for spec, v in expand(suite, list(variants))
+        job_for(spec, v, out_dir, planning_period_s, suite=suite.name, params_file=params_file)
+        for spec in suite.runs
+        for v in variants
     ]
+
+
+def cli_planners(args: argparse.Namespace) -> list[Any]:
+    """The PlannerSpecs of `--planner MODULE:CALLABLE` (repeatable), labelled by `--label` in the
+    same order (default: the spec string itself)."""
+    from runner.sim.planners import PlannerSpec, is_factory_spec
+
+    specs = [s.strip() for s in (getattr(args, "planner", None) or [])]
+    labels = [s.strip() for s in (getattr(args, "label", None) or [])]
+    if labels and len(labels) != len(specs):
+        raise InputError(None, "--label", f"one --label per --planner (got {len(labels)} for {len(specs)})")
+    for s in specs:
+        if not is_factory_spec(s):
+            raise InputError(None, "--planner", f"MODULE:CALLABLE, e.g. mypkg.planner:make (got {s!r})")
+    return [PlannerSpec(lab or s, s) for s, lab in zip(specs, labels or specs, strict=True)]
+
+
+def batch_planners(args: argparse.Namespace, suite: Any, suite_path: Path) -> list[Any]:
+    """What a batch runs, as PlannerSpecs: `--variants` (built-ins and the suite's [[planners]] by
+    name), else the suite's variants and [[planners]]; then every `--planner`. With `--planner`
+    and no `--variants`: those planners and `sumo` (the reference of progress and cls)."""
+    from runner.sim.planners import PlannerSpec
+
+    extra = cli_planners(args)
+    own = {p.name: PlannerSpec(p.name, p.factory, p.params_json) for p in suite.planners}
+    if args.variants:
+        names = [n.strip() for n in args.variants.split(",") if n.strip()]
+        check_variants([n for n in names if n not in own] or ["sumo"], where="--variants")
+        specs = [own.get(n, PlannerSpec(n)) for n in names]
+    elif extra:
+        specs = [PlannerSpec(SUMO_VARIANT)]
+    else:
+        specs = [PlannerSpec(n) for n in check_variants(suite.variants, where=f"{suite_path}: variants")]
+        specs += list(own.values())
+    specs += extra
+    labels = [sp.label for sp in specs]
+    twice = sorted({x for x in labels if labels.count(x) > 1})
+    if twice:
+        raise InputError(None, "--variants/--planner/--label", f"distinct variant labels (twice: {', '.join(twice)})")
+    taken = set(valid_variants())
+    clash = [sp.label for sp in extra if sp.label in taken]
+    if clash:
+        raise InputError(None, "--label", f"a label that is not a built-in's name (got {', '.join(clash)})")
+    return specs
+
+
+def params_file_arg(args: argparse.Namespace, suite: Any | None = None) -> str:
+    """The parameters file of a command (`--params`, else the suite's `params`), checked now so
+    that a bad file fails before any run starts; "" = none."""
+    from runner.sim.params_file import load_params_file
+
+    path = getattr(args, "params", None) or (suite.params_file if suite is not None else None)
+    if not path:
+        return ""
+    return load_params_file(path).path
 
 
 def write_summary(out_dir: Path) -> Path:
@@ -138,15 +193,12 @@ def cmd_batch(args: argparse.Namespace) -> int:
 
     suite_path = Path(args.suite) if args.suite else default_suite_path()
     suite = load_suite(suite_path)
-    variants = (
-        check_variants(args.variants.split(","))
-        if args.variants
-        else check_variants(suite.variants, where=f"{suite_path}: variants")
-    )
+    variants = batch_planners(args, suite, suite_path)
+    params_file = params_file_arg(args, suite)
     # absolute: ray workers run in another working directory
     out_dir = (Path(args.out) if args.out else _default_out(suite.name, args.resume)).absolute()
     planning_period_s = float(getattr(args, "planning_period", None) or 0.1)
-    jobs = jobs_from_suite(suite, variants, out_dir, planning_period_s)
+    jobs = jobs_from_suite(suite, variants, out_dir, planning_period_s, params_file)
     if args.limit is not None:
         jobs = jobs[: args.limit]
     runs_path = out_dir / "runs.csv"
@@ -251,7 +303,18 @@ def cmd_run(args: argparse.Namespace) -> int:
             raise InputError(None, "--gui", problem)
     path = _resolve_scenario(args.scenario)
     scenario = load_manifest(path)
-    variant = check_variants([args.variant], where="--variant")[0]  # imports the planner: after
+    planners = cli_planners(args)
+    if len(planners) > 1:
+        raise InputError(None, "--planner", "one planner per `gbmp run` (use `gbmp batch` for several)")
+    if planners and getattr(args, "variant", None):
+        raise InputError(None, "--planner", "either --variant or --planner, not both")
+    if planners:
+        variant, factory = planners[0].label, planners[0].factory
+        if variant in valid_variants():
+            raise InputError(None, "--label", f"a label that is not a built-in's name (got {variant!r})")
+    else:
+        variant, factory = check_variants([args.variant or "proposed"], where="--variant")[0], ""
+    params_file = params_file_arg(args)
     seed = scenario.seed if args.seed is None else int(args.seed)
     scale = float(getattr(args, "traffic_scale", 1.0))
     why = scale_problem(scenario, scale)  # the factor is in range (argparse); the scaled demand?
@@ -272,6 +335,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         out_dir=str(out_dir),
         planning_period_s=float(args.planning_period),
         gui=bool(args.gui),
+        planner_factory=factory,
+        params_file=params_file,
     )
     timeout_s = float(getattr(args, "timeout", None) or DEFAULT_TIMEOUT_S)
     rows: list[dict[str, Any]] = []

@@ -55,6 +55,11 @@ class RunJob:
     planning_period_s: float = 0.1
     gui: bool = False
     suite: str = ""  # runs.csv `suite`: the suite file's name (the report sets suites apart by it)
+    # the planner of a `--planner MODULE:CALLABLE` / [[planners]] entry ("" = the built-in named
+    # `variant`) and its parameters (JSON); runner.sim.planners.PlannerSpec
+    planner_factory: str = ""
+    planner_params_json: str = ""
+    params_file: str = ""  # a --params / suite params file (runner.sim.params_file); "" = defaults
 
     @property
     def key(self) -> str:
@@ -65,14 +70,10 @@ class RunJob:
 
 
 def valid_variants() -> tuple[str, ...]:
-    """`sumo` plus the planner variants (planner.variants.VARIANTS, if that module is importable)."""
-    names = [SUMO_VARIANT]
-    try:
-        from planner.variants import VARIANTS
-    except ImportError:
-        return tuple(names)
-    names += [str(v) for v in VARIANTS if str(v) != SUMO_VARIANT]
-    return tuple(names)
+    """`sumo` plus the built-in planners (planner.names)."""
+    from planner.names import BUILTIN_PLANNERS
+
+    return (SUMO_VARIANT, *BUILTIN_PLANNERS)
 
 
 def check_variants(names: Iterable[str], where: str = "--variants") -> tuple[str, ...]:
@@ -101,11 +102,18 @@ def execute(job: RunJob) -> dict[str, Any]:
     Raises InputError for a bad manifest; any other failure propagates to the caller.
     """
     from runner.sim.loop import run_scenario, write_steps
+    from runner.sim.params_file import load_params_file
+    from runner.sim.planners import PlannerSpec, load_planner
     from sumo_scenarios.manifest import load_manifest
     from sumo_scenarios.suite import scenario_with
 
     scenario = scenario_with(load_manifest(job.scenario_path), job.seed, job.traffic_scale)
     out_dir = Path(job.out_dir)
+    params = load_params_file(job.params_file)
+    planner = None
+    if job.variant != SUMO_VARIANT or job.planner_factory:
+        spec = PlannerSpec(job.variant, job.planner_factory, job.planner_params_json)
+        planner = load_planner(spec, params=params.planner)
     outcome = run_scenario(
         scenario,
         job.variant,
@@ -115,6 +123,8 @@ def execute(job: RunJob) -> dict[str, Any]:
         traffic_scale=job.traffic_scale,
         run_name=job.scenario,
         gui=job.gui,
+        planner=planner,
+        observer_params=params.observer,
     )
     path = steps_path(out_dir, job.scenario, job.seed, job.variant)
     try:
@@ -244,26 +254,36 @@ def log_path(job: RunJob) -> Path:
 
 
 def job_for(
-    spec: Any, variant: str, out_dir: Path, planning_period_s: float = 0.1, suite: str = ""
+    spec: Any,
+    variant: Any,
+    out_dir: Path,
+    planning_period_s: float = 0.1,
+    suite: str = "",
+    params_file: str = "",
 ) -> RunJob:
-    """The job of a sumo_scenarios.suite.RunSpec crossed with a variant (of the suite named `suite`)."""
+    """The job of a sumo_scenarios.suite.RunSpec crossed with a variant (a name, or a
+    runner.sim.planners.PlannerSpec) of the suite named `suite`."""
+    label = getattr(variant, "label", variant)
     return RunJob(
         scenario_path=str(spec.scenario_path),
         scenario=str(spec.run_name),
         scenario_name=str(spec.scenario_name),
         category=str(spec.category),
         seed=int(spec.seed),
-        variant=str(variant),
+        variant=str(label),
         traffic_scale=float(spec.traffic_scale),
         out_dir=str(out_dir),
         planning_period_s=float(planning_period_s),
         suite=str(suite),
+        planner_factory=str(getattr(variant, "factory", "")),
+        planner_params_json=str(getattr(variant, "params_json", "")),
+        params_file=str(params_file),
     )
 
 
 def run_one(
-    spec: Any, variant: str, out_dir: Path, planning_period_s: float = 0.1, suite: str = ""
+    spec: Any, variant: Any, out_dir: Path, planning_period_s: float = 0.1, suite: str = "", params_file: str = ""
 ) -> dict[str, Any]:
     """(RunSpec, variant, out_dir) -> runs.csv row, in this process (writes the step trace); `suite`
     is the row's `suite` (the name `gbmp batch` writes)."""
-    return execute(job_for(spec, variant, out_dir, planning_period_s, suite=suite))
+    return execute(job_for(spec, variant, out_dir, planning_period_s, suite=suite, params_file=params_file))

@@ -105,12 +105,14 @@ def _default_factory() -> tuple[PlannerFactory, tuple[str, ...]]:
     return make_planner, tuple(VARIANTS)
 
 
-def _params_with_deadline(deadline_ms: float | None) -> Any:
+def _params_with_deadline(deadline_ms: float | None, base: Any | None = None) -> Any:
+    """`base` (PlannerParams, default the defaults; a `--params` file's [planner]) with the
+    bench's deadline; None (the planners' own defaults) without either."""
     if deadline_ms is None:
-        return None
+        return base
     from planner.params import PlannerParams
 
-    return replace(PlannerParams(), deadline_ms=float(deadline_ms))
+    return replace(base if base is not None else PlannerParams(), deadline_ms=float(deadline_ms))
 
 
 def _plan_once(planner: Planner, obs: Observation) -> tuple[float, float, PlanResult | None, str]:
@@ -460,11 +462,16 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if not problems:
         raise InputError(path, None, "expected at least one problem")
     deadline = _deadline(args)
+    base = None
+    if getattr(args, "params", None):
+        from runner.sim.params_file import load_params_file
+
+        base = load_params_file(args.params).planner  # the bench's deadline still applies
     print(
         f"gbmp bench: {len(problems)} problems from {path}, variants {', '.join(variants)}", file=sys.stderr
     )
     t0 = time.perf_counter()
-    rows = run_bench(problems, variants, factory, _params_with_deadline(deadline), progress=_progress)
+    rows = run_bench(problems, variants, factory, _params_with_deadline(deadline, base), progress=_progress)
     print(format_report(rows, variants, deadline))
     print(f"wall time {time.perf_counter() - t0:.1f} s")
     if getattr(args, "csv", None):

@@ -47,11 +47,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from planner.types import Trajectory
+from planner.api import check_plan_result
+from planner.types import ScenarioInfo, Trajectory
 from runner.eval.metrics import COST_TERM_COLUMNS, OTHER_COLUMNS, STAND_SPEED_MPS, TRACE_COLUMNS
 from runner.eval.traces import run_meta, write_trace
+from runner.sim.body import BodyTrace
 from runner.sim.collisions import Box, box_from_front, boxes_overlap, can_meet
-from runner.sim.observe import Observer, OffRouteError
+from runner.sim.observe import Observer, ObserverParams, OffRouteError
+from runner.sim.planners import CLOSED_LOOP_MAX_EXPANSIONS, PlannerError, load_planner, planner_variants
 from runner.sim.recording import (
     OTHERS_COLUMNS,
     PLANS_COLUMNS,
@@ -63,6 +66,16 @@ from runner.sim.recording import (
 from runner.sim.ssm import read_ssm, ssm_options
 from runner.sim.sumo import EGO_ID, CollisionEvent, SumoConfig, SumoError, SumoSim, VehicleState
 from runner.sim.traffic import write_traffic_routes
+
+__all__ = [
+    "CLOSED_LOOP_MAX_EXPANSIONS",
+    "RunOutcome",
+    "load_planner",
+    "planner_variants",
+    "run_scenario",
+    "sample_trajectory",
+    "write_steps",
+]
 
 SUMO_VARIANT = "sumo"
 GOAL_TOLERANCE_M = 3.0
@@ -99,46 +112,6 @@ class RunOutcome:
     route: tuple[str, ...] = ()
     manifest: str = ""
     scenario_name: str = ""
-
-
-def planner_variants() -> tuple[str, ...]:
-    """The planner variants planner.variants offers (empty if it is not installed)."""
-    try:
-        from planner import variants as pv
-    except ImportError:
-        return ()
-    return tuple(pv.VARIANTS)
-
-
-# Closed-loop runs bound the search by expansions, not by wall clock: a wall-clock deadline makes
-# the result depend on the machine load (same seed, different trajectory), which breaks the
-# project's determinism rule. The budget is far above what the proposed variant needs (bench:
-# mean ~600, max ~6400 expansions) and caps pathological passive searches. Runtime is still
-# measured per cycle; `realtime=True` restores the planner's own wall-clock deadline.
-CLOSED_LOOP_MAX_EXPANSIONS = 20000
-
-
-def load_planner(variant: str, realtime: bool = False) -> Any:
-    """The planner of a variant; ValueError naming the valid ones if it cannot be had.
-
-    Unless `realtime`, the planner runs with a deterministic expansion budget instead of its
-    wall-clock deadline (see CLOSED_LOOP_MAX_EXPANSIONS)."""
-    try:
-        from planner import variants as pv
-    except ImportError as e:
-        raise ValueError(
-            f"variant {variant!r} is not available: planner.variants not installed ({e}); "
-            f"valid: {SUMO_VARIANT}"
-        ) from e
-    valid = tuple(pv.VARIANTS)
-    if variant not in valid:
-        raise ValueError(f"unknown variant {variant!r}; valid: {', '.join((*valid, SUMO_VARIANT))}")
-    if realtime:
-        return pv.make_planner(variant)
-    from planner.params import PlannerParams
-
-    params = replace(PlannerParams(), deadline_ms=math.inf, max_expansions=CLOSED_LOOP_MAX_EXPANSIONS)
-    return pv.make_planner(variant, params)
 
 
 def sample_trajectory(traj: Trajectory, t_s: float) -> tuple[float, float, float, float, float]:
@@ -184,58 +157,6 @@ def _unwrap(p: np.ndarray) -> np.ndarray:
 
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
-class BodyTrace:
-    """The ego's body angle as SUMO computes it for its own vehicles (module docstring).
-
-    SUMO draws a vehicle from its front position to its back position along the lanes it
-    drove, so on a curved lane its angle is the chord's, not the lane's tangent at the front
-    (on the DRT S-jog :1677246221_4_1, whose last segment points at 0.09 rad, SUMO's own
-    vehicle adjacent1_0 stood at 0.458 rad, the chord from its back to its front).
-    For the ego the back position is the point one vehicle length behind the front along the
-    front bumper's own trace; before the ego has driven that far, the trace starts one length
-    behind the insertion point along the insertion heading (SUMO inserts on the lane).
-    """
-
-    def __init__(self, x_m: float, y_m: float, heading_rad: float, length_m: float) -> None:
-        self.length_m = float(length_m)
-        c, s = math.cos(heading_rad), math.sin(heading_rad)
-        back = (x_m - self.length_m * c, y_m - self.length_m * s)
-        self._pts: list[tuple[float, float]] = [back, (x_m, y_m)]
-        # _seg[i] = |_pts[i + 1] - _pts[i]|, computed once when a point is recorded
-        self._seg: list[float] = [math.hypot(x_m - back[0], y_m - back[1])]
-        self._heading = float(heading_rad)
-
-    def heading_to(self, x_m: float, y_m: float) -> float:
-        """Record the front bumper at (x, y); the body angle there [rad, ENU]."""
-        lx, ly = self._pts[-1]
-        step = math.hypot(x_m - lx, y_m - ly)
-        if step > 1e-6:
-            self._pts.append((x_m, y_m))
-            self._seg.append(step)
-        # walk back along the trace to one vehicle length behind the front
-        acc = 0.0
-        back = None
-        cut = 0
-        segs = self._seg
-        for i in range(len(segs) - 1, -1, -1):
-            seg = segs[i]
-            if acc + seg >= self.length_m:
-                (qx, qy), (px, py) = self._pts[i], self._pts[i + 1]
-                u = (self.length_m - acc) / seg if seg > 0.0 else 0.0
-                back = (px + u * (qx - px), py + u * (qy - py))
-                cut = i
-                break
-            acc += seg
-        if back is None:  # cannot happen (the trace starts one length back); keep the last angle
-            return self._heading
-        del self._pts[:cut]  # points behind the back position are no longer needed
-        del self._seg[:cut]
-        fx, fy = self._pts[-1]
-        if math.hypot(fx - back[0], fy - back[1]) > 1e-6:
-            self._heading = math.atan2(fy - back[1], fx - back[0])
-        return self._heading
 
 
 def _box(v: VehicleState, margin_m: float) -> Box:
@@ -385,23 +306,29 @@ def run_scenario(
     *,
     planner: Any | None = None,
     traci: bool = False,
+    planner_params: Any | None = None,
+    observer_params: ObserverParams | None = None,
 ) -> RunOutcome:
     """Run one scenario in closed loop and return its trace and outcome (see module docstring).
 
     `scenario` is a sumo_scenarios.manifest.Scenario (duck-typed: name, network, routes,
     duration_s, ego, traffic, random_accel_mps2, traffic_scale). Raises ValueError for an
     unknown / unavailable variant or bad arguments before SUMO starts; every later failure is
-    returned as status "error". `planner` (keyword) overrides the variant's planner (tests,
-    scripted replays); `variant` is then only the label.
+    returned as status "error". `planner` (keyword) overrides the variant's planner (a
+    `--planner` factory's, tests, scripted replays); `variant` is then only the label.
+    `planner_params` (PlannerParams) configure a built-in variant's planner, `observer_params`
+    the observer (a `--params` file, runner.sim.params_file).
     """
     wall0 = time.perf_counter()
     if planner is None and variant != SUMO_VARIANT:
-        planner = load_planner(variant)
+        planner = load_planner(variant, params=planner_params)
     if planning_period_s < STEP_LENGTH_S - 1e-9:
         raise ValueError(f"planning_period_s must be >= the step {STEP_LENGTH_S} s, got {planning_period_s}")
     name = run_name or scenario.name
     out_dir = Path(out_dir)
-    work = out_dir / "sumo" / f"{name}__{seed}__{variant}"
+    # SUMO reads "host:port" in an output file name as a socket: a `--planner mod:make` label's
+    # colon must not reach its paths
+    work = out_dir / "sumo" / f"{name}__{seed}__{variant}".replace(":", "-")
     work.mkdir(parents=True, exist_ok=True)
     (work / "ssm.xml").unlink(missing_ok=True)  # a file left by an earlier run of this key
     vph_factor, routes_scale = _traffic_scales(scenario, traffic_scale)
@@ -433,7 +360,9 @@ def run_scenario(
     others_rows: list[tuple[Any, ...]] = []
     plans_rows: list[tuple[float, ...]] = []
     t_plan_recorded = -math.inf
-    observer = Observer(scenario.network, tuple(ego_spec.route), ego_spec.desired_speed_mps)
+    observer = Observer(
+        scenario.network, tuple(ego_spec.route), ego_spec.desired_speed_mps, observer_params or ObserverParams()
+    )
     progress = 0.0
     try:
         with _gc_frozen(), SumoSim(cfg) as sim:
@@ -445,6 +374,8 @@ def run_scenario(
                 controlled=planner is not None,
                 desired_speed_mps=ego_spec.desired_speed_mps,
             )
+            if planner is not None:
+                reset_planner(planner, variant, _scenario_info(scenario, name, seed, planning_period_s))
             traj: Trajectory | None = None
             t_plan = -math.inf
             a_cmd = ego.a_mps2 if planner is None else 0.0
@@ -466,24 +397,12 @@ def run_scenario(
                         # the previous plan, timed from this observation like every Trajectory
                         prev = None if traj is None else replace(traj, t_s=traj.t_s - (now - t_plan))
                         obs = observer.observe(sim, ego_speed_mps=v_cmd, ego_accel_mps2=a_cmd, previous=prev)
-                        t0 = time.perf_counter()
                         try:
-                            res = planner.plan(obs)
-                        except Exception as e:  # the contract says never; a bug must not lose the run
-                            status, reason = "error", f"planner raised {type(e).__name__}: {e}"
+                            res, plan_fig = plan_cycle(planner, obs, variant)
+                        except PlannerError as e:
+                            status, reason = "error", str(e)
                             break
-                        runtime_ms = (time.perf_counter() - t0) * 1e3
                         traj, t_plan = res.trajectory, now
-                        plan_fig = dict(
-                            planned=1,
-                            plan_runtime_ms=runtime_ms,
-                            nodes_expanded=res.nodes_expanded,
-                            nodes_generated=res.nodes_generated,
-                            fallback=int(bool(res.fallback)),
-                            plan_cost=float(res.cost),
-                            fallback_reason=str(res.reason or ""),
-                            **_cost_terms(res),
-                        )
                         if now - t_plan_recorded >= PLANS_PERIOD_S - 1e-6:
                             t_plan_recorded = now
                             record_plan(now, traj, plans_rows)
@@ -553,6 +472,9 @@ def run_scenario(
                     goal, reason = True, "goal"
                     break
             sim_time = sim.time_s()
+    except PlannerError as e:
+        status, reason = "error", str(e)
+        sim_time = rows[-1]["t"] if rows else 0.0
     except (SumoError, OffRouteError) as e:
         status, reason = "error", f"{type(e).__name__}: {e}"
         sim_time = rows[-1]["t"] if rows else 0.0
@@ -637,15 +559,65 @@ _ROW_DEFAULTS: dict[str, Any] = dict(
 )
 
 
-def _cost_terms(res: Any) -> dict[str, float]:
-    """The plan's cost terms as trace columns cost_<term>.
+def _scenario_info(scenario: Any, name: str, seed: int, planning_period_s: float) -> ScenarioInfo:
+    return ScenarioInfo(
+        scenario=name,
+        route=tuple(scenario.ego.route),
+        desired_speed_mps=float(scenario.ego.desired_speed_mps),
+        planning_period_s=float(planning_period_s),
+        time_budget_ms=float(planning_period_s) * 1e3,
+        network=str(scenario.network),
+        seed=int(seed),
+        duration_s=float(scenario.duration_s),
+    )
 
-    NaN when the cycle has no optimal plan (non-finite cost: the fallback's CostTerms() are zeros
-    that would drag the report's per-term means down) or the result has no terms."""
-    terms = getattr(res, "cost_terms", None)
-    if not math.isfinite(float(res.cost)):
-        terms = None
-    return {c: float(getattr(terms, c[len("cost_") :], math.nan)) for c in COST_TERM_COLUMNS}
+
+def reset_planner(planner: Any, label: str, info: ScenarioInfo) -> None:
+    """Call the planner's `reset(info)` (planner.api) if it has one; PlannerError if it raises."""
+    reset = getattr(planner, "reset", None)
+    if reset is None:
+        return
+    try:
+        reset(info)
+    except Exception as e:
+        raise PlannerError(f"planner {label!r} raised in reset(): {type(e).__name__}: {e}") from e
+
+
+def plan_cycle(planner: Any, obs: Any, label: str) -> tuple[Any, dict[str, Any]]:
+    """One planning cycle: plan(obs) timed here, checked (planner.api.check_plan_result), and the
+    trace's planner columns from its stats (NaN for what the planner does not report).
+    PlannerError (naming the planner and the time) if plan() raises or returns garbage."""
+    t0 = time.perf_counter()
+    try:
+        res = planner.plan(obs)
+    except Exception as e:  # the contract says never; a bug must not lose the run
+        raise PlannerError(f"planner {label!r} raised {type(e).__name__}: {e} at t={obs.time_s:.1f} s") from e
+    runtime_ms = (time.perf_counter() - t0) * 1e3
+    why = check_plan_result(res)
+    if why is not None:
+        raise PlannerError(f"planner {label!r} returned an unusable plan at t={obs.time_s:.1f} s: {why}")
+    stats = res.stats
+    cost = float(stats.get("cost", math.nan))
+    return res, dict(
+        planned=1,
+        plan_runtime_ms=runtime_ms,
+        nodes_expanded=float(stats.get("nodes_expanded", math.nan)),
+        nodes_generated=float(stats.get("nodes_generated", math.nan)),
+        fallback=int(bool(res.fallback)),
+        plan_cost=cost,
+        fallback_reason=str(res.reason or ""),
+        **_cost_terms(stats, cost),
+    )
+
+
+def _cost_terms(stats: Any, cost: float) -> dict[str, float]:
+    """The plan's cost terms as trace columns cost_<term> (PlanResult.stats has them so named).
+
+    NaN when the cycle has no optimal plan (non-finite cost: the fallback's terms are zeros that
+    would drag the report's per-term means down) or the planner reports no such term."""
+    if not math.isfinite(cost):
+        return dict.fromkeys(COST_TERM_COLUMNS, math.nan)
+    return {c: float(stats.get(c, math.nan)) for c in COST_TERM_COLUMNS}
 
 
 def _other_state(sim: SumoSim, sumo_hits: list[CollisionEvent], geo: list[str]) -> dict[str, Any]:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planner.types import CostTerms, Observation, PlanResult, Trajectory
+from planner.types import Observation, PlanResult, Trajectory
 from sumo_scenarios.manifest import EgoSpec, Scenario, TrafficSpec
 
 NETS = Path(__file__).resolve().parent / "nets"
@@ -157,7 +157,7 @@ class PathFollower:
             d,
             np.zeros(n, dtype=int),
         )
-        return PlanResult(traj, (), 0.0, CostTerms(), 1, 1, 0.0, False)
+        return PlanResult(traj, stats={"cost": 0.0, "nodes_expanded": 1.0, "nodes_generated": 1.0})
 
 
 @pytest.fixture

@@ -14,7 +14,7 @@ import pytest
 
 from planner.frenet import FrenetFrame
 from planner.serialize import dump_problems, load_problems, observation_to_dict
-from planner.types import CostTerms, PlanResult, Trajectory
+from planner.types import CostTerms, PlanResult, Trajectory, search_stats
 from runner.bench import bench
 from runner.bench.generate import CATEGORIES, DEFAULT_PATH, _box, _overlap, generate_problems
 from sumo_scenarios.errors import InputError
@@ -139,9 +139,8 @@ class _FakePlanner:
         cost = self.costs.get(key, 1.0 + obs.ego.v_mps)
         t = Trajectory(*(np.zeros(2) for _ in range(9)), lane_offset=np.zeros(2, dtype=int))
         fb = math.isnan(cost)
-        return PlanResult(
-            t, (), cost, CostTerms(), 10 + int(obs.ego.v_mps), 30, 0.5, fb, "deadline" if fb else ""
-        )
+        stats = search_stats(cost, CostTerms(), 10 + int(obs.ego.v_mps), 30, 0.5)
+        return PlanResult(t, fallback=fb, reason="deadline" if fb else "", stats=stats)
 
 
 def _fake_factory(overrides: dict[str, dict[str, float]]):

@@ -208,7 +208,7 @@ class _StraightOn:
     name = "straight-on"
 
     def plan(self, obs):  # noqa: ANN001, ANN201 - test double of planner.types.Planner
-        from planner.types import CostTerms, PlanResult
+        from planner.types import PlanResult
 
         t = np.arange(0.0, 2.0001, 0.1)
         x = obs.ego.x_m + 8.0 * t
@@ -216,7 +216,7 @@ class _StraightOn:
         y = np.full(n, obs.ego.y_m)
         z = np.zeros(n)
         traj = Trajectory(t, x, y, z, np.full(n, 8.0), z, z, z, z, np.zeros(n, dtype=int))
-        return PlanResult(traj, (), 0.0, CostTerms(), 1, 1, 0.0, False)
+        return PlanResult(traj, stats={"cost": 0.0, "nodes_expanded": 1.0, "nodes_generated": 1.0})
 
 
 def test_ego_leaving_its_route_ends_the_run_as_error(cross_net: Path, tmp_path: Path) -> None:
@@ -335,16 +335,15 @@ class _CostlyFollower(PathFollower):
     planner.fallback's (cost inf, zero terms, reason)."""
 
     def plan(self, obs):  # noqa: ANN001, ANN201 - test double of planner.types.Planner
-        from planner.types import CostTerms
+        from planner.types import CostTerms, search_stats
 
         res = super().plan(obs)
         k = self.calls
         if k % 3 == 0:
-            return dataclasses.replace(
-                res, cost=math.inf, cost_terms=CostTerms(), fallback=True, reason="budget"
-            )
+            stats = search_stats(math.inf, CostTerms(), 1, 1, 0.0)
+            return dataclasses.replace(res, stats=stats, fallback=True, reason="budget")
         terms = CostTerms(1.0 * k, 2.0, 3.0, 0.5, 0.25, 0.0 if k % 2 else 4.0)
-        return dataclasses.replace(res, cost=terms.total, cost_terms=terms)
+        return dataclasses.replace(res, stats=search_stats(terms.total, terms, 1, 1, 0.0))
 
 
 class _PreviousRecorder(PathFollower):
