@@ -30,6 +30,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -142,7 +143,7 @@ def _previous_path(obs: Observation) -> tuple[np.ndarray, np.ndarray] | None:
     return xs, ys
 
 
-def _along(xs: np.ndarray, ys: np.ndarray, dist: np.ndarray):
+def along_polyline(xs: np.ndarray, ys: np.ndarray, dist: np.ndarray):
     """Positions and headings at arc lengths `dist` along the polyline, straight on beyond its end."""
     sig = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(xs), np.diff(ys)))))
     h_seg = np.arctan2(np.diff(ys), np.diff(xs))
@@ -153,6 +154,18 @@ def _along(xs: np.ndarray, ys: np.ndarray, dist: np.ndarray):
     y = np.where(beyond, ys[-1] + (dist - sig[-1]) * math.sin(h_seg[-1]), y)
     i = np.clip(np.searchsorted(sig, dist, side="right") - 1, 0, len(h_seg) - 1)
     return x, y, np.unwrap(h_seg)[i]
+
+
+def stop_distance(sc: Any | None) -> float | None:
+    """Distance from the ego front to the nearest obstacle ahead in its band now (a
+    planner.prediction.Scene's entries), for `fallback_trajectory`; None without a scene or an
+    obstacle."""
+    if sc is None:
+        return None
+    for e in sc.occ.now(sc.lane0):
+        if e.rear_m >= sc.s0_m:
+            return e.rear_m - sc.s0_m
+    return None
 
 
 def fallback_trajectory(
@@ -187,7 +200,7 @@ def fallback_trajectory(
     ds = np.maximum.accumulate(ds)
     previous = _previous_path(obs)
     if previous is not None:
-        x, y, heading = _along(previous[0], previous[1], ds)
+        x, y, heading = along_polyline(previous[0], previous[1], ds)
         s, d = frame.to_frenet_many(x, y)
         dsig = np.diff(ds)
         kappa = np.concatenate((np.where(dsig > 1e-6, np.diff(heading) / np.maximum(dsig, 1e-6), 0.0), [0.0]))

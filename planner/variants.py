@@ -23,7 +23,7 @@ import numpy as np
 
 from planner import jit
 from planner.costs import sum_terms
-from planner.fallback import fallback_trajectory
+from planner.fallback import fallback_trajectory, stop_distance
 from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.names import BUILTIN_PLANNERS, PAPER_VARIANTS, PEERS
 from planner.params import PlannerParams
@@ -91,16 +91,6 @@ def _lane_of(sc: Scene, s: float, d: float) -> int:
             if seg[0] - 1.0 <= s <= seg[1] + 1.0 and abs(d - seg[2]) < best_d:
                 best, best_d = o, abs(d - seg[2])
     return best
-
-
-def _stop_distance(sc: Scene | None) -> float | None:
-    """Distance from the ego front to the nearest obstacle ahead in its band now, for the fallback."""
-    if sc is None:
-        return None
-    for e in sc.occ.now(sc.lane0):
-        if e.rear_m >= sc.s0_m:
-            return e.rear_m - sc.s0_m
-    return None
 
 
 _WARM = False
@@ -185,7 +175,7 @@ class GraphPlanner:
                 return _standstill(obs, f"{reason}; fallback failed: {type(exc2).__name__}: {exc2}", t0)
 
     def _fallback(self, obs, frame, sc, reason, t0, res) -> PlanResult:
-        r = fallback_trajectory(obs, frame, reason, _stop_distance(sc), self.params.fallback)
+        r = fallback_trajectory(obs, frame, reason, stop_distance(sc), self.params.fallback)
         stats = search_stats(
             r.cost,
             r.cost_terms,

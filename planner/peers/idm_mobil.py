@@ -1,0 +1,284 @@
+"""`idm-mobil`: the ego driven by IDM and MOBIL (planner/models), the rule-based baseline of
+nuPlan and interPlan, on the graph planner's scene and trajectory generation.
+
+Every cycle (planner.api):
+- the scene of planner.prediction (the same predictions, stop lines, conflict zones and lane ends
+  the graph planner sees);
+- lateral: MOBIL (PlannerParams.mobil, on IDM accelerations with PlannerParams.idm) decides a
+  change to the band on the left or right from the nominal leaders and followers now; a change
+  starts only at lane_change_min_speed_mps or faster, outside the path's no-lane-change
+  intervals, into a band that exists over the change and has no vehicle beside the ego; once
+  started it goes on, along a quintic d(t) to the target centre in lane_change_duration_s
+  (re-fitted from the current lateral state each cycle), until |d - d_target| <
+  lane_change_done_m;
+- longitudinal: IDM behind the nominal leader in every band the ego occupies (both during a
+  change), and behind the first conflict zone or stop / lane-end obstacle that the ego, driving
+  on freely, would meet while it is blocked (common.blocked_ahead): the graph planner's yielding
+  rule, read as a gap-acceptance decision, kept until that zone is clear (decided anew every
+  cycle, go and stop alternated from one cycle to the next); IDM is rolled out over the horizon
+  against the predicted leaders;
+- the states every dt_s of that rollout are interpolated like the graph planner's behaviour
+  states (planner.trajectory.plan_trajectory, minimum-jerk knot accelerations).
+An exception gives the graph planner's fallback with the reason.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import traceback
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from planner.frenet import MIN_STRETCH, FrenetFrame
+from planner.jit import to_record
+from planner.models.idm import idm_accel
+from planner.models.mobil import mobil_lane_change
+from planner.params import PlannerParams
+from planner.peers.common import (
+    band_centre,
+    behavior_state,
+    blocked_ahead,
+    fallback_result,
+    free_profile,
+    in_no_lane_change,
+    neighbours,
+)
+from planner.prediction import CONFLICT, Scene, build_scene
+from planner.trajectory import plan_trajectory, quintic_coefficients
+from planner.types import BehaviorState, Observation, PlanResult, ScenarioInfo
+from planner.variants import warm_up
+
+__all__ = ["IdmMobilParams", "IdmMobilPlanner", "make"]
+
+
+@dataclass(frozen=True)
+class IdmMobilParams:
+    """lane_change_duration_s: time of a lane change from its start to the target centre [s]
+    (real lane changes take about 4-6 s; Toledo & Zohar 2007 report a mean of 4.6 s);
+    rollout_step_s: integration step of the IDM rollout [s]; knot_step_s: the rollout's states
+    that become behaviour states (the graph planner's dt; planner.trajectory interpolates them
+    with minimum-jerk knot accelerations); curve_decel_mps2: IDM's desired speed is the highest
+    speed from which the curvature limits ahead are reached braking at this (`speed_envelope`)
+    [m/s^2]; mandatory_bias_mps2: MOBIL's threshold is lowered by this for a change out of a
+    lane that ends before the target lane does (Kesting et al. 2007, the bias of mandatory
+    changes) [m/s^2]."""
+
+    lane_change_duration_s: float = 4.0
+    rollout_step_s: float = 0.1
+    knot_step_s: float = 1.0
+    curve_decel_mps2: float = 1.0
+    mandatory_bias_mps2: float = 2.0
+
+
+class IdmMobilPlanner:
+    """IDM + MOBIL through the planner API (module docstring)."""
+
+    def __init__(self, params: PlannerParams | None = None, own: IdmMobilParams | None = None) -> None:
+        self.name = "idm-mobil"
+        self.params = params if params is not None else PlannerParams()
+        self.own = own if own is not None else IdmMobilParams()
+        self._idm = to_record(self.params.idm)
+        warm_up()  # the scene's compiled functions, before the first cycle is timed
+        self.reset(None)
+
+    def reset(self, info: ScenarioInfo | None) -> None:
+        self._dir = 0  # lane change under way: +1 left, -1 right, 0 none
+        self._lc_start_s = 0.0  # its start time [s, observation time]
+        self._yielding: frozenset[str] = frozenset()  # the agents / obstacles it waits for
+        # where it stops for each of them (x, y): the zones' rears jitter by a metre or more from
+        # cycle to cycle (their agents' sampled motion), which IDM turned into oscillations
+        self._stop_xy: dict[str, tuple[float, float]] = {}
+
+    def plan(self, obs: Observation) -> PlanResult:
+        t0 = time.perf_counter()
+        frame = sc = None
+        try:
+            frame = FrenetFrame(obs.reference_path)
+            sc = build_scene(obs, frame, self.params)
+            target = self._lateral(obs, sc)
+            behavior = self._rollout(obs, frame, sc, target)
+            centres = {o: segs[0][2] for o, segs in sc.bands.items()}
+            traj = plan_trajectory(frame, behavior, step_s=0.1, lane_d_center_m=centres)
+            stats = {"runtime_ms": (time.perf_counter() - t0) * 1e3, "lane_change": float(self._dir)}
+            return PlanResult(traj, fallback=False, reason="", stats=stats, behavior=behavior)
+        except Exception as exc:  # never raise into the runner
+            self.last_error = traceback.format_exc()
+            if frame is None:
+                frame = FrenetFrame(obs.reference_path)
+            reason = f"error: {type(exc).__name__}: {exc}"
+            return fallback_result(obs, frame, sc, reason, (time.perf_counter() - t0) * 1e3, self.params)
+
+    # ---------------------------------------------------------------- lateral: MOBIL
+
+    def _lateral(self, obs: Observation, sc: Scene) -> int:
+        """The target band of this cycle (the ego's own band when keeping its lane)."""
+        p, s0, d0 = self.params, sc.s0_m, sc.d0_m
+        if self._dir != 0:
+            ahead = [
+                (abs(c - d0), o)
+                for o in sc.bands
+                if (c := band_centre(sc, o, s0)) is not None and (c - d0) * self._dir > -p.lane_change_done_m
+            ]
+            if ahead:
+                dist, o = min(ahead)
+                if dist >= p.lane_change_done_m:
+                    return o
+            self._dir = 0
+        lane = sc.lane0
+        if sc.v0_mps < p.lane_change_min_speed_mps or in_no_lane_change(obs, s0):
+            return lane
+        v_d = sc.vd_at(s0)
+        lead_now, fol_now, _ = neighbours(sc, lane, s0)
+        best, best_incentive = 0, -math.inf
+        reach = s0 + sc.v0_mps * self.own.lane_change_duration_s
+        own_end = lane_end(sc, lane, s0)
+        for direction in (1, -1):
+            o = lane + direction
+            if band_centre(sc, o, s0) is None or band_centre(sc, o, reach) is None:
+                continue
+            lead_t, fol_t, beside = neighbours(sc, o, s0)
+            if beside:
+                continue
+            mobil = p.mobil
+            if lane_end(sc, o, s0) > own_end:  # a mandatory change: the own lane ends first
+                mobil = replace(mobil, threshold_mps2=mobil.threshold_mps2 - self.own.mandatory_bias_mps2)
+            dec = mobil_lane_change(
+                sc.v0_mps, v_d, lead_now, lead_t, fol_now, fol_t, p.idm, mobil, sc.ego_length_m,
+                direction=direction,
+            )
+            if dec.change and dec.incentive_mps2 > best_incentive:
+                best, best_incentive = direction, dec.incentive_mps2
+        if best == 0:
+            return lane
+        self._dir, self._lc_start_s = best, obs.time_s
+        return lane + best
+
+    # ---------------------------------------------------------------- longitudinal: IDM
+
+    def _rollout(self, obs: Observation, frame: FrenetFrame, sc: Scene, target: int) -> tuple[BehaviorState, ...]:
+        """Behaviour states every dt_s over the horizon: IDM in s, the lateral quintic in d."""
+        p = self.params
+        n_fine = sc.n_steps * sc.n_sub + 1
+        bands = [sc.lane0] if target == sc.lane0 else [sc.lane0, target]
+        self._envelope = speed_envelope(sc.vd_grid, sc.vd_ds, self.own.curve_decel_mps2)
+        # vehicles the ego yields to at a conflict zone are the zone's business (gap acceptance):
+        # as leaders, their boxes crossing the lane came and went from one cycle to the next
+        self._zoned = {e.agent for o in bands for cell in sc.occ[o] for e in cell if e.kind == CONFLICT}
+        go = free_profile(sc, self._vd_at(sc, sc.s0_m), p.idm, n_fine)
+        blocked: dict[str, float] = {}
+        for o in bands:
+            for agent, rear in blocked_ahead(sc, o, go, self._yielding).items():
+                blocked[agent] = min(blocked.get(agent, math.inf), rear)
+        for agent, xy in self._stop_xy.items():  # a kept stop point only ever moves back
+            if agent in blocked:
+                blocked[agent] = min(blocked[agent], frame.to_frenet(*xy)[0])
+        self._stop_xy = {agent: frame.to_cartesian(rear, 0.0) for agent, rear in blocked.items()}
+        self._yielding = frozenset(blocked)
+        self.last_blocked = {k: round(v - sc.s0_m, 1) for k, v in blocked.items()}
+        stop_s = min(blocked.values(), default=math.inf)
+        self.last_stop_m = stop_s - sc.s0_m  # for inspection: the yield / stop point ahead [m]
+        lat = self._lateral_quintic(frame, sc, target, obs.time_s)
+        h = self.own.rollout_step_s
+        per_state = int(round(self.own.knot_step_s / h))
+        s, v = sc.s0_m, sc.v0_mps
+        states = [BehaviorState(0.0, s, sc.d0_m, sc.theta0_rad, sc.kappa0_1pm, v, sc.a0_mps2, sc.lane0, "root")]
+        for i in range(1, int(round(p.horizon_s / h)) + 1):
+            t = (i - 1) * h
+            a = self._idm_accel(sc, bands, s, v, t, stop_s)
+            v1 = v + a * h
+            if v1 < 0.0:  # stops within the step, and stands
+                ds, v1, a = (v * v / (-2.0 * a) if a < 0.0 else 0.0), 0.0, 0.0
+            else:
+                ds = v * h + 0.5 * a * h * h
+            s, v = s + ds / _stretch(frame, s, lat(t)[0]), v1
+            if i % per_state == 0:
+                tk = i * h
+                d, dd, ddd = lat(tk)
+                f = _stretch(frame, s, d)
+                lane = min(sc.bands, key=lambda o, s=s, d=d: abs(d - (band_centre(sc, o, s) or math.inf)))
+                states.append(behavior_state(frame, tk, s, v / f, a / f, d, dd, ddd, lane, "idm"))
+        return tuple(states)
+
+    def _idm_accel(self, sc: Scene, bands: list[int], s: float, v: float, t: float, stop_s: float) -> float:
+        v_d = self._vd_at(sc, s)
+        gap = stop_s - s if stop_s < math.inf else math.inf
+        acc = idm_accel(v, v_d, gap, 0.0, self._idm)
+        j = min(int(round(t / sc.fine_dt_s)), sc.n_steps * sc.n_sub)
+        for o in bands:  # every vehicle ahead, not only the nearest: two at about the same gap,
+            for e in sc.occ[o][j]:  # one oncoming, made the nearest switch (and IDM jump)
+                if e.kind == CONFLICT or e.agent in self._zoned or e.rear_nom_m < s:
+                    continue
+                v_l = e.v_nom_mps if e.kind == 0 else 0.0
+                acc = min(acc, idm_accel(v, v_d, e.rear_nom_m - s, v_l, self._idm))
+        return max(acc, self.params.idm_min_accel_mps2 if v > 0.0 else 0.0)
+
+    def _vd_at(self, sc: Scene, s: float) -> float:
+        i = int((s - sc.vd_s0) / sc.vd_ds)
+        env = self._envelope
+        return float(env[min(max(i, 0), len(env) - 1)])
+
+    def _lateral_quintic(self, frame: FrenetFrame, sc: Scene, target: int, now_s: float):
+        """d(t), d'(t), d''(t): from the ego's lateral state to the target band's centre."""
+        kr = frame.metric_curvature(sc.s0_m)
+        th, v0, a0 = sc.theta0_rad, sc.v0_mps, sc.a0_mps2
+        sd0 = v0 * math.cos(th) / max(1.0 - kr * sc.d0_m, MIN_STRETCH)
+        d0, dd0 = sc.d0_m, v0 * math.sin(th)
+        ddd0 = a0 * math.sin(th) + v0 * math.cos(th) * (v0 * sc.kappa0_1pm - kr * sd0)
+        c = band_centre(sc, target, sc.s0_m)
+        d1 = d0 if c is None else c
+        elapsed = now_s - self._lc_start_s if self._dir != 0 else 0.0
+        T = max(self.own.lane_change_duration_s - elapsed, 1.0)
+        coef = quintic_coefficients(d0, dd0, ddd0, d1, 0.0, 0.0, T)[0]
+
+        def at(t: float) -> tuple[float, float, float]:
+            if t >= T:
+                return d1, 0.0, 0.0
+            pw = np.array([t**k for k in range(6)])
+            d = float(coef @ pw)
+            dd = float(sum(k * coef[k] * t ** (k - 1) for k in range(1, 6)))
+            ddd = float(sum(k * (k - 1) * coef[k] * t ** (k - 2) for k in range(2, 6)))
+            return d, dd, ddd
+
+        return at
+
+
+def speed_envelope(vd: np.ndarray, ds: float, decel_mps2: float) -> np.ndarray:
+    """The highest speed on the grid from which the desired speed vd can be kept ahead braking at
+    decel_mps2: env[i] = min(vd[i], sqrt(env[i + 1]^2 + 2 decel ds)). IDM's desired speed: the
+    pointwise curvature limit stepped from cell to cell, and IDM's free-road term (exponent 4)
+    turned each step into a jump of the acceleration."""
+    env = np.array(vd, dtype=float)
+    step = 2.0 * decel_mps2 * ds
+    for i in range(len(env) - 2, -1, -1):
+        env[i] = min(env[i], math.sqrt(env[i + 1] * env[i + 1] + step))
+    return env
+
+
+def lane_end(sc: Scene, offset: int, s: float) -> float:
+    """Where band `offset` ends ahead of s (the end of its segment at s when no other segment
+    continues it within 1 m, before the path's end); inf if it goes on to the path's end."""
+    segs = sc.bands.get(offset, [])
+    end = None
+    for k, seg in enumerate(segs):
+        if seg[0] - 1.0 <= s <= seg[1]:
+            end = seg[1]
+            for nxt in segs[k + 1 :]:
+                if nxt[0] > end + 1.0:
+                    break
+                end = max(end, nxt[1])
+            break
+    if end is None:
+        return -math.inf
+    return math.inf if end >= sc.frame.length - 1.0 else end
+
+
+def _stretch(frame: FrenetFrame, s: float, d: float) -> float:
+    """1 - kappa_r d (clamped): metres driven per metre of path s at lateral offset d."""
+    return max(1.0 - frame.metric_curvature(s) * d, MIN_STRETCH)
+
+
+def make(params: dict) -> IdmMobilPlanner:
+    """Factory for `--planner planner.peers.idm_mobil:make` (params: IdmMobilParams' fields)."""
+    return IdmMobilPlanner(None, IdmMobilParams(**params))
