@@ -123,12 +123,15 @@ def params_file_arg(args: argparse.Namespace, suite: Any | None = None) -> str:
 
 
 def write_summary(out_dir: Path) -> Path:
-    """summary.csv from runs.csv, written to a temporary file that then replaces it: a failed
-    write (a full disk) leaves the previous summary, never an empty or half-written one."""
+    """runs.csv's cls filled where the sumo row of the same run is there (runner.eval.store
+    fill_cls), then summary.csv from runs.csv, written to a temporary file that then replaces it:
+    a failed write (a full disk) leaves the previous summary, never an empty or half-written one."""
     import pandas as pd
 
     from runner.eval.metrics import summarize_runs
+    from runner.eval.store import fill_cls
 
+    fill_cls(Path(out_dir) / "runs.csv")
     rows = read_rows(Path(out_dir) / "runs.csv")
     summary = summarize_runs(pd.DataFrame(rows))
     path = Path(out_dir) / "summary.csv"

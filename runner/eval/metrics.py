@@ -15,6 +15,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from runner.eval.score import score_parts
+
 STEP_COLUMNS: tuple[str, ...] = (
     "t",
     "x",
@@ -91,6 +93,9 @@ RUNS_COLUMNS: tuple[str, ...] = (
     "stand_s",
     "max_stand_s",
     "budget_hits",
+    # the closed-loop score (runner.eval.score): NaN when the row is written, filled where
+    # runs.csv is summarised and the sumo row of the same (scenario, seed) is there
+    "cls",
     # extras
     "scenario_name",
     "traffic_scale",
@@ -105,6 +110,11 @@ RUNS_COLUMNS: tuple[str, ...] = (
     "ssm_min_ttc_s",
     "ssm_max_drac_mps2",
     "ssm_min_pet_s",
+    # the trace's parts of cls (runner.eval.score.PART_COLUMNS)
+    "at_fault_collisions",
+    "ttc_within_bound",
+    "speed_limit_compliance",
+    "comfortable",
 )
 # The columns every runs.csv starts with (docs/formats.md); later ones may differ between versions.
 DESIGN_RUNS_COLUMNS: tuple[str, ...] = RUNS_COLUMNS[: RUNS_COLUMNS.index("wall_s") + 1]
@@ -335,6 +345,7 @@ def run_row(
         suite,
     )
     row.update(m)
+    row.update(score_parts(outcome.steps, float(outcome.desired_speed_mps)))
     row.update(
         sim_time_s=float(outcome.sim_time_s),
         goal_reached=bool(outcome.goal_reached),
@@ -372,6 +383,8 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
     "stand_s_mean",
     "max_stand_s",
     "budget_hits",
+    "cls_mean",
+    "cls_runs",
 )
 
 
@@ -425,6 +438,9 @@ def _summary_row(g: pd.DataFrame, variant: str, category: str) -> dict[str, Any]
         "stand_s_mean": _mean(_num_col(num, "stand_s")),
         "max_stand_s": _max(_num_col(num, "max_stand_s")),
         "budget_hits": float(np.nansum(b)) if np.isfinite(b := _num_col(num, "budget_hits")).any() else NAN,
+        # over the runs whose cls is filled (a sumo row of the same run exists)
+        "cls_mean": _mean(_num_col(num, "cls")),
+        "cls_runs": int(np.isfinite(_num_col(num, "cls")).sum()),
     }
 
 
@@ -444,7 +460,8 @@ def summarize_runs(runs: pd.DataFrame) -> pd.DataFrame:
       samples of all runs pooled (by sim_time_s for files without n_steps).
     - collisions, collisions_geometric, fallbacks, plans, sim_time_s, wall_s, budget_hits: sums;
       min_ttc_s: min; goal_rate: share of runs with goal_reached; stand_s_mean: mean of the runs'
-      stand_s; max_stand_s: max over runs (NaN for a runs.csv without these columns).
+      stand_s; max_stand_s: max over runs (NaN for a runs.csv without these columns);
+      cls_mean: mean of the runs' filled cls (runner.eval.score), cls_runs: how many.
     """
     rows: list[dict[str, Any]] = []
     if len(runs):

@@ -209,6 +209,29 @@ class RunsCsv:
             elif not placed:  # a (hand-made) second row of the key is dropped
                 lines.append(format_row(row, self.columns))
                 placed = True
+        self._rewrite(lines)
+        self.statuses[key] = str(row["status"])
+
+    def fill(self, column: str, values: Mapping[RunKey, Any]) -> int:
+        """Set `column` of the rows whose key is in `values`, every other field unchanged (written
+        as `replace` writes); 0 (nothing written) if the file's header has no such column."""
+        if column not in self.columns:
+            return 0
+        lines = [_header_line(self.columns)]
+        n = 0
+        for r in read_rows(self.path):
+            key = row_key(r)
+            if key in values:
+                r = {**r, column: values[key]}
+                n += 1
+            lines.append(format_row(r, self.columns))
+        self._rewrite(lines)
+        return n
+
+    def _rewrite(self, lines: Sequence[str]) -> None:
+        """The file's new content via `runs.csv.tmp`, locked and fsync'ed, which then replaces
+        runs.csv (os.replace): a kill at any moment leaves either the old or the new file, and
+        the lock never lapses."""
         tmp = self.path.with_name(self.path.name + ".tmp")
         tmp.unlink(missing_ok=True)
         f = _open_locked(tmp, "w")
@@ -226,7 +249,6 @@ class RunsCsv:
         _fsync_dir(self.path.parent)
         old, self._f = self._f, f  # f now is runs.csv, locked, positioned at its end
         old.close()
-        self.statuses[key] = str(row["status"])
 
     def close(self) -> None:
         self._f.close()
@@ -243,6 +265,27 @@ def upsert_row(path: Path, row: Mapping[str, Any]) -> None:
     kept). Holds the file's lock throughout; see `RunsCsv.replace`."""
     with RunsCsv(path) as cur:
         cur.replace(row)
+
+
+def fill_cls(path: Path) -> int:
+    """Fill the `cls` column of runs.csv (runner.eval.score.with_cls) where the sumo row of the
+    same run is there; the number of rows written with a score. A runs.csv of a version without
+    the column is left as it is."""
+    import pandas as pd
+
+    from runner.eval.score import with_cls
+
+    rows = read_rows(Path(path))
+    if not rows or "cls" not in rows[0]:
+        return 0
+    scored = with_cls(pd.DataFrame(rows))
+    values = {
+        row_key(r): ("" if not math.isfinite(c) else c)
+        for r, c in zip(rows, scored["cls"], strict=True)
+    }
+    with RunsCsv(Path(path)) as cur:
+        cur.fill("cls", values)
+    return sum(1 for v in values.values() if v != "")
 
 
 def write_atomically(path: Path, text: str) -> None:

@@ -17,6 +17,7 @@ from runner.eval.metrics import (
     run_row,
     summarize_runs,
 )
+from runner.eval.score import PART_COLUMNS
 
 DT = 0.1
 
@@ -169,10 +170,14 @@ def test_run_row_has_exact_columns_and_outcome_fields():
     assert row["status"] == "ok" and row["goal_reached"] is True and row["seed"] == 3
     assert row["mean_speed_ratio"] == pytest.approx(0.5) and row["progress_m"] == pytest.approx(9.5)
     assert row["traffic_scale"] == 0.5 and row["scenario_name"] == "sc"
-    assert RUNS_COLUMNS[-4] == "background_collisions" and row["background_collisions"] == 0
-    # SUMO's ssm columns come last; an outcome without ssm figures leaves them NaN
-    assert RUNS_COLUMNS[-3:] == ("ssm_min_ttc_s", "ssm_max_drac_mps2", "ssm_min_pet_s")
-    assert all(math.isnan(row[c]) for c in RUNS_COLUMNS[-3:])
+    assert RUNS_COLUMNS[-8] == "background_collisions" and row["background_collisions"] == 0
+    # SUMO's ssm columns, then the parts of cls; an outcome without ssm figures leaves them NaN
+    assert RUNS_COLUMNS[-7:-4] == ("ssm_min_ttc_s", "ssm_max_drac_mps2", "ssm_min_pet_s")
+    assert all(math.isnan(row[c]) for c in RUNS_COLUMNS[-7:-4])
+    # cls right after budget_hits, NaN until a sumo row of the run is there; the parts are filled
+    assert RUNS_COLUMNS[RUNS_COLUMNS.index("budget_hits") + 1] == "cls" and math.isnan(row["cls"])
+    assert RUNS_COLUMNS[-4:] == PART_COLUMNS
+    assert row["at_fault_collisions"] == 0 and row["speed_limit_compliance"] == 1.0
     outcome.background_collisions = 2
     assert run_row(outcome, "sc", "lane_change", 3, "sumo")["background_collisions"] == 2
     assert math.isnan(empty_row("s", "c", 1, "v", "timeout", "wall clock")["background_collisions"])
