@@ -48,9 +48,12 @@ from runner.eval.claims import (
 )
 from runner.eval.markdown import fmt, md_table
 from runner.eval.metrics import RUNS_COLUMNS, summarize_runs
+from runner.eval.peer_table import cls_md, peer_md
 from runner.eval.perrun import stand_rows
 from runner.eval.runtimes import cycle_rows
+from runner.eval.score import with_cls
 from runner.eval.sections import apart_md, claims_md, comfort_md, runtime_md, stand_md
+from runner.eval.store import fill_cls
 from runner.eval.suites import SuitePart, split_suites
 from runner.eval.traces import find_trace, read_trace
 from sumo_scenarios.errors import InputError
@@ -325,7 +328,7 @@ def _cost_terms(figures: Sequence[TraceFigures]) -> pd.DataFrame:
 def build_report(run_dir: str | Path) -> Report:
     """Everything `gbmp report` writes, computed from RUN_DIR's CSV files (writes nothing)."""
     run_dir = Path(run_dir)
-    main, apart = split_suites(load_runs(run_dir))
+    main, apart = split_suites(with_cls(load_runs(run_dir)))
     runs = main.runs
     figures = []
     for s, sd, v, cat, _st in zip(
@@ -392,6 +395,9 @@ def render_markdown(rep: Report) -> str:
         "The paper's runtimes are single-thread C++ on a 3.2 GHz Xeon; ours are Python.\n"
     )
     parts.append(claims_md(rep.claims))
+    for section in (peer_md(runs, rep.figures), cls_md(runs)):
+        if section:
+            parts.append(section)
     for section in (runtime_md(cycle_rows(runs, rep.figures)), comfort_md(runs), stand_md(runs)):
         if section:
             parts.append(section)
@@ -515,7 +521,8 @@ def _suites_line(rep: Report) -> str:
 
 
 def write_report(rep: Report) -> dict[str, Path]:
-    """summary.csv and report.md into the run folder."""
+    """runs.csv's cls (runner.eval.store.fill_cls), summary.csv and report.md into the run folder."""
+    fill_cls(rep.run_dir / "runs.csv")
     out = {"summary": rep.run_dir / "summary.csv", "report": rep.run_dir / "report.md"}
     rep.summary.to_csv(out["summary"], index=False)
     out["report"].write_text(rep.markdown)
