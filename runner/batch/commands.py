@@ -122,16 +122,16 @@ def params_file_arg(args: argparse.Namespace, suite: Any | None = None) -> str:
     return load_params_file(path).path
 
 
-def write_summary(out_dir: Path) -> Path:
+def write_summary(out_dir: Path, runs: Any | None = None) -> Path:
     """runs.csv's cls filled where the sumo row of the same run is there (runner.eval.store
-    fill_cls), then summary.csv from runs.csv, written to a temporary file that then replaces it:
+    fill_cls; `runs`: the batch's open RunsCsv, which holds the file's lock), then summary.csv from runs.csv, written to a temporary file that then replaces it:
     a failed write (a full disk) leaves the previous summary, never an empty or half-written one."""
     import pandas as pd
 
     from runner.eval.metrics import summarize_runs
     from runner.eval.store import fill_cls
 
-    fill_cls(Path(out_dir) / "runs.csv")
+    fill_cls(Path(out_dir) / "runs.csv", runs)
     rows = read_rows(Path(out_dir) / "runs.csv")
     summary = summarize_runs(pd.DataFrame(rows))
     path = Path(out_dir) / "summary.csv"
@@ -257,15 +257,15 @@ def cmd_batch(args: argparse.Namespace) -> int:
             return 143
         finally:
             bar.close()
-            _summary_after(out_dir, sys.exc_info()[1])
+            _summary_after(out_dir, sys.exc_info()[1], out)
     return _batch_outcome(counts, runs_path, out_dir)
 
 
-def _summary_after(out_dir: Path, pending: BaseException | None) -> None:
+def _summary_after(out_dir: Path, pending: BaseException | None, runs: Any | None = None) -> None:
     """summary.csv at the end of a batch, however it ended; a failed write is reported unless
     another error already ends the batch (that one is the message)."""
     try:
-        write_summary(out_dir)
+        write_summary(out_dir, runs)
     except OSError as e:
         if pending is None:
             raise _write_error(e, str(out_dir / "summary.csv")) from None

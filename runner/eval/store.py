@@ -267,10 +267,11 @@ def upsert_row(path: Path, row: Mapping[str, Any]) -> None:
         cur.replace(row)
 
 
-def fill_cls(path: Path) -> int:
+def fill_cls(path: Path, cur: RunsCsv | None = None) -> int:
     """Fill the `cls` column of runs.csv (runner.eval.score.with_cls) where the sumo row of the
-    same run is there; the number of rows written with a score. A runs.csv of a version without
-    the column is left as it is."""
+    same run is there; the number of rows written with a score. `cur`: the file, already open
+    (a batch holds its lock until the end). A runs.csv of a version without the column is left
+    as it is."""
     import pandas as pd
 
     from runner.eval.score import with_cls
@@ -283,8 +284,11 @@ def fill_cls(path: Path) -> int:
         row_key(r): ("" if not math.isfinite(c) else c)
         for r, c in zip(rows, scored["cls"], strict=True)
     }
-    with RunsCsv(Path(path)) as cur:
+    if cur is not None:
         cur.fill("cls", values)
+    else:
+        with RunsCsv(Path(path)) as own:
+            own.fill("cls", values)
     return sum(1 for v in values.values() if v != "")
 
 
