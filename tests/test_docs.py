@@ -20,8 +20,8 @@ INSTALL_AND_TEST = (
     'python3 -m venv .venv && . .venv/bin/activate && pip install -e ".[test]" && python -m pytest -q'
 )
 
-# Files the planner API (issue 23) adds; a link to one is accepted while it is absent.
-PENDING = {"docs/planner-api.md"}
+# Files a link to which is accepted while they are absent (none at present).
+PENDING: set[str] = set()
 
 TOP = ("planner/", "runner/", "sumo_scenarios/", "docs/", "results/", "tests/", ".ci/")
 EXPERIMENT_DATA = (".md", ".toml", ".patch", ".csv", ".py", ".jsonl")
