@@ -86,6 +86,9 @@ def test_failing_planners_give_error_rows_naming_them_and_the_batch_goes_on(scen
     df = pd.read_csv(out / "runs.csv", keep_default_na=False, dtype=str).set_index("variant")
     assert set(df.index) == {"sumo", *planners}
     assert df.loc["sumo", "status"] == "ok"  # the batch went on past every failure
+    # the batch's end filled cls where the sumo row is there: SUMO's own row, not the error rows
+    assert 0.0 <= float(df.loc["sumo", "cls"]) <= 1.0
+    assert all(df.loc[n, "cls"] == "" for n in planners)
     for name in planners:
         assert df.loc[name, "status"] == "error", name
         assert f"planner '{name}'" in df.loc[name, "reason"], df.loc[name, "reason"]
