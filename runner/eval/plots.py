@@ -28,6 +28,7 @@ import pandas as pd  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.patches import Polygon  # noqa: E402
 
+from planner.names import BUILTIN_PLANNERS, SUMO_VARIANT  # noqa: E402
 from runner.eval import paper  # noqa: E402
 from runner.eval.report import Report, load_trace, trace_path  # noqa: E402
 from runner.eval.road import Road, draw_road, load_road, trace_network  # noqa: E402
@@ -35,7 +36,7 @@ from runner.eval.traces import read_sidecar  # noqa: E402
 from runner.sim.collisions import box_from_front  # noqa: E402
 from sumo_scenarios.errors import InputError  # noqa: E402
 
-VARIANT_ORDER: tuple[str, ...] = ("proposed", "proposed-h0", "passive", "baseline", "sumo")
+VARIANT_ORDER: tuple[str, ...] = (*BUILTIN_PLANNERS, SUMO_VARIANT)  # the paper's variants, the peers, SUMO
 EGO_LENGTH_M, EGO_WIDTH_M = 5.0, 1.8
 VIEW_HALF_M = 35.0
 DPI = 120
