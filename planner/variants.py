@@ -21,7 +21,6 @@ from typing import Any
 
 import numpy as np
 
-from planner import jit
 from planner.costs import sum_terms
 from planner.fallback import fallback_trajectory, stop_distance
 from planner.frenet import MIN_STRETCH, FrenetFrame
@@ -41,7 +40,16 @@ from planner.search import (
     h_zero,
 )
 from planner.trajectory import plan_trajectory, previous_jerk
-from planner.types import BehaviorState, CostTerms, Observation, PlanResult, ScenarioInfo, Trajectory, search_stats
+from planner.types import (
+    BehaviorState,
+    CostTerms,
+    Observation,
+    PlanResult,
+    ScenarioInfo,
+    Trajectory,
+    search_stats,
+)
+from planner.warm import warm_up
 
 __all__ = ["VARIANTS", "GraphPlanner", "make_planner", "behavior_of"]
 
@@ -96,35 +104,6 @@ def _lane_of(sc: Scene, s: float, d: float) -> int:
             if seg[0] - 1.0 <= s <= seg[1] + 1.0 and abs(d - seg[2]) < best_d:
                 best, best_d = o, abs(d - seg[2])
     return best
-
-
-_WARM = False
-
-
-def warm_up() -> None:
-    """Load (or compile) the compiled search and the trajectory sampler once per process on a
-    tiny two-lane scene, so the first planning cycle of a run is not charged with it (~0.4 s
-    from numba's cache, ~30 s without one). A no-op without compilation (planner.jit)."""
-    global _WARM
-    if _WARM:
-        return
-    _WARM = True
-    from planner.types import Agent, EgoState, LaneBand, Polyline
-
-    if not jit.JIT:
-        return
-    x = np.linspace(-50.0, 500.0, 56)
-    path = Polyline(x, np.zeros_like(x))
-    lanes = (LaneBand(0, -50.0, 500.0, 0.0, 3.5), LaneBand(1, -50.0, 500.0, 3.5, 3.5))
-    lead = Agent("warm", 30.0, 0.0, 0.0, 5.0, 0.0, 5.0, 1.8, path)
-    obs = Observation(0.0, EgoState(0.0, 0.0, 0.0, 10.0, 0.0), path, lanes, (lead,), 15.0, 15.0)
-    p = PlannerParams()
-    frame = FrenetFrame(path)
-    for sel, heur in ((PROPOSED, h_all), (PASSIVE, h_zero)):
-        astar(build_scene(obs, frame, p), sel, heur, max_expansions=50)
-    # the compiled trajectory sampler (planner.trajectory._samples)
-    b0 = BehaviorState(0.0, 0.0, 0.0, 0.0, 0.0, 10.0, 0.0, 0, "")
-    plan_trajectory(frame, (b0, BehaviorState(1.0, 10.0, 0.0, 0.0, 0.0, 10.0, 0.0, 0, "")))
 
 
 class GraphPlanner:

@@ -34,9 +34,21 @@ def test_readme_example_is_short_and_names_the_command():
 def test_readme_example_drives_a_real_scenario(tmp_path):
     (tmp_path / "cruise.py").write_text(readme_example(), encoding="utf-8")
     out = tmp_path / "run"
-    cmd = [sys.executable, "-m", "runner.cli", "run", SCENARIO, "--planner", "cruise:make", "--label", "cruise"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "runner.cli",
+        "run",
+        SCENARIO,
+        "--planner",
+        "cruise:make",
+        "--label",
+        "cruise",
+    ]
     env = {**os.environ, "PYTHONPATH": f"{tmp_path}{os.pathsep}{ROOT}"}
-    p = subprocess.run([*cmd, "--out", str(out)], cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    p = subprocess.run(
+        [*cmd, "--out", str(out)], cwd=ROOT, env=env, capture_output=True, text=True, timeout=600
+    )
     assert p.returncode == 0, p.stderr[-2000:]
     row = pd.read_csv(out / "runs.csv").iloc[0]
     assert row["variant"] == "cruise"

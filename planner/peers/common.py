@@ -128,7 +128,9 @@ def neighbours(
     return lead, fol, overlap
 
 
-def blocked_ahead(sc: Scene, offset: int, s_go: np.ndarray, keep: frozenset[str] = frozenset()) -> dict[str, float]:
+def blocked_ahead(
+    sc: Scene, offset: int, s_go: np.ndarray, keep: frozenset[str] = frozenset()
+) -> dict[str, float]:
     """The conflict zones and static obstacles in band `offset` that block the ego: those it
     meets while they are blocked, driving the profile s_go (s at fine time j, from j = 0), and
     those of the agents in `keep` (it yielded to them before: it waits until their zone is clear
@@ -144,7 +146,9 @@ def blocked_ahead(sc: Scene, offset: int, s_go: np.ndarray, keep: frozenset[str]
         for e in lists[j]:
             if e.kind not in (CONFLICT, STATIC) or e.rear_m < s0 + 0.5:
                 continue
-            meets = j < len(s_go) and front + p.gap_front_m > e.rear_m and front - L - p.gap_rear_m < e.front_m
+            meets = (
+                j < len(s_go) and front + p.gap_front_m > e.rear_m and front - L - p.gap_rear_m < e.front_m
+            )
             if meets or e.agent in keep:
                 out[e.agent] = min(out.get(e.agent, math.inf), e.rear_m)
     return out

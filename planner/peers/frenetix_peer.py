@@ -42,7 +42,14 @@ import numpy as np
 from planner.fallback import along_polyline
 from planner.frenet import FrenetFrame
 from planner.params import PlannerParams
-from planner.peers.common import band_centre, blocked_ahead, collides, fallback_result, free_profile, in_no_lane_change
+from planner.peers.common import (
+    band_centre,
+    blocked_ahead,
+    collides,
+    fallback_result,
+    free_profile,
+    in_no_lane_change,
+)
 from planner.peers.idm_mobil import speed_envelope
 from planner.prediction import Scene, build_scene, predict_along_path
 from planner.types import Observation, PlanResult, ScenarioInfo, Trajectory
@@ -107,7 +114,7 @@ class FrenetixPlanner:
             raise ImportError(
                 f"the frenetix peer needs the frenetix package ({_IMPORT_ERROR}); pip install 'gbmp[peers]'"
             )
-        from planner.variants import warm_up
+        from planner.warm import warm_up
 
         warm_up()  # the scene's compiled functions, before the first cycle is timed
         self.name = "frenetix"
@@ -181,11 +188,15 @@ class FrenetixPlanner:
         h.add_feasability_function(_ff.CheckYawRateConstraint(f.delta_max_rad, f.wheelbase_m, False))
         h.add_feasability_function(_ff.CheckAccelerationConstraint(f.v_switch_mps, f.a_max_mps2, False))
         h.add_feasability_function(_ff.CheckCurvatureConstraint(f.delta_max_rad, f.wheelbase_m, False))
-        h.add_feasability_function(_ff.CheckCurvatureRateConstraint(f.wheelbase_m, f.v_delta_max_radps, False))
+        h.add_feasability_function(
+            _ff.CheckCurvatureRateConstraint(f.wheelbase_m, f.v_delta_max_radps, False)
+        )
         h.add_cost_function(_cf.CalculateLateralJerkCost("lateral_jerk", f.w_lateral_jerk))
         h.add_cost_function(_cf.CalculateLongitudinalJerkCost("longitudinal_jerk", f.w_longitudinal_jerk))
         h.add_cost_function(
-            _cf.CalculateDistanceToReferencePathCost("distance_to_reference_path", f.w_distance_to_reference_path)
+            _cf.CalculateDistanceToReferencePathCost(
+                "distance_to_reference_path", f.w_distance_to_reference_path
+            )
         )
         h.add_function(_tf.FillCoordinates(low, obs.ego.heading_rad, cosy, f.horizon_s))
         h.add_cost_function(
@@ -194,7 +205,9 @@ class FrenetixPlanner:
             )
         )
         h.add_cost_function(
-            _cf.CalculateVelocityOffsetCost("velocity_offset", f.w_velocity_offset, v_goal, f.dt_s, f.t_min_s, False, 2)
+            _cf.CalculateVelocityOffsetCost(
+                "velocity_offset", f.w_velocity_offset, v_goal, f.dt_s, f.t_min_s, False, 2
+            )
         )
         return h
 
@@ -220,7 +233,9 @@ class FrenetixPlanner:
             c = band_centre(sc, o, sc.s0_m)
             if c is not None and band_centre(sc, o, ahead) is not None:
                 d1.add(c)
-        rows = itertools.product([0.0], sorted(t1), [s], [sd], [sdd], sorted(v1), [0.0], [d], [dd], [ddd], sorted(d1), [0.0], [0.0])
+        rows = itertools.product(
+            [0.0], sorted(t1), [s], [sd], [sdd], sorted(v1), [0.0], [d], [dd], [ddd], sorted(d1), [0.0], [0.0]
+        )
         return np.array(list(rows), dtype=np.float64)
 
     def _predictions(self, obs: Observation, sc: Scene) -> dict[int, Any]:
@@ -238,7 +253,9 @@ class FrenetixPlanner:
             if ag.id not in keep:
                 continue
             u, _ = predict_along_path(0.0, ag.v_mps, (0.0,), t)
-            x, y, h = along_polyline(np.asarray(ag.path.x, dtype=float), np.asarray(ag.path.y, dtype=float), u[0])
+            x, y, h = along_polyline(
+                np.asarray(ag.path.x, dtype=float), np.asarray(ag.path.y, dtype=float), u[0]
+            )
             poses = []
             for i in range(n):
                 c, s_ = math.cos(h[i]), math.sin(h[i])
@@ -248,7 +265,9 @@ class FrenetixPlanner:
                 cov[1, 1] = (s_ * sl) ** 2 + (c * sw) ** 2
                 cov[0, 1] = cov[1, 0] = c * s_ * (sl * sl - sw * sw)
                 quat = np.array([0.0, 0.0, math.sin(h[i] / 2.0), math.cos(h[i] / 2.0)])
-                poses.append(frenetix.PoseWithCovariance(np.array([x[i], y[i], 0.0]), quat, np.asfortranarray(cov)))
+                poses.append(
+                    frenetix.PoseWithCovariance(np.array([x[i], y[i], 0.0]), quat, np.asfortranarray(cov))
+                )
             out[k] = frenetix.PredictedObject(k, poses, float(ag.length_m), float(ag.width_m))
         return out
 
@@ -268,7 +287,12 @@ class FrenetixPlanner:
         if lead is not None:
             gap, v_l = lead
             b = f.a_max_mps2
-            safety = f.reaction_time_s * v + v * v / (2.0 * b) - max(v_l, 0.0) ** 2 / (2.0 * b) + f.buffer_time_s * v
+            safety = (
+                f.reaction_time_s * v
+                + v * v / (2.0 * b)
+                - max(v_l, 0.0) ** 2 / (2.0 * b)
+                + f.buffer_time_s * v
+            )
             v_goal = min(v_goal, max(0.0, v_l + (gap - safety) / f.ttc_norm_s))
         if v > 8.333:  # velocity_planner.py: no jumps beyond a third of the current speed
             v_goal = min(max(v_goal, 0.67 * v), 1.33 * v)
@@ -277,7 +301,9 @@ class FrenetixPlanner:
     def _trajectory(self, frame: FrenetFrame, sc: Scene, cand: Any) -> Trajectory:
         # copies: the binding's arrays are views into the sample, freed with its Python object
         c = cand.cartesian
-        x, y, th, v, a, k = (np.array(getattr(c, n), dtype=float, copy=True) for n in ("x", "y", "theta", "v", "a", "kappa"))
+        x, y, th, v, a, k = (
+            np.array(getattr(c, n), dtype=float, copy=True) for n in ("x", "y", "theta", "v", "a", "kappa")
+        )
         t = np.arange(len(x)) * self.own.dt_s
         s, d = frame.to_frenet_many(x, y)
         offs = np.array(list(sc.bands))
@@ -302,13 +328,18 @@ def _initial_state(obs: Observation, cosy: Any, f: FrenetixParams, sc: Scene, lo
     with the steering angle of the ego's curvature)."""
     e = obs.ego
     sample = frenetix.TrajectorySample(
-        x0=float(e.x_m), y0=float(e.y_m), orientation0=float(e.heading_rad),
-        acceleration0=float(sc.a0_mps2), velocity0=float(sc.v0_mps),
+        x0=float(e.x_m),
+        y0=float(e.y_m),
+        orientation0=float(e.heading_rad),
+        acceleration0=float(sc.a0_mps2),
+        velocity0=float(sc.v0_mps),
     )
     steer = math.atan(f.wheelbase_m * sc.kappa0_1pm)
     _tf.ComputeInitialState(cosy, f.wheelbase_m, steer, low).evaluate_trajectory(sample)
     c = sample.curvilinear
-    return tuple(float(np.asarray(v).reshape(-1)[0]) for v in (c.s, c.s_dot, c.s_ddot, c.d, c.d_dot, c.d_ddot))
+    return tuple(
+        float(np.asarray(v).reshape(-1)[0]) for v in (c.s, c.s_dot, c.s_ddot, c.d, c.d_dot, c.d_ddot)
+    )
 
 
 def _leader(sc: Scene) -> tuple[float, float] | None:

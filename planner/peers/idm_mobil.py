@@ -48,7 +48,7 @@ from planner.peers.common import (
 from planner.prediction import CONFLICT, Scene, build_scene
 from planner.trajectory import plan_trajectory, quintic_coefficients
 from planner.types import BehaviorState, Observation, PlanResult, ScenarioInfo
-from planner.variants import warm_up
+from planner.warm import warm_up
 
 __all__ = ["IdmMobilParams", "IdmMobilPlanner", "make"]
 
@@ -145,7 +145,15 @@ class IdmMobilPlanner:
             if lane_end(sc, o, s0) > own_end:  # a mandatory change: the own lane ends first
                 mobil = replace(mobil, threshold_mps2=mobil.threshold_mps2 - self.own.mandatory_bias_mps2)
             dec = mobil_lane_change(
-                sc.v0_mps, v_d, lead_now, lead_t, fol_now, fol_t, p.idm, mobil, sc.ego_length_m,
+                sc.v0_mps,
+                v_d,
+                lead_now,
+                lead_t,
+                fol_now,
+                fol_t,
+                p.idm,
+                mobil,
+                sc.ego_length_m,
                 direction=direction,
             )
             if dec.change and dec.incentive_mps2 > best_incentive:
@@ -157,7 +165,9 @@ class IdmMobilPlanner:
 
     # ---------------------------------------------------------------- longitudinal: IDM
 
-    def _rollout(self, obs: Observation, frame: FrenetFrame, sc: Scene, target: int) -> tuple[BehaviorState, ...]:
+    def _rollout(
+        self, obs: Observation, frame: FrenetFrame, sc: Scene, target: int
+    ) -> tuple[BehaviorState, ...]:
         """Behaviour states every dt_s over the horizon: IDM in s, the lateral quintic in d."""
         p = self.params
         n_fine = sc.n_steps * sc.n_sub + 1
@@ -183,7 +193,9 @@ class IdmMobilPlanner:
         h = self.own.rollout_step_s
         per_state = int(round(self.own.knot_step_s / h))
         s, v = sc.s0_m, sc.v0_mps
-        states = [BehaviorState(0.0, s, sc.d0_m, sc.theta0_rad, sc.kappa0_1pm, v, sc.a0_mps2, sc.lane0, "root")]
+        states = [
+            BehaviorState(0.0, s, sc.d0_m, sc.theta0_rad, sc.kappa0_1pm, v, sc.a0_mps2, sc.lane0, "root")
+        ]
         for i in range(1, int(round(p.horizon_s / h)) + 1):
             t = (i - 1) * h
             a = self._idm_accel(sc, bands, s, v, t, stop_s)

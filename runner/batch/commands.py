@@ -103,7 +103,9 @@ def batch_planners(args: argparse.Namespace, suite: Any, suite_path: Path) -> li
     labels = [sp.label for sp in specs]
     twice = sorted({x for x in labels if labels.count(x) > 1})
     if twice:
-        raise InputError(None, "--variants/--planner/--label", f"distinct variant labels (twice: {', '.join(twice)})")
+        raise InputError(
+            None, "--variants/--planner/--label", f"distinct variant labels (twice: {', '.join(twice)})"
+        )
     taken = set(valid_variants())
     clash = [sp.label for sp in extra if sp.label in taken]
     if clash:
@@ -124,8 +126,9 @@ def params_file_arg(args: argparse.Namespace, suite: Any | None = None) -> str:
 
 def write_summary(out_dir: Path, runs: Any | None = None) -> Path:
     """runs.csv's cls filled where the sumo row of the same run is there (runner.eval.store
-    fill_cls; `runs`: the batch's open RunsCsv, which holds the file's lock), then summary.csv from runs.csv, written to a temporary file that then replaces it:
-    a failed write (a full disk) leaves the previous summary, never an empty or half-written one."""
+    fill_cls; `runs`: the batch's open RunsCsv, which holds the file's lock), then summary.csv
+    from runs.csv, written to a temporary file that then replaces it: a failed write (a full
+    disk) leaves the previous summary, never an empty or half-written one."""
     import pandas as pd
 
     from runner.eval.metrics import summarize_runs

@@ -45,14 +45,18 @@ def peer_rows(runs: pd.DataFrame, figures: Sequence[Any]) -> list[dict[str, Any]
     for label in label_order(runs):
         g = runs[runs["variant"].astype(str) == label]
         s = summ.loc[label]
-        coll = (np.nan_to_num(_num(g, "collisions")) > 0) | (np.nan_to_num(_num(g, "collisions_geometric")) > 0)
+        coll = (np.nan_to_num(_num(g, "collisions")) > 0) | (
+            np.nan_to_num(_num(g, "collisions_geometric")) > 0
+        )
         cycles = [np.asarray(f.cycle_runtimes_ms, dtype=float) for f in figures if f.variant == label]
         traced = {(f.scenario, f.seed) for f in figures if f.variant == label}
         rt = np.concatenate(cycles) if cycles else np.zeros(0)
         rt = rt[np.isfinite(rt)]
         untraced_max = [
             m
-            for sc, sd, m in zip(g["scenario"].astype(str), g["seed"].astype(int), _num(g, "runtime_max_ms"), strict=True)
+            for sc, sd, m in zip(
+                g["scenario"].astype(str), g["seed"].astype(int), _num(g, "runtime_max_ms"), strict=True
+            )
             if (sc, sd) not in traced and np.isfinite(m)
         ]
         cls = _num(g, "cls")
@@ -67,7 +71,9 @@ def peer_rows(runs: pd.DataFrame, figures: Sequence[Any]) -> list[dict[str, Any]
                 "accel_sq_mean": float(s["accel_sq_mean"]),
                 "runtime_mean_ms": float(s["runtime_mean_ms"]),
                 "runtime_p99_ms": float(np.percentile(rt, 99)) if rt.size and not untraced_max else NAN,
-                "runtime_max_ms": float(max([*rt.tolist(), *untraced_max])) if rt.size or untraced_max else NAN,
+                "runtime_max_ms": float(max([*rt.tolist(), *untraced_max]))
+                if rt.size or untraced_max
+                else NAN,
                 "cls_mean": float(np.nanmean(cls)) if np.isfinite(cls).any() else NAN,
                 "cls_runs": int(np.isfinite(cls).sum()),
             }

@@ -23,7 +23,12 @@ from runner.eval.checks import MIN_PROGRESS_RATIO, check_trace, collision_events
 
 __all__ = ["PART_COLUMNS", "closed_loop_score", "score_parts", "with_cls"]
 
-PART_COLUMNS: tuple[str, ...] = ("at_fault_collisions", "ttc_within_bound", "speed_limit_compliance", "comfortable")
+PART_COLUMNS: tuple[str, ...] = (
+    "at_fault_collisions",
+    "ttc_within_bound",
+    "speed_limit_compliance",
+    "comfortable",
+)
 
 # nuPlan's weights of the weighted average (ttc, progress, speed limit, comfort)
 WEIGHTS: tuple[float, float, float, float] = (5.0, 5.0, 4.0, 2.0)
@@ -74,8 +79,15 @@ def with_cls(runs: pd.DataFrame) -> pd.DataFrame:
     prog = pd.to_numeric(out["progress_m"], errors="coerce")
     status = out["status"].astype(str) if "status" in out else pd.Series("ok", index=out.index)
     keys = list(zip(out["scenario"].astype(str), out["seed"].astype(int), strict=True))
-    sumo = {k: float(p) for k, v, p, st in zip(keys, out["variant"], prog, status, strict=True) if v == SUMO_VARIANT and st != "error"}
-    parts = {c: pd.to_numeric(out[c], errors="coerce") if c in out else pd.Series(NAN, index=out.index) for c in PART_COLUMNS}
+    sumo = {
+        k: float(p)
+        for k, v, p, st in zip(keys, out["variant"], prog, status, strict=True)
+        if v == SUMO_VARIANT and st != "error"
+    }
+    parts = {
+        c: pd.to_numeric(out[c], errors="coerce") if c in out else pd.Series(NAN, index=out.index)
+        for c in PART_COLUMNS
+    }
     scores = []
     for i, (k, p, st) in enumerate(zip(keys, prog, status, strict=True)):
         if st == "error" or k not in sumo:

@@ -17,7 +17,7 @@ from runner.sim.planners import PlannerError, load_planner
 from tests.conftest import repo_env
 from tests.runner.batch.test_batch import scenario_dir  # noqa: F401  (the fixture)
 
-PLANNERS = '''
+PLANNERS = """
 import math
 import numpy as np
 from planner.api import PlanResult, trajectory_from_arrays
@@ -54,14 +54,19 @@ def not_a_result(params):
 
 def factory_raises(params):
     raise ValueError("bad params " + repr(dict(params)))
-'''
+"""
 
 
 def _gbmp(args: list[str], pythonpath: Path, cwd: Path) -> subprocess.CompletedProcess:
     env = repo_env()
     env["PYTHONPATH"] = f"{pythonpath}:{env['PYTHONPATH']}"
     return subprocess.run(
-        [sys.executable, "-m", "runner.cli", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=900
+        [sys.executable, "-m", "runner.cli", *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=900,
     )
 
 
@@ -77,8 +82,12 @@ def test_failing_planners_give_error_rows_naming_them_and_the_batch_goes_on(scen
     }
     suite = tmp_path / "bad.toml"
     suite.write_text(
-        f'format = 1\nname = "bad"\nvariants = ["sumo"]\n\n[[scenarios]]\npath = "{scenario_dir}"\nseeds = [1]\n'
-        + "".join(f'\n[[planners]]\nname = "{n}"\nfactory = "{f}"\nparams = {{k = 1}}\n' for n, f in planners.items())
+        f'format = 1\nname = "bad"\nvariants = ["sumo"]\n\n'
+        f'[[scenarios]]\npath = "{scenario_dir}"\nseeds = [1]\n'
+        + "".join(
+            f'\n[[planners]]\nname = "{n}"\nfactory = "{f}"\nparams = {{k = 1}}\n'
+            for n, f in planners.items()
+        )
     )
     out = tmp_path / "b"
     p = _gbmp(["batch", str(suite), "--workers", "1", "--out", str(out)], tmp_path, tmp_path)
@@ -99,7 +108,10 @@ def test_failing_planners_give_error_rows_naming_them_and_the_batch_goes_on(scen
     assert "returned dict, expected a PlanResult" in df.loc["dict", "reason"]
     assert "the factory raised ValueError: bad params {'k': 1}" in df.loc["no-factory", "reason"]
     assert "cannot import no_such_module_here" in df.loc["no-module", "reason"]
-    assert pd.read_csv(out / "summary.csv").set_index(["variant", "category"]).loc[("raiser", "all"), "n_error"] == 1
+    assert (
+        pd.read_csv(out / "summary.csv").set_index(["variant", "category"]).loc[("raiser", "all"), "n_error"]
+        == 1
+    )
 
 
 def test_missing_frenetix_is_a_clear_error(monkeypatch):
@@ -126,7 +138,16 @@ def test_params_file_errors_name_file_and_key_and_exit_2(scenario_dir, tmp_path,
     bad = tmp_path / "bad_params.toml"
     bad.write_text(text)
     for args in (
-        ["run", str(scenario_dir), "--variant", "proposed", "--params", str(bad), "--out", str(tmp_path / "r")],
+        [
+            "run",
+            str(scenario_dir),
+            "--variant",
+            "proposed",
+            "--params",
+            str(bad),
+            "--out",
+            str(tmp_path / "r"),
+        ],
         ["batch", str(_suite(tmp_path, scenario_dir)), "--params", str(bad), "--out", str(tmp_path / "b")],
     ):
         p = _gbmp(args, tmp_path, tmp_path)
@@ -138,5 +159,8 @@ def test_params_file_errors_name_file_and_key_and_exit_2(scenario_dir, tmp_path,
 
 def _suite(tmp_path: Path, scenario_dir: Path) -> Path:  # noqa: F811
     p = tmp_path / "one.toml"
-    p.write_text(f'format = 1\nname = "one"\nvariants = ["proposed"]\n\n[[scenarios]]\npath = "{scenario_dir}"\nseeds = [1]\n')
+    p.write_text(
+        f'format = 1\nname = "one"\nvariants = ["proposed"]\n\n'
+        f'[[scenarios]]\npath = "{scenario_dir}"\nseeds = [1]\n'
+    )
     return p

@@ -12,7 +12,12 @@ from runner.eval.metrics import RUNS_COLUMNS
 from runner.eval.score import closed_loop_score, with_cls
 from runner.eval.store import fill_cls, read_rows, write_rows
 
-PERFECT = {"at_fault_collisions": 0.0, "ttc_within_bound": 1.0, "speed_limit_compliance": 1.0, "comfortable": 1.0}
+PERFECT = {
+    "at_fault_collisions": 0.0,
+    "ttc_within_bound": 1.0,
+    "speed_limit_compliance": 1.0,
+    "comfortable": 1.0,
+}
 
 
 def test_formula_weights_and_multipliers():
