@@ -45,8 +45,9 @@ CLOSED_LOOP_MAX_EXPANSIONS = 20000
 _SPEC_RE = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_][\w.]*$")
 
 
-class PlannerError(Exception):
-    """A planner that cannot be had or misbehaves; the message names it."""
+class PlannerError(ValueError):
+    """A planner that cannot be had or misbehaves; the message names it. A ValueError: an
+    unknown or unavailable variant is a bad argument of run_scenario."""
 
 
 @dataclass(frozen=True)
@@ -104,7 +105,8 @@ def load_planner(spec: str | PlannerSpec, realtime: bool = False, params: Any | 
     if not spec.factory:
         if spec.label == SUMO_VARIANT or spec.label not in BUILTIN_PLANNERS:
             raise PlannerError(
-                f"unknown planner {spec.label!r}; valid: {', '.join(BUILTIN_PLANNERS)}, or MODULE:CALLABLE"
+                f"unknown planner variant {spec.label!r}; valid: {', '.join(BUILTIN_PLANNERS)}, "
+                f"{SUMO_VARIANT} (SUMO's driver), or MODULE:CALLABLE"
             )
         from planner.variants import make_planner
 

@@ -374,7 +374,10 @@ def test_same_seed_same_row_and_trace(scenario_dir, tmp_path):
     with RunsCsv(tmp_path / "c" / "runs.csv") as out:
         out.append(run_one(spec, "sumo", tmp_path / "c", suite="tiny"))
     c = _runs(tmp_path / "c").drop(columns=list(NONDETERMINISTIC_COLUMNS))
-    pd.testing.assert_frame_equal(c, a[a["seed"] == "2"].reset_index(drop=True))
+    # cls is filled where runs.csv is summarised (a batch's end): the lone row has none yet
+    assert c.loc[0, "cls"] == "" and a["cls"].astype(float).between(0.0, 1.0).all()
+    a = a.drop(columns=["cls"])
+    pd.testing.assert_frame_equal(c.drop(columns=["cls"]), a[a["seed"] == "2"].reset_index(drop=True))
     summary = pd.read_csv(tmp_path / "a" / "summary.csv")
     assert list(summary["category"]) == ["all", "lane_change"] and list(summary["n_runs"]) == [2, 2]
 
