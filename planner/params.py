@@ -112,7 +112,7 @@ class PlannerParams:
     accel_uncertainty_duration_s: float = 2.0  # ... held this long, then constant speed [s]
     waiting_speed_mps: float = 1.0  # a yielding agent slower than this stays out of the ego's lanes [m/s]
     # an agent slower than red_wait_speed_mps within red_wait_range_m of a red light it faces
-    # (Agent.stop_m) is predicted to stop at its line (prediction._stop_at)
+    # (Agent.stop_m) is predicted to stop at its line (agent_prediction._stop_at)
     red_wait_speed_mps: float = 2.0  # [m/s]
     red_wait_range_m: float = 10.0  # [m]
     yield_buffer_s: float = 1.0  # conflict zone blocked this long before / after the agent [s]

@@ -1,58 +1,16 @@
-"""Predictions of the other vehicles, mapped into the ego's path coordinates once per cycle.
-
-Every agent drives along its own path (`Agent.path`) with one of a set of accelerations:
-a = 0 (constant velocity) and a = +-accel_uncertainty (the bounds of the simulation's uniform
-random acceleration), held for accel_uncertainty_duration_s and then constant speed, clamped
-at v >= 0:
-
-    u_p(t) = u_0 + v t + a_p t^2 / 2   (t <= t_a = min(duration, stop time); later constant speed)
-
-Why a duration: a leader braking at -1 m/s^2 for the whole 10 s horizon (about 17 standard
-deviations of the simulation's i.i.d. random acceleration) forces the ego down to a crawl
-behind every car. Safety beyond that time comes from the terminal check of every node
-(expansion._can_stop: the ego can still stop if the leader keeps braking at accel_uncertainty).
-
-Each predicted box (length, width, heading) is mapped to the ego's Frenet frame: centre (s, d),
-relative heading phi, projected half extents
-
-    sh = L/2 |cos phi| + W/2 |sin phi|,   dh = L/2 |sin phi| + W/2 |cos phi|.
-
-The agent occupies lane band b at fine time index j when |d - d_b| < dh + W_ego/2 + lat_margin.
-One `Entry` per (band, j, agent) holds the union over its predictions: the smallest rear
-(worst case for the ego behind it: rear_m, v_lo_mps) and the largest front (worst case for the
-ego ahead of it: front_m, v_hi_mps).
-
-Right of way (`Agent.ego_must_yield`):
-- agent yields (False): samples that cross the ego's lanes non-aligned, and that the agent was
-  not already in at t = 0, are dropped (the agent waits before the conflict); aligned samples
-  (it drives in one of the ego's lanes) are kept as obstacles, except for an agent that waits
-  (v < waiting_speed_mps, not in the ego's lanes at t = 0): its a = +accel_uncertainty
-  prediction merging into the lane ahead of the ego made the ego wait "a few seconds" in every
-  cycle for a car that itself waited for the ego (stalls inside junctions).
-- ego yields (True): in addition to the physical boxes the conflict zone [s_in, s_out] (the
-  part of the ego path its boxes cover where it enters the ego's lanes) is blocked in every
-  band it enters, from yield_buffer_s before its earliest predicted entry until yield_buffer_s after its
-  latest predicted exit (or the horizon). Not applied if the ego's front is already past s_in.
-- agent yields (False) and merges into the ego's band (lane0; it overlaps it later, not at t = 0,
-  and is not rear traffic): it changes lanes only into a gap MOBIL calls safe for its new
-  follower, the ego (the IDM deceleration of the ego behind it at t = 0, from the agent's rear,
-  within mobil.b_safe; `_merge_unsafe`); otherwise its samples in that band are dropped (it waits
-  for the ego to pass). The ego's own lane changes pass the same test. Without it a car at the
-  end of an on-ramp's acceleration lane, braking to wait there, was predicted (at +1 m/s^2) to
-  cut in 7 m ahead of the ego at 27 m/s: no plan, emergency braking on the main road
-  (a10kw_onramp_3/4); one beside the ego, standing, blocked it for good.
-Rear traffic: an agent in a band behind the ego at t = 0 (aligned, front behind the ego's rear,
-not one the ego must yield to) is flagged `rear` in that band: it is that vehicle's duty to keep
-its distance, so it only counts as an obstacle once it is ahead of the ego (see expansion),
-except in the target band of a lane change (the ego must not cut in).
+"""The scene of one planning cycle (`Scene`, `build_scene`), in the ego's path coordinates:
+the agents' predictions (planner.agent_prediction, whose docstring has the rules: uncertainty,
+right of way, merging, rear traffic), the virtual static obstacles, the lane bands and the
+desired-speed grid.
 
 Virtual static obstacles (kind STATIC, in their band for all j): must-stop lines (all bands,
 rear at s_stop - stop_line_margin + gap_front so the ego's front stays stop_line_margin before
 the line; a stop sign only until the ego has come within stop_sign_release_m of its stop
-point at < 2 m/s: the planner has no memory, and a permanent obstacle kept it there forever), and the end of every band that ends before the path does. The route goal is not an
+point at < 2 m/s: the planner has no memory, and a permanent obstacle kept it there forever),
+and the end of every band that ends before the path does. The route goal is not an
 obstacle: bands reaching the path end continue beyond it (`_open_path_end`).
 
-Layout: all Entries are rows of one columnar table (`Occupancy`), which the search packs
+Layout: all Entries are rows of one columnar table (planner.occupancy.Occupancy), which the search packs
 without a Python loop (planner.search.pack); Scene.occ lists them as plain Python lists of Entry
 per band and fine time (built on first access). The per-agent geometry is compiled
 (planner/scene_kernel.py: agent_bands).
@@ -66,224 +24,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner import scene_kernel as _sk
+from planner.agent_prediction import add_agent
 from planner.frenet import MIN_STRETCH, FrenetFrame
-from planner.models.idm import idm_acceleration
+from planner.occupancy import STATIC, Entry, OccBuilder, Occupancy, OccView
 from planner.params import PlannerParams
 from planner.types import LaneBand, Observation, Trajectory
 
-__all__ = [
-    "VEHICLE", "STATIC", "CONFLICT", "Entry", "Occupancy", "Scene", "band_arrays", "build_scene",
-    "lane_end_s", "predict_along_path",
-]
+__all__ = ["Scene", "band_arrays", "build_scene", "lane_end_s", "lateral_manoeuvre_running"]
 
-VEHICLE, STATIC, CONFLICT = 0, 1, 2
 _INF = math.inf
-
-
-class Entry:
-    """Occupied s-interval of one obstacle in one band at one fine time (see module docstring).
-
-    rear_m / v_lo_mps: the worst case for a vehicle behind it (smallest rear over the predictions
-    in the band, its speed along the ego path); front_m / v_hi_mps: the worst case for one ahead
-    of it; *_nom: the nominal (constant-velocity) prediction, or the worst case where the nominal
-    one is not in this band. Collision checks use the worst cases, the following cost, IDM and
-    MOBIL the nominal values.
-    """
-
-    __slots__ = (
-        "rear_m",
-        "front_m",
-        "v_lo_mps",
-        "v_hi_mps",
-        "rear_nom_m",
-        "front_nom_m",
-        "v_nom_mps",
-        "rear",
-        "kind",
-        "agent",
-    )
-
-    def __init__(
-        self,
-        rear_m,
-        front_m,
-        v_lo_mps,
-        v_hi_mps,
-        rear,
-        kind,
-        agent,
-        rear_nom_m=None,
-        front_nom_m=None,
-        v_nom_mps=None,
-    ):
-        self.rear_m = rear_m
-        self.front_m = front_m
-        self.v_lo_mps = v_lo_mps
-        self.v_hi_mps = v_hi_mps
-        self.rear_nom_m = rear_m if rear_nom_m is None else rear_nom_m
-        self.front_nom_m = front_m if front_nom_m is None else front_nom_m
-        self.v_nom_mps = v_lo_mps if v_nom_mps is None else v_nom_mps
-        self.rear = rear
-        self.kind = kind
-        self.agent = agent
-
-    def __repr__(self) -> str:
-        return (
-            f"Entry({self.agent} kind={self.kind} [{self.rear_m:.2f}, {self.front_m:.2f}] "
-            f"nom [{self.rear_nom_m:.2f}, {self.front_nom_m:.2f}] v={self.v_lo_mps:.2f}..{self.v_hi_mps:.2f})"
-        )
-
-
-class Occupancy:
-    """All Entries of a scene as columns, one row per (band, fine time, entry), rows sorted by
-    (band index, j, rear_m, insertion order): the order of Scene.occ (a stable sort by rear_m of
-    each list in insertion order). Band index bi = position of the band in Scene.bands; the rows
-    of (bi, j) are ptr[bi * n_fine + j] : ptr[bi * n_fine + j + 1].
-
-    vals[0..6]: rear_m, front_m, v_lo_mps, v_hi_mps, rear_nom_m, front_nom_m, v_nom_mps;
-    rear (bool), kind, name (index into names, the Entry.agent strings, deduplicated);
-    uid: the Entry a row belongs to (a static obstacle or conflict zone is one Entry in many
-    lists; uids increase in insertion order, which is the tie-break of equal rear_m).
-    """
-
-    __slots__ = ("n_bands", "n_fine", "ptr", "cell", "vals", "rear", "kind", "name", "names", "uid")
-
-    def __init__(self, n_bands, n_fine, ptr, cell, vals, rear, kind, name, names, uid):
-        self.n_bands, self.n_fine = n_bands, n_fine
-        self.ptr, self.cell, self.vals = ptr, cell, vals
-        self.rear, self.kind, self.name, self.names, self.uid = rear, kind, name, names, uid
-
-    def band_lists(self, bi: int, entry_of) -> list[list[Entry]]:
-        """The n_fine Entry lists of band index bi; entry_of(row) gives the (shared) Entry."""
-        return [self.cell_list(bi, j, entry_of) for j in range(self.n_fine)]
-
-    def cell_list(self, bi: int, j: int, entry_of) -> list[Entry]:
-        """The Entry list of band index bi at fine index j."""
-        base = bi * self.n_fine + j
-        return [entry_of(r) for r in range(self.ptr[base], self.ptr[base + 1])]
-
-
-class _OccBuilder:
-    """Collects the rows of an Occupancy in insertion order (build_scene)."""
-
-    def __init__(self, n_bands: int, n_fine: int) -> None:
-        self.n_bands, self.n_fine = n_bands, n_fine
-        self.chunks: list[tuple] = []  # (bi, j, vals (7, k), rear, kind, name, uid) arrays
-        self.names: dict[str, int] = {}
-        self.n_uid = 0
-
-    def add_shared(self, bis, js, vals, rear: bool, kind: int, name: str) -> None:
-        """Rows at band indices bis x fine indices js (every combination), all one Entry (one
-        uid) with the 7 numbers vals (static obstacles, conflict zones)."""
-        bis = np.asarray(bis, dtype=np.int64)
-        js = np.asarray(js, dtype=np.int64)
-        nj = len(js)
-        if len(bis) == 0 or nj == 0:
-            return
-        k = len(bis) * nj
-        bb = np.repeat(bis, nj)
-        jj = np.empty((len(bis), nj), dtype=np.int64)  # np.tile(js, len(bis)), without its overhead
-        jj[:] = js
-        jj = jj.reshape(k)
-        uid = np.empty(k, dtype=np.int64)
-        uid.fill(self.n_uid)
-        self.n_uid += 1
-        v = np.empty((7, k))
-        v[:] = np.asarray(vals, dtype=np.float64)[:, None]
-        nm = self.names.setdefault(name, len(self.names))
-        self.chunks.append((bb, jj, v, rear, kind, nm, uid))
-
-    def add_rows(self, bb, jj, vals, rear: bool, kind: int, name: str) -> None:
-        """One Entry (uid) per row: band index bb[i], fine index jj[i], the values vals[:, i]
-        (int64 arrays and a (7, len(bb)) array; an agent's boxes)."""
-        k = len(bb)
-        if k == 0:
-            return
-        uid = self.n_uid + np.arange(k, dtype=np.int64)
-        self.n_uid += k
-        nm = self.names.setdefault(name, len(self.names))
-        self.chunks.append((bb, jj, vals, rear, kind, nm, uid))
-
-    def finish(self) -> Occupancy:
-        nb, n = self.n_bands, self.n_fine
-        if self.chunks:
-            bb = np.concatenate([c[0] for c in self.chunks])
-            jj = np.concatenate([c[1] for c in self.chunks])
-            vals = np.concatenate([c[2] for c in self.chunks], axis=1)
-            uid = np.concatenate([c[6] for c in self.chunks])
-            lens = [len(c[0]) for c in self.chunks]
-            rear = np.repeat(np.array([c[3] for c in self.chunks], dtype=bool), lens)
-            kind = np.repeat(np.array([c[4] for c in self.chunks], dtype=np.int64), lens)
-            name = np.repeat(np.array([c[5] for c in self.chunks], dtype=np.int64), lens)
-        else:
-            bb = jj = uid = kind = name = np.zeros(0, dtype=np.int64)
-            vals = np.zeros((7, 0))
-            rear = np.zeros(0, dtype=bool)
-        cell = bb * n + jj
-        order, ptr = occupancy_order(cell, vals[0], uid, nb * n)
-        cell = cell[order]
-        return Occupancy(
-            nb, n, ptr, cell, np.ascontiguousarray(vals[:, order]), rear[order], kind[order],
-            name[order], list(self.names), uid[order],
-        )
-
-
-def occupancy_order(cell, rear_m, uid, n_cells: int) -> tuple[np.ndarray, np.ndarray]:
-    """The rows' order np.lexsort((uid, rear_m, cell)) and the pointers ptr of the sorted cells
-    (Occupancy; scene_kernel.occupancy_order)."""
-    return _sk.occupancy_order(cell, np.ascontiguousarray(rear_m, dtype=np.float64), uid, n_cells)
-
-
-class _OccView(Mapping):
-    """Scene.occ: {offset: [Entry list per fine index]} built per band on first access; rows of
-    one uid share one Entry object (as the lists of the reference code did)."""
-
-    def __init__(self, occ: Occupancy, bands) -> None:
-        self._o = occ
-        self._index = {o: i for i, o in enumerate(bands)}
-        self._lists: dict[int, list[list[Entry]]] = {}
-        self._entries: dict[int, Entry] = {}
-        self._vals = None
-
-    def _entry(self, r: int) -> Entry:
-        o = self._o
-        u = int(o.uid[r])
-        e = self._entries.get(u)
-        if e is None:
-            if self._vals is None:  # one row (now(): the few entries at t = 0)
-                rr, ff, vlo, vhi, rn, fn, vn = o.vals[:, r].tolist()
-                rear, kind, name = bool(o.rear[r]), int(o.kind[r]), int(o.name[r])
-            else:
-                v, rears, kinds, names = self._vals
-                rr, ff, vlo, vhi, rn, fn, vn = v[r]
-                rear, kind, name = rears[r], kinds[r], names[r]
-            e = Entry(rr, ff, vlo, vhi, rear, kind, o.names[name], rn, fn, vn)
-            self._entries[u] = e
-        return e
-
-    def __getitem__(self, offset: int) -> list[list[Entry]]:
-        lists = self._lists.get(offset)
-        if lists is None:
-            if self._vals is None:  # whole bands (tests, inspection): convert all rows at once
-                o = self._o
-                self._vals = o.vals.T.tolist(), o.rear.tolist(), o.kind.tolist(), o.name.tolist()
-            lists = self._lists[offset] = self._o.band_lists(self._index[offset], self._entry)
-        return lists
-
-    def now(self, offset: int) -> list[Entry]:
-        """self[offset][0] without building the band's other lists (make_root, the fallback:
-        all the compiled search's callers read)."""
-        lists = self._lists.get(offset)
-        if lists is not None:
-            return lists[0]
-        return self._o.cell_list(self._index[offset], 0, self._entry)
-
-    def __iter__(self):
-        return iter(self._index)
-
-    def __len__(self) -> int:
-        return len(self._index)
 
 
 @dataclass(eq=False)
@@ -337,7 +86,7 @@ class Scene:
         read-only view of `occupancy`, built per band on first access)."""
         view = self.__dict__.get("_occ_view")
         if view is None:
-            view = self._occ_view = _OccView(self.occupancy, self.bands)
+            view = self._occ_view = OccView(self.occupancy, self.bands)
         return view
 
     def band_at(self, offset: int, s: float) -> tuple[float, float, float, float] | None:
@@ -362,18 +111,6 @@ class Scene:
         n = len(self.vd_grid)
         i = 0 if i < 0 else (n - 1 if i >= n else i)
         return float(self.vd_suffix_min[i]), float(self.vd_suffix_max[i])
-
-
-def predict_along_path(
-    u0: float, v0: float, accels: tuple[float, ...], t: np.ndarray, duration_s: float = math.inf
-) -> tuple[np.ndarray, np.ndarray]:
-    """Arc length u [m] and speed v [m/s] along the agent's path, shape (len(accels), len(t)):
-    constant acceleration a_p for duration_s, then constant speed, clamped at standstill
-    (scene_kernel.predict_along_path)."""
-    return _sk.predict_along_path(
-        float(u0), float(v0), np.asarray(accels, dtype=np.float64), np.ascontiguousarray(t, dtype=np.float64),
-        float(duration_s),
-    )
 
 
 def _band_table(lanes: tuple[LaneBand, ...]) -> dict[int, list[tuple[float, float, float, float]]]:
@@ -401,7 +138,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         key=lambda o: min((abs(d0 - seg[2]) if seg[0] - 1 <= s0 <= seg[1] + 1 else _INF) for seg in bands[o]),
     )
     band_index = {o: i for i, o in enumerate(bands)}
-    table = _OccBuilder(len(bands), n_fine)
+    table = OccBuilder(len(bands), n_fine)
     all_j = np.arange(n_fine)
     half_ego = 0.5 * ego.width_m + p.lat_margin_m
     ego_rear0 = s0 - ego.length_m
@@ -437,7 +174,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         if math.hypot(agent.x_m - ego.x_m, agent.y_m - ego.y_m) > p.relevance_radius_m:
             continue
         ids.append(agent.id)
-        _add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref)
+        add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref)
 
     # --- desired speed grid -----------------------------------------------------------------
     ds = 1.0
@@ -603,42 +340,6 @@ def _open_path_end(bands, path_length_m: float):
     return out
 
 
-def _add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref) -> None:
-    """The rows of one agent: per band one VEHICLE Entry per fine index it occupies, and its
-    conflict zone (module docstring; the geometry: scene_kernel.agent_bands). merge_ref:
-    (index of the ego's band, ego speed, desired speed) for `_merge_unsafe`."""
-    M, V, any_ov, hit, aligned, rear, front, in_at_start = _agent_bands(agent, t, half_ego, compiled_args)
-    # behind the ego at t = 0 (aligned): rear traffic in every band, also one it merges
-    # into behind the ego (its duty to keep the distance; a lane change into that band
-    # still checks it). Only in the band it drove in at t = 0 made a car approaching in
-    # the next lane, predicted at constant speed through the ego waiting at a red light,
-    # a "collision" at rest: no_solution from 40 m before the light.
-    is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
-    merging = not agent.ego_must_yield and in_at_start and not is_rear
-    if merging and _merge_unsafe(agent, M, rear, s0, merge_ref, p):
-        M[merge_ref[0]] = False  # it waits for the ego to pass (module docstring)
-    bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
-    table.add_rows(bb, jj, V[bb, :, jj].T, is_rear, VEHICLE, agent.id)
-    if agent.ego_must_yield and not in_at_start and any_ov.any():
-        zone = _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, len(t))
-        if zone is not None:
-            z_lo, z_hi, j0, j1 = zone
-            bands_hit = np.flatnonzero(hit)
-            vals = (z_lo, z_hi, 0.0, 0.0, z_lo, z_hi, 0.0)
-            table.add_shared(bands_hit, np.arange(j0, j1 + 1), vals, False, CONFLICT, agent.id)
-
-
-def _merge_unsafe(agent, M, rear, s0, merge_ref, p) -> bool:
-    """The agent enters the ego's band later (not at t = 0) into a gap MOBIL's safety criterion
-    rejects for the ego as its new follower: IDM deceleration of the ego behind the agent's rear
-    at t = 0 (nominal prediction) beyond mobil.b_safe_mps2 (module docstring)."""
-    b0, v_ego, v_des = merge_ref
-    if M[b0, 0] or not M[b0].any():
-        return False
-    gap = float(rear[0, 0]) - s0
-    return idm_acceleration(v_ego, v_des, gap, max(agent.v_mps, 0.0), p.idm) < -p.mobil.b_safe_mps2
-
-
 def _ends_in_lane_end(segs, k: int, path_length_m: float) -> bool:
     """Segment k of a band ends in a lane end: before the path does, and no segment of the band
     goes on within 1 m (the virtual static obstacle `lane_end` stands there)."""
@@ -676,70 +377,3 @@ def _compiled_scene_args(frame, bands, accels, p):
         float(p.waiting_speed_mps),
         (float(p.red_wait_speed_mps), float(p.red_wait_range_m)),
     )
-
-
-def _agent_bands(agent, t, half_ego, compiled_args):
-    """scene_kernel.agent_bands of one agent (its docstring has the outputs)."""
-    x, y, u, dx, dy = _sk.path_prep(
-        np.ascontiguousarray(agent.path.x, dtype=np.float64),
-        np.ascontiguousarray(agent.path.y, dtype=np.float64),
-    )
-    if len(x) < 2:
-        raise ValueError(f"agent {agent.id!r}: its path needs at least 2 distinct vertices")
-    acc, duration, tables, aligned_rad, waiting_mps, red_wait = compiled_args  # once per scene
-    return _sk.agent_bands(
-        x, y, u, dx, dy, np.arctan2(dy, dx), float(agent.x_m), float(agent.y_m), float(max(agent.v_mps, 0.0)),
-        float(agent.length_m), float(agent.width_m), acc, t, duration, *tables,
-        float(half_ego), aligned_rad, bool(agent.ego_must_yield), bool(agent.v_mps < waiting_mps),
-        _stop_at(agent, red_wait),
-    )
-
-
-def _stop_at(agent, red_wait) -> float:
-    """How far ahead an agent is predicted to stop: at its red light (Agent.stop_m) when it
-    creeps up to it, slower than red_wait[0] within red_wait[1] of the line (a car that waits
-    there would otherwise be predicted at +accel_uncertainty into the junction, and an ego with
-    the right of way waited for it); inf otherwise. Moving agents keep their predictions: the
-    light may turn before they get there."""
-    speed, dist = red_wait
-    return float(agent.stop_m) if agent.v_mps < speed and agent.stop_m < dist else math.inf
-
-
-def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine):
-    """(z_lo, z_hi, j0, j1): the zone [z_lo, z_hi] the (right-of-way) agent enters, blocked from
-    fine index j0 to j1 in the bands it enters (module docstring), or None."""
-    P = any_ov.shape[0]
-    j_in = [int(np.argmax(any_ov[k])) if any_ov[k].any() else None for k in range(P)]
-    entered = [k for k in range(P) if j_in[k] is not None]
-    if not entered:
-        return None
-    k_fast = min(entered, key=lambda k: j_in[k])
-    jf = j_in[k_fast]
-    if bool(aligned[k_fast, jf]):  # merging into the ego's lane: the first car length after entry
-        z_lo = min(float(rear[k, j_in[k]]) for k in entered)
-        z_hi = max(float(front[k, j_in[k]]) for k in entered) + agent.length_m
-    else:  # crossing: what its boxes cover while crossing non-aligned, up to one car length past entry
-        m = any_ov & ~aligned
-        z_lo = float(rear[m].min())
-        lim = max(float(front[k, j_in[k]]) for k in entered) + agent.length_m
-        z_hi = min(float(front[m].max()), lim)
-    if s0 > z_lo - 0.5:
-        return None  # the ego is already at / in the zone: only the physical boxes count
-    # the zone starts beyond the ego's standstill gap: an ego that has stopped close to it may
-    # always keep standing (a zone within gap_front_m made standing still a "collision",
-    # no_solution at rest, fallbacks in every cycle at roundabout entries)
-    z_lo = max(z_lo, s0 + p.gap_front_m + 0.05)
-    if z_hi <= z_lo:
-        return None
-    j_exit = 0
-    for k in entered:
-        inside = any_ov[k] & (rear[k] <= z_hi) & (front[k] >= z_lo)
-        idx = np.nonzero(inside)[0]
-        if len(idx) == 0:
-            continue
-        last = int(idx.max())
-        j_exit = max(j_exit, n_fine - 1 if last >= n_fine - 1 else last)
-    nb = int(round(p.yield_buffer_s / p.collision_check_step_s))
-    j0 = max(0, jf - nb)
-    j1 = min(n_fine - 1, j_exit + nb)
-    return z_lo, z_hi, j0, j1

@@ -1,7 +1,7 @@
-"""The per-agent prediction geometry of planner/prediction.py, compiled (numba; plain Python
+"""The per-agent prediction geometry of planner/agent_prediction.py, compiled (numba; plain Python
 without it, planner.jit).
 
-`agent_bands` maps one agent's predictions into the ego's bands (prediction's module docstring
+`agent_bands` maps one agent's predictions into the ego's bands (agent_prediction's module docstring
 has the rules); `occupancy_order` sorts the scene's occupancy rows. Where the code stands for a
 numpy call, it computes the same values bit for bit (tests/planner/test_prediction.py compares
 them with numpy's):
@@ -291,7 +291,7 @@ def agent_bands(
     waiting,
     stop_at=np.inf,
 ):
-    """The geometry of one agent (prediction's module docstring): its front on its path (x, y, u,
+    """The geometry of one agent (agent_prediction's module docstring): its front on its path (x, y, u,
     dx, dy from `path_prep`, hraw its segment headings), its predictions (accels for `duration`)
     at the fine times t, each box mapped to the ego frame (fx, fy, fseg, fux, fuy, fsv: the
     frame's vertices, segment lengths and unit tangents, vertex s; fks, fkh: its heading knots)

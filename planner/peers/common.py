@@ -25,8 +25,9 @@ from planner.fallback import fallback_trajectory, stop_distance
 from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.jit import to_record
 from planner.models.idm import idm_accel
+from planner.occupancy import CONFLICT, STATIC, Entry
 from planner.params import PlannerParams
-from planner.prediction import CONFLICT, STATIC, Entry, Scene
+from planner.prediction import Scene
 from planner.types import BehaviorState, CostTerms, Observation, PlanResult, search_stats
 
 __all__ = [

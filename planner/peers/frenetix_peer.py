@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 
+from planner.agent_prediction import predict_along_path
 from planner.fallback import along_polyline
 from planner.frenet import FrenetFrame
 from planner.params import PlannerParams
@@ -51,7 +52,7 @@ from planner.peers.common import (
     in_no_lane_change,
 )
 from planner.peers.idm_mobil import speed_envelope
-from planner.prediction import Scene, build_scene, predict_along_path
+from planner.prediction import Scene, build_scene
 from planner.types import Observation, PlanResult, ScenarioInfo, Trajectory
 
 try:
@@ -239,7 +240,7 @@ class FrenetixPlanner:
         return np.array(list(rows), dtype=np.float64)
 
     def _predictions(self, obs: Observation, sc: Scene) -> dict[int, Any]:
-        """The agents' nominal predictions (planner.prediction's constant-speed motion along their
+        """The agents' nominal predictions (planner.agent_prediction's constant-speed motion along their
         paths) as Frenetix's PredictedObjects; the position covariance grows with the spread of
         the +-accel_uncertainty predictions."""
         f, p = self.own, self.params

@@ -35,6 +35,7 @@ from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.jit import to_record
 from planner.models.idm import idm_accel
 from planner.models.mobil import mobil_lane_change
+from planner.occupancy import CONFLICT
 from planner.params import PlannerParams
 from planner.peers.common import (
     band_centre,
@@ -45,7 +46,7 @@ from planner.peers.common import (
     in_no_lane_change,
     neighbours,
 )
-from planner.prediction import CONFLICT, Scene, build_scene
+from planner.prediction import Scene, build_scene
 from planner.trajectory import plan_trajectory, quintic_coefficients
 from planner.types import BehaviorState, Observation, PlanResult, ScenarioInfo
 from planner.warm import warm_up

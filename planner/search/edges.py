@@ -28,7 +28,7 @@ lateral acceleration v^2 |kappa| <= lat_accel_max (lane keeping; Pure Pursuit ch
 limits), and no prediction entry's worst case overlaps the ego box [s - L - gap_rear,
 s + gap_front + gap_front_time v] in the bands it occupies (during a lane change: a band whose
 centre is closer than W_ego/2 + lat_margin + 1 m, about an agent's half width). Rear traffic
-(prediction's `rear` flag) counts only once it is ahead of the ego, except in the target band
+(agent_prediction's `rear` flag) counts only once it is ahead of the ego, except in the target band
 of a lane change. At the child node the ego must be able to stop behind its leader's worst
 case (`can_stop`, terminal_decel), so the horizon never ends in an unavoidable collision.
 Following cost, IDM and MOBIL use the leaders' nominal (constant-velocity) predictions.
@@ -59,7 +59,7 @@ from planner.models.idm import idm_accel
 from planner.models.mobil import mobil_accelerations, mobil_decide
 from planner.models.pure_pursuit import rollout
 from planner.models.transitions import const_jerk_sample, profile_phases, profile_sample, stop_time
-from planner.prediction import STATIC, VEHICLE
+from planner.occupancy import STATIC, VEHICLE
 
 __all__ = ["ACTION_KINDS", "A_ROOT", "band_at", "can_stop_behind", "expand_node", "leader", "snap"]
 

@@ -102,7 +102,7 @@ import math
 from planner.costs import following_cost
 from planner.frenet import MIN_STRETCH
 from planner.jit import leaf
-from planner.prediction import VEHICLE
+from planner.occupancy import VEHICLE
 
 __all__ = ["envelope", "h_all"]
 

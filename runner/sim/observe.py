@@ -638,7 +638,7 @@ class Observer:
             # (c) the ego is already inside J and the agent waits (before J, or at an internal
             # stop inside J): SUMO's drivers let a foe in the junction clear it, so without this
             # both waited for each other forever. Its box, where it stands on the ego's lanes,
-            # stays an obstacle (planner.prediction keeps the samples of agents in at t = 0).
+            # stays an obstacle (planner.agent_prediction keeps the samples of agents in at t = 0).
             return False
         if a_conn is e_conn:
             return False

@@ -5,8 +5,9 @@ import dataclasses
 import pytest
 
 from planner.frenet import FrenetFrame
+from planner.occupancy import VEHICLE
 from planner.params import PlannerParams
-from planner.prediction import VEHICLE, build_scene
+from planner.prediction import build_scene
 from planner.search import BASELINE, PASSIVE, PROPOSED, expand, make_root, terminal_check
 from tests.planner.obs_factory import observation, red_light, straight_road, vehicle
 

@@ -5,10 +5,12 @@ import dataclasses
 import numpy as np
 import pytest
 
+from planner.agent_prediction import predict_along_path
 from planner.frenet import FrenetFrame
 from planner.models.idm import idm_acceleration
+from planner.occupancy import CONFLICT, STATIC, VEHICLE
 from planner.params import PlannerParams
-from planner.prediction import CONFLICT, STATIC, VEHICLE, build_scene, predict_along_path
+from planner.prediction import build_scene
 from planner.types import Polyline
 from tests.planner.obs_factory import crossing_vehicle, observation, red_light, straight_road, vehicle
 

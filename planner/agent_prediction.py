@@ -1,0 +1,178 @@
+"""Predictions of the other vehicles, mapped into the ego's path coordinates once per cycle:
+the agents' rows of the scene's occupancy table (planner.prediction.build_scene).
+
+Every agent drives along its own path (`Agent.path`) with one of a set of accelerations:
+a = 0 (constant velocity) and a = +-accel_uncertainty (the bounds of the simulation's uniform
+random acceleration), held for accel_uncertainty_duration_s and then constant speed, clamped
+at v >= 0:
+
+    u_p(t) = u_0 + v t + a_p t^2 / 2   (t <= t_a = min(duration, stop time); later constant speed)
+
+Why a duration: a leader braking at -1 m/s^2 for the whole 10 s horizon (about 17 standard
+deviations of the simulation's i.i.d. random acceleration) forces the ego down to a crawl
+behind every car. Safety beyond that time comes from the terminal check of every node
+(expansion._can_stop: the ego can still stop if the leader keeps braking at accel_uncertainty).
+
+Each predicted box (length, width, heading) is mapped to the ego's Frenet frame: centre (s, d),
+relative heading phi, projected half extents
+
+    sh = L/2 |cos phi| + W/2 |sin phi|,   dh = L/2 |sin phi| + W/2 |cos phi|.
+
+The agent occupies lane band b at fine time index j when |d - d_b| < dh + W_ego/2 + lat_margin.
+One `Entry` per (band, j, agent) holds the union over its predictions: the smallest rear
+(worst case for the ego behind it: rear_m, v_lo_mps) and the largest front (worst case for the
+ego ahead of it: front_m, v_hi_mps).
+
+Right of way (`Agent.ego_must_yield`):
+- agent yields (False): samples that cross the ego's lanes non-aligned, and that the agent was
+  not already in at t = 0, are dropped (the agent waits before the conflict); aligned samples
+  (it drives in one of the ego's lanes) are kept as obstacles, except for an agent that waits
+  (v < waiting_speed_mps, not in the ego's lanes at t = 0): its a = +accel_uncertainty
+  prediction merging into the lane ahead of the ego made the ego wait "a few seconds" in every
+  cycle for a car that itself waited for the ego (stalls inside junctions).
+- ego yields (True): in addition to the physical boxes the conflict zone [s_in, s_out] (the
+  part of the ego path its boxes cover where it enters the ego's lanes) is blocked in every
+  band it enters, from yield_buffer_s before its earliest predicted entry until yield_buffer_s after its
+  latest predicted exit (or the horizon). Not applied if the ego's front is already past s_in.
+- agent yields (False) and merges into the ego's band (lane0; it overlaps it later, not at t = 0,
+  and is not rear traffic): it changes lanes only into a gap MOBIL calls safe for its new
+  follower, the ego (the IDM deceleration of the ego behind it at t = 0, from the agent's rear,
+  within mobil.b_safe; `_merge_unsafe`); otherwise its samples in that band are dropped (it waits
+  for the ego to pass). The ego's own lane changes pass the same test. Without it a car at the
+  end of an on-ramp's acceleration lane, braking to wait there, was predicted (at +1 m/s^2) to
+  cut in 7 m ahead of the ego at 27 m/s: no plan, emergency braking on the main road
+  (a10kw_onramp_3/4); one beside the ego, standing, blocked it for good.
+Rear traffic: an agent in a band behind the ego at t = 0 (aligned, front behind the ego's rear,
+not one the ego must yield to) is flagged `rear` in that band: it is that vehicle's duty to keep
+its distance, so it only counts as an obstacle once it is ahead of the ego (see expansion),
+except in the target band of a lane change (the ego must not cut in).
+
+The per-agent geometry is compiled (planner/scene_kernel.py: agent_bands).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from planner import scene_kernel as _sk
+from planner.models.idm import idm_acceleration
+from planner.occupancy import CONFLICT, VEHICLE
+
+__all__ = ["add_agent", "predict_along_path"]
+
+
+def predict_along_path(
+    u0: float, v0: float, accels: tuple[float, ...], t: np.ndarray, duration_s: float = math.inf
+) -> tuple[np.ndarray, np.ndarray]:
+    """Arc length u [m] and speed v [m/s] along the agent's path, shape (len(accels), len(t)):
+    constant acceleration a_p for duration_s, then constant speed, clamped at standstill
+    (scene_kernel.predict_along_path)."""
+    return _sk.predict_along_path(
+        float(u0), float(v0), np.asarray(accels, dtype=np.float64), np.ascontiguousarray(t, dtype=np.float64),
+        float(duration_s),
+    )
+
+
+def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref) -> None:
+    """The rows of one agent: per band one VEHICLE Entry per fine index it occupies, and its
+    conflict zone (module docstring; the geometry: scene_kernel.agent_bands). merge_ref:
+    (index of the ego's band, ego speed, desired speed) for `_merge_unsafe`."""
+    M, V, any_ov, hit, aligned, rear, front, in_at_start = _agent_bands(agent, t, half_ego, compiled_args)
+    # behind the ego at t = 0 (aligned): rear traffic in every band, also one it merges
+    # into behind the ego (its duty to keep the distance; a lane change into that band
+    # still checks it). Only in the band it drove in at t = 0 made a car approaching in
+    # the next lane, predicted at constant speed through the ego waiting at a red light,
+    # a "collision" at rest: no_solution from 40 m before the light.
+    is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
+    merging = not agent.ego_must_yield and in_at_start and not is_rear
+    if merging and _merge_unsafe(agent, M, rear, s0, merge_ref, p):
+        M[merge_ref[0]] = False  # it waits for the ego to pass (module docstring)
+    bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
+    table.add_rows(bb, jj, V[bb, :, jj].T, is_rear, VEHICLE, agent.id)
+    if agent.ego_must_yield and not in_at_start and any_ov.any():
+        zone = _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, len(t))
+        if zone is not None:
+            z_lo, z_hi, j0, j1 = zone
+            bands_hit = np.flatnonzero(hit)
+            vals = (z_lo, z_hi, 0.0, 0.0, z_lo, z_hi, 0.0)
+            table.add_shared(bands_hit, np.arange(j0, j1 + 1), vals, False, CONFLICT, agent.id)
+
+
+def _merge_unsafe(agent, M, rear, s0, merge_ref, p) -> bool:
+    """The agent enters the ego's band later (not at t = 0) into a gap MOBIL's safety criterion
+    rejects for the ego as its new follower: IDM deceleration of the ego behind the agent's rear
+    at t = 0 (nominal prediction) beyond mobil.b_safe_mps2 (module docstring)."""
+    b0, v_ego, v_des = merge_ref
+    if M[b0, 0] or not M[b0].any():
+        return False
+    gap = float(rear[0, 0]) - s0
+    return idm_acceleration(v_ego, v_des, gap, max(agent.v_mps, 0.0), p.idm) < -p.mobil.b_safe_mps2
+
+
+def _agent_bands(agent, t, half_ego, compiled_args):
+    """scene_kernel.agent_bands of one agent (its docstring has the outputs)."""
+    x, y, u, dx, dy = _sk.path_prep(
+        np.ascontiguousarray(agent.path.x, dtype=np.float64),
+        np.ascontiguousarray(agent.path.y, dtype=np.float64),
+    )
+    if len(x) < 2:
+        raise ValueError(f"agent {agent.id!r}: its path needs at least 2 distinct vertices")
+    acc, duration, tables, aligned_rad, waiting_mps, red_wait = compiled_args  # once per scene
+    return _sk.agent_bands(
+        x, y, u, dx, dy, np.arctan2(dy, dx), float(agent.x_m), float(agent.y_m), float(max(agent.v_mps, 0.0)),
+        float(agent.length_m), float(agent.width_m), acc, t, duration, *tables,
+        float(half_ego), aligned_rad, bool(agent.ego_must_yield), bool(agent.v_mps < waiting_mps),
+        _stop_at(agent, red_wait),
+    )
+
+
+def _stop_at(agent, red_wait) -> float:
+    """How far ahead an agent is predicted to stop: at its red light (Agent.stop_m) when it
+    creeps up to it, slower than red_wait[0] within red_wait[1] of the line (a car that waits
+    there would otherwise be predicted at +accel_uncertainty into the junction, and an ego with
+    the right of way waited for it); inf otherwise. Moving agents keep their predictions: the
+    light may turn before they get there."""
+    speed, dist = red_wait
+    return float(agent.stop_m) if agent.v_mps < speed and agent.stop_m < dist else math.inf
+
+
+def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine):
+    """(z_lo, z_hi, j0, j1): the zone [z_lo, z_hi] the (right-of-way) agent enters, blocked from
+    fine index j0 to j1 in the bands it enters (module docstring), or None."""
+    P = any_ov.shape[0]
+    j_in = [int(np.argmax(any_ov[k])) if any_ov[k].any() else None for k in range(P)]
+    entered = [k for k in range(P) if j_in[k] is not None]
+    if not entered:
+        return None
+    k_fast = min(entered, key=lambda k: j_in[k])
+    jf = j_in[k_fast]
+    if bool(aligned[k_fast, jf]):  # merging into the ego's lane: the first car length after entry
+        z_lo = min(float(rear[k, j_in[k]]) for k in entered)
+        z_hi = max(float(front[k, j_in[k]]) for k in entered) + agent.length_m
+    else:  # crossing: what its boxes cover while crossing non-aligned, up to one car length past entry
+        m = any_ov & ~aligned
+        z_lo = float(rear[m].min())
+        lim = max(float(front[k, j_in[k]]) for k in entered) + agent.length_m
+        z_hi = min(float(front[m].max()), lim)
+    if s0 > z_lo - 0.5:
+        return None  # the ego is already at / in the zone: only the physical boxes count
+    # the zone starts beyond the ego's standstill gap: an ego that has stopped close to it may
+    # always keep standing (a zone within gap_front_m made standing still a "collision",
+    # no_solution at rest, fallbacks in every cycle at roundabout entries)
+    z_lo = max(z_lo, s0 + p.gap_front_m + 0.05)
+    if z_hi <= z_lo:
+        return None
+    j_exit = 0
+    for k in entered:
+        inside = any_ov[k] & (rear[k] <= z_hi) & (front[k] >= z_lo)
+        idx = np.nonzero(inside)[0]
+        if len(idx) == 0:
+            continue
+        last = int(idx.max())
+        j_exit = max(j_exit, n_fine - 1 if last >= n_fine - 1 else last)
+    nb = int(round(p.yield_buffer_s / p.collision_check_step_s))
+    j0 = max(0, jf - nb)
+    j1 = min(n_fine - 1, j_exit + nb)
+    return z_lo, z_hi, j0, j1
