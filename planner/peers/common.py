@@ -92,7 +92,7 @@ def _width(sc: Scene, offset: int, s: float) -> float:
 
 
 def _first_overlap(entries: Sequence[Entry], s: float, lo: float, hi: float, skip_rear: bool) -> Entry | None:
-    """The entry whose worst case overlaps [lo, hi] (entries sorted by rear; edges._check)."""
+    """The entry whose worst case overlaps [lo, hi] (entries sorted by rear; checks._check)."""
     for e in entries:
         if e.rear_m >= s:
             return e if e.rear_m < hi else None

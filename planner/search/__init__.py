@@ -2,7 +2,8 @@
 numba-compilable style (planner.jit: plain Python where numba is missing or disabled).
 
     a_star.py      A* (incumbent pruning, duplicate merging, tie-breaks (f, g, counter))
-    edges.py       the expansion of one node: every edge model, the action selection, the checks
+    checks.py      the occupancy queries and checks of an expansion (overlap, leader, terminal, MOBIL)
+    edges.py       the expansion of one node: every edge model, the action selection
     heuristics.py  h_all (the paper's sum of per-term minimal costs) and why each bound holds
     pack.py        a Scene as arrays, the parameter and work records
     nodes.py       Node, ActionSelection (PROPOSED, PASSIVE, BASELINE), make_root

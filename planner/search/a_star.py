@@ -27,7 +27,8 @@ import numpy as np
 
 from planner.jit import JIT, njit, now
 from planner.prediction import Scene
-from planner.search.edges import A_ROOT, expand_node, snap
+from planner.search.checks import snap
+from planner.search.edges import A_ROOT, expand_node
 from planner.search.heuristics import h_all as _h_all
 from planner.search.nodes import ActionSelection, Node, action_label, make_root
 from planner.search.pack import Packed, pack

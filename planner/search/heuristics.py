@@ -312,7 +312,7 @@ def h_all(prm, cfg, occ, g, vdt, bands, hb, k, lane, lc, s_node, d_node, v, a, c
     base = lane * n_fine
     ptr, E, bptr, B = occ.ptr, occ.E, occ.bptr, occ.B
     s0f, tau_h = prm.follow_gap_s0_m, prm.follow_headway_s
-    g_tv = prm.gap_front_time_s  # front gap gap_front + g_tv v (edges._check)
+    g_tv = prm.gap_front_time_s  # front gap gap_front + g_tv v (checks._check)
     # stopping caps per remaining step (the leader E at that step's node, module docstring)
     n_caps, two_b = 0, 0.0
     if follow:

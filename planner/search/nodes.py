@@ -9,7 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from planner.prediction import Scene, lateral_manoeuvre_running
-from planner.search.edges import ACTION_KINDS, snap
+from planner.search.checks import snap
+from planner.search.edges import ACTION_KINDS
 from planner.search.pack import Sel
 
 __all__ = ["ActionSelection", "BASELINE", "PASSIVE", "PROPOSED", "Node", "action_label", "make_root"]
@@ -54,7 +55,7 @@ class Node:
     theta: heading relative to the path [rad]; lane: band (offset) the manoeuvre started in;
     target: band aimed at; lc: a lateral manoeuvre (Pure Pursuit) is running; g: cost from the
     root; terms: the weighted terms of the edge into it (CostTerms order). States are snapped
-    to 1e-9 (edges.snap) so that identical states compare equal exactly."""
+    to 1e-9 (checks.snap) so that identical states compare equal exactly."""
 
     __slots__ = (
         "k",

@@ -19,7 +19,8 @@ import numpy as np
 from planner.jit import njit
 from planner.prediction import Scene
 from planner.search.a_star import _key, _key_table, _node_arrays, _state_key
-from planner.search.edges import expand_node, snap
+from planner.search.checks import snap
+from planner.search.edges import expand_node
 from planner.search.heuristics import h_all
 from planner.search.nodes import ActionSelection, Node, make_root
 from planner.search.pack import pack

@@ -33,7 +33,7 @@ import numpy as np
 from planner.frenet import MIN_STRETCH, FrameArrays, _bisect_right, lerp
 from planner.jit import njit, to_record
 from planner.prediction import Scene, band_arrays, lane_end_s
-from planner.search.edges import can_stop_behind, leader
+from planner.search.checks import can_stop_behind, leader
 from planner.search.heuristics import envelope
 
 __all__ = [
