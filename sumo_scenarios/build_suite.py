@@ -44,7 +44,7 @@ from pathlib import Path
 
 import sumolib
 
-from sumo_scenarios import locate, locate_kinds
+from sumo_scenarios import locate, locate_kinds, locate_net, locate_traffic
 from sumo_scenarios.locate import Location
 
 PACKAGE_DIR = Path(__file__).resolve().parent
@@ -81,7 +81,7 @@ class Base:
 
 @functools.lru_cache(maxsize=8)
 def _net(path: Path) -> sumolib.net.Net:
-    return locate.read_net(path)
+    return locate_net.read_net(path)
 
 
 def depart_speed(loc: Location) -> float:
@@ -100,7 +100,7 @@ def start_before_signal(net: sumolib.net.Net, loc: Location, v0: float) -> Locat
     """loc with its depart position moved back along route[0] (not below 0) until the ego,
     departing at v0, can stop before the first traffic light of its route (START_DECEL_MPS2,
     START_MARGIN_M)."""
-    dist = locate.first_signal_m(net, loc.ego_route, loc.ego_depart_pos_m)
+    dist = locate_net.first_signal_m(net, loc.ego_route, loc.ego_depart_pos_m)
     need = v0 * v0 / (2.0 * START_DECEL_MPS2) + START_MARGIN_M
     if dist is None or dist >= need:
         return loc
@@ -113,8 +113,8 @@ def _trim_lane_change(net: sumolib.net.Net, loc: Location) -> Location:
     if loc.driving_length_m <= LANE_CHANGE_MAX_M:
         return loc
     depart = loc.route_length_m - LANE_CHANGE_MAX_M
-    route, pos = locate._place(net, loc.ego_route, depart)
-    shift = loc.route_length_m - locate.total_length(net, route)  # removed leading length
+    route, pos = locate_traffic._place(net, loc.ego_route, depart)
+    shift = loc.route_length_m - locate_net.total_length(net, route)  # removed leading length
     pos = round(pos, 1)
     streams = tuple(
         dataclasses.replace(
@@ -128,11 +128,11 @@ def _trim_lane_change(net: sumolib.net.Net, loc: Location) -> Location:
         ego_route=tuple(route),
         ego_depart_pos_m=pos,
         poi_offset_m=pos + 45.0,
-        route_length_m=locate.total_length(net, route),
+        route_length_m=locate_net.total_length(net, route),
         streams=streams,
         ego_depart_lane=loc.ego_depart_lane
-        if loc.ego_depart_lane in locate.car_lanes(net.getEdge(route[0]))
-        else locate._first_lane(net, route),
+        if loc.ego_depart_lane in locate_net.car_lanes(net.getEdge(route[0]))
+        else locate_net._first_lane(net, route),
         description=re.sub(
             r"^(\d+-lane road) \S+ \.\. \S+ \(\d+ m\)",
             f"\\1 {route[0]} .. {route[-1]} ({LANE_CHANGE_MAX_M:.0f} m)",
@@ -284,7 +284,7 @@ PLANS = {p.name: p for p in (DEFAULT, GENERALIZATION)}
 
 def poi_edge(net: sumolib.net.Net, loc: Location) -> str:
     """The route edge the point of interest lies on (the later one where it is an edge's start)."""
-    offs = locate.offsets(net, loc.ego_route)
+    offs = locate_net.offsets(net, loc.ego_route)
     pairs = list(zip(loc.ego_route, offs, strict=True))
     return next(e for e, o in reversed(pairs) if o <= loc.poi_offset_m + 1e-6)
 
@@ -390,7 +390,7 @@ def write_base(b: Base, root: Path = PACKAGE_DIR) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     (folder / "scenario.toml").write_text(manifest_text(b), encoding="utf-8")
     net = _net(b.network_file)
-    locate.write_routes(
+    locate_traffic.write_routes(
         net,
         b.loc,
         folder / "traffic.rou.xml",

@@ -16,7 +16,7 @@ GENERALIZATION), beside the four category finders of `sumo_scenarios.locate`.
   or a permissive 'g' phase at a signal); an oncoming platoon arrives with the ego.
 
 Each returns `locate.Location`s in a deterministic order, with the ego route rules of
-`locate._ego` (>= 200 m of approach, an exit after the point of interest).
+`locate_net._ego` (>= 200 m of approach, an exit after the point of interest).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ import math
 
 import sumolib
 
-from sumo_scenarios import locate
+from sumo_scenarios import locate, locate_net
 from sumo_scenarios.locate import Location, Stream
 
 LANE_END_EDGE_M = 50.0  # the change must be made within this many metres
@@ -40,7 +40,7 @@ PLATOON_SPEED = 0.85  # background platoons drive at this share of the speed lim
 def _lane_map(a: sumolib.net.edge.Edge, b: sumolib.net.edge.Edge) -> dict[int, set[int]]:
     """Lane index of a -> the lane indices of b its car connections reach."""
     out: dict[int, set[int]] = {}
-    for c in locate._conns(a, b):
+    for c in locate_net._conns(a, b):
         out.setdefault(c.getFromLane().getIndex(), set()).add(c.getToLane().getIndex())
     return out
 
@@ -50,7 +50,7 @@ def _platoon_source(
 ) -> tuple[sumolib.net.edge.Edge, int] | None:
     """A predecessor of b (prefer first) and its lane that feeds the lane of b's `target` lanes
     nearest lane `near` (the lane the ego must change into)."""
-    preds = [prefer] + [p for p in locate._preds(b) if p is not prefer]
+    preds = [prefer] + [p for p in locate_net._preds(b) if p is not prefer]
     for t in sorted(target, key=lambda t: (abs(t - near), t)):
         for p in preds:
             lanes = sorted(la for la, to in _lane_map(p, b).items() if t in to)
@@ -66,16 +66,16 @@ def find_lane_ends(
     found: list[tuple[bool, str, Location]] = []
     for b in sorted(net.getEdges(), key=lambda e: e.getID()):
         if (
-            not locate._is_car_edge(b)
+            not locate_net._is_car_edge(b)
             or b.getID() in rb_edges
-            or len(locate.car_lanes(b)) < 2
+            or len(locate_net.car_lanes(b)) < 2
             or not LANE_END_MIN_EDGE_M <= b.getLength() <= max_edge_m
         ):
             continue
-        for a in locate._preds(b):
+        for a in locate_net._preds(b):
             into = _lane_map(a, b)
             fed = set().union(*into.values())
-            for c in locate._succs(b):
+            for c in locate_net._succs(b):
                 ok = set(_lane_map(b, c))
                 bad = fed - ok
                 ego_lanes = sorted(la for la, to in into.items() if to <= bad)
@@ -96,39 +96,39 @@ def find_lane_ends(
 
 
 def _lane_end_location(net, network, a, b, c, ego_lane, ok, strict):  # type: ignore[no-untyped-def]
-    ego = locate._ego(net, [a.getID(), b.getID(), c.getID()], 1, poi_at_end=False)
+    ego = locate_net._ego(net, [a.getID(), b.getID(), c.getID()], 1, poi_at_end=False)
     if ego is None:
         return None
     route, depart, poi = ego
     if route[0] == a.getID():
         lane = ego_lane
     elif strict:  # every lane of a that reaches b reaches a lane that ends: any approach does
-        lane = locate._first_lane(net, route)
+        lane = locate_net._first_lane(net, route)
     else:
         return None
     src = _platoon_source(b, ok, min(_lane_map(a, b)[ego_lane]), a)
     if src is None:
         return None
     p, p_lane = src
-    foe, off = locate._foe_route(net, [p.getID(), b.getID(), c.getID()], p.getID())
+    foe, off = locate_net._foe_route(net, [p.getID(), b.getID(), c.getID()], p.getID())
     platoon = Stream(
         "target_lane", tuple(foe), off, p_lane, PLATOON_SPEED * b.getSpeed(), count=4, headway_s=2.0
     )
     turn = {"s": "straight on", "r": "right", "l": "left", "R": "right", "L": "left"}.get(
-        locate._conns(b, c)[0].getDirection(), "on"
+        locate_net._conns(b, c)[0].getDirection(), "on"
     )
     entered = min(_lane_map(a, b)[ego_lane]) if route[0] == a.getID() else "of the approach"
     return Location(
         "lane_change",
         network,
-        f"lane end on {b.getID()} ({len(locate.car_lanes(b))} lanes, {b.getLength():.0f} m) "
+        f"lane end on {b.getID()} ({len(locate_net.car_lanes(b))} lanes, {b.getLength():.0f} m) "
         f"after {a.getID()}: entered on lane {entered}, only lane(s) {sorted(ok)} lead {turn} to {c.getID()}",
         tuple(route),
         depart,
         lane,
         poi,
-        locate.total_length(net, route),
-        min(locate._speed(net, route), 16.7),
+        locate_net.total_length(net, route),
+        min(locate_net._speed(net, route), 16.7),
         "lane_end_strict" if strict else "lane_end",
         b.getToNode().getID(),
         (platoon,),
@@ -138,13 +138,13 @@ def _lane_end_location(net, network, a, b, c, ego_lane, ok, strict):  # type: ig
 def find_acceleration_lanes(net: sumolib.net.Net, network: str = "") -> list[Location]:
     out: list[Location] = []
     for e in sorted(net.getEdges(), key=lambda x: x.getID()):
-        if not locate._is_car_edge(e) or len(locate.car_lanes(e)) < 2:
+        if not locate_net._is_car_edge(e) or len(locate_net.car_lanes(e)) < 2:
             continue
-        nexts = locate._succs(e)
+        nexts = locate_net._succs(e)
         if not nexts:
             continue
         ends = {la.getIndex() for la in e.getLanes() if la.allows(locate.PASSENGER) and not la.getOutgoing()}
-        feeders = [(p, _lane_map(p, e)) for p in locate._preds(e)]
+        feeders = [(p, _lane_map(p, e)) for p in locate_net._preds(e)]
         ramps = [(p, m) for p, m in feeders if set().union(*m.values()) <= ends and m]
         mains = [(p, m) for p, m in feeders if set().union(*m.values()).isdisjoint(ends) and m]
         if ends and ramps and mains:
@@ -157,7 +157,7 @@ def find_acceleration_lanes(net: sumolib.net.Net, network: str = "") -> list[Loc
 def _accel_location(net, network, e, ramp, main, nxt):  # type: ignore[no-untyped-def]
     r, r_map = ramp
     m, m_map = main
-    ego = locate._ego(
+    ego = locate_net._ego(
         net,
         [r.getID(), e.getID(), nxt.getID()],
         0,
@@ -170,7 +170,7 @@ def _accel_location(net, network, e, ramp, main, nxt):  # type: ignore[no-untype
     acc = min(set().union(*r_map.values()))
     beside = min(set().union(*m_map.values()))  # the main-road lane the ego merges into
     m_lane = min(la for la, to in m_map.items() if beside in to)
-    foe, off = locate._foe_route(net, [m.getID(), e.getID(), nxt.getID()], m.getID())
+    foe, off = locate_net._foe_route(net, [m.getID(), e.getID(), nxt.getID()], m.getID())
     platoon = Stream(
         "main_road", tuple(foe), off, m_lane, PLATOON_SPEED * m.getSpeed(), count=4, headway_s=2.2
     )
@@ -183,10 +183,10 @@ def _accel_location(net, network, e, ramp, main, nxt):  # type: ignore[no-untype
         f"on lane {beside} arrives with the ego",
         tuple(route),
         depart,
-        locate._first_lane(net, route),
+        locate_net._first_lane(net, route),
         poi,
-        locate.total_length(net, route),
-        min(locate._speed(net, route), 33.0),
+        locate_net.total_length(net, route),
+        min(locate_net._speed(net, route), 33.0),
         "accel_lane_motorway" if motorway else "accel_lane",
         e.getFromNode().getID(),
         (platoon,),
@@ -199,16 +199,16 @@ def find_unprotected_lefts(net: sumolib.net.Net, network: str = "") -> list[Loca
     nodes = [
         n
         for n in net.getNodes()
-        if n.getType() in ("priority", *locate.SIGNAL_NODE_TYPES) and n.getID() not in rb_nodes
+        if n.getType() in ("priority", *locate_net.SIGNAL_NODE_TYPES) and n.getID() not in rb_nodes
     ]
     for node in sorted(nodes, key=lambda n: n.getID()):
         conns = [
             c
             for e in node.getIncoming()
-            if locate._is_car_edge(e)
+            if locate_net._is_car_edge(e)
             for cs in e.getOutgoing().values()
             for c in cs
-            if locate._conn_ok(c) and locate._is_car_edge(c.getTo())
+            if locate_net._conn_ok(c) and locate_net._is_car_edge(c.getTo())
         ]
         for c in sorted(conns, key=lambda c: (c.getFrom().getID(), c.getTo().getID())):
             loc = _left_location(net, network, node, c, conns)
@@ -221,7 +221,7 @@ def find_unprotected_lefts(net: sumolib.net.Net, network: str = "") -> list[Loca
 def _left_location(net, network, node, c, conns):  # type: ignore[no-untyped-def]
     if c.getDirection() != "l":
         return None
-    yields = c.getState() in ("m", "=") or locate._tls_permissive(net, c)
+    yields = c.getState() in ("m", "=") or locate_net._tls_permissive(net, c)
     major = any(
         s.getFrom() is c.getFrom() and s.getDirection() == "s" and s.getState() in ("M", "O", "o")
         for s in conns
@@ -236,12 +236,12 @@ def _left_location(net, network, node, c, conns):  # type: ignore[no-untyped-def
     ]
     if not (yields and major and oncoming):
         return None
-    ego = locate._ego(net, [c.getFrom().getID(), c.getTo().getID()], 0)
+    ego = locate_net._ego(net, [c.getFrom().getID(), c.getTo().getID()], 0)
     if ego is None:
         return None
     route, depart, poi = ego
     f = sorted(oncoming, key=lambda f: (f.getFrom().getID(), f.getFromLane().getIndex()))[0]
-    foe, off = locate._foe_route(net, [f.getFrom().getID(), f.getTo().getID()], f.getFrom().getID())
+    foe, off = locate_net._foe_route(net, [f.getFrom().getID(), f.getTo().getID()], f.getFrom().getID())
     platoon = Stream(
         "oncoming",
         tuple(foe),
@@ -258,10 +258,10 @@ def _left_location(net, network, node, c, conns):  # type: ignore[no-untyped-def
         f"{c.getTo().getID()} across oncoming traffic from {f.getFrom().getID()}",
         tuple(route),
         depart,
-        c.getFromLane().getIndex() if route[0] == c.getFrom().getID() else locate._first_lane(net, route),
+        c.getFromLane().getIndex() if route[0] == c.getFrom().getID() else locate_net._first_lane(net, route),
         poi,
-        locate.total_length(net, route),
-        min(locate._speed(net, route), 16.7),
+        locate_net.total_length(net, route),
+        min(locate_net._speed(net, route), 16.7),
         f"{node.getType()}_unprotected_left",
         node.getID(),
         (platoon,),

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from sumo_scenarios.build_suite import START_DECEL_MPS2, START_MARGIN_M
-from sumo_scenarios.locate import first_signal_m
+from sumo_scenarios.locate_net import first_signal_m
 from sumo_scenarios.manifest import load_manifest, validate_manifest
 from sumo_scenarios.network import load_network, route_length_m
 from sumo_scenarios.suite import default_suite_path, load_suite

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from sumo_scenarios import build_suite, locate
+from sumo_scenarios import build_suite, locate, locate_net, locate_traffic
 from sumo_scenarios.manifest import Scenario, load_manifest, validate_manifest
 from sumo_scenarios.network import load_network, route_length_m
 from sumo_scenarios.suite import check_suite, default_suite_path, load_suite
@@ -29,7 +29,7 @@ def _conns(net, sc: Scenario):  # type: ignore[no-untyped-def]
     """(from edge, to edge, connections) along the ego route."""
     for a, b in zip(sc.ego.route, sc.ego.route[1:], strict=False):
         ea, eb = net.getEdge(a), net.getEdge(b)
-        yield ea, eb, locate._conns(ea, eb)
+        yield ea, eb, locate_net._conns(ea, eb)
 
 
 def kind_of(sc: Scenario) -> str:
@@ -37,11 +37,11 @@ def kind_of(sc: Scenario) -> str:
     ring edge the ego enters), lane_end (a <= 50 m edge with a lane that does not lead on),
     merge (a motorway lane the ramp joins that has no successor: an acceleration lane), unprotected_turn (a
     left turn that yields, or a right-before-left junction)."""
-    net = locate.read_net(sc.network)
+    net = locate_net.read_net(sc.network)
     _nodes, rb_edges = locate._roundabout_sets(net)
     for ea, eb, _cs in _conns(net, sc):
         if eb.getID() in rb_edges and ea.getID() not in rb_edges:
-            return f"roundabout_{len(locate.car_lanes(eb))}"
+            return f"roundabout_{len(locate_net.car_lanes(eb))}"
     if sc.category == "on_ramp":
         for ea, eb, cs in _conns(net, sc):
             joined = {c.getToLane() for c in cs}
@@ -52,9 +52,9 @@ def kind_of(sc: Scenario) -> str:
     if sc.category == "lane_change":
         for _ea, eb, cs in _conns(net, sc):
             nxt = sc.ego.route[sc.ego.route.index(eb.getID()) + 1 :][:1]
-            if not nxt or eb.getLength() > 50.0 or len(locate.car_lanes(eb)) < 2:
+            if not nxt or eb.getLength() > 50.0 or len(locate_net.car_lanes(eb)) < 2:
                 continue
-            leads_on = {c.getFromLane().getIndex() for c in locate._conns(eb, net.getEdge(nxt[0]))}
+            leads_on = {c.getFromLane().getIndex() for c in locate_net._conns(eb, net.getEdge(nxt[0]))}
             if {c.getToLane().getIndex() for c in cs} - leads_on:
                 return "lane_end"
     if sc.category == "intersection":
@@ -106,7 +106,7 @@ def test_bases_are_new_scenarios_at_new_places(planned: dict[str, build_suite.Ba
     for name, sc in SCENARIOS.items():
         if sc.network in default_nets:  # a network the default suite uses: another place on it
             b = planned[name]
-            net = locate.read_net(sc.network)
+            net = locate_net.read_net(sc.network)
             assert not build_suite.places(b.loc.network, net, b.loc) & used, name
 
 
@@ -120,8 +120,8 @@ def test_committed_files_are_what_the_plan_generates(planned: dict[str, build_su
             folder = PKG / "scenarios" / name
             assert (folder / "scenario.toml").read_text(encoding="utf-8") == build_suite.manifest_text(b)
             routes = Path(tmp) / f"{name}.rou.xml"
-            locate.write_routes(
-                locate.read_net(b.network_file),
+            locate_traffic.write_routes(
+                locate_net.read_net(b.network_file),
                 b.loc,
                 routes,
                 seed=1,

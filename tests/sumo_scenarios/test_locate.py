@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from sumo_scenarios import locate
+from sumo_scenarios import locate, locate_net, locate_traffic
 from sumo_scenarios.network import route_problems
 
 pytestmark = pytest.mark.sumo
@@ -17,27 +17,27 @@ NETS = Path(__file__).resolve().parents[2] / "sumo_scenarios" / "networks"
 
 @pytest.fixture(scope="module")
 def a10():
-    return locate.read_net(NETS / "a10kw" / "osm.net.xml.gz")
+    return locate_net.read_net(NETS / "a10kw" / "osm.net.xml.gz")
 
 
 @pytest.fixture(scope="module")
 def drt():
-    return locate.read_net(NETS / "drt" / "osm.net.xml.gz")
+    return locate_net.read_net(NETS / "drt" / "osm.net.xml.gz")
 
 
 @pytest.fixture(scope="module")
 def helsinki():
-    return locate.read_net(NETS / "helsinki" / "osm.net.xml.gz")
+    return locate_net.read_net(NETS / "helsinki" / "osm.net.xml.gz")
 
 
 def _check_route(net, loc: locate.Location, exit_min_m: float = 60.0) -> None:  # type: ignore[no-untyped-def]
     assert route_problems(net, loc.ego_route) == [], loc.description
     assert loc.approach_m >= 200.0, (loc.description, loc.approach_m)
     assert loc.exit_m >= exit_min_m, (loc.description, loc.exit_m)
-    assert loc.driving_length_m <= locate.MAX_ROUTE_M
+    assert loc.driving_length_m <= locate_net.MAX_ROUTE_M
     assert 0.0 <= loc.ego_depart_pos_m <= net.getEdge(loc.ego_route[0]).getLength()
-    assert loc.ego_depart_lane in locate.car_lanes(net.getEdge(loc.ego_route[0]))
-    assert locate.route_signals_ok(net, loc.ego_route)
+    assert loc.ego_depart_lane in locate_net.car_lanes(net.getEdge(loc.ego_route[0]))
+    assert locate_net.route_signals_ok(net, loc.ego_route)
     for st in loc.streams:
         assert route_problems(net, st.route) == [], (loc.description, st.role)
 
@@ -97,7 +97,7 @@ def test_multilane_segments_put_slow_leaders_on_the_ego_lane(drt) -> None:  # ty
     for loc in locs:
         assert route_problems(drt, loc.ego_route) == []
         assert loc.driving_length_m >= 300.0
-        assert all(len(locate.car_lanes(drt.getEdge(e))) >= 2 for e in loc.ego_route)
+        assert all(len(locate_net.car_lanes(drt.getEdge(e))) >= 2 for e in loc.ego_route)
         slow = [s for s in loc.streams if s.role == "slow_leader"]
         adj = [s for s in loc.streams if s.role == "adjacent"]
         assert slow and adj
@@ -109,14 +109,14 @@ def test_multilane_segments_put_slow_leaders_on_the_ego_lane(drt) -> None:  # ty
 def test_platoons_are_timed_to_meet_the_ego(a10) -> None:  # type: ignore[no-untyped-def]
     loc = next(loc for loc in locate.find_on_ramps(a10, "a10kw") if loc.kind == "motorway_ramp_ego")
     v0 = 15.0
-    t_meet = locate.ego_time_to(loc, loc.poi_offset_m, v0)
+    t_meet = locate_traffic.ego_time_to(loc, loc.poi_offset_m, v0)
     st = loc.streams[0]
-    vehicles = locate.build_vehicles(a10, loc, seed=3, depart_speed_mps=v0, duration_s=40.0)
+    vehicles = locate_traffic.build_vehicles(a10, loc, seed=3, depart_speed_mps=v0, duration_s=40.0)
     assert len(vehicles) == st.count
     arrivals = []
     for v in vehicles:
         route = v["route"].split()
-        offs = locate.offsets(a10, st.route)
+        offs = locate_net.offsets(a10, st.route)
         s0 = offs[st.route.index(route[0])] + float(v["departPos"])
         arrivals.append(
             float(v["depart"])
@@ -129,9 +129,10 @@ def test_platoons_are_timed_to_meet_the_ego(a10) -> None:  # type: ignore[no-unt
 
 def test_routes_file_is_deterministic_valid_xml(a10, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
     loc = locate.find_multilane_segments(a10, "a10kw")[0]
-    a = locate.write_routes(a10, loc, tmp_path / "a.rou.xml", seed=1, depart_speed_mps=10.0, duration_s=40.0)
-    b = locate.write_routes(a10, loc, tmp_path / "b.rou.xml", seed=1, depart_speed_mps=10.0, duration_s=40.0)
-    c = locate.write_routes(a10, loc, tmp_path / "c.rou.xml", seed=2, depart_speed_mps=10.0, duration_s=40.0)
+    write = locate_traffic.write_routes
+    a = write(a10, loc, tmp_path / "a.rou.xml", seed=1, depart_speed_mps=10.0, duration_s=40.0)
+    b = write(a10, loc, tmp_path / "b.rou.xml", seed=1, depart_speed_mps=10.0, duration_s=40.0)
+    c = write(a10, loc, tmp_path / "c.rou.xml", seed=2, depart_speed_mps=10.0, duration_s=40.0)
     assert a.read_bytes() == b.read_bytes()
     assert a.read_bytes() != c.read_bytes()
     root = ET.parse(a).getroot()
@@ -148,6 +149,6 @@ def test_routes_file_is_deterministic_valid_xml(a10, tmp_path: Path) -> None:  #
 
 def test_game_signals_that_stay_red_are_avoided(a10) -> None:  # type: ignore[no-untyped-def]
     # A10KW's game signal holds its first 10000 s phase: link 1 (240042194#0 -> 151495020) is red there
-    assert not locate.route_signals_ok(a10, ["240042194#0", "151495020"])
+    assert not locate_net.route_signals_ok(a10, ["240042194#0", "151495020"])
     for loc in locate.find_all(a10, "a10kw"):
-        assert locate.route_signals_ok(a10, loc.ego_route)
+        assert locate_net.route_signals_ok(a10, loc.ego_route)

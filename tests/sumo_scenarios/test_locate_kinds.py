@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from sumo_scenarios import locate, locate_kinds
+from sumo_scenarios import locate, locate_kinds, locate_net
 from sumo_scenarios.network import route_problems
 
 pytestmark = pytest.mark.sumo
@@ -16,7 +16,7 @@ NETS = Path(__file__).resolve().parents[2] / "sumo_scenarios" / "networks"
 
 
 def _net(name: str, file: str):  # type: ignore[no-untyped-def]
-    return locate.read_net(NETS / name / file)
+    return locate_net.read_net(NETS / name / file)
 
 
 def _lane(net, loc: locate.Location, edge: str, lane: int):  # type: ignore[no-untyped-def]
@@ -40,7 +40,7 @@ def test_lane_ends_put_the_ego_on_the_lane_that_ends_and_traffic_on_the_one_that
         assert loc.ego_route[2] not in {n.getTo().getID() for n in c.getToLane().getOutgoing()}
         assert net.getEdge(drop).getLength() <= locate_kinds.LANE_END_EDGE_M
         # the poi is where the short edge starts
-        assert loc.poi_offset_m == pytest.approx(locate.offsets(net, loc.ego_route)[1])
+        assert loc.poi_offset_m == pytest.approx(locate_net.offsets(net, loc.ego_route)[1])
         (st,) = loc.streams
         # the platoon drives on the lane next to the ego's, which leads on
         assert st.role == "target_lane" and st.route[:3] == loc.ego_route and st.lane == 1
@@ -53,11 +53,11 @@ def test_a_strict_lane_end_is_one_no_lane_of_the_approach_avoids() -> None:
     strict = [loc for loc in locs if loc.kind == "lane_end_strict"]
     assert len(strict) >= 2 and locs[: len(strict)] == strict  # strict places first
     for loc in strict:
-        offs = locate.offsets(net, loc.ego_route)
+        offs = locate_net.offsets(net, loc.ego_route)
         i = offs.index(next(o for o in offs if abs(o - loc.poi_offset_m) < 1e-6))
         a, b, c = (net.getEdge(e) for e in loc.ego_route[i - 1 : i + 2])
-        fed = {cn.getToLane().getIndex() for cn in locate._conns(a, b)}
-        leads_on = {cn.getFromLane().getIndex() for cn in locate._conns(b, c)}
+        fed = {cn.getToLane().getIndex() for cn in locate_net._conns(a, b)}
+        leads_on = {cn.getFromLane().getIndex() for cn in locate_net._conns(b, c)}
         assert fed and leads_on and not fed & leads_on, loc.description
         assert b.getLength() <= locate_kinds.LANE_END_EDGE_M
 
@@ -96,7 +96,7 @@ def test_unprotected_lefts_yield_to_the_oncoming_straight_stream() -> None:
         (ego,) = [
             c
             for a, b in zip(loc.ego_route, loc.ego_route[1:], strict=False)
-            for c in locate._conns(net.getEdge(a), net.getEdge(b))
+            for c in locate_net._conns(net.getEdge(a), net.getEdge(b))
             if c.getJunction() is node
         ][:1]
         assert ego.getDirection() == "l" and ego.getState() in ("m", "=")
@@ -105,7 +105,7 @@ def test_unprotected_lefts_yield_to_the_oncoming_straight_stream() -> None:
         foe = [
             c
             for a, b in zip(st.route, st.route[1:], strict=False)
-            for c in locate._conns(net.getEdge(a), net.getEdge(b))
+            for c in locate_net._conns(net.getEdge(a), net.getEdge(b))
             if c.getJunction() is node
         ]
         assert foe and foe[0].getDirection() == "s" and node.forbids(foe[0], ego)

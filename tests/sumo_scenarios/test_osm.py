@@ -11,7 +11,7 @@ import pytest
 from runner.cli import main
 from sumo_scenarios import osm
 from sumo_scenarios.errors import InputError
-from sumo_scenarios.locate import read_net
+from sumo_scenarios.locate_net import read_net
 
 pytestmark = pytest.mark.sumo
 
