@@ -16,7 +16,8 @@ from planner.frenet import FrenetFrame
 from planner.serialize import dump_problems, load_problems, observation_to_dict
 from planner.types import CostTerms, PlanResult, Trajectory, search_stats
 from runner.bench import bench
-from runner.bench.generate import CATEGORIES, DEFAULT_PATH, _box, _overlap, generate_problems
+from runner.bench.builder import _box, _overlap
+from runner.bench.generate import CATEGORIES, DEFAULT_PATH, generate_problems
 from sumo_scenarios.errors import InputError
 
 
