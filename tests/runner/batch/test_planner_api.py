@@ -114,14 +114,21 @@ def test_failing_planners_give_error_rows_naming_them_and_the_batch_goes_on(scen
     )
 
 
-def test_missing_frenetix_is_a_clear_error(monkeypatch):
-    import planner.peers.frenetix_peer as fp
-
-    monkeypatch.setattr(fp, "frenetix", None)
-    monkeypatch.setattr(fp, "_IMPORT_ERROR", ImportError("No module named 'frenetix'"))
-    with pytest.raises(PlannerError) as e:
-        load_planner("frenetix")
-    assert "planner 'frenetix'" in str(e.value) and "pip install 'gbmp[peers]'" in str(e.value)
+def test_missing_frenetix_is_a_clear_error():
+    # in a process of its own where frenetix cannot be imported. Why not in this one: with
+    # frenetix's extension loaded in the test process the interpreter aborted at exit
+    # (PyThreadState_Get while finalizing, exit code 134) after the batch tests had passed
+    code = (
+        "import sys; sys.modules['frenetix'] = None\n"
+        "from runner.sim.planners import PlannerError, load_planner\n"
+        "try:\n"
+        "    load_planner('frenetix')\n"
+        "except PlannerError as e:\n"
+        "    print(e)\n"
+    )
+    p = subprocess.run([sys.executable, "-c", code], env=repo_env(), capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert "planner 'frenetix'" in p.stdout and "pip install 'gbmp[peers]'" in p.stdout
 
 
 @pytest.mark.parametrize(

@@ -4,13 +4,17 @@ recorded like the graph planner's (runs.csv row, stats of its own)."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from runner.eval.metrics import run_row
 from runner.sim.loop import run_scenario
 from sumo_scenarios.manifest import load_manifest
+from tests.conftest import repo_env
 
 SCENARIOS = Path(__file__).resolve().parents[3] / "sumo_scenarios" / "scenarios"
 
@@ -26,12 +30,25 @@ CASES = [
 @pytest.mark.sumo
 @pytest.mark.parametrize("variant, name", CASES)
 def test_peer_reaches_the_goal_without_collision(variant, name, tmp_path):
-    sc = load_manifest(SCENARIOS / name / "scenario.toml")
-    out = run_scenario(sc, variant, 1, tmp_path)
-    row = run_row(out, name, "x", 1, variant)
+    if variant == "frenetix":
+        row = _run_in_subprocess(variant, name, tmp_path)
+    else:
+        sc = load_manifest(SCENARIOS / name / "scenario.toml")
+        row = run_row(run_scenario(sc, variant, 1, tmp_path), name, "x", 1, variant)
     assert row["status"] == "ok", row["reason"]
-    assert row["goal_reached"] is True
+    assert bool(row["goal_reached"]) is True
     assert row["collisions"] == 0 and row["collisions_geometric"] == 0
     assert row["plans"] > 50 and row["runtime_mean_ms"] > 0
     # not a standing fallback all along: the peer planned itself on most cycles
     assert row["fallbacks"] < 0.2 * row["plans"]
+
+
+def _run_in_subprocess(variant: str, name: str, tmp_path: Path) -> dict:
+    """`gbmp run` in a process of its own, its runs.csv row. Why: with frenetix's extension
+    loaded in the test process the interpreter aborted at exit (PyThreadState_Get while
+    finalizing, exit code 134) after the batch tests had passed in the same process."""
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "runner.cli", "run", name, "--variant", variant, "--seed", "1", "--out", str(out)]
+    p = subprocess.run(cmd, env=repo_env(), capture_output=True, text=True, timeout=900)
+    assert p.returncode == 0, p.stderr[-2000:]
+    return pd.read_csv(out / "runs.csv").iloc[0].to_dict()
