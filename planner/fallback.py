@@ -31,12 +31,13 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.models.transitions import VelocityLimits, velocity_profile
-from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory
+from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory, search_stats
 
 __all__ = ["FallbackParams", "braking_phases", "fallback_trajectory", "stopping_distance_m"]
 
@@ -143,7 +144,7 @@ def _previous_path(obs: Observation) -> tuple[np.ndarray, np.ndarray] | None:
     return xs, ys
 
 
-def _along(xs: np.ndarray, ys: np.ndarray, dist: np.ndarray):
+def along_polyline(xs: np.ndarray, ys: np.ndarray, dist: np.ndarray):
     """Positions and headings at arc lengths `dist` along the polyline, straight on beyond its end."""
     sig = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(xs), np.diff(ys)))))
     h_seg = np.arctan2(np.diff(ys), np.diff(xs))
@@ -154,6 +155,18 @@ def _along(xs: np.ndarray, ys: np.ndarray, dist: np.ndarray):
     y = np.where(beyond, ys[-1] + (dist - sig[-1]) * math.sin(h_seg[-1]), y)
     i = np.clip(np.searchsorted(sig, dist, side="right") - 1, 0, len(h_seg) - 1)
     return x, y, np.unwrap(h_seg)[i]
+
+
+def stop_distance(sc: Any | None) -> float | None:
+    """Distance from the ego front to the nearest obstacle ahead in its band now (a
+    planner.prediction.Scene's entries), for `fallback_trajectory`; None without a scene or an
+    obstacle."""
+    if sc is None:
+        return None
+    for e in sc.occ.now(sc.lane0):
+        if e.rear_m >= sc.s0_m:
+            return e.rear_m - sc.s0_m
+    return None
 
 
 def fallback_trajectory(
@@ -188,7 +201,7 @@ def fallback_trajectory(
     ds = np.maximum.accumulate(ds)
     previous = _previous_path(obs)
     if previous is not None:
-        x, y, heading = _along(previous[0], previous[1], ds)
+        x, y, heading = along_polyline(previous[0], previous[1], ds)
         s, d = frame.to_frenet_many(x, y)
         dsig = np.diff(ds)
         kappa = np.concatenate((np.where(dsig > 1e-6, np.diff(heading) / np.maximum(dsig, 1e-6), 0.0), [0.0]))
@@ -222,18 +235,6 @@ def fallback_trajectory(
         )
         for i in range(0, n + 1, k_per_s)
     )
-    return PlanResult(
-        trajectory=traj,
-        behavior=behavior,
-        cost=math.inf,
-        cost_terms=CostTerms(),
-        nodes_expanded=0,
-        nodes_generated=0,
-        runtime_ms=(time.perf_counter() - t_start) * 1e3,
-        fallback=True,
-        reason=reason,
-        extras={
-            "fallback_stop_distance_m": float(dist),
-            "fallback_max_braking": float(mode == "fallback_max"),
-        },
-    )
+    extras = {"fallback_stop_distance_m": float(dist), "fallback_max_braking": float(mode == "fallback_max")}
+    stats = search_stats(math.inf, CostTerms(), 0, 0, (time.perf_counter() - t_start) * 1e3, extras)
+    return PlanResult(traj, fallback=True, reason=reason, stats=stats, behavior=behavior)

@@ -1,4 +1,5 @@
-"""The planner variants of the paper's evaluation, behind one factory.
+"""The planner variants of the paper's evaluation, behind one factory (`make_planner`, which
+also makes the peers of planner.peers).
 
     proposed     proposed action selection + h_all
     proposed-h0  proposed action selection + h_0
@@ -16,13 +17,14 @@ from __future__ import annotations
 import math
 import time
 import traceback
+from typing import Any
 
 import numpy as np
 
-from planner import jit
 from planner.costs import sum_terms
-from planner.fallback import fallback_trajectory
+from planner.fallback import fallback_trajectory, stop_distance
 from planner.frenet import MIN_STRETCH, FrenetFrame
+from planner.names import BUILTIN_PLANNERS, PAPER_VARIANTS, PEERS
 from planner.params import PlannerParams
 from planner.prediction import Scene, build_scene
 from planner.search import (
@@ -38,7 +40,16 @@ from planner.search import (
     h_zero,
 )
 from planner.trajectory import plan_trajectory, previous_jerk
-from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory
+from planner.types import (
+    BehaviorState,
+    CostTerms,
+    Observation,
+    PlanResult,
+    ScenarioInfo,
+    Trajectory,
+    search_stats,
+)
+from planner.warm import warm_up
 
 __all__ = ["VARIANTS", "GraphPlanner", "make_planner", "behavior_of"]
 
@@ -47,7 +58,7 @@ __all__ = ["VARIANTS", "GraphPlanner", "make_planner", "behavior_of"]
 STITCH_TOLERANCE_M = 0.3
 STITCH_TOLERANCE_MPS = 0.3
 
-VARIANTS = ("proposed", "proposed-h0", "passive", "baseline")
+VARIANTS = PAPER_VARIANTS
 
 _SPEC: dict[str, tuple[ActionSelection, Heuristic]] = {
     "proposed": (PROPOSED, h_all),
@@ -95,45 +106,6 @@ def _lane_of(sc: Scene, s: float, d: float) -> int:
     return best
 
 
-def _stop_distance(sc: Scene | None) -> float | None:
-    """Distance from the ego front to the nearest obstacle ahead in its band now, for the fallback."""
-    if sc is None:
-        return None
-    for e in sc.occ.now(sc.lane0):
-        if e.rear_m >= sc.s0_m:
-            return e.rear_m - sc.s0_m
-    return None
-
-
-_WARM = False
-
-
-def warm_up() -> None:
-    """Load (or compile) the compiled search and the trajectory sampler once per process on a
-    tiny two-lane scene, so the first planning cycle of a run is not charged with it (~0.4 s
-    from numba's cache, ~30 s without one). A no-op without compilation (planner.jit)."""
-    global _WARM
-    if _WARM:
-        return
-    _WARM = True
-    from planner.types import Agent, EgoState, LaneBand, Polyline
-
-    if not jit.JIT:
-        return
-    x = np.linspace(-50.0, 500.0, 56)
-    path = Polyline(x, np.zeros_like(x))
-    lanes = (LaneBand(0, -50.0, 500.0, 0.0, 3.5), LaneBand(1, -50.0, 500.0, 3.5, 3.5))
-    lead = Agent("warm", 30.0, 0.0, 0.0, 5.0, 0.0, 5.0, 1.8, path)
-    obs = Observation(0.0, EgoState(0.0, 0.0, 0.0, 10.0, 0.0), path, lanes, (lead,), 15.0, 15.0)
-    p = PlannerParams()
-    frame = FrenetFrame(path)
-    for sel, heur in ((PROPOSED, h_all), (PASSIVE, h_zero)):
-        astar(build_scene(obs, frame, p), sel, heur, max_expansions=50)
-    # the compiled trajectory sampler (planner.trajectory._samples)
-    b0 = BehaviorState(0.0, 0.0, 0.0, 0.0, 0.0, 10.0, 0.0, 0, "")
-    plan_trajectory(frame, (b0, BehaviorState(1.0, 10.0, 0.0, 0.0, 0.0, 10.0, 0.0, 0, "")))
-
-
 class GraphPlanner:
     """A graph-search behavior planner with one variant's action selection and heuristic."""
 
@@ -145,6 +117,10 @@ class GraphPlanner:
         self.params = params
         self.last_search: SearchResult | None = None
         self.last_scene: Scene | None = None
+
+    def reset(self, info: ScenarioInfo) -> None:
+        """Nothing to do: the graph planner keeps no state from cycle to cycle (the previous plan
+        arrives in the Observation)."""
 
     def plan(self, obs: Observation) -> PlanResult:
         t0 = time.perf_counter()
@@ -171,17 +147,9 @@ class GraphPlanner:
                 frame, behavior, step_s=0.1, lane_d_center_m=centres, initial_jerk=self._initial_jerk(obs, sc)
             )
             terms = sum_terms([n.terms for n in res.path[1:]])
-            return PlanResult(
-                trajectory=traj,
-                behavior=behavior,
-                cost=res.goal.g,
-                cost_terms=terms,
-                nodes_expanded=res.nodes_expanded,
-                nodes_generated=res.nodes_generated,
-                runtime_ms=(time.perf_counter() - t0) * 1e3,
-                fallback=False,
-                reason="",
-            )
+            rt = (time.perf_counter() - t0) * 1e3
+            stats = search_stats(res.goal.g, terms, res.nodes_expanded, res.nodes_generated, rt)
+            return PlanResult(traj, fallback=False, reason="", stats=stats, behavior=behavior)
         except Exception as exc:  # never raise into the runner
             reason = f"error: {type(exc).__name__}: {exc}"
             self.last_error = traceback.format_exc()
@@ -212,19 +180,16 @@ class GraphPlanner:
         return j * math.cos(sc.theta0_rad) / max(1.0 - km * sc.d0_m, MIN_STRETCH)
 
     def _fallback(self, obs, frame, sc, reason, t0, res) -> PlanResult:
-        r = fallback_trajectory(obs, frame, reason, _stop_distance(sc), self.params.fallback)
-        return PlanResult(
-            trajectory=r.trajectory,
-            behavior=r.behavior,
-            cost=r.cost,
-            cost_terms=r.cost_terms,
-            nodes_expanded=res.nodes_expanded if res else 0,
-            nodes_generated=res.nodes_generated if res else 0,
-            runtime_ms=(time.perf_counter() - t0) * 1e3,
-            fallback=True,
-            reason=reason,
-            extras=dict(r.extras),
+        r = fallback_trajectory(obs, frame, reason, stop_distance(sc), self.params.fallback)
+        stats = search_stats(
+            r.cost,
+            r.cost_terms,
+            res.nodes_expanded if res else 0,
+            res.nodes_generated if res else 0,
+            (time.perf_counter() - t0) * 1e3,
+            r.extras,
         )
+        return PlanResult(r.trajectory, fallback=True, reason=reason, stats=stats, behavior=r.behavior)
 
 
 def _standstill(obs: Observation, reason: str, t0: float) -> PlanResult:
@@ -242,12 +207,19 @@ def _standstill(obs: Observation, reason: str, t0: float) -> PlanResult:
         d_m=z,
         lane_offset=np.zeros(1, dtype=int),
     )
-    return PlanResult(traj, (), math.inf, CostTerms(), 0, 0, (time.perf_counter() - t0) * 1e3, True, reason)
+    stats = search_stats(math.inf, CostTerms(), 0, 0, (time.perf_counter() - t0) * 1e3)
+    return PlanResult(traj, fallback=True, reason=reason, stats=stats)
 
 
-def make_planner(name: str, params: PlannerParams | None = None) -> GraphPlanner:
-    """A planner of variant `name` (one of VARIANTS); ValueError names the valid ones."""
+def make_planner(name: str, params: PlannerParams | None = None) -> Any:
+    """The built-in planner `name` (planner.names.BUILTIN_PLANNERS: a variant of VARIANTS, or a
+    peer of planner.peers); ValueError names the valid ones. ImportError if a peer's optional
+    package is not installed."""
+    if name in PEERS:
+        from planner.peers import make_peer
+
+        return make_peer(name, params if params is not None else PlannerParams())
     if name not in _SPEC:
-        raise ValueError(f"unknown planner variant {name!r}; valid: {', '.join(VARIANTS)}")
+        raise ValueError(f"unknown planner variant {name!r}; valid: {', '.join(BUILTIN_PLANNERS)}")
     sel, heur = _SPEC[name]
     return GraphPlanner(name, sel, heur, params if params is not None else PlannerParams())
