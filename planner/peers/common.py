@@ -17,6 +17,8 @@ time), its trajectory generation (planner.trajectory) and its fallback (planner.
 from __future__ import annotations
 
 import math
+import time
+import traceback
 from collections.abc import Sequence
 
 import numpy as np
@@ -27,10 +29,11 @@ from planner.jit import to_record
 from planner.models.idm import idm_accel
 from planner.occupancy import CONFLICT, STATIC, Entry
 from planner.params import PlannerParams
-from planner.prediction import Scene
+from planner.prediction import Scene, build_scene
 from planner.types import BehaviorState, CostTerms, Observation, PlanResult, search_stats
 
 __all__ = [
+    "ScenePeer",
     "band_centre",
     "behavior_state",
     "blocked_ahead",
@@ -203,3 +206,29 @@ def fallback_result(
     r = fallback_trajectory(obs, frame, reason, stop_distance(sc), params.fallback)
     stats = search_stats(math.inf, CostTerms(), 0, 0, rt_ms, r.extras)
     return PlanResult(r.trajectory, fallback=True, reason=reason, stats=stats, behavior=r.behavior)
+
+
+class ScenePeer:
+    """A peer's planning cycle: the observation's Frenet frame and scene (the graph planner's
+    predictions and constraints), then the subclass's `_plan(obs, frame, sc, t0)`. An exception
+    never reaches the runner: it becomes the fallback, its traceback kept in `last_error`."""
+
+    params: PlannerParams
+    last_error: str | None = None
+
+    def plan(self, obs: Observation) -> PlanResult:
+        t0 = time.perf_counter()
+        frame = sc = None
+        try:
+            frame = FrenetFrame(obs.reference_path)
+            sc = build_scene(obs, frame, self.params)
+            return self._plan(obs, frame, sc, t0)
+        except Exception as exc:  # never raise into the runner
+            self.last_error = traceback.format_exc()
+            if frame is None:
+                frame = FrenetFrame(obs.reference_path)
+            reason = f"error: {type(exc).__name__}: {exc}"
+            return fallback_result(obs, frame, sc, reason, (time.perf_counter() - t0) * 1e3, self.params)
+
+    def _plan(self, obs: Observation, frame: FrenetFrame, sc: Scene, t0: float) -> PlanResult:
+        raise NotImplementedError

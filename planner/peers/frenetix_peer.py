@@ -33,7 +33,6 @@ from __future__ import annotations
 import itertools
 import math
 import time
-import traceback
 from dataclasses import dataclass
 from typing import Any
 
@@ -44,6 +43,7 @@ from planner.fallback import along_polyline
 from planner.frenet import FrenetFrame
 from planner.params import PlannerParams
 from planner.peers.common import (
+    ScenePeer,
     band_centre,
     blocked_ahead,
     collides,
@@ -52,7 +52,7 @@ from planner.peers.common import (
     in_no_lane_change,
 )
 from planner.peers.idm_mobil import speed_envelope
-from planner.prediction import Scene, build_scene
+from planner.prediction import Scene
 from planner.types import Observation, PlanResult, ScenarioInfo, Trajectory
 
 try:
@@ -107,7 +107,7 @@ class FrenetixParams:
     path_behind_m: float = 10.0  # ... from this far behind the ego
 
 
-class FrenetixPlanner:
+class FrenetixPlanner(ScenePeer):
     """Frenetix through the planner API (module docstring)."""
 
     def __init__(self, params: PlannerParams | None = None, own: FrenetixParams | None = None) -> None:
@@ -124,20 +124,6 @@ class FrenetixPlanner:
 
     def reset(self, info: ScenarioInfo | None) -> None:
         """Nothing to keep between runs: every cycle starts from the observation."""
-
-    def plan(self, obs: Observation) -> PlanResult:
-        t0 = time.perf_counter()
-        frame = sc = None
-        try:
-            frame = FrenetFrame(obs.reference_path)
-            sc = build_scene(obs, frame, self.params)
-            return self._plan(obs, frame, sc, t0)
-        except Exception as exc:  # never raise into the runner
-            self.last_error = traceback.format_exc()
-            if frame is None:
-                frame = FrenetFrame(obs.reference_path)
-            reason = f"error: {type(exc).__name__}: {exc}"
-            return fallback_result(obs, frame, sc, reason, (time.perf_counter() - t0) * 1e3, self.params)
 
     def _plan(self, obs: Observation, frame: FrenetFrame, sc: Scene, t0: float) -> PlanResult:
         f = self.own

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import math
 import time
-import traceback
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -38,15 +37,15 @@ from planner.models.mobil import mobil_lane_change
 from planner.occupancy import CONFLICT
 from planner.params import PlannerParams
 from planner.peers.common import (
+    ScenePeer,
     band_centre,
     behavior_state,
     blocked_ahead,
-    fallback_result,
     free_profile,
     in_no_lane_change,
     neighbours,
 )
-from planner.prediction import Scene, build_scene
+from planner.prediction import Scene
 from planner.trajectory import plan_trajectory, quintic_coefficients
 from planner.types import BehaviorState, Observation, PlanResult, ScenarioInfo
 from planner.warm import warm_up
@@ -73,7 +72,7 @@ class IdmMobilParams:
     mandatory_bias_mps2: float = 2.0
 
 
-class IdmMobilPlanner:
+class IdmMobilPlanner(ScenePeer):
     """IDM + MOBIL through the planner API (module docstring)."""
 
     def __init__(self, params: PlannerParams | None = None, own: IdmMobilParams | None = None) -> None:
@@ -92,24 +91,13 @@ class IdmMobilPlanner:
         # cycle to cycle (their agents' sampled motion), which IDM turned into oscillations
         self._stop_xy: dict[str, tuple[float, float]] = {}
 
-    def plan(self, obs: Observation) -> PlanResult:
-        t0 = time.perf_counter()
-        frame = sc = None
-        try:
-            frame = FrenetFrame(obs.reference_path)
-            sc = build_scene(obs, frame, self.params)
-            target = self._lateral(obs, sc)
-            behavior = self._rollout(obs, frame, sc, target)
-            centres = {o: segs[0][2] for o, segs in sc.bands.items()}
-            traj = plan_trajectory(frame, behavior, step_s=0.1, lane_d_center_m=centres)
-            stats = {"runtime_ms": (time.perf_counter() - t0) * 1e3, "lane_change": float(self._dir)}
-            return PlanResult(traj, fallback=False, reason="", stats=stats, behavior=behavior)
-        except Exception as exc:  # never raise into the runner
-            self.last_error = traceback.format_exc()
-            if frame is None:
-                frame = FrenetFrame(obs.reference_path)
-            reason = f"error: {type(exc).__name__}: {exc}"
-            return fallback_result(obs, frame, sc, reason, (time.perf_counter() - t0) * 1e3, self.params)
+    def _plan(self, obs: Observation, frame: FrenetFrame, sc: Scene, t0: float) -> PlanResult:
+        target = self._lateral(obs, sc)
+        behavior = self._rollout(obs, frame, sc, target)
+        centres = {o: segs[0][2] for o, segs in sc.bands.items()}
+        traj = plan_trajectory(frame, behavior, step_s=0.1, lane_d_center_m=centres)
+        stats = {"runtime_ms": (time.perf_counter() - t0) * 1e3, "lane_change": float(self._dir)}
+        return PlanResult(traj, fallback=False, reason="", stats=stats, behavior=behavior)
 
     # ---------------------------------------------------------------- lateral: MOBIL
 
