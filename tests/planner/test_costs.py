@@ -44,6 +44,17 @@ def test_simple_terms():
     assert jerk_cost(1.5) == 2.25
     assert lane_change_cost(True) == 1.0 and lane_change_cost(False) == 0.0
     assert courtesy_cost(0.0, -2.0) == 4.0
+
+
+def test_being_slow_costs_the_same_wherever_the_desired_speed_is_low():
+    # the shortfall is measured against the road speed v_ref up to the local v_d
+    assert velocity_cost(2.0, 6.0, 20.0) == velocity_cost(2.0, 20.0, 20.0) == 18.0**2
+    assert velocity_cost(6.0, 6.0, 20.0) == 14.0**2
+    assert velocity_cost(8.0, 6.0, 20.0) == 14.0**2 + 2.0**2  # too fast for the turn
+    # never below (v - v_ref)^2, the bound h_all uses
+    for v in (0.0, 3.0, 6.0, 9.0, 20.0, 25.0):
+        for v_d in (4.0, 6.0, 20.0):
+            assert velocity_cost(v, v_d, 20.0) >= (v - 20.0) ** 2 - 1e-12
     assert courtesy_cost(-1.0, 0.5) == 0.0
     assert consistency_cost(0.5, -1.0) == 2.25
     assert consistency_cost(0.5, None) == 0.0  # no previous plan
