@@ -91,29 +91,26 @@ def courtesy_cost(a_ref_mps2, a_ego_mps2):
 
 
 def velocity_cost(v_mps: float, v_d_mps: float, v_ref_mps: float | None = None) -> float:
-    """j_v  [(m/s)^2]: the shortfall against the road speed v_ref, counted only up to the local
-    desired speed v_d, plus the excess over v_d:
+    """j_v  [(m/s)^2]: the paper's difference to the desired speed plus what the place costs,
 
-        j_v = (v_ref - min(v, v_d))^2 + max(0, v - v_d)^2,    v_d <= v_ref
+        j_v = (v - v_d)^2 + (v_ref - v_d)^2,    v_d <= v_ref
 
     v_d is the desired speed at the ego's s (speed limit, curvature); v_ref its maximum over the
-    path (None: v_d, the paper's (v - v_d)^2). Where v_d = v_ref this is (v - v_d)^2. Why not
-    (v - v_d(s))^2 everywhere: that prices a slow ego by where it is, and standing where v_d is
-    low (in a junction's turn) became cheaper than driving on to where v_d is high. The ego
-    stood in a turn for 88 s of an empty scene (a10kw_onramp_5 s2, 2026-12-20). Here being slow
-    costs the same everywhere, and j_v >= (v - v_ref)^2 wherever the ego is: h_all bounds it
-    with v_d = v_ref (pack.SceneArrays.hgrid)."""
+    path (None: v_d, the paper's (v - v_d)^2). Where v_d = v_ref this is (v - v_d)^2. Why the
+    second term: with (v - v_d(s))^2 alone a slow ego is priced by where it is, and standing
+    where v_d is low (in a junction's turn) became cheaper than driving on to where v_d is
+    high: the ego stood 88 s in the turn of an empty scene (a10kw_onramp_5 s2, 2026-12-20).
+    With it the best rate at any place, (v_ref - v_d)^2, is never below a straight road's 0,
+    and the term stays smooth in v with its minimum at v_d. Its bound for h_all: for every v_d,
+    j_v >= min over v_d of the sum = (v - v_ref)^2 / 2 (pack: h_v_scale)."""
     return float(velocity_term(float(v_mps), float(v_d_mps), float(v_d_mps if v_ref_mps is None else v_ref_mps)))
 
 
 @leaf
 def velocity_term(v, v_d, v_ref):
     """j_v of `velocity_cost` (v_ref >= v_d)."""
-    if v >= v_d:
-        x, y = v_ref - v_d, v - v_d
-        return x * x + y * y
-    x = v_ref - v
-    return x * x
+    x, y = v - v_d, v_ref - v_d
+    return x * x + y * y
 
 
 def acceleration_cost(a_mps2: float) -> float:

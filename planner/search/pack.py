@@ -125,13 +125,15 @@ class Grid(NamedTuple):
 class VdTables(NamedTuple):
     """Range tables on the grid (h_all): suf_min / suf_max the min / max of vd from i to the
     end, mn / mx the sparse min / max tables of vd (row q: over vd[i : i + 2^q]), km the sparse
-    max table of the largest |metric curvature| in each grid cell [s0 + i ds, s0 + (i + 1) ds]."""
+    max table of the largest |metric curvature| in each grid cell [s0 + i ds, s0 + (i + 1) ds];
+    lo the sparse min table of the scene's own v_d (= mn, except in SceneArrays.hvdt)."""
 
     suf_min: np.ndarray
     suf_max: np.ndarray
     mn: np.ndarray
     mx: np.ndarray
     km: np.ndarray
+    lo: np.ndarray
 
 
 class SceneArrays(NamedTuple):
@@ -143,8 +145,9 @@ class SceneArrays(NamedTuple):
     grid: Grid
     vdt: VdTables
     frame: FrameArrays
-    # h_all's view of the velocity term: v_d = v_ref everywhere (costs.velocity_cost is at least
-    # (v - v_ref)^2 wherever the ego is); the curvature tables are those of vdt
+    # h_all's view of the velocity term: v_d = v_ref everywhere, the bound halved where the node
+    # may reach a place with v_d < v_ref (costs.velocity_cost is at least (v - v_ref)^2 / 2
+    # wherever the ego is, and (v - v_ref)^2 where v_d = v_ref); curvature tables as vdt's
     hgrid: Grid
     hvdt: VdTables
 
@@ -302,12 +305,13 @@ def _pack(sc: Scene) -> Packed:
         vd_mn,
         vd_mx,
         _sparse_tables(km_cells)[1],
+        vd_mn,
     )
     v_ref = float(vd.max()) if len(vd) else float(sc.desired_speed_mps)
     hvd = np.full_like(vd, v_ref)
     h_mn, h_mx = _sparse_tables(hvd)
     hgrid = Grid(grid.s0, grid.ds, hvd, grid.kap)
-    hvdt = VdTables(hvd, hvd.copy(), h_mn, h_mx, vdt.km)
+    hvdt = VdTables(hvd, hvd.copy(), h_mn, h_mx, vdt.km, vd_mn)
     # the lateral bounds of any path (heuristics: G1, G2): Pure Pursuit keeps |d| within the
     # bands and the root's offset plus the corridor, and |theta_rel| within heading_max or the
     # root's heading
