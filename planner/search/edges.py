@@ -293,9 +293,12 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         if bounded and (d < d_lo or d > d_hi or s < s_prev):
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
-        if (started or k > 0) and _in_zone(bands.nlc, s):
+        if not same and (started or k > 0) and _in_zone(bands.nlc, s):
             # no lane change inside a junction (SUMO has none there): a change is not started
-            # there and goes on there only in the first step of a change already under way
+            # there and goes on there only in the first step of a change already under way.
+            # Moving back to the centre of the own band is no lane change: an ego that came to
+            # rest off-centre before a junction otherwise could not enter it until centred, and
+            # Pure Pursuit centres slowly from standstill (it stood 120 s, 1.15 m off-centre)
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         s_prev = s
         lo, hi = s - L - g_rear, s + g_front + g_tv * v

@@ -100,3 +100,21 @@ def test_an_ego_whose_centre_has_left_an_ending_lane_settles_past_its_end() -> N
     res = make_planner("proposed", _params()).plan(obs)
     assert not res.fallback
     assert abs(res.behavior[-1].d_m) < 0.3
+
+
+def test_an_ego_at_rest_off_centre_enters_a_junction_while_it_centres() -> None:
+    """At rest 1.15 m off its lane's centre, a junction (no lane change) 5 m ahead and the road
+    free: the plan drives into the junction and centres on the way. Moving back to the own
+    band's centre is no lane change; treated as one, the plan stood until centred, and Pure
+    Pursuit barely centres from standstill (in SUMO the ego stood 120 s at a green light)."""
+    road = straight_road(lanes_left=1, lane_width_m=W)
+    s0 = road.s(0.0)
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=0.0, ego_lane=0, desired_speed_mps=11.0)
+    x, y = road.frame.to_cartesian(s0, -1.15)
+    obs = dataclasses.replace(obs, ego=dataclasses.replace(obs.ego, x_m=x, y_m=y))
+    junction = dataclasses.replace(obs, no_lane_change=((s0 + 5.0, s0 + 40.0),))
+    free, res = (make_planner("proposed", _params()).plan(o) for o in (obs, junction))
+    assert not free.fallback and not res.fallback
+    # the same plan as without the junction: under way from the first step, beyond 12 m in 5 s
+    assert res.behavior[1].v_mps > 0.0 and res.behavior[5].s_m > s0 + 12.0
+    assert res.cost == pytest.approx(free.cost)
