@@ -31,7 +31,17 @@ def _lazy(target: str) -> Callable[[argparse.Namespace], int]:
 def build_parser() -> argparse.ArgumentParser:
     p = OneLineParser(prog="gbmp", description="Graph-based motion planning in SUMO co-simulation")
     sub = p.add_subparsers(dest="command", required=True)
+    _add_run(sub)
+    _add_batch(sub)
+    _add_report(sub)
+    _add_replay(sub)
+    _add_bench(sub)
+    _add_scenarios(sub)
+    return p
 
+
+def _add_run(sub: argparse._SubParsersAction) -> None:
+    """`gbmp run`: one scenario in closed loop."""
     run = sub.add_parser("run", help="run one scenario in closed loop")
     run.add_argument("scenario", help="scenario folder, its scenario.toml, or a scenario name")
     run.add_argument("--variant", default=None, help="a built-in planner or sumo (default proposed)")
@@ -60,6 +70,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.set_defaults(func=_lazy("runner.batch.commands:cmd_run"))
 
+
+def _add_batch(sub: argparse._SubParsersAction) -> None:
+    """`gbmp batch`: a suite of scenarios x seeds x variants."""
     batch = sub.add_parser("batch", help="run a suite of scenarios x seeds x variants")
     batch.add_argument("suite", nargs="?", default=None, help="suite file (default: the default suite)")
     batch.add_argument(
@@ -89,10 +102,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     batch.set_defaults(func=_lazy("runner.batch.commands:cmd_batch"))
 
+
+def _add_report(sub: argparse._SubParsersAction) -> None:
+    """`gbmp report`: tables and plots of a run folder."""
     report = sub.add_parser("report", help="tables and plots of a batch run folder")
     report.add_argument("run_dir")
     report.set_defaults(func=_lazy("runner.eval.commands:cmd_report"))
 
+
+def _add_replay(sub: argparse._SubParsersAction) -> None:
+    """`gbmp replay`: one trace animated."""
     rp = sub.add_parser("replay", help="animate one run's trace (GIF or MP4) with the road drawn")
     rp.add_argument("trace", help="a steps/<scenario>__<seed>__<variant>.parquet (or .csv) trace")
     rp.add_argument("-o", "--out", required=True, help="FILE.gif (Pillow) or FILE.mp4 (imageio-ffmpeg)")
@@ -101,6 +120,9 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--net", default=None, help="the SUMO network if the trace names none (older CSV)")
     rp.set_defaults(func=_lazy("runner.eval.replay:cmd_replay"))
 
+
+def _add_bench(sub: argparse._SubParsersAction) -> None:
+    """`gbmp bench`: the planner-only benchmark."""
     bench = sub.add_parser("bench", help="planner-only benchmark on recorded planning problems")
     bench.add_argument("--variants", default=None, help="comma-separated (default: all planner variants)")
     bench.add_argument("--problems", default=None, help="problem file (default: the committed set)")
@@ -115,6 +137,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     bench.set_defaults(func=_lazy("runner.bench.bench:cmd_bench"))
 
+
+def _add_scenarios(sub: argparse._SubParsersAction) -> None:
+    """`gbmp scenarios list|validate|new|import-osm`."""
     sc = sub.add_parser("scenarios", help="list, validate, author and import scenarios")
     scs = sc.add_subparsers(dest="scenarios_command", required=True)
     ls = scs.add_parser("list", help="list the scenarios of a suite")
@@ -134,7 +159,6 @@ def build_parser() -> argparse.ArgumentParser:
     osm.add_argument("file")
     osm.add_argument("-o", "--out", required=True)
     osm.set_defaults(func=_lazy("sumo_scenarios.osm:cmd_import_osm"))
-    return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
