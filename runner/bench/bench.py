@@ -246,28 +246,41 @@ def _table(header: Sequence[str], body: Sequence[Sequence[str]]) -> str:
 
 
 def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms: float | None = None) -> str:
-    out: list[str] = []
     n_prob = len({r.problem for r in rows})
-    out.append(
+    out = [
         f"{n_prob} problems x {len(variants)} variants"
-        + (f", search deadline {deadline_ms:g} ms" if deadline_ms is not None else "")
-    )
-    out.append("")
-    head = [
-        "variant",
-        "n",
-        "rt_mean",
-        "rt_p95",
-        "rt_max",
-        "cpu_mean",
-        "cpu_max",
-        "exp_mean",
-        "exp_max",
-        "gen_mean",
-        "fallb",
-        "deadl",
-        "cost_mean",
+        + (f", search deadline {deadline_ms:g} ms" if deadline_ms is not None else ""),
+        "",
     ]
+    out += _variant_lines(rows, variants)
+    out += _category_lines(rows, variants)
+    ratio_lines, ratio = _ratio_lines(rows)
+    out += ratio_lines
+    out.append(_goals_line(rows, variants, ratio))
+    for v in variants:
+        out += _note_lines(rows, v)
+    return "\n".join(out)
+
+
+_VARIANT_HEAD = (
+    "variant",
+    "n",
+    "rt_mean",
+    "rt_p95",
+    "rt_max",
+    "cpu_mean",
+    "cpu_max",
+    "exp_mean",
+    "exp_max",
+    "gen_mean",
+    "fallb",
+    "deadl",
+    "cost_mean",
+)
+
+
+def _variant_lines(rows: Sequence[BenchRow], variants: Sequence[str]) -> list[str]:
+    """The per-variant table of format_report, a blank line after it."""
     body = []
     for v in variants:
         s = _stats([r for r in rows if r.variant == v])
@@ -288,13 +301,16 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
                 _f(s["cost_mean"], 3),
             ]
         )
-    out.append(
+    return [
         "per variant (rt = wall clock of plan() [ms]; cpu = CPU time of the process during plan() [ms], "
-        "less sensitive to a shared machine; exp/gen = nodes expanded/generated)"
-    )
-    out.append(_table(head, body))
-    out.append("")
+        "less sensitive to a shared machine; exp/gen = nodes expanded/generated)",
+        _table(_VARIANT_HEAD, body),
+        "",
+    ]
 
+
+def _category_lines(rows: Sequence[BenchRow], variants: Sequence[str]) -> list[str]:
+    """The per-category table of format_report, a blank line after it."""
     cats = list(dict.fromkeys(r.category for r in rows))
     head = ["category", "n"]
     for v in variants:
@@ -311,24 +327,33 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
                 str(s["fallbacks"]),
             ]
         body.append(cell)
-    out.append("per category (per variant: runtime mean and max [ms], nodes expanded mean, fallbacks)")
-    out.append(_table(head, body))
-    out.append("")
-
-    out.append("ratios (same run, same problems; 'per-problem' = mean of per-problem ratios)")
-    lines = [
-        ("nodes expanded proposed/proposed-h0", "proposed", "proposed-h0", "nodes_expanded"),
-        ("runtime proposed/proposed-h0", "proposed", "proposed-h0", "runtime_ms"),
-        ("cpu time proposed/proposed-h0", "proposed", "proposed-h0", "cpu_ms"),
-        ("nodes expanded passive/proposed", "passive", "proposed", "nodes_expanded"),
-        ("runtime passive/proposed", "passive", "proposed", "runtime_ms"),
-        ("cpu time passive/proposed", "passive", "proposed", "cpu_ms"),
-        ("nodes expanded passive/proposed-h0", "passive", "proposed-h0", "nodes_expanded"),
-        ("runtime passive/proposed-h0", "passive", "proposed-h0", "runtime_ms"),
-        ("runtime baseline/proposed", "baseline", "proposed", "runtime_ms"),
+    return [
+        "per category (per variant: runtime mean and max [ms], nodes expanded mean, fallbacks)",
+        _table(head, body),
+        "",
     ]
+
+
+# (label, numerator variant, denominator variant, BenchRow field) of the report's ratio lines
+_RATIOS = (
+    ("nodes expanded proposed/proposed-h0", "proposed", "proposed-h0", "nodes_expanded"),
+    ("runtime proposed/proposed-h0", "proposed", "proposed-h0", "runtime_ms"),
+    ("cpu time proposed/proposed-h0", "proposed", "proposed-h0", "cpu_ms"),
+    ("nodes expanded passive/proposed", "passive", "proposed", "nodes_expanded"),
+    ("runtime passive/proposed", "passive", "proposed", "runtime_ms"),
+    ("cpu time passive/proposed", "passive", "proposed", "cpu_ms"),
+    ("nodes expanded passive/proposed-h0", "passive", "proposed-h0", "nodes_expanded"),
+    ("runtime passive/proposed-h0", "passive", "proposed-h0", "runtime_ms"),
+    ("runtime baseline/proposed", "baseline", "proposed", "runtime_ms"),
+)
+
+
+def _ratio_lines(rows: Sequence[BenchRow]) -> tuple[list[str], dict[tuple[str, str, str], float]]:
+    """The ratio lines of format_report (a blank line after them) and every ratio of means by
+    (numerator, denominator, field), the goals' input."""
+    out = ["ratios (same run, same problems; 'per-problem' = mean of per-problem ratios)"]
     ratio = {}
-    for label, a, b, fld in lines:
+    for label, a, b, fld in _RATIOS:
         per, of_means, n = _ratios(rows, a, b, fld)
         ratio[(a, b, fld)] = of_means
         if n:
@@ -336,54 +361,64 @@ def format_report(rows: Sequence[BenchRow], variants: Sequence[str], deadline_ms
                 f"  {label:38s} ratio of means {_f(of_means, 3):>8s}   per-problem {_f(per, 3):>8s}   (n={n})"
             )
     out.append("")
+    return out, ratio
 
-    def goal(ok: bool | None) -> str:
-        return "n/a" if ok is None else ("met" if ok else "NOT met")
 
+def _goal(ok: bool | None) -> str:
+    return "n/a" if ok is None else ("met" if ok else "NOT met")
+
+
+def _goals_line(
+    rows: Sequence[BenchRow], variants: Sequence[str], ratio: dict[tuple[str, str, str], float]
+) -> str:
+    """The issue's goals (GOALS), each met, NOT met or n/a."""
     sp = _stats([r for r in rows if r.variant == "proposed"]) if "proposed" in variants else None
     nh = ratio.get(("proposed", "proposed-h0", "nodes_expanded"), math.nan)
     pp = ratio.get(("passive", "proposed", "runtime_ms"), math.nan)
     g = [
         f"proposed mean <= {GOALS['runtime_mean_ms']:g} ms: "
         + (
-            goal(sp["runtime_mean_ms"] <= GOALS["runtime_mean_ms"]) + f" ({_f(sp['runtime_mean_ms'])})"
+            _goal(sp["runtime_mean_ms"] <= GOALS["runtime_mean_ms"]) + f" ({_f(sp['runtime_mean_ms'])})"
             if sp
             else "n/a"
         ),
         f"max <= {GOALS['runtime_max_ms']:g} ms: "
         + (
-            goal(sp["runtime_max_ms"] <= GOALS["runtime_max_ms"]) + f" ({_f(sp['runtime_max_ms'])})"
+            _goal(sp["runtime_max_ms"] <= GOALS["runtime_max_ms"]) + f" ({_f(sp['runtime_max_ms'])})"
             if sp
             else "n/a"
         ),
         f"nodes h_all <= {GOALS['nodes_ratio_h']:g} x h0: "
-        + (goal(nh <= GOALS["nodes_ratio_h"]) + f" ({_f(nh, 3)})" if not math.isnan(nh) else "n/a"),
+        + (_goal(nh <= GOALS["nodes_ratio_h"]) + f" ({_f(nh, 3)})" if not math.isnan(nh) else "n/a"),
         f"passive >= {GOALS['passive_speedup']:g} x proposed (runtime): "
-        + (goal(pp >= GOALS["passive_speedup"]) + f" ({_f(pp, 2)})" if not math.isnan(pp) else "n/a"),
+        + (_goal(pp >= GOALS["passive_speedup"]) + f" ({_f(pp, 2)})" if not math.isnan(pp) else "n/a"),
     ]
-    out.append("goals: " + "; ".join(g))
+    return "goals: " + "; ".join(g)
 
-    for v in variants:
-        hit = [r.problem for r in rows if r.variant == v and r.hit_deadline]
-        if hit:
-            out.append(
-                f"note: {v} hit the planner's deadline on {len(hit)} problem(s): {', '.join(hit[:10])}"
-                + (" ..." if len(hit) > 10 else "")
-                + " (their runtime is the deadline, not a search)"
-            )
-        other = [r for r in rows if r.variant == v and r.fallback and not r.hit_deadline and not r.error]
-        if other:
-            out.append(
-                f"note: {v} fell back on {len(other)} other problem(s): "
-                + ", ".join(f"{r.problem} ({r.reason or 'fallback'})" for r in other[:10])
-                + (" ..." if len(other) > 10 else "")
-            )
-        errs = [r for r in rows if r.variant == v and r.error]
-        for r in errs[:5]:
-            out.append(f"ERROR: {v} raised on {r.problem}: {r.reason[7:]}")
-        if len(errs) > 5:
-            out.append(f"ERROR: {v} raised on {len(errs)} problems in all")
-    return "\n".join(out)
+
+def _note_lines(rows: Sequence[BenchRow], v: str) -> list[str]:
+    """Variant v's deadline hits, other fallbacks and errors (the first few of each)."""
+    out = []
+    hit = [r.problem for r in rows if r.variant == v and r.hit_deadline]
+    if hit:
+        out.append(
+            f"note: {v} hit the planner's deadline on {len(hit)} problem(s): {', '.join(hit[:10])}"
+            + (" ..." if len(hit) > 10 else "")
+            + " (their runtime is the deadline, not a search)"
+        )
+    other = [r for r in rows if r.variant == v and r.fallback and not r.hit_deadline and not r.error]
+    if other:
+        out.append(
+            f"note: {v} fell back on {len(other)} other problem(s): "
+            + ", ".join(f"{r.problem} ({r.reason or 'fallback'})" for r in other[:10])
+            + (" ..." if len(other) > 10 else "")
+        )
+    errs = [r for r in rows if r.variant == v and r.error]
+    for r in errs[:5]:
+        out.append(f"ERROR: {v} raised on {r.problem}: {r.reason[7:]}")
+    if len(errs) > 5:
+        out.append(f"ERROR: {v} raised on {len(errs)} problems in all")
+    return out
 
 
 def write_csv(path: str | Path, rows: Sequence[BenchRow]) -> None:
