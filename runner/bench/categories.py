@@ -186,113 +186,121 @@ def _merge(rng: Rng) -> tuple[str, Observation]:
     desired, limit = _speeds(rng, urban=False)
     s_e = round(float(rng.uniform(15.0, 30.0)), 1)
     ahead = _ahead(desired)
-    if rng.random() < 0.6:  # ego on the ramp, its lane ends; main road to its left
-        v_e = float(rng.uniform(8.0, min(25.0, limit)))
-        ramp_leader = rng.random() < 0.2
-        v_r = float(np.clip(v_e + rng.uniform(-4, 2), 0, limit))
-        gap_r = _follow_gap(rng, v_e, v_r) if ramp_leader else math.inf
-        ego = _Ego(
-            _road(rng, s_e + ahead + 200.0, urban=False),
-            s_e,
-            v_e,
-            _ego_a(rng, v_e, desired, gap_r, v_r if ramp_leader else None),
-            ahead,
+    merge = _merge_from_ramp if rng.random() < 0.6 else _merge_beside_ramp
+    desc, ego, lanes, sc = merge(rng, desired, limit, s_e, ahead)
+    return desc, _observation(rng, ego, tuple(lanes), sc.agents, desired, limit)
+
+
+def _merge_from_ramp(
+    rng: Rng, desired: float, limit: float, s_e: float, ahead: float
+) -> tuple[str, _Ego, list[LaneBand], _Scene]:
+    """Merge: the ego on the ramp, its lane ends; the main road to its left."""
+    v_e = float(rng.uniform(8.0, min(25.0, limit)))
+    ramp_leader = rng.random() < 0.2
+    v_r = float(np.clip(v_e + rng.uniform(-4, 2), 0, limit))
+    gap_r = _follow_gap(rng, v_e, v_r) if ramp_leader else math.inf
+    ego = _Ego(
+        _road(rng, s_e + ahead + 200.0, urban=False),
+        s_e,
+        v_e,
+        _ego_a(rng, v_e, desired, gap_r, v_r if ramp_leader else None),
+        ahead,
+    )
+    sc = _Scene(rng, _ego_box(ego))
+    # acceleration lanes are 150-300 m; never shorter than a comfortable stop (2 m/s^2) + 20 m
+    ramp_end = s_e + max(float(rng.uniform(60.0, 250.0)), v_e**2 / (2 * 2.0) + 20.0)
+    main_start = max(0.0, s_e + float(rng.uniform(-20.0, 20.0)))
+    lanes = [
+        LaneBand(0, 0.0, round(ramp_end, 3), 0.0, LANE_W, False, "ramp_0"),
+        LaneBand(1, round(main_start, 3), round(s_e + ahead, 3), LANE_W, LANE_W, True, "main_0"),
+    ]
+    if rng.random() < 0.4:
+        lanes.append(
+            LaneBand(2, round(main_start, 3), round(s_e + ahead, 3), 2 * LANE_W, LANE_W, True, "main_1")
         )
-        sc = _Scene(rng, _ego_box(ego))
-        # acceleration lanes are 150-300 m; never shorter than a comfortable stop (2 m/s^2) + 20 m
-        ramp_end = s_e + max(float(rng.uniform(60.0, 250.0)), v_e**2 / (2 * 2.0) + 20.0)
-        main_start = max(0.0, s_e + float(rng.uniform(-20.0, 20.0)))
-        lanes = [
-            LaneBand(0, 0.0, round(ramp_end, 3), 0.0, LANE_W, False, "ramp_0"),
-            LaneBand(1, round(main_start, 3), round(s_e + ahead, 3), LANE_W, LANE_W, True, "main_0"),
-        ]
-        if rng.random() < 0.4:
-            lanes.append(
-                LaneBand(2, round(main_start, 3), round(s_e + ahead, 3), 2 * LANE_W, LANE_W, True, "main_1")
-            )
-        congested = rng.random() < 0.2
-        v_lo, v_hi = (5.0, 15.0) if congested else (0.6 * limit, limit)
-        n_main = int(rng.integers(0, 5))
+    congested = rng.random() < 0.2
+    v_lo, v_hi = (5.0, 15.0) if congested else (0.6 * limit, limit)
+    n_main = int(rng.integers(0, 5))
+    _lane_traffic(sc, ego.course, 1, s_e - 80.0, s_e + 120.0, v_lo, v_hi, n_main, "main_0", must_yield=True)
+    if len(lanes) == 3:
         _lane_traffic(
-            sc, ego.course, 1, s_e - 80.0, s_e + 120.0, v_lo, v_hi, n_main, "main_0", must_yield=True
-        )
-        if len(lanes) == 3:
-            _lane_traffic(
-                sc,
-                ego.course,
-                2,
-                s_e - 80.0,
-                s_e + 120.0,
-                v_lo,
-                v_hi,
-                int(rng.integers(0, 3)),
-                "main_1",
-                must_yield=True,
-            )
-        if ramp_leader:  # a vehicle ahead on the ramp
-            _on_course(
-                sc, ego.course, s_e + gap_r + 5.0, 0.0, v_r, float(rng.uniform(-1, 1)), lane_id="ramp_0"
-            )
-        desc = (
-            f"ego on on-ramp at {v_e:.1f} m/s, lane ends {ramp_end - s_e:.0f} m ahead, main lane from "
-            f"s={main_start:.0f} m, {len(sc.agents)} agents{' (congested)' if congested else ''}"
-        )
-    else:  # ego on the main road, an agent merges in from the ramp on the right
-        v_e = float(rng.uniform(0.6, 1.0) * desired)
-        main_leader = rng.random() < 0.5
-        v_l = float(np.clip(v_e + rng.uniform(-5, 2), 0, limit))
-        gap_l = _follow_gap(rng, v_e, v_l) if main_leader else math.inf
-        ego = _Ego(
-            _road(rng, s_e + ahead + 200.0, urban=False),
-            s_e,
-            v_e,
-            _ego_a(rng, v_e, desired, gap_l, v_l if main_leader else None),
-            ahead,
-        )
-        sc = _Scene(rng, _ego_box(ego))
-        ramp_end = s_e + float(rng.uniform(60.0, 180.0))
-        lanes = [
-            LaneBand(0, 0.0, round(s_e + ahead, 3), 0.0, LANE_W, True, "main_0"),
-            LaneBand(-1, 0.0, round(ramp_end, 3), -LANE_W, LANE_W, False, "ramp_0"),
-        ]
-        if rng.random() < 0.5:
-            lanes.append(LaneBand(1, 0.0, round(s_e + ahead, 3), LANE_W, LANE_W, True, "main_1"))
-        v_m = float(rng.uniform(8.0, min(22.0, limit)))
-        if rng.random() < 0.5:  # ahead of the ego, far enough to merge in front of it
-            gap_m = 3.0 + 0.8 * v_e + max(0.0, v_e**2 - v_m**2) / (2.0 * 2.5) + float(rng.uniform(0.0, 20.0))
-            s_m = s_e + gap_m + 4.6
-        else:  # behind the ego (its front beside or behind the ego's rear)
-            s_m = s_e - 5.0 - float(rng.uniform(0.0, 25.0))
-            v_m = min(v_m, v_e + 2.0)
-        lc_end = ramp_end - float(rng.uniform(5.0, 20.0))
-        lc_start = max(s_m + 5.0, lc_end - float(rng.uniform(30.0, 60.0)))
-        lc_end = max(lc_end, lc_start + 20.0)
-
-        def offset(s: np.ndarray, a: float = lc_start, b: float = lc_end) -> np.ndarray:
-            u = np.clip((s - a) / (b - a), 0.0, 1.0)
-            return -LANE_W * (1.0 - (3 * u**2 - 2 * u**3))
-
-        _on_course(
             sc,
             ego.course,
-            s_m,
-            offset,
-            v_m,
-            float(rng.uniform(-0.5, 1.0)),
-            must_yield=False,
-            lane_id="ramp_0",
+            2,
+            s_e - 80.0,
+            s_e + 120.0,
+            v_lo,
+            v_hi,
+            int(rng.integers(0, 3)),
+            "main_1",
+            must_yield=True,
         )
-        if main_leader:
-            _on_course(
-                sc, ego.course, s_e + gap_l + 5.0, 0.0, v_l, float(rng.uniform(-1, 1)), lane_id="main_0"
-            )
-        if len(lanes) == 3 and rng.random() < 0.5:
-            _lane_traffic(sc, ego.course, 1, s_e - 40.0, s_e + 60.0, 0.6 * limit, limit, 2, "main_1")
-        desc = (
-            f"ego on main road at {v_e:.1f} m/s, agent merging from the ramp {s_m - s_e:+.0f} m at "
-            f"{v_m:.1f} m/s (ramp ends {ramp_end - s_e:.0f} m ahead)"
-        )
-    return desc, _observation(rng, ego, tuple(lanes), sc.agents, desired, limit)
+    if ramp_leader:  # a vehicle ahead on the ramp
+        _on_course(sc, ego.course, s_e + gap_r + 5.0, 0.0, v_r, float(rng.uniform(-1, 1)), lane_id="ramp_0")
+    desc = (
+        f"ego on on-ramp at {v_e:.1f} m/s, lane ends {ramp_end - s_e:.0f} m ahead, main lane from "
+        f"s={main_start:.0f} m, {len(sc.agents)} agents{' (congested)' if congested else ''}"
+    )
+    return desc, ego, lanes, sc
+
+
+def _merge_beside_ramp(
+    rng: Rng, desired: float, limit: float, s_e: float, ahead: float
+) -> tuple[str, _Ego, list[LaneBand], _Scene]:
+    """Merge: the ego on the main road, an agent merges in from the ramp on the right."""
+    v_e = float(rng.uniform(0.6, 1.0) * desired)
+    main_leader = rng.random() < 0.5
+    v_l = float(np.clip(v_e + rng.uniform(-5, 2), 0, limit))
+    gap_l = _follow_gap(rng, v_e, v_l) if main_leader else math.inf
+    ego = _Ego(
+        _road(rng, s_e + ahead + 200.0, urban=False),
+        s_e,
+        v_e,
+        _ego_a(rng, v_e, desired, gap_l, v_l if main_leader else None),
+        ahead,
+    )
+    sc = _Scene(rng, _ego_box(ego))
+    ramp_end = s_e + float(rng.uniform(60.0, 180.0))
+    lanes = [
+        LaneBand(0, 0.0, round(s_e + ahead, 3), 0.0, LANE_W, True, "main_0"),
+        LaneBand(-1, 0.0, round(ramp_end, 3), -LANE_W, LANE_W, False, "ramp_0"),
+    ]
+    if rng.random() < 0.5:
+        lanes.append(LaneBand(1, 0.0, round(s_e + ahead, 3), LANE_W, LANE_W, True, "main_1"))
+    v_m = float(rng.uniform(8.0, min(22.0, limit)))
+    if rng.random() < 0.5:  # ahead of the ego, far enough to merge in front of it
+        gap_m = 3.0 + 0.8 * v_e + max(0.0, v_e**2 - v_m**2) / (2.0 * 2.5) + float(rng.uniform(0.0, 20.0))
+        s_m = s_e + gap_m + 4.6
+    else:  # behind the ego (its front beside or behind the ego's rear)
+        s_m = s_e - 5.0 - float(rng.uniform(0.0, 25.0))
+        v_m = min(v_m, v_e + 2.0)
+    lc_end = ramp_end - float(rng.uniform(5.0, 20.0))
+    lc_start = max(s_m + 5.0, lc_end - float(rng.uniform(30.0, 60.0)))
+    lc_end = max(lc_end, lc_start + 20.0)
+
+    def offset(s: np.ndarray, a: float = lc_start, b: float = lc_end) -> np.ndarray:
+        u = np.clip((s - a) / (b - a), 0.0, 1.0)
+        return -LANE_W * (1.0 - (3 * u**2 - 2 * u**3))
+
+    _on_course(
+        sc,
+        ego.course,
+        s_m,
+        offset,
+        v_m,
+        float(rng.uniform(-0.5, 1.0)),
+        must_yield=False,
+        lane_id="ramp_0",
+    )
+    if main_leader:
+        _on_course(sc, ego.course, s_e + gap_l + 5.0, 0.0, v_l, float(rng.uniform(-1, 1)), lane_id="main_0")
+    if len(lanes) == 3 and rng.random() < 0.5:
+        _lane_traffic(sc, ego.course, 1, s_e - 40.0, s_e + 60.0, 0.6 * limit, limit, 2, "main_1")
+    desc = (
+        f"ego on main road at {v_e:.1f} m/s, agent merging from the ramp {s_m - s_e:+.0f} m at "
+        f"{v_m:.1f} m/s (ramp ends {ramp_end - s_e:.0f} m ahead)"
+    )
+    return desc, ego, lanes, sc
 
 
 def _crossing_agents(
