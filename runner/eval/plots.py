@@ -105,15 +105,7 @@ def plot_figure3(
     v, a = _num(steps, "v"), _num(steps, "a")
     inst = tuple(instants) if instants is not None else figure3_instants(t)
     if others is None and {"other_x", "other_y"} <= set(steps.columns):
-        others = pd.DataFrame(
-            {
-                "t": t,
-                "id": steps.get("other_id", pd.Series("other", index=steps.index)),
-                "x": _num(steps, "other_x"),
-                "y": _num(steps, "other_y"),
-                "heading": _num(steps, "other_heading"),
-            }
-        )
+        others = _others_from_trace(steps, t)
     fig = plt.figure(figsize=(12, 7.2))
     gs = fig.add_gridspec(3, 3, height_ratios=[2.2, 1, 1], hspace=0.55, wspace=0.25)
     tops = [fig.add_subplot(gs[0, i]) for i in range(3)]
@@ -121,49 +113,97 @@ def plot_figure3(
     ax_a = fig.add_subplot(gs[2, :], sharex=ax_v)
     for k, (ax, ti) in enumerate(zip(tops, inst, strict=False), start=1):
         i = int(np.nanargmin(np.abs(t - ti))) if np.isfinite(t).any() else 0
-        if road is not None:
-            draw_road(ax, road)
-        ax.plot(x, y, color="0.55", lw=1.0, label="driven path (whole run)")
-        ax.plot(x[: i + 1], y[: i + 1], color="tab:red", lw=1.6, label="driven so far")
-        _box(ax, x[i], y[i], h[i], EGO_LENGTH_M, EGO_WIDTH_M, "tab:red", 5)
-        if plans is not None and len(plans):
-            tp = _num(plans, "t_plan")
-            cycles = np.unique(tp[np.isfinite(tp) & (tp <= t[i] + 1e-9)])
-            if cycles.size:
-                sel = plans[np.isclose(tp, cycles[-1])]
-                ax.scatter(
-                    _num(sel, "x"),
-                    _num(sel, "y"),
-                    c=_num(sel, "t"),
-                    cmap="autumn_r",
-                    s=9,
-                    zorder=6,
-                    label="planned trajectory",
-                )
-        if others is not None and len(others):
-            to = _num(others, "t")
-            sel = others[np.isclose(to, t[i], atol=1e-6)]
-            for _, r in sel.iterrows():
-                _box(
-                    ax,
-                    float(r["x"]),
-                    float(r["y"]),
-                    float(r.get("heading", np.nan)),
-                    float(r.get("length", EGO_LENGTH_M)),
-                    float(r.get("width", EGO_WIDTH_M)),
-                    "tab:blue",
-                    4,
-                )
-        if math.isfinite(x[i]) and math.isfinite(y[i]):
-            ax.set_xlim(x[i] - VIEW_HALF_M, x[i] + VIEW_HALF_M)
-            ax.set_ylim(y[i] - VIEW_HALF_M, y[i] + VIEW_HALF_M)
-        ax.set_aspect("equal", adjustable="box")
-        ax.set_title(f"({k})  t = {t[i]:.1f} s", fontsize=10)
-        ax.set_xlabel("x [m]")
-        if k == 1:
-            ax.set_ylabel("y [m]")
-            ax.legend(fontsize=7, loc="upper left")
-        ax.tick_params(labelsize=8)
+        _draw_top_view(ax, k, t, x, y, h, i, plans, others, road)
+    _draw_profiles(ax_v, ax_a, t, v, a, inst)
+    fig.suptitle(
+        title or "Figure 3 (cf. paper): top view at three instants, velocity and acceleration", fontsize=11
+    )
+    fig.text(
+        0.5,
+        0.005,
+        _figure3_caption(plans, others, road),
+        ha="center",
+        va="bottom",
+        fontsize=8,
+        style="italic",
+    )
+    return _save(fig, out)
+
+
+def _others_from_trace(steps: pd.DataFrame, t: np.ndarray) -> pd.DataFrame:
+    """The one other vehicle of the trace's other_* columns, in the `others` sidecar's form."""
+    return pd.DataFrame(
+        {
+            "t": t,
+            "id": steps.get("other_id", pd.Series("other", index=steps.index)),
+            "x": _num(steps, "other_x"),
+            "y": _num(steps, "other_y"),
+            "heading": _num(steps, "other_heading"),
+        }
+    )
+
+
+def _draw_top_view(
+    ax,
+    k: int,
+    t: np.ndarray,
+    x: np.ndarray,
+    y: np.ndarray,
+    h: np.ndarray,
+    i: int,
+    plans: pd.DataFrame | None,
+    others: pd.DataFrame | None,
+    road: Road | None,
+) -> None:
+    """Figure 3's top view number k at trace sample i: the road, the driven path, the ego box,
+    the latest plan by then and the other vehicles at that time, centred on the ego."""
+    if road is not None:
+        draw_road(ax, road)
+    ax.plot(x, y, color="0.55", lw=1.0, label="driven path (whole run)")
+    ax.plot(x[: i + 1], y[: i + 1], color="tab:red", lw=1.6, label="driven so far")
+    _box(ax, x[i], y[i], h[i], EGO_LENGTH_M, EGO_WIDTH_M, "tab:red", 5)
+    if plans is not None and len(plans):
+        tp = _num(plans, "t_plan")
+        cycles = np.unique(tp[np.isfinite(tp) & (tp <= t[i] + 1e-9)])
+        if cycles.size:
+            sel = plans[np.isclose(tp, cycles[-1])]
+            ax.scatter(
+                _num(sel, "x"),
+                _num(sel, "y"),
+                c=_num(sel, "t"),
+                cmap="autumn_r",
+                s=9,
+                zorder=6,
+                label="planned trajectory",
+            )
+    if others is not None and len(others):
+        to = _num(others, "t")
+        sel = others[np.isclose(to, t[i], atol=1e-6)]
+        for _, r in sel.iterrows():
+            _box(
+                ax,
+                float(r["x"]),
+                float(r["y"]),
+                float(r.get("heading", np.nan)),
+                float(r.get("length", EGO_LENGTH_M)),
+                float(r.get("width", EGO_WIDTH_M)),
+                "tab:blue",
+                4,
+            )
+    if math.isfinite(x[i]) and math.isfinite(y[i]):
+        ax.set_xlim(x[i] - VIEW_HALF_M, x[i] + VIEW_HALF_M)
+        ax.set_ylim(y[i] - VIEW_HALF_M, y[i] + VIEW_HALF_M)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_title(f"({k})  t = {t[i]:.1f} s", fontsize=10)
+    ax.set_xlabel("x [m]")
+    if k == 1:
+        ax.set_ylabel("y [m]")
+        ax.legend(fontsize=7, loc="upper left")
+    ax.tick_params(labelsize=8)
+
+
+def _draw_profiles(ax_v, ax_a, t: np.ndarray, v: np.ndarray, a: np.ndarray, inst: Sequence[float]) -> None:
+    """Figure 3's v(t) and a(t) panels, the instants of the top views marked 1, 2, 3."""
     ax_v.plot(t, v, color="tab:blue", lw=1.4)
     ax_v.set_ylabel("v [m/s]")
     if np.isfinite(v).any():
@@ -180,19 +220,18 @@ def plot_figure3(
         ax.grid(alpha=0.3)
     if np.isfinite(t).any():
         ax_v.set_xlim(float(np.nanmin(t)), float(np.nanmax(t)))
+
+
+def _figure3_caption(plans: pd.DataFrame | None, others: pd.DataFrame | None, road: Road | None) -> str:
+    """What Figure 3 shows, and what it leaves out for want of data."""
     missing = [] if road is not None and len(road) else ["lanes not drawn (network not found)"]
     if plans is None or not len(plans):
         missing.append("planned trajectory not recorded")
     if others is None or not len(others):
         missing.append("other vehicles' positions not in the trace: only the ego is drawn")
-    caption = "Ego (red box), driven path; " + (
+    return "Ego (red box), driven path; " + (
         "; ".join(missing) if missing else "others blue, plan dots by time"
     )
-    fig.suptitle(
-        title or "Figure 3 (cf. paper): top view at three instants, velocity and acceleration", fontsize=11
-    )
-    fig.text(0.5, 0.005, caption, ha="center", va="bottom", fontsize=8, style="italic")
-    return _save(fig, out)
 
 
 def plot_runtime_histograms(
