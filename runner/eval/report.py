@@ -371,21 +371,9 @@ def _table_md(t: PaperTable) -> str:
 
 
 def render_markdown(rep: Report) -> str:
-    runs, summ = rep.runs, rep.summary
+    runs = rep.runs
     parts = [f"# Report: {rep.run_dir}\n", *([line] if (line := _suites_line(rep)) else [])]
-    # N per variant
-    n_rows = []
-    for v, g in runs.groupby("variant", sort=True):
-        st = g["status"].value_counts()
-        n_traces = sum(1 for f in rep.figures if f.variant == v)
-        n_rows.append(
-            [v, len(g), *(int(st.get(s, 0)) for s in ("ok", "collision", "timeout", "error")), n_traces]
-        )
-    parts.append(
-        "## Runs per variant\n\n"
-        + md_table(["variant", "runs", "ok", "collision", "timeout", "error", "traces"], n_rows)
-        + "\n"
-    )
+    parts.append(_runs_md(rep))
     parts.append("## The paper's tables, ours beside the paper's\n")
     parts.append(_table_md(rep.table1))
     parts.append(_table_md(rep.table2))
@@ -401,109 +389,134 @@ def render_markdown(rep: Report) -> str:
     for section in (runtime_md(cycle_rows(runs, rep.figures)), comfort_md(runs), stand_md(runs)):
         if section:
             parts.append(section)
-    # per category
-    cat = summ[summ["category"] != "all"].sort_values(["category", "variant"], kind="stable")
-    cols = [
-        "collisions",
-        "collisions_geometric",
-        "goal_rate",
-        "fallbacks",
-        "fallback_share",
-        "min_ttc_s",
-        "ssm_min_ttc_s",
-        "ssm_max_drac_mps2",
-        "ssm_min_pet_s",
-        "pass_accel_lon",
-        "pass_accel_lat",
-        "pass_jerk_lon",
-        "pass_yaw_rate",
-        "pass_ttc",
-        "pass_comfort",
-        "progress_ratio_vs_sumo",
-    ]
-    parts.append(
-        "## Per category\n\n"
-        + md_table(
-            [
-                "category",
-                "variant",
-                "runs",
-                "SUMO coll.",
-                "box coll.",
-                "goal rate",
-                "fallbacks",
-                "fallback share",
-                "min TTC [s]",
-                "SUMO ssm min TTC [s]",
-                "SUMO ssm max DRAC [m/s²]",
-                "SUMO ssm min PET [s]",
-                "pass a_lon",
-                "pass a_lat",
-                "pass jerk",
-                "pass yaw",
-                "pass TTC",
-                "pass comfort",
-                "progress/sumo",
-            ],
-            [[r["category"], r["variant"], r["n_runs"], *(r[c] for c in cols)] for _, r in cat.iterrows()],
+    parts += _category_md(rep.summary)
+    parts += _at_fault_md(rep)
+    parts.append(_cost_terms_md(rep.cost_terms))
+    parts += [apart_md(p) for p in rep.apart]
+    return "\n".join(parts) + "\n"
+
+
+def _runs_md(rep: Report) -> str:
+    """Runs per variant by status, and how many have a trace."""
+    n_rows = []
+    for v, g in rep.runs.groupby("variant", sort=True):
+        st = g["status"].value_counts()
+        n_traces = sum(1 for f in rep.figures if f.variant == v)
+        n_rows.append(
+            [v, len(g), *(int(st.get(s, 0)) for s in ("ok", "collision", "timeout", "error")), n_traces]
         )
+    return (
+        "## Runs per variant\n\n"
+        + md_table(["variant", "runs", "ok", "collision", "timeout", "error", "traces"], n_rows)
+        + "\n"
     )
-    parts.append(
+
+
+# summary.csv columns of the per-category table, after category, variant and n_runs
+_CATEGORY_COLUMNS = (
+    "collisions",
+    "collisions_geometric",
+    "goal_rate",
+    "fallbacks",
+    "fallback_share",
+    "min_ttc_s",
+    "ssm_min_ttc_s",
+    "ssm_max_drac_mps2",
+    "ssm_min_pet_s",
+    "pass_accel_lon",
+    "pass_accel_lat",
+    "pass_jerk_lon",
+    "pass_yaw_rate",
+    "pass_ttc",
+    "pass_comfort",
+    "progress_ratio_vs_sumo",
+)
+
+
+def _category_md(summ: pd.DataFrame) -> list[str]:
+    """The per-category section and the notes on its TTC and checks columns (three parts)."""
+    cat = summ[summ["category"] != "all"].sort_values(["category", "variant"], kind="stable")
+    table = "## Per category\n\n" + md_table(
+        [
+            "category",
+            "variant",
+            "runs",
+            "SUMO coll.",
+            "box coll.",
+            "goal rate",
+            "fallbacks",
+            "fallback share",
+            "min TTC [s]",
+            "SUMO ssm min TTC [s]",
+            "SUMO ssm max DRAC [m/s²]",
+            "SUMO ssm min PET [s]",
+            "pass a_lon",
+            "pass a_lat",
+            "pass jerk",
+            "pass yaw",
+            "pass TTC",
+            "pass comfort",
+            "progress/sumo",
+        ],
+        [
+            [r["category"], r["variant"], r["n_runs"], *(r[c] for c in _CATEGORY_COLUMNS)]
+            for _, r in cat.iterrows()
+        ],
+    )
+    return [
+        table,
         "\nmin TTC is ours (every closing leader in the ego's lane); the ssm columns are SUMO's ssm device "
         "on the ego (runner/sim/ssm.py: conflicts with TTC < 10 s, DRAC > 0.5 m/s² or PET < 5 s, '-' where "
         "none). The device follows lanes and junction foes: lateral conflicts with vehicles on neighbouring "
-        "lanes (side-swipes, cut-ins before SUMO maps the ego onto the lane) are not among them.\n"
-    )
-    parts.append(
+        "lanes (side-swipes, cut-ins before SUMO maps the ego onto the lane) are not among them.\n",
         "\nChecks (runner/eval/checks.py): nuPlan comfort bounds on Savitzky-Golay-filtered signals "
-        "(0.7 s window, order 2); pass rate = share of traces with no violating sample.\n"
-    )
-    # at-fault
+        "(0.7 s window, order 2); pass rate = share of traces with no violating sample.\n",
+    ]
+
+
+def _at_fault_md(rep: Report) -> list[str]:
+    """Collisions by at-fault class and the collision events (two parts), none without any."""
     fault_cols = [f"fault_{c}" for c in AT_FAULT_CLASSES]
-    allv = summ[summ["category"] == "all"]
-    if len(allv) and allv[fault_cols].fillna(0).to_numpy().sum() > 0:
-        parts.append(
-            "## Collisions by at-fault class\n\n"
-            + md_table(
-                ["variant", *AT_FAULT_CLASSES],
-                [[r["variant"], *(int(r[c]) for c in fault_cols)] for _, r in allv.iterrows()],
-            )
-            + "\n"
+    allv = rep.summary[rep.summary["category"] == "all"]
+    if not (len(allv) and allv[fault_cols].fillna(0).to_numpy().sum() > 0):
+        return []
+    parts = []
+    parts.append(
+        "## Collisions by at-fault class\n\n"
+        + md_table(
+            ["variant", *AT_FAULT_CLASSES],
+            [[r["variant"], *(int(r[c]) for c in fault_cols)] for _, r in allv.iterrows()],
         )
-        evs = [(f, e) for f in rep.figures for e in f.events]
-        parts.append(
-            md_table(
-                ["scenario", "seed", "variant", "t [s]", "detected by", "at fault", "basis", "why"],
-                [
-                    [f.scenario, f.seed, f.variant, e.t_s, e.source, e.at_fault, e.basis, e.why]
-                    for f, e in evs[:MAX_LISTED_EVENTS]
-                ],
-            )
-            + (
-                f"\n\n({len(evs) - MAX_LISTED_EVENTS} more not listed)"
-                if len(evs) > MAX_LISTED_EVENTS
-                else ""
-            )
-            + "\n\nRules (runner/eval/checks.py classify_collision, first match): ego speed < 0.1 m/s -> "
-            "ego_hit_while_stopped; other ahead in ego's heading and ego closing -> ego_rear_ends; ego "
-            "moving laterally (|dd/dt| >= 0.2 m/s over the last 1 s) towards it -> ego_cuts_in; else other. "
-            "Without the other vehicle's state in the trace (basis ego_trace_only), a closing leader "
-            "(finite TTC) just before stands for 'other ahead'.\n"
+        + "\n"
+    )
+    evs = [(f, e) for f in rep.figures for e in f.events]
+    parts.append(
+        md_table(
+            ["scenario", "seed", "variant", "t [s]", "detected by", "at fault", "basis", "why"],
+            [
+                [f.scenario, f.seed, f.variant, e.t_s, e.source, e.at_fault, e.basis, e.why]
+                for f, e in evs[:MAX_LISTED_EVENTS]
+            ],
         )
-    # cost terms
-    if rep.cost_terms.empty:
-        parts.append(
-            "## Cost terms\n\nThe traces have no cost-term columns (cost_<term>); not broken down.\n"
-        )
-    else:
-        ct = rep.cost_terms
-        parts.append(
-            "## Cost terms (mean per planning cycle of the optimal plan)\n\n"
-            + md_table(["variant", *ct.columns], [[v, *ct.loc[v].tolist()] for v in ct.index])
-            + "\n"
-        )
-    parts += [apart_md(p) for p in rep.apart]
-    return "\n".join(parts) + "\n"
+        + (f"\n\n({len(evs) - MAX_LISTED_EVENTS} more not listed)" if len(evs) > MAX_LISTED_EVENTS else "")
+        + "\n\nRules (runner/eval/checks.py classify_collision, first match): ego speed < 0.1 m/s -> "
+        "ego_hit_while_stopped; other ahead in ego's heading and ego closing -> ego_rear_ends; ego "
+        "moving laterally (|dd/dt| >= 0.2 m/s over the last 1 s) towards it -> ego_cuts_in; else other. "
+        "Without the other vehicle's state in the trace (basis ego_trace_only), a closing leader "
+        "(finite TTC) just before stands for 'other ahead'.\n"
+    )
+    return parts
+
+
+def _cost_terms_md(ct: pd.DataFrame) -> str:
+    """The mean cost terms per variant, or why there are none."""
+    if ct.empty:
+        return "## Cost terms\n\nThe traces have no cost-term columns (cost_<term>); not broken down.\n"
+    return (
+        "## Cost terms (mean per planning cycle of the optimal plan)\n\n"
+        + md_table(["variant", *ct.columns], [[v, *ct.loc[v].tolist()] for v in ct.index])
+        + "\n"
+    )
 
 
 def _suites_line(rep: Report) -> str:
