@@ -179,11 +179,25 @@ def check_suite(path: str | Path) -> SuiteReport:
     if data is None:
         return SuiteReport(None, (err,) if err else (), ())
     problems: list[Problem] = []
-    manifests: list[Path] = []
 
     def add(key: str, message: str) -> None:
         problems.append(Problem(str(file), key, message))
 
+    name, description, variants = _check_top(file, data, add)
+    default_seeds = _seeds(data, "seeds", add) if "seeds" in data else None
+    default_scales = _scales(data, "traffic_scales", add) if "traffic_scales" in data else (1.0,)
+    entries = _scenario_entries(data, add)
+    runs, manifests = _check_entries(file, data, entries, default_seeds, default_scales, add, problems)
+    planners = _planners(data, variants, add)
+    params_file = _params_file(file, data, add)
+    suite = None
+    if not problems:
+        suite = Suite(str(name), variants, tuple(runs), file.resolve(), description, planners, params_file)
+    return SuiteReport(suite, tuple(problems), tuple(manifests))
+
+
+def _check_top(file: Path, data: dict[str, Any], add: Any) -> tuple[Any, str, tuple[str, ...]]:
+    """The suite's own keys: (name, description, variants); problems go to `add`."""
     for k in data:
         if k not in _TOP_KEYS:
             add(k, f"unknown key; expected one of: {', '.join(_TOP_KEYS)}")
@@ -212,19 +226,36 @@ def check_suite(path: str | Path) -> SuiteReport:
                 variants = tuple(v)
             except InputError as e:
                 add("variants", e.expected)
-    default_seeds = _seeds(data, "seeds", add) if "seeds" in data else None
-    default_scales = _scales(data, "traffic_scales", add) if "traffic_scales" in data else (1.0,)
+    return name, description, variants
 
+
+def _scenario_entries(data: dict[str, Any], add: Any) -> list[Any]:
+    """The [[scenarios]] tables, [] where the key is missing or malformed (reported to `add`)."""
     entries = data.get("scenarios")
-    runs: list[RunSpec] = []
     if entries is None:
         add("scenarios", "missing required key; expected at least one [[scenarios]] table")
-        entries = []
-    elif not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
+        return []
+    if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
         add("scenarios", "expected an array of tables [[scenarios]] with `path = ...`")
-        entries = []
-    elif not entries:
+        return []
+    if not entries:
         add("scenarios", "expected at least one [[scenarios]] table")
+    return entries
+
+
+def _check_entries(
+    file: Path,
+    data: dict[str, Any],
+    entries: list[Any],
+    default_seeds: tuple[int, ...] | None,
+    default_scales: tuple[float, ...] | None,
+    add: Any,
+    problems: list[Problem],
+) -> tuple[list[RunSpec], list[Path]]:
+    """The runs of the [[scenarios]] entries and the manifests they name; each manifest is checked
+    once, its problems appended to `problems` after the entry's own."""
+    runs: list[RunSpec] = []
+    manifests: list[Path] = []
     checked: dict[Path, tuple[Scenario | None, list[Problem]]] = {}
     seen_runs: dict[tuple[str, int], str] = {}
     name_folder: dict[str, Path] = {}
@@ -254,33 +285,46 @@ def check_suite(path: str | Path) -> SuiteReport:
         scenario, _ = checked[manifest]
         if scenario is None or seeds is None or scales is None:
             continue
-        other = name_folder.setdefault(scenario.name, scenario.folder)
-        if other != scenario.folder:
-            add(f"{pre}.path", f"scenario name {scenario.name!r} is also used by {other}; "
-                "names must be unique")
-            continue
-        if scenario.traffic is None and scenario.routes is None and any(s != 1.0 for s in scales):
-            add(f"{pre}.traffic_scales", "scales other than 1.0 need background traffic, but the manifest "
-                "has neither [traffic] nor routes")
-            continue
-        too_much = next(((s, w) for s in scales if (w := scale_problem(scenario, s)) is not None), None)
-        if too_much is not None:
-            add(f"{pre}.traffic_scales", too_much[1])
-            continue
-        for scale in scales:
-            for seed in seeds or (scenario.seed,):
-                rn = run_name(scenario.name, scale)
-                if (rn, seed) in seen_runs:
-                    add(pre, f"run {rn} seed {seed} is already listed by {seen_runs[(rn, seed)]}")
-                    continue
-                seen_runs[(rn, seed)] = pre
-                runs.append(RunSpec(manifest, scenario.name, rn, scenario.category, seed, scale))
-    planners = _planners(data, variants, add)
-    params_file = _params_file(file, data, add)
-    suite = None
-    if not problems:
-        suite = Suite(str(name), variants, tuple(runs), file.resolve(), description, planners, params_file)
-    return SuiteReport(suite, tuple(problems), tuple(manifests))
+        runs += _entry_runs(manifest, scenario, seeds, scales, pre, seen_runs, name_folder, add)
+    return runs, manifests
+
+
+def _entry_runs(
+    manifest: Path,
+    scenario: Scenario,
+    seeds: tuple[int, ...],
+    scales: tuple[float, ...],
+    pre: str,
+    seen_runs: dict[tuple[str, int], str],
+    name_folder: dict[str, Path],
+    add: Any,
+) -> list[RunSpec]:
+    """One valid entry's runs (scales x seeds), none where its scenario's name is taken, its scales
+    do not fit it or (per run) the run is listed already; `seen_runs` and `name_folder` collect
+    what the entries so far have used."""
+    out: list[RunSpec] = []
+    other = name_folder.setdefault(scenario.name, scenario.folder)
+    if other != scenario.folder:
+        add(f"{pre}.path", f"scenario name {scenario.name!r} is also used by {other}; "
+            "names must be unique")
+        return []
+    if scenario.traffic is None and scenario.routes is None and any(s != 1.0 for s in scales):
+        add(f"{pre}.traffic_scales", "scales other than 1.0 need background traffic, but the manifest "
+            "has neither [traffic] nor routes")
+        return []
+    too_much = next(((s, w) for s in scales if (w := scale_problem(scenario, s)) is not None), None)
+    if too_much is not None:
+        add(f"{pre}.traffic_scales", too_much[1])
+        return []
+    for scale in scales:
+        for seed in seeds or (scenario.seed,):
+            rn = run_name(scenario.name, scale)
+            if (rn, seed) in seen_runs:
+                add(pre, f"run {rn} seed {seed} is already listed by {seen_runs[(rn, seed)]}")
+                continue
+            seen_runs[(rn, seed)] = pre
+            out.append(RunSpec(manifest, scenario.name, rn, scenario.category, seed, scale))
+    return out
 
 
 def _planners(data: dict[str, Any], variants: Sequence[str], add: Any) -> tuple[SuitePlanner, ...]:
