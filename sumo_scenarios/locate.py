@@ -417,8 +417,23 @@ def find_multilane_segments(
     a faster vehicle on the lane to its left), and the ego on that left lane (slow leaders there,
     the faster vehicle on the right lane: the ego may overtake on neither side without a gap).
     """
-    starts = []
     _rb_nodes, rb_edges = _roundabout_sets(net)
+    starts = _multilane_starts(net, rb_edges, min_speed_mps)
+    segs = _multilane_chains(starts, rb_edges, min_length_m, min_speed_mps)
+    out: list[Location] = []
+    for _neg, chain in sorted(segs, key=lambda t: (t[0], t[1][0])):
+        if len(out) >= limit:
+            break
+        out += _multilane_locations(net, network, chain, min_length_m)
+    return _clean(net, out[: 2 * limit])
+
+
+def _multilane_starts(
+    net: sumolib.net.Net, rb_edges: set[str], min_speed_mps: float
+) -> list[sumolib.net.edge.Edge]:
+    """The edges where a multilane chain starts: >= 2 car lanes, fast enough, no roundabout, and
+    no predecessor with >= 2 car lanes."""
+    starts = []
     for e in net.getEdges():
         if (
             not _is_car_edge(e)
@@ -430,6 +445,14 @@ def find_multilane_segments(
         preds = [p for p in _preds(e) if len(car_lanes(p)) >= 2]
         if not preds:  # a chain starts here
             starts.append(e)
+    return starts
+
+
+def _multilane_chains(
+    starts: list[sumolib.net.edge.Edge], rb_edges: set[str], min_length_m: float, min_speed_mps: float
+) -> list[tuple[float, list[str]]]:
+    """(-length, edge ids) of the chains from `starts` (straight on through >= 2-lane edges, up to
+    900 m), at least min_length_m long and sharing no edge with an earlier chain."""
     segs = []
     used: set[str] = set()
     for e in sorted(starts, key=lambda e: e.getID()):
@@ -454,62 +477,67 @@ def find_multilane_segments(
         if length >= min_length_m and not used.intersection(chain):
             used.update(chain)
             segs.append((-length, chain))
+    return segs
+
+
+def _multilane_locations(
+    net: sumolib.net.Net, network: str, chain: list[str], min_length_m: float
+) -> list[Location]:
+    """The two lane-change locations of one chain (module docstring), [] where it does not fit:
+    signals on the route, too short once trimmed to MAX_ROUTE_M, fewer than 2 car lanes."""
     out: list[Location] = []
-    for _neg, chain in sorted(segs, key=lambda t: (t[0], t[1][0])):
-        if len(out) >= limit:
-            break
-        route = list(chain)
-        if not route_signals_ok(net, route):
-            continue
+    route = list(chain)
+    if not route_signals_ok(net, route):
+        return []
+    offs = offsets(net, route)
+    total = total_length(net, route)
+    # trim to at most ~MAX_ROUTE_M of driving
+    while len(route) > 1 and total - offs[1] >= min_length_m and total > MAX_ROUTE_M:
+        route = route[1:]
         offs = offsets(net, route)
         total = total_length(net, route)
-        # trim to at most ~MAX_ROUTE_M of driving
-        while len(route) > 1 and total - offs[1] >= min_length_m and total > MAX_ROUTE_M:
-            route = route[1:]
-            offs = offsets(net, route)
-            total = total_length(net, route)
-        depart = max(0.0, min(net.getEdge(route[0]).getLength() - 1.0, total - MAX_ROUTE_M + 20.0))
-        if total - depart < min_length_m:
-            continue
-        first = net.getEdge(route[0])
-        lanes = car_lanes(first)
-        ego_lane = _first_lane(net, route)
-        if ego_lane not in lanes or len(lanes) < 2:
-            continue
-        other = lanes[lanes.index(ego_lane) + 1] if lanes.index(ego_lane) + 1 < len(lanes) else lanes[0]
-        v = min(_speed(net, route), 33.0)
-        for kind, lane, beside in (("multilane", ego_lane, other), ("multilane_left", other, ego_lane)):
-            slow = Stream(
-                "slow_leader",
+    depart = max(0.0, min(net.getEdge(route[0]).getLength() - 1.0, total - MAX_ROUTE_M + 20.0))
+    if total - depart < min_length_m:
+        return []
+    first = net.getEdge(route[0])
+    lanes = car_lanes(first)
+    ego_lane = _first_lane(net, route)
+    if ego_lane not in lanes or len(lanes) < 2:
+        return []
+    other = lanes[lanes.index(ego_lane) + 1] if lanes.index(ego_lane) + 1 < len(lanes) else lanes[0]
+    v = min(_speed(net, route), 33.0)
+    for kind, lane, beside in (("multilane", ego_lane, other), ("multilane_left", other, ego_lane)):
+        slow = Stream(
+            "slow_leader",
+            tuple(route),
+            depart + 45.0,
+            lane,
+            round(max(5.0, 0.55 * v), 1),
+            count=2,
+            headway_s=0.0,
+        )
+        adj = Stream(
+            "adjacent", tuple(route), depart - 30.0, beside, round(0.95 * v, 1), count=1, headway_s=0.0
+        )
+        side = "left" if kind == "multilane_left" else "right"
+        out.append(
+            Location(
+                "lane_change",
+                network,
+                f"{len(lanes)}-lane road {route[0]} .. {route[-1]} ({total - depart:.0f} m): "
+                f"slow leaders on the ego's lane ({side} lane)",
                 tuple(route),
-                depart + 45.0,
+                round(depart, 1),
                 lane,
-                round(max(5.0, 0.55 * v), 1),
-                count=2,
-                headway_s=0.0,
+                depart + 45.0,
+                total,
+                v,
+                kind,
+                "",
+                (slow, adj),
             )
-            adj = Stream(
-                "adjacent", tuple(route), depart - 30.0, beside, round(0.95 * v, 1), count=1, headway_s=0.0
-            )
-            side = "left" if kind == "multilane_left" else "right"
-            out.append(
-                Location(
-                    "lane_change",
-                    network,
-                    f"{len(lanes)}-lane road {route[0]} .. {route[-1]} ({total - depart:.0f} m): "
-                    f"slow leaders on the ego's lane ({side} lane)",
-                    tuple(route),
-                    round(depart, 1),
-                    lane,
-                    depart + 45.0,
-                    total,
-                    v,
-                    kind,
-                    "",
-                    (slow, adj),
-                )
-            )
-    return _clean(net, out[: 2 * limit])
+        )
+    return out
 
 
 def find_all(net: sumolib.net.Net, network: str = "") -> list[Location]:
