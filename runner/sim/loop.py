@@ -316,12 +316,80 @@ def run_scenario(
     if planning_period_s < STEP_LENGTH_S - 1e-9:
         raise ValueError(f"planning_period_s must be >= the step {STEP_LENGTH_S} s, got {planning_period_s}")
     name = run_name or scenario.name
-    out_dir = Path(out_dir)
+    work = _work_dir(Path(out_dir), name, seed, variant)
+    cfg = _sumo_config(scenario, work, seed, traffic_scale, gui, traci)
+    ego_spec = scenario.ego
+    accel_amp = float(getattr(scenario, "random_accel_mps2", 1.0))
+    rng = np.random.default_rng([int(seed), 2])  # background accelerations; traffic uses [seed, 1]
+    rec = _Record()
+    observer = Observer(
+        scenario.network,
+        tuple(ego_spec.route),
+        ego_spec.desired_speed_mps,
+        observer_params or ObserverParams(),
+    )
+    try:
+        with _gc_frozen(), SumoSim(cfg) as sim:
+            _drive(
+                sim, scenario, variant, name, seed, planner, planning_period_s, observer, rng, accel_amp, rec
+            )
+            sim_time = sim.time_s()
+    except PlannerError as e:
+        rec.status, rec.reason = "error", str(e)
+        sim_time = rec.rows[-1]["t"] if rec.rows else 0.0
+    except (SumoError, OffRouteError) as e:
+        rec.status, rec.reason = "error", f"{type(e).__name__}: {e}"
+        sim_time = rec.rows[-1]["t"] if rec.rows else 0.0
+    except Exception as e:  # a bug in observe/loop: keep the partial trace, keep the traceback
+        (work / "traceback.txt").write_text(traceback.format_exc())
+        rec.status, rec.reason = "error", f"{type(e).__name__}: {e} (traceback in {work / 'traceback.txt'})"
+        sim_time = rec.rows[-1]["t"] if rec.rows else 0.0
+    return _outcome(scenario, name, variant, seed, rec, observer, sim_time, work, wall0)
+
+
+@dataclass(eq=False)
+class _Record:
+    """What a run collects; the loop fills it in place, so an exception keeps the partial trace."""
+
+    rows: list[dict[str, Any]] = field(default_factory=list)  # one per step, TRACE_COLUMNS
+    events: list[CollisionEvent] = field(default_factory=list)
+    background_pairs: set[tuple[str, str]] = field(default_factory=set)
+    others_rows: list[tuple[Any, ...]] = field(default_factory=list)
+    plans_rows: list[tuple[float, ...]] = field(default_factory=list)
+    status: str = "ok"
+    reason: str = "duration reached"
+    goal: bool = False
+    progress: float = 0.0  # along the ego's route [m]
+
+
+@dataclass(eq=False)
+class _Command:
+    """The planner-driven ego between steps: the plan it executes and what that commands."""
+
+    traj: Trajectory | None
+    t_plan: float  # when traj was planned
+    t_plan_recorded: float  # the last cycle whose plan went into the plans sidecar
+    v: float
+    a: float
+    body: BodyTrace
+    h_body: float  # the body angle of the ego (box check)
+
+
+def _work_dir(out_dir: Path, name: str, seed: int, variant: str) -> Path:
+    """The run's SUMO folder under out_dir, created, without an earlier run's ssm.xml."""
     # SUMO reads "host:port" in an output file name as a socket: a `--planner mod:make` label's
     # colon must not reach its paths
     work = out_dir / "sumo" / f"{name}__{seed}__{variant}".replace(":", "-")
     work.mkdir(parents=True, exist_ok=True)
     (work / "ssm.xml").unlink(missing_ok=True)  # a file left by an earlier run of this key
+    return work
+
+
+def _sumo_config(
+    scenario: Any, work: Path, seed: int, traffic_scale: float, gui: bool, traci: bool
+) -> SumoConfig:
+    """SUMO's configuration of a run: the network, the manifest's routes and the generated
+    background traffic (written into `work`) at the run's traffic scale, the ssm device on the ego."""
     vph_factor, routes_scale = _traffic_scales(scenario, traffic_scale)
     route_files: list[Path] = []
     if scenario.routes is not None:
@@ -330,7 +398,7 @@ def run_scenario(
         route_files.append(write_traffic_routes(scenario, work / "traffic.rou.xml", seed, scale=vph_factor))
     if scenario.routes is None:
         routes_scale = 1.0
-    cfg = SumoConfig(
+    return SumoConfig(
         Path(scenario.network),
         tuple(route_files),
         seed=int(seed),
@@ -341,161 +409,208 @@ def run_scenario(
         traci=traci,
         extra_args=ssm_options(EGO_ID, work / "ssm.xml"),
     )
+
+
+def _drive(
+    sim: SumoSim,
+    scenario: Any,
+    variant: str,
+    name: str,
+    seed: int,
+    planner: Any | None,
+    planning_period_s: float,
+    observer: Observer,
+    rng: np.random.Generator,
+    accel_amp: float,
+    rec: _Record,
+) -> None:
+    """The closed loop from the ego's departure to the end of the run (module docstring); how it
+    ended is in rec (status, reason, goal)."""
     ego_spec = scenario.ego
-    accel_amp = float(getattr(scenario, "random_accel_mps2", 1.0))
-    rng = np.random.default_rng([int(seed), 2])  # background accelerations; traffic uses [seed, 1]
-    rows: list[dict[str, Any]] = []
-    events: list[CollisionEvent] = []
-    status, reason, goal = "ok", "duration reached", False
-    background_pairs: set[tuple[str, str]] = set()
-    others_rows: list[tuple[Any, ...]] = []
-    plans_rows: list[tuple[float, ...]] = []
-    t_plan_recorded = -math.inf
-    observer = Observer(
-        scenario.network, tuple(ego_spec.route), ego_spec.desired_speed_mps, observer_params or ObserverParams()
+    ego = sim.add_ego(
+        ego_spec.route,
+        ego_spec.depart_lane,
+        ego_spec.depart_pos_m,
+        ego_spec.depart_speed_mps,
+        controlled=planner is not None,
+        desired_speed_mps=ego_spec.desired_speed_mps,
     )
-    progress = 0.0
-    try:
-        with _gc_frozen(), SumoSim(cfg) as sim:
-            ego = sim.add_ego(
-                ego_spec.route,
-                ego_spec.depart_lane,
-                ego_spec.depart_pos_m,
-                ego_spec.depart_speed_mps,
-                controlled=planner is not None,
-                desired_speed_mps=ego_spec.desired_speed_mps,
-            )
-            if planner is not None:
-                reset_planner(planner, variant, _scenario_info(scenario, name, seed, planning_period_s))
-            traj: Trajectory | None = None
-            t_plan = -math.inf
-            a_cmd = ego.a_mps2 if planner is None else 0.0
-            v_cmd = ego.v_mps
-            body = BodyTrace(ego.x_m, ego.y_m, ego.heading_rad, ego.length_m)
-            h_body = ego.heading_rad  # the body angle of the planner-driven ego (box check)
-            prev_a, prev_h = a_cmd, ego.heading_rad
-            progress = observer.progress_m(*observer.locate(ego))
-            row = _row(sim, ego, a_cmd, 0.0, progress, 0.0, [], [])
-            rows.append(row)
-            record_others(sim, ego, others_rows)
-            while True:
-                now = sim.time_s()
-                if now >= scenario.duration_s - 1e-9:
-                    break
-                plan_fig: dict[str, Any] = {}
-                if planner is not None:
-                    if traj is None or now - t_plan >= planning_period_s - 1e-6:
-                        # the previous plan, timed from this observation like every Trajectory
-                        prev = None if traj is None else replace(traj, t_s=traj.t_s - (now - t_plan))
-                        obs = observer.observe(sim, ego_speed_mps=v_cmd, ego_accel_mps2=a_cmd, previous=prev)
-                        try:
-                            res, plan_fig = plan_cycle(planner, obs, variant)
-                        except PlannerError as e:
-                            status, reason = "error", str(e)
-                            break
-                        traj, t_plan = res.trajectory, now
-                        if now - t_plan_recorded >= PLANS_PERIOD_S - 1e-6:
-                            t_plan_recorded = now
-                            record_plan(now, traj, plans_rows)
-                    x, y, h, v_cmd, a_cmd = sample_trajectory(traj, now + STEP_LENGTH_S - t_plan)
-                    if not all(math.isfinite(q) for q in (x, y, h, v_cmd, a_cmd)):
-                        status, reason = "error", f"planner trajectory not finite at t={now:.1f} s"
-                        break
-                    sim.move_ego(x, y, h, v_cmd)
-                    h_body = body.heading_to(x, y)
-                sim.apply_random_acceleration(rng, accel_amp, BACKGROUND_TRACKING_GAIN_1PS)
-                sim.step()
-                if not sim.has_vehicle(EGO_ID):
-                    if (
-                        EGO_ID in sim.arrived_ids()
-                        or progress >= observer.route_length_m - 4 * GOAL_TOLERANCE_M
-                    ):
-                        goal, reason = True, "goal"
-                    else:
-                        status, reason = "error", "SUMO removed the ego before its route end"
-                    break
-                if planner is not None:
-                    sim.keep_ego_route()
-                ego = sim.vehicle(EGO_ID)
-                if planner is not None and ego.v_mps != v_cmd:
-                    # the commanded speed is the ego's (SUMO reports 0 for a step when moveToXY
-                    # takes the ego over the end of a lane whose connections leave its route)
-                    ego = replace(ego, v_mps=max(0.0, v_cmd))
-                a = a_cmd if planner is not None else ego.a_mps2
-                try:
-                    progress = observer.progress_m(*observer.locate(ego))
-                except OffRouteError as e:
-                    status, reason = "error", str(e)
-                    break
-                jerk = (a - prev_a) / STEP_LENGTH_S
-                yaw_rate = _wrap(ego.heading_rad - prev_h) / STEP_LENGTH_S
-                prev_a, prev_h = a, ego.heading_rad
-                sumo_hits = []
-                for c in sim.collisions():
-                    if EGO_ID in (c.collider, c.victim):
-                        sumo_hits.append(c)
-                    else:
-                        background_pairs.add((c.collider, c.victim))
-                geo = geometric_hits(sim, ego if planner is None else replace(ego, heading_rad=h_body))
-                row = _row(sim, ego, a, jerk, progress, yaw_rate, sumo_hits, geo)
-                row.update(plan_fig)
-                if sumo_hits or geo:
-                    row.update(_other_state(sim, sumo_hits, geo))
-                rows.append(row)
-                record_others(sim, ego, others_rows)
-                if sumo_hits or geo:
-                    events.extend(sumo_hits)
-                    t = sim.time_s()
-                    events.extend(
-                        CollisionEvent(t, EGO_ID, vid, "geometric", ego.lane_id, ego.lane_pos_m, "geometric")
-                        for vid in geo
-                    )
-                    others = sorted(
-                        {c.victim if c.collider == EGO_ID else c.collider for c in sumo_hits} | set(geo)
-                    )
-                    status = "collision"
-                    reason = (
-                        f"ego collided with {', '.join(others)} at t={t:.1f} s (sumo: {len(sumo_hits)}, "
-                        f"boxes: {len(geo)})"
-                    )
-                    break
-                if progress >= observer.route_length_m - GOAL_TOLERANCE_M:
-                    goal, reason = True, "goal"
-                    break
-            sim_time = sim.time_s()
-    except PlannerError as e:
-        status, reason = "error", str(e)
-        sim_time = rows[-1]["t"] if rows else 0.0
-    except (SumoError, OffRouteError) as e:
-        status, reason = "error", f"{type(e).__name__}: {e}"
-        sim_time = rows[-1]["t"] if rows else 0.0
-    except Exception as e:  # a bug in observe/loop: keep the partial trace, keep the traceback
-        (work / "traceback.txt").write_text(traceback.format_exc())
-        status, reason = "error", f"{type(e).__name__}: {e} (traceback in {work / 'traceback.txt'})"
-        sim_time = rows[-1]["t"] if rows else 0.0
-    steps = pd.DataFrame(rows, columns=list(TRACE_COLUMNS))
+    if planner is not None:
+        reset_planner(planner, variant, _scenario_info(scenario, name, seed, planning_period_s))
+    cmd = _Command(
+        traj=None,
+        t_plan=-math.inf,
+        t_plan_recorded=-math.inf,
+        v=ego.v_mps,
+        a=ego.a_mps2 if planner is None else 0.0,
+        body=BodyTrace(ego.x_m, ego.y_m, ego.heading_rad, ego.length_m),
+        h_body=ego.heading_rad,
+    )
+    prev_a, prev_h = cmd.a, ego.heading_rad
+    rec.progress = observer.progress_m(*observer.locate(ego))
+    rec.rows.append(_row(sim, ego, cmd.a, 0.0, rec.progress, 0.0, [], []))
+    record_others(sim, ego, rec.others_rows)
+    while True:
+        now = sim.time_s()
+        if now >= scenario.duration_s - 1e-9:
+            break
+        plan_fig: dict[str, Any] = {}
+        if planner is not None:
+            planned = _command_step(sim, planner, variant, observer, cmd, now, planning_period_s, rec)
+            if planned is None:
+                break
+            plan_fig = planned
+        sim.apply_random_acceleration(rng, accel_amp, BACKGROUND_TRACKING_GAIN_1PS)
+        sim.step()
+        if not sim.has_vehicle(EGO_ID):
+            _ego_left(sim, observer, rec)
+            break
+        if planner is not None:
+            sim.keep_ego_route()
+        ego = sim.vehicle(EGO_ID)
+        if planner is not None and ego.v_mps != cmd.v:
+            # the commanded speed is the ego's (SUMO reports 0 for a step when moveToXY
+            # takes the ego over the end of a lane whose connections leave its route)
+            ego = replace(ego, v_mps=max(0.0, cmd.v))
+        a = cmd.a if planner is not None else ego.a_mps2
+        try:
+            rec.progress = observer.progress_m(*observer.locate(ego))
+        except OffRouteError as e:
+            rec.status, rec.reason = "error", str(e)
+            break
+        jerk = (a - prev_a) / STEP_LENGTH_S
+        yaw_rate = _wrap(ego.heading_rad - prev_h) / STEP_LENGTH_S
+        prev_a, prev_h = a, ego.heading_rad
+        box_ego = ego if planner is None else replace(ego, heading_rad=cmd.h_body)
+        if _record_step(sim, ego, box_ego, a, jerk, yaw_rate, plan_fig, rec):
+            break
+        if rec.progress >= observer.route_length_m - GOAL_TOLERANCE_M:
+            rec.goal, rec.reason = True, "goal"
+            break
+
+
+def _command_step(
+    sim: SumoSim,
+    planner: Any,
+    variant: str,
+    observer: Observer,
+    cmd: _Command,
+    now: float,
+    planning_period_s: float,
+    rec: _Record,
+) -> dict[str, Any] | None:
+    """Plan if a cycle is due, then move the ego to the plan's pose at the end of this step.
+
+    Returns the trace's planner columns of this step ({} between cycles), None if the run ends
+    here (a planner error or a trajectory that is not finite: rec says which)."""
+    plan_fig: dict[str, Any] = {}
+    if cmd.traj is None or now - cmd.t_plan >= planning_period_s - 1e-6:
+        # the previous plan, timed from this observation like every Trajectory
+        prev = None if cmd.traj is None else replace(cmd.traj, t_s=cmd.traj.t_s - (now - cmd.t_plan))
+        obs = observer.observe(sim, ego_speed_mps=cmd.v, ego_accel_mps2=cmd.a, previous=prev)
+        try:
+            res, plan_fig = plan_cycle(planner, obs, variant)
+        except PlannerError as e:
+            rec.status, rec.reason = "error", str(e)
+            return None
+        cmd.traj, cmd.t_plan = res.trajectory, now
+        if now - cmd.t_plan_recorded >= PLANS_PERIOD_S - 1e-6:
+            cmd.t_plan_recorded = now
+            record_plan(now, cmd.traj, rec.plans_rows)
+    x, y, h, cmd.v, cmd.a = sample_trajectory(cmd.traj, now + STEP_LENGTH_S - cmd.t_plan)
+    if not all(math.isfinite(q) for q in (x, y, h, cmd.v, cmd.a)):
+        rec.status, rec.reason = "error", f"planner trajectory not finite at t={now:.1f} s"
+        return None
+    sim.move_ego(x, y, h, cmd.v)
+    cmd.h_body = cmd.body.heading_to(x, y)
+    return plan_fig
+
+
+def _ego_left(sim: SumoSim, observer: Observer, rec: _Record) -> None:
+    """The ego is gone after a step: it arrived (the goal) or SUMO removed it early (an error)."""
+    if EGO_ID in sim.arrived_ids() or rec.progress >= observer.route_length_m - 4 * GOAL_TOLERANCE_M:
+        rec.goal, rec.reason = True, "goal"
+    else:
+        rec.status, rec.reason = "error", "SUMO removed the ego before its route end"
+
+
+def _record_step(
+    sim: SumoSim,
+    ego: VehicleState,
+    box_ego: VehicleState,
+    a: float,
+    jerk: float,
+    yaw_rate: float,
+    plan_fig: dict[str, Any],
+    rec: _Record,
+) -> bool:
+    """Record the step: its trace row, the vehicles around the ego, and the ego's collisions
+    (SUMO's, and the box check of `box_ego`; SUMO collisions of other pairs are counted apart).
+    True if the ego collided: the run ends with status collision."""
+    sumo_hits = []
+    for c in sim.collisions():
+        if EGO_ID in (c.collider, c.victim):
+            sumo_hits.append(c)
+        else:
+            rec.background_pairs.add((c.collider, c.victim))
+    geo = geometric_hits(sim, box_ego)
+    row = _row(sim, ego, a, jerk, rec.progress, yaw_rate, sumo_hits, geo)
+    row.update(plan_fig)
+    if sumo_hits or geo:
+        row.update(_other_state(sim, sumo_hits, geo))
+    rec.rows.append(row)
+    record_others(sim, ego, rec.others_rows)
+    if not (sumo_hits or geo):
+        return False
+    rec.events.extend(sumo_hits)
+    t = sim.time_s()
+    rec.events.extend(
+        CollisionEvent(t, EGO_ID, vid, "geometric", ego.lane_id, ego.lane_pos_m, "geometric") for vid in geo
+    )
+    others = sorted({c.victim if c.collider == EGO_ID else c.collider for c in sumo_hits} | set(geo))
+    rec.status = "collision"
+    rec.reason = (
+        f"ego collided with {', '.join(others)} at t={t:.1f} s (sumo: {len(sumo_hits)}, boxes: {len(geo)})"
+    )
+    return True
+
+
+def _outcome(
+    scenario: Any,
+    name: str,
+    variant: str,
+    seed: int,
+    rec: _Record,
+    observer: Observer,
+    sim_time: float,
+    work: Path,
+    wall0: float,
+) -> RunOutcome:
+    """The run's RunOutcome from what it recorded (the trace's integer and text columns typed)."""
+    steps = pd.DataFrame(rec.rows, columns=list(TRACE_COLUMNS))
     ssm = read_ssm(work / "ssm.xml", EGO_ID)  # written when SUMO closed
     for col in ("planned", "fallback", "collisions", "collisions_geometric", "wait_excused"):
         steps[col] = steps[col].fillna(0).astype(int)
     for col in ("fallback_reason", "other_id", "other_lane"):
         steps[col] = steps[col].fillna("").astype(str)
+    ego_spec = scenario.ego
     return RunOutcome(
         scenario=name,
         variant=variant,
         seed=int(seed),
         steps=steps,
-        status=status,
-        reason=reason,
-        goal_reached=goal,
+        status=rec.status,
+        reason=rec.reason,
+        goal_reached=rec.goal,
         sim_time_s=float(sim_time),
-        progress_m=float(progress - (steps["s"].iloc[0] if len(steps) else 0.0)),
+        progress_m=float(rec.progress - (steps["s"].iloc[0] if len(steps) else 0.0)),
         route_length_m=float(observer.route_length_m),
         desired_speed_mps=float(ego_spec.desired_speed_mps),
         wall_s=time.perf_counter() - wall0,
-        collision_events=events,
-        background_collisions=len(background_pairs),
-        others=thin_others(others_rows, steps["t"].to_numpy(dtype=float)),
-        plans=pd.DataFrame(plans_rows, columns=list(PLANS_COLUMNS)),
+        collision_events=rec.events,
+        background_collisions=len(rec.background_pairs),
+        others=thin_others(rec.others_rows, steps["t"].to_numpy(dtype=float)),
+        plans=pd.DataFrame(rec.plans_rows, columns=list(PLANS_COLUMNS)),
         ssm=ssm,
         network=str(scenario.network),
         route=tuple(ego_spec.route),
