@@ -13,6 +13,9 @@ debugging: breakpoints and prints work). A compiled function's Python source is 
   spent ~16 % of its time in NRT_incref / NRT_decref (perf, 2026-12) and h_all ~30 % of its
   own. Without the option (a numba that drops it) this is plain njit(cache=True).
 - `now`: time.perf_counter() callable from compiled code (the search's deadline).
+- The disk cache is keyed by the planner's sources (`_source_cache_dir`): numba checks only
+  the file of the function it loads, so a compiled search kept the old code of a changed
+  callee in another module (a test passed against a fix that had been stashed away).
 - `to_record`: frozen parameter dataclasses as numpy structured scalars ("records") that
   compiled code reads by reference, nested like the dataclasses (PlannerParams.idm.a_max_mps2
   is record.idm.a_max_mps2).
@@ -21,18 +24,41 @@ debugging: breakpoints and prints work). A compiled function's Python source is 
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import os
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 __all__ = ["HAVE_NUMBA", "JIT", "leaf", "njit", "now", "record_dtype", "to_record"]
 
+def _source_cache_dir(root: Path = Path(__file__).resolve().parent) -> Path | None:
+    """planner/__pycache__/numba-<digest of every planner source file>, if writable: the cache
+    of one version of the sources, whatever file changed. None (numba's own locations) where
+    the package directory is read-only."""
+    h = hashlib.blake2b(digest_size=8)
+    for f in sorted(root.rglob("*.py")):
+        h.update(str(f.relative_to(root)).encode())
+        h.update(f.read_bytes())
+    d = root / "__pycache__" / f"numba-{h.hexdigest()}"
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    return d if os.access(d, os.W_OK) else None
+
+
 try:
     import numba
 
     HAVE_NUMBA = True
     JIT = not numba.config.DISABLE_JIT
+    if JIT and not numba.config.CACHE_DIR:  # NUMBA_CACHE_DIR, if set, is the user's choice
+        _dir = _source_cache_dir()
+        if _dir is not None:
+            numba.config.CACHE_DIR = str(_dir)
 except ImportError:  # pragma: no cover - exercised only without numba
     numba = None
     HAVE_NUMBA = False
