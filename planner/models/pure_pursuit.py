@@ -55,9 +55,10 @@ class PurePursuitParams:
 
     lookahead_gain_s = 2.0 s: with 1 s the lane change at 15 m/s takes ~2 s and needs ~5 m/s^2
     lateral acceleration (infeasible with a_abs_max 3 m/s^2); 2 s gives ~4-5 s lane changes
-    with ~1.5 m/s^2 peak. lookahead_min_m = 5 m: below 2.5 m/s a lane's width takes ~8 m of
-    travel (with 8 m it took ~13 m, and an ego at rest 9 m before a junction, where no lane
-    change may go on, could not leave a lane that ends beyond it: it stood 66 s).
+    with ~1.5 m/s^2 peak. lookahead_min_m = 5 m: at 1-3 m/s a change by 3.2 m (to within
+    0.25 m) takes 11.5-14.6 m of travel, against 16.7-17.7 m with 8 m; with 8 m an ego at rest
+    9 m before a junction, where no lane change may go on, could not leave a lane that ends
+    beyond it (it stood 66 s).
     """
 
     lookahead_gain_s: float = 2.0
