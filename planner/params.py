@@ -74,8 +74,8 @@ class PlannerParams:
     curvature_window_m: float = 15.0
     lane_change_done_m: float = 0.25  # |d - d_target| below this ends a lane change [m]
     # lane changes start only at least this fast [m/s]; 0: also from standstill (Pure Pursuit
-    # needs 11-15 m of travel for a 3.2 m lane at 1-3 m/s, its centre crosses the boundary
-    # after about half of it: `leave_room_m` keeps that room before a lane end)
+    # needs 11-15 m of travel for a 3.2 m lane at 1-3 m/s, and its centre crosses the lane
+    # boundary after 6-8 m: `leave_room_m` keeps that room before a lane end)
     lane_change_min_speed_mps: float = 0.0
     # a band that must be left (it ends before the path): its urgency (CostWeights.w_leave)
     # ramps up over max(leave_ramp_min_m, leave_ramp_s v) before its end, and lane keeping in it
