@@ -122,6 +122,9 @@ def _band_table(lanes: tuple[LaneBand, ...]) -> dict[int, list[tuple[float, floa
     return bands
 
 
+# ~100 lines on purpose: the scene is built in one readable sequence of sections (bands,
+# static obstacles, agents, desired speed grid), each a few calls of the helpers above; the
+# sections share the ego's frame values, which splitting would pass around in long lists.
 def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene:
     """Precompute the predictions, occupancies and desired-speed grid for one planning cycle."""
     ego = obs.ego

@@ -259,6 +259,9 @@ def _entries(ov, aligned, rear, front, v_al, mode):
     return M, V
 
 
+# ~105 lines, of which 30 are its arguments (compiled code takes the frame's and the agent's
+# arrays one by one) and 18 its docstring; the body (predict, map to the frame, overlap with
+# the bands, the right-of-way filter) is ~55 lines of calls and loops.
 @njit(cache=True)
 def agent_bands(
     x,
