@@ -248,6 +248,9 @@ _LATERAL_PLAN_M = 0.05
 # ego settling at 1.5 m/s swung from 1.2 m left of its lane centre to 1.7 m right of it
 # (helsinki_roundabout_1 s2, 2026-12-17)
 _STEERING_MIN_SPEED_MPS = 3.0
+# below _STEERING_MIN_SPEED_MPS the steering state is the previous root's, moved at the rate
+# limit; below this speed none (lane keeping) [m/s]
+_STEERING_LOW_SPEED_MPS = 0.5
 
 
 def lateral_manoeuvre_running(d0: float, d_centre: float, theta0: float, p: PlannerParams) -> bool:
@@ -292,8 +295,17 @@ def _root_curvature(previous: Trajectory | None, frame: FrenetFrame, s0: float, 
         return lane_keeping
     v = float(np.interp(0.0, t, np.asarray(previous.v_mps, dtype=float)))
     k = float(np.interp(0.0, t, np.asarray(previous.kappa_1pm, dtype=float)))
-    if v < _STEERING_MIN_SPEED_MPS or not math.isfinite(k):
+    if not math.isfinite(k) or v < _STEERING_LOW_SPEED_MPS:
         return lane_keeping
+    if v < _STEERING_MIN_SPEED_MPS:
+        # the quintic's curvature is no steering state here, but the previous plan's root
+        # curvature is one: the steering moved from it towards the plan's by at most the rate
+        # limit since (dropping it, every cycle restarted the turn from lane keeping)
+        k_root = float(previous.kappa_1pm[0])
+        if not math.isfinite(k_root):
+            return lane_keeping
+        step = p.lateral.kappa_dot_max_1pms * max(0.0, -float(t[0]))
+        k = min(max(k, k_root - step), k_root + step)
     k_max = p.lateral.kappa_max_1pm
     return k_max if k > k_max else (-k_max if k < -k_max else k)
 

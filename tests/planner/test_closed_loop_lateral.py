@@ -80,3 +80,33 @@ def test_a_lane_change_in_closed_loop_moves_as_fast_as_planned():
     assert max(d_driven) <= w + 0.5  # no overshoot into the next lane
     settled = d_driven[int(round(6.0 / PERIOD_S)) :]
     assert max(abs(d - w) for d in settled) < 0.1  # on the target lane's centre from 6 s on
+
+
+def test_at_low_speed_a_heading_error_is_steered_out_in_closed_loop():
+    """At 2 m/s (desired speed 2 m/s), 0.3 rad to the left of a straight lane's heading: driven
+    cycle by cycle the ego turns back and stays in its lane. Below 3 m/s the root's curvature
+    was the lane-keeping one, so every executed 0.1 s began the turn again from 0 and the ego
+    drifted out of its lane (2.7 m off, then off the road, in a roundabout entry in SUMO)."""
+    road = straight_road()
+    params = PlannerParams(deadline_ms=math.inf)
+    planner = make_planner("proposed", params)
+
+    def obs_at(t: float, ego: EgoState | None, previous):
+        o = observation(road, ego_s_m=0.0, ego_v_mps=2.0, desired_speed_mps=2.0)
+        o = dataclasses.replace(o, time_s=t, previous=previous)
+        if ego is None:
+            ego = dataclasses.replace(o.ego, heading_rad=o.ego.heading_rad + 0.3)
+        return dataclasses.replace(o, ego=ego)
+
+    res = planner.plan(obs_at(0.0, None, None))
+    ego, t, d_driven = obs_at(0.0, None, None).ego, 0.0, []
+    while t < 10.0:
+        ego = _driven(res.trajectory, PERIOD_S, ego)
+        t += PERIOD_S
+        prev = dataclasses.replace(res.trajectory, t_s=res.trajectory.t_s - PERIOD_S)
+        res = planner.plan(obs_at(t, ego, prev))
+        assert not res.fallback, f"no plan at t = {t:.1f} s"
+        d_driven.append(road.frame.to_frenet(ego.x_m, ego.y_m)[1])
+    half_free = 0.5 * (road.lane_width_m - ego.width_m)
+    assert max(abs(d) for d in d_driven) < half_free + 0.5, max(d_driven)  # the ego's side stays within 0.5 m of its lane's edge
+    assert abs(d_driven[-1]) < 0.3  # back on the centre
