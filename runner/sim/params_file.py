@@ -19,10 +19,11 @@ planner.max_expansions if it sets one (> 0), else runner.sim.planners.CLOSED_LOO
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+import tomllib
 
 from planner.config import from_table
 from planner.errors import InputError

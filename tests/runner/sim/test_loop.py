@@ -13,7 +13,8 @@ import pytest
 from planner.types import Trajectory
 from runner.eval.metrics import COST_TERM_COLUMNS, STEP_COLUMNS, TRACE_COLUMNS, run_row
 from runner.eval.traces import read_meta, read_sidecar, read_trace, sidecar_file, trace_file
-from runner.sim.loop import geometric_hits, run_scenario, sample_trajectory, write_steps
+from runner.sim.contact import geometric_hits
+from runner.sim.loop import run_scenario, sample_trajectory, write_steps
 from runner.sim.recording import (
     OTHERS_COLUMNS,
     OTHERS_PERIOD_S,

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from runner.sim.loop import GEOMETRIC_MARGIN_M, geometric_hits
+from runner.sim.contact import GEOMETRIC_MARGIN_M, geometric_hits
 from runner.sim.lanegraph import lane_graph
 from runner.sim.sumo import (
     EGO_ID,
