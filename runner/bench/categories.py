@@ -191,22 +191,38 @@ def _merge(rng: Rng) -> tuple[str, Observation]:
     return desc, _observation(rng, ego, tuple(lanes), sc.agents, desired, limit)
 
 
+def _merge_ego(
+    rng: Rng,
+    v_e: float,
+    p_leader: float,
+    dv_lo: float,
+    desired: float,
+    limit: float,
+    s_e: float,
+    ahead: float,
+) -> tuple[bool, float, float, _Ego, _Scene]:
+    """The ego of a merge at v_e and whether a leader drives ahead of it in its lane (with
+    probability p_leader, at v_e + U[dv_lo, 2] m/s): (leader, its speed, its gap, ego, scene).
+    The draws are made in this order by both merge kinds."""
+    leader = rng.random() < p_leader
+    v_lead = float(np.clip(v_e + rng.uniform(dv_lo, 2), 0, limit))
+    gap = _follow_gap(rng, v_e, v_lead) if leader else math.inf
+    ego = _Ego(
+        _road(rng, s_e + ahead + 200.0, urban=False),
+        s_e,
+        v_e,
+        _ego_a(rng, v_e, desired, gap, v_lead if leader else None),
+        ahead,
+    )
+    return leader, v_lead, gap, ego, _Scene(rng, _ego_box(ego))
+
+
 def _merge_from_ramp(
     rng: Rng, desired: float, limit: float, s_e: float, ahead: float
 ) -> tuple[str, _Ego, list[LaneBand], _Scene]:
     """Merge: the ego on the ramp, its lane ends; the main road to its left."""
     v_e = float(rng.uniform(8.0, min(25.0, limit)))
-    ramp_leader = rng.random() < 0.2
-    v_r = float(np.clip(v_e + rng.uniform(-4, 2), 0, limit))
-    gap_r = _follow_gap(rng, v_e, v_r) if ramp_leader else math.inf
-    ego = _Ego(
-        _road(rng, s_e + ahead + 200.0, urban=False),
-        s_e,
-        v_e,
-        _ego_a(rng, v_e, desired, gap_r, v_r if ramp_leader else None),
-        ahead,
-    )
-    sc = _Scene(rng, _ego_box(ego))
+    ramp_leader, v_r, gap_r, ego, sc = _merge_ego(rng, v_e, 0.2, -4.0, desired, limit, s_e, ahead)
     # acceleration lanes are 150-300 m; never shorter than a comfortable stop (2 m/s^2) + 20 m
     ramp_end = s_e + max(float(rng.uniform(60.0, 250.0)), v_e**2 / (2 * 2.0) + 20.0)
     main_start = max(0.0, s_e + float(rng.uniform(-20.0, 20.0)))
@@ -249,17 +265,7 @@ def _merge_beside_ramp(
 ) -> tuple[str, _Ego, list[LaneBand], _Scene]:
     """Merge: the ego on the main road, an agent merges in from the ramp on the right."""
     v_e = float(rng.uniform(0.6, 1.0) * desired)
-    main_leader = rng.random() < 0.5
-    v_l = float(np.clip(v_e + rng.uniform(-5, 2), 0, limit))
-    gap_l = _follow_gap(rng, v_e, v_l) if main_leader else math.inf
-    ego = _Ego(
-        _road(rng, s_e + ahead + 200.0, urban=False),
-        s_e,
-        v_e,
-        _ego_a(rng, v_e, desired, gap_l, v_l if main_leader else None),
-        ahead,
-    )
-    sc = _Scene(rng, _ego_box(ego))
+    main_leader, v_l, gap_l, ego, sc = _merge_ego(rng, v_e, 0.5, -5.0, desired, limit, s_e, ahead)
     ramp_end = s_e + float(rng.uniform(60.0, 180.0))
     lanes = [
         LaneBand(0, 0.0, round(s_e + ahead, 3), 0.0, LANE_W, True, "main_0"),
