@@ -38,7 +38,6 @@ __all__ = [
     "lane_change_cost",
     "sum_terms",
     "velocity_cost",
-    "velocity_term",
 ]
 
 
@@ -90,27 +89,10 @@ def courtesy_cost(a_ref_mps2, a_ego_mps2):
     return x * x if x > 0.0 else 0.0
 
 
-def velocity_cost(v_mps: float, v_d_mps: float, v_ref_mps: float | None = None) -> float:
-    """j_v  [(m/s)^2]: the paper's difference to the desired speed plus what the place costs,
-
-        j_v = (v - v_d)^2 + (v_ref - v_d)^2,    v_d <= v_ref
-
-    v_d is the desired speed at the ego's s (speed limit, curvature); v_ref its maximum over the
-    path (None: v_d, the paper's (v - v_d)^2). Where v_d = v_ref this is (v - v_d)^2. Why the
-    second term: with (v - v_d(s))^2 alone a slow ego is priced by where it is, and standing
-    where v_d is low (in a junction's turn) became cheaper than driving on to where v_d is
-    high: the ego stood 88 s in the turn of an empty scene (a10kw_onramp_5 s2, 2026-12-20).
-    With it the best rate at any place, (v_ref - v_d)^2, is never below a straight road's 0,
-    and the term stays smooth in v with its minimum at v_d. Its bound for h_all: for every v_d,
-    j_v >= min over v_d of the sum = (v - v_ref)^2 / 2 (pack: h_v_scale)."""
-    return float(velocity_term(float(v_mps), float(v_d_mps), float(v_d_mps if v_ref_mps is None else v_ref_mps)))
-
-
-@leaf
-def velocity_term(v, v_d, v_ref):
-    """j_v of `velocity_cost` (v_ref >= v_d)."""
-    x, y = v - v_d, v_ref - v_d
-    return x * x + y * y
+def velocity_cost(v_mps: float, v_d_mps: float) -> float:
+    """j_v = (v - v_d)^2  [(m/s)^2]; v_d is the desired speed at the ego's s (curvature-limited)."""
+    x = v_mps - v_d_mps
+    return x * x
 
 
 def acceleration_cost(a_mps2: float) -> float:

@@ -86,8 +86,8 @@ def h_all(node: Node, sc: Scene, cap: float = _INF) -> float:
             pk.params,
             sa.cfg,
             sa.occ,
-            sa.hgrid,
-            sa.hvdt,
+            sa.grid,
+            sa.vdt,
             sa.bands,
             pk.work().hb,
             int(node.k),
@@ -269,7 +269,7 @@ def _search(prm, sa, sel, w, use_h, k0, root_state, root_ints, deadline, max_exp
     g[0] = 0.0
     st = w.st
     cst, cg, cint, cterm = w.cst, w.cg, w.cint, w.cterm
-    occ, hgrid, hvdt, bands, hb = sa.occ, sa.hgrid, sa.hvdt, sa.bands, w.hb
+    occ, grid, vdt, bands, hb = sa.occ, sa.grid, sa.vdt, sa.bands, w.hb
     best = _key_table()
     best[_state_key(k0, root_ints, root_state)] = 0.0
     h0 = 0.0
@@ -278,8 +278,8 @@ def _search(prm, sa, sel, w, use_h, k0, root_state, root_ints, deadline, max_exp
             prm,
             cfg,
             occ,
-            hgrid,
-            hvdt,
+            grid,
+            vdt,
             bands,
             hb,
             k0,
@@ -348,8 +348,8 @@ def _search(prm, sa, sel, w, use_h, k0, root_state, root_ints, deadline, max_exp
                     prm,
                     cfg,
                     occ,
-                    hgrid,
-                    hvdt,
+                    grid,
+                    vdt,
                     bands,
                     hb,
                     kq + 1,

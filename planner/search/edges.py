@@ -47,7 +47,7 @@ import math
 
 import numpy as np
 
-from planner.costs import consistency_term, edge_terms_into, following_cost, velocity_term
+from planner.costs import consistency_term, edge_terms_into, following_cost
 from planner.frenet import to_reference_s
 from planner.jit import leaf
 from planner.models.idm import idm_accel
@@ -139,7 +139,8 @@ def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, o
                 return -1.0
             if e >= 0:
                 sum_f += following_cost(occ.E[3, e] - s, v, s0f, tau)
-        sum_v += velocity_term(v, vd_c if has_vdc else grid_at(g, g.vd, s), cfg.v_ref)
+        x = v - (vd_c if has_vdc else grid_at(g, g.vd, s))
+        sum_v += x * x
         sum_a += a * a
     s, v, a = ss[n - 1], vs[n - 1], as_[n - 1]
     if e_end >= 0:
@@ -326,7 +327,8 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
         e = e1 if e2 < 0 or (e1 >= 0 and occ.E[3, e1] < occ.E[3, e2]) else e2
         if e >= 0:
             sum_f += following_cost(occ.E[3, e] - s, v, s0f, tau)
-        sum_v += velocity_term(v, grid_at(g, g.vd, s), cfg.v_ref)
+        x = v - grid_at(g, g.vd, s)
+        sum_v += x * x
         sum_a += a * a
     return True, n, sum_f, sum_v, sum_a, e1, e2
 

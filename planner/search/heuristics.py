@@ -326,12 +326,7 @@ def h_all(prm, cfg, occ, g, vdt, bands, hb, k, lane, lc, s_node, d_node, v, a, c
     t_zero_dn = a / j_hi if a > 0.0 else 0.0  # a_dn <= 0 from here on
     t_acc0 = abs(a) / j_hi  # the acceleration bound is 0 from here on
     wts = prm.weights
-    # j_v >= (v - v_ref)^2 where v_d = v_ref, else >= (v - v_ref)^2 / 2 (costs.velocity_cost;
-    # g is the grid at v_d = v_ref, vdt.lo the scene's own v_d over the reachable s-range)
-    lv_r, q_r, r_r = _cells(g, s_node, s_far)
-    lo_r = vdt.lo[lv_r, q_r] if vdt.lo[lv_r, q_r] < vdt.lo[lv_r, r_r] else vdt.lo[lv_r, r_r]
-    wv_scale = 1.0 if lo_r >= cfg.v_ref else 0.5
-    wv, wa, wf = wts.w_v * wv_scale * dt / n, wts.w_a * dt / n, wts.w_f * dt / n
+    wv, wa, wf = wts.w_v * dt / n, wts.w_a * dt / n, wts.w_f * dt / n
     other = 0.0
     npv = 0  # pointwise velocity bounds (weighted), summed per step, in pv_buf
     pv_acc = 0.0

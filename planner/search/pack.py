@@ -69,7 +69,6 @@ CFG = np.dtype(
         ("v_lat_min", np.float64),  # below this speed v^2 |kappa| <= lat_accel_max everywhere [m/s]
         ("vd_const", np.float64),  # the desired speed where it is the same everywhere on the grid
         ("has_vd_const", np.int64),
-        ("v_ref", np.float64),  # the velocity term's road speed: max of v_d over the grid (costs.velocity_cost)
         ("mobil_ahead", np.int64),  # PlannerParams.mobil_anticipation_s in fine steps
         ("w_consistency", np.float64),  # 0: off, or no previous plan
         ("a_previous", np.float64),  # the previous plan's acceleration at t = dt [m/s^2]
@@ -125,15 +124,13 @@ class Grid(NamedTuple):
 class VdTables(NamedTuple):
     """Range tables on the grid (h_all): suf_min / suf_max the min / max of vd from i to the
     end, mn / mx the sparse min / max tables of vd (row q: over vd[i : i + 2^q]), km the sparse
-    max table of the largest |metric curvature| in each grid cell [s0 + i ds, s0 + (i + 1) ds];
-    lo the sparse min table of the scene's own v_d (= mn, except in SceneArrays.hvdt)."""
+    max table of the largest |metric curvature| in each grid cell [s0 + i ds, s0 + (i + 1) ds]."""
 
     suf_min: np.ndarray
     suf_max: np.ndarray
     mn: np.ndarray
     mx: np.ndarray
     km: np.ndarray
-    lo: np.ndarray
 
 
 class SceneArrays(NamedTuple):
@@ -145,11 +142,6 @@ class SceneArrays(NamedTuple):
     grid: Grid
     vdt: VdTables
     frame: FrameArrays
-    # h_all's view of the velocity term: v_d = v_ref everywhere, the bound halved where the node
-    # may reach a place with v_d < v_ref (costs.velocity_cost is at least (v - v_ref)^2 / 2
-    # wherever the ego is, and (v - v_ref)^2 where v_d = v_ref); curvature tables as vdt's
-    hgrid: Grid
-    hvdt: VdTables
 
 
 class Sel(NamedTuple):
@@ -305,13 +297,7 @@ def _pack(sc: Scene) -> Packed:
         vd_mn,
         vd_mx,
         _sparse_tables(km_cells)[1],
-        vd_mn,
     )
-    v_ref = float(vd.max()) if len(vd) else float(sc.desired_speed_mps)
-    hvd = np.full_like(vd, v_ref)
-    h_mn, h_mx = _sparse_tables(hvd)
-    hgrid = Grid(grid.s0, grid.ds, hvd, grid.kap)
-    hvdt = VdTables(hvd, hvd.copy(), h_mn, h_mx, vdt.km, vd_mn)
     # the lateral bounds of any path (heuristics: G1, G2): Pure Pursuit keeps |d| within the
     # bands and the root's offset plus the corridor, and |theta_rel| within heading_max or the
     # root's heading
@@ -345,7 +331,6 @@ def _pack(sc: Scene) -> Packed:
         v_lat_min=float(sc.v_lat_min_mps),
         vd_const=float(sc.vd_const) if sc.vd_const is not None else 0.0,
         has_vd_const=int(sc.vd_const is not None),
-        v_ref=v_ref,
         mobil_ahead=int(round(p.mobil_anticipation_s / sc.fine_dt_s)),
         w_consistency=float(p.weights.w_consistency) if has_prev else 0.0,
         a_previous=float(sc.a_previous_mps2) if has_prev else 0.0,
@@ -361,7 +346,7 @@ def _pack(sc: Scene) -> Packed:
     )
     for k, v in values.items():
         cfg[k] = v
-    return Packed(SceneArrays(cfg, bands, occ, grid, vdt, sc.frame.arrays, hgrid, hvdt), prm, offs, band_index)
+    return Packed(SceneArrays(cfg, bands, occ, grid, vdt, sc.frame.arrays), prm, offs, band_index)
 
 
 @njit(cache=True)

@@ -44,13 +44,23 @@ def test_simple_terms():
     assert jerk_cost(1.5) == 2.25
     assert lane_change_cost(True) == 1.0 and lane_change_cost(False) == 0.0
     assert courtesy_cost(0.0, -2.0) == 4.0
+    assert courtesy_cost(-1.0, 0.5) == 0.0
+    assert consistency_cost(0.5, -1.0) == 2.25
+    assert consistency_cost(0.5, None) == 0.0  # no previous plan
 
 
-def test_no_place_is_cheaper_to_be_slow_in_than_a_straight_road():
-    # the best rate at a place, (v_ref - v_d)^2, is >= 0, a straight road's best
-    assert velocity_cost(6.0, 6.0, 20.0) == 14.0**2
-    assert velocity_cost(8.0, 20.0, 20.0) == 12.0**2  # the paper's form where v_d = v_ref
-    # never below (v - v_ref)^2 / 2, the bound h_all uses
-    for v in (0.0, 3.0, 6.0, 9.0, 13.0, 20.0, 25.0):
-        for v_d in (4.0, 6.0, 12.0, 20.0):
-            assert velocity_cost(v, v_d, 20.0) >= 0.5 * (v - 20.0) ** 2 - 1e-12
+def test_courtesy_cut_in_close_costs_far_does_not():
+    idm = IDMParams()
+    a_ref, a_ego = follower_deceleration(15.0, 5.0, 10.0, 15.0, None, idm)
+    assert courtesy_cost(a_ref, a_ego) > 4.0  # cutting in 5 m in front of a faster car: hard braking
+    a_ref, a_ego = follower_deceleration(15.0, 300.0, 15.0, 15.0, None, idm)
+    assert courtesy_cost(a_ref, a_ego) < 1e-3
+
+
+def test_edge_terms_weighted_and_summed():
+    w = CostWeights(w_f=1, w_c=2, w_v=3, w_a=4, w_jerk=5, w_lc=6)
+    e = edge_terms(w, 1.0, 0.5, 1.0, 2.0, 0.25, 0.1, True)
+    assert e == pytest.approx((0.5, 2.0, 6.0, 1.0, 0.5, 6.0))
+    ct = sum_terms([e, e])
+    assert ct.total == pytest.approx(2 * sum(e))
+    assert ct.lane_change == 12.0 and math.isclose(ct.velocity, 12.0)
