@@ -68,6 +68,9 @@ class PlannerParams:
     follow_range_m: float = 60.0  # a leader closer than max(this, follow_time_s v) => car-following
     follow_time_s: float = 5.0  # [s]
     # Lateral / kinematics.
+    # along the path the desired speed rises at most as fast as accelerating at this allows
+    # (prediction._ramp_up; inf: the pointwise limits) [m/s^2]
+    desired_speed_ramp_mps2: float = 1.5
     lat_accel_comfort_mps2: float = 3.0  # curvature speed limit v_d <= sqrt(this / |kappa|) (~0.3 g, comfortable)
     lat_accel_max_mps2: float = 6.0  # hard limit v^2 |kappa| <= this on lane-keeping edges
     # kappa of both limits: heading change over this window (prediction._smooth_curvature) [m]

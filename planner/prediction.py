@@ -122,6 +122,24 @@ def _band_table(lanes: tuple[LaneBand, ...]) -> dict[int, list[tuple[float, floa
     return bands
 
 
+def _ramp_up(vd: np.ndarray, i0: int, ds: float, a_mps2: float) -> np.ndarray:
+    """The desired speed from grid index i0 on rises along the path at most as fast as
+    accelerating at a_mps2 allows: v[i]^2 = min(vd[i]^2, v[i-1]^2 + 2 a ds), v[i0] = vd[i0]
+    (before i0 unchanged). Why: with the pointwise v_d(s) a slow ego was priced by where it is,
+    and standing in a turn (v_d 6 m/s) cost less than driving slowly on to where v_d jumps to
+    19 m/s: an ego stood 88 s in the turn of an empty scene (a10kw_onramp_5 s2, 2026-12-20).
+    After a slow stretch the ramp asks for what can comfortably be reached instead."""
+    if a_mps2 == math.inf or i0 >= len(vd) - 1:
+        return vd
+    i0 = max(i0, 0)
+    u = vd[i0:] ** 2
+    c = 2.0 * a_mps2 * ds
+    k = c * np.arange(len(u))
+    out = vd.copy()
+    out[i0:] = np.sqrt(np.minimum(u, k + np.minimum.accumulate(u - k)))
+    return out
+
+
 # ~100 lines on purpose: the scene is built in one readable sequence of sections (bands,
 # static obstacles, agents, desired speed grid), each a few calls of the helpers above; the
 # sections share the ego's frame values, which splitting would pass around in long lists.
@@ -185,6 +203,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     s_grid = np.arange(vd_s0, max(frame.length, s0 + 1.0) + 400.0, ds)
     kap = _smooth_curvature(frame, s_grid, p.curvature_window_m)
     vd = np.minimum(v_free, np.sqrt(p.lat_accel_comfort_mps2 / np.maximum(np.abs(kap), 1e-9)))
+    vd = _ramp_up(vd, int(round((s0 - vd_s0) / ds)), ds, p.desired_speed_ramp_mps2)
     # speed grid depends on s only through curvature: the min over a window ahead so the ego
     # may still reach the limit comfortably is left to the cost; here the pointwise value.
     suf_max = np.maximum.accumulate(vd[::-1])[::-1]
