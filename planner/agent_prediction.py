@@ -43,9 +43,11 @@ Right of way (`Agent.ego_must_yield`):
   cut in 7 m ahead of the ego at 27 m/s: no plan, emergency braking on the main road
   (a10kw_onramp_3/4); one beside the ego, standing, blocked it for good.
 Rear traffic: an agent in a band behind the ego at t = 0 (aligned, front behind the ego's rear,
-not one the ego must yield to) is flagged `rear` in that band: it is that vehicle's duty to keep
-its distance, so it only counts as an obstacle once it is ahead of the ego (see expansion),
-except in the target band of a lane change (the ego must not cut in).
+not one the ego must yield to), or one not in the ego's bands at t = 0 whose first samples in
+them lie wholly behind the ego's rear at t = 0 (it joins behind the ego), is flagged `rear`:
+it is that vehicle's duty to keep its distance, so it only counts as an obstacle once it is
+ahead of the ego (see expansion), except in the target band of a lane change (the ego must not
+cut in).
 
 The per-agent geometry is compiled (planner/scene_kernel.py: agent_bands).
 """
@@ -86,6 +88,11 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
     # the next lane, predicted at constant speed through the ego waiting at a red light,
     # a "collision" at rest: no_solution from 40 m before the light.
     is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
+    # one that joins the ego's lanes later, behind the ego's rear now (from a side road or a
+    # junction the ego has passed), follows the ego as well: predicted at +accel_uncertainty
+    # it caught up with every plan that slowed down for a junction ahead (no_solution and
+    # braking fallbacks for 3 s at 11 m/s, a10kw_junction_1 x1.5 s1 at 27.7 s, 2026-12-20)
+    is_rear = is_rear or (not agent.ego_must_yield and not in_at_start and _joins_behind(M, V, ego_rear0))
     merging = not agent.ego_must_yield and in_at_start and not is_rear
     if merging and _merge_unsafe(agent, M, rear, s0, merge_ref, p):
         M[merge_ref[0]] = False  # it waits for the ego to pass (module docstring)
@@ -98,6 +105,17 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
             bands_hit = np.flatnonzero(hit)
             vals = (z_lo, z_hi, 0.0, 0.0, z_lo, z_hi, 0.0)
             table.add_shared(bands_hit, np.arange(j0, j1 + 1), vals, False, CONFLICT, agent.id)
+
+
+def _joins_behind(M: np.ndarray, V: np.ndarray, ego_rear0: float) -> bool:
+    """The agent's first samples in the ego's bands (the earliest fine index where it is in any)
+    lie wholly behind the ego's rear at t = 0 (worst-case front): it enters the ego's path
+    behind the ego, which moves only forward."""
+    cols = np.flatnonzero(M.any(axis=0))
+    if len(cols) == 0:
+        return False
+    j = int(cols[0])
+    return float(V[M[:, j], 1, j].max()) < ego_rear0
 
 
 def _merge_unsafe(agent, M, rear, s0, merge_ref, p) -> bool:

@@ -1,6 +1,7 @@
 """Predictions mapped into the ego's lanes: leaders, followers, neighbours, crossings, virtual obstacles."""
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -11,7 +12,7 @@ from planner.models.idm import idm_acceleration
 from planner.occupancy import CONFLICT, STATIC, VEHICLE
 from planner.params import PlannerParams
 from planner.prediction import build_scene
-from planner.types import Polyline
+from planner.types import Agent, EgoState, LaneBand, Observation, Polyline
 from tests.planner.obs_factory import crossing_vehicle, observation, red_light, straight_road, vehicle
 
 P = PlannerParams()
@@ -273,3 +274,48 @@ def test_an_agent_creeping_up_to_its_red_light_is_predicted_to_stop_there(v, sto
         assert max(fronts) == pytest.approx(road.s(30.0) + 2.0, abs=0.05)
     else:
         assert max(fronts) > road.s(30.0) + 40.0
+
+
+def _looping_observation():
+    """A path east along y = 0 from x = -20 (the ego's front at x = 0), a U-turn of radius
+    4.5 m at x = 200 and back west along y = 9, past the path's start; a car 40 m behind the
+    ego in its lane, 13 m/s, faster than the ego's 10 m/s."""
+    xa = np.arange(-20.0, 200.0 + 1e-9, 5.0)
+    th = np.linspace(-math.pi / 2, math.pi / 2, 19)[1:-1]
+    xb, yb = 200.0 + 4.5 * np.cos(th), 4.5 + 4.5 * np.sin(th)
+    xc = np.arange(200.0, -120.0 - 1e-9, -5.0)
+    ys = np.concatenate([np.zeros_like(xa), yb, np.full_like(xc, 9.0)])
+    path = Polyline(np.concatenate([xa, xb, xc]), ys)
+    frame = FrenetFrame(path)
+    band = LaneBand(offset=0, s_start_m=0.0, s_end_m=frame.length, d_center_m=0.0, width_m=3.5, lane_id="l0")
+    lanes = (band,)
+    ego = EgoState(x_m=0.0, y_m=0.0, heading_rad=0.0, v_mps=10.0, a_mps2=0.0, length_m=5.0, width_m=1.8)
+    ap = np.arange(-40.0, 400.0, 2.0)
+    car = Agent(
+        id="F", x_m=-40.0, y_m=0.0, heading_rad=0.0, v_mps=13.0, a_mps2=0.0, length_m=5.0, width_m=1.8,
+        path=Polyline(ap, np.zeros_like(ap)),
+    )
+    obs = Observation(
+        time_s=0.0, ego=ego, reference_path=path, lanes=lanes, agents=(car,), desired_speed_mps=10.0,
+        speed_limit_mps=15.0, goal_s_m=None, stop_lines=(),
+    )
+    return obs, frame
+
+
+def test_car_behind_the_path_start_is_mapped_behind_the_ego_as_rear_traffic():
+    """Points behind the path's start project onto its first segment extended, not onto the
+    nearer return leg 9 m beside it: once the car enters the path it is rear traffic where it
+    physically is (before, samples interpolated between the two mappings appeared beside the
+    ego: no_solution and braking fallbacks at 11 m/s, a10kw_junction_1 x1.5 s1)."""
+    obs, frame = _looping_observation()
+    sc = build_scene(obs, frame, P)
+    seen = 0
+    for j, lst in enumerate(sc.occ[0]):
+        t = j * P.collision_check_step_s
+        for e in lst:
+            if e.agent == "F" and e.kind == VEHICLE:
+                seen += 1
+                # path s = x + 20; the car's front is at most at -40 + 13 t + t^2 / 2
+                assert e.front_m <= 20.0 - 40.0 + 13.0 * t + 0.5 * t * t + 0.5
+                assert e.rear
+    assert seen > 10
