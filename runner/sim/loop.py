@@ -275,6 +275,7 @@ class _Command:
     a: float
     body: BodyTrace
     h_body: float  # the body angle of the ego (box check)
+    h_start: float  # the ego's heading in the first observation (Observer.insertion_heading)
 
 
 def _work_dir(out_dir: Path, name: str, seed: int, variant: str) -> Path:
@@ -338,6 +339,9 @@ def _drive(
         desired_speed_mps=ego_spec.desired_speed_mps,
     )
     if planner is not None:
+        # SUMO's angle of a vehicle inserted at a lane's start can be far off the lane
+        # (runner.sim.observe: insertion_heading); the first cycle plans from the lane's direction
+        ego = replace(ego, heading_rad=observer.insertion_heading(ego))
         reset_planner(planner, variant, _scenario_info(scenario, name, seed, planning_period_s))
     cmd = _Command(
         traj=None,
@@ -347,6 +351,7 @@ def _drive(
         a=ego.a_mps2 if planner is None else 0.0,
         body=BodyTrace(ego.x_m, ego.y_m, ego.heading_rad, ego.length_m),
         h_body=ego.heading_rad,
+        h_start=ego.heading_rad,
     )
     prev_a, prev_h = cmd.a, ego.heading_rad
     rec.progress = observer.progress_m(*observer.locate(ego))
@@ -409,7 +414,13 @@ def _command_step(
     if cmd.traj is None or now - cmd.t_plan >= planning_period_s - 1e-6:
         # the previous plan, timed from this observation like every Trajectory
         prev = None if cmd.traj is None else replace(cmd.traj, t_s=cmd.traj.t_s - (now - cmd.t_plan))
-        obs = observer.observe(sim, ego_speed_mps=cmd.v, ego_accel_mps2=cmd.a, previous=prev)
+        obs = observer.observe(
+            sim,
+            ego_speed_mps=cmd.v,
+            ego_accel_mps2=cmd.a,
+            ego_heading_rad=cmd.h_start if cmd.traj is None else None,
+            previous=prev,
+        )
         try:
             res, plan_fig = plan_cycle(planner, obs, variant)
         except PlannerError as e:

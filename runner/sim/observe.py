@@ -41,6 +41,14 @@ What the observation contains (planner/types.py holds the conventions):
 - stop lines: every traffic-light link (state char of this step) and stop-sign link ('s') ahead
   on the path, at the end of the incoming lane; junctions: each junction with conflicts on the
   path ahead (and the one the ego is in), s of its internal lanes, ego_has_priority, kind.
+- the ego's heading is SUMO's angle, except in the first observation of a planner-driven run
+  (`insertion_heading`): SUMO computes a vehicle's angle from its back position, and a vehicle
+  inserted at the very start of a lane has its back before the lane, so SUMO's angle there was
+  up to 1.6 rad off the lane (a10kw 5067107#1_0 at position 0: 0.088 rad, the lane -1.139 rad;
+  bs3d -5088373#4_0: -1.705 rad, the lane -0.082 rad). Where SUMO's angle differs from the lane's
+  direction at the front bumper by more than HEADING_OFF_LANE_RAD, the first observation takes
+  the lane's direction (the runner passes it as `ego_heading_rad`); from the first move on the
+  angle is the one the runner commanded.
 """
 
 from __future__ import annotations
@@ -90,6 +98,11 @@ OFF_PATH_M = 1.0
 # curvature of ~0.3 1/m: at d = 1 m the speed of the mapped positions jumped by 30 % there, and
 # the trajectory's acceleration with it (drt_onramp_5 x1.5 s2: +-10 m/s^3 during a lane change)
 MIN_SEGMENT_M = 0.5
+# SUMO's angle of the just-inserted ego is replaced by its lane's direction where the two differ by
+# more than this (`Observer.insertion_heading`) [rad]. SUMO's angle is the chord from the back to
+# the front, a few hundredths of a radian from the lane's tangent on curved lanes (0.17 rad at a
+# radius of 15 m); the bogus angles at lane starts were 1.2-1.6 rad off.
+HEADING_OFF_LANE_RAD = 0.3
 
 
 def _from_position(path: Polyline, x0: float, y0: float, heading: float, ahead_m: float) -> Polyline:
@@ -284,6 +297,24 @@ class Observer:
             return self._offsets[k] + self._edge_len[k] + before + lane_pos_m
         return self._offsets[k] + lane_pos_m
 
+    def lane_heading(self, ev: VehicleState) -> float:
+        """The direction [rad, ENU] of the ego's route lane (`locate`) at its front bumper."""
+        lane_id, _ = self.locate(ev)
+        x, y, cum = self.graph.shape(lane_id)
+        s = self.graph.project_on_lane(lane_id, ev.x_m, ev.y_m)
+        i = int(np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(x) - 2))
+        while i < len(x) - 2 and cum[i + 1] - cum[i] < 1e-6:  # a zero-length segment has no direction
+            i += 1
+        return math.atan2(float(y[i + 1] - y[i]), float(x[i + 1] - x[i]))
+
+    def insertion_heading(self, ev: VehicleState) -> float:
+        """The ego's heading right after SUMO inserted it (module docstring): the lane's direction
+        at the front bumper where SUMO's angle is more than HEADING_OFF_LANE_RAD off it, else
+        SUMO's angle."""
+        lane = self.lane_heading(ev)
+        off = (ev.heading_rad - lane + math.pi) % (2.0 * math.pi) - math.pi
+        return lane if abs(off) > HEADING_OFF_LANE_RAD else ev.heading_rad
+
     # ---- the observation -------------------------------------------------------------------------
     def observe(
         self,
@@ -291,10 +322,12 @@ class Observer:
         *,
         ego_speed_mps: float | None = None,
         ego_accel_mps2: float | None = None,
+        ego_heading_rad: float | None = None,
         previous: Trajectory | None = None,
     ) -> Observation:
-        """The Observation of this step. ego_speed_mps / ego_accel_mps2: the ego's commanded
-        speed and acceleration when the runner drives it (instead of SUMO's reading)."""
+        """The Observation of this step. ego_speed_mps / ego_accel_mps2 / ego_heading_rad: the
+        ego's commanded speed and acceleration when the runner drives it (instead of SUMO's
+        reading), and its heading in the first cycle (`insertion_heading`)."""
         p = self.params
         g = self.graph
         ev = sim.vehicle(EGO_ID)
@@ -360,7 +393,8 @@ class Observer:
             goal = None if goal is None else next(s_out)
         agents = self._agents(sim, ev, ego_junctions)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
-        ego = EgoState(ev.x_m, ev.y_m, ev.heading_rad, v, a, ev.length_m, ev.width_m)
+        h = ev.heading_rad if ego_heading_rad is None else float(ego_heading_rad)
+        ego = EgoState(ev.x_m, ev.y_m, h, v, a, ev.length_m, ev.width_m)
         return Observation(
             time_s=sim.time_s(),
             ego=ego,

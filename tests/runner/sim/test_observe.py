@@ -367,3 +367,29 @@ def test_short_segments_are_dropped_and_path_s_follows() -> None:
     assert f([]) == []
     assert s_kept[-1] < s_full[-1]  # the cut corners are shorter
     assert drop_short_segments(np.array([0.0, 0.2]), np.array([0.0, 0.0]), MIN_SEGMENT_M).tolist() == [0, 1]
+
+
+def test_first_heading_is_the_lanes_where_sumo_inserts_the_ego_at_a_lane_start_off_it(a10_net: Path) -> None:
+    # at position 0 the ego's back is before the lane: SUMO's angle was 1.2 rad off the lane
+    route = ("5067107#1", "5067107#2", "5067107#3")
+    with SumoSim(SumoConfig(a10_net, seed=1)) as sim:
+        ev = sim.add_ego(route, 0, 0.0, 9.7, controlled=True, desired_speed_mps=13.9)
+        observer = Observer(a10_net, route, 13.9)
+        (x0, y0), (x1, y1) = lane_graph(str(a10_net.resolve())).lane("5067107#1_0").getShape()[:2]
+        lane_h = math.atan2(y1 - y0, x1 - x0)
+        assert observer.lane_heading(ev) == pytest.approx(lane_h, abs=1e-9)
+        off = (ev.heading_rad - lane_h + math.pi) % (2 * math.pi) - math.pi
+        assert abs(off) > 1.0  # what SUMO reports (if SUMO fixes this, the rule is a no-op here)
+        h0 = observer.insertion_heading(ev)
+        assert h0 == pytest.approx(lane_h, abs=1e-9)
+        obs = observer.observe(sim, ego_heading_rad=h0)
+        assert obs.ego.heading_rad == pytest.approx(lane_h, abs=1e-9)
+        assert observer.observe(sim).ego.heading_rad == ev.heading_rad  # without it: SUMO's angle
+
+
+def test_first_heading_is_sumos_where_the_ego_is_inserted_along_its_lane(a10_net: Path) -> None:
+    with SumoSim(SumoConfig(a10_net, seed=1)) as sim:
+        ev = sim.add_ego(A10_ROUNDABOUT_ROUTE, 1, 30.0, 12.0, controlled=True, desired_speed_mps=12.0)
+        observer = Observer(a10_net, A10_ROUNDABOUT_ROUTE, 12.0)
+        assert abs(ev.heading_rad - observer.lane_heading(ev)) < 0.05
+        assert observer.insertion_heading(ev) == ev.heading_rad
