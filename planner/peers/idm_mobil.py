@@ -10,7 +10,9 @@ Every cycle (planner.api):
   intervals, into a band that exists over the change and has no vehicle beside the ego; once
   started it goes on, along a quintic d(t) to the target centre in lane_change_duration_s
   (re-fitted from the current lateral state each cycle), until |d - d_target| <
-  lane_change_done_m;
+  lane_change_done_m; keeping its lane, the same quintic brings it to the band's centre; a
+  quintic that would swing past the centre (a lateral speed towards it) is shortened
+  (`settle_quintic`);
 - longitudinal: IDM behind the nominal leader in every band the ego occupies (both during a
   change), and behind the first conflict zone or stop / lane-end obstacle that the ego, driving
   on freely, would meet while it is blocked (common.blocked_ahead): the graph planner's yielding
@@ -63,13 +65,16 @@ class IdmMobilParams:
     speed from which the curvature limits ahead are reached braking at this (`speed_envelope`)
     [m/s^2]; mandatory_bias_mps2: MOBIL's threshold is lowered by this for a change out of a
     lane that ends before the target lane does (Kesting et al. 2007, the bias of mandatory
-    changes) [m/s^2]."""
+    changes) [m/s^2]; lateral_overshoot_m: the lateral quintic to the target centre is shortened
+    (in 0.5 s steps, down to 1 s) until it swings no farther than this past the target or its
+    start (`settle_quintic`) [m]."""
 
     lane_change_duration_s: float = 4.0
     rollout_step_s: float = 0.1
     knot_step_s: float = 1.0
     curve_decel_mps2: float = 1.0
     mandatory_bias_mps2: float = 2.0
+    lateral_overshoot_m: float = 0.5
 
 
 class IdmMobilPlanner(ScenePeer):
@@ -230,8 +235,8 @@ class IdmMobilPlanner(ScenePeer):
         c = band_centre(sc, target, sc.s0_m)
         d1 = d0 if c is None else c
         elapsed = now_s - self._lc_start_s if self._dir != 0 else 0.0
-        T = max(self.own.lane_change_duration_s - elapsed, 1.0)
-        coef = quintic_coefficients(d0, dd0, ddd0, d1, 0.0, 0.0, T)[0]
+        T, coef = settle_quintic(d0, dd0, ddd0, d1, max(self.own.lane_change_duration_s - elapsed, 1.0),
+                                 self.own.lateral_overshoot_m)
 
         def at(t: float) -> tuple[float, float, float]:
             if t >= T:
@@ -243,6 +248,31 @@ class IdmMobilPlanner(ScenePeer):
             return d, dd, ddd
 
         return at
+
+
+def settle_quintic(
+    d0: float, dd0: float, ddd0: float, d1: float, t_max: float, overshoot_m: float, t_min: float = 1.0
+) -> tuple[float, np.ndarray]:
+    """(T, coefficients) of the quintic d(t) from (d0, d', d'') to (d1, 0, 0): the longest T in
+    t_max, t_max - 0.5 s, ... down to t_min whose d(t) stays within overshoot_m of the interval
+    between d0 and d1, else the T of the smallest excursion. With a lateral speed towards the
+    target (the ego's heading off the path, e.g. where the reference path switched lanes), the
+    quintic over the full t_max swung past the target: a10kw_roundabout_2, 1.45 m left of the new
+    path at 5 m/s towards it, d went to -2.8 m over 4 s and the ego left the road."""
+    lo, hi = min(d0, d1) - overshoot_m, max(d0, d1) + overshoot_m
+    best: tuple[float, float, np.ndarray] | None = None
+    n = max(int(math.floor((t_max - t_min) / 0.5 + 1e-9)), 0)
+    for T in [t_max - 0.5 * k for k in range(n + 1)] + ([t_min] if t_max - 0.5 * n > t_min + 1e-9 else []):
+        coef = quintic_coefficients(d0, dd0, ddd0, d1, 0.0, 0.0, T)[0]
+        ts = np.linspace(0.0, T, 41)
+        d = np.polynomial.polynomial.polyval(ts, coef)
+        excess = max(float(d.max()) - hi, lo - float(d.min()), 0.0)
+        if excess <= 0.0:
+            return T, coef
+        if best is None or excess < best[0]:
+            best = (excess, T, coef)
+    assert best is not None
+    return best[1], best[2]
 
 
 def speed_envelope(vd: np.ndarray, ds: float, decel_mps2: float) -> np.ndarray:

@@ -22,6 +22,11 @@ CASES = [
     ("idm-mobil", "a10kw_lanechange_1"),
     ("idm-mobil", "a10kw_roundabout_1"),
     ("idm-mobil", "drt_junction_1"),
+    # SUMO's angle of an ego inserted at a lane's start is off the lane (runner.sim.observe)
+    ("idm-mobil", "a10kw_roundabout_5"),
+    ("idm-mobil", "bs3d_junction_3"),
+    # the path switches to the exit lane 1.45 m to the right: the lateral quintic swung past it
+    ("idm-mobil", "a10kw_roundabout_2"),
     ("frenetix", "a10kw_lanechange_1"),
     ("frenetix", "a10kw_onramp_1"),
 ]
