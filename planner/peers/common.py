@@ -59,10 +59,15 @@ def _fine_index(sc: Scene, t: float) -> int:
     return int(round(t / sc.fine_dt_s))
 
 
-def collides(sc: Scene, t: np.ndarray, s: np.ndarray, d: np.ndarray, v: np.ndarray) -> str | None:
+def collides(
+    sc: Scene, t: np.ndarray, s: np.ndarray, d: np.ndarray, v: np.ndarray, settled_m: float | None = None
+) -> str | None:
     """The first collision of a sampled ego trajectory with the scene (module docstring), as
     "<agent> at t=..", "off the lanes at t=.." where the ego is in no band, or None. Samples are
-    checked at the scene's fine times up to the end of the trajectory or the scene's horizon."""
+    checked at the scene's fine times up to the end of the trajectory or the scene's horizon.
+    settled_m: rear traffic is also skipped in a band whose centre the ego's centre is within
+    settled_m of (a lane change into it has ended: as after the search's lane-change edge, the
+    vehicles behind follow the ego there); None: only in the ego's own band."""
     p = sc.params
     L = sc.ego_length_m
     thr = 0.5 * sc.ego_width_m + p.lat_margin_m + 1.0
@@ -81,6 +86,7 @@ def collides(sc: Scene, t: np.ndarray, s: np.ndarray, d: np.ndarray, v: np.ndarr
             inside = True
             # rear traffic follows the ego in its own lane; in a lane it enters the ego must not cut in
             own = o == sc.lane0 and c0 is not None and abs(dj - c0) < 0.5 * _width(sc, o, sj)
+            own = own or (settled_m is not None and abs(dj - c) < settled_m)
             hit = _first_overlap(sc.occ[o][j], sj, lo, hi, skip_rear=own)
             if hit is not None:
                 return f"{hit.agent} at t={tj:.1f} s"

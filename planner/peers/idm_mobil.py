@@ -7,7 +7,17 @@ Every cycle (planner.api):
 - lateral: MOBIL (PlannerParams.mobil, on IDM accelerations with PlannerParams.idm) decides a
   change to the band on the left or right from the nominal leaders and followers now; a change
   starts only at lane_change_min_speed_mps or faster, outside the path's no-lane-change
-  intervals, into a band that exists over the change and has no vehicle beside the ego; once
+  intervals, into a band that exists over the change, does not end before the ego's own band
+  (helsinki_lanechange_5 s2: a change into a lane ending 50 m ahead, the change back blocked by
+  traffic, the ego stood at its end) and has no vehicle beside the ego, and
+  only if the trajectory of the change does not collide with the scene's worst-case predictions
+  (common.collides, the search's check of its lane-change edges: vehicles behind in the target
+  band count until the change has ended, within lane_change_done_m of the centre): MOBIL sees the neighbours now,
+  and a fast car farther behind than the path's start (20 m) is in none of the scene's entries
+  at t = 0 (a10kw_lanechange_3 s1: a change to the left with a car 37 m behind closing at
+  13 m/s, hit 2.9 s later), and whose heading relative to the path stays within
+  lane_change_max_heading_rad (no 3 m sideways at a crawl); if the best change fails these, the
+  next MOBIL calls for; once
   started it goes on, along a quintic d(t) to the target centre in lane_change_duration_s
   (re-fitted from the current lateral state each cycle), until |d - d_target| <
   lane_change_done_m; keeping its lane, the same quintic brings it to the band's centre; a
@@ -43,6 +53,7 @@ from planner.peers.common import (
     band_centre,
     behavior_state,
     blocked_ahead,
+    collides,
     free_profile,
     in_no_lane_change,
     neighbours,
@@ -67,7 +78,10 @@ class IdmMobilParams:
     lane that ends before the target lane does (Kesting et al. 2007, the bias of mandatory
     changes) [m/s^2]; lateral_overshoot_m: the lateral quintic to the target centre is shortened
     (in 0.5 s steps, down to 1 s) until it swings no farther than this past the target or its
-    start (`settle_quintic`) [m]."""
+    start (`settle_quintic`) [m]; lane_change_max_heading_rad: a change starts only if its
+    trajectory's heading relative to the path stays within this [rad] (20 degrees: 3.2 m over
+    4 s needs about 4.5 m/s; at a crawl the quintic turned the ego across the lane, 1.2 rad
+    off the path, its body in the neighbour lane's traffic: helsinki_lanechange_5 s2)."""
 
     lane_change_duration_s: float = 4.0
     rollout_step_s: float = 0.1
@@ -75,6 +89,7 @@ class IdmMobilParams:
     curve_decel_mps2: float = 1.0
     mandatory_bias_mps2: float = 2.0
     lateral_overshoot_m: float = 0.5
+    lane_change_max_heading_rad: float = 0.35
 
 
 class IdmMobilPlanner(ScenePeer):
@@ -97,17 +112,31 @@ class IdmMobilPlanner(ScenePeer):
         self._stop_xy: dict[str, tuple[float, float]] = {}
 
     def _plan(self, obs: Observation, frame: FrenetFrame, sc: Scene, t0: float) -> PlanResult:
-        target = self._lateral(obs, sc)
-        behavior = self._rollout(obs, frame, sc, target)
         centres = {o: segs[0][2] for o, segs in sc.bands.items()}
-        traj = plan_trajectory(frame, behavior, step_s=0.1, lane_d_center_m=centres)
+        kept = (self._stop_xy, self._yielding)
+        for offset, new in self._lateral(obs, sc):
+            self._stop_xy, self._yielding = kept
+            if new:  # a change MOBIL calls for starts now, if its rollout is clear
+                self._dir, self._lc_start_s = offset, obs.time_s
+            behavior = self._rollout(obs, frame, sc, sc.lane0 + offset)
+            traj = plan_trajectory(frame, behavior, step_s=0.1, lane_d_center_m=centres)
+            settled = self.params.lane_change_done_m
+            if not new or (
+                _max_path_heading(traj) <= self.own.lane_change_max_heading_rad
+                and collides(sc, traj.t_s, traj.s_m, traj.d_m, traj.v_mps, settled) is None
+            ):
+                break
+            self._dir = 0
         stats = {"runtime_ms": (time.perf_counter() - t0) * 1e3, "lane_change": float(self._dir)}
         return PlanResult(traj, fallback=False, reason="", stats=stats, behavior=behavior)
 
     # ---------------------------------------------------------------- lateral: MOBIL
 
-    def _lateral(self, obs: Observation, sc: Scene) -> int:
-        """The target band of this cycle (the ego's own band when keeping its lane)."""
+    def _lateral(self, obs: Observation, sc: Scene) -> list[tuple[int, bool]]:
+        """The lateral decisions of this cycle, to try in order, as (offset of the target band
+        from the ego's own band, new): the band of a change under way (new False); else the
+        changes MOBIL calls for, best incentive first (new True: `_plan` starts one only if its
+        rollout does not collide with the scene), then keeping the lane (0, False)."""
         p, s0, d0 = self.params, sc.s0_m, sc.d0_m
         if self._dir != 0:
             ahead = [
@@ -118,14 +147,14 @@ class IdmMobilPlanner(ScenePeer):
             if ahead:
                 dist, o = min(ahead)
                 if dist >= p.lane_change_done_m:
-                    return o
+                    return [(o - sc.lane0, False)]
             self._dir = 0
         lane = sc.lane0
         if sc.v0_mps < p.lane_change_min_speed_mps or in_no_lane_change(obs, s0):
-            return lane
+            return [(0, False)]
         v_d = sc.vd_at(s0)
         lead_now, fol_now, _ = neighbours(sc, lane, s0)
-        best, best_incentive = 0, -math.inf
+        changes: list[tuple[float, int]] = []
         reach = s0 + sc.v0_mps * self.own.lane_change_duration_s
         own_end = lane_end(sc, lane, s0)
         for direction in (1, -1):
@@ -134,6 +163,8 @@ class IdmMobilPlanner(ScenePeer):
                 continue
             lead_t, fol_t, beside = neighbours(sc, o, s0)
             if beside:
+                continue
+            if lane_end(sc, o, s0) < own_end:  # into a lane that ends first: it must be left again
                 continue
             mobil = p.mobil
             if lane_end(sc, o, s0) > own_end:  # a mandatory change: the own lane ends first
@@ -150,12 +181,9 @@ class IdmMobilPlanner(ScenePeer):
                 sc.ego_length_m,
                 direction=direction,
             )
-            if dec.change and dec.incentive_mps2 > best_incentive:
-                best, best_incentive = direction, dec.incentive_mps2
-        if best == 0:
-            return lane
-        self._dir, self._lc_start_s = best, obs.time_s
-        return lane + best
+            if dec.change:
+                changes.append((-dec.incentive_mps2, direction))
+        return [(direction, True) for _, direction in sorted(changes, key=lambda c: c[0])] + [(0, False)]
 
     # ---------------------------------------------------------------- longitudinal: IDM
 
@@ -273,6 +301,15 @@ def settle_quintic(
             best = (excess, T, coef)
     assert best is not None
     return best[1], best[2]
+
+
+def _max_path_heading(traj) -> float:
+    """The largest heading of a sampled trajectory relative to the path [rad] (from its s and d
+    samples; pi / 2 where it moves sideways only)."""
+    ds, dd = np.diff(np.asarray(traj.s_m, dtype=float)), np.diff(np.asarray(traj.d_m, dtype=float))
+    if len(ds) == 0:
+        return 0.0
+    return float(np.abs(np.arctan2(dd, np.maximum(ds, 0.0))).max())
 
 
 def speed_envelope(vd: np.ndarray, ds: float, decel_mps2: float) -> np.ndarray:

@@ -27,6 +27,8 @@ CASES = [
     ("idm-mobil", "bs3d_junction_3"),
     # the path switches to the exit lane 1.45 m to the right: the lateral quintic swung past it
     ("idm-mobil", "a10kw_roundabout_2"),
+    # a change to the left with a fast car 37 m behind, out of MOBIL's sight (collision at 6.8 s)
+    ("idm-mobil", "a10kw_lanechange_3"),
     ("frenetix", "a10kw_lanechange_1"),
     ("frenetix", "a10kw_onramp_1"),
 ]
