@@ -30,7 +30,14 @@ Every cycle (planner.api):
   cycle, go and stop alternated from one cycle to the next); IDM is rolled out over the horizon
   against the predicted leaders;
 - the states every dt_s of that rollout are interpolated like the graph planner's behaviour
-  states (planner.trajectory.plan_trajectory, minimum-jerk knot accelerations).
+  states (planner.trajectory.plan_trajectory, minimum-jerk knot accelerations);
+- the trajectory's first collision_check_s must not collide with the scene's worst-case
+  predictions (common.collides, rear traffic of a band the ego has settled in following it),
+  else the graph planner's fallback (braking in lane) with the reason: IDM sees only vehicles
+  ahead of the ego's front, and where the reference path itself moves into the neighbour lane
+  (a jump to the lane that leads on, e.g. on a two-lane ring: a10kw_roundabout_4 s2) it drove
+  into a car circulating beside it. Over the whole horizon the worst cases hit in a third of the
+  cycles (at 6-10 s), which the next cycles resolve.
 An exception gives the graph planner's fallback with the reason.
 """
 
@@ -54,6 +61,7 @@ from planner.peers.common import (
     behavior_state,
     blocked_ahead,
     collides,
+    fallback_result,
     free_profile,
     in_no_lane_change,
     neighbours,
@@ -81,7 +89,9 @@ class IdmMobilParams:
     start (`settle_quintic`) [m]; lane_change_max_heading_rad: a change starts only if its
     trajectory's heading relative to the path stays within this [rad] (20 degrees: 3.2 m over
     4 s needs about 4.5 m/s; at a crawl the quintic turned the ego across the lane, 1.2 rad
-    off the path, its body in the neighbour lane's traffic: helsinki_lanechange_5 s2)."""
+    off the path, its body in the neighbour lane's traffic: helsinki_lanechange_5 s2);
+    collision_check_s: the part of the trajectory checked against the scene before it is
+    returned (module docstring) [s]."""
 
     lane_change_duration_s: float = 4.0
     rollout_step_s: float = 0.1
@@ -90,6 +100,7 @@ class IdmMobilParams:
     mandatory_bias_mps2: float = 2.0
     lateral_overshoot_m: float = 0.5
     lane_change_max_heading_rad: float = 0.35
+    collision_check_s: float = 3.0
 
 
 class IdmMobilPlanner(ScenePeer):
@@ -127,6 +138,13 @@ class IdmMobilPlanner(ScenePeer):
             ):
                 break
             self._dir = 0
+        near = np.asarray(traj.t_s) <= self.own.collision_check_s + 1e-9
+        hit = collides(
+            sc, traj.t_s[near], traj.s_m[near], traj.d_m[near], traj.v_mps[near], self.params.lane_change_done_m
+        )
+        if hit is not None and not hit.startswith("off the lanes"):
+            rt = (time.perf_counter() - t0) * 1e3
+            return fallback_result(obs, frame, sc, f"idm-mobil plan collides: {hit}", rt, self.params)
         stats = {"runtime_ms": (time.perf_counter() - t0) * 1e3, "lane_change": float(self._dir)}
         return PlanResult(traj, fallback=False, reason="", stats=stats, behavior=behavior)
 

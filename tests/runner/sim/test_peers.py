@@ -14,6 +14,7 @@ import pytest
 from runner.eval.metrics import run_row
 from runner.sim.loop import run_scenario
 from sumo_scenarios.manifest import load_manifest
+from sumo_scenarios.suite import scenario_with
 from tests.conftest import repo_env
 
 SCENARIOS = Path(__file__).resolve().parents[3] / "sumo_scenarios" / "scenarios"
@@ -32,6 +33,23 @@ CASES = [
     ("frenetix", "a10kw_lanechange_1"),
     ("frenetix", "a10kw_onramp_1"),
 ]
+
+
+# (scenario, seed, traffic scale) of idm-mobil failures of the reference (2026-12-20)
+IDM_MOBIL_SEEDED = [
+    ("a10kw_roundabout_4", 2, 1.0),  # the path moved into the inner ring lane beside a car
+    ("helsinki_lanechange_5", 2, 1.0),  # a lane change at a crawl; one into a lane that ends
+]
+
+
+@pytest.mark.sumo
+@pytest.mark.parametrize("name, seed, scale", IDM_MOBIL_SEEDED)
+def test_idm_mobil_reaches_the_goal_without_collision(name, seed, scale, tmp_path):
+    sc = scenario_with(load_manifest(SCENARIOS / name / "scenario.toml"), seed, scale)
+    row = run_row(run_scenario(sc, "idm-mobil", seed, tmp_path, traffic_scale=scale), name, "x", seed, "idm-mobil")
+    assert row["status"] == "ok", row["reason"]
+    assert bool(row["goal_reached"]) is True
+    assert row["collisions"] == 0 and row["collisions_geometric"] == 0
 
 
 @pytest.mark.sumo
