@@ -12,12 +12,12 @@ Every cycle (planner.api):
   traffic, the ego stood at its end) and has no vehicle beside the ego, and
   only if the trajectory of the change does not collide with the scene's worst-case predictions
   (common.collides, the search's check of its lane-change edges: vehicles behind in the target
-  band count until the change has ended, within lane_change_done_m of the centre): MOBIL sees the neighbours now,
-  and a fast car farther behind than the path's start (20 m) is in none of the scene's entries
-  at t = 0 (a10kw_lanechange_3 s1: a change to the left with a car 37 m behind closing at
-  13 m/s, hit 2.9 s later), and whose heading relative to the path stays within
-  lane_change_max_heading_rad (no 3 m sideways at a crawl); if the best change fails these, the
-  next MOBIL calls for; once
+  band count until the change has ended, within lane_change_done_m of the centre): MOBIL sees
+  the neighbours now, and a fast car farther behind than the path's start (20 m) is in none of
+  the scene's entries at t = 0 (a10kw_lanechange_3 s1: a change to the left with a car 37 m
+  behind closing at 13 m/s, hit 2.9 s later), and whose heading relative to the path stays
+  within lane_change_max_heading_rad (no 3 m sideways at a crawl); if the best change fails
+  these, the next MOBIL calls for; once
   started it goes on, along a quintic d(t) to the target centre in lane_change_duration_s
   (re-fitted from the current lateral state each cycle), until |d - d_target| <
   lane_change_done_m; keeping its lane, the same quintic brings it to the band's centre; a
@@ -139,9 +139,8 @@ class IdmMobilPlanner(ScenePeer):
                 break
             self._dir = 0
         near = np.asarray(traj.t_s) <= self.own.collision_check_s + 1e-9
-        hit = collides(
-            sc, traj.t_s[near], traj.s_m[near], traj.d_m[near], traj.v_mps[near], self.params.lane_change_done_m
-        )
+        settled = self.params.lane_change_done_m
+        hit = collides(sc, traj.t_s[near], traj.s_m[near], traj.d_m[near], traj.v_mps[near], settled)
         if hit is not None and not hit.startswith("off the lanes"):
             rt = (time.perf_counter() - t0) * 1e3
             return fallback_result(obs, frame, sc, f"idm-mobil plan collides: {hit}", rt, self.params)
