@@ -280,8 +280,8 @@ class IdmMobilPlanner(ScenePeer):
         c = band_centre(sc, target, sc.s0_m)
         d1 = d0 if c is None else c
         elapsed = now_s - self._lc_start_s if self._dir != 0 else 0.0
-        T, coef = settle_quintic(d0, dd0, ddd0, d1, max(self.own.lane_change_duration_s - elapsed, 1.0),
-                                 self.own.lateral_overshoot_m)
+        duration = max(self.own.lane_change_duration_s - elapsed, 1.0)
+        T, coef = settle_quintic(d0, dd0, ddd0, d1, duration, self.own.lateral_overshoot_m)
 
         def at(t: float) -> tuple[float, float, float]:
             if t >= T:
