@@ -16,11 +16,11 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from planner.names import SUMO_VARIANT
+from planner.names import PAPER_VARIANTS, PEERS, SUMO_VARIANT
 from runner.eval.markdown import md_table
 from runner.eval.metrics import summarize_runs
 
-__all__ = ["cls_md", "label_order", "peer_md", "peer_rows"]
+__all__ = ["cls_md", "label_order", "peer_md", "peer_rows", "peer_verdicts"]
 
 NAN = float("nan")
 
@@ -97,11 +97,49 @@ PEER_HEADERS = (
 )
 
 
+def peer_verdicts(rows: Sequence[dict[str, Any]], ours: str = PAPER_VARIANTS[0]) -> list[str]:
+    """One line per built-in peer in `rows` (peer_rows): is `ours` ahead of it in cls (higher)
+    and jerk^2 (lower), with no more collision runs? Each figure with its verdict; [] if `ours`
+    or no peer has rows."""
+    by = {r["label"]: r for r in rows}
+    if ours not in by:
+        return []
+    o = by[ours]
+    out = []
+    for peer in (p for p in PEERS if p in by):
+        r = by[peer]
+        checks = (
+            ("cls", o["cls_mean"], r["cls_mean"], o["cls_mean"] > r["cls_mean"], "{:.3f}"),
+            ("jerk²", o["jerk_sq_mean"], r["jerk_sq_mean"], o["jerk_sq_mean"] < r["jerk_sq_mean"], "{:.3f}"),
+            (
+                "collision runs",
+                o["collision_runs"],
+                r["collision_runs"],
+                o["collision_runs"] <= r["collision_runs"],
+                "{}",
+            ),
+        )
+        parts = [
+            f"{name} {fmt.format(a)} vs {fmt.format(b)} ({'ahead' if ok else 'NOT ahead'})"
+            for name, a, b, ok, fmt in checks
+        ]
+        out.append(f"- {ours} vs {peer}: " + ", ".join(parts))
+    return out
+
+
 def peer_md(runs: pd.DataFrame, figures: Sequence[Any]) -> str:
     """The planners-side-by-side section; "" without runs."""
     if runs.empty:
         return ""
-    rows = [list(r.values()) for r in peer_rows(runs, figures)]
+    found = peer_rows(runs, figures)
+    rows = [list(r.values()) for r in found]
+    verdicts = peer_verdicts(found)
+    why = (
+        "\n\n" + "\n".join(verdicts) + "\n\nWhere a verdict is NOT ahead, "
+        "docs/experiments/reference-runs.md says why for the committed reference."
+        if verdicts
+        else ""
+    )
     return (
         "## Planners side by side\n\n"
         + md_table(PEER_HEADERS, rows)
@@ -109,7 +147,7 @@ def peer_md(runs: pd.DataFrame, figures: Sequence[Any]) -> str:
         "labels, sumo = SUMO's own driver). Collision runs: runs with a SUMO or a box collision. Runtime: "
         "plan() per planning cycle, all cycles (budget-truncated searches included; p99 needs every run's "
         "trace). cls: mean closed-loop score over the `cls runs` whose sumo row exists "
-        "(docs/design/closed-loop-score.md).\n"
+        "(docs/design/closed-loop-score.md)." + why + "\n"
     )
 
 

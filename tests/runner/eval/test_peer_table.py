@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 from runner.eval.metrics import empty_row
-from runner.eval.peer_table import cls_md, peer_md, peer_rows
+from runner.eval.peer_table import cls_md, peer_md, peer_rows, peer_verdicts
 
 
 def _row(scenario, variant, category="on_ramp", **kw):
@@ -45,3 +45,26 @@ def test_rows_per_label_pooled_and_sumo_last():
     cm = cls_md(runs)
     assert "| planner | all | on_ramp | roundabout |" in cm and "| zz-mine | 0.25 | 0 | 0.5 |" in cm
     assert cls_md(runs.drop(columns=["cls"])) == ""
+
+
+def test_verdicts_of_proposed_against_each_peer():
+    runs = pd.DataFrame(
+        [
+            _row("a", "proposed", jerk_sq_mean=0.5, cls=0.9),
+            _row("b", "proposed", jerk_sq_mean=0.5, collisions=1, cls=0.7),
+            _row("a", "frenetix", jerk_sq_mean=0.4, cls=0.6),
+            _row("b", "frenetix", jerk_sq_mean=0.4, cls=0.6),
+            _row("a", "idm-mobil", jerk_sq_mean=2.0, collisions_geometric=1, cls=0.5),
+            _row("b", "idm-mobil", jerk_sq_mean=2.0, collisions=1, cls=0.5),
+            _row("a", "zz-mine", jerk_sq_mean=9.0, cls=0.1),
+        ]
+    )
+    v = peer_verdicts(peer_rows(runs, []))
+    assert v == [
+        "- proposed vs frenetix: cls 0.800 vs 0.600 (ahead), jerk² 0.500 vs 0.400 (NOT ahead), "
+        "collision runs 1 vs 0 (NOT ahead)",
+        "- proposed vs idm-mobil: cls 0.800 vs 0.500 (ahead), jerk² 0.500 vs 2.000 (ahead), "
+        "collision runs 1 vs 2 (ahead)",
+    ]
+    assert v[0] in peer_md(runs, [])
+    assert peer_verdicts(peer_rows(runs[runs["variant"] != "proposed"], [])) == []
