@@ -274,8 +274,7 @@ class _Command:
     v: float
     a: float
     body: BodyTrace
-    h_body: float  # the body angle of the ego (box check)
-    h_start: float  # the ego's heading in the first observation (Observer.insertion_heading)
+    h_body: float  # the body angle of the ego (box check; before the first plan its heading at insertion)
 
 
 def _work_dir(out_dir: Path, name: str, seed: int, variant: str) -> Path:
@@ -351,7 +350,6 @@ def _drive(
         a=ego.a_mps2 if planner is None else 0.0,
         body=BodyTrace(ego.x_m, ego.y_m, ego.heading_rad, ego.length_m),
         h_body=ego.heading_rad,
-        h_start=ego.heading_rad,
     )
     prev_a, prev_h = cmd.a, ego.heading_rad
     rec.progress = observer.progress_m(*observer.locate(ego))
@@ -418,7 +416,7 @@ def _command_step(
             sim,
             ego_speed_mps=cmd.v,
             ego_accel_mps2=cmd.a,
-            ego_heading_rad=cmd.h_start if cmd.traj is None else None,
+            ego_heading_rad=cmd.h_body if cmd.traj is None else None,  # Observer.insertion_heading
             previous=prev,
         )
         try:
