@@ -175,9 +175,6 @@ def _front_on_path(x, y, u, dx, dy, ax, ay):
     return u[i0] + t0
 
 
-_INF_EXT = 1e12  # an end segment's extension: unbounded
-
-
 @njit(cache=True)
 def _path_grid_in_frame(x, y, u, hseg, lo, hi, fx, fy, fseg, fux, fuy, fsv, fks, fkh):
     """An arc-length grid ug every 2.5 m over [lo, hi] along the agent path (x, y, u, segment
@@ -213,7 +210,7 @@ def _path_grid_in_frame(x, y, u, hseg, lo, hi, fx, fy, fseg, fux, fuy, fsv, fks,
             # the end segments extend beyond the path's ends: a car 18 m behind the path's start
             # in the ego's lane was nearer to a point of the path 200 m ahead (where the route
             # came back past it) than to the start vertex, and was mapped there
-            tc = min(max(tk, -_INF_EXT if k == 0 else 0.0), _INF_EXT if k == nf - 1 else fseg[k])
+            tc = min(max(tk, -np.inf if k == 0 else 0.0), np.inf if k == nf - 1 else fseg[k])
             ex, ey = rx - tc * fux[k], ry - tc * fuy[k]
             d2 = ex * ex + ey * ey
             if d2 < bd:
