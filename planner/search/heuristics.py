@@ -82,8 +82,14 @@ d = 3.2 m, the saved problem hl5x1.5s1-t64.2), and h_all exceeded the cost-to-go
   (the right side is B / b_t times the check's, which is >= v_k'^2 >= 0), and braking at most at
   B from the sample tau to k', v_k'^2 >= v(tau)^2 - 2 B (s_k' - s(tau)); so
   v(tau)^2 <= 2 B (C - s_lo(tau)) + B v_l^2 / b_l (no v_l term for static obstacles), used with
-  the node ending the sample's step when E is that node's leader (no other entry between the
-  ego and E). v_up is capped by it and stays an upper bound of v.
+  the node ending the sample's step when E is that node's leader: no other entry between the
+  ego and E, and E's worst-case rear at or ahead of s_up at that node, the farthest the ego can
+  be (else the ego may have passed E: an agent joining the lane behind the ego is no leader).
+  v_up is capped by it and stays an upper bound of v. (Without the second condition, a car
+  predicted to join the ego's lane 13 m ahead of the node but 35 m behind where the ego would
+  be 5 s later capped the ego's speed there: h_all = 11.2 against a cost-to-go of 8.3, and
+  proposed returned 41.83 instead of h_0's 20.09; a10kw_junction_1 seed 2 at t = 38.0 s, the
+  saved problem aj1s2-t38.0.)
 - jerk: j_jerk >= 0 (bound 0: no constraint of this relaxation forces a change of a).
 - following (follow mode; the leader's worst-case prediction is fixed): with s in
   [s_lo, s_up], if no entry's rear lies in [s_lo, s_up] the gap is at most R_nom - s_lo (R: first
@@ -201,8 +207,22 @@ def _stop_caps(prm, cfg, occ, caps, k, lane, s_node, v, a, a_fl):
     g_front, g_tv = prm.gap_front_m, prm.gap_front_time_s
     dt = prm.dt_s
     j_hi = cfg.j_hi
+    # s_up at the step ends (follow mode: ds = dsigma; v_up as in h_all, right endpoints)
+    h = cfg.fine_dt
+    a_pl = a if a > 0.0 else 0.0
+    a_cap = cfg.a_hi if cfg.a_hi > a_pl else a_pl
+    t_up = (a_cap - a_pl) / j_hi
+    s_up = s_node
+    m = 0
     n_caps = 0
     for i in range(1, T - k + 1):
+        for _ in range(n):
+            m += 1
+            tau = m * h
+            if tau <= t_up:
+                s_up += h * (v + a_pl * tau + 0.5 * j_hi * tau * tau)
+            else:
+                s_up += h * (v + a_pl * t_up + 0.5 * j_hi * t_up * t_up + a_cap * (tau - t_up))
         Eq = -1
         ok = True
         idx = base + (k + i) * n
@@ -215,6 +235,11 @@ def _stop_caps(prm, cfg, occ, caps, k, lane, s_node, v, a, a_fl):
                 break
         if Eq < 0 or not ok:
             break
+        if occ.E[0, Eq] < s_up:  # the ego may be past E at this step's node: no cap here
+            caps[n_caps, 0] = _INF
+            caps[n_caps, 1] = 0.0
+            n_caps += 1
+            continue
         extra = 0.0
         if occ.Ei[1, Eq] == VEHICLE:
             if b_l <= 0.0:

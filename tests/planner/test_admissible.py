@@ -162,3 +162,24 @@ def test_the_saved_outer_curve_problem_has_h0s_optimum():
     node = r0.path[9]
     assert node.k == 9 and node.d == pytest.approx(3.2)
     assert h_all(node, sc) <= r0.goal.g - node.g + 1e-9
+
+
+def test_the_saved_joining_car_problem_has_h0s_optimum():
+    """a10kw_junction_1 seed 2 at t = 38.0 s, past a yield junction on a single-lane road: a
+    car predicted to join the lane 13 m ahead of the node k = 3 of h_0's optimal path, but far
+    behind where the ego is 5 s later, capped h_all's speed bound as if it were the ego's
+    leader (h_all 11.2 against a cost-to-go of 8.3), and proposed returned 41.83 instead of
+    20.09. Every node of h_0's optimal path must have h_all below its cost-to-go."""
+    from runner.bench.generate import DEFAULT_PATH
+
+    prob = next(
+        q for q in load_problems(DEFAULT_PATH.parent / "recorded_problems.jsonl.gz") if q.id == "aj1s2-t38.0"
+    )
+    obs = prob.observation
+    sc = build_scene(obs, FrenetFrame(obs.reference_path), PlannerParams())
+    r0 = astar(sc, PROPOSED, h_zero)
+    r1 = astar(sc, PROPOSED, h_all)
+    assert r0.goal.g == pytest.approx(20.0944, abs=1e-4)
+    assert r1.goal.g == pytest.approx(r0.goal.g, rel=REL)
+    for node in r0.path:
+        assert h_all(node, sc) <= r0.goal.g - node.g + 1e-9, node.k
