@@ -36,7 +36,9 @@ runs (libsumo, imported only there):
 
 (one command line; this wrote the committed recorded set, used with `gbmp bench --problems`;
 appended on 2026-12-20: hl5x1.5s1-t64.2, helsinki_lanechange_5 x1.5 seed 1 at t = 64.2 s, the
-cycle where h_all exceeded the cost-to-go on the outer side of a curve)
+cycle where h_all exceeded the cost-to-go on the outer side of a curve; appended on 2026-12-21:
+aj1s2-t38.0, a10kw_junction_1 seed 2 at t = 38.0 s, where h_all's stopping cap took a car joining
+the lane behind the ego for its leader)
 """
 
 from __future__ import annotations
