@@ -142,21 +142,21 @@ def test_h_all_is_admissible_on_curves_of_both_signs_and_lanes_on_both_sides(pro
         assert h_all(n, sc) <= ctg * (1 + REL) + 1e-12, (n, h_all(n, sc), ctg)
 
 
+def _saved_problem_searches(problem_id):
+    """The recorded bench problem `problem_id`: its scene and the h_0 and h_all searches on it."""
+    from runner.bench.generate import DEFAULT_PATH
+
+    path = DEFAULT_PATH.parent / "recorded_problems.jsonl.gz"
+    obs = next(q for q in load_problems(path) if q.id == problem_id).observation
+    sc = build_scene(obs, FrenetFrame(obs.reference_path), PlannerParams())
+    return sc, astar(sc, PROPOSED, h_zero), astar(sc, PROPOSED, h_all)
+
+
 def test_the_saved_outer_curve_problem_has_h0s_optimum():
     """helsinki_lanechange_5 x1.5 seed 1 at t = 64.2 s: on h_0's optimal path the node k = 9 in
     lane 1 (d = 3.2 m, the outer side of a right curve) had h_all = 1.920 above its cost-to-go
     1.507, and proposed returned 20.5416 instead of 20.2319."""
-    from runner.bench.generate import DEFAULT_PATH
-
-    prob = next(
-        q
-        for q in load_problems(DEFAULT_PATH.parent / "recorded_problems.jsonl.gz")
-        if q.id == "hl5x1.5s1-t64.2"
-    )
-    obs = prob.observation
-    sc = build_scene(obs, FrenetFrame(obs.reference_path), PlannerParams())
-    r0 = astar(sc, PROPOSED, h_zero)
-    r1 = astar(sc, PROPOSED, h_all)
+    sc, r0, r1 = _saved_problem_searches("hl5x1.5s1-t64.2")
     assert r0.goal.g == pytest.approx(20.2319, abs=1e-4)
     assert r1.goal.g == pytest.approx(r0.goal.g, rel=REL)
     node = r0.path[9]
@@ -170,15 +170,7 @@ def test_the_saved_joining_car_problem_has_h0s_optimum():
     behind where the ego is 5 s later, capped h_all's speed bound as if it were the ego's
     leader (h_all 11.2 against a cost-to-go of 8.3), and proposed returned 41.83 instead of
     20.09. Every node of h_0's optimal path must have h_all below its cost-to-go."""
-    from runner.bench.generate import DEFAULT_PATH
-
-    prob = next(
-        q for q in load_problems(DEFAULT_PATH.parent / "recorded_problems.jsonl.gz") if q.id == "aj1s2-t38.0"
-    )
-    obs = prob.observation
-    sc = build_scene(obs, FrenetFrame(obs.reference_path), PlannerParams())
-    r0 = astar(sc, PROPOSED, h_zero)
-    r1 = astar(sc, PROPOSED, h_all)
+    sc, r0, r1 = _saved_problem_searches("aj1s2-t38.0")
     assert r0.goal.g == pytest.approx(20.0944, abs=1e-4)
     assert r1.goal.g == pytest.approx(r0.goal.g, rel=REL)
     for node in r0.path:
