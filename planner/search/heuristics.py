@@ -185,6 +185,15 @@ def _stretch(km, d_max, cos_heading):
 
 
 @leaf
+def _v_up(v, a_pl, a_cap, j_hi, t_up, tau):
+    """The envelope's upper speed v_up(tau) (module docstring): a rises from a+ = a_pl at j_hi
+    until a_cap at t_up, then stays."""
+    if tau <= t_up:
+        return v + a_pl * tau + 0.5 * j_hi * tau * tau
+    return v + a_pl * t_up + 0.5 * j_hi * t_up * t_up + a_cap * (tau - t_up)
+
+
+@leaf
 def _stop_caps(prm, cfg, occ, caps, k, lane, s_node, v, a, a_fl):
     """The stopping caps (module docstring) into caps[i - 1] = (C, B v_l^2 / b_l) for the
     remaining steps i while the node's leader now (single-lane road, lane keeping) is the
@@ -219,10 +228,7 @@ def _stop_caps(prm, cfg, occ, caps, k, lane, s_node, v, a, a_fl):
         for _ in range(n):
             m += 1
             tau = m * h
-            if tau <= t_up:
-                s_up += h * (v + a_pl * tau + 0.5 * j_hi * tau * tau)
-            else:
-                s_up += h * (v + a_pl * t_up + 0.5 * j_hi * t_up * t_up + a_cap * (tau - t_up))
+            s_up += h * _v_up(v, a_pl, a_cap, j_hi, t_up, tau)
         Eq = -1
         ok = True
         idx = base + (k + i) * n
@@ -389,10 +395,7 @@ def h_all(prm, cfg, occ, g, vdt, bands, hb, k, lane, lc, s_node, d_node, v, a, c
         if use_goal and (m - 1) % n == 0 and s_up >= goal:
             break  # the path may have ended at the previous node
         aup_sum += a_cap if tau >= t_up else a_pl + j_hi * tau
-        if tau <= t_up:
-            v_up = v + a_pl * tau + 0.5 * j_hi * tau * tau
-        else:
-            v_up = v + a_pl * t_up + 0.5 * j_hi * t_up * t_up + a_cap * (tau - t_up)
+        v_up = _v_up(v, a_pl, a_cap, j_hi, t_up, tau)
         if stopped:
             v_lo = 0.0
         else:
