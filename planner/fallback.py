@@ -121,8 +121,14 @@ def _lane_offset(obs: Observation, s: float, d: float) -> int:
 FOLLOW_PREVIOUS_M = 0.5
 
 
-def _previous_path(obs: Observation) -> tuple[np.ndarray, np.ndarray] | None:
-    """The previous plan's positions from now on (x, y), starting at the ego, if the ego is on it."""
+def _previous_path(obs: Observation) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """The previous plan's positions and headings from now on (x, y, heading), starting at the
+    ego, if the ego is on it. The headings are the plan's own: its positions follow the
+    reference polyline, whose joints the plan's heading (the frame's) spreads over a few metres,
+    so the segments between its samples turn by a joint's whole angle at once (0.49 rad at a
+    junction's approach): a fallback that took those segments' headings gave the ego 0.1 rad
+    off the path in one step, the next root became a lateral manoeuvre, and Pure Pursuit drifted
+    it 1.3 m off its lane's centre before a yield line (a10kw_junction_1 seed 1, 45 s standing)."""
     prev = obs.previous
     if prev is None or len(prev) < 2:
         return None
@@ -134,18 +140,22 @@ def _previous_path(obs: Observation) -> tuple[np.ndarray, np.ndarray] | None:
     if math.hypot(x0 - obs.ego.x_m, y0 - obs.ego.y_m) > FOLLOW_PREVIOUS_M:
         return None
     later = t > 0.0
+    h_prev = np.unwrap(np.asarray(prev.heading_rad, dtype=float))
     xs = np.concatenate(([obs.ego.x_m], np.asarray(prev.x_m, dtype=float)[later]))
     ys = np.concatenate(([obs.ego.y_m], np.asarray(prev.y_m, dtype=float)[later]))
+    hs = np.concatenate(([float(np.interp(0.0, t, h_prev))], h_prev[later]))
     step = np.hypot(np.diff(xs), np.diff(ys))
     keep = np.concatenate(([True], step > 1e-3))  # standing samples carry no direction
-    xs, ys = xs[keep], ys[keep]
+    xs, ys, hs = xs[keep], ys[keep], hs[keep]
     if len(xs) < 2:
         return None
-    return xs, ys
+    return xs, ys, hs
 
 
-def along_polyline(xs: np.ndarray, ys: np.ndarray, dist: np.ndarray):
-    """Positions and headings at arc lengths `dist` along the polyline, straight on beyond its end."""
+def along_polyline(xs: np.ndarray, ys: np.ndarray, dist: np.ndarray, hs: np.ndarray | None = None):
+    """Positions and headings at arc lengths `dist` along the polyline, straight on beyond its end.
+    hs: headings at the vertices (unwrapped), interpolated along the arc length and kept beyond
+    the end; None: each segment's own heading."""
     sig = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(xs), np.diff(ys)))))
     h_seg = np.arctan2(np.diff(ys), np.diff(xs))
     x = np.interp(dist, sig, xs)
@@ -153,6 +163,8 @@ def along_polyline(xs: np.ndarray, ys: np.ndarray, dist: np.ndarray):
     beyond = dist > sig[-1]
     x = np.where(beyond, xs[-1] + (dist - sig[-1]) * math.cos(h_seg[-1]), x)
     y = np.where(beyond, ys[-1] + (dist - sig[-1]) * math.sin(h_seg[-1]), y)
+    if hs is not None:
+        return x, y, np.interp(dist, sig, hs)
     i = np.clip(np.searchsorted(sig, dist, side="right") - 1, 0, len(h_seg) - 1)
     return x, y, np.unwrap(h_seg)[i]
 
@@ -201,7 +213,7 @@ def fallback_trajectory(
     ds = np.maximum.accumulate(ds)
     previous = _previous_path(obs)
     if previous is not None:
-        x, y, heading = along_polyline(previous[0], previous[1], ds)
+        x, y, heading = along_polyline(*previous[:2], ds, previous[2])
         s, d = frame.to_frenet_many(x, y)
         dsig = np.diff(ds)
         kappa = np.concatenate((np.where(dsig > 1e-6, np.diff(heading) / np.maximum(dsig, 1e-6), 0.0), [0.0]))

@@ -147,3 +147,30 @@ def test_a_lane_change_under_way_goes_on_along_the_previous_plan_while_braking()
     # without the previous plan it keeps its offset (lane keeping along the path)
     plain = fallback_trajectory(_obs(path, x0, y0, h0, v0), frame, "no_solution").trajectory
     assert np.allclose(plain.d_m, plain.d_m[0])
+
+
+def test_along_the_previous_plan_the_heading_is_the_plans_not_its_segments():
+    """A previous plan whose positions follow a polyline with a 0.5 rad joint (as plans at d = 0
+    follow the reference polyline) while its heading turns smoothly over 4 m around the joint.
+    The fallback along it keeps the plan's heading: at every sample within 0.02 rad of the
+    plan's at the same distance. Taking each segment's heading instead put the ego 0.05-0.1 rad
+    off the path right before the joint and turned it by the whole 0.5 rad in one step."""
+    from planner.types import Trajectory
+
+    v0 = 5.0
+    t = np.arange(0.0, 10.01, 0.1)
+    u = v0 * t  # distance along the plan; the joint at u = 3 m
+    turn = 0.5
+    xs = np.where(u < 3.0, u, 3.0 + (u - 3.0) * math.cos(turn))
+    ys = np.where(u < 3.0, 0.0, (u - 3.0) * math.sin(turn))
+    hd = turn * np.clip((u - 1.0) / 4.0, 0.0, 1.0)  # the frame's blended heading
+    path = Polyline(np.array([0.0, 3.0, 3.0 + 300.0 * math.cos(turn)]), np.array([0.0, 0.0, 300.0 * math.sin(turn)]))
+    prev = Trajectory(t, xs, ys, hd, np.full(t.size, v0), np.zeros(t.size), np.zeros(t.size), u, np.zeros(t.size),
+                      np.zeros(t.size, dtype=int))
+    obs = dataclasses.replace(_obs(path, 0.0, 0.0, 0.0, v0), previous=prev)
+    tr = fallback_trajectory(obs, FrenetFrame(path), "no_solution").trajectory
+    moved = np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(tr.x_m), np.diff(tr.y_m)))))
+    assert moved[-1] > 4.0  # it drove through the joint (comfortable stop from 5 m/s)
+    want = np.interp(moved, u, hd)
+    assert np.max(np.abs(tr.heading_rad - want)) < 0.02
+    assert np.max(np.abs(np.diff(tr.heading_rad))) < 0.1  # no step by the joint's angle
