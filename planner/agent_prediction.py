@@ -156,6 +156,24 @@ def _stop_at(agent, red_wait) -> float:
     return float(agent.stop_m) if agent.v_mps < speed and agent.stop_m < dist else math.inf
 
 
+def _first_crossing(cross: np.ndarray) -> np.ndarray:
+    """Per prediction (row), only the first run of fine samples where the agent crosses the
+    ego's lanes: a path that crosses the ego's path twice (at a junction ahead where the ego must
+    yield, then, after driving back along the oncoming lane, at the junction the ego is in) made
+    one zone of both, 42 m from 1 m ahead of the ego to the far junction, and the ego stood 60 s
+    inside the near junction for a car queued behind those waiting for it (bs3d_junction_4 x1.5
+    seed 2). The second crossing is another conflict: its boxes stay physical obstacles."""
+    out = np.zeros_like(cross)
+    for k in range(cross.shape[0]):
+        idx = np.flatnonzero(cross[k])
+        if len(idx) == 0:
+            continue
+        gaps = np.flatnonzero(np.diff(idx) > 1)
+        end = idx[gaps[0]] if len(gaps) else idx[-1]
+        out[k, idx[0] : end + 1] = True
+    return out
+
+
 def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine):
     """(z_lo, z_hi, j0, j1): the zone [z_lo, z_hi] the (right-of-way) agent enters, blocked from
     fine index j0 to j1 in the bands it enters (module docstring), or None."""
@@ -170,7 +188,7 @@ def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine):
         z_lo = min(float(rear[k, j_in[k]]) for k in entered)
         z_hi = max(float(front[k, j_in[k]]) for k in entered) + agent.length_m
     else:  # crossing: what its boxes cover while crossing non-aligned, up to one car length past entry
-        m = any_ov & ~aligned
+        m = _first_crossing(any_ov & ~aligned)
         z_lo = float(rear[m].min())
         lim = max(float(front[k, j_in[k]]) for k in entered) + agent.length_m
         z_hi = min(float(front[m].max()), lim)
