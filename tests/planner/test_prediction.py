@@ -108,6 +108,30 @@ def test_crossing_with_right_of_way_blocks_the_conflict_zone_in_time():
     assert entries(sc, 1, zone[0], CONFLICT)  # all bands
 
 
+def test_a_path_crossing_twice_blocks_only_its_first_crossing():
+    """A right-of-way agent crosses the ego's lanes at s = 60 m, turns back and crosses again at
+    s = 25 m within the horizon (a junction ahead where the ego must yield, then the one the ego
+    is in). The conflict zone is the first crossing: nothing of it lies before 50 m. Spanning
+    both crossings, it blocked the road from 25 m on (the ego stood 60 s inside a junction,
+    bs3d_junction_4 x1.5 s2); the second crossing stays a physical obstacle."""
+    road = straight_road(lanes_left=1)
+    c = crossing_vehicle(road, "C", 60, dist_m=20, v_mps=10, ego_must_yield=True)
+    x60, y60 = road.frame.to_cartesian(road.s(60), 0.0)
+    x25, y25 = road.frame.to_cartesian(road.s(25), 0.0)
+    ux, uy = math.cos(c.heading_rad), math.sin(c.heading_rad)
+    # up through the road, 15 m beyond it, back along it to s = 25, then across it again
+    px = [c.x_m, x60 + 15.0 * ux, x25 + 15.0 * ux, x25 - 40.0 * ux]
+    py = [c.y_m, y60 + 15.0 * uy, y25 + 15.0 * uy, y25 - 40.0 * uy]
+    c = dataclasses.replace(c, path=Polyline(np.array(px), np.array(py)))
+    sc = scene(observation(road, ego_v_mps=5, agents=[c]))
+    zone = [e for lst in sc.occ[0] for e in lst if e.kind == CONFLICT]
+    assert zone, "the first crossing must be blocked"
+    assert min(e.rear_m for e in zone) > road.s(50)
+    # the second crossing (it reaches s = 25 after about 20 + 15 + 35 + 15 = 85 m at 10-12 m/s,
+    # within the horizon in its fastest prediction) is there as the agent's own boxes
+    assert any(e.kind == VEHICLE and e.rear_m < road.s(30) for lst in sc.occ[0] for e in lst)
+
+
 def test_crossing_without_right_of_way_waits_outside():
     road = straight_road()
     c = crossing_vehicle(road, "C", 60, dist_m=20, v_mps=10, ego_must_yield=False)
