@@ -3,9 +3,10 @@
 Where it goes: along the previous cycle's plan (`Observation.previous`) while the ego is on it
 (within FOLLOW_PREVIOUS_M of its position now), so that a lane change the plan had under way
 goes on while the ego brakes instead of stopping it across two lanes; beyond the previous plan's
-end straight on along its last heading. Without a previous plan (or off it) the ego keeps its
-current lateral offset d (lane keeping along the reference path; the braking distance is
-measured along the offset curve at d, through the frame's metric curvature). How it brakes:
+end along the reference path at the offset where that plan ends. Without a previous plan (or off
+it) the ego keeps its current lateral offset d (lane keeping along the reference path; the
+braking distance is measured along the offset curve at d, through the frame's metric
+curvature). How it brakes:
 - comfortable: the jerk-limited velocity profile to v = 0 (transitions.velocity_profile with
   d_max = comfort_decel, j_max = comfort_jerk; it ends with a = 0 at standstill), used when
   there is no obstacle (stop_distance_m None) or when it stops within
@@ -181,6 +182,28 @@ def stop_distance(sc: Any | None) -> float | None:
     return None
 
 
+def _along_previous(frame: FrenetFrame, previous: tuple[np.ndarray, np.ndarray, np.ndarray], dist: np.ndarray):
+    """Positions and headings at arc lengths `dist` along the previous plan's path (x, y,
+    heading: `_previous_path`), and beyond its end along the reference path at the offset d
+    where it ends. A plan that stands soon (a previous fallback's stop, a plan stopping at a
+    yield line) ends within metres; straight on beyond it, a chain of fallbacks in a ring
+    (radius about 20 m) drove the ego 1 m off its lane's centre while it braked, and creeping
+    off-centre it was later mapped into the ring's other lane, in front of a circulating car
+    (a10kw_roundabout_4 x1.5 s2)."""
+    xs, ys, hs = previous
+    x, y, heading = along_polyline(xs, ys, dist, hs)
+    end = float(np.sum(np.hypot(np.diff(xs), np.diff(ys))))
+    beyond = dist > end
+    if beyond.any():
+        s_end, d_end = frame.to_frenet(float(xs[-1]), float(ys[-1]))
+        s_b = _s_along_offset(frame, s_end, d_end, dist[beyond] - end)
+        x[beyond], y[beyond] = frame.to_cartesian_many(s_b, d_end)
+        h_b = frame.heading_many(s_b)
+        h_b = h_b + 2.0 * math.pi * np.round((float(hs[-1]) - float(h_b[0])) / (2.0 * math.pi))
+        heading[beyond] = h_b
+    return x, y, heading
+
+
 def fallback_trajectory(
     obs: Observation,
     frame: FrenetFrame,
@@ -213,7 +236,7 @@ def fallback_trajectory(
     ds = np.maximum.accumulate(ds)
     previous = _previous_path(obs)
     if previous is not None:
-        x, y, heading = along_polyline(*previous[:2], ds, previous[2])
+        x, y, heading = _along_previous(frame, previous, ds)
         s, d = frame.to_frenet_many(x, y)
         dsig = np.diff(ds)
         kappa = np.concatenate((np.where(dsig > 1e-6, np.diff(heading) / np.maximum(dsig, 1e-6), 0.0), [0.0]))

@@ -174,3 +174,28 @@ def test_along_the_previous_plan_the_heading_is_the_plans_not_its_segments():
     want = np.interp(moved, u, hd)
     assert np.max(np.abs(tr.heading_rad - want)) < 0.02
     assert np.max(np.abs(np.diff(tr.heading_rad))) < 0.1  # no step by the joint's angle
+
+
+def test_beyond_the_previous_plans_end_it_follows_the_lane_not_a_straight_line():
+    """In a ring of radius 20 m the previous plan (a fallback that stopped) ends 1 m ahead of the
+    ego at the lane's centre, but this cycle's comfortable stop from 5 m/s needs about 5 m.
+    Beyond the plan's end the fallback follows the lane at the offset where the plan ended:
+    straight on, the ego ended 0.5 m off the centre of the curving lane."""
+    from planner.types import Trajectory
+
+    R = 20.0
+    phi = np.arange(0.0, 1.5 * math.pi, 0.5 / R)
+    path = Polyline(R * np.sin(phi), R - R * np.cos(phi))
+    frame = FrenetFrame(path)
+    s0 = 30.0
+    t = np.arange(0.0, 10.01, 0.1)
+    u = s0 + np.minimum(2.0 * t, 1.0)  # 1 m more, then standing
+    xs, ys = frame.to_cartesian_many(u, 0.0)
+    prev = Trajectory(t, xs, ys, frame.heading_many(u), np.where(2.0 * t < 1.0, 2.0, 0.0), np.zeros(t.size),
+                      np.zeros(t.size), u, np.zeros(t.size), np.zeros(t.size, dtype=int))
+    obs = dataclasses.replace(_obs(path, float(xs[0]), float(ys[0]), frame.heading(s0), 5.0), previous=prev)
+    tr = fallback_trajectory(obs, frame, "no_solution").trajectory
+    assert tr.s_m[-1] - s0 > 3.0  # it braked past the previous plan's end
+    assert np.max(np.abs(tr.d_m)) < 0.05
+    h_lane = frame.heading_many(tr.s_m)
+    assert np.max(np.abs(np.angle(np.exp(1j * (tr.heading_rad - h_lane))))) < 0.05
