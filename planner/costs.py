@@ -107,21 +107,10 @@ def jerk_cost(jerk_mps3: float) -> float:
     return jerk_mps3 * jerk_mps3
 
 
-def consistency_cost(
-    a_end_mps2: float, a_previous_mps2: float | None, a_previous_next_mps2: float | None = None
-) -> float:
-    """j_cons = min((a_1 - a_prev)^2, (a_1 - a_next)^2)  [(m/s^2)^2] for an edge from the root:
-    a_1 its end acceleration, a_prev the previous cycle's planned acceleration at the same time
-    (None: no previous plan, 0), a_next the previous plan's at its second graph node (None: only
-    a_prev).
-
-    Why the second: the previous plan's graph nodes lie 0.9 s, 1.9 s, ... ahead (it was made one
-    0.1 s cycle ago), this plan's at 1 s, 2 s: a decision that plan took for its node at 0.9 s
-    can only be taken now (0.9 s earlier) or one step later (0.1 s later). Priced against a_prev
-    alone, taking it now paid the whole change (a start from rest: 3 (1.0 - 0.09)^2 = 2.5) and
-    waiting one more step paid nothing, in every cycle: the start stayed a step ahead and the
-    ego stood (bs3d_junction_4 x1.5 s2, freezes kind 15). a_next is the previous plan's
-    acceleration after that decision, so taking it now is as consistent as keeping to it.
+def consistency_cost(a_end_mps2: float, a_previous_mps2: float | None) -> float:
+    """j_cons = (a_1 - a_prev)^2  [(m/s^2)^2] for an edge from the root: a_1 its end
+    acceleration, a_prev the previous cycle's planned acceleration at the same time (None: no
+    previous plan, 0).
 
     Why: the ego executes only the first 0.1 s of each plan, moving towards the new first edge's
     end acceleration. Where several first edges cost nearly the same, the optimum flips between
@@ -131,16 +120,14 @@ def consistency_cost(
     cost, never a constraint."""
     if a_previous_mps2 is None:
         return 0.0
-    a_next = a_previous_mps2 if a_previous_next_mps2 is None else a_previous_next_mps2
-    return float(consistency_term(float(a_end_mps2), float(a_previous_mps2), float(a_next)))
+    return float(consistency_term(float(a_end_mps2), float(a_previous_mps2)))
 
 
 @leaf
-def consistency_term(a_end_mps2, a_previous_mps2, a_previous_next_mps2):
-    """min((a_1 - a_prev)^2, (a_1 - a_next)^2) of `consistency_cost` (a previous plan exists)."""
+def consistency_term(a_end_mps2, a_previous_mps2):
+    """(a_1 - a_prev)^2 of `consistency_cost` (a previous plan exists)."""
     x = a_end_mps2 - a_previous_mps2
-    y = a_end_mps2 - a_previous_next_mps2
-    return x * x if x * x < y * y else y * y
+    return x * x
 
 
 def lane_change_cost(started: bool) -> float:

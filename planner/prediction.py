@@ -78,8 +78,6 @@ class Scene:
     vd_const: float | None = None  # the desired speed where it is the same everywhere on the grid
     # the previous cycle's planned acceleration at t = dt (costs.consistency_cost); None: none
     a_previous_mps2: float | None = None
-    # and at that plan's second graph node (2 dt after it was made; costs.consistency_cost)
-    a_previous_next_mps2: float | None = None
     no_lane_change: tuple[tuple[float, float], ...] = ()  # Observation.no_lane_change
 
     @property
@@ -245,7 +243,6 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
         a_previous_mps2=previous_acceleration(obs.previous, p.dt_s),
-        a_previous_next_mps2=previous_acceleration(obs.previous, 2.0 * p.dt_s + _plan_age(obs.previous)),
         no_lane_change=tuple(obs.no_lane_change),
     )
     return sc
@@ -261,13 +258,6 @@ def previous_acceleration(previous: Trajectory | None, t_s: float) -> float | No
         return None
     a = float(np.interp(t_s, t, np.asarray(previous.a_mps2, dtype=float)))
     return a if math.isfinite(a) else None
-
-
-def _plan_age(previous: Trajectory | None) -> float:
-    """How long ago the previous plan was made [s] (0 without one): its t_s starts there."""
-    if previous is None or len(previous) < 1:
-        return 0.0
-    return max(0.0, -float(previous.t_s[0]))
 
 
 # a previous plan whose d moves more than this over its first graph step was steering [m]

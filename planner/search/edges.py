@@ -555,8 +555,7 @@ def expand_node(prm, sa, sel, w, k, lane, target, lc, st, g0):
                 nc = _lc_children(prm, sa, w, a_sel, k, lane, st, g0, tgt, True, kind, nc)
     if k == 0 and cfg.w_consistency > 0.0:
         for c in range(nc):
-            a_end = snap(w.cst[c, 5])  # the snapped state
-            x = cfg.w_consistency * consistency_term(a_end, cfg.a_previous, cfg.a_previous_next)
+            x = cfg.w_consistency * consistency_term(snap(w.cst[c, 5]), cfg.a_previous)  # the snapped state
             w.cg[c] += x
             w.cterm[c, 4] += x
     return nc

@@ -281,29 +281,3 @@ def test_cruising_in_a_curve_off_the_reference_lane_is_at_constant_speed(lane):
     assert not res.fallback, res.reason
     assert np.abs(res.trajectory.a_mps2).max() <= 0.05
     assert res.trajectory.v_mps.min() >= 12.0 - 0.05
-
-
-def _wait_then_go_plan(age_s: float, a_mps2: float = 1.0) -> Trajectory:
-    """A plan made age_s ago at rest: it stands for its first graph step, then its acceleration
-    rises to a_mps2 within the next (only its t and a are read)."""
-    t = np.arange(0.0, 10.05, 0.1)
-    a = np.clip(t - 1.0, 0.0, 1.0) * a_mps2
-    z = np.zeros_like(t)
-    return Trajectory(t - age_s, z, z, z, z, a, z, z, z, np.zeros(len(t), dtype=int))
-
-
-@pytest.mark.parametrize("desired_mps", [3.0, 6.0])
-def test_a_start_the_previous_plan_put_one_step_ahead_is_not_postponed(desired_mps):
-    """At rest on a free road, the previous cycle (0.1 s ago) planned to stand for one graph step
-    and then start. Its start lies 0.9 s ahead now, where this plan has no node: starting now is
-    as consistent with it as standing one more step, so the plan starts now, as it does without
-    a previous plan. Priced against the previous plan's acceleration at t = 1 s alone (0.09),
-    starting paid 3 (a - 0.09)^2 in every cycle and the start stayed a step ahead (freezes kind
-    15: the ego stood 60 s in a junction)."""
-    road = straight_road()
-    obs = observation(road, ego_v_mps=0.0, desired_speed_mps=desired_mps)
-    alone = make_planner("proposed", P).plan(obs)
-    assert alone.behavior[1].v_mps > 0.0  # without a previous plan it starts at once
-    prev = make_planner("proposed", P).plan(dataclasses.replace(obs, previous=_wait_then_go_plan(0.1)))
-    assert prev.behavior[1].v_mps > 0.0, [b.action for b in prev.behavior[1:4]]
-    assert prev.cost <= alone.cost + P.weights.w_consistency * 0.05
