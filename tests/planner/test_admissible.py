@@ -155,10 +155,9 @@ def _saved_problem_searches(problem_id):
 def test_the_saved_outer_curve_problem_has_h0s_optimum():
     """helsinki_lanechange_5 x1.5 seed 1 at t = 64.2 s: on h_0's optimal path the node k = 9 in
     lane 1 (d = 3.2 m, the outer side of a right curve) had h_all = 1.920 above its cost-to-go
-    1.507, and proposed returned 20.5416 instead of 20.2319 (19.7324 since the consistency cost
-    also accepts the previous plan's second node)."""
+    1.507, and proposed returned 20.5416 instead of 20.2319."""
     sc, r0, r1 = _saved_problem_searches("hl5x1.5s1-t64.2")
-    assert r0.goal.g == pytest.approx(19.7324, abs=1e-4)
+    assert r0.goal.g == pytest.approx(20.2319, abs=1e-4)
     assert r1.goal.g == pytest.approx(r0.goal.g, rel=REL)
     node = r0.path[9]
     assert node.k == 9 and node.d == pytest.approx(3.2)
@@ -170,10 +169,9 @@ def test_the_saved_joining_car_problem_has_h0s_optimum():
     car predicted to join the lane 13 m ahead of the node k = 3 of h_0's optimal path, but far
     behind where the ego is 5 s later, capped h_all's speed bound as if it were the ego's
     leader (h_all 11.2 against a cost-to-go of 8.3), and proposed returned 41.83 instead of
-    20.09 (18.93 since the consistency cost also accepts the previous plan's second node).
-    Every node of h_0's optimal path must have h_all below its cost-to-go."""
+    20.09. Every node of h_0's optimal path must have h_all below its cost-to-go."""
     sc, r0, r1 = _saved_problem_searches("aj1s2-t38.0")
-    assert r0.goal.g == pytest.approx(18.9253, abs=1e-4)
+    assert r0.goal.g == pytest.approx(20.0944, abs=1e-4)
     assert r1.goal.g == pytest.approx(r0.goal.g, rel=REL)
     for node in r0.path:
         assert h_all(node, sc) <= r0.goal.g - node.g + 1e-9, node.k
