@@ -97,7 +97,15 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
     if merging and _merge_unsafe(agent, M, rear, s0, merge_ref, p):
         M[merge_ref[0]] = False  # it waits for the ego to pass (module docstring)
     bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
-    table.add_rows(bb, jj, V[bb, :, jj].T, is_rear, VEHICLE, agent.id)
+    if is_rear and M[merge_ref[0], 0]:
+        # a follower in the ego's band: there it cannot get ahead of the ego, which it has to
+        # pass to do so; predicted at constant speed (or +accel_uncertainty) through an ego that
+        # waits, it was a "leader" the ego collided with at rest (no_solution while standing at
+        # a junction's entry, bs3d_junction_2 s1: 102 fallback cycles)
+        own = bb == merge_ref[0]
+        table.add_rows(bb[own], jj[own], V[bb[own], :, jj[own]].T, 2, VEHICLE, agent.id)
+        bb, jj = bb[~own], jj[~own]
+    table.add_rows(bb, jj, V[bb, :, jj].T, int(is_rear), VEHICLE, agent.id)
     if agent.ego_must_yield and not in_at_start and any_ov.any():
         zone = _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, len(t))
         if zone is not None:

@@ -133,9 +133,11 @@ class OccBuilder:
         nm = self.names.setdefault(name, len(self.names))
         self.chunks.append((bb, jj, v, rear, kind, nm, uid))
 
-    def add_rows(self, bb, jj, vals, rear: bool, kind: int, name: str) -> None:
+    def add_rows(self, bb, jj, vals, rear: int, kind: int, name: str) -> None:
         """One Entry (uid) per row: band index bb[i], fine index jj[i], the values vals[:, i]
-        (int64 arrays and a (7, len(bb)) array; an agent's boxes)."""
+        (int64 arrays and a (7, len(bb)) array; an agent's boxes). rear: 0 none, 1 rear traffic,
+        2 rear traffic in the ego's band at t = 0 where it was in it then (a follower: it cannot
+        get ahead of the ego in that band; the compiled checks never count it there)."""
         k = len(bb)
         if k == 0:
             return
@@ -152,13 +154,13 @@ class OccBuilder:
             vals = np.concatenate([c[2] for c in self.chunks], axis=1)
             uid = np.concatenate([c[6] for c in self.chunks])
             lens = [len(c[0]) for c in self.chunks]
-            rear = np.repeat(np.array([c[3] for c in self.chunks], dtype=bool), lens)
+            rear = np.repeat(np.array([int(c[3]) for c in self.chunks], dtype=np.int8), lens)
             kind = np.repeat(np.array([c[4] for c in self.chunks], dtype=np.int64), lens)
             name = np.repeat(np.array([c[5] for c in self.chunks], dtype=np.int64), lens)
         else:
             bb = jj = uid = kind = name = np.zeros(0, dtype=np.int64)
             vals = np.zeros((7, 0))
-            rear = np.zeros(0, dtype=bool)
+            rear = np.zeros(0, dtype=np.int8)
         cell = bb * n + jj
         order, ptr = occupancy_order(cell, vals[0], uid, nb * n)
         cell = cell[order]
@@ -196,7 +198,7 @@ class OccView(Mapping):
             else:
                 v, rears, kinds, names = self._vals
                 rr, ff, vlo, vhi, rn, fn, vn = v[r]
-                rear, kind, name = rears[r], kinds[r], names[r]
+                rear, kind, name = bool(rears[r]), kinds[r], names[r]
             e = Entry(rr, ff, vlo, vhi, rear, kind, o.names[name], rn, fn, vn)
             self._entries[u] = e
         return e

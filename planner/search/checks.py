@@ -57,10 +57,14 @@ def grid_at(g, arr, s):
 def _check(occ, idx, s, rear_lim, front_lim, skip_rear, skip_static=False):
     """The leader entry (_NONE if none) of the list idx = b * n_fine + j, or _COLLIDE if an
     entry's worst case overlaps [rear_lim, front_lim]; rear traffic is skipped while behind the
-    ego's front if skip_rear, the band's virtual static obstacles (lane ends, stop lines) if
-    skip_static (an ego whose centre has left the band is not stopped where the band ends)."""
+    ego's front if skip_rear (the ego's followers in its band at t = 0, Ei[0] = 2, wherever
+    they are predicted: they cannot pass the ego there), the band's virtual static obstacles
+    (lane ends, stop lines) if skip_static (an ego whose centre has left the band is not
+    stopped where the band ends)."""
     for q in range(occ.ptr[idx], occ.ptr[idx + 1]):
         if skip_static and occ.Ei[1, q] == STATIC:
+            continue
+        if skip_rear and occ.Ei[0, q] == 2:
             continue
         if occ.E[0, q] >= s:
             return _COLLIDE if occ.E[0, q] < front_lim else q
@@ -73,9 +77,10 @@ def _check(occ, idx, s, rear_lim, front_lim, skip_rear, skip_static=False):
 
 @leaf
 def leader(occ, idx, s):
-    """The first entry of list idx whose worst-case rear is at or ahead of s, _NONE if none."""
+    """The first entry of list idx whose worst-case rear is at or ahead of s, _NONE if none; the
+    ego's followers in its band (Ei[0] = 2) are never its leader there."""
     for q in range(occ.ptr[idx], occ.ptr[idx + 1]):
-        if occ.E[0, q] >= s:
+        if occ.E[0, q] >= s and occ.Ei[0, q] != 2:
             return q
     return _NONE
 
@@ -117,7 +122,7 @@ def _courtesy(prm, cfg, occ, band, j, s, v, lead_gap, lead_v):
         if occ.E[0, q] >= rear:
             break
         if occ.Ei[1, q] == VEHICLE and occ.E[1, q] <= rear and occ.E[4, q] > best:
-            if occ.Ei[0, q] == 1 and band == cfg.lane0:
+            if occ.Ei[0, q] != 0 and band == cfg.lane0:
                 continue  # its own follower from the start: the ego did not pull in front of it
             best = occ.E[4, q]
             fol = q
@@ -144,6 +149,8 @@ def _neighbours(occ, idx, s, length, out):
     rear = s - length
     for q in range(occ.ptr[idx], occ.ptr[idx + 1]):
         if occ_E[0, q] >= s:
+            if occ_Ei[0, q] == 2:
+                continue  # the ego's follower in its band is never ahead of it there
             out[0], out[1], out[2] = 1.0, occ_E[3, q] - s, occ_E[5, q]
             break
         if occ_E[1, q] <= rear:

@@ -368,10 +368,10 @@ def _pack_columns(vals, rear, kind, name, n_names, cell, n_cells, lr, gf):
         if lut[nm] < 0:
             lut[nm] = n_ids
             n_ids += 1
-        Ei[0, r] = 1 if rear[r] else 0
+        Ei[0, r] = rear[r]
         Ei[1, r] = kind[r]
         Ei[2, r] = lut[nm]
-        if not rear[r]:
+        if rear[r] == 0:
             n_blk += 1
             bptr[cell[r] + 1] += 1
     for c in range(n_cells):
@@ -379,7 +379,7 @@ def _pack_columns(vals, rear, kind, name, n_names, cell, n_cells, lr, gf):
     B = np.empty((2, n_blk))
     q = 0
     for r in range(n):  # rows are sorted by cell: the blockers of a cell stay contiguous
-        if not rear[r]:
+        if rear[r] == 0:
             B[0, q] = vals[1, r] + lr
             B[1, q] = vals[0, r] - gf
             q += 1

@@ -281,3 +281,19 @@ def test_cruising_in_a_curve_off_the_reference_lane_is_at_constant_speed(lane):
     assert not res.fallback, res.reason
     assert np.abs(res.trajectory.a_mps2).max() <= 0.05
     assert res.trajectory.v_mps.min() >= 12.0 - 0.05
+
+
+@pytest.mark.parametrize("name", ["proposed", "proposed-h0", "baseline"])
+def test_a_follower_predicted_through_the_waiting_ego_does_not_block_it(name):
+    """The ego waits at a red light, 1.5 m before the line; a car approaches from behind in its
+    lane at 10 m/s. Its predictions (constant speed, +1 m/s^2) run through the waiting ego, but
+    in the ego's lane that car cannot get ahead of it: the plan waits at the line (before, the
+    predicted follower was a leader the ego collided with at rest, and every cycle fell back:
+    bs3d_junction_2 s1)."""
+    road = straight_road(lanes_left=1)
+    follower = vehicle(road, "f", -40.0, v_mps=10.0)
+    obs = observation(road, ego_v_mps=0.0, agents=[follower], stop_lines=[red_light(road, 1.5)])
+    res = make_planner(name, P).plan(obs)
+    assert not res.fallback, res.reason
+    assert all(b.s_m < road.s(1.5) - 0.9 for b in res.behavior)
+    assert all(b.lane_offset == 0 for b in res.behavior)
