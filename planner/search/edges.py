@@ -85,6 +85,17 @@ def _terms(prm, out, mean_f, jc, mean_v, mean_a, mean_jerk, started, g0):
 
 
 @leaf
+def _at_rest(cfg, s, v):
+    """A sample at rest where the ego is now (the root's s): standing still cannot be made safer,
+    so there only an overlap with an entry's worst case is a collision, not the safety gaps
+    or the stopping check. A crossing car predicted to pass 0.9 m in front of an ego waiting at a
+    junction's entry, or a prediction that moved a few centimetres closer than the gap the
+    ego had stopped at, made every plan from rest infeasible: no_solution, and the fallback
+    stood there as well (bs3d_junction_2 s1: 80 such cycles in 18 s)."""
+    return v <= 1e-9 and s <= cfg.s_root + 1e-6
+
+
+@leaf
 def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, out_state, out_terms):
     """Check and cost a lane-keeping edge given its fine samples ss, vs, as_ (m = 1..n) on the
     grid g; fills out_state (s, d, theta, kappa, v, a) and out_terms; returns g0 + its cost, or
@@ -99,9 +110,13 @@ def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, o
     s, v = ss[n - 1], vs[n - 1]
     idx = base + j0 + n
     e_end = _NONE
+    rest = _at_rest(cfg, s, v)
     if ptr[idx + 1] > ptr[idx]:
-        e_end = _check(occ, idx, s, s - L - g_rear, s + g_front + g_tv * v, True)
-    if e_end == _COLLIDE or not _can_stop(prm, cfg, occ, e_end, s, v):
+        if rest:
+            e_end = _check(occ, idx, s, s - L, s, True)
+        else:
+            e_end = _check(occ, idx, s, s - L - g_rear, s + g_front + g_tv * v, True)
+    if e_end == _COLLIDE or (not rest and not _can_stop(prm, cfg, occ, e_end, s, v)):
         return -1.0
     qseg = band_at(bands, band, s)
     if qseg < 0:
@@ -133,6 +148,8 @@ def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, o
         if ptr[idx + 1] > ptr[idx]:
             if m == n - 1:
                 e = e_end
+            elif _at_rest(cfg, s, v):
+                e = _check(occ, idx, s, s - L, s, True)
             else:
                 e = _check(occ, idx, s, s - L - g_rear, s + g_front + g_tv * v, True)
             if e == _COLLIDE:
