@@ -97,7 +97,7 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
     if merging and _merge_unsafe(agent, M, rear, s0, merge_ref, p):
         M[merge_ref[0]] = False  # it waits for the ego to pass (module docstring)
     bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
-    if is_rear and _follows_in(M, V, merge_ref[0], ego_rear0):
+    if p.follower_never_leader and is_rear and _follows_in(M, V, merge_ref[0], ego_rear0):
         # a follower in the ego's band: there it cannot get ahead of the ego, which it has to
         # pass to do so; predicted at constant speed (or +accel_uncertainty) through an ego that
         # waits, it was a "leader" the ego collided with at rest (no_solution while standing at

@@ -91,6 +91,17 @@ class PlannerParams:
     # (2026-12-20) it raised the per-run squared jerk (median ratio on/off 1.17, mean 0.272
     # against 0.233; docs/experiments/2026-12-20-freezes.md)
     stitch_jerk: bool = False
+    # At rest where the ego is now, only an overlap with an entry's worst case is a collision
+    # (not the safety gaps, not the stopping check: standing still cannot be made safer), and
+    # the heuristics' position bounds never lie behind the root's s (search/edges.py _at_rest).
+    # A follower first seen in the ego's band behind its rear is never its leader there
+    # (agent_prediction: rear flag 2). Both off: on the default suite (2026-12-21, proposed,
+    # docs/experiments/2026-12-21-fallbacks-at-rest.md) they cut the runs with a fallback cycle
+    # from 128 to 94 and the median squared jerk of goal runs from 0.199 to 0.167, but two runs
+    # then stood off their lane's centre for good (goals 250 -> 248) and one was hit by a car
+    # changing lanes into the creeping ego (collision runs 0 -> 1)
+    at_rest_overlap_only: bool = False
+    follower_never_leader: bool = False
     lane_center_snap_m: float = 0.3  # root |d - d_center| below this counts as lane keeping [m]
     # A lane-change edge stays between the origin and target centres (and its start d), this much
     # beyond, and never runs backwards along the path. Without it a Pure Pursuit rollout in a

@@ -86,13 +86,14 @@ def _terms(prm, out, mean_f, jc, mean_v, mean_a, mean_jerk, started, g0):
 
 @leaf
 def _at_rest(cfg, s, v):
-    """A sample at rest where the ego is now (the root's s): standing still cannot be made safer,
+    """A sample at rest where the ego is now (the root's s), with PlannerParams.at_rest_overlap_only:
+    standing still cannot be made safer,
     so there only an overlap with an entry's worst case is a collision, not the safety gaps
     or the stopping check. A crossing car predicted to pass 0.9 m in front of an ego waiting at a
     junction's entry, or a prediction that moved a few centimetres closer than the gap the
     ego had stopped at, made every plan from rest infeasible: no_solution, and the fallback
     stood there as well (bs3d_junction_2 s1: 80 such cycles in 18 s)."""
-    return v <= 1e-9 and s <= cfg.s_root + 1e-6
+    return cfg.rest_overlap == 1 and v <= 1e-9 and s <= cfg.s_root + 1e-6
 
 
 @leaf

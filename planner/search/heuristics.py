@@ -261,7 +261,7 @@ def _stop_caps(prm, cfg, occ, caps, k, lane, s_node, v, a, a_fl):
             vl_n = v + a * t_d - 0.5 * j_hi * t_d * t_d + a_fl * (tt - t_d)
         cap = occ.E[0, Eq] - g_front - (g_tv * vl_n if vl_n > 0.0 else 0.0)
         # an ego at rest at the root's s may stay there closer (edges._at_rest)
-        caps[n_caps, 0] = cap if cap > cfg.s_root else cfg.s_root
+        caps[n_caps, 0] = cfg.s_root if (cfg.rest_overlap == 1 and cap < cfg.s_root) else cap
         caps[n_caps, 1] = extra
         n_caps += 1
     return n_caps, 2.0 * Bd
@@ -444,7 +444,7 @@ def h_all(prm, cfg, occ, g, vdt, bands, hb, k, lane, lc, s_node, d_node, v, a, c
                         ton1 = False
                     continue
                 best -= g_tv * v_lo  # the front gap grows with the speed (>= v_lo)
-                if best < cfg.s_root:  # an ego at rest at the root's s may stay there (edges._at_rest)
+                if cfg.rest_overlap == 1 and best < cfg.s_root:  # at rest it may stay (edges._at_rest)
                     best = cfg.s_root
                 U = Uc if Uc < best else best
                 iu = int((U - vd_s0) / vd_ds)

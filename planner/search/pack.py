@@ -73,6 +73,7 @@ CFG = np.dtype(
         ("w_consistency", np.float64),  # 0: off, or no previous plan
         ("a_previous", np.float64),  # the previous plan's acceleration at t = dt [m/s^2]
         ("s_root", np.float64),  # the root's s [m]: an ego at rest there may stay (edges._at_rest)
+        ("rest_overlap", np.int64),  # PlannerParams.at_rest_overlap_only
         ("goal_s", np.float64),  # inf: none
         ("s_gain", np.float64),  # bound of ds / (distance driven) on any path (heuristics: G1)
         ("d_abs_max", np.float64),  # Pure Pursuit's bound of |d| [m] (inf: no corridor)
@@ -336,6 +337,7 @@ def _pack(sc: Scene) -> Packed:
         w_consistency=float(p.weights.w_consistency) if has_prev else 0.0,
         a_previous=float(sc.a_previous_mps2) if has_prev else 0.0,
         s_root=float(sc.s0_m),
+        rest_overlap=int(bool(p.at_rest_overlap_only)),
         goal_s=float(sc.goal_s_m),
         s_gain=s_gain,
         d_abs_max=d_abs_max,

@@ -293,7 +293,9 @@ def test_a_follower_predicted_through_the_waiting_ego_does_not_block_it(name):
     road = straight_road(lanes_left=1)
     follower = vehicle(road, "f", -40.0, v_mps=10.0)
     obs = observation(road, ego_v_mps=0.0, agents=[follower], stop_lines=[red_light(road, 1.5)])
-    res = make_planner(name, P).plan(obs)
+    on = dataclasses.replace(P, follower_never_leader=True, at_rest_overlap_only=True)
+    assert make_planner(name, P).plan(obs).fallback  # off (the default)
+    res = make_planner(name, on).plan(obs)
     assert not res.fallback, res.reason
     assert all(b.s_m < road.s(1.5) - 0.9 for b in res.behavior)
     assert all(b.lane_offset == 0 for b in res.behavior)
@@ -309,7 +311,9 @@ def test_an_ego_at_rest_may_stay_where_a_crossing_car_passes_closer_than_the_gap
     half = 0.5 * 1.8 + P.lat_margin_m
     car = crossing_vehicle(road, "c", 0.5 + half, 12.0, 6.0)
     obs = observation(road, ego_v_mps=0.0, agents=[car])
-    res = make_planner(name, P).plan(obs)
+    on = dataclasses.replace(P, at_rest_overlap_only=True)
+    assert make_planner(name, P).plan(obs).fallback  # off (the default)
+    res = make_planner(name, on).plan(obs)
     assert not res.fallback, res.reason
     # until the car has crossed (its front reaches the path at 12 m / 6 m/s = 2 s, its rear
     # has left it before 3 s) the ego's front stays before the car's near side
