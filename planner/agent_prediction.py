@@ -97,12 +97,14 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
     if merging and _merge_unsafe(agent, M, rear, s0, merge_ref, p):
         M[merge_ref[0]] = False  # it waits for the ego to pass (module docstring)
     bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
-    if p.follower_never_leader and is_rear and _follows_in(M, V, merge_ref[0], ego_rear0):
+    b0 = merge_ref[0]
+    if p.follower_never_leader and is_rear and _joins_behind(M[b0 : b0 + 1], V[b0 : b0 + 1], ego_rear0):
         # a follower in the ego's band: there it cannot get ahead of the ego, which it has to
         # pass to do so; predicted at constant speed (or +accel_uncertainty) through an ego that
         # waits, it was a "leader" the ego collided with at rest (no_solution while standing at
-        # a junction's entry, bs3d_junction_2 s1: 102 fallback cycles)
-        own = bb == merge_ref[0]
+        # a junction's entry, bs3d_junction_2 s1: 102 fallback cycles); its first sample in the
+        # ego's band lies wholly behind the ego's rear at t = 0
+        own = bb == b0
         table.add_rows(bb[own], jj[own], V[bb[own], :, jj[own]].T, 2, VEHICLE, agent.id)
         bb, jj = bb[~own], jj[~own]
     table.add_rows(bb, jj, V[bb, :, jj].T, int(is_rear), VEHICLE, agent.id)
@@ -113,13 +115,6 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
             bands_hit = np.flatnonzero(hit)
             vals = (z_lo, z_hi, 0.0, 0.0, z_lo, z_hi, 0.0)
             table.add_shared(bands_hit, np.arange(j0, j1 + 1), vals, False, CONFLICT, agent.id)
-
-
-def _follows_in(M: np.ndarray, V: np.ndarray, b0: int, ego_rear0: float) -> bool:
-    """The agent's first sample in band b0 (the ego's) lies wholly behind the ego's rear at
-    t = 0 (worst-case front): in that band it stays behind the ego, which moves only forward."""
-    cols = np.flatnonzero(M[b0])
-    return len(cols) > 0 and float(V[b0, 1, cols[0]]) < ego_rear0
 
 
 def _joins_behind(M: np.ndarray, V: np.ndarray, ego_rear0: float) -> bool:

@@ -97,13 +97,21 @@ def _at_rest(cfg, s, v):
 
 
 @leaf
+def _box_limits(prm, cfg, s, v):
+    """[rear_lim, front_lim] of a lane-keeping sample's check: the ego's box with the safety
+    gaps, or without them at rest where the ego is now (`_at_rest`)."""
+    L = cfg.ego_length
+    if _at_rest(cfg, s, v):
+        return s - L, s
+    return s - L - prm.gap_rear_m, s + prm.gap_front_m + prm.gap_front_time_s * v
+
+
+@leaf
 def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, out_state, out_terms):
     """Check and cost a lane-keeping edge given its fine samples ss, vs, as_ (m = 1..n) on the
     grid g; fills out_state (s, d, theta, kappa, v, a) and out_terms; returns g0 + its cost, or
     -1.0 if rejected."""
     ptr = occ.ptr
-    L = cfg.ego_length
-    g_front, g_rear, g_tv = prm.gap_front_m, prm.gap_rear_m, prm.gap_front_time_s
     n_fine = cfg.n_fine
     j0 = k * cfg.n_sub
     base = band * n_fine
@@ -111,13 +119,10 @@ def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, o
     s, v = ss[n - 1], vs[n - 1]
     idx = base + j0 + n
     e_end = _NONE
-    rest = _at_rest(cfg, s, v)
     if ptr[idx + 1] > ptr[idx]:
-        if rest:
-            e_end = _check(occ, idx, s, s - L, s, True)
-        else:
-            e_end = _check(occ, idx, s, s - L - g_rear, s + g_front + g_tv * v, True)
-    if e_end == _COLLIDE or (not rest and not _can_stop(prm, cfg, occ, e_end, s, v)):
+        lo, hi = _box_limits(prm, cfg, s, v)
+        e_end = _check(occ, idx, s, lo, hi, True)
+    if e_end == _COLLIDE or (not _at_rest(cfg, s, v) and not _can_stop(prm, cfg, occ, e_end, s, v)):
         return -1.0
     qseg = band_at(bands, band, s)
     if qseg < 0:
@@ -149,10 +154,9 @@ def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, o
         if ptr[idx + 1] > ptr[idx]:
             if m == n - 1:
                 e = e_end
-            elif _at_rest(cfg, s, v):
-                e = _check(occ, idx, s, s - L, s, True)
             else:
-                e = _check(occ, idx, s, s - L - g_rear, s + g_front + g_tv * v, True)
+                lo, hi = _box_limits(prm, cfg, s, v)
+                e = _check(occ, idx, s, lo, hi, True)
             if e == _COLLIDE:
                 return -1.0
             if e >= 0:
