@@ -30,6 +30,11 @@ Right of way (`Agent.ego_must_yield`):
   (v < waiting_speed_mps, not in the ego's lanes at t = 0): its a = +accel_uncertainty
   prediction merging into the lane ahead of the ego made the ego wait "a few seconds" in every
   cycle for a car that itself waited for the ego (stalls inside junctions).
+- an agent that should yield but, at constant speed, enters the ego's lanes (crossing them) so
+  soon that staying out would take more than yield_decel_max_mps2 (`_cannot_yield`) keeps its
+  crossing samples as obstacles (it will not wait), without the conflict zone of one the ego
+  must yield to (the ego may still pass before it where it has the room), where the ego can
+  stop before that crossing at terminal_decel_mps2 (`_ego_can_stop_before`).
 - ego yields (True): in addition to the physical boxes the conflict zone [s_in, s_out] (the
   part of the ego path its boxes cover where it enters the ego's lanes) is blocked in every
   band it enters, from yield_buffer_s before its earliest predicted entry until yield_buffer_s after its
@@ -42,8 +47,9 @@ Right of way (`Agent.ego_must_yield`):
   end of an on-ramp's acceleration lane, braking to wait there, was predicted (at +1 m/s^2) to
   cut in 7 m ahead of the ego at 27 m/s: no plan, emergency braking on the main road
   (a10kw_onramp_3/4); one beside the ego, standing, blocked it for good.
-Rear traffic: an agent in a band behind the ego at t = 0 (aligned, front behind the ego's rear,
-not one the ego must yield to), or one not in the ego's bands at t = 0 whose first samples in
+Rear traffic: an agent in a band behind the ego at t = 0 (aligned, front behind the ego's rear;
+or waiting across the ego's lanes, front behind the middle of the ego; not one the ego must
+yield to), or one not in the ego's bands at t = 0 whose first samples in
 them lie wholly behind the ego's rear at t = 0 (it joins behind the ego), is flagged `rear`:
 it is that vehicle's duty to keep its distance, so it only counts as an obstacle once it is
 ahead of the ego (see expansion), except in the target band of a lane change (the ego must not
@@ -81,19 +87,35 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
     """The rows of one agent: per band one VEHICLE Entry per fine index it occupies, and its
     conflict zone (module docstring; the geometry: scene_kernel.agent_bands). merge_ref:
     (index of the ego's band, ego speed, desired speed) for `_merge_unsafe`."""
-    M, V, any_ov, hit, aligned, rear, front, in_at_start = _agent_bands(agent, t, half_ego, compiled_args)
+    must_yield = bool(agent.ego_must_yield)
+    geometry = _agent_bands(agent, t, half_ego, compiled_args, must_yield)
+    if not must_yield and not geometry[7] and _cannot_yield(agent, geometry[2], geometry[4], t, p):
+        kept = _agent_bands(agent, t, half_ego, compiled_args, True)
+        if _ego_can_stop_before(kept[0], kept[1], s0, merge_ref[1], p):
+            must_yield = True
+            geometry = kept
+    M, V, any_ov, hit, aligned, rear, front, in_at_start = geometry
     # behind the ego at t = 0 (aligned): rear traffic in every band, also one it merges
     # into behind the ego (its duty to keep the distance; a lane change into that band
     # still checks it). Only in the band it drove in at t = 0 made a car approaching in
     # the next lane, predicted at constant speed through the ego waiting at a red light,
     # a "collision" at rest: no_solution from 40 m before the light.
-    is_rear = (not agent.ego_must_yield) and bool(aligned[0, 0]) and float(front[0, 0]) < ego_rear0
+    # Also one waiting across the ego's lanes (not aligned, slower than waiting_speed_mps) with
+    # its front behind the middle of the ego: a car standing behind-right of the ego in a
+    # junction's other lane, 0.65 rad off, reached along s beside the ego's rear at 4 m to its
+    # side, a "collision" at t = 0 in every plan (no_solution for 110 s; the cars around waited
+    # for the ego: helsinki_roundabout_6 s2). One that moves stays an obstacle: taken as rear
+    # traffic, a car merging at 11 m/s from behind-left across the ego's lane was not checked
+    # and the ego changed lanes into it (a10kw_roundabout_4 x1.5 s1)
+    waits_beside = not bool(aligned[0, 0]) and agent.v_mps < p.waiting_speed_mps
+    behind = 0.5 * (ego_rear0 + s0) if waits_beside else (ego_rear0 if bool(aligned[0, 0]) else -math.inf)
+    is_rear = (not must_yield) and float(front[0, 0]) < behind
     # one that joins the ego's lanes later, behind the ego's rear now (from a side road or a
     # junction the ego has passed), follows the ego as well: predicted at +accel_uncertainty
     # it caught up with every plan that slowed down for a junction ahead (no_solution and
     # braking fallbacks for 3 s at 11 m/s, a10kw_junction_1 x1.5 s1 at 27.7 s, 2026-12-20)
-    is_rear = is_rear or (not agent.ego_must_yield and not in_at_start and _joins_behind(M, V, ego_rear0))
-    merging = not agent.ego_must_yield and in_at_start and not is_rear
+    is_rear = is_rear or (not must_yield and not in_at_start and _joins_behind(M, V, ego_rear0))
+    merging = not must_yield and in_at_start and not is_rear
     if merging and _merge_unsafe(agent, M, rear, s0, merge_ref, p):
         M[merge_ref[0]] = False  # it waits for the ego to pass (module docstring)
     bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
@@ -115,6 +137,34 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
             bands_hit = np.flatnonzero(hit)
             vals = (z_lo, z_hi, 0.0, 0.0, z_lo, z_hi, 0.0)
             table.add_shared(bands_hit, np.arange(j0, j1 + 1), vals, False, CONFLICT, agent.id)
+
+
+def _cannot_yield(agent, any_ov, aligned, t, p) -> bool:
+    """An agent that should yield to the ego crosses its lanes, at constant speed, so soon that
+    staying out of them would take a deceleration beyond PlannerParams.yield_decel_max_mps2:
+    v / (2 t_in), with t_in the time of its first nominal sample in the ego's bands, which must
+    be a crossing one (not aligned: an aligned merge is `_merge_unsafe`'s)."""
+    if not p.yield_decel_max_mps2 < math.inf or agent.v_mps <= 0.0:
+        return False
+    cols = np.flatnonzero(any_ov[0])
+    if len(cols) == 0 or aligned[0, cols[0]]:
+        return False
+    t_in = float(t[cols[0]])
+    return t_in > 0.0 and agent.v_mps / (2.0 * t_in) > p.yield_decel_max_mps2
+
+
+def _ego_can_stop_before(M: np.ndarray, V: np.ndarray, s0: float, v_ego: float, p) -> bool:
+    """The ego can stop before the agent's first sample in its bands (its worst-case rear there,
+    less the front gap) at terminal_decel_mps2: only then is the agent's crossing kept as an
+    obstacle (`_cannot_yield`). Where the ego cannot, the agent is left to yield: kept, a car
+    entering a motorway from a ramp at 25 m/s left the ego at 28 m/s no plan (no_solution and
+    braking at 4 m/s^2, a10kw_onramp_3 x1.5 s2)."""
+    cols = np.flatnonzero(M.any(axis=0))
+    if len(cols) == 0:
+        return False
+    j = int(cols[0])
+    room = float(V[M[:, j], 0, j].min()) - s0 - p.gap_front_m
+    return room > 0.0 and v_ego * v_ego <= 2.0 * p.terminal_decel_mps2 * room
 
 
 def _joins_behind(M: np.ndarray, V: np.ndarray, ego_rear0: float) -> bool:
@@ -139,8 +189,9 @@ def _merge_unsafe(agent, M, rear, s0, merge_ref, p) -> bool:
     return idm_acceleration(v_ego, v_des, gap, max(agent.v_mps, 0.0), p.idm) < -p.mobil.b_safe_mps2
 
 
-def _agent_bands(agent, t, half_ego, compiled_args):
-    """scene_kernel.agent_bands of one agent (its docstring has the outputs)."""
+def _agent_bands(agent, t, half_ego, compiled_args, must_yield):
+    """scene_kernel.agent_bands of one agent (its docstring has the outputs), the ego yielding
+    to it or not (must_yield)."""
     x, y, u, dx, dy = _sk.path_prep(
         np.ascontiguousarray(agent.path.x, dtype=np.float64),
         np.ascontiguousarray(agent.path.y, dtype=np.float64),
@@ -151,7 +202,7 @@ def _agent_bands(agent, t, half_ego, compiled_args):
     return _sk.agent_bands(
         x, y, u, dx, dy, np.arctan2(dy, dx), float(agent.x_m), float(agent.y_m), float(max(agent.v_mps, 0.0)),
         float(agent.length_m), float(agent.width_m), acc, t, duration, *tables,
-        float(half_ego), aligned_rad, bool(agent.ego_must_yield), bool(agent.v_mps < waiting_mps),
+        float(half_ego), aligned_rad, bool(must_yield), bool(agent.v_mps < waiting_mps),
         _stop_at(agent, red_wait),
     )
 

@@ -131,6 +131,14 @@ class PlannerParams:
     red_wait_speed_mps: float = 2.0  # [m/s]
     red_wait_range_m: float = 10.0  # [m]
     yield_buffer_s: float = 1.0  # conflict zone blocked this long before / after the agent [s]
+    # An agent that should yield to the ego but, at its speed, would have to brake harder than
+    # this to stay out of the ego's lanes (its first nominal sample there crosses them) keeps its
+    # crossing samples as obstacles, where the ego can still stop before them at
+    # terminal_decel_mps2 (agent_prediction.add_agent). Dropping them,
+    # the ego accelerated into a junction in front of a car arriving at 11 m/s that never slowed
+    # (SUMO's foes do not always see the moved ego): no plan 0.6 s before the collision
+    # (drt_junction_3 x1.5 s2); inf: off [m/s^2]
+    yield_decel_max_mps2: float = 4.0
     aligned_heading_rad: float = 0.6  # |heading difference| below this: driving along a band
     relevance_radius_m: float = 250.0  # agents farther from the ego than this are ignored [m]
     # Following cost: desired gap s0 + tau v.

@@ -138,7 +138,11 @@ def rollout(fa, s, d, theta_rel, kappa, v, a, a_target, d_target, dt, pp, lim, d
     n = max(1, int(math.ceil(dt / h - 1e-9)))
     j = (a_target - a) / dt
     dk_max = lim.kappa_dot_max_1pms
-    k_max = lim.kappa_max_1pm
+    # a root beyond the curvature limit (lane keeping's offset curve in a tight junction turn,
+    # off its centre) may steer back towards it: the limit is the larger of the two, as for
+    # the heading. At rest 1.66 m off-centre in a right turn (kappa 0.31 1/m) no rollout was
+    # feasible and the ego stood with no_solution until a car drove into it (drt_junction_2 s1)
+    k_max = max(lim.kappa_max_1pm, abs(kappa))
     a_lim = max(lim.a_abs_max_mps2, abs(a) + lim.a_abs_over_start_mps2)
     a2_max = a_lim * a_lim
     th_max = max(lim.heading_max_rad, abs(theta_rel))

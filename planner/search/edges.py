@@ -59,6 +59,7 @@ from planner.search.checks import (
     _can_stop,
     _check,
     _courtesy,
+    _ends_no_later,
     _in_zone,
     _mobil_ok,
     _must_leave,
@@ -92,14 +93,17 @@ def _at_rest(cfg, s, v):
     or the stopping check. A crossing car predicted to pass 0.9 m in front of an ego waiting at a
     junction's entry, or a prediction that moved a few centimetres closer than the gap the
     ego had stopped at, made every plan from rest infeasible: no_solution, and the fallback
-    stood there as well (bs3d_junction_2 s1: 80 such cycles in 18 s)."""
+    stood there as well (bs3d_junction_2 s1: 80 such cycles in 18 s). It holds for the
+    Pure-Pursuit samples as well: an off-centre root has those children only, and one at rest
+    1.33 m off its lane's centre inside a junction found no plan for 649 cycles (drt_junction_2
+    x1.5 s1, the rule for lane keeping alone)."""
     return cfg.rest_overlap == 1 and v <= 1e-9 and s <= cfg.s_root + 1e-6
 
 
 @leaf
 def _box_limits(prm, cfg, s, v):
-    """[rear_lim, front_lim] of a lane-keeping sample's check: the ego's box with the safety
-    gaps, or without them at rest where the ego is now (`_at_rest`)."""
+    """[rear_lim, front_lim] of a sample's check (lane keeping and Pure Pursuit): the ego's box
+    with the safety gaps, or without them at rest where the ego is now (`_at_rest`)."""
     L = cfg.ego_length
     if _at_rest(cfg, s, v):
         return s - L, s
@@ -271,9 +275,7 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
     leader entries in the origin and target bands)."""
     ptr = occ.ptr
     segs = bands.segs
-    L = cfg.ego_length
     n_fine = cfg.n_fine
-    g_front, g_rear, g_tv = prm.gap_front_m, prm.gap_rear_m, prm.gap_front_time_s
     s0f, tau = prm.follow_gap_s0_m, prm.follow_headway_s
     same = lane == target
     thr = 0.5 * cfg.ego_width + prm.lat_margin_m + 1.0  # ego overlaps a band's vehicles (~0.9 m half width)
@@ -324,7 +326,7 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
             # Pure Pursuit centres slowly from standstill (it stood 120 s, 1.15 m off-centre)
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         s_prev = s
-        lo, hi = s - L - g_rear, s + g_front + g_tv * v
+        lo, hi = _box_limits(prm, cfg, s, v)
         in_o = same or abs(d - d_o) < thr
         in_t = (not same) and abs(d - d_t) < thr
         # a vehicle behind the ego in the origin band follows it while the ego's centre is in
@@ -397,7 +399,8 @@ def _lc_child(
     d_end = end[1]
     done = abs(d_end - segs[qt, 2]) < prm.lane_change_done_m
     s, v, a = end[0], end[4], end[5]
-    if not _can_stop(prm, cfg, occ, e1, s, v) or not _can_stop(prm, cfg, occ, e2, s, v):
+    stops = _can_stop(prm, cfg, occ, e1, s, v) and _can_stop(prm, cfg, occ, e2, s, v)
+    if not stops and not _at_rest(cfg, s, v):
         return -1.0, False
     qo2 = band_at(bands, lane, s)
     d_o2 = segs[qo2, 2] if qo2 >= 0 else segs[qt, 2]
@@ -568,6 +571,8 @@ def expand_node(prm, sa, sel, w, k, lane, target, lc, st, g0):
                 direction = 1 if r == 0 else -1
                 tgt = bands.left[lane] if r == 0 else bands.right[lane]
                 if tgt < 0 or band_at(bands, tgt, st[0]) < 0:
+                    continue
+                if _ends_no_later(prm, bands, lane, tgt, st[0], st[4]):
                     continue
                 if sel.mobil_gating == 1 and not _must_leave(prm, bands, lane, st[0], st[4]) and not _mobil_ok(
                     prm, cfg, sa.occ, sa.grid, k, lane, st[0], st[4], tgt, direction, w.nb_now, w.nb_tgt

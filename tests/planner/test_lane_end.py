@@ -14,7 +14,7 @@ import pytest
 from planner.params import CostWeights, PlannerParams
 from planner.types import LaneBand
 from planner.variants import make_planner
-from tests.planner.obs_factory import observation, straight_road, vehicle
+from tests.planner.obs_factory import observation, red_light, straight_road, vehicle
 
 W = 3.5
 
@@ -64,7 +64,10 @@ def test_lane_keeping_stops_short_of_the_end_and_a_change_starts_from_standstill
     road = _road(end_m=20.0)
     p = _params()
     blocked = observation(
-        road, ego_s_m=0.0, ego_v_mps=0.0, ego_lane=-1,
+        road,
+        ego_s_m=0.0,
+        ego_v_mps=0.0,
+        ego_lane=-1,
         agents=(vehicle(road, "beside", 3.0, lane=0, v_mps=0.0, length_m=12.0),),
     )
     res = make_planner("proposed", p).plan(blocked)
@@ -118,3 +121,25 @@ def test_an_ego_at_rest_off_centre_enters_a_junction_while_it_centres() -> None:
     # the same plan as without the junction: under way from the first step, beyond 12 m in 5 s
     assert res.behavior[1].v_mps > 0.0 and res.behavior[5].s_m > s0 + 12.0
     assert res.cost == pytest.approx(free.cost)
+
+
+@pytest.mark.parametrize("variant", ["proposed", "baseline"])
+def test_no_change_into_a_lane_that_ends_before_the_ego_lane_does(variant) -> None:
+    """A car waits at a red light 40 m ahead in the ego's lane, which leads on; the neighbour
+    lane is free up to the light but ends 15 m beyond it. Changing into it brings the ego closer
+    to the light (no following cost there), but from there the ego has to get back at a crawl:
+    it came to rest at that lane's end for good (drt_junction_5). The plan stays in its lane."""
+    road = _road(end_m=55.0)
+    leader = vehicle(road, "L", 35.0, v_mps=0.0)
+    obs = observation(
+        road,
+        ego_s_m=0.0,
+        ego_v_mps=8.0,
+        desired_speed_mps=12.0,
+        agents=[leader],
+        stop_lines=[red_light(road, 40.0)],
+    )
+    res = make_planner(variant, _params()).plan(obs)
+    assert not res.fallback, res.reason
+    assert _first_change_s(res) is None
+    assert all(b.lane_offset == 0 for b in res.behavior)

@@ -13,6 +13,7 @@ from planner.occupancy import CONFLICT, STATIC, VEHICLE
 from planner.params import PlannerParams
 from planner.prediction import build_scene
 from planner.types import Agent, EgoState, LaneBand, Observation, Polyline
+from planner.variants import make_planner
 from tests.planner.obs_factory import crossing_vehicle, observation, red_light, straight_road, vehicle
 
 P = PlannerParams()
@@ -132,6 +133,22 @@ def test_a_path_crossing_twice_blocks_only_its_first_crossing():
     assert any(e.kind == VEHICLE and e.rear_m < road.s(30) for lst in sc.occ[0] for e in lst)
 
 
+def test_a_crossing_car_that_could_not_stop_in_time_stays_an_obstacle():
+    """It should yield to the ego, but at 12 m/s its front is 8 m from the ego's path: staying out
+    of the ego's lane would take far more than yield_decel_max_mps2, so its crossing samples stay
+    obstacles (without the conflict zone of a car with the right of way). Dropping them, the ego
+    drove into a junction in front of a car at 11 m/s that never slowed (drt_junction_3 x1.5 s2).
+    One 20 m away at 10 m/s (2.9 m/s^2 to stay out) still waits, below."""
+    road = straight_road()
+    c = crossing_vehicle(road, "C", 30, dist_m=8, v_mps=12, ego_must_yield=False)
+    obs = observation(road, ego_v_mps=10, agents=[c])
+    rows = [e for lst in scene(obs).occ[0] for e in lst]
+    assert rows and all(e.kind == VEHICLE and e.agent == "C" for e in rows)
+    assert min(e.rear_m for e in rows) < road.s(30) < max(e.front_m for e in rows)
+    off = dataclasses.replace(P, yield_decel_max_mps2=math.inf)
+    assert all(not lst for lst in scene(obs, off).occ[0])
+
+
 def test_crossing_without_right_of_way_waits_outside():
     road = straight_road()
     c = crossing_vehicle(road, "C", 60, dist_m=20, v_mps=10, ego_must_yield=False)
@@ -236,7 +253,11 @@ def test_compiled_occupancy_order_is_lexsorts():
 
 def test_occ_view_lists_the_table_in_rear_order():
     road = straight_road(lanes_left=1)
-    agents = [vehicle(road, "F", -15, 0, v_mps=12), vehicle(road, "N", 5, 1), vehicle(road, "L", 30, 0, v_mps=5)]
+    agents = [
+        vehicle(road, "F", -15, 0, v_mps=12),
+        vehicle(road, "N", 5, 1),
+        vehicle(road, "L", 30, 0, v_mps=5),
+    ]
     sc = scene(observation(road, ego_v_mps=10, agents=agents, stop_lines=[red_light(road, 80)]))
     occ = sc.occupancy
     assert list(sc.occ) == list(sc.bands)
@@ -316,12 +337,26 @@ def _looping_observation():
     ego = EgoState(x_m=0.0, y_m=0.0, heading_rad=0.0, v_mps=10.0, a_mps2=0.0, length_m=5.0, width_m=1.8)
     ap = np.arange(-40.0, 400.0, 2.0)
     car = Agent(
-        id="F", x_m=-40.0, y_m=0.0, heading_rad=0.0, v_mps=13.0, a_mps2=0.0, length_m=5.0, width_m=1.8,
+        id="F",
+        x_m=-40.0,
+        y_m=0.0,
+        heading_rad=0.0,
+        v_mps=13.0,
+        a_mps2=0.0,
+        length_m=5.0,
+        width_m=1.8,
         path=Polyline(ap, np.zeros_like(ap)),
     )
     obs = Observation(
-        time_s=0.0, ego=ego, reference_path=path, lanes=lanes, agents=(car,), desired_speed_mps=10.0,
-        speed_limit_mps=15.0, goal_s_m=None, stop_lines=(),
+        time_s=0.0,
+        ego=ego,
+        reference_path=path,
+        lanes=lanes,
+        agents=(car,),
+        desired_speed_mps=10.0,
+        speed_limit_mps=15.0,
+        goal_s_m=None,
+        stop_lines=(),
     )
     return obs, frame
 
@@ -343,3 +378,26 @@ def test_car_behind_the_path_start_is_mapped_behind_the_ego_as_rear_traffic():
                 assert e.front_m <= 20.0 - 40.0 + 13.0 * t + 0.5 * t * t + 0.5
                 assert e.rear
     assert seen > 10
+
+
+def test_a_car_across_the_lane_behind_the_egos_middle_is_rear_traffic():
+    """A car stands behind-right of the ego, 0.65 rad off its heading (a junction's other lane):
+    its front bumper 4.8 m behind the ego's front and 4 m to the right. Its box, rotated, reaches
+    along s beside the ego's rear, so in the ego's band it overlapped the ego at t = 0: every plan
+    "collided" (no_solution for 110 s while the cars around waited for the ego,
+    helsinki_roundabout_6 s2). Not aligned, its front behind the middle of the ego: rear traffic,
+    and the ego drives off."""
+    road = straight_road()
+    h = -0.65
+    x0, y0 = -4.8, -4.0
+    u = np.array([0.0, 200.0])
+    path = Polyline(x0 + u * math.cos(h), y0 + u * math.sin(h))
+    car = Agent(
+        id="B", x_m=x0, y_m=y0, heading_rad=h, v_mps=0.0, a_mps2=0.0, length_m=5.0, width_m=1.8, path=path
+    )
+    obs = observation(road, ego_v_mps=0.0, agents=[car])
+    rows = [e for e in scene(obs).occ[0][0] if e.agent == "B"]
+    assert rows and all(e.rear for e in rows)
+    res = make_planner("proposed", dataclasses.replace(P, deadline_ms=math.inf)).plan(obs)
+    assert not res.fallback, res.reason
+    assert res.behavior[-1].s_m > res.behavior[0].s_m + 10.0

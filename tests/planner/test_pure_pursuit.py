@@ -111,3 +111,19 @@ def test_lane_change_under_way_goes_on_while_braking_harder_than_the_comfort_lim
     assert simulate_lateral(f, *state, -2.0, 0.0, 1.0, P, comfort_only) is None
     # the raised limit still binds: the rollout stays within |a| + a_abs_over_start
     assert r.a_abs_max_mps2 <= 3.9 + LIM.a_abs_over_start_mps2
+
+
+def test_from_rest_beyond_the_curvature_limit_it_steers_back_towards_it():
+    """Off its lane's centre in a tight turn the root's curvature (the offset curve's) can lie
+    beyond kappa_max: 1.66 m off-centre in a right turn of radius 5 m it is 0.31 1/m. The rollout
+    may start there and steer back, as it may start beyond the heading limit; with kappa_max as a
+    hard bound from the first step no rollout was feasible, and the ego stood at rest with no
+    plan until a car drove into it (drt_junction_2 s1)."""
+    f = _straight()
+    k0 = -0.31
+    for a_target in (0.0, 1.0):
+        r = simulate_lateral(f, 10.0, -1.66, 0.0, k0, 0.0, 0.0, a_target, 0.0, 1.0, P, LIM)
+        assert r is not None
+        assert abs(r.kappa) <= abs(k0)  # never beyond where it started
+    moving = simulate_lateral(f, 10.0, -1.66, 0.0, k0, 0.0, 0.0, 1.0, 0.0, 1.0, P, LIM)
+    assert moving.kappa > k0  # steered back towards the limit

@@ -318,3 +318,24 @@ def test_an_ego_at_rest_may_stay_where_a_crossing_car_passes_closer_than_the_gap
     # until the car has crossed (its front reaches the path at 12 m / 6 m/s = 2 s, its rear
     # has left it before 3 s) the ego's front stays before the car's near side
     assert all(b.s_m < road.s(0.5 + half - 0.9) for b in res.behavior if b.t_s <= 3.0)
+
+
+@pytest.mark.parametrize("name", ["proposed", "proposed-h0", "baseline"])
+def test_an_ego_at_rest_off_its_lanes_centre_may_stay_where_a_crossing_car_passes_closer_than_the_gap(
+    name,
+):
+    """As above, but the ego stands 1 m off its lane's centre (a lane change or a fallback left it
+    there): such a root has Pure-Pursuit children only, and the rule for rest must hold for them
+    as well. With it for lane keeping alone, an ego at rest 1.33 m off-centre inside a junction
+    found no plan for 649 cycles (drt_junction_2 x1.5 s1)."""
+    road = straight_road(lanes_left=1)
+    half = 0.5 * 1.8 + P.lat_margin_m
+    car = crossing_vehicle(road, "c", 0.5 + half, 12.0, 6.0)
+    obs = observation(road, ego_v_mps=0.0, agents=[car])
+    x, y = road.frame.to_cartesian(road.s(0.0), 1.0)
+    obs = dataclasses.replace(obs, ego=dataclasses.replace(obs.ego, x_m=x, y_m=y))
+    on = dataclasses.replace(P, at_rest_overlap_only=True)
+    assert make_planner(name, P).plan(obs).fallback  # off (the default)
+    res = make_planner(name, on).plan(obs)
+    assert not res.fallback, res.reason
+    assert all(b.s_m < road.s(0.5 + half - 0.9) for b in res.behavior if b.t_s <= 3.0)
