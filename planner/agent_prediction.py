@@ -107,9 +107,11 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
     # for the ego: helsinki_roundabout_6 s2). One that moves stays an obstacle: taken as rear
     # traffic, a car merging at 11 m/s from behind-left across the ego's lane was not checked
     # and the ego changed lanes into it (a10kw_roundabout_4 x1.5 s1)
-    waits_beside = not bool(aligned[0, 0]) and agent.v_mps < p.waiting_speed_mps
-    behind = 0.5 * (ego_rear0 + s0) if waits_beside else (ego_rear0 if bool(aligned[0, 0]) else -math.inf)
-    is_rear = (not must_yield) and float(front[0, 0]) < behind
+    front0, along = float(front[0, 0]), bool(aligned[0, 0])
+    waits_across = not along and agent.v_mps < p.waiting_speed_mps
+    is_rear = (not must_yield) and (
+        (along and front0 < ego_rear0) or (waits_across and front0 < 0.5 * (ego_rear0 + s0))
+    )
     # one that joins the ego's lanes later, behind the ego's rear now (from a side road or a
     # junction the ego has passed), follows the ego as well: predicted at +accel_uncertainty
     # it caught up with every plan that slowed down for a junction ahead (no_solution and

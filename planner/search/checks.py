@@ -200,22 +200,21 @@ def _in_zone(nlc, s):
 
 
 @leaf
+def _must_leave(prm, bands, lane, s, v):
+    """The ego is within the urgency ramp of the end of a band it must leave: MOBIL does not
+    veto leaving it (its incentive does not see a lane end far ahead)."""
+    q = band_at(bands, lane, s)
+    return q >= 0 and bands.leave[q] < _INF and leave_urgency(prm, bands.leave[q] - s, v) > 0.0
+
+
+@leaf
 def _ends_no_later(prm, bands, lane, tgt, s, v):
     """Band tgt must be left within its urgency ramp (leave_urgency > 0 at s) and no later than
     the ego's band `lane`: no lane change is started into it (edges.expand_node). Behind a car
     waiting at a red light the ego changed into a lane that ended 25 m ahead at that light's
     junction (no following cost there) and then could not get back at a crawl (drt_junction_5:
     it stood there for good)."""
-    qt = band_at(bands, tgt, s)
-    if qt < 0 or not bands.leave[qt] < _INF or leave_urgency(prm, bands.leave[qt] - s, v) <= 0.0:
+    if not _must_leave(prm, bands, tgt, s, v):
         return False
     qo = band_at(bands, lane, s)
-    return qo < 0 or bands.leave[qt] <= bands.leave[qo]
-
-
-@leaf
-def _must_leave(prm, bands, lane, s, v):
-    """The ego is within the urgency ramp of the end of a band it must leave: MOBIL does not
-    veto leaving it (its incentive does not see a lane end far ahead)."""
-    q = band_at(bands, lane, s)
-    return q >= 0 and bands.leave[q] < _INF and leave_urgency(prm, bands.leave[q] - s, v) > 0.0
+    return qo < 0 or bands.leave[band_at(bands, tgt, s)] <= bands.leave[qo]

@@ -301,41 +301,27 @@ def test_a_follower_predicted_through_the_waiting_ego_does_not_block_it(name):
     assert all(b.lane_offset == 0 for b in res.behavior)
 
 
+@pytest.mark.parametrize("d0", [0.0, 1.0])
 @pytest.mark.parametrize("name", ["proposed", "proposed-h0", "baseline"])
-def test_an_ego_at_rest_may_stay_where_a_crossing_car_passes_closer_than_the_gap(name):
+def test_an_ego_at_rest_may_stay_where_a_crossing_car_passes_closer_than_the_gap(name, d0):
     """The ego stands at a junction; a car it must yield to crosses its path 0.5 m in front of
-    its bumper (closer than the 1 m standing gap, but no overlap). Standing still cannot be made safer: the plan stays
-    where it is. Before, every plan from rest was infeasible (no_solution, and the fallback
-    stood there as well: bs3d_junction_2 s1, 80 such cycles in 18 s)."""
-    road = straight_road()
+    its bumper (closer than the 1 m standing gap, but no overlap). Standing still cannot be made
+    safer: the plan stays where it is. Before, every plan from rest was infeasible (no_solution,
+    and the fallback stood there as well: bs3d_junction_2 s1, 80 such cycles in 18 s). Also 1 m
+    off its lane's centre (a lane change or a fallback left it there): such a root has
+    Pure-Pursuit children only, and the rule must hold for them as well; with it for lane
+    keeping alone, an ego at rest 1.33 m off-centre inside a junction found no plan for 649
+    cycles (drt_junction_2 x1.5 s1)."""
+    road = straight_road(lanes_left=1)
     half = 0.5 * 1.8 + P.lat_margin_m
     car = crossing_vehicle(road, "c", 0.5 + half, 12.0, 6.0)
     obs = observation(road, ego_v_mps=0.0, agents=[car])
+    x, y = road.frame.to_cartesian(road.s(0.0), d0)
+    obs = dataclasses.replace(obs, ego=dataclasses.replace(obs.ego, x_m=x, y_m=y))
     on = dataclasses.replace(P, at_rest_overlap_only=True)
     assert make_planner(name, P).plan(obs).fallback  # off (the default)
     res = make_planner(name, on).plan(obs)
     assert not res.fallback, res.reason
     # until the car has crossed (its front reaches the path at 12 m / 6 m/s = 2 s, its rear
     # has left it before 3 s) the ego's front stays before the car's near side
-    assert all(b.s_m < road.s(0.5 + half - 0.9) for b in res.behavior if b.t_s <= 3.0)
-
-
-@pytest.mark.parametrize("name", ["proposed", "proposed-h0", "baseline"])
-def test_an_ego_at_rest_off_its_lanes_centre_may_stay_where_a_crossing_car_passes_closer_than_the_gap(
-    name,
-):
-    """As above, but the ego stands 1 m off its lane's centre (a lane change or a fallback left it
-    there): such a root has Pure-Pursuit children only, and the rule for rest must hold for them
-    as well. With it for lane keeping alone, an ego at rest 1.33 m off-centre inside a junction
-    found no plan for 649 cycles (drt_junction_2 x1.5 s1)."""
-    road = straight_road(lanes_left=1)
-    half = 0.5 * 1.8 + P.lat_margin_m
-    car = crossing_vehicle(road, "c", 0.5 + half, 12.0, 6.0)
-    obs = observation(road, ego_v_mps=0.0, agents=[car])
-    x, y = road.frame.to_cartesian(road.s(0.0), 1.0)
-    obs = dataclasses.replace(obs, ego=dataclasses.replace(obs.ego, x_m=x, y_m=y))
-    on = dataclasses.replace(P, at_rest_overlap_only=True)
-    assert make_planner(name, P).plan(obs).fallback  # off (the default)
-    res = make_planner(name, on).plan(obs)
-    assert not res.fallback, res.reason
     assert all(b.s_m < road.s(0.5 + half - 0.9) for b in res.behavior if b.t_s <= 3.0)
