@@ -26,6 +26,12 @@ PASSENGER = "passenger"
 # (a diagonal instead of a sideways step).
 JUMP_JOIN_FRACTION = 0.7
 JUMP_LEAVE_M = 15.0
+# Where the path enters a neighbour of the lane a connection leads to (RouteLanes.entry_lane) it
+# follows the connection to its end and joins the neighbour lane ENTRY_JOIN_M (at most
+# ENTRY_JOIN_FRACTION of that lane) after its start: a diagonal on the edge, where the ego is
+# in the connection's lane (for the cars behind it in SUMO) until it is across.
+ENTRY_JOIN_M = 8.0
+ENTRY_JOIN_FRACTION = 0.75
 
 
 # A lane that does not lead on along the route must be left this far before its end (its band
@@ -379,6 +385,7 @@ class LaneGraph:
         behind_m: float = 0.0,
         lane_s_m: float = 0.0,
         step: Callable[[str, int], _Step | None] | None = None,
+        enter: Callable[[str, int], str] | None = None,
     ) -> Chain:
         """Lanes from `lane_id` (on route edge k, or inside the junction after it) along the route.
 
@@ -386,11 +393,29 @@ class LaneGraph:
         behind_m > lane_s_m, lanes before `lane_id` are prepended (the previous route edge).
         `step(lane, k)` chooses the way from a lane on route edge k onto edge k + 1 (default:
         `LaneGraph.step` with one edge of look-ahead; the ego's path uses RouteLanes.step).
+        `enter(lane, k)`: the lane of route edge k the path enters where a connection (with
+        internal lanes) leads onto `lane`; where it is another lane, the path crosses over to it
+        diagonally (ENTRY_JOIN_M; the ego's path uses
+        RouteLanes.entry_lane). Default: the connection's own lane.
         """
         lanes: list[str] = []
         conns: list[tuple[Any, int]] = []
+        skip: dict[int, float] = {}
+        trim: dict[int, float] = {}
+
+        def entered(to_lane: str, k_to: int) -> str:
+            # the lane the path enters after the internal lane lanes[-1]
+            alt = to_lane if enter is None or not lanes[-1].startswith(":") else enter(to_lane, k_to)
+            if alt != to_lane:
+                skip[len(lanes)] = min(ENTRY_JOIN_M, ENTRY_JOIN_FRACTION * float(self.shape(alt)[2][-1]))
+            return alt
+
         if behind_m > lane_s_m:
             lanes, conns = self._backward(lane_id, route, k)
+            if not lanes and enter is not None and not lane_id.startswith(":"):
+                lanes, conns = self._backward_entered(lane_id, route, k, enter)
+                if lanes:  # the diagonal from the connection's own lane
+                    entered(conns[-1][0].getToLane().getID(), k)
         lanes.append(lane_id)
         length = self.shape(lane_id)[2][-1]
         cur = lane_id
@@ -398,14 +423,13 @@ class LaneGraph:
             nxt = self.internal_successor(cur)
             if nxt is None:
                 break
+            if not nxt.startswith(":"):
+                k = k + 1
+                nxt = entered(nxt, k)
             lanes.append(nxt)
             length += self.shape(nxt)[2][-1]
             cur = nxt
-            if not cur.startswith(":"):
-                k = k + 1
         ends = False
-        skip: dict[int, float] = {}
-        trim: dict[int, float] = {}
         # the loop stops at the first length >= need_m, or at the route's end: the same lanes for
         # every need_m in (need_lo, need_hi] (Observer._ego_chain reuses the chain within that)
         need_lo, need_hi = -math.inf, math.inf
@@ -430,10 +454,13 @@ class LaneGraph:
                 cur_len = float(self.shape(cur)[2][-1])
                 trim[len(lanes) - 1] = jump_leave_m(cur_len)
                 skip[len(lanes)] = JUMP_JOIN_FRACTION * float(self.shape(st.internal[0])[2][-1])
-            for ln in (*st.internal, st.to_lane):
+            for ln in st.internal:
                 lanes.append(ln)
                 length += self.shape(ln)[2][-1]
-            cur, k = st.to_lane, k + 1
+            to_lane = entered(st.to_lane, k + 1)
+            lanes.append(to_lane)
+            length += self.shape(to_lane)[2][-1]
+            cur, k = to_lane, k + 1
         else:
             need_hi = float(length)
         xs: list[np.ndarray] = []
@@ -457,6 +484,23 @@ class LaneGraph:
             piece_ends.append(s_acc)
         X, Y = np.concatenate(xs), np.concatenate(ys)
         return Chain(lanes, starts, X, Y, cum_length(X, Y), conns, ends, piece_ends, None, need_lo, need_hi)
+
+    def _backward_entered(
+        self, lane_id: str, route: tuple[str, ...], k: int, enter: Callable[[str, int], str]
+    ) -> tuple[list[str], list[tuple[Any, int]]]:
+        """The lanes behind `lane_id` where no connection from route edge k - 1 leads onto it
+        but the path enters it from a neighbour lane's connection (`chain`'s `enter`): that
+        connection's lanes, so that the path behind the ego is the diagonal it came by."""
+        if k <= 0:
+            return [], []
+        me = self.lane(lane_id).getIndex()
+        for ln in self.passenger_lanes(route[k]):
+            if abs(ln.getIndex() - me) != 1:
+                continue
+            st = self.predecessor(ln.getID(), route[k - 1])
+            if st is not None and st.internal and enter(ln.getID(), k) == lane_id:
+                return [st.from_lane, *st.internal], [(st.conn, 0)]
+        return [], []
 
     def _backward(
         self, lane_id: str, route: tuple[str, ...], k: int
@@ -490,6 +534,10 @@ MIN_CHANGE_WINDOW_M = 10.0
 # RouteLanes compares free distances only up to this far: beyond it two lanes count as equally
 # good and the smaller lateral jump (or the ego's own lane) wins [m]
 FREE_CAP_M = 500.0
+# A lane a connection leads onto that must be left within this far of its start (and not sooner
+# than MIN_CHANGE_WINDOW_M) leaves too little room for a change once the ego is on it: the path
+# enters the neighbour lane that leads on farther instead (RouteLanes.entry_lane) [m]
+ENTRY_CHANGE_MAX_M = 40.0
 
 
 class RouteLanes:
@@ -517,6 +565,7 @@ class RouteLanes:
         self.route = tuple(route)
         self._free: dict[tuple[str, int], float] = {}
         self._steps: dict[tuple[str, int], _Step | None] = {}
+        self._entries: dict[tuple[str, str, int], str] = {}
 
     def _length(self, lane_id: str) -> float:
         return float(self.graph.shape(lane_id)[2][-1])
@@ -568,6 +617,29 @@ class RouteLanes:
                         break
         self._steps[key] = res
         return res
+
+    def entry_lane(self, lane_id: str, k: int) -> str:
+        """The lane of route edge k the path enters where a connection leads onto `lane_id`:
+        that lane, unless it must be left within ENTRY_CHANGE_MAX_M of its start (but not within
+        MIN_CHANGE_WINDOW_M: such a lane is left by the path's jump at its end) and a lane next
+        to it leads on farther; then that lane (the farther of the two), which the path enters
+        diagonally at the edge's start (`LaneGraph.chain`). So the ego knows before the junction
+        that it has to be in that lane, instead of learning it on the edge with a few metres
+        left for the change (cached)."""
+        key = ("entry", lane_id, k)
+        if key in self._entries:
+            return self._entries[key]
+        out = lane_id
+        free = self.free_m(lane_id, k)
+        if MIN_CHANGE_WINDOW_M <= free < ENTRY_CHANGE_MAX_M:
+            me = self.graph.lane(lane_id).getIndex()
+            best = free
+            for ln in self.graph.passenger_lanes(self.route[k]):
+                f = min(self.free_m(ln.getID(), k), FREE_CAP_M)
+                if abs(ln.getIndex() - me) == 1 and f > best:
+                    out, best = ln.getID(), f
+        self._entries[key] = out
+        return out
 
     def path_lane(self, lane_id: str, k: int, s_lane_m: float, need_m: float, previous: str | None = None) -> str:
         """The lane of route edge k the ego's path follows, for an ego at s_lane_m on `lane_id`

@@ -419,7 +419,8 @@ class Observer:
         ch = self._ego_chains.get(key)
         if ch is None or not ch.need_lo < need_m <= ch.need_hi:
             ch = self.graph.chain(
-                lane_id, self.route, k, need_m=need_m, behind_m=behind_m, lane_s_m=lane_s_m, step=self.lanes.step
+                lane_id, self.route, k, need_m=need_m, behind_m=behind_m, lane_s_m=lane_s_m, step=self.lanes.step,
+                enter=self.lanes.entry_lane,
             )
             self._ego_chains[key] = ch
         return ch
@@ -443,9 +444,9 @@ class Observer:
         for n, (i, lid) in enumerate(normal):
             lane = g.lane(lid)
             edge_id = lane.getEdge().getID()
-            jump_in = prev_path_lane is not None and any(
-                c.getToLane() is lane and c.getFromLane() is not prev_path_lane for c, _ in ch.conns
-            )
+            # reached by a jump: from a neighbour lane's connection, or into a neighbour of the
+            # connection's own lane (RouteLanes.entry_lane)
+            jump_in = prev_path_lane is not None and not g.lanes_linked(prev_path_lane, lane)
             prev_path_lane = lane
             try:
                 k = self.route.index(edge_id)

@@ -393,3 +393,49 @@ def test_first_heading_is_sumos_where_the_ego_is_inserted_along_its_lane(a10_net
         observer = Observer(a10_net, A10_ROUNDABOUT_ROUTE, 12.0)
         assert abs(ev.heading_rad - observer.lane_heading(ev)) < 0.05
         assert observer.insertion_heading(ev) == ev.heading_rad
+
+
+DRT = Path(__file__).resolve().parents[3] / "sumo_scenarios" / "networks" / "drt" / "osm.net.xml.gz"
+# The route of drt_junction_6 from the last one-lane edge: -318210373#0's lane leads only onto the
+# right lane of -142575672#3 (10.9 m), which after a 5.4 m junction ends on -142575672#2; only
+# the left lane (_2) leads on to the left turn at the light.
+DRT_SHORT_EDGES_ROUTE = ("-318210373#0", "-142575672#3", "-142575672#2", "670062912#0", "670062912#1")
+
+
+def test_a_lane_too_short_to_change_out_of_is_not_entered_the_path_crosses_at_the_edge_start() -> None:
+    """RouteLanes.entry_lane: before the junction the path crosses from the connection's lane
+    (-142575672#3_1, which must be left 26 m after its start) to the lane that leads on, at the
+    edge's start; band 0 follows the path across, the connection's lane is band -1 from the edge's
+    start. On the edge the path behind the ego is the same diagonal, so the ego 2 m into the
+    connection's lane is on its way across (about a quarter of the lane width) instead of a
+    whole lane off its path."""
+    g = lane_graph(str(DRT.resolve()))
+    rl = RouteLanes(g, DRT_SHORT_EDGES_ROUTE)
+    assert rl.entry_lane("-142575672#3_1", 1) == "-142575672#3_2"
+    obs, _ = _observe(DRT, DRT_SHORT_EDGES_ROUTE, 1, 20.0, speed=8.0)
+    b0 = [b for b in obs.lanes if b.offset == 0]
+    assert len(b0) == 1 and b0[0].s_start_m <= 20.0 and b0[0].continues_route
+    right = [b for b in obs.lanes if b.lane_id == "-142575672#3_1"]
+    lane_len = g.lane("-318210373#0_1").getLength()
+    edge_start = 20.0 + lane_len - 20.0  # the ego's front at s = 20 m, 20 m along its lane
+    assert len(right) == 1 and right[0].offset == -1
+    assert right[0].s_start_m > edge_start and right[0].s_end_m < edge_start + 30.0
+    # beyond the crossing the path is the left lane's centre line
+    x, y = obs.reference_path.x, obs.reference_path.y
+    cum = _cum(x, y)
+    lx, ly, lcum = g.shape("-142575672#3_2")
+    for s in np.linspace(right[0].s_start_m + 9.0, right[0].s_start_m + 10.5, 4):
+        _, _, dist = project(lx, ly, lcum, float(np.interp(s, cum, x)), float(np.interp(s, cum, y)))
+        assert dist < 0.05, s
+    # the ego's path from the left lane (the path lane once the ego is on the edge), with the
+    # lanes behind it
+    k = 1
+    behind = g.chain(
+        "-142575672#3_2", DRT_SHORT_EDGES_ROUTE, k, need_m=60.0, behind_m=30.0, lane_s_m=2.0,
+        step=rl.step, enter=rl.entry_lane,
+    )
+    assert behind.lanes[:3] == ["-318210373#0_1", ":1652675093_0_0", "-142575672#3_2"]
+    rx, ry, rcum = g.shape("-142575672#3_1")
+    px, py = float(np.interp(2.0, rcum, rx)), float(np.interp(2.0, rcum, ry))
+    _, d, _ = project(behind.x, behind.y, behind.cum, px, py)
+    assert -1.4 < d < -0.4
