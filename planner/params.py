@@ -71,6 +71,9 @@ class PlannerParams:
     # along the path the desired speed rises at most as fast as accelerating at this allows
     # (prediction._ramp_up; inf: the pointwise limits) [m/s^2]
     desired_speed_ramp_mps2: float = 1.5
+    # the desired speed before a must-stop line falls as a stop there at this deceleration would
+    # (v_d(s) <= sqrt(2 b (s_stop - s))); 0 = off [m/s^2]
+    stop_line_desired_decel_mps2: float = 0.0
     lat_accel_comfort_mps2: float = 3.0  # curvature speed limit v_d <= sqrt(this / |kappa|) (~0.3 g, comfortable)
     lat_accel_max_mps2: float = 6.0  # hard limit v^2 |kappa| <= this on lane-keeping edges
     # kappa of both limits: heading change over this window (prediction._smooth_curvature) [m]

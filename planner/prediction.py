@@ -43,7 +43,9 @@ class Scene:
     (materialised from `occupancy` on first access; the compiled search reads `occupancy`).
     bands[offset]: (s_start, s_end, d_center, width) segments of that band.
     vd_grid[i]: desired speed at s = vd_s0 + i * vd_ds (min of desired, speed limit and the
-    curvature limit sqrt(lat_accel_comfort / |kappa|)); kappa_grid on the same grid;
+    curvature limit sqrt(lat_accel_comfort / |kappa|), and before a must-stop line the speed of
+    a stop there at stop_line_desired_decel, or at the deceleration the ego needs from where it
+    is if that is more); kappa_grid on the same grid;
     vd_suffix_max / vd_suffix_min: max / min of vd_grid from index i to the end (arrays).
     """
 
@@ -169,6 +171,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         vals = (rear_m, rear_m + 1.0, 0.0, 0.0, rear_m, rear_m + 1.0, 0.0)
         table.add_shared([band_index[o] for o in offsets], all_j, vals, False, STATIC, name)
 
+    stops_at: list[float] = []  # where the ego's front stops before each must-stop line
     for sl in obs.stop_lines:
         if not sl.must_stop or sl.s_m < s0 - 0.5:
             continue
@@ -180,6 +183,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         # never within the ego's standstill gap (an ego that stopped past its stop point holds)
         rear = max(sl.s_m - p.stop_line_margin_m + p.gap_front_m, s0 + p.gap_front_m + 0.05)
         add_static(bands.keys(), rear, f"stop@{sl.s_m:.1f}")
+        stops_at.append(max(sl.s_m - p.stop_line_margin_m, s0))
     for o, segs in bands.items():
         for k, seg in enumerate(segs):
             if _ends_in_lane_end(segs, k, frame.length) and seg[1] > s0 - 1.0:
@@ -204,6 +208,14 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     kap = _smooth_curvature(frame, s_grid, p.curvature_window_m)
     vd = np.minimum(v_free, np.sqrt(p.lat_accel_comfort_mps2 / np.maximum(np.abs(kap), 1e-9)))
     vd = _ramp_up(vd, int(round((s0 - vd_s0) / ds)), ds, p.desired_speed_ramp_mps2)
+    if p.stop_line_desired_decel_mps2 > 0.0:
+        for s_stop in stops_at:
+            # a stop at that deceleration, or at the one the ego needs from where it is
+            room = s_stop - s0
+            b = p.stop_line_desired_decel_mps2
+            if room > 0.0:
+                b = max(b, ego.v_mps**2 / (2.0 * room))
+            vd = np.minimum(vd, np.sqrt(2.0 * b * np.maximum(s_stop - s_grid, 0.0)))
     # speed grid depends on s only through curvature: the min over a window ahead so the ego
     # may still reach the limit comfortably is left to the cost; here the pointwise value.
     suf_max = np.maximum.accumulate(vd[::-1])[::-1]

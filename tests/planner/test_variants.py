@@ -325,3 +325,40 @@ def test_an_ego_at_rest_may_stay_where_a_crossing_car_passes_closer_than_the_gap
     # until the car has crossed (its front reaches the path at 12 m / 6 m/s = 2 s, its rear
     # has left it before 3 s) the ego's front stays before the car's near side
     assert all(b.s_m < road.s(0.5 + half - 0.9) for b in res.behavior if b.t_s <= 3.0)
+
+
+def _approach_red_light(params: PlannerParams, line_m: float, v0_mps: float):
+    """The ego driven in closed loop by its own plans (0.1 s of each, the plan passed on as
+    Observation.previous) towards a red light: the executed (t, s, v, a) every 0.1 s."""
+    road = straight_road()
+    planner = make_planner("proposed", params)
+    s_e, v_e, a_e, prev, out = 0.0, v0_mps, 0.0, None, []
+    for k in range(250):
+        obs = observation(road, ego_s_m=s_e, ego_v_mps=v_e, ego_a_mps2=a_e, stop_lines=[red_light(road, line_m)])
+        obs = dataclasses.replace(obs, time_s=0.1 * k, previous=prev)
+        res = planner.plan(obs)
+        assert not res.fallback, (k, res.reason)
+        s_new, v_e, a_e = _advance(res, 0.1)
+        s_e = s_new - road.s_offset_m
+        out.append((0.1 * k, s_e, v_e, a_e))
+        tr = res.trajectory
+        prev = dataclasses.replace(tr, t_s=np.asarray(tr.t_s) - 0.1)
+    return np.array(out)
+
+
+def test_a_red_light_ahead_is_approached_at_a_steady_deceleration_not_stop_and_creep():
+    """PlannerParams.stop_line_desired_decel_mps2: the desired speed before a must-stop line is
+    that of a stop there at 1 m/s^2. Without it every plan drove as fast as the stop allowed
+    within its horizon and left the rest of the stop beyond it; driven by the first 0.1 s of
+    each, the ego braked early and then crept towards the line at under 1 m/s (8 s of it here,
+    stopped 6 s later than a steady stop). With it the ego holds its speed longer and stops at
+    the line at a steady deceleration."""
+    line, v0 = 60.0, 12.0
+    run = _approach_red_light(PlannerParams(deadline_ms=math.inf, stop_line_desired_decel_mps2=1.0), line, v0)
+    t, s, v, a = run.T
+    assert v[-1] < 0.2 and line - 4.0 < s[-1] < line  # stopped at the line
+    assert a.min() > -2.0  # no hard braking
+    t_stop = float(t[np.argmax(v < 0.2)])
+    assert t_stop < 2.0 * (line - 3.0) / v0 + 2.5  # a steady stop there takes 9.5 s
+    creeping = 0.1 * np.count_nonzero((v > 0.2) & (v < 1.0))
+    assert creeping < 4.0, creeping  # 8 s without the rule
