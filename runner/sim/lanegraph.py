@@ -395,8 +395,8 @@ class LaneGraph:
         `LaneGraph.step` with one edge of look-ahead; the ego's path uses RouteLanes.step).
         `enter(lane, k)`: the lane of route edge k the path enters where a connection (with
         internal lanes) leads onto `lane`; where it is another lane, the path crosses over to it
-        diagonally (ENTRY_JOIN_M; the ego's path uses
-        RouteLanes.entry_lane). Default: the connection's own lane.
+        diagonally (ENTRY_JOIN_M). Default: the connection's own lane; the ego's path uses
+        RouteLanes.entry_lane.
         """
         lanes: list[str] = []
         conns: list[tuple[Any, int]] = []
@@ -557,7 +557,8 @@ class RouteLanes:
     edge that leads farthest (nearest first). The ego's
     lane is then a side band that ends where it must be left, and the path does not jump to a
     neighbour lane's connection at a lane end (`LaneGraph.chain`) where the change can be made
-    on the ego's own edge.
+    on the ego's own edge. `entry_lane` looks one edge ahead: where a connection leads onto a
+    lane that leaves too little room to change out of it, the path enters the neighbour lane.
     """
 
     def __init__(self, graph: LaneGraph, route: tuple[str, ...]) -> None:
@@ -565,7 +566,7 @@ class RouteLanes:
         self.route = tuple(route)
         self._free: dict[tuple[str, int], float] = {}
         self._steps: dict[tuple[str, int], _Step | None] = {}
-        self._entries: dict[tuple[str, str, int], str] = {}
+        self._entries: dict[tuple[str, int], str] = {}
 
     def _length(self, lane_id: str) -> float:
         return float(self.graph.shape(lane_id)[2][-1])
@@ -626,7 +627,7 @@ class RouteLanes:
         diagonally at the edge's start (`LaneGraph.chain`). So the ego knows before the junction
         that it has to be in that lane, instead of learning it on the edge with a few metres
         left for the change (cached)."""
-        key = ("entry", lane_id, k)
+        key = (lane_id, k)
         if key in self._entries:
             return self._entries[key]
         out = lane_id

@@ -419,7 +419,13 @@ class Observer:
         ch = self._ego_chains.get(key)
         if ch is None or not ch.need_lo < need_m <= ch.need_hi:
             ch = self.graph.chain(
-                lane_id, self.route, k, need_m=need_m, behind_m=behind_m, lane_s_m=lane_s_m, step=self.lanes.step,
+                lane_id,
+                self.route,
+                k,
+                need_m=need_m,
+                behind_m=behind_m,
+                lane_s_m=lane_s_m,
+                step=self.lanes.step,
                 enter=self.lanes.entry_lane,
             )
             self._ego_chains[key] = ch

@@ -416,8 +416,8 @@ def test_a_lane_too_short_to_change_out_of_is_not_entered_the_path_crosses_at_th
     b0 = [b for b in obs.lanes if b.offset == 0]
     assert len(b0) == 1 and b0[0].s_start_m <= 20.0 and b0[0].continues_route
     right = [b for b in obs.lanes if b.lane_id == "-142575672#3_1"]
-    lane_len = g.lane("-318210373#0_1").getLength()
-    edge_start = 20.0 + lane_len - 20.0  # the ego's front at s = 20 m, 20 m along its lane
+    # the ego's front is at s = 20 m, 20 m along its lane: the edge starts at the lane's length
+    edge_start = g.lane("-318210373#0_1").getLength()
     assert len(right) == 1 and right[0].offset == -1
     assert right[0].s_start_m > edge_start and right[0].s_end_m < edge_start + 30.0
     # beyond the crossing the path is the left lane's centre line
@@ -429,10 +429,15 @@ def test_a_lane_too_short_to_change_out_of_is_not_entered_the_path_crosses_at_th
         assert dist < 0.05, s
     # the ego's path from the left lane (the path lane once the ego is on the edge), with the
     # lanes behind it
-    k = 1
     behind = g.chain(
-        "-142575672#3_2", DRT_SHORT_EDGES_ROUTE, k, need_m=60.0, behind_m=30.0, lane_s_m=2.0,
-        step=rl.step, enter=rl.entry_lane,
+        "-142575672#3_2",
+        DRT_SHORT_EDGES_ROUTE,
+        1,
+        need_m=60.0,
+        behind_m=30.0,
+        lane_s_m=2.0,
+        step=rl.step,
+        enter=rl.entry_lane,
     )
     assert behind.lanes[:3] == ["-318210373#0_1", ":1652675093_0_0", "-142575672#3_2"]
     rx, ry, rcum = g.shape("-142575672#3_1")
