@@ -403,19 +403,23 @@ class LaneGraph:
         skip: dict[int, float] = {}
         trim: dict[int, float] = {}
 
+        def join_diagonally(alt: str) -> None:
+            # the next lane, `alt`, is entered from the connection's end, ENTRY_JOIN_M into it
+            skip[len(lanes)] = min(ENTRY_JOIN_M, ENTRY_JOIN_FRACTION * float(self.shape(alt)[2][-1]))
+
         def entered(to_lane: str, k_to: int) -> str:
             # the lane the path enters after the internal lane lanes[-1]
             alt = to_lane if enter is None or not lanes[-1].startswith(":") else enter(to_lane, k_to)
             if alt != to_lane:
-                skip[len(lanes)] = min(ENTRY_JOIN_M, ENTRY_JOIN_FRACTION * float(self.shape(alt)[2][-1]))
+                join_diagonally(alt)
             return alt
 
         if behind_m > lane_s_m:
             lanes, conns = self._backward(lane_id, route, k)
             if not lanes and enter is not None and not lane_id.startswith(":"):
                 lanes, conns = self._backward_entered(lane_id, route, k, enter)
-                if lanes:  # the diagonal from the connection's own lane
-                    entered(conns[-1][0].getToLane().getID(), k)
+                if lanes:  # behind the ego: the diagonal from the connection's own lane
+                    join_diagonally(lane_id)
         lanes.append(lane_id)
         length = self.shape(lane_id)[2][-1]
         cur = lane_id
