@@ -7,6 +7,7 @@ action set, safety margins, cost weights (`CostWeights`) and the search deadline
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from planner.fallback import FallbackParams
@@ -55,6 +56,14 @@ class PlannerParams:
     dt_s: float = 1.0  # graph step [s]
     horizon_s: float = 10.0  # planning horizon t_hor [s]
     collision_check_step_s: float = 0.2  # fine step of forward simulation and checks [s] (<= 0.2)
+    # Graph nodes at fixed instants of the observation clock (Observation.time_s): the root's
+    # edges last until the next multiple of dt_s (rounded down to the fine step), every later
+    # edge dt_s, so that the next cycle can start a manoeuvre at the instant the previous plan
+    # started it (docs/design/clock-steps.md). False: every edge dt_s.
+    clock_steps: bool = False
+    # with clock_steps, a root closer than this to the next such instant has edges up to the
+    # one after (they last up to dt_s + this) [s]
+    root_step_min_s: float = 0.0
     deadline_ms: float = 100.0  # search wall-clock budget [ms]; then the fallback is returned
     # Deterministic search budget: at most this many node expansions, then the fallback
     # (reason "budget"); 0 = unlimited. Closed-loop evaluation runs use it instead of the
@@ -187,5 +196,19 @@ class PlannerParams:
     def n_sub(self) -> int:
         """Fine samples per graph step."""
         return int(round(self.dt_s / self.collision_check_step_s))
+
+    def root_samples(self, time_s: float) -> int:
+        """Fine samples of the root's edges for an observation at time_s: n_sub, or with
+        clock_steps the whole fine steps up to the next multiple of dt_s, or, where those are
+        fewer than one fine step or root_step_min_s, up to the one after. With a 0.1 s cycle and
+        0.2 s fine steps the nodes of even cycles lie at whole seconds, those of odd cycles
+        0.1 s earlier."""
+        n = self.n_sub
+        if not self.clock_steps or not math.isfinite(time_s):
+            return n
+        h = self.collision_check_step_s
+        left = self.dt_s - math.fmod(time_s, self.dt_s) % self.dt_s  # (0, dt]
+        m = min(n, int(math.floor(left / h + 1e-6)))
+        return m + n if (m < 1 or m * h < self.root_step_min_s - 1e-9) else m
 
 

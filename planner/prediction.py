@@ -78,9 +78,23 @@ class Scene:
     agent_ids: list[str]
     v_lat_min_mps: float = 0.0  # below this speed v^2 |kappa| <= lat_accel_max everywhere on the grid
     vd_const: float | None = None  # the desired speed where it is the same everywhere on the grid
-    # the previous cycle's planned acceleration at t = dt (costs.consistency_cost); None: none
+    # the previous cycle's planned acceleration at the end of the root's edges
+    # (costs.consistency_cost); None: none
     a_previous_mps2: float | None = None
     no_lane_change: tuple[tuple[float, float], ...] = ()  # Observation.no_lane_change
+    # fine samples of the root's edges (PlannerParams.root_samples); 0: n_sub
+    n_sub0: int = 0
+
+    @property
+    def root_sub(self) -> int:
+        """Fine samples of the root's edges (every later edge has n_sub)."""
+        return self.n_sub0 if self.n_sub0 > 0 else self.n_sub
+
+    def node_time(self, k: int) -> float:
+        """Time of the graph nodes at depth k [s, from the observation]."""
+        if k <= 0:
+            return 0.0
+        return (self.root_sub + (k - 1) * self.n_sub) * self.fine_dt_s
 
     @property
     def occ(self) -> Mapping[int, list[list[Entry]]]:
@@ -149,8 +163,9 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     """Precompute the predictions, occupancies and desired-speed grid for one planning cycle."""
     ego = obs.ego
     T, n_sub = p.n_steps, p.n_sub
+    n_sub0 = p.root_samples(obs.time_s)
     h = p.collision_check_step_s
-    n_fine = T * n_sub + 1
+    n_fine = max(T * n_sub, n_sub0 + (T - 1) * n_sub) + 1  # the graph's last nodes
     t = np.arange(n_fine) * h
     s0, d0 = frame.to_frenet(ego.x_m, ego.y_m)
     theta0 = math.remainder(ego.heading_rad - frame.heading(s0), 2.0 * math.pi)
@@ -254,8 +269,9 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         agent_ids=ids,
         v_lat_min_mps=float(np.sqrt(p.lat_accel_max_mps2 / max(float(np.max(np.abs(kap))), 1e-12))),
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
-        a_previous_mps2=previous_acceleration(obs.previous, p.dt_s),
+        a_previous_mps2=previous_acceleration(obs.previous, n_sub0 * h),
         no_lane_change=tuple(obs.no_lane_change),
+        n_sub0=n_sub0,
     )
     return sc
 

@@ -73,7 +73,6 @@ def behavior_of(path: list[Node], sc: Scene) -> tuple[BehaviorState, ...]:
     a lane-keeping state's is that of the frame's offset curve at its d, kappa_m / (1 - kappa_m d)
     with kappa_m = frame.metric_curvature(s), so its d'' in plan_trajectory is 0; lane_offset
     the band whose centre is nearest to d)."""
-    dt = sc.params.dt_s
     out = []
     for n in path:
         if n.lc or n.k == 0:
@@ -83,7 +82,7 @@ def behavior_of(path: list[Node], sc: Scene) -> tuple[BehaviorState, ...]:
             kappa = km / max(1.0 - km * n.d, MIN_STRETCH)
         out.append(
             BehaviorState(
-                t_s=n.k * dt,
+                t_s=sc.node_time(n.k),
                 s_m=n.s,
                 d_m=n.d,
                 theta_rad=n.theta,

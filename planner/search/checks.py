@@ -25,6 +25,18 @@ _NONE = -1
 
 
 @leaf
+def step_samples(cfg, k):
+    """Fine samples of the edges from depth k: the root's may be fewer (PlannerParams.clock_steps)."""
+    return cfg.n_sub0 if k == 0 else cfg.n_sub
+
+
+@leaf
+def node_j(cfg, k):
+    """Fine index of the nodes at depth k."""
+    return 0 if k == 0 else cfg.n_sub0 + (k - 1) * cfg.n_sub
+
+
+@leaf
 def snap(x):
     """x rounded to a multiple of 1e-9 (half up): identical states compare equal exactly, so the
     merge of duplicates depends on the state only, never on which copy came first."""
@@ -167,7 +179,7 @@ def _mobil_ok(prm, cfg, occ, grid, k, lane, s, v, target, direction, nb_now, nb_
     """MOBIL on the scene mobil_anticipation_s ahead (PlannerParams): the others at their nominal
     predictions, the ego at constant speed (clamped to the last fine index)."""
     n_fine = cfg.n_fine
-    j0 = k * cfg.n_sub
+    j0 = node_j(cfg, k)
     j = min(j0 + cfg.mobil_ahead, n_fine - 1)
     s = s + v * (j - j0) * cfg.fine_dt
     L = cfg.ego_length

@@ -67,7 +67,9 @@ from planner.search.checks import (
     grid_at,
     leader,
     leave_urgency,
+    node_j,
     snap,
+    step_samples,
 )
 
 __all__ = ["ACTION_KINDS", "A_ROOT", "expand_node"]
@@ -79,9 +81,9 @@ A_ACCEL, A_IDM, A_VD, A_V0, A_LC, A_LCL, A_LCR, A_ROOT = 0, 1, 2, 3, 4, 5, 6, 7
 ACTION_KINDS = ("accel", "idm", "v_d", "v_0", "lc", "lc_left", "lc_right", "root")
 
 @leaf
-def _terms(prm, out, mean_f, jc, mean_v, mean_a, mean_jerk, started, g0):
-    """The edge's weighted terms into out (costs.edge_terms); returns g0 + J_edge."""
-    edge_terms_into(prm.weights, prm.dt_s, mean_f, jc, mean_v, mean_a, mean_jerk, started, out)
+def _terms(prm, out, dt, mean_f, jc, mean_v, mean_a, mean_jerk, started, g0):
+    """The weighted terms of an edge of dt seconds into out (costs.edge_terms); returns g0 + J_edge."""
+    edge_terms_into(prm.weights, dt, mean_f, jc, mean_v, mean_a, mean_jerk, started, out)
     return g0 + out[0] + out[1] + out[2] + out[3] + out[4] + out[5]
 
 
@@ -117,7 +119,7 @@ def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, o
     -1.0 if rejected."""
     ptr = occ.ptr
     n_fine = cfg.n_fine
-    j0 = k * cfg.n_sub
+    j0 = node_j(cfg, k)
     base = band * n_fine
     # the end sample first: most rejections happen there
     s, v = ss[n - 1], vs[n - 1]
@@ -173,9 +175,10 @@ def _keep_child(prm, cfg, occ, bands, g, k, band, g0, ss, vs, as_, n, jerk_sq, o
         jc = _courtesy(prm, cfg, occ, band, j, s, v, occ.E[3, e_end] - s, occ.E[5, e_end])
     else:
         jc = _courtesy(prm, cfg, occ, band, j, s, v, _INF, 0.0)
-    gc = _terms(prm, out_terms, sum_f / n, jc, sum_v / n, sum_a / n, jerk_sq, False, g0)
+    dt = n * cfg.fine_dt
+    gc = _terms(prm, out_terms, dt, sum_f / n, jc, sum_v / n, sum_a / n, jerk_sq, False, g0)
     if sum_l > 0.0:
-        x = prm.dt_s * prm.weights.w_leave * sum_l / n
+        x = dt * prm.weights.w_leave * sum_l / n
         out_terms[5] += x
         gc += x
     out_state[0] = s
@@ -202,15 +205,14 @@ def _mean_sq_jerk(a0, as_, n, h):
 
 
 @leaf
-def _accel_samples(prm, cfg, s, v, a, a_t, ss, vs, as_):
-    """The fine samples (ss, vs, as_) of the constant-jerk edge to a_t, standing still from
+def _accel_samples(prm, cfg, n, s, v, a, a_t, ss, vs, as_):
+    """The n fine samples (ss, vs, as_) of the constant-jerk edge to a_t, standing still from
     the first v = 0 on; returns its j_jerk: the squared jerk, or for an edge that comes to rest
     the mean squared finite-difference jerk (`_mean_sq_jerk`): the step of its acceleration to 0
     at standstill counts (the constant jerk alone left it free, so stopping at -2.8 m/s^2 and
     jumping to 0 looked as cheap as ramping the braking out)."""
-    dt = prm.dt_s
     h = cfg.fine_dt
-    n = cfg.n_sub
+    dt = n * h
     jerk = (a_t - a) / dt
     t_stop = stop_time(v, a, jerk, dt)
     s_stop = 0.0
@@ -230,12 +232,11 @@ def _accel_samples(prm, cfg, s, v, a, a_t, ss, vs, as_):
 
 
 @leaf
-def _reachable(prm, v, a, v_t):
+def _reachable(prm, dt, v, a, v_t):
     """Necessary condition for a jerk-limited profile (v, a) -> (v_t, 0) within dt: the largest
     velocity change that ends at a = 0 after time dt with |jerk| <= j_max, acceleration limits
     ignored (so this is a superset): peak a_p = (j dt + a) / 2, dv = a_p^2 / j - a^2 / (2 j)."""
     jm = prm.velocity.j_max_mps3
-    dt = prm.dt_s
     ap = 0.5 * (jm * dt + a)
     up = (ap * ap / jm - a * a / (2.0 * jm)) if ap > 0.0 else -_INF
     an = 0.5 * (jm * dt - a)
@@ -244,18 +245,17 @@ def _reachable(prm, v, a, v_t):
 
 
 @leaf
-def _profile_samples(prm, cfg, s0, v0, a0, v_t, ss, vs, as_, ph, segbuf):
-    """The fine samples of the velocity-target edge to v_t (ss, vs, as_); returns its mean
-    squared jerk, or -1.0 where the profile does not end within dt (or exceeds the jerk limit)
-    or would undershoot below 0 m/s."""
-    dt = prm.dt_s
-    if not _reachable(prm, v0, a0, v_t):
+def _profile_samples(prm, cfg, n, s0, v0, a0, v_t, ss, vs, as_, ph, segbuf):
+    """The n fine samples of the velocity-target edge to v_t (ss, vs, as_); returns its mean
+    squared jerk, or -1.0 where the profile does not end within the edge (or exceeds the jerk
+    limit) or would undershoot below 0 m/s."""
+    h = cfg.fine_dt
+    dt = n * h
+    if not _reachable(prm, dt, v0, a0, v_t):
         return -1.0
     nph, dur, s_end, vt, exceeded = profile_phases(v0, a0, v_t, prm.velocity, ph, segbuf)
     if dur > dt + 1e-9 or exceeded:
         return -1.0
-    h = cfg.fine_dt
-    n = cfg.n_sub
     for m in range(1, n + 1):
         t = m * h if m < n else dt
         so, v, a = profile_sample(ph, nph, dur, s_end, vt, t)
@@ -298,7 +298,7 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
             else:
                 sb = -1
     ratio = max(1, int(np.rint(cfg.fine_dt / prm.pure_pursuit.step_s)))
-    j = k * cfg.n_sub
+    j = node_j(cfg, k)
     sum_f = sum_v = sum_a = 0.0
     e1 = e2 = _NONE
     # The edge stays between the origin and target centres (and its start d), lane_change_
@@ -309,7 +309,7 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
     d_hi = max(d_o, d_t, st[1]) + corr
     s_prev = st[0]
     # the checked samples: every ratio-th rollout step (the fine step), and the last one
-    n = min(cfg.n_sub, (nro + ratio - 1) // ratio)
+    n = min(step_samples(cfg, k), (nro + ratio - 1) // ratio)
     for q in range(n):
         i = min((q + 1) * ratio - 1, nro - 1)
         s, d, v, a = ro[i, 0], ro[i, 1], ro[i, 2], ro[i, 3]
@@ -367,6 +367,7 @@ def _lc_child(
     qt = band_at(bands, target, st[0])
     if qt < 0:
         return -1.0, False
+    dt = step_samples(cfg, k) * cfg.fine_dt
     nro = rollout(
         fa,
         st[0],
@@ -377,7 +378,7 @@ def _lc_child(
         st[5],
         a_t,
         segs[qt, 2],
-        prm.dt_s,
+        dt,
         prm.pure_pursuit,
         prm.lateral,
         cfg.d_abs_max,
@@ -394,8 +395,8 @@ def _lc_child(
     if not ok:
         return -1.0, False
     n_fine = cfg.n_fine
-    j = k * cfg.n_sub + n  # the last sample's fine index
-    jerk = (a_t - st[5]) / prm.dt_s
+    j = node_j(cfg, k) + n  # the last sample's fine index
+    jerk = (a_t - st[5]) / dt
     d_end = end[1]
     done = abs(d_end - segs[qt, 2]) < prm.lane_change_done_m
     s, v, a = end[0], end[4], end[5]
@@ -410,7 +411,7 @@ def _lc_child(
         jc = _courtesy(prm, cfg, occ, band_now, j, s, v, occ.E[3, el] - s, occ.E[5, el])
     else:
         jc = _courtesy(prm, cfg, occ, band_now, j, s, v, _INF, 0.0)
-    gc = _terms(prm, out_terms, sum_f / n, jc, sum_v / n, sum_a / n, jerk * jerk, started, g0)
+    gc = _terms(prm, out_terms, dt, sum_f / n, jc, sum_v / n, sum_a / n, jerk * jerk, started, g0)
     if done:
         qd = band_at(bands, target, s)
         out_state[0], out_state[1], out_state[2] = s, segs[qd, 2], 0.0
@@ -474,7 +475,8 @@ def _keep_children(prm, sa, sel, w, a_sel, k, lane, st, g0, nc):
     ntg = len(targets)
     da = prm.max_accel_change_mps2 + 1e-9
     a_k = st[5]
-    j = k * cfg.n_sub
+    j = node_j(cfg, k)
+    n = step_samples(cfg, k)
     vd = grid_at(grid, grid.vd, st[0])
     has_idm = False
     a_idm = 0.0
@@ -502,11 +504,9 @@ def _keep_children(prm, sa, sel, w, a_sel, k, lane, st, g0, nc):
                 continue
             a_i = a_idm
             code = A_IDM * 16
-        jsq = _accel_samples(prm, cfg, st[0], st[4], a_k, a_i, w.ss, w.vs, w.as_)
-        to_reference_s(fa.ms, fa.mv, st[0], st[1], w.ss, cfg.n_sub)
-        gc = _keep_child(
-            prm, cfg, occ, bands, grid, k, lane, g0, w.ss, w.vs, w.as_, cfg.n_sub, jsq, w.cst[nc], w.cterm[nc]
-        )
+        jsq = _accel_samples(prm, cfg, n, st[0], st[4], a_k, a_i, w.ss, w.vs, w.as_)
+        to_reference_s(fa.ms, fa.mv, st[0], st[1], w.ss, n)
+        gc = _keep_child(prm, cfg, occ, bands, grid, k, lane, g0, w.ss, w.vs, w.as_, n, jsq, w.cst[nc], w.cterm[nc])
         if gc >= 0.0:
             w.cg[nc] = gc
             w.cint[nc, 0], w.cint[nc, 1], w.cint[nc, 2], w.cint[nc, 3] = lane, lane, 0, code
@@ -514,10 +514,10 @@ def _keep_children(prm, sa, sel, w, a_sel, k, lane, st, g0, nc):
     if sel.velocity_targets == 1:
         for r in range(2):
             v_t = vd if r == 0 else 0.0
-            jm = _profile_samples(prm, cfg, st[0], st[4], a_k, v_t, w.ss, w.vs, w.as_, w.ph, w.segbuf)
+            jm = _profile_samples(prm, cfg, n, st[0], st[4], a_k, v_t, w.ss, w.vs, w.as_, w.ph, w.segbuf)
             if jm < 0.0:
                 continue
-            to_reference_s(fa.ms, fa.mv, st[0], st[1], w.ss, cfg.n_sub)
+            to_reference_s(fa.ms, fa.mv, st[0], st[1], w.ss, n)
             gc = _keep_child(
                 prm,
                 cfg,
@@ -530,7 +530,7 @@ def _keep_children(prm, sa, sel, w, a_sel, k, lane, st, g0, nc):
                 w.ss,
                 w.vs,
                 w.as_,
-                cfg.n_sub,
+                n,
                 jm,
                 w.cst[nc],
                 w.cterm[nc],

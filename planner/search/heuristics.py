@@ -109,6 +109,7 @@ from planner.costs import following_cost
 from planner.frenet import MIN_STRETCH
 from planner.jit import leaf
 from planner.occupancy import VEHICLE
+from planner.search.checks import node_j
 
 __all__ = ["envelope", "h_all"]
 
@@ -203,7 +204,8 @@ def _stop_caps(prm, cfg, occ, caps, k, lane, s_node, v, a, a_fl):
     base = lane * cfg.n_fine
     # the leader now: on a single-lane road it stays ahead while it is in the band
     agent = -1
-    idx = base + k * n
+    jk = node_j(cfg, k)
+    idx = base + jk
     for q in range(occ.ptr[idx], occ.ptr[idx + 1]):
         if occ.E[0, q] >= s_node:
             if occ.Ei[0, q] == 0:
@@ -231,7 +233,7 @@ def _stop_caps(prm, cfg, occ, caps, k, lane, s_node, v, a, a_fl):
             s_up += h * _v_up(v, a_pl, a_cap, j_hi, t_up, tau)
         Eq = -1
         ok = True
-        idx = base + (k + i) * n
+        idx = base + jk + i * n
         for q in range(occ.ptr[idx], occ.ptr[idx + 1]):
             if occ.Ei[2, q] == agent:
                 Eq = q
@@ -322,8 +324,8 @@ def h_all(prm, cfg, occ, g, vdt, bands, hb, k, lane, lc, s_node, d_node, v, a, c
     bounds) reach cap, that partial sum is returned: still a lower bound of the cost-to-go, and
     >= cap. Below cap the result is the full bound."""
     T, n = cfg.n_steps, cfg.n_sub
-    if k >= T:
-        return 0.0
+    if k >= T or (k == 0 and cfg.n_sub0 != n):
+        return 0.0  # a shorter root step (PlannerParams.clock_steps): the bound below is per dt
     h = cfg.fine_dt
     dt = prm.dt_s
     j_hi = cfg.j_hi
@@ -391,7 +393,7 @@ def h_all(prm, cfg, occ, g, vdt, bands, hb, k, lane, lc, s_node, d_node, v, a, c
     v_lo_prev = v
     stopped = False
     m_total = (T - k) * n
-    j_base = k * n
+    j_base = node_j(cfg, k)
     for m in range(1, m_total + 1):
         tau = m * h
         if use_goal and (m - 1) % n == 0 and s_up >= goal:
@@ -517,7 +519,7 @@ def h_all(prm, cfg, occ, g, vdt, bands, hb, k, lane, lc, s_node, d_node, v, a, c
             if other + pv_sum >= cap:
                 return other + pv_sum  # a lower bound of the full value, enough for the caller
         if follow and m % n == 0:  # following, at the last sample of each step
-            idx = base + k * n + m
+            idx = base + j_base + m
             R = R_nom = _INF
             for q in range(ptr[idx], ptr[idx + 1]):
                 if E[0, q] >= s_lo:

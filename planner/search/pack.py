@@ -58,6 +58,7 @@ CFG = np.dtype(
     [
         ("n_steps", np.int64),
         ("n_sub", np.int64),
+        ("n_sub0", np.int64),  # the root's edges (Scene.root_sub; checks.step_samples)
         ("n_fine", np.int64),
         ("n_bands", np.int64),
         ("lane0", np.int64),  # band index of the ego's band
@@ -236,8 +237,10 @@ class Packed:
         cfg = self.arrays.cfg
         p = self.params
         n_children = 3 * len(p["accel_targets_mps2"]) + 3  # targets, IDM, v_d, v_0, both lane changes
-        n_rollout = max(1, int(math.ceil(p["dt_s"] / p["pure_pursuit"]["step_s"] - 1e-9)))
-        return make_work(int(cfg["n_steps"]), int(cfg["n_sub"]), n_children, n_rollout)
+        n_sub = max(int(cfg["n_sub"]), int(cfg["n_sub0"]))  # the root's edges may be longer
+        dt = n_sub * float(cfg["fine_dt"])
+        n_rollout = max(1, int(math.ceil(dt / p["pure_pursuit"]["step_s"] - 1e-9)))
+        return make_work(int(cfg["n_steps"]), n_sub, n_children, n_rollout)
 
 
 _PACKED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
@@ -313,7 +316,7 @@ def _pack(sc: Scene) -> Packed:
     a_hi, a_lo, j_hi = envelope(p)
     da = p.max_accel_change_mps2 - 1e-6
     lane0 = band_index[sc.lane0]
-    n_fine = sc.n_steps * sc.n_sub + 1
+    n_fine = sc.occupancy.n_fine
     has_prev = sc.a_previous_mps2 is not None
     # the root's terminal check (`terminal_check`): its leader now, at the scene's own s0, v0
     e0 = leader(occ, lane0 * n_fine, float(sc.s0_m))
@@ -322,6 +325,7 @@ def _pack(sc: Scene) -> Packed:
     values = dict(
         n_steps=int(sc.n_steps),
         n_sub=int(sc.n_sub),
+        n_sub0=int(sc.root_sub),
         n_fine=int(n_fine),
         n_bands=len(offs),
         lane0=int(lane0),

@@ -1,7 +1,7 @@
 """h_all is admissible on curves of both signs, with lanes on both sides, the ego in any lane
-and off its centre, horizons up to 10 s: A* with h_all finds h_0's optimum, and h_all stays
-below the true cost-to-go (h_0's A* from the node) on sampled nodes. Never compared with
-h_all's own A*."""
+and off its centre, horizons up to 10 s, graph steps relative to the observation or on its
+clock: A* with h_all finds h_0's optimum, and h_all stays below the true cost-to-go (h_0's A*
+from the node) on sampled nodes. Never compared with h_all's own A*."""
 
 import math
 from dataclasses import replace
@@ -98,7 +98,15 @@ def problems(draw):
         heading = obs.ego.heading_rad + 0.04 * math.copysign(1.0, d_off)
         obs = replace(obs, ego=replace(obs.ego, x_m=x, y_m=y, heading_rad=heading))
     horizon = float(draw(st.integers(3, 10)))
-    return obs, PlannerParams(horizon_s=horizon, deadline_ms=math.inf)
+    # graph steps relative to the observation, or on its clock (the root's edges shorter or
+    # longer than dt, PlannerParams.clock_steps), at any tenth of a second
+    clock = draw(st.integers(0, 2))
+    if clock:
+        obs = replace(obs, time_s=0.1 * draw(st.integers(0, 19)))
+    p = PlannerParams(
+        horizon_s=horizon, deadline_ms=math.inf, clock_steps=clock > 0, root_step_min_s=0.8 if clock == 2 else 0.0
+    )
+    return obs, p
 
 
 def _cost_to_go(sc, node) -> float:
