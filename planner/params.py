@@ -60,10 +60,10 @@ class PlannerParams:
     # edges last until the next multiple of dt_s (rounded down to the fine step), every later
     # edge dt_s, so that the next cycle can start a manoeuvre at the instant the previous plan
     # started it (docs/design/clock-steps.md). False: every edge dt_s.
-    clock_steps: bool = False
+    clock_steps: bool = True
     # with clock_steps, a root closer than this to the next such instant has edges up to the
     # one after (they last up to dt_s + this) [s]
-    root_step_min_s: float = 0.0
+    root_step_min_s: float = 0.8
     deadline_ms: float = 100.0  # search wall-clock budget [ms]; then the fallback is returned
     # Deterministic search budget: at most this many node expansions, then the fallback
     # (reason "budget"); 0 = unlimited. Closed-loop evaluation runs use it instead of the
@@ -88,6 +88,9 @@ class PlannerParams:
     # kappa of both limits: heading change over this window (prediction._smooth_curvature) [m]
     curvature_window_m: float = 15.0
     lane_change_done_m: float = 0.25  # |d - d_target| below this ends a lane change [m]
+    # ... and, for a root's child, with the heading off the path by at most this [rad] (a root
+    # off by more is in a lateral manoeuvre, prediction.lateral_manoeuvre_running)
+    lane_change_done_rad: float = 0.05
     # lane changes start only at least this fast [m/s]; 0: also from standstill (Pure Pursuit
     # needs 11-15 m of travel for a 3.2 m lane at 1-3 m/s, and its centre crosses the lane
     # boundary after 6-8 m: `leave_room_m` keeps that room before a lane end)

@@ -302,9 +302,9 @@ _STEERING_LOW_SPEED_MPS = 0.5
 
 def lateral_manoeuvre_running(d0: float, d_centre: float, theta0: float, p: PlannerParams) -> bool:
     """Whether the ego is in a lateral manoeuvre at planning time: more than lane_center_snap_m
-    off the centre of the band it is in, or heading more than 0.05 rad off the path
+    off the centre of the band it is in, or heading more than lane_change_done_rad off the path
     (expansion.make_root: such a root only has Pure Pursuit children)."""
-    return abs(d0 - d_centre) >= p.lane_center_snap_m or abs(theta0) > 0.05
+    return abs(d0 - d_centre) >= p.lane_center_snap_m or abs(theta0) > p.lane_change_done_rad
 
 
 def _root_curvature(previous: Trajectory | None, frame: FrenetFrame, s0: float, d0: float,

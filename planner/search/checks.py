@@ -26,7 +26,7 @@ _NONE = -1
 
 @leaf
 def step_samples(cfg, k):
-    """Fine samples of the edges from depth k: the root's may be fewer (PlannerParams.clock_steps)."""
+    """Fine samples of the edges from depth k: the root's may differ (PlannerParams.clock_steps)."""
     return cfg.n_sub0 if k == 0 else cfg.n_sub
 
 

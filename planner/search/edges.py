@@ -398,7 +398,11 @@ def _lc_child(
     j = node_j(cfg, k) + n  # the last sample's fine index
     jerk = (a_t - st[5]) / dt
     d_end = end[1]
-    done = abs(d_end - segs[qt, 2]) < prm.lane_change_done_m
+    # done near the target centre; a root's child also aligned with the path: one snapped to
+    # lane keeping while still turning made the trajectory take that turn out by the child's
+    # instant, which with clock steps arrives (an ego at 2 m/s steered out of a 0.3 rad heading
+    # error overshot to 0.68 m beyond the centre, tests/planner/test_closed_loop_lateral.py)
+    done = abs(d_end - segs[qt, 2]) < prm.lane_change_done_m and (k > 0 or abs(end[2]) <= prm.lane_change_done_rad)
     s, v, a = end[0], end[4], end[5]
     stops = _can_stop(prm, cfg, occ, e1, s, v) and _can_stop(prm, cfg, occ, e2, s, v)
     if not stops and not _at_rest(cfg, s, v):

@@ -325,7 +325,7 @@ def h_all(prm, cfg, occ, g, vdt, bands, hb, k, lane, lc, s_node, d_node, v, a, c
     >= cap. Below cap the result is the full bound."""
     T, n = cfg.n_steps, cfg.n_sub
     if k >= T or (k == 0 and cfg.n_sub0 != n):
-        return 0.0  # a shorter root step (PlannerParams.clock_steps): the bound below is per dt
+        return 0.0  # a root step other than dt (PlannerParams.clock_steps): the bound below is per dt
     h = cfg.fine_dt
     dt = prm.dt_s
     j_hi = cfg.j_hi

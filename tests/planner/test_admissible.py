@@ -156,7 +156,8 @@ def _saved_problem_searches(problem_id):
 
     path = DEFAULT_PATH.parent / "recorded_problems.jsonl.gz"
     obs = next(q for q in load_problems(path) if q.id == problem_id).observation
-    sc = build_scene(obs, FrenetFrame(obs.reference_path), PlannerParams())
+    # the graph the problem was recorded with: steps relative to the observation
+    sc = build_scene(obs, FrenetFrame(obs.reference_path), PlannerParams(clock_steps=False))
     return sc, astar(sc, PROPOSED, h_zero), astar(sc, PROPOSED, h_all)
 
 
