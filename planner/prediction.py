@@ -62,6 +62,7 @@ class Scene:
     ego_width_m: float
     n_steps: int
     n_sub: int
+    root_sub: int  # fine samples of the root's edges (PlannerParams.root_samples); later edges n_sub
     fine_dt_s: float
     bands: dict[int, list[tuple[float, float, float, float]]]
     occupancy: Occupancy  # all Entries as columns (read by the kernel); `occ` lists them
@@ -82,13 +83,6 @@ class Scene:
     # (costs.consistency_cost); None: none
     a_previous_mps2: float | None = None
     no_lane_change: tuple[tuple[float, float], ...] = ()  # Observation.no_lane_change
-    # fine samples of the root's edges (PlannerParams.root_samples); 0: n_sub
-    n_sub0: int = 0
-
-    @property
-    def root_sub(self) -> int:
-        """Fine samples of the root's edges (every later edge has n_sub)."""
-        return self.n_sub0 if self.n_sub0 > 0 else self.n_sub
 
     def node_time(self, k: int) -> float:
         """Time of the graph nodes at depth k [s, from the observation]."""
@@ -253,6 +247,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         ego_width_m=ego.width_m,
         n_steps=T,
         n_sub=n_sub,
+        root_sub=n_sub0,
         fine_dt_s=h,
         bands=bands,
         occupancy=table.finish(),
@@ -271,7 +266,6 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
         vd_const=float(vd[0]) if float(vd.min()) == float(vd.max()) else None,
         a_previous_mps2=previous_acceleration(obs.previous, n_sub0 * h),
         no_lane_change=tuple(obs.no_lane_change),
-        n_sub0=n_sub0,
     )
     return sc
 

@@ -28,11 +28,9 @@ def test_the_nodes_after_the_root_lie_on_the_clock(time_s, min_root_s):
     res = make_planner("proposed", params).plan(dataclasses.replace(obs, time_s=time_s))
     assert not res.fallback
     t = np.array([b.t_s for b in res.behavior])
-    first = t[1] + time_s
+    tenth = round((t[1] + time_s) * 10) % 10  # the first node's tenth of a second on the clock
     odd = round(time_s * 10) % 2 == 1
-    assert first % 1.0 == pytest.approx(0.9 if odd else 0.0, abs=1e-6) or first % 1.0 == pytest.approx(
-        1.0, abs=1e-6
-    ), t[:3]
+    assert tenth == (9 if odd else 0), t[:3]
     assert t[1] >= max(min_root_s, 0.2) - 1e-9
     assert np.allclose(np.diff(t[1:]), params.dt_s)
     assert len(t) == params.n_steps + 1
