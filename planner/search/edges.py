@@ -318,9 +318,11 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         if bounded and (d < d_lo or d > d_hi or s < s_prev):
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
-        if not same and (started or k > 0) and _in_zone(bands.nlc, s):
+        if not same and started and _in_zone(bands.nlc, s):
             # no lane change inside a junction (SUMO has none there): a change is not started
-            # there and goes on there only in the first step of a change already under way.
+            # there; one under way goes on (allowed in its first step only, an ego at rest
+            # halfway out of an ending acceleration lane 5 m before the junction had only plans
+            # that crept short of it, and stood 80 s with the main road free: kotka_merge_3 s1).
             # Moving back to the centre of the own band is no lane change: an ego that came to
             # rest off-centre before a junction otherwise could not enter it until centred, and
             # Pure Pursuit centres slowly from standstill (it stood 120 s, 1.15 m off-centre)

@@ -123,6 +123,26 @@ def test_an_ego_at_rest_off_centre_enters_a_junction_while_it_centres() -> None:
     assert res.cost == pytest.approx(free.cost)
 
 
+def test_a_change_under_way_at_a_lane_end_is_finished_inside_the_junction_after_it() -> None:
+    """At rest halfway between an ending lane and the path's lane (1.7 m from either centre,
+    heading 0.36 rad towards lane 0), 4.5 m before the end of its lane and 5.5 m before a
+    junction (no lane change), the road free: the change under way goes on into the junction and
+    the ego drives off. With a change allowed there only in the plan's first step, the only
+    plans left crept short of the junction, and the ego stood at the end of an acceleration lane
+    for 80 s with the main road free (kotka_merge_3 seed 1)."""
+    road = _road(end_m=4.5)
+    s0 = road.s(0.0)
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=0.0, ego_lane=-1, desired_speed_mps=20.0)
+    x, y = road.frame.to_cartesian(s0, -1.8)
+    ego = dataclasses.replace(obs.ego, x_m=x, y_m=y, heading_rad=obs.ego.heading_rad + 0.36)
+    obs = dataclasses.replace(obs, ego=ego, no_lane_change=((s0 + 5.5, s0 + 13.5),))
+    res = make_planner("proposed", _params()).plan(obs)
+    assert not res.fallback, res.reason
+    # under way from the first step, in lane 0 and beyond the junction within the horizon
+    assert res.behavior[1].v_mps > 0.2
+    assert abs(res.behavior[-1].d_m) < 0.3 and res.behavior[-1].s_m > s0 + 30.0
+
+
 @pytest.mark.parametrize("variant", ["proposed", "baseline"])
 def test_no_change_into_a_lane_that_ends_before_the_ego_lane_does(variant) -> None:
     """A car waits at a red light 40 m ahead in the ego's lane, which leads on; the neighbour
