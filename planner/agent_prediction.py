@@ -68,7 +68,7 @@ from planner import scene_kernel as _sk
 from planner.models.idm import idm_acceleration
 from planner.occupancy import CONFLICT, VEHICLE
 
-__all__ = ["add_agent", "predict_along_path"]
+__all__ = ["add_agent", "junction_chains", "predict_along_path"]
 
 
 def predict_along_path(
@@ -83,10 +83,11 @@ def predict_along_path(
     )
 
 
-def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref) -> None:
+def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref, chains=()) -> None:
     """The rows of one agent: per band one VEHICLE Entry per fine index it occupies, and its
     conflict zone (module docstring; the geometry: scene_kernel.agent_bands). merge_ref:
-    (index of the ego's band, ego speed, desired speed) for `_merge_unsafe`."""
+    (index of the ego's band, ego speed, desired speed) for `_merge_unsafe`; chains: the
+    junction chains ahead (`junction_chains`) for `_conflict_zone`."""
     must_yield = bool(agent.ego_must_yield)
     geometry = _agent_bands(agent, t, half_ego, compiled_args, must_yield)
     if not must_yield and not geometry[7] and _cannot_yield(agent, geometry[2], geometry[4], t, p):
@@ -133,7 +134,7 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
         bb, jj = bb[~own], jj[~own]
     table.add_rows(bb, jj, V[bb, :, jj].T, int(is_rear), VEHICLE, agent.id)
     if agent.ego_must_yield and not in_at_start and any_ov.any():
-        zone = _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, len(t))
+        zone = _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, len(t), chains)
         if zone is not None:
             z_lo, z_hi, j0, j1 = zone
             bands_hit = np.flatnonzero(hit)
@@ -237,9 +238,28 @@ def _first_crossing(cross: np.ndarray) -> np.ndarray:
     return out
 
 
-def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine):
+def junction_chains(junctions, s0: float, link_min_m: float) -> tuple[tuple[float, float, float], ...]:
+    """The junctions ahead of the ego's front s0 (JunctionInfo, path coordinates) chained where
+    the road between two is shorter than link_min_m (the ego cannot stand between them):
+    (entry of the first, exit of the first, exit of the last) per chain of two or more."""
+    ahead = sorted((j.s_entry_m, j.s_exit_m) for j in junctions if j.s_exit_m > s0)
+    chains: list[list[float]] = []
+    for lo, hi in ahead:
+        if chains and lo - chains[-1][2] < link_min_m:
+            chains[-1][2] = max(chains[-1][2], hi)
+            chains[-1][3] += 1
+        else:
+            chains.append([lo, hi, hi, 1])
+    return tuple((c[0], c[1], c[2]) for c in chains if c[3] > 1)
+
+
+def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine, chains=()):
     """(z_lo, z_hi, j0, j1): the zone [z_lo, z_hi] the (right-of-way) agent enters, blocked from
-    fine index j0 to j1 in the bands it enters (module docstring), or None."""
+    fine index j0 to j1 in the bands it enters (module docstring), or None. A zone in a later
+    junction of a chain (`junction_chains`) the ego has not entered starts at the chain's entry:
+    the ego waits before the first junction. Waiting at the zone, 3 m beyond a junction it
+    turned left in, it stood across that junction's main road: the main road's traffic, which
+    it yields to there, had no way past it, and the ego no plan (kotka_leftturn_2, every run)."""
     P = any_ov.shape[0]
     j_in = [int(np.argmax(any_ov[k])) if any_ov[k].any() else None for k in range(P)]
     entered = [k for k in range(P) if j_in[k] is not None]
@@ -255,6 +275,10 @@ def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine):
         z_lo = float(rear[m].min())
         lim = max(float(front[k, j_in[k]]) for k in entered) + agent.length_m
         z_hi = min(float(front[m].max()), lim)
+    for c_in, first_out, c_out in chains:
+        if first_out < z_lo <= c_out and s0 < c_in:
+            z_lo = c_in
+            break
     if s0 > z_lo - 0.5:
         return None  # the ego is already at / in the zone: only the physical boxes count
     # the zone starts beyond the ego's standstill gap: an ego that has stopped close to it may

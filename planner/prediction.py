@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from planner.agent_prediction import add_agent
+from planner.agent_prediction import add_agent, junction_chains
 from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.occupancy import STATIC, Entry, OccBuilder, Occupancy, OccView
 from planner.params import PlannerParams
@@ -204,11 +204,12 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     merge_ref = (band_index[lane0], max(ego.v_mps, 0.0), v_free)
     ids = []
     compiled_args = _compiled_scene_args(frame, bands, accels, p)
+    chains = junction_chains(obs.junctions, s0, ego.length_m + p.gap_front_m)
     for agent in obs.agents:
         if math.hypot(agent.x_m - ego.x_m, agent.y_m - ego.y_m) > p.relevance_radius_m:
             continue
         ids.append(agent.id)
-        add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref)
+        add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref, chains)
 
     # --- desired speed grid -----------------------------------------------------------------
     ds = 1.0

@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from planner.agent_prediction import predict_along_path
+from planner.agent_prediction import junction_chains, predict_along_path
 from planner.frenet import FrenetFrame
 from planner.models.idm import idm_acceleration
 from planner.occupancy import CONFLICT, STATIC, VEHICLE
 from planner.params import PlannerParams
 from planner.prediction import build_scene
-from planner.types import Agent, EgoState, LaneBand, Observation, Polyline
+from planner.types import Agent, EgoState, JunctionInfo, LaneBand, Observation, Polyline
 from planner.variants import make_planner
 from tests.planner.obs_factory import crossing_vehicle, observation, red_light, straight_road, vehicle
 
@@ -401,3 +401,24 @@ def test_a_car_across_the_lane_behind_the_egos_middle_is_rear_traffic():
     res = make_planner("proposed", dataclasses.replace(P, deadline_ms=math.inf)).plan(obs)
     assert not res.fallback, res.reason
     assert res.behavior[-1].s_m > res.behavior[0].s_m + 10.0
+
+
+def test_a_zone_in_the_second_of_two_chained_junctions_starts_at_the_first():
+    """Two junctions 2.9 m apart (less than the ego's length and standstill gap: it cannot stand
+    between them) and a car with the right of way crossing in the second: the ego waits before
+    the first. Waiting at the zone itself it stood across the first junction, whose main road
+    then had no way past it (kotka_leftturn_2). Apart by 20 m, the zone stays where the car
+    crosses."""
+    road = straight_road()
+    c = crossing_vehicle(road, "C", 55, dist_m=20, v_mps=10, ego_must_yield=True)
+    obs = observation(road, ego_v_mps=10, agents=[c])
+
+    def zone_rear(j2_entry):
+        j1 = JunctionInfo(road.s(30.0), road.s(45.0), ego_has_priority=False)
+        j2 = JunctionInfo(road.s(j2_entry), road.s(j2_entry + 15.0), ego_has_priority=False)
+        sc = scene(dataclasses.replace(obs, junctions=(j1, j2)))
+        return min(e.rear_m for lst in sc.occ[0] for e in lst if e.kind == CONFLICT)
+
+    assert zone_rear(47.9) == pytest.approx(road.s(30.0))
+    assert zone_rear(65.0) > road.s(50.0)
+    assert junction_chains((), 0.0, 7.0) == ()
