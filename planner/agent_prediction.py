@@ -46,7 +46,9 @@ Right of way (`Agent.ego_must_yield`):
   for the ego to pass). The ego's own lane changes pass the same test. Without it a car at the
   end of an on-ramp's acceleration lane, braking to wait there, was predicted (at +1 m/s^2) to
   cut in 7 m ahead of the ego at 27 m/s: no plan, emergency braking on the main road
-  (a10kw_onramp_3/4); one beside the ego, standing, blocked it for good.
+  (a10kw_onramp_3/4); one beside the ego, standing, blocked it for good. One that waits
+  (slower than waiting_speed_mps) beside the ego changes lanes only once it moves
+  (`_waits_to_merge`): its samples in the ego's band are dropped as well.
 Rear traffic: an agent in a band behind the ego at t = 0 (aligned, front behind the ego's rear;
 or waiting across the ego's lanes, front behind the middle of the ego; not one the ego must
 yield to), or one not in the ego's bands at t = 0 whose first samples in
@@ -119,7 +121,7 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
     # braking fallbacks for 3 s at 11 m/s, a10kw_junction_1 x1.5 s1 at 27.7 s, 2026-12-20)
     is_rear = is_rear or (not must_yield and not in_at_start and _joins_behind(M, V, ego_rear0))
     merging = not must_yield and in_at_start and not is_rear
-    if merging and _merge_unsafe(agent, M, rear, s0, merge_ref, p):
+    if merging and (_merge_unsafe(agent, M, rear, s0, merge_ref, p) or _waits_to_merge(agent, M, merge_ref, p)):
         M[merge_ref[0]] = False  # it waits for the ego to pass (module docstring)
     bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
     b0 = merge_ref[0]
@@ -190,6 +192,16 @@ def _merge_unsafe(agent, M, rear, s0, merge_ref, p) -> bool:
         return False
     gap = float(rear[0, 0]) - s0
     return idm_acceleration(v_ego, v_des, gap, max(agent.v_mps, 0.0), p.idm) < -p.mobil.b_safe_mps2
+
+
+def _waits_to_merge(agent, M, merge_ref, p) -> bool:
+    """The agent waits (slower than waiting_speed_mps) in a band beside the ego's and enters the
+    ego's band only later: it is taken to change lanes once it moves (its samples in the ego's
+    band are dropped; moving, it is predicted again). Its +accel_uncertainty prediction merging
+    2 m ahead of the ego at rest made every plan wait for it, in every cycle, while it waited for
+    the ego: both stood for 100 s in a two-lane ring (rb2lane_roundabout_1 x1.5 s1)."""
+    b0 = merge_ref[0]
+    return agent.v_mps < p.waiting_speed_mps and not M[b0, 0] and bool(M[b0].any())
 
 
 def _agent_bands(agent, t, half_ego, compiled_args, must_yield):

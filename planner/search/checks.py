@@ -175,20 +175,29 @@ def _neighbours(occ, idx, s, length, out):
 
 
 @leaf
-def _mobil_ok(prm, cfg, occ, grid, k, lane, s, v, target, direction, nb_now, nb_tgt):
+def _mobil_ok(prm, cfg, occ, grid, k, lane, s, v, target, direction, nb_now, nb_tgt, safety_only):
     """MOBIL on the scene mobil_anticipation_s ahead (PlannerParams): the others at their nominal
-    predictions, the ego at constant speed (clamped to the last fine index)."""
+    predictions, the ego at constant speed (clamped to the last fine index). safety_only: its
+    safety criterion alone (a lane that must be left: the incentive does not see its end), at
+    1, 2 and 3 times the anticipation ahead, over the change: a car arriving from behind at
+    15 m/s more than the ego entered the reference path's 20 m behind the ego only 2 s ahead,
+    unseen at 1 s (kotka_merge_2 s1: the ego merged in front of it and was hit)."""
     n_fine = cfg.n_fine
     j0 = node_j(cfg, k)
-    j = min(j0 + cfg.mobil_ahead, n_fine - 1)
-    s = s + v * (j - j0) * cfg.fine_dt
     L = cfg.ego_length
-    _neighbours(occ, lane * n_fine + j, s, L, nb_now)
-    if _neighbours(occ, target * n_fine + j, s, L, nb_tgt):
-        return False
-    acc = mobil_accelerations(v, grid_at(grid, grid.vd, s), nb_now, nb_tgt, prm.idm, L, -1.0)
-    safe, _, change = mobil_decide(acc[0], acc[1], acc[2], acc[3], acc[4], acc[5], prm.mobil, direction)
-    return change and safe
+    for m in range(1, 4 if safety_only else 2):
+        j = min(j0 + m * cfg.mobil_ahead, n_fine - 1)
+        s_j = s + v * (j - j0) * cfg.fine_dt
+        _neighbours(occ, lane * n_fine + j, s_j, L, nb_now)
+        if _neighbours(occ, target * n_fine + j, s_j, L, nb_tgt) and m == 1:
+            return False  # a worst case overlapping the ego there (later: their spread grows)
+        acc = mobil_accelerations(v, grid_at(grid, grid.vd, s_j), nb_now, nb_tgt, prm.idm, L, -1.0)
+        safe, _, change = mobil_decide(acc[0], acc[1], acc[2], acc[3], acc[4], acc[5], prm.mobil, direction)
+        if not safe:
+            return False
+        if not safety_only:
+            return change
+    return True
 
 
 @leaf
@@ -213,8 +222,8 @@ def _in_zone(nlc, s):
 
 @leaf
 def _must_leave(prm, bands, lane, s, v):
-    """The ego is within the urgency ramp of the end of a band it must leave: MOBIL does not
-    veto leaving it (its incentive does not see a lane end far ahead)."""
+    """The ego is within the urgency ramp of the end of a band it must leave: MOBIL's incentive
+    does not veto leaving it (it does not see a lane end far ahead); its safety criterion does."""
     q = band_at(bands, lane, s)
     return q >= 0 and bands.leave[q] < _INF and leave_urgency(prm, bands.leave[q] - s, v) > 0.0
 

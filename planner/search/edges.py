@@ -318,11 +318,14 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         if bounded and (d < d_lo or d > d_hi or s < s_prev):
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
-        if not same and started and _in_zone(bands.nlc, s):
+        if not same and _in_zone(bands.nlc, s) and (started or (k > 0 and band_at(bands, lane, s) >= 0)):
             # no lane change inside a junction (SUMO has none there): a change is not started
-            # there; one under way goes on (allowed in its first step only, an ego at rest
-            # halfway out of an ending acceleration lane 5 m before the junction had only plans
-            # that crept short of it, and stood 80 s with the main road free: kotka_merge_3 s1).
+            # there and goes on there only in the first step of a change already under way, or
+            # where the lane it leaves has ended (an ego at rest halfway out of an acceleration
+            # lane that ended 5 m before the junction had only plans that crept short of it,
+            # and stood 80 s with the main road free: kotka_merge_3 s1; going on everywhere,
+            # the ego weaved across lanes through a chain of junctions and came to rest
+            # between lanes, a10kw_roundabout_2 s2).
             # Moving back to the centre of the own band is no lane change: an ego that came to
             # rest off-centre before a junction otherwise could not enter it until centred, and
             # Pure Pursuit centres slowly from standstill (it stood 120 s, 1.15 m off-centre)
@@ -580,8 +583,13 @@ def expand_node(prm, sa, sel, w, k, lane, target, lc, st, g0):
                     continue
                 if _ends_no_later(prm, bands, lane, tgt, st[0], st[4]):
                     continue
-                if sel.mobil_gating == 1 and not _must_leave(prm, bands, lane, st[0], st[4]) and not _mobil_ok(
-                    prm, cfg, sa.occ, sa.grid, k, lane, st[0], st[4], tgt, direction, w.nb_now, w.nb_tgt
+                # MOBIL gates the change; in a lane that must be left its safety criterion alone:
+                # bypassed there, the ego merged from an acceleration lane at 22 m/s in front of
+                # a car arriving at 37 m/s, found no plan mid-change, braked in its lane and was
+                # hit from behind (kotka_merge_2 s1)
+                if sel.mobil_gating == 1 and not _mobil_ok(
+                    prm, cfg, sa.occ, sa.grid, k, lane, st[0], st[4], tgt, direction, w.nb_now, w.nb_tgt,
+                    _must_leave(prm, bands, lane, st[0], st[4]),
                 ):
                     continue
                 kind = A_LCL if r == 0 else A_LCR

@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
 import pytest
 
 from planner.params import CostWeights, PlannerParams
-from planner.types import LaneBand
+from planner.types import Agent, LaneBand, Polyline
 from planner.variants import make_planner
 from tests.planner.obs_factory import observation, red_light, straight_road, vehicle
 
@@ -141,6 +142,33 @@ def test_a_change_under_way_at_a_lane_end_is_finished_inside_the_junction_after_
     # under way from the first step, in lane 0 and beyond the junction within the horizon
     assert res.behavior[1].v_mps > 0.2
     assert abs(res.behavior[-1].d_m) < 0.3 and res.behavior[-1].s_m > s0 + 30.0
+
+
+def test_a_lane_that_must_be_left_is_not_left_in_front_of_a_fast_car_arriving_from_behind() -> None:
+    """An ego at 22 m/s in an acceleration lane that ends 150 m ahead; a car at 37 m/s, 100 m
+    behind, arrives in the lane the ego must change to (from beyond the path's start, 20 m
+    behind the ego: in the ego's bands only 2 s ahead). MOBIL's incentive does not veto leaving
+    the lane, its safety criterion does, over the change's first 3 s: the ego changes behind the
+    car. Checked 1 s ahead only, the car was not yet there: the ego changed in front of it
+    (kotka_merge_2 s1: no plan mid-change, braking in its lane, hit from behind)."""
+    road = straight_road(lanes_right=1, lane_width_m=W, start_m=-20.0)
+    lanes = tuple(
+        dataclasses.replace(b, s_end_m=road.s(150.0), continues_route=False) if b.offset == -1 else b
+        for b in road.lanes
+    )
+    road = dataclasses.replace(road, lanes=lanes)
+    x = np.arange(-100.0, 900.0, 2.0)
+    car = Agent(
+        id="fast", x_m=-100.0, y_m=0.0, heading_rad=0.0, v_mps=37.0, a_mps2=0.0, length_m=5.0, width_m=1.8,
+        path=Polyline(x, np.zeros_like(x)),
+    )
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=22.0, ego_lane=-1, agents=(car,), desired_speed_mps=33.0)
+    res = make_planner("proposed", _params()).plan(obs)
+    assert not res.fallback, res.reason
+    first = _first_change_s(res)
+    # the car passes the ego after about 100 / 15 = 6.7 s, 22 * 6.7 = 147 m on: the change
+    # starts beyond 100 m (before 50 m without the check over the change)
+    assert first is not None and first - road.s(0.0) > 100.0
 
 
 @pytest.mark.parametrize("variant", ["proposed", "baseline"])

@@ -422,3 +422,24 @@ def test_a_zone_in_the_second_of_two_chained_junctions_starts_at_the_first():
     assert zone_rear(47.9) == pytest.approx(road.s(30.0))
     assert zone_rear(65.0) > road.s(50.0)
     assert junction_chains((), 0.0, 7.0) == ()
+
+
+@pytest.mark.parametrize("v_mps, passes", [(0.0, True), (2.0, False)])
+def test_a_car_waiting_beside_the_ego_to_merge_ahead_of_it_is_passed(v_mps, passes):
+    """At rest in lane 0; a car in the left lane, its rear 2.2 m ahead of the ego's front,
+    heading into lane 0 along its path. Waiting (v < waiting_speed_mps), it is taken to change
+    lanes once it moves: the ego drives off past it (beyond 8 m in 4 s). Its merge predicted at
+    +1 m/s^2 from rest made every plan wait for it while it waited for the ego
+    (rb2lane_roundabout_1 x1.5 s1: both stood 100 s). Moving at 2 m/s it merges: the ego
+    stays behind it."""
+    road = straight_road(lanes_left=1)
+    x0 = road.s(7.2) - road.s(0.0)
+    px, py = np.array([x0, x0 + 17.0, x0 + 400.0]), np.array([3.5, 0.0, 0.0])
+    car = Agent(
+        id="waits", x_m=x0, y_m=3.5, heading_rad=math.atan2(-3.5, 17.0), v_mps=v_mps, a_mps2=0.0,
+        length_m=5.0, width_m=1.8, path=Polyline(px, py),
+    )
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=0.0, agents=(car,), desired_speed_mps=10.0)
+    res = make_planner("proposed", dataclasses.replace(P, deadline_ms=math.inf)).plan(obs)
+    assert not res.fallback, res.reason
+    assert (res.behavior[4].s_m - road.s(0.0) > 8.0) == passes
