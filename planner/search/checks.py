@@ -22,6 +22,9 @@ __all__ = ["band_at", "can_stop_behind", "grid_at", "leader", "leave_urgency", "
 _INF = math.inf
 _COLLIDE = -2
 _NONE = -1
+# a change out of a lane that must be left: MOBIL's safety criterion at 1..this many times the
+# anticipation time ahead (`_mobil_ok`)
+_SAFETY_LOOKS = 3
 
 
 @leaf
@@ -185,7 +188,7 @@ def _mobil_ok(prm, cfg, occ, grid, k, lane, s, v, target, direction, nb_now, nb_
     n_fine = cfg.n_fine
     j0 = node_j(cfg, k)
     L = cfg.ego_length
-    for m in range(1, 4 if safety_only else 2):
+    for m in range(1, _SAFETY_LOOKS + 1 if safety_only else 2):
         j = min(j0 + m * cfg.mobil_ahead, n_fine - 1)
         s_j = s + v * (j - j0) * cfg.fine_dt
         _neighbours(occ, lane * n_fine + j, s_j, L, nb_now)
