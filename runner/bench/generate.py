@@ -103,19 +103,29 @@ class _Recorder:
         return self.planner.plan(obs)
 
 
+def recording_planner(variant: str, every_s: float) -> _Recorder:
+    """The built-in `variant` with the closed loop's parameters (runner.sim.planners.load_planner),
+    keeping an observation every `every_s` seconds. With make_planner's defaults (a wall-clock
+    deadline, another budget) a recorded run could differ from the batch run of the same
+    scenario and seed (a10kw_roundabout_2 s2 reached its goal recorded and stood in the batch)."""
+    from runner.sim.planners import load_planner
+
+    return _Recorder(load_planner(variant), every_s)
+
+
 def record_problems(
     scenarios: Sequence[str | Path], seed: int | None = None, variant: str = "proposed", every_s: float = 2.0
 ) -> list[Problem]:
     """Planning problems recorded from closed-loop SUMO runs (the observations the runner builds).
 
     Each scenario (folder, scenario.toml or name) runs once with `variant` driving the ego and
-    `seed` (default: the manifest's); every `every_s` seconds of simulated time the observation
-    is kept. The problem's category is the scenario's (lane_change, on_ramp, roundabout,
+    `seed` (default: the manifest's), planned as in a closed-loop run (`recording_planner`: no
+    wall-clock deadline, the expansion budget); every `every_s` seconds of simulated time the
+    observation is kept. The problem's category is the scenario's (lane_change, on_ramp, roundabout,
     intersection); observations carry the previous plan. Needs SUMO (libsumo), imported here only.
     """
     import tempfile
 
-    from planner.variants import make_planner
     from runner.sim.loop import run_scenario
     from sumo_scenarios.manifest import load_manifest
     from sumo_scenarios.suite import find_scenario
@@ -124,7 +134,7 @@ def record_problems(
     for name in scenarios:
         sc = load_manifest(find_scenario(name))
         sd = sc.seed if seed is None else seed
-        rec = _Recorder(make_planner(variant), every_s)
+        rec = recording_planner(variant, every_s)
         with tempfile.TemporaryDirectory(prefix="gbmp-record-") as tmp:
             res = run_scenario(sc, variant, sd, Path(tmp), planner=rec)
         for obs in rec.observations:

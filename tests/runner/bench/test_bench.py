@@ -314,6 +314,17 @@ def test_recorder_keeps_observations_every_n_seconds(problems) -> None:
     assert rec.name == "proposed"
 
 
+def test_problems_are_recorded_with_the_closed_loops_planner_parameters() -> None:
+    import math
+
+    from runner.bench.generate import recording_planner
+    from runner.sim.planners import CLOSED_LOOP_MAX_EXPANSIONS
+
+    rec = recording_planner("proposed", 1.0)
+    assert rec.planner.params.deadline_ms == math.inf
+    assert rec.planner.params.max_expansions == CLOSED_LOOP_MAX_EXPANSIONS
+
+
 def test_recorded_set_loads_with_sumo_geometry() -> None:
     path = DEFAULT_PATH.parent / "recorded_problems.jsonl.gz"
     rec = load_problems(path)
