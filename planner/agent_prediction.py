@@ -47,8 +47,8 @@ Right of way (`Agent.ego_must_yield`):
   end of an on-ramp's acceleration lane, braking to wait there, was predicted (at +1 m/s^2) to
   cut in 7 m ahead of the ego at 27 m/s: no plan, emergency braking on the main road
   (a10kw_onramp_3/4); one beside the ego, standing, blocked it for good. One that waits
-  (slower than waiting_speed_mps) beside the ego changes lanes only once it moves
-  (`_waits_to_merge`): its samples in the ego's band are dropped as well.
+  (slower than waiting_speed_mps) beside the ego changes lanes only once it moves: its
+  samples in the ego's band are dropped as well.
 Rear traffic: an agent in a band behind the ego at t = 0 (aligned, front behind the ego's rear;
 or waiting across the ego's lanes, front behind the middle of the ego; not one the ego must
 yield to), or one not in the ego's bands at t = 0 whose first samples in
@@ -85,7 +85,7 @@ def predict_along_path(
     )
 
 
-def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref, chains=()) -> None:
+def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_ref, chains) -> None:
     """The rows of one agent: per band one VEHICLE Entry per fine index it occupies, and its
     conflict zone (module docstring; the geometry: scene_kernel.agent_bands). merge_ref:
     (index of the ego's band, ego speed, desired speed) for `_merge_unsafe`; chains: the
@@ -120,11 +120,17 @@ def add_agent(agent, p, t, table, s0, ego_rear0, half_ego, compiled_args, merge_
     # it caught up with every plan that slowed down for a junction ahead (no_solution and
     # braking fallbacks for 3 s at 11 m/s, a10kw_junction_1 x1.5 s1 at 27.7 s, 2026-12-20)
     is_rear = is_rear or (not must_yield and not in_at_start and _joins_behind(M, V, ego_rear0))
-    merging = not must_yield and in_at_start and not is_rear
-    if merging and (_merge_unsafe(agent, M, rear, s0, merge_ref, p) or _waits_to_merge(agent, M, merge_ref, p)):
-        M[merge_ref[0]] = False  # it waits for the ego to pass (module docstring)
-    bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
     b0 = merge_ref[0]
+    # it merges: beside the ego at t = 0, in the ego's band only later
+    merging = not must_yield and in_at_start and not is_rear and not M[b0, 0] and bool(M[b0].any())
+    if merging and (agent.v_mps < p.waiting_speed_mps or _merge_unsafe(agent, rear, s0, merge_ref, p)):
+        # it waits for the ego to pass (module docstring): into a gap MOBIL calls unsafe, or
+        # waiting (slower than waiting_speed_mps), it changes lanes only once it moves. Its
+        # +accel_uncertainty merge 2 m ahead of the ego at rest made every plan wait for it,
+        # in every cycle, while it waited for the ego: both stood for 100 s in a two-lane ring
+        # (rb2lane_roundabout_1 x1.5 s1)
+        M[b0] = False
+    bb, jj = np.nonzero(M)  # band-major: uids in band order, then time
     if p.follower_never_leader and is_rear and _joins_behind(M[b0 : b0 + 1], V[b0 : b0 + 1], ego_rear0):
         # a follower in the ego's band: there it cannot get ahead of the ego, which it has to
         # pass to do so; predicted at constant speed (or +accel_uncertainty) through an ego that
@@ -183,25 +189,13 @@ def _joins_behind(M: np.ndarray, V: np.ndarray, ego_rear0: float) -> bool:
     return float(V[M[:, j], 1, j].max()) < ego_rear0
 
 
-def _merge_unsafe(agent, M, rear, s0, merge_ref, p) -> bool:
-    """The agent enters the ego's band later (not at t = 0) into a gap MOBIL's safety criterion
-    rejects for the ego as its new follower: IDM deceleration of the ego behind the agent's rear
-    at t = 0 (nominal prediction) beyond mobil.b_safe_mps2 (module docstring)."""
-    b0, v_ego, v_des = merge_ref
-    if M[b0, 0] or not M[b0].any():
-        return False
+def _merge_unsafe(agent, rear, s0, merge_ref, p) -> bool:
+    """The merging agent's gap is one MOBIL's safety criterion rejects for the ego as its new
+    follower: IDM deceleration of the ego behind the agent's rear at t = 0 (nominal prediction)
+    beyond mobil.b_safe_mps2 (module docstring)."""
+    _, v_ego, v_des = merge_ref
     gap = float(rear[0, 0]) - s0
     return idm_acceleration(v_ego, v_des, gap, max(agent.v_mps, 0.0), p.idm) < -p.mobil.b_safe_mps2
-
-
-def _waits_to_merge(agent, M, merge_ref, p) -> bool:
-    """The agent waits (slower than waiting_speed_mps) in a band beside the ego's and enters the
-    ego's band only later: it is taken to change lanes once it moves (its samples in the ego's
-    band are dropped; moving, it is predicted again). Its +accel_uncertainty prediction merging
-    2 m ahead of the ego at rest made every plan wait for it, in every cycle, while it waited for
-    the ego: both stood for 100 s in a two-lane ring (rb2lane_roundabout_1 x1.5 s1)."""
-    b0 = merge_ref[0]
-    return agent.v_mps < p.waiting_speed_mps and not M[b0, 0] and bool(M[b0].any())
 
 
 def _agent_bands(agent, t, half_ego, compiled_args, must_yield):
@@ -265,7 +259,7 @@ def junction_chains(junctions, s0: float, link_min_m: float) -> tuple[tuple[floa
     return tuple((c[0], c[1], c[2]) for c in chains if c[3] > 1)
 
 
-def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine, chains=()):
+def _conflict_zone(agent, p, any_ov, aligned, rear, front, s0, n_fine, chains):
     """(z_lo, z_hi, j0, j1): the zone [z_lo, z_hi] the (right-of-way) agent enters, blocked from
     fine index j0 to j1 in the bands it enters (module docstring), or None. A zone in a later
     junction of a chain (`junction_chains`) the ego has not entered starts at the chain's entry:

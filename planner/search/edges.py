@@ -318,7 +318,7 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         if bounded and (d < d_lo or d > d_hi or s < s_prev):
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
-        if not same and _in_zone(bands.nlc, s) and (started or (k > 0 and band_at(bands, lane, s) >= 0)):
+        if not same and (started or k > 0) and _in_zone(bands.nlc, s) and (started or band_at(bands, lane, s) >= 0):
             # no lane change inside a junction (SUMO has none there): a change is not started
             # there and goes on there only in the first step of a change already under way, or
             # where the lane it leaves has ended (an ego at rest halfway out of an acceleration
