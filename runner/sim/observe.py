@@ -84,6 +84,7 @@ from runner.sim.lanegraph import (
     lane_graph,
     project,
 )
+from runner.sim.smoothing import smooth_path
 from runner.sim.sumo import EGO_ID, SumoSim, VehicleState
 
 _PRIORITY_STATES = ("G", "M", "O")
@@ -171,6 +172,23 @@ def _remap_s(s_old: np.ndarray, s_new: np.ndarray):
         ]
 
     return f
+
+
+def _remap_all(f, lanes, stop_lines, junctions, inside, goal):
+    """Every path s of an observation through the remap `f` (`_remap_s`), in one call: band
+    starts and ends, stop lines, junction entries and exits, the no-lane-change intervals, the
+    goal."""
+    s_in = [s for b in lanes for s in (b.s_start_m, b.s_end_m)] + [sl.s_m for sl in stop_lines]
+    s_in += [s for j in junctions for s in (j.s_entry_m, j.s_exit_m)]
+    s_in += [s for iv in inside for s in iv]
+    s_in += [] if goal is None else [goal]
+    s_out = iter(f(s_in))
+    lanes = tuple(_replace(b, s_start_m=next(s_out), s_end_m=next(s_out)) for b in lanes)
+    stop_lines = tuple(_replace(sl, s_m=next(s_out)) for sl in stop_lines)
+    junctions = tuple(_replace(j, s_entry_m=next(s_out), s_exit_m=next(s_out)) for j in junctions)
+    inside = tuple((next(s_out), next(s_out)) for _ in inside)
+    goal = None if goal is None else next(s_out)
+    return lanes, stop_lines, junctions, inside, goal
 
 
 @functools.cache
@@ -348,49 +366,33 @@ class Observer:
         ch = self._ego_chain(path_lane, k, s_lane + ahead, s_lane)
         i_ego = ch.lanes.index(path_lane)
         s_ego = ch.starts[i_ego] + s_lane
-        X, Y, C = ch.x, ch.y, ch.cum
-        if s_ego < p.path_behind_m:  # not enough lane behind: extend the first segment backwards
-            ext = p.path_behind_m - s_ego
-            ux, uy = X[1] - X[0], Y[1] - Y[0]
-            n = math.hypot(ux, uy) or 1.0
-            X = np.concatenate(([X[0] - ext * ux / n], X))
-            Y = np.concatenate(([Y[0] - ext * uy / n], Y))
-            C = cum_length(X, Y)
-            shift = ext
-        else:
-            shift = 0.0
+        # not enough lane behind: the first segment's line extended backwards (_smoothed_path)
+        shift = max(0.0, p.path_behind_m - s_ego)
         s_ego += shift
+        chain_end = float(ch.cum[-1]) + shift
         origin = s_ego - p.path_behind_m  # concatenated s of path s = 0
-        path_end = min(float(C[-1]), s_ego + ahead)
-        px, py = cut(X, Y, C, origin, path_end)
+        path_end = min(chain_end, s_ego + ahead)
         length = path_end - origin
         starts = [s + shift - origin for s in ch.starts]
         ends = [s + shift - origin for s in ch.ends]
         goal = None
-        if ch.ends_at_route_end and float(C[-1]) <= s_ego + ahead + 1e-6:
-            goal = float(C[-1]) - origin
+        if ch.ends_at_route_end and chain_end <= s_ego + ahead + 1e-6:
+            goal = chain_end - origin
         lanes = self._bands(ch, starts, ends, length)
         stop_lines, junctions, ego_junctions = self._right_of_way(
             sim, ch, starts, ends, s_ego - origin, lane_id, length
         )
         inside = _internal_intervals(ch, starts, ends, length)
+        # the path the ego drives: the smoothed chain (runner.sim.smoothing) over the same span;
+        # every s above was measured along the polygon
+        px, py, f = self._smoothed_path(ch, origin - shift, path_end - shift)
+        fields = _remap_all(f, lanes, stop_lines, junctions, inside, goal)
         keep = drop_short_segments(px, py, MIN_SEGMENT_M)
-        if len(keep) < len(px):  # every path s above was measured along the full path
+        if len(keep) < len(px):  # the cut's end points next to a vertex
             s_full = cum_length(px, py)
             px, py = px[keep], py[keep]
-            f = _remap_s(s_full[keep], cum_length(px, py))
-            # every s in one call, read back in the same order: band starts and ends, stop lines,
-            # junction entries and exits, the goal
-            s_in = [s for b in lanes for s in (b.s_start_m, b.s_end_m)] + [sl.s_m for sl in stop_lines]
-            s_in += [s for j in junctions for s in (j.s_entry_m, j.s_exit_m)]
-            s_in += [s for iv in inside for s in iv]
-            s_in += [] if goal is None else [goal]
-            s_out = iter(f(s_in))
-            lanes = tuple(_replace(b, s_start_m=next(s_out), s_end_m=next(s_out)) for b in lanes)
-            stop_lines = tuple(_replace(sl, s_m=next(s_out)) for sl in stop_lines)
-            junctions = tuple(_replace(j, s_entry_m=next(s_out), s_exit_m=next(s_out)) for j in junctions)
-            inside = tuple((next(s_out), next(s_out)) for _ in inside)
-            goal = None if goal is None else next(s_out)
+            fields = _remap_all(_remap_s(s_full[keep], cum_length(px, py)), *fields)
+        lanes, stop_lines, junctions, inside, goal = fields
         agents = self._agents(sim, ev, ego_junctions)
         a = ev.a_mps2 if ego_accel_mps2 is None else ego_accel_mps2
         h = ev.heading_rad if ego_heading_rad is None else float(ego_heading_rad)
@@ -409,6 +411,38 @@ class Observer:
             previous=previous,
             no_lane_change=inside,
         )
+
+    @staticmethod
+    def _smoothed_path(ch: Chain, s0: float, s1: float):
+        """(x, y, remap) of the smoothed chain between the chain's s0 and s1 (measured along its
+        polygon; s0 < 0: the first segment's line extended backwards), and the map of a path s
+        along the polygon (0 at s0) to the s along the returned path.
+
+        The chain is smoothed once, whole (`Chain.smoothed`): a path cut from it at a moving
+        start is the same curve in every cycle (smoothing each cycle's cut moved its corners with
+        the cut: Chaikin's cut at the first vertex depends on the first segment's length)."""
+        if ch.smoothed is None:
+            sx, sy, lab = smooth_path(ch.x, ch.y)
+            ch.smoothed = (sx, sy, cum_length(sx, sy), lab)
+        sx, sy, sc, lab = ch.smoothed
+        end_poly, end_smooth = float(lab[-1]), float(sc[-1])
+
+        def along(u: np.ndarray) -> np.ndarray:  # polygon s of the chain -> smoothed s
+            inner = np.interp(u, lab, sc)
+            return np.where(u < 0.0, u, np.where(u > end_poly, u - end_poly + end_smooth, inner))
+
+        a, b = (float(v) for v in along(np.array([s0, s1])))
+        px, py = cut(sx, sy, sc, a, b)
+        if a < -1e-6:  # before the chain: its first segment's line
+            ux, uy = sx[1] - sx[0], sy[1] - sy[0]
+            n = math.hypot(ux, uy) or 1.0
+            px = np.concatenate(([sx[0] + a * ux / n], px))
+            py = np.concatenate(([sy[0] + a * uy / n], py))
+
+        def f(ss: list[float]) -> list[float]:
+            return (along(np.asarray(ss, dtype=float) + s0) - a).tolist() if ss else []
+
+        return px, py, f
 
     def _ego_chain(self, lane_id: str, k: int, need_m: float, lane_s_m: float) -> Chain:
         """`LaneGraph.chain` of the ego's path (with the lanes behind it when path_behind_m >

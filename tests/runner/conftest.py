@@ -66,6 +66,31 @@ def cross_net() -> Path:
 
 
 @pytest.fixture(scope="session")
+def kink_net() -> Path:
+    """One lane A-B (13.89 m/s), its shape turning by 0.34 rad at a vertex 150 m along it."""
+    net = NETS / "kink.net.xml"
+    if not net.exists():
+        import sumo
+
+        subprocess.run(
+            [
+                str(Path(sumo.SUMO_HOME) / "bin" / "netconvert"),
+                "--node-files",
+                str(NETS / "kink.nod.xml"),
+                "--edge-files",
+                str(NETS / "kink.edg.xml"),
+                "--output-file",
+                str(net),
+                "--no-warnings",
+                "true",
+            ],
+            check=True,
+            capture_output=True,
+        )
+    return net
+
+
+@pytest.fixture(scope="session")
 def a10_net() -> Path:
     return A10KW
 

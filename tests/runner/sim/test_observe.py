@@ -67,8 +67,9 @@ def test_reference_path_on_a10kw_follows_the_route_to_its_end(a10_net: Path) -> 
     assert dist < 0.5
     assert s == pytest.approx(20.0, abs=0.5)
     length = float(_cum(obs.reference_path.x, obs.reference_path.y)[-1])
-    # dropping the vertices of short segments (MIN_SEGMENT_M) cuts a few cm off joints
-    assert length >= 20.0 + 12.0 * 10.0 + 50.0 - 0.05 or obs.goal_s_m is not None
+    # the smoothed curve (runner.sim.smoothing) is shorter than the lanes' polygon by the corners
+    # it cuts (the roundabout's turns)
+    assert length >= 20.0 + 12.0 * 10.0 + 50.0 - 2.0 or obs.goal_s_m is not None
     segments = np.hypot(np.diff(obs.reference_path.x), np.diff(obs.reference_path.y))
     assert segments.min() >= MIN_SEGMENT_M
     # every vertex of the path lies on a lane of the route (or a junction-internal lane)
@@ -155,7 +156,7 @@ def test_lane_that_must_be_left_is_a_side_band_of_the_path_along_the_lane_that_l
     s_end = own[0].s_end_m + LANE_END_MARGIN_M
     for s in np.linspace(0.0, s_end - 0.5, 20):
         _, _, dist = project(lx, ly, lcum, float(np.interp(s, cum, x)), float(np.interp(s, cum, y)))
-        assert dist < 0.05, s
+        assert dist < 0.25, s  # the smoothed centre line (runner.sim.smoothing) enters the turn
     assert obs.reference_path.y[-1] > 260.0  # the path leads to the goal edge CN
     # the junction's internal lanes are where no lane change may start
     (zone,) = obs.no_lane_change
@@ -426,7 +427,7 @@ def test_a_lane_too_short_to_change_out_of_is_not_entered_the_path_crosses_at_th
     lx, ly, lcum = g.shape("-142575672#3_2")
     for s in np.linspace(right[0].s_start_m + 9.0, right[0].s_start_m + 10.5, 4):
         _, _, dist = project(lx, ly, lcum, float(np.interp(s, cum, x)), float(np.interp(s, cum, y)))
-        assert dist < 0.05, s
+        assert dist < 0.25, s  # smoothed (runner.sim.smoothing): the crossing's diagonal rounded
     # the ego's path from the left lane (the path lane once the ego is on the edge), with the
     # lanes behind it
     behind = g.chain(
