@@ -268,6 +268,19 @@ def _profile_samples(prm, cfg, n, s0, v0, a0, v_t, ss, vs, as_, ph, segbuf):
 
 
 @leaf
+def _body_gap(d, d_b, th, L, w):
+    """Lateral distance [m] from a band's centre line (at d_b) to the nearest point of the ego's
+    body: its front bumper's centre at d, heading th relative to the path, length L behind the
+    bumper, width w. Heading away from the band, the rear trails towards it by L sin |th|: at
+    1.5 m/s in a lane change at 0.3 rad the rear corner stayed 1.45 m nearer the lane being left
+    than the bumper, and a car arriving there at 10 m/s hit it while only the bumper's distance
+    was checked (drt_lanechange_7 x1.5 s2)."""
+    sep = d - d_b
+    trail = L * math.sin(th) if sep > 0.0 else -L * math.sin(th)
+    return abs(sep) - 0.5 * w * math.cos(th) - (trail if trail > 0.0 else 0.0)
+
+
+@leaf
 def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t, started):
     """The checks and sums of a lane-change edge at its fine samples (every ratio-th of the
     nro rollout steps in ro, and the last one), from band `lane` (centre d_o) towards band
@@ -278,7 +291,9 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
     n_fine = cfg.n_fine
     s0f, tau = prm.follow_gap_s0_m, prm.follow_headway_s
     same = lane == target
-    thr = 0.5 * cfg.ego_width + prm.lat_margin_m + 1.0  # ego overlaps a band's vehicles (~0.9 m half width)
+    # the ego's body overlaps a band's vehicles (~0.9 m half width) while _body_gap < this
+    thr = prm.lat_margin_m + 1.0
+    L, w = cfg.ego_length, cfg.ego_width
     half = 0.5 * abs(d_t - d_o)  # the ego's centre is in the origin lane while within this
     # Settling on the centre of the band it is in (an off-centre root and its continuation), the
     # ego may still overlap the neighbour band on the side of d, the one it came from: checked,
@@ -312,7 +327,7 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
     n = min(step_samples(cfg, k), (nro + ratio - 1) // ratio)
     for q in range(n):
         i = min((q + 1) * ratio - 1, nro - 1)
-        s, d, v, a = ro[i, 0], ro[i, 1], ro[i, 2], ro[i, 3]
+        s, d, v, a, th = ro[i, 0], ro[i, 1], ro[i, 2], ro[i, 3], ro[i, 5]
         j += 1
         if band_at(bands, target, s) < 0:
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
@@ -332,20 +347,28 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         s_prev = s
         lo, hi = _box_limits(prm, cfg, s, v)
-        in_o = same or abs(d - d_o) < thr
-        in_t = (not same) and abs(d - d_t) < thr
+        # the bumper's side in the band: every vehicle there; only the trailing body: those
+        # beside and behind it (no front gap)
+        near_o = same or abs(d - d_o) - 0.5 * w < thr
+        in_o = near_o or _body_gap(d, d_o, th, L, w) < thr
+        in_t = (not same) and abs(d - d_t) - 0.5 * w < thr
         # a vehicle behind the ego in the origin band follows it while the ego's centre is in
         # that lane; once past the lane boundary (and in a neighbour band while settling) the
         # ego is in another lane for that vehicle, which drives on
         e1 = _NONE
         io = lane * n_fine + j
         if in_o and ptr[io + 1] > ptr[io]:
-            e1 = _check(occ, io, s, lo, hi, same or abs(d - d_o) < half, (not same) and abs(d - d_o) >= half)
+            e1 = _check(
+                occ, io, s, lo, hi if near_o else s, same or abs(d - d_o) < half, (not same) and abs(d - d_o) >= half
+            )
         if e1 == _COLLIDE:
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
-        if sb >= 0 and abs(d - d_s) < thr:
+        if not near_o:
+            e1 = _NONE  # only the trailing body is there: nothing in that band to follow
+        if sb >= 0 and _body_gap(d, d_s, th, L, w) < thr:
             isd = sb * n_fine + j
-            if ptr[isd + 1] > ptr[isd] and _check(occ, isd, s, lo, hi, False, abs(d - d_s) >= half_s) == _COLLIDE:
+            hi_s = hi if abs(d - d_s) - 0.5 * w < thr else s
+            if ptr[isd + 1] > ptr[isd] and _check(occ, isd, s, lo, hi_s, False, abs(d - d_s) >= half_s) == _COLLIDE:
                 return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         e2 = _NONE
         it = target * n_fine + j

@@ -46,3 +46,34 @@ def test_a_car_behind_in_the_lane_left_is_not_counted_on_to_brake():
     # far enough behind (arriving after the ego has cleared lane 0), the car does not matter
     far = make_planner("proposed", P).plan(_settling(road, d, 40.0))
     assert not far.fallback and far.behavior[-1].lane_offset == 1
+
+
+def _turning_out(road, d: float, heading_rad: float, follower_gap_m: float | None):
+    """The ego's front bumper at d (in lane 1), turned heading_rad away from lane 0 at 1.5 m/s:
+    its rear trails back over lane 0 by 5 m sin(heading). A car in lane 0 whose front is
+    follower_gap_m behind the ego's rear, at 10 m/s; lane 0 is blocked 12 m ahead (a car that
+    stands), so the ego has to go on into lane 1."""
+    agents = [vehicle(road, "S", 12.0, lane=0, v_mps=0.0)]
+    if follower_gap_m is not None:
+        rear = -5.0 * math.cos(heading_rad)
+        agents.append(vehicle(road, "F", rear - follower_gap_m, lane=0, v_mps=10.0))
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=1.5, agents=agents, desired_speed_mps=10.0)
+    x, y = road.frame.to_cartesian(road.s(0.0), d)
+    ego = dataclasses.replace(obs.ego, x_m=x, y_m=y, heading_rad=heading_rad)
+    return dataclasses.replace(obs, ego=ego)
+
+
+def test_a_lane_change_at_crawling_speed_counts_the_body_trailing_over_the_lane_left():
+    # the bumper's side 0.45 m clear of the width of a car in lane 0 (+ lat_margin): the rear
+    # corner, 1.5 m nearer lane 0 at a heading of 0.3 rad, is 0.7 m into that car's way
+    # (drt_lanechange_7 x1.5 s2: hit there by a car arriving at 10 m/s)
+    road = straight_road(lanes_left=1)
+    d = 0.5 * 1.8 + 0.3 + 1.0 + 0.05
+    alone = make_planner("proposed", P).plan(_turning_out(road, d, 0.3, None))
+    assert not alone.fallback and alone.behavior[-1].lane_offset == 1
+    # the car arrives within a second: no plan gets the rear out of its way in time
+    close = make_planner("proposed", P).plan(_turning_out(road, d, 0.3, 4.0))
+    assert close.fallback
+    # far enough behind it does not matter
+    far = make_planner("proposed", P).plan(_turning_out(road, d, 0.3, 60.0))
+    assert not far.fallback and far.behavior[-1].lane_offset == 1
