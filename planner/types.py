@@ -124,7 +124,8 @@ class Observation:
     time_s: float
     ego: EgoState
     # Centre line of the ego's current lane and its continuation along the route, junction-
-    # internal lanes included, starting some metres behind the ego and reaching past the horizon.
+    # internal lanes included, starting some metres behind the ego and reaching past the horizon;
+    # the runner smooths the lane polygons' joints (docs/design/reference-path-smoothing.md).
     reference_path: Polyline
     lanes: tuple[LaneBand, ...]
     agents: tuple[Agent, ...]
