@@ -51,8 +51,11 @@ CHAIKIN_CUT_M = 4.0
 SPACING_M = 1.0
 SMOOTH_LENGTH_M = 2.0
 # Points of the smoothed path within this of the chord between their kept neighbours are dropped
-# (Douglas-Peucker): straight stretches keep their ends only, as in the lane shapes [m]
-SIMPLIFY_TOL_M = 0.002
+# (Douglas-Peucker) [m]: straight stretches keep their end points only, curves a vertex every
+# 1-3 m. Vertices cost the search (its rollouts walk the frame's tables vertex by vertex): at
+# 2 mm (a vertex every metre of a curve, 2.4 times as many as at 1 cm) the search took 1.3-1.5
+# times as long per node as on the lanes' polygons (default suite, not interleaved).
+SIMPLIFY_TOL_M = 0.01
 
 
 def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
