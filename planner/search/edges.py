@@ -281,6 +281,19 @@ def _body_gap(d, d_b, th, L, w):
 
 
 @leaf
+def _trailing_hit(occ, idx, rear, front, v):
+    """Whether a vehicle of list idx closing in on the ego (nominal speed above the ego's v by
+    more than 1 m/s) overlaps [rear, front] in its worst case: the check of a band that only the
+    ego's trailing body is over (`_body_gap`). A car standing or queueing behind the ego there
+    is not counted: it does not drive into the rear swinging out of its lane (the ego left a
+    queue at a lane end with its follower 2 m behind: a10kw_roundabout_2 x1.5 s1)."""
+    for q in range(occ.ptr[idx], occ.ptr[idx + 1]):
+        if occ.E[5, q] > v + 1.0 and occ.E[1, q] > rear and occ.E[0, q] < front:
+            return True
+    return False
+
+
+@leaf
 def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t, started):
     """The checks and sums of a lane-change edge at its fine samples (every ratio-th of the
     nro rollout steps in ro, and the last one), from band `lane` (centre d_o) towards band
@@ -357,19 +370,18 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
         # ego is in another lane for that vehicle, which drives on
         e1 = _NONE
         io = lane * n_fine + j
-        if in_o and ptr[io + 1] > ptr[io]:
-            e1 = _check(
-                occ, io, s, lo, hi if near_o else s, same or abs(d - d_o) < half, (not same) and abs(d - d_o) >= half
-            )
+        if near_o and ptr[io + 1] > ptr[io]:
+            e1 = _check(occ, io, s, lo, hi, same or abs(d - d_o) < half, (not same) and abs(d - d_o) >= half)
+        elif in_o and _trailing_hit(occ, io, s - L, s, v):
+            return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         if e1 == _COLLIDE:
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
-        if not near_o:
-            e1 = _NONE  # only the trailing body is there: nothing in that band to follow
-        if sb >= 0 and _body_gap(d, d_s, th, L, w) < thr:
+        if sb >= 0 and abs(d - d_s) - 0.5 * w < thr:
             isd = sb * n_fine + j
-            hi_s = hi if abs(d - d_s) - 0.5 * w < thr else s
-            if ptr[isd + 1] > ptr[isd] and _check(occ, isd, s, lo, hi_s, False, abs(d - d_s) >= half_s) == _COLLIDE:
+            if ptr[isd + 1] > ptr[isd] and _check(occ, isd, s, lo, hi, False, abs(d - d_s) >= half_s) == _COLLIDE:
                 return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
+        elif sb >= 0 and _body_gap(d, d_s, th, L, w) < thr and _trailing_hit(occ, sb * n_fine + j, s - L, s, v):
+            return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         e2 = _NONE
         it = target * n_fine + j
         if in_t and ptr[it + 1] > ptr[it]:
