@@ -33,28 +33,34 @@ A10_ROUNDABOUT_ROUTE = (
 )
 
 
-def _build_cross() -> Path:
-    net = NETS / "cross.net.xml"
-    if not net.exists():
-        import sumo
+def netconvert(nodes: Path, edges: Path, net: Path, *options: str) -> Path:
+    """Build `net` from plain node and edge XML with SUMO's netconvert (warnings off)."""
+    import sumo
 
-        subprocess.run(
-            [
-                str(Path(sumo.SUMO_HOME) / "bin" / "netconvert"),
-                "--node-files",
-                str(NETS / "cross.nod.xml"),
-                "--edge-files",
-                str(NETS / "cross.edg.xml"),
-                "--no-turnarounds",
-                "true",
-                "--output-file",
-                str(net),
-                "--no-warnings",
-                "true",
-            ],
-            check=True,
-            capture_output=True,
-        )
+    subprocess.run(
+        [
+            str(Path(sumo.SUMO_HOME) / "bin" / "netconvert"),
+            "--node-files",
+            str(nodes),
+            "--edge-files",
+            str(edges),
+            *options,
+            "--output-file",
+            str(net),
+            "--no-warnings",
+            "true",
+        ],
+        check=True,
+        capture_output=True,
+    )
+    return net
+
+
+def _built(name: str, *options: str) -> Path:
+    """tests/runner/nets/<name>.net.xml, rebuilt from its plain XML when missing."""
+    net = NETS / f"{name}.net.xml"
+    if not net.exists():
+        netconvert(NETS / f"{name}.nod.xml", NETS / f"{name}.edg.xml", net, *options)
     return net
 
 
@@ -62,32 +68,13 @@ def _build_cross() -> Path:
 def cross_net() -> Path:
     """Four-arm priority junction C: main road W-E (2 lanes each way, 13.89 m/s) priority 3,
     minor road S-N (1 lane each way) priority 1; arms 250 m."""
-    return _build_cross()
+    return _built("cross", "--no-turnarounds", "true")
 
 
 @pytest.fixture(scope="session")
 def kink_net() -> Path:
     """One lane A-B (13.89 m/s), its shape turning by 0.34 rad at a vertex 150 m along it."""
-    net = NETS / "kink.net.xml"
-    if not net.exists():
-        import sumo
-
-        subprocess.run(
-            [
-                str(Path(sumo.SUMO_HOME) / "bin" / "netconvert"),
-                "--node-files",
-                str(NETS / "kink.nod.xml"),
-                "--edge-files",
-                str(NETS / "kink.edg.xml"),
-                "--output-file",
-                str(net),
-                "--no-warnings",
-                "true",
-            ],
-            check=True,
-            capture_output=True,
-        )
-    return net
+    return _built("kink")
 
 
 @pytest.fixture(scope="session")

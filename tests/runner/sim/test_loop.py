@@ -23,7 +23,13 @@ from runner.sim.recording import (
     PLANS_PERIOD_S,
     figure3_steps,
 )
-from tests.runner.conftest import A10_ROUNDABOUT_ROUTE, PathFollower, make_scenario, write_obstacle_routes
+from tests.runner.conftest import (
+    A10_ROUNDABOUT_ROUTE,
+    PathFollower,
+    make_scenario,
+    netconvert,
+    write_obstacle_routes,
+)
 
 pytestmark = pytest.mark.sumo
 
@@ -232,10 +238,6 @@ def test_ego_leaving_its_route_ends_the_run_as_error(cross_net: Path, tmp_path: 
 def overpass_net(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """Road W->E (edge "WE") crossing road S->N (edge "SN") at (100, 0) with no shared node:
     a grade-separated crossing, as netconvert leaves two edges that share no junction."""
-    import subprocess
-
-    import sumo
-
     d = tmp_path_factory.mktemp("overpass")
     (d / "n.nod.xml").write_text(
         '<nodes><node id="W" x="0" y="0"/><node id="E" x="200" y="0"/>'
@@ -245,23 +247,7 @@ def overpass_net(tmp_path_factory: pytest.TempPathFactory) -> Path:
         '<edges><edge id="WE" from="W" to="E" numLanes="1" speed="13.89"/>'
         '<edge id="SN" from="S" to="N" numLanes="1" speed="13.89"/></edges>'
     )
-    net = d / "overpass.net.xml"
-    subprocess.run(
-        [
-            str(Path(sumo.SUMO_HOME) / "bin" / "netconvert"),
-            "--node-files",
-            str(d / "n.nod.xml"),
-            "--edge-files",
-            str(d / "e.edg.xml"),
-            "--output-file",
-            str(net),
-            "--no-warnings",
-            "true",
-        ],
-        check=True,
-        capture_output=True,
-    )
-    return net
+    return netconvert(d / "n.nod.xml", d / "e.edg.xml", d / "overpass.net.xml")
 
 
 def test_boxes_crossing_at_different_levels_are_no_collision(overpass_net: Path, tmp_path: Path) -> None:
