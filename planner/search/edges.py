@@ -363,7 +363,6 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
         # the bumper's side in the band: every vehicle there; only the trailing body: those
         # beside and behind it (no front gap)
         near_o = same or abs(d - d_o) - 0.5 * w < thr
-        in_o = near_o or _body_gap(d, d_o, th, L, w) < thr
         in_t = (not same) and abs(d - d_t) - 0.5 * w < thr
         # a vehicle behind the ego in the origin band follows it while the ego's centre is in
         # that lane; once past the lane boundary (and in a neighbour band while settling) the
@@ -372,7 +371,7 @@ def _lc_samples(prm, cfg, occ, bands, g, ro, nro, k, lane, target, st, d_o, d_t,
         io = lane * n_fine + j
         if near_o and ptr[io + 1] > ptr[io]:
             e1 = _check(occ, io, s, lo, hi, same or abs(d - d_o) < half, (not same) and abs(d - d_o) >= half)
-        elif in_o and _trailing_hit(occ, io, s - L, s, v):
+        elif _body_gap(d, d_o, th, L, w) < thr and _trailing_hit(occ, io, s - L, s, v):
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE
         if e1 == _COLLIDE:
             return False, 0, 0.0, 0.0, 0.0, _NONE, _NONE

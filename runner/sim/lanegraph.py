@@ -70,7 +70,7 @@ class Chain:
     need_lo: float = -math.inf
     need_hi: float = math.inf
     bands_plan: tuple | None = None  # (route, Observer._bands_plan of it) (filled on first use)
-    # (x, y, cum, s of the polygon) of the smoothed chain (Observer._smoothed, on first use)
+    # (x, y, cum, s of the polygon) of the smoothed chain (Observer._smoothed_path, on first use)
     smoothed: tuple | None = None
 
 

@@ -45,6 +45,7 @@ import numpy as np
 from scipy.linalg import solveh_banded
 
 from planner.jit import njit
+from runner.sim.lanegraph import cum_length
 
 CHAIKIN_ITERATIONS = 3
 CHAIKIN_CUT_M = 4.0
@@ -56,10 +57,6 @@ SMOOTH_LENGTH_M = 2.0
 # 2 mm (a vertex every metre of a curve, 2.4 times as many as at 1 cm) the search took 1.3-1.5
 # times as long per node as on the lanes' polygons (default suite, not interleaved).
 SIMPLIFY_TOL_M = 0.01
-
-
-def _cum(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    return np.concatenate(([0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))))
 
 
 def _chaikin(P: np.ndarray, iterations: int, cut_m: float) -> np.ndarray:
@@ -136,13 +133,13 @@ def smooth_path(
     labels are 0 and the input's length. A path shorter than 4 spacings is returned as it is."""
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
-    s_in = _cum(x, y)
+    s_in = cum_length(x, y)
     total = float(s_in[-1])
     n = int(round(total / spacing_m))
     if n < 4:
         return x, y, s_in
     P = _chaikin(np.column_stack((x, y, s_in)), iterations, cut_m)
-    c = _cum(P[:, 0], P[:, 1])
+    c = cum_length(P[:, 0], P[:, 1])
     u = np.linspace(0.0, float(c[-1]), n + 1)
     rx, ry, lab = (np.interp(u, c, P[:, k]) for k in range(3))
     lab[0], lab[-1] = 0.0, total
