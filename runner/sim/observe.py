@@ -38,6 +38,10 @@ What the observation contains (planner/types.py holds the conventions):
         waiting_speed_mps, before J or at an internal stop in J): SUMO's drivers let a foe that is in the junction
         clear it, and an ego waiting for them in turn was a deadlock (runs stalled in the
         middle of intersections and roundabout entries).
+  Also (d): where the ego's path jumps from its lane into a connection of the neighbour lane
+  (`LaneGraph.chain`), the agent gets ego_must_yield = True when its path arrives on that
+  neighbour lane and takes any of that lane's connections at J (the ego changes into or
+  across its lane; SUMO's request matrix has no conflict there, its lanes being separate).
 - stop lines: every traffic-light link (state char of this step) and stop-sign link ('s') ahead
   on the path, at the end of the incoming lane; junctions: each junction with conflicts on the
   path ahead (and the one the ego is in), s of its internal lanes, ego_has_priority, kind.
@@ -224,6 +228,7 @@ class Observer:
         self._ego_chains: dict[tuple[str, int, bool], Chain] = {}  # see _ego_chain
         self.lanes = RouteLanes(self.graph, self.route)
         self._path_lane: tuple[int, str] | None = None  # (route index, lane) of the last path start
+        self._last_chain: tuple[int, str, Chain] | None = None  # (k, path lane, chain) of the last path
         self._candidates: list[tuple[int, str]] | None = None
         g = self.graph
         self._edge_len = [float(g.net.getEdge(e).getLength()) for e in self.route]
@@ -357,13 +362,17 @@ class Observer:
         v = ev.v_mps if ego_speed_mps is None else max(0.0, ego_speed_mps)
         ahead = max(v, self.desired_speed_mps) * p.path_horizon_s + p.path_margin_m
         path_lane = lane_id
-        if not lane_id.startswith(":"):  # no lane changes inside junctions
+        kept = self._kept_chain(lane_id, k, s_lane)
+        if kept is not None:
+            path_lane, s_lane = kept
+        elif not lane_id.startswith(":"):  # no lane changes inside junctions
             prev = self._path_lane[1] if self._path_lane is not None and self._path_lane[0] == k else None
             path_lane = self.lanes.path_lane(lane_id, k, s_lane, ahead, prev)
             self._path_lane = (k, path_lane)
             if path_lane != lane_id:
                 s_lane = g.project_on_lane(path_lane, ev.x_m, ev.y_m)
         ch = self._ego_chain(path_lane, k, s_lane + ahead, s_lane)
+        self._last_chain = (k, path_lane, ch)
         i_ego = ch.lanes.index(path_lane)
         s_ego = ch.starts[i_ego] + s_lane
         # not enough lane behind: the first segment's line extended backwards (_smoothed_path)
@@ -443,6 +452,23 @@ class Observer:
             return (along(np.asarray(ss, dtype=float) + s0) - a).tolist() if ss else []
 
         return px, py, f
+
+    def _kept_chain(self, lane_id: str, k: int, s_lane_m: float) -> tuple[str, float] | None:
+        """(path lane, s along it) that keeps the last cycle's chain while the ego is inside a
+        junction on one of that chain's internal lanes: the path stays the one the ego entered
+        the junction by. A chain that jumps diagonally into a neighbour lane's connection
+        (`LaneGraph.chain`) passes over that connection's internal lane, and SUMO maps the ego
+        onto whichever lane it is nearer; a chain rebuilt from that lane would start on its
+        centre line, up to a lane width and a quarter of a radian off the ego, and Pure Pursuit
+        would swing the ego across it. s is measured from the path lane's start along the chain
+        (past that lane's end inside the junction)."""
+        last = self._last_chain
+        if last is None or not lane_id.startswith(":"):
+            return None
+        k0, path_lane, ch = last
+        if k0 != k or lane_id == path_lane or lane_id not in ch.lanes:
+            return None
+        return path_lane, ch.starts[ch.lanes.index(lane_id)] - ch.starts[ch.lanes.index(path_lane)] + s_lane_m
 
     def _ego_chain(self, lane_id: str, k: int, need_m: float, lane_s_m: float) -> Chain:
         """`LaneGraph.chain` of the ego's path (with the lanes behind it when path_behind_m >
@@ -590,13 +616,19 @@ class Observer:
             if s_exit < s_ego and not (ego_lane.startswith(":") and ego_lane in g.via_chain(conn)):
                 continue  # behind the ego
             state = self._link_state(sim, conn)
+            # the path jumps here from its lane to a neighbour lane's connection (LaneGraph.chain):
+            # the ego changes into that lane, and yields to whoever comes along it (_yield_at)
+            jump = conn.getFromLane().getID() != ch.lanes[i_from]
             if s_entry >= s_ego:
                 if conn.getTLSID():
                     stops.append(StopLine(s_entry, state, "traffic_light"))
                 elif state == "s":
                     stops.append(StopLine(s_entry, state, "stop_sign"))
             foes = node._foes.get(li, "") if li >= 0 else ""
+            inside = s_entry < s_ego or (ego_lane.startswith(":") and ego_lane in g.via_chain(conn))
             if "1" not in foes:
+                if jump:
+                    ego_junctions.setdefault(node.getID(), (node, conn, li, True, inside, True))
                 continue
             prio = state in _PRIORITY_STATES
             if node.getID() in g.roundabout_nodes:
@@ -606,8 +638,7 @@ class Observer:
             else:
                 kind = node.getType()
             juncs.append(JunctionInfo(s_entry, s_exit, prio, kind))
-            inside = s_entry < s_ego or (ego_lane.startswith(":") and ego_lane in g.via_chain(conn))
-            ego_junctions.setdefault(node.getID(), (node, conn, li, prio, inside))
+            ego_junctions.setdefault(node.getID(), (node, conn, li, prio, inside, jump))
         return tuple(stops), tuple(juncs), ego_junctions
 
     def _agents(self, sim: SumoSim, ev: VehicleState, ego_junctions: dict[str, tuple]) -> tuple[Agent, ...]:
@@ -700,21 +731,36 @@ class Observer:
                 j = c.getJunction().getID()
                 if j in ego_junctions and self._yield_at(sim, c, True, ego_junctions[j], av.v_mps):
                     return True
-        for (c, _), j in zip(ch.conns, ch.junction_ids, strict=True):
-            if j in ego_junctions and self._yield_at(sim, c, False, ego_junctions[j], av.v_mps):
+        for (c, i_from), j in zip(ch.conns, ch.junction_ids, strict=True):
+            if j in ego_junctions and self._yield_at(
+                sim, c, False, ego_junctions[j], av.v_mps, ch.lanes[i_from] == c.getFromLane().getID()
+            ):
                 return True
         return False
 
     def _yield_at(
-        self, sim: SumoSim, a_conn: Any, inside: bool, ego_junction: tuple, agent_v_mps: float = math.inf
+        self,
+        sim: SumoSim,
+        a_conn: Any,
+        inside: bool,
+        ego_junction: tuple,
+        agent_v_mps: float = math.inf,
+        a_on_from_lane: bool = True,
     ) -> bool:
-        node, e_conn, e_idx, ego_prio, ego_inside = ego_junction
+        """Whether the ego yields to an agent whose path takes a_conn at the ego's junction
+        (inside: the agent is on that connection's internal lanes; a_on_from_lane: it arrives
+        on the connection's own lane, not jumping to it from a neighbour)."""
+        node, e_conn, e_idx, ego_prio, ego_inside, e_jump = ego_junction
         if ego_inside and agent_v_mps < self.params.waiting_speed_mps:
             # (c) the ego is already inside J and the agent waits (before J, or at an internal
             # stop inside J): SUMO's drivers let a foe in the junction clear it, so without this
             # both waited for each other forever. Its box, where it stands on the ego's lanes,
             # stays an obstacle (planner.agent_prediction keeps the samples of agents in at t = 0).
             return False
+        if e_jump and a_on_from_lane and a_conn.getFromLane() is e_conn.getFromLane():
+            # the ego's path jumps from the next lane into a connection of the lane the agent
+            # arrives on: the ego changes into (or across) the agent's lane
+            return True
         if a_conn is e_conn:
             return False
         a_idx = self.graph.link_index(a_conn)

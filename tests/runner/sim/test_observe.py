@@ -183,6 +183,52 @@ def test_a_jump_ahead_keeps_band_zero_along_the_path(a10_net: Path) -> None:
     assert {ln.getEdge().getID() for ln, _ in near} & set(route)
 
 
+def test_a_junction_is_crossed_along_the_path_it_was_entered_by(a10_net: Path) -> None:
+    """On the A10KW ring the entry joins lane 0 of a 3.5 m edge whose lane 0 leads to the exit
+    only: the path jumps diagonally into lane 1's connection onto the ring. Driving that
+    diagonal, SUMO maps the ego onto lane 1's internal lane; the path stays the one the ego
+    entered the junction by and goes through the ego (rebuilt from that internal lane's centre
+    line it lay 1.4 m beside the ego, and Pure Pursuit swung the ego off the road)."""
+    route = ("5067107#5", "253109043", "253109044", "253109040", "4935300#0")
+    with SumoSim(SumoConfig(a10_net, seed=1)) as sim:
+        sim.add_ego(route, 0, 5.0, 3.0, controlled=True, desired_speed_mps=12.0)
+        observer = Observer(a10_net, route, 12.0)
+        first = observer.observe(sim)
+        fx, fy = np.asarray(first.reference_path.x), np.asarray(first.reference_path.y)
+        fc = _cum(fx, fy)
+        s_ego = project(fx, fy, fc, sim.vehicle(EGO_ID).x_m, sim.vehicle(EGO_ID).y_m)[0]
+        lanes, worst = set(), 0.0
+        for ds in np.arange(1.0, 24.0, 1.0):  # along the first path, observed every metre
+            s = s_ego + ds
+            i = int(np.searchsorted(fc, s))
+            heading = math.atan2(fy[i] - fy[i - 1], fx[i] - fx[i - 1])
+            sim.move_ego(float(np.interp(s, fc, fx)), float(np.interp(s, fc, fy)), heading, 3.0)
+            sim.step()
+            ev = sim.vehicle(EGO_ID)
+            obs = observer.observe(sim)
+            lanes.add(ev.lane_id)
+            worst = max(worst, abs(_s_d(obs, ev.x_m, ev.y_m)[1]))
+    assert ":21432441_2_0" in lanes  # lane 1's connection onto the ring (the diagonal's end)
+    assert worst < 0.1
+
+
+def test_a_path_that_jumps_into_the_next_lanes_connection_yields_to_the_traffic_on_that_lane(a10_net: Path) -> None:
+    """The same jump as above: the entry joins lane 0 of the 3.5 m edge and the ego's path
+    crosses lane 1 diagonally to lane 1's connection onto the ring. SUMO's request matrix has
+    no conflict there (the entry and the ring arrive on different lanes, and lane 1's two
+    connections have no foes), but the ego changes across the ring's lane: it yields to a ring
+    car arriving on lane 1, also one that leaves by the exit from lane 1 (its path crosses the
+    diagonal). A car ahead of the ego on its own entry lane is no such car."""
+    route = ("5067107#5", "253109043", "253109044", "253109040", "4935300#0")
+    with SumoSim(SumoConfig(a10_net, seed=1)) as sim:
+        sim.add_vehicle("ring_exit", ("253109042", "253109039", "253109043", "4935288"), 0, 1.0, 2.0)
+        sim.add_vehicle("entering", ("5067107#5", "253109043", "253109044"), 0, 0.0, 2.0)
+        sim.add_ego(route, 0, 7.0, 3.0, controlled=True, desired_speed_mps=12.0)
+        obs = Observer(a10_net, route, 12.0).observe(sim)
+    yields = {a.id: a.ego_must_yield for a in obs.agents}
+    assert yields == {"ring_exit": True, "entering": False}
+
+
 def test_a_lane_off_the_route_ends_at_the_same_s_whichever_lane_the_path_follows(cross_net: Path) -> None:
     """WC_0 does not lead to CN. Followed by the path (the ego in WC_0) its band ends where the
     path leaves it, JUMP_LEAVE_M before the lane end; seen from WC_1 it is a side band and must
