@@ -80,6 +80,9 @@ class PlannerParams:
     # along the path the desired speed rises at most as fast as accelerating at this allows
     # (prediction._ramp_up; inf: the pointwise limits) [m/s^2]
     desired_speed_ramp_mps2: float = 1.5
+    # ... and falls before a lower one ahead at most as fast as braking at this (prediction.
+    # _ramp_down; inf: the pointwise limits) [m/s^2]
+    desired_speed_ramp_down_mps2: float = math.inf
     # the desired speed before a must-stop line falls as a stop there at this deceleration would
     # (v_d(s) <= sqrt(2 b (s_stop - s))); 0 = off [m/s^2]
     stop_line_desired_decel_mps2: float = 0.0

@@ -150,6 +150,17 @@ def _ramp_up(vd: np.ndarray, i0: int, ds: float, a_mps2: float) -> np.ndarray:
     return out
 
 
+def _ramp_down(vd: np.ndarray, ds: float, b_mps2: float) -> np.ndarray:
+    """The desired speed falls along the path no faster than braking at b_mps2 allows before a
+    lower one ahead: v[i]^2 = min(vd[i]^2, v[i+1]^2 + 2 b ds) (inf: unchanged). The ego then
+    slows before a bend instead of in it (the curvature limit is pointwise)."""
+    if b_mps2 == math.inf:
+        return vd
+    u = vd[::-1] ** 2
+    k = 2.0 * b_mps2 * ds * np.arange(len(u))
+    return np.sqrt(np.minimum(u, k + np.minimum.accumulate(u - k)))[::-1]
+
+
 # ~100 lines on purpose: the scene is built in one readable sequence of sections (bands,
 # static obstacles, agents, desired speed grid), each a few calls of the helpers above; the
 # sections share the ego's frame values, which splitting would pass around in long lists.
@@ -217,6 +228,7 @@ def build_scene(obs: Observation, frame: FrenetFrame, p: PlannerParams) -> Scene
     s_grid = np.arange(vd_s0, max(frame.length, s0 + 1.0) + 400.0, ds)
     kap = _smooth_curvature(frame, s_grid, p.curvature_window_m)
     vd = np.minimum(v_free, np.sqrt(p.lat_accel_comfort_mps2 / np.maximum(np.abs(kap), 1e-9)))
+    vd = _ramp_down(vd, ds, p.desired_speed_ramp_down_mps2)
     vd = _ramp_up(vd, int(round((s0 - vd_s0) / ds)), ds, p.desired_speed_ramp_mps2)
     if p.stop_line_desired_decel_mps2 > 0.0:
         for s_stop in stops_at:
