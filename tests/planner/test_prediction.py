@@ -169,6 +169,24 @@ def test_desired_speed_grid_respects_curvature():
     assert sc.vd_at(road.s(40)) == pytest.approx((P.lat_accel_comfort_mps2 * 50) ** 0.5, rel=0.05)
 
 
+def test_desired_speed_falls_before_a_bend_at_the_ramp_down_rate():
+    """PlannerParams.desired_speed_ramp_down_mps2: before the arc the desired speed falls as a
+    brake at that rate to the arc's limit would (v^2 = v_arc^2 + 2 b x, x the distance to the
+    arc); off (inf), it is the free speed up to the arc."""
+    from tests.planner.obs_factory import curved_road
+
+    road = curved_road(radius_m=50, lead_m=200.0)
+    obs = observation(road, ego_s_m=-190.0, ego_v_mps=10, desired_speed_mps=20)
+    v_arc = (P.lat_accel_comfort_mps2 * 50) ** 0.5
+    off = scene(obs)
+    on = scene(obs, dataclasses.replace(P, desired_speed_ramp_down_mps2=1.0))
+    x = 40.0  # before the arc, beyond the curvature window's reach
+    assert off.vd_at(road.s(-x)) == pytest.approx(20.0)
+    assert on.vd_at(road.s(-x)) == pytest.approx((v_arc**2 + 2.0 * 1.0 * x) ** 0.5, rel=0.05)
+    assert on.vd_at(road.s(-150.0)) == pytest.approx(20.0)  # where braking at 1 m/s^2 starts later
+    assert on.vd_at(road.s(40)) == pytest.approx(v_arc, rel=0.05)
+
+
 def test_curvature_of_a_polygonal_ramp_is_the_circle_not_the_joint_spikes():
     """A ramp of radius 60 m drawn as 15 m chords with a cluster of 10 cm segments (as SUMO
     junction lanes): the speed-limit curvature stays near 1/60 instead of spiking at the joints."""
