@@ -62,7 +62,7 @@ import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -118,6 +118,18 @@ def _from_position(path: Polyline, x0: float, y0: float, heading: float, ahead_m
     far = np.flatnonzero(ahead >= ahead_m)
     i = int(far[0]) if far.size else len(px) - 1
     return Polyline(np.concatenate(([x0], px[i:])), np.concatenate(([y0], py[i:])))
+
+
+class _EgoLink(NamedTuple):
+    """The ego's link at a junction on its path ahead (Observer._right_of_way), what _yield_at
+    judges an agent against."""
+
+    node: Any  # sumolib Node
+    conn: Any  # sumolib Connection the ego's path takes
+    link_index: int  # its index in the junction's request matrix (-1: none)
+    priority: bool  # the link has priority (_PRIORITY_STATES)
+    inside: bool  # the ego's front is already in the junction
+    jump: bool  # the path jumps into conn from the neighbour of conn's lane (LaneGraph.chain)
 
 
 class OffRouteError(Exception):
@@ -599,11 +611,11 @@ class Observer:
         s_ego: float,
         ego_lane: str,
         path_len: float,
-    ) -> tuple[tuple[StopLine, ...], tuple[JunctionInfo, ...], dict[str, tuple]]:
+    ) -> tuple[tuple[StopLine, ...], tuple[JunctionInfo, ...], dict[str, _EgoLink]]:
         g = self.graph
         stops: list[StopLine] = []
         juncs: list[JunctionInfo] = []
-        ego_junctions: dict[str, tuple] = {}
+        ego_junctions: dict[str, _EgoLink] = {}
         for conn, i_from in ch.conns:
             node = conn.getJunction()
             li = g.link_index(conn)
@@ -628,7 +640,7 @@ class Observer:
             inside = s_entry < s_ego or (ego_lane.startswith(":") and ego_lane in g.via_chain(conn))
             if "1" not in foes:
                 if jump:
-                    ego_junctions.setdefault(node.getID(), (node, conn, li, True, inside, True))
+                    ego_junctions.setdefault(node.getID(), _EgoLink(node, conn, li, True, inside, True))
                 continue
             prio = state in _PRIORITY_STATES
             if node.getID() in g.roundabout_nodes:
@@ -638,10 +650,10 @@ class Observer:
             else:
                 kind = node.getType()
             juncs.append(JunctionInfo(s_entry, s_exit, prio, kind))
-            ego_junctions.setdefault(node.getID(), (node, conn, li, prio, inside, jump))
+            ego_junctions.setdefault(node.getID(), _EgoLink(node, conn, li, prio, inside, jump))
         return tuple(stops), tuple(juncs), ego_junctions
 
-    def _agents(self, sim: SumoSim, ev: VehicleState, ego_junctions: dict[str, tuple]) -> tuple[Agent, ...]:
+    def _agents(self, sim: SumoSim, ev: VehicleState, ego_junctions: dict[str, _EgoLink]) -> tuple[Agent, ...]:
         p = self.params
         g = self.graph
         ids, xy = sim.positions()
@@ -718,7 +730,7 @@ class Observer:
         return math.inf
 
     def _must_yield(
-        self, sim: SumoSim, av: VehicleState, ch: Chain, ego_junctions: dict[str, tuple]
+        self, sim: SumoSim, av: VehicleState, ch: Chain, ego_junctions: dict[str, _EgoLink]
     ) -> bool:
         """The module docstring's rule, at every conflict junction the ego and the agent share."""
         if not ego_junctions:
@@ -743,36 +755,36 @@ class Observer:
         sim: SumoSim,
         a_conn: Any,
         inside: bool,
-        ego_junction: tuple,
+        ego_junction: _EgoLink,
         agent_v_mps: float = math.inf,
         a_on_from_lane: bool = True,
     ) -> bool:
         """Whether the ego yields to an agent whose path takes a_conn at the ego's junction
         (inside: the agent is on that connection's internal lanes; a_on_from_lane: it arrives
         on the connection's own lane, not jumping to it from a neighbour)."""
-        node, e_conn, e_idx, ego_prio, ego_inside, e_jump = ego_junction
-        if ego_inside and agent_v_mps < self.params.waiting_speed_mps:
+        e = ego_junction
+        if e.inside and agent_v_mps < self.params.waiting_speed_mps:
             # (c) the ego is already inside J and the agent waits (before J, or at an internal
             # stop inside J): SUMO's drivers let a foe in the junction clear it, so without this
             # both waited for each other forever. Its box, where it stands on the ego's lanes,
             # stays an obstacle (planner.agent_prediction keeps the samples of agents in at t = 0).
             return False
-        if e_jump and a_on_from_lane and a_conn.getFromLane() is e_conn.getFromLane():
+        if e.jump and a_on_from_lane and a_conn.getFromLane() is e.conn.getFromLane():
             # the ego's path jumps from the next lane into a connection of the lane the agent
             # arrives on: the ego changes into (or across) the agent's lane
             return True
-        if a_conn is e_conn:
+        if a_conn is e.conn:
             return False
         a_idx = self.graph.link_index(a_conn)
-        if a_idx < 0 or e_idx < 0:
+        if a_idx < 0 or e.link_index < 0:
             return False
         if inside:
-            foes = node._foes.get(e_idx, "")
+            foes = e.node._foes.get(e.link_index, "")
             if len(foes) > a_idx and foes[-(a_idx + 1)] == "1":
                 return True
-        if ego_prio:
+        if e.priority:
             return False
         if a_conn.getTLSID() and self._link_state(sim, a_conn) in ("r", "u"):
             return False
-        resp = node._prohibits.get(e_idx, "")
+        resp = e.node._prohibits.get(e.link_index, "")
         return len(resp) > a_idx and resp[-(a_idx + 1)] == "1"
