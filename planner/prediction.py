@@ -152,13 +152,10 @@ def _ramp_up(vd: np.ndarray, i0: int, ds: float, a_mps2: float) -> np.ndarray:
 
 def _ramp_down(vd: np.ndarray, ds: float, b_mps2: float) -> np.ndarray:
     """The desired speed falls along the path no faster than braking at b_mps2 allows before a
-    lower one ahead: v[i]^2 = min(vd[i]^2, v[i+1]^2 + 2 b ds) (inf: unchanged). The ego then
-    slows before a bend instead of in it (the curvature limit is pointwise)."""
-    if b_mps2 == math.inf:
-        return vd
-    u = vd[::-1] ** 2
-    k = 2.0 * b_mps2 * ds * np.arange(len(u))
-    return np.sqrt(np.minimum(u, k + np.minimum.accumulate(u - k)))[::-1]
+    lower one ahead: v[i]^2 = min(vd[i]^2, v[i+1]^2 + 2 b ds) (inf: unchanged), `_ramp_up`
+    run backwards. The ego then slows before a bend instead of in it (the curvature limit is
+    pointwise)."""
+    return _ramp_up(vd[::-1], 0, ds, b_mps2)[::-1]
 
 
 # ~100 lines on purpose: the scene is built in one readable sequence of sections (bands,

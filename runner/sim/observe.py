@@ -120,6 +120,12 @@ def _from_position(path: Polyline, x0: float, y0: float, heading: float, ahead_m
     return Polyline(np.concatenate(([x0], px[i:])), np.concatenate(([y0], py[i:])))
 
 
+def _jumps(ch: Chain, conn: Any, i_from: int) -> bool:
+    """The chain reaches conn (one of ch.conns, leaving ch.lanes[i_from]) by jumping to it from
+    the neighbour of conn's own lane (LaneGraph.chain)."""
+    return conn.getFromLane().getID() != ch.lanes[i_from]
+
+
 class _EgoLink(NamedTuple):
     """The ego's link at a junction on its path ahead (Observer._right_of_way), what _yield_at
     judges an agent against."""
@@ -630,7 +636,7 @@ class Observer:
             state = self._link_state(sim, conn)
             # the path jumps here from its lane to a neighbour lane's connection (LaneGraph.chain):
             # the ego changes into that lane, and yields to whoever comes along it (_yield_at)
-            jump = conn.getFromLane().getID() != ch.lanes[i_from]
+            jump = _jumps(ch, conn, i_from)
             if s_entry >= s_ego:
                 if conn.getTLSID():
                     stops.append(StopLine(s_entry, state, "traffic_light"))
@@ -638,18 +644,17 @@ class Observer:
                     stops.append(StopLine(s_entry, state, "stop_sign"))
             foes = node._foes.get(li, "") if li >= 0 else ""
             inside = s_entry < s_ego or (ego_lane.startswith(":") and ego_lane in g.via_chain(conn))
-            if "1" not in foes:
-                if jump:
-                    ego_junctions.setdefault(node.getID(), _EgoLink(node, conn, li, True, inside, True))
-                continue
             prio = state in _PRIORITY_STATES
-            if node.getID() in g.roundabout_nodes:
-                kind = "roundabout"
-            elif conn.getTLSID():
-                kind = "traffic_light"
-            else:
-                kind = node.getType()
-            juncs.append(JunctionInfo(s_entry, s_exit, prio, kind))
+            if "1" in foes:
+                if node.getID() in g.roundabout_nodes:
+                    kind = "roundabout"
+                elif conn.getTLSID():
+                    kind = "traffic_light"
+                else:
+                    kind = node.getType()
+                juncs.append(JunctionInfo(s_entry, s_exit, prio, kind))
+            elif not jump:
+                continue  # no conflict here
             ego_junctions.setdefault(node.getID(), _EgoLink(node, conn, li, prio, inside, jump))
         return tuple(stops), tuple(juncs), ego_junctions
 
@@ -745,7 +750,7 @@ class Observer:
                     return True
         for (c, i_from), j in zip(ch.conns, ch.junction_ids, strict=True):
             if j in ego_junctions and self._yield_at(
-                sim, c, False, ego_junctions[j], av.v_mps, ch.lanes[i_from] == c.getFromLane().getID()
+                sim, c, False, ego_junctions[j], av.v_mps, not _jumps(ch, c, i_from)
             ):
                 return True
         return False
