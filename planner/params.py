@@ -81,17 +81,15 @@ class PlannerParams:
     # (prediction._ramp_up; inf: the pointwise limits) [m/s^2]
     desired_speed_ramp_mps2: float = 1.5
     # ... and falls before a lower one ahead at most as fast as braking at this (prediction.
-    # _ramp_down; inf: the pointwise limits): the ego slows before a bend, not in it [m/s^2]
-    desired_speed_ramp_down_mps2: float = 1.5
+    # _ramp_down; inf: the pointwise limits) [m/s^2]
+    desired_speed_ramp_down_mps2: float = math.inf
     # the desired speed before a must-stop line falls as a stop there at this deceleration would
     # (v_d(s) <= sqrt(2 b (s_stop - s))); 0 = off [m/s^2]
     stop_line_desired_decel_mps2: float = 0.0
     lat_accel_comfort_mps2: float = 3.0  # curvature speed limit v_d <= sqrt(this / |kappa|) (~0.3 g, comfortable)
-    # hard limit v^2 |kappa| <= this on lane-keeping edges, below nuPlan's comfort bound 4.89
-    lat_accel_max_mps2: float = 4.0
-    # kappa of both limits: heading change over this window (prediction._smooth_curvature); 8 m
-    # reads a junction's 90-degree turn, 15 m (the polygon paths' window) read it ~40 % low [m]
-    curvature_window_m: float = 8.0
+    lat_accel_max_mps2: float = 6.0  # hard limit v^2 |kappa| <= this on lane-keeping edges
+    # kappa of both limits: heading change over this window (prediction._smooth_curvature) [m]
+    curvature_window_m: float = 15.0
     lane_change_done_m: float = 0.25  # |d - d_target| below this ends a lane change [m]
     # ... and, for a root's child, with the heading off the path by at most this [rad] (a root
     # off by more is in a lateral manoeuvre, prediction.lateral_manoeuvre_running)

@@ -169,7 +169,7 @@ def test_the_link_check_finds_a_missing_file():
 @pytest.mark.sumo
 def test_experiment_suites_validate():
     suites = sorted((ROOT / "docs" / "experiments").glob("*.toml"))
-    assert len(suites) == 6
+    assert len(suites) == 7
     out = subprocess.run(
         [sys.executable, "-m", "runner.cli", "scenarios", "validate", *map(str, suites)],
         cwd=ROOT,
@@ -178,4 +178,4 @@ def test_experiment_suites_validate():
         timeout=600,
     )
     assert out.returncode == 0, out.stdout + out.stderr
-    assert "6 suite(s)" in out.stdout + out.stderr
+    assert "7 suite(s)" in out.stdout + out.stderr

@@ -156,15 +156,8 @@ def _saved_problem_searches(problem_id):
 
     path = DEFAULT_PATH.parent / "recorded_problems.jsonl.gz"
     obs = next(q for q in load_problems(path) if q.id == problem_id).observation
-    # the graph the problem was recorded with: steps relative to the observation, the desired
-    # speed and the lateral limit before docs/design/bend-speed.md
-    rec = PlannerParams(
-        clock_steps=False,
-        desired_speed_ramp_down_mps2=math.inf,
-        curvature_window_m=15.0,
-        lat_accel_max_mps2=6.0,
-    )
-    sc = build_scene(obs, FrenetFrame(obs.reference_path), rec)
+    # the graph the problem was recorded with: steps relative to the observation
+    sc = build_scene(obs, FrenetFrame(obs.reference_path), PlannerParams(clock_steps=False))
     return sc, astar(sc, PROPOSED, h_zero), astar(sc, PROPOSED, h_all)
 
 

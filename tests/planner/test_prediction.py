@@ -164,8 +164,7 @@ def test_desired_speed_grid_respects_curvature():
     from tests.planner.obs_factory import curved_road
 
     road = curved_road(radius_m=50)
-    pointwise = dataclasses.replace(P, desired_speed_ramp_down_mps2=math.inf)
-    sc = scene(observation(road, ego_v_mps=10, desired_speed_mps=20), pointwise)
+    sc = scene(observation(road, ego_v_mps=10, desired_speed_mps=20))
     assert sc.vd_at(road.s(-20)) == pytest.approx(20.0)
     assert sc.vd_at(road.s(40)) == pytest.approx((P.lat_accel_comfort_mps2 * 50) ** 0.5, rel=0.05)
 
@@ -179,7 +178,7 @@ def test_desired_speed_falls_before_a_bend_at_the_ramp_down_rate():
     road = curved_road(radius_m=50, lead_m=200.0)
     obs = observation(road, ego_s_m=-190.0, ego_v_mps=10, desired_speed_mps=20)
     v_arc = (P.lat_accel_comfort_mps2 * 50) ** 0.5
-    off = scene(obs, dataclasses.replace(P, desired_speed_ramp_down_mps2=math.inf))
+    off = scene(obs)
     on = scene(obs, dataclasses.replace(P, desired_speed_ramp_down_mps2=1.0))
     x = 40.0  # before the arc, beyond the curvature window's reach
     assert off.vd_at(road.s(-x)) == pytest.approx(20.0)
@@ -210,8 +209,7 @@ def test_curvature_of_a_polygonal_ramp_is_the_circle_not_the_joint_spikes():
         desired_speed_mps=20.0,
         speed_limit_mps=25.0,
     )
-    # a window longer than the chords (the default 8 m relies on the observer's smoothed paths)
-    sc = scene(obs, dataclasses.replace(P, curvature_window_m=15.0))
+    sc = scene(obs)
     k = np.abs(sc.kappa_grid)
     s = sc.vd_s0 + sc.vd_ds * np.arange(len(k))
     inside = (s > 50.0) & (s < 40.0 + 1.75 * R - 10.0)  # the arc: s = 40 .. 145 (path end)
