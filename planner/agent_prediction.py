@@ -29,7 +29,12 @@ Right of way (`Agent.ego_must_yield`):
   (it drives in one of the ego's lanes) are kept as obstacles, except for an agent that waits
   (v < waiting_speed_mps, not in the ego's lanes at t = 0): its a = +accel_uncertainty
   prediction merging into the lane ahead of the ego made the ego wait "a few seconds" in every
-  cycle for a car that itself waited for the ego (stalls inside junctions).
+  cycle for a car that itself waited for the ego (stalls inside junctions). "In the ego's lanes"
+  is its box itself here, without lat_margin_m: where a waiting car stands is known. A car at
+  its internal stop where its turn merges into the ego's, 0.3 m beside the ego's lane and
+  waiting for the ego (whose tail SUMO had on a foe lane of that stop), was inside the margin:
+  kept with all its predictions it blocked the ego, and both stood for 67 s (drt_leftturn_1
+  x1.5 s2).
 - an agent that should yield but, at constant speed, enters the ego's lanes (crossing them) so
   soon that staying out would take more than yield_decel_max_mps2 (`_cannot_yield`) keeps its
   crossing samples as obstacles (it will not wait), without the conflict zone of one the ego
@@ -207,12 +212,14 @@ def _agent_bands(agent, t, half_ego, compiled_args, must_yield):
     )
     if len(x) < 2:
         raise ValueError(f"agent {agent.id!r}: its path needs at least 2 distinct vertices")
-    acc, duration, tables, aligned_rad, waiting_mps, red_wait = compiled_args  # once per scene
+    acc, duration, tables, aligned_rad, waiting_mps, red_wait, lat_margin = compiled_args  # once per scene
     return _sk.agent_bands(
         x, y, u, dx, dy, np.arctan2(dy, dx), float(agent.x_m), float(agent.y_m), float(max(agent.v_mps, 0.0)),
         float(agent.length_m), float(agent.width_m), acc, t, duration, *tables,
         float(half_ego), aligned_rad, bool(must_yield), bool(agent.v_mps < waiting_mps),
         _stop_at(agent, red_wait),
+        float(lat_margin),
+        float(agent.heading_rad),
     )
 
 

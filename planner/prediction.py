@@ -442,4 +442,5 @@ def _compiled_scene_args(frame, bands, accels, p):
         float(p.aligned_heading_rad),
         float(p.waiting_speed_mps),
         (float(p.red_wait_speed_mps), float(p.red_wait_range_m)),
+        float(p.lat_margin_m),
     )

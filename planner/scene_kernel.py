@@ -176,10 +176,11 @@ def _front_on_path(x, y, u, dx, dy, ax, ay):
 
 
 @njit(cache=True)
-def _path_grid_in_frame(x, y, u, hseg, lo, hi, fx, fy, fseg, fux, fuy, fsv, fks, fkh):
+def _path_grid_in_frame(x, y, u, hseg, lo, hi, fx, fy, fseg, fux, fuy, fsv, fks, fkh, h_back):
     """An arc-length grid ug every 2.5 m over [lo, hi] along the agent path (x, y, u, segment
-    headings hseg; extended linearly beyond its ends), mapped once into the ego frame: (ug, s,
-    d, heading relative to the frame, unwrapped)."""
+    headings hseg; extended linearly beyond its ends: before its start along h_back, after its
+    end along the last segment), mapped once into the ego frame: (ug, s, d, heading relative to
+    the frame, unwrapped)."""
     ug = _arange(lo, hi + 2.5, 2.5)
     ng = len(ug)
     xg, yg, hg = np.empty(ng), np.empty(ng), np.empty(ng)
@@ -187,12 +188,13 @@ def _path_grid_in_frame(x, y, u, hseg, lo, hi, fx, fy, fseg, fux, fuy, fsv, fks,
     _interp(ug, u, y, np.nan, np.nan, yg)
     mid = 0.5 * (u[:-1] + u[1:])
     _interp(ug, mid, hseg, hseg[0], hseg[-1], hg)
-    c0, s0_ = math.cos(hseg[0]), math.sin(hseg[0])
+    c0, s0_ = math.cos(h_back), math.sin(h_back)
     c1, s1_ = math.cos(hseg[-1]), math.sin(hseg[-1])
     for i in range(ng):
         if ug[i] < 0.0:
             xg[i] = x[0] + (ug[i] - u[0]) * c0
             yg[i] = y[0] + (ug[i] - u[0]) * s0_
+            hg[i] = h_back
     for i in range(ng):
         if ug[i] > u[-1]:
             xg[i] = x[-1] + (ug[i] - u[-1]) * c1
@@ -296,6 +298,8 @@ def agent_bands(
     must_yield,
     waiting,
     stop_at=np.inf,
+    lat_margin=0.0,
+    heading=np.nan,
 ):
     """The geometry of one agent (agent_prediction's module docstring): its front on its path (x, y, u,
     dx, dy from `path_prep`, hraw its segment headings), its predictions (accels for `duration`)
@@ -310,9 +314,16 @@ def agent_bands(
     its Entry there (meaningful where M; the nominal values are prediction 0's where it is in
     the band, else the worst case); any_ov (P, n): a sample overlaps some band (before the
     filter); hit (bands,): the band is overlapped by some sample (before the filter); aligned,
-    rear, front (P, n) per sample; in_at_start: it overlaps a band at t = 0. stop_at: how far
-    ahead on its path its front stops (inf: it does not)."""
+    rear, front (P, n) per sample; in_at_start: it overlaps a band at t = 0, for an agent that
+    waits and that the ego need not yield to with its box itself (half_ego less lat_margin, the ego's half width: where it stands
+    is known; agent_prediction's module docstring). stop_at: how far ahead on its path its front
+    stops (inf: it does not). heading: the agent's body heading, along which its path is extended
+    back from its start (where its box is while its front is near the start: at t = 0, the
+    path starting at its front); NaN: along the path's first segment. A first segment 0.1 m long
+    from a car's front at its lane's end to the next lane's start, 0.66 rad off the car, put its
+    box there half across the ego's lane (drt_leftturn_1 x1.5 s2)."""
     hseg = _unwrap(hraw)
+    h_back = hseg[0] if math.isnan(heading) else hseg[0] + _wrap(heading - hseg[0])
     u0 = _front_on_path(x, y, u, dx, dy, ax, ay)
     P, n = len(accels), len(t)
     uu, vv = predict_along_path(u0, v0, accels, t, duration)
@@ -326,7 +337,7 @@ def agent_bands(
     uc = uu - 0.5 * length  # box centre
     ucf = uc.ravel()
     ug, sg, dg, phig = _path_grid_in_frame(
-        x, y, u, hseg, ucf.min() - 2.0, ucf.max() + 2.0, fx, fy, fseg, fux, fuy, fsv, fks, fkh
+        x, y, u, hseg, ucf.min() - 2.0, ucf.max() + 2.0, fx, fy, fseg, fux, fuy, fsv, fks, fkh, h_back
     )
     N = P * n
     s, d, phi = np.empty(N), np.empty(N), np.empty(N)
@@ -363,9 +374,14 @@ def agent_bands(
                         ov[b, k, j] = True
                         any_ov[k, j] = True
     in_at_start = False
-    for k in range(P):
-        if any_ov[k, 0]:
-            in_at_start = True
+    body = half_ego - lat_margin if waiting and not must_yield else half_ego
+    for b in range(nb):
+        for g in range(seg_ptr[b], seg_ptr[b + 1]):
+            a_, b_, dc = segs[g, 0], segs[g, 1], segs[g, 2]
+            for k in range(P):
+                q = k * n
+                if abs(d[q] - dc) < dh[q] + body and front[k, 0] >= a_ and rear[k, 0] <= b_:
+                    in_at_start = True
     mode = 0  # keep all samples
     if not must_yield and not in_at_start:
         # it yields: crossing samples dropped (it waits before the conflict); one that waits

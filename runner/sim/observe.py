@@ -42,6 +42,13 @@ What the observation contains (planner/types.py holds the conventions):
   (`LaneGraph.chain`), the agent gets ego_must_yield = True when its path arrives on that
   neighbour lane and takes any of that lane's connections at J (the ego changes into or
   across its lane; SUMO's request matrix has no conflict there, its lanes being separate).
+  Also (e): not when the agent waits (slower than waiting_speed_mps) and its path ahead takes,
+  at a junction without traffic lights that the ego's path passes too, a link that yields to the
+  ego's there (its `response` bit for the ego's link): SUMO's driver waits for the ego, and does
+  not stop on a link too short to stand on between two junctions. Where the ego turns left from
+  a main road onto a 2.9 m link and left again across the side road's oncoming lane, it yields
+  to that lane's cars at the second junction, and they, turning onto the main road, to the ego
+  at the first: each waited for the other for 72 s (kotka_leftturn_2 s2).
 - stop lines: every traffic-light link (state char of this step) and stop-sign link ('s') ahead
   on the path, at the end of the incoming lane; junctions: each junction with conflicts on the
   path ahead (and the one the ego is in), s of its internal lanes, ego_has_priority, kind.
@@ -742,6 +749,8 @@ class Observer:
             return False
         if ch.junction_ids is None:  # the chain is cached: its junctions once
             ch.junction_ids = tuple(c.getJunction().getID() for c, _ in ch.conns)
+        if av.v_mps < self.params.waiting_speed_mps and self._yields_to_ego(ch, ego_junctions):
+            return False  # (e): it waits, and on its path ahead it yields to the ego
         if av.lane_id.startswith(":"):  # inside a junction: its own link first
             c = self.graph.connection_of_internal(av.lane_id)
             if c is not None:
@@ -752,6 +761,20 @@ class Observer:
             if j in ego_junctions and self._yield_at(
                 sim, c, False, ego_junctions[j], av.v_mps, not _jumps(ch, c, i_from)
             ):
+                return True
+        return False
+
+    def _yields_to_ego(self, ch: Chain, ego_junctions: dict[str, _EgoLink]) -> bool:
+        """At a junction without traffic lights that the agent's path ahead (ch) and the ego's
+        share, the agent's link yields to the ego's (its `response` bit for the ego's link):
+        rule (e) of the module docstring."""
+        for (c, _), j in zip(ch.conns, ch.junction_ids, strict=True):
+            e = ego_junctions.get(j)
+            if e is None or c is e.conn or e.link_index < 0 or c.getTLSID():
+                continue
+            a_idx = self.graph.link_index(c)
+            resp = e.node._prohibits.get(a_idx, "") if a_idx >= 0 else ""
+            if len(resp) > e.link_index and resp[-(e.link_index + 1)] == "1":
                 return True
         return False
 
