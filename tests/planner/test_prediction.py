@@ -461,3 +461,47 @@ def test_a_car_waiting_beside_the_ego_to_merge_ahead_of_it_is_passed(v_mps, pass
     res = make_planner("proposed", dataclasses.replace(P, deadline_ms=math.inf)).plan(obs)
     assert not res.fallback, res.reason
     assert (res.behavior[4].s_m - road.s(0.0) > 8.0) == passes
+
+
+def _standing(id, x_front, y_front, heading, path_xy, ego_must_yield=False):
+    px, py = (np.asarray(c, dtype=float) for c in zip(*path_xy))
+    return Agent(
+        id=id, x_m=x_front, y_m=y_front, heading_rad=heading, v_mps=0.0, a_mps2=0.0, length_m=5.0,
+        width_m=1.8, path=Polyline(px, py), ego_must_yield=ego_must_yield,
+    )
+
+
+def test_an_agents_box_at_rest_lies_along_its_body_not_along_its_paths_first_segment():
+    """A car across the ego's lane at its internal stop, its front 2 m right of the lane's
+    centre (0.8 m clear of the ego's corridor), its path turning at once to run along the lane
+    (a first segment 0.1 m long, 1.57 rad off the car). Its box at t = 0 is where the car is;
+    extended back along that first segment it lay along the lane, 2 m right of the centre:
+    inside the corridor (drt_leftturn_1 x1.5 s2)."""
+    road = straight_road(lanes_right=1)
+    x0 = road.s(12.0) - road.s(0.0)
+    path = [(x0, -2.0), (x0 + 0.1, -2.0), (x0 + 12.0, 0.0), (x0 + 400.0, 0.0)]
+    car = _standing("across", x0, -2.0, math.pi / 2, path, ego_must_yield=True)
+    sc = scene(observation(road, ego_v_mps=0.0, agents=(car,)))
+    assert entries(sc, 0, 0, VEHICLE, "across") == []
+    (e,) = entries(sc, -1, 0, VEHICLE, "across")  # it stands in the lane to the right
+    assert e.front_m - e.rear_m == pytest.approx(1.8, abs=0.05)  # across the lane: its width along s
+
+
+@pytest.mark.parametrize("clear_m, passes", [(0.15, True), (-0.1, False)])
+def test_a_waiting_car_beside_the_egos_lane_but_clear_of_the_ego_is_passed(clear_m, passes):
+    """At rest, a car that waits for the ego (not yielded to) stands beside lane 0 with clear_m
+    between its box and the ego's half width, its path merging into lane 0. Clear of the ego
+    (inside lat_margin_m only), it waits and the ego drives past (beyond 8 m in 4 s); with its
+    box in the ego's lane it is an obstacle, its predictions merging ahead of the ego."""
+    road = straight_road()
+    x0 = road.s(7.0) - road.s(0.0)
+    y0 = -(0.9 + 0.9 + clear_m)
+    path = [(x0, y0), (x0 + 15.0, 0.0), (x0 + 400.0, 0.0)]
+    car = _standing("beside", x0, y0, 0.0, path)
+    obs = observation(road, ego_s_m=0.0, ego_v_mps=0.0, agents=(car,), desired_speed_mps=10.0)
+    sc = scene(obs)
+    in_ego = [j for j in range(len(sc.occ[0])) if entries(sc, 0, j, VEHICLE, "beside")]
+    assert (not in_ego) == passes
+    res = make_planner("proposed", dataclasses.replace(P, deadline_ms=math.inf)).plan(obs)
+    assert not res.fallback, res.reason
+    assert (res.behavior[4].s_m - road.s(0.0) > 8.0) == passes

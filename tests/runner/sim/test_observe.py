@@ -229,6 +229,25 @@ def test_a_path_that_jumps_into_the_next_lanes_connection_yields_to_the_traffic_
     assert yields == {"ring_exit": True, "entering": False}
 
 
+KOTKA = Path(__file__).resolve().parents[3] / "sumo_scenarios" / "networks" / "kotka" / "osm.net.xml.gz"
+
+
+@pytest.mark.parametrize(("pos", "speed", "yields"), [(205.0, 0.0, False), (150.0, 10.0, True)])
+def test_a_waiting_car_that_yields_to_the_ego_on_its_path_ahead_is_not_yielded_to(
+    pos: float, speed: float, yields: bool
+) -> None:
+    """Rule (e): the ego turns left from the main road (junction 876232661, its link minor to
+    the main road's oncoming traffic) onto a 2.9 m link, and left again at 3350088354, where
+    it yields to the side road's straight lane. A car on that lane turns onto the main road at
+    876232661 and yields to the ego's left turn there: waiting before 3350088354 it waits for
+    the ego, which therefore does not yield to it (each waited for the other, kotka_leftturn_2
+    s2); one that drives on is yielded to."""
+    route = ("-5184590#7", "74057311#0", "328196554#0")
+    side = ("-74057311#2", "-74057311#1", "-5184590#6")
+    obs, _ = _observe(KOTKA, route, 0, 228.0, speed=0.0, others=(("side", side, 0, pos, speed),))
+    assert {a.id: a.ego_must_yield for a in obs.agents} == {"side": yields}
+
+
 def test_a_lane_off_the_route_ends_at_the_same_s_whichever_lane_the_path_follows(cross_net: Path) -> None:
     """WC_0 does not lead to CN. Followed by the path (the ego in WC_0) its band ends where the
     path leaves it, JUMP_LEAVE_M before the lane end; seen from WC_1 it is a side band and must
