@@ -315,13 +315,14 @@ def agent_bands(
     the band, else the worst case); any_ov (P, n): a sample overlaps some band (before the
     filter); hit (bands,): the band is overlapped by some sample (before the filter); aligned,
     rear, front (P, n) per sample; in_at_start: it overlaps a band at t = 0, for an agent that
-    waits and that the ego need not yield to with its box itself (half_ego less lat_margin, the ego's half width: where it stands
-    is known; agent_prediction's module docstring). stop_at: how far ahead on its path its front
-    stops (inf: it does not). heading: the agent's body heading, along which its path is extended
-    back from its start (where its box is while its front is near the start: at t = 0, the
-    path starting at its front); NaN: along the path's first segment. A first segment 0.1 m long
-    from a car's front at its lane's end to the next lane's start, 0.66 rad off the car, put its
-    box there half across the ego's lane (drt_leftturn_1 x1.5 s2)."""
+    waits and that the ego need not yield to with its box itself (half_ego less lat_margin, the
+    ego's half width: where it stands is known; agent_prediction's module docstring). stop_at:
+    how far ahead on its path its front stops (inf: it does not). heading: the agent's body
+    heading, along which its path is extended back from its start (where its box is while its
+    front is near the start: at t = 0, the path starting at its front); NaN: along the path's
+    first segment. A first segment 0.1 m long from a car's front at its lane's end to the next
+    lane's start, 0.66 rad off the car, put its box there half across the ego's lane
+    (drt_leftturn_1 x1.5 s2)."""
     hseg = _unwrap(hraw)
     h_back = hseg[0] if math.isnan(heading) else hseg[0] + _wrap(heading - hseg[0])
     u0 = _front_on_path(x, y, u, dx, dy, ax, ay)

@@ -464,7 +464,7 @@ def test_a_car_waiting_beside_the_ego_to_merge_ahead_of_it_is_passed(v_mps, pass
 
 
 def _standing(id, x_front, y_front, heading, path_xy, ego_must_yield=False):
-    px, py = (np.asarray(c, dtype=float) for c in zip(*path_xy))
+    px, py = (np.asarray(c, dtype=float) for c in zip(*path_xy, strict=True))
     return Agent(
         id=id, x_m=x_front, y_m=y_front, heading_rad=heading, v_mps=0.0, a_mps2=0.0, length_m=5.0,
         width_m=1.8, path=Polyline(px, py), ego_must_yield=ego_must_yield,
