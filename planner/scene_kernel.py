@@ -361,28 +361,27 @@ def agent_bands(
         front[k, j] = s[q] + sh
         v_al[k, j] = vv[k, j] * math.cos(ph)
         aligned[k, j] = abs(ph) < aligned_rad
-    # overlap with each band's ego corridor
+    # overlap with each band's ego corridor; at t = 0 also with the corridor of `body`
+    # (in_at_start: the docstring)
     nb = len(seg_ptr) - 1
     ov = np.zeros((nb, P, n), dtype=np.bool_)
     any_ov = np.zeros((P, n), dtype=np.bool_)
+    body = half_ego - lat_margin if waiting and not must_yield else half_ego
+    in_at_start = False
     for b in range(nb):
         for g in range(seg_ptr[b], seg_ptr[b + 1]):
             a_, b_, dc = segs[g, 0], segs[g, 1], segs[g, 2]
             for k in range(P):
                 for j in range(n):
                     q = k * n + j
-                    if abs(d[q] - dc) < dh[q] + half_ego and front[k, j] >= a_ and rear[k, j] <= b_:
+                    if front[k, j] < a_ or rear[k, j] > b_:
+                        continue
+                    off = abs(d[q] - dc) - dh[q]
+                    if off < half_ego:
                         ov[b, k, j] = True
                         any_ov[k, j] = True
-    in_at_start = False
-    body = half_ego - lat_margin if waiting and not must_yield else half_ego
-    for b in range(nb):
-        for g in range(seg_ptr[b], seg_ptr[b + 1]):
-            a_, b_, dc = segs[g, 0], segs[g, 1], segs[g, 2]
-            for k in range(P):
-                q = k * n
-                if abs(d[q] - dc) < dh[q] + body and front[k, 0] >= a_ and rear[k, 0] <= b_:
-                    in_at_start = True
+                    if j == 0 and off < body:
+                        in_at_start = True
     mode = 0  # keep all samples
     if not must_yield and not in_at_start:
         # it yields: crossing samples dropped (it waits before the conflict); one that waits

@@ -168,6 +168,13 @@ class ObserverParams:
 
 
 
+def _request_bit(table: dict[int, str], row: int, col: int) -> bool:
+    """Bit `col` of request row `row` of a junction (sumolib Node._prohibits: the `response`
+    rows, Node._foes: the `foes` rows; SUMO writes bit 0 last); False for a link index < 0."""
+    bits = table.get(row, "") if row >= 0 and col >= 0 else ""
+    return len(bits) > col and bits[-(col + 1)] == "1"
+
+
 def _internal_intervals(
     ch: Chain, starts: list[float], ends: list[float], length: float
 ) -> tuple[tuple[float, float], ...]:
@@ -770,11 +777,9 @@ class Observer:
         rule (e) of the module docstring."""
         for (c, _), j in zip(ch.conns, ch.junction_ids, strict=True):
             e = ego_junctions.get(j)
-            if e is None or c is e.conn or e.link_index < 0 or c.getTLSID():
+            if e is None or c is e.conn or c.getTLSID():
                 continue
-            a_idx = self.graph.link_index(c)
-            resp = e.node._prohibits.get(a_idx, "") if a_idx >= 0 else ""
-            if len(resp) > e.link_index and resp[-(e.link_index + 1)] == "1":
+            if _request_bit(e.node._prohibits, self.graph.link_index(c), e.link_index):
                 return True
         return False
 
@@ -806,13 +811,10 @@ class Observer:
         a_idx = self.graph.link_index(a_conn)
         if a_idx < 0 or e.link_index < 0:
             return False
-        if inside:
-            foes = e.node._foes.get(e.link_index, "")
-            if len(foes) > a_idx and foes[-(a_idx + 1)] == "1":
-                return True
+        if inside and _request_bit(e.node._foes, e.link_index, a_idx):
+            return True
         if e.priority:
             return False
         if a_conn.getTLSID() and self._link_state(sim, a_conn) in ("r", "u"):
             return False
-        resp = e.node._prohibits.get(e.link_index, "")
-        return len(resp) > a_idx and resp[-(a_idx + 1)] == "1"
+        return _request_bit(e.node._prohibits, e.link_index, a_idx)

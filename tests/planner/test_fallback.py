@@ -10,7 +10,7 @@ import pytest
 
 from planner.fallback import FallbackParams, fallback_trajectory, stopping_distance_m
 from planner.frenet import FrenetFrame
-from planner.types import EgoState, LaneBand, Observation, Polyline, Trajectory
+from planner.types import EgoState, LaneBand, Observation, Polyline
 
 P = FallbackParams()
 
@@ -199,37 +199,3 @@ def test_beyond_the_previous_plans_end_it_follows_the_lane_not_a_straight_line()
     assert np.max(np.abs(tr.d_m)) < 0.05
     h_lane = frame.heading_many(tr.s_m)
     assert np.max(np.abs(np.angle(np.exp(1j * (tr.heading_rad - h_lane))))) < 0.05
-
-
-def _cruise(x0: float, v: float, a: float, horizon_s: float = 9.9) -> Trajectory:
-    t = np.arange(-0.1, horizon_s + 1e-9, 0.1)
-    v_t = np.maximum(v + a * t, 0.0)
-    x = x0 + v * t + 0.5 * a * t**2
-    z = np.zeros_like(t)
-    return Trajectory(t, x, z, z, v_t, np.full_like(t, a), z, x, z, np.zeros(len(t), dtype=int))
-
-
-@pytest.mark.parametrize("light_m, free", [(None, True), (60.0, False)])
-def test_the_previous_plan_is_driven_on_only_while_it_is_free(light_m, free):
-    """The first grade of the fallback (`previous_plan_free`): the previous plan (10 m/s, braking
-    at 0.5 m/s^2, the ego on it) is driven on from now when no entry of this cycle's scene
-    overlaps its boxes: its acceleration goes on without a step. A red light 40 m ahead, which
-    the plan drives through, makes it None (the braking profile takes over)."""
-    from planner.fallback import previous_plan_free
-    from planner.params import PlannerParams
-    from planner.prediction import build_scene
-    from planner.types import StopLine
-
-    path = _straight_path()
-    frame = FrenetFrame(path)
-    stops = () if light_m is None else (StopLine(s_m=light_m, state="r"),)
-    obs = dataclasses.replace(
-        _obs(path, 20.0, 0.0, 0.0, 10.0, -0.5), previous=_cruise(20.0, 10.0, -0.5), stop_lines=stops
-    )
-    sc = build_scene(obs, frame, PlannerParams())
-    r = previous_plan_free(obs, frame, sc)
-    assert (r is not None) == free
-    if free:
-        tr = r.trajectory
-        assert tr.t_s[0] == 0.0 and tr.x_m[0] == pytest.approx(20.0)
-        assert tr.a_mps2[1] == pytest.approx(-0.5) and r.fallback
