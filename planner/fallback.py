@@ -40,13 +40,7 @@ from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.models.transitions import VelocityLimits, velocity_profile
 from planner.types import BehaviorState, CostTerms, Observation, PlanResult, Trajectory, search_stats
 
-__all__ = [
-    "FallbackParams",
-    "braking_phases",
-    "fallback_trajectory",
-    "previous_plan_free",
-    "stopping_distance_m",
-]
+__all__ = ["FallbackParams", "braking_phases", "fallback_trajectory", "stopping_distance_m"]
 
 
 @dataclass(frozen=True)
@@ -208,89 +202,6 @@ def _along_previous(frame: FrenetFrame, previous: tuple[np.ndarray, np.ndarray, 
         h_b = h_b + 2.0 * math.pi * np.round((float(hs[-1]) - float(h_b[0])) / (2.0 * math.pi))
         heading[beyond] = h_b
     return x, y, heading
-
-
-# the previous plan is driven on only while this much of it is left [s] (each cycle that
-# drives it on shortens it by one cycle: after ~2 s of them the ego brakes as below)
-PREVIOUS_MIN_HORIZON_S = 8.0
-# ... and while the ego's speed is within this of the plan's [m/s]
-PREVIOUS_SPEED_TOL_MPS = 0.5
-
-
-def previous_plan_free(obs: Observation, frame: FrenetFrame, sc: Any | None) -> PlanResult | None:
-    """The previous cycle's plan from now on (`Observation.previous`), as the first grade of the
-    fallback (PlannerParams.fallback_previous): the ego is on it (within FOLLOW_PREVIOUS_M and
-    PREVIOUS_SPEED_TOL_MPS of its state now), at least PREVIOUS_MIN_HORIZON_S of it is left, and
-    its boxes, with the search's safety gaps, overlap none of this cycle's entries (the scene's
-    worst-case predictions, conflict zones, stop lines and lane ends) in any band the ego's body
-    covers, at every fine time. Rear traffic (Entry.rear) does not count in the band the ego
-    drives in now: keeping its distance is its duty, and it cannot pass the ego there (predicted
-    at constant speed it emerged ahead of an ego standing at a red light, in the search as well:
-    no plan). None otherwise. A search without a plan from the state the last plan led to in
-    0.1 s has often lost it by a sliver (a stop planned at the comfort limit now needs a little
-    more), and the braking profile's step in the acceleration is most of the suite's squared
-    jerk (docs/experiments/2026-12-22-previous-plan-fallback.md)."""
-    prev = obs.previous
-    if sc is None or prev is None or len(prev) < 2:
-        return None
-    t = np.asarray(prev.t_s, dtype=float)
-    if t[-1] < PREVIOUS_MIN_HORIZON_S:
-        return None
-    ego = obs.ego
-    dx = float(np.interp(0.0, t, prev.x_m)) - ego.x_m
-    if math.hypot(dx, float(np.interp(0.0, t, prev.y_m)) - ego.y_m) > FOLLOW_PREVIOUS_M:
-        return None
-    if abs(float(np.interp(0.0, t, prev.v_mps)) - ego.v_mps) > PREVIOUS_SPEED_TOL_MPS:
-        return None
-    p = sc.params
-    L, half_w = sc.ego_length_m, 0.5 * sc.ego_width_m
-    n_fine = len(sc.occ[sc.lane0])
-    tf = sc.fine_dt_s * np.arange(n_fine)
-    tf = tf[tf <= t[-1] + 1e-9]
-    xf, yf = np.interp(tf, t, prev.x_m), np.interp(tf, t, prev.y_m)
-    vf = np.interp(tf, t, prev.v_mps)
-    sf, df = frame.to_frenet_many(xf, yf)
-    for j in range(len(tf)):
-        s, d, v = float(sf[j]), float(df[j]), max(float(vf[j]), 0.0)
-        lo, hi = s - L - p.gap_rear_m, s + p.gap_front_m + p.gap_front_time_s * v
-        for off, segs in sc.bands.items():
-            if not any(a - 1e-6 <= s <= b + 1e-6 and abs(d - dc) < 0.5 * w + half_w for a, b, dc, w in segs):
-                continue
-            for e in sc.occ[off][j]:
-                if e.rear_m > hi:
-                    break  # sorted by rear_m
-                if e.front_m < lo:
-                    continue
-                if e.rear and off == sc.lane0:
-                    continue  # rear traffic in the ego's band: its duty; it cannot pass the ego there
-                return None
-    keep = t >= -1e-9
-    x, y = np.asarray(prev.x_m, dtype=float)[keep], np.asarray(prev.y_m, dtype=float)[keep]
-    s_new, d_new = frame.to_frenet_many(x, y)
-    lane_offset = np.array([_lane_offset(obs, float(a), float(b)) for a, b in zip(s_new, d_new, strict=True)])
-    traj = Trajectory(
-        t_s=t[keep] - t[keep][0],
-        x_m=x,
-        y_m=y,
-        heading_rad=np.asarray(prev.heading_rad, dtype=float)[keep],
-        v_mps=np.asarray(prev.v_mps, dtype=float)[keep],
-        a_mps2=np.asarray(prev.a_mps2, dtype=float)[keep],
-        kappa_1pm=np.asarray(prev.kappa_1pm, dtype=float)[keep],
-        s_m=s_new,
-        d_m=d_new,
-        lane_offset=lane_offset,
-    )
-    tt = traj.t_s
-    behavior = tuple(
-        BehaviorState(
-            float(tt[i]), float(s_new[i]), float(d_new[i]), 0.0, float(traj.kappa_1pm[i]),
-            float(traj.v_mps[i]), float(traj.a_mps2[i]), int(lane_offset[i]), "fallback_previous",
-        )
-        for i in range(0, len(tt), max(1, int(round(1.0 / max(float(tt[1] - tt[0]), 1e-3)))))
-    )
-    extras = {"fallback_stop_distance_m": math.nan, "fallback_max_braking": 0.0, "fallback_previous": 1.0}
-    stats = search_stats(math.inf, CostTerms(), 0, 0, 0.0, extras)
-    return PlanResult(traj, fallback=True, reason="", stats=stats, behavior=behavior)
 
 
 def fallback_trajectory(

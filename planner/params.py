@@ -109,9 +109,6 @@ class PlannerParams:
     # (2026-12-20) it raised the per-run squared jerk (median ratio on/off 1.17, mean 0.272
     # against 0.233; docs/experiments/2026-12-20-freezes.md)
     stitch_jerk: bool = False
-    # no plan found: drive on the previous plan while it is still free of this cycle's
-    # predictions (planner.fallback.previous_plan_free) before braking
-    fallback_previous: bool = False
     # At rest where the ego is now, only an overlap with an entry's worst case is a collision
     # (not the safety gaps, not the stopping check: standing still cannot be made safer), and
     # the heuristics' position bounds never lie behind the root's s (search/edges.py _at_rest).

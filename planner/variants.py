@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from planner.costs import sum_terms
-from planner.fallback import fallback_trajectory, previous_plan_free, stop_distance
+from planner.fallback import fallback_trajectory, stop_distance
 from planner.frenet import MIN_STRETCH, FrenetFrame
 from planner.names import BUILTIN_PLANNERS, PAPER_VARIANTS, PEERS
 from planner.params import PlannerParams
@@ -179,9 +179,7 @@ class GraphPlanner:
         return j * math.cos(sc.theta0_rad) / max(1.0 - km * sc.d0_m, MIN_STRETCH)
 
     def _fallback(self, obs, frame, sc, reason, t0, res) -> PlanResult:
-        r = previous_plan_free(obs, frame, sc) if self.params.fallback_previous else None
-        if r is None:
-            r = fallback_trajectory(obs, frame, reason, stop_distance(sc), self.params.fallback)
+        r = fallback_trajectory(obs, frame, reason, stop_distance(sc), self.params.fallback)
         stats = search_stats(
             r.cost,
             r.cost_terms,
